@@ -1,0 +1,219 @@
+//! The one error type of the crate.
+//!
+//! Every variant names the problem and carries the data needed to explain it.
+//! The Python layer maps each variant to its own exception class (a subclass
+//! of `ValueError`), so the variant names are part of the public API.
+
+use thiserror::Error;
+
+/// Result alias used throughout the crate.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong when building a model or asking it a question.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A value that must be finite is NaN or infinite.
+    #[error("{what} must be finite, got {value}")]
+    NonFinite {
+        /// The field, e.g. `q[3]` or `base[1, 2]`.
+        what: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A vector or table has the wrong number of entries.
+    #[error("{what} has length {got}, expected {expected}")]
+    WrongLength {
+        /// The field, e.g. `q`.
+        what: String,
+        /// The length the model needs.
+        expected: usize,
+        /// The length that was given.
+        got: usize,
+    },
+    /// An array has the wrong shape (reported by the bindings for numpy input).
+    #[error("{what} has shape {got}, expected {expected}")]
+    WrongShape {
+        /// The field, e.g. `goal`.
+        what: String,
+        /// The expected shape, e.g. `(4, 4)`.
+        expected: String,
+        /// The shape that was given.
+        got: String,
+    },
+    /// A 4x4 matrix is not a rigid transform (rotation not orthonormal with
+    /// determinant +1, or last row not `[0, 0, 0, 1]`).
+    #[error("{what} is not a rigid transform: {reason}")]
+    NotRigidTransform {
+        /// The field, e.g. `tool`.
+        what: String,
+        /// Why it was rejected.
+        reason: String,
+    },
+    /// A joint's lower limit is not strictly below its upper limit.
+    #[error("joint {joint}: lower limit {lower} must be below upper limit {upper}")]
+    JointLimitsInverted {
+        /// Joint name.
+        joint: String,
+        /// Lower limit [rad or m].
+        lower: f64,
+        /// Upper limit [rad or m].
+        upper: f64,
+    },
+    /// A joint limit is NaN, or infinite where finite limits are required.
+    #[error("joint {joint}: limits must be finite, got [{lower}, {upper}]")]
+    JointLimitsNonFinite {
+        /// Joint name.
+        joint: String,
+        /// Lower limit.
+        lower: f64,
+        /// Upper limit.
+        upper: f64,
+    },
+    /// A joint axis is zero or not finite.
+    #[error("joint {joint}: axis must be a finite non-zero vector")]
+    InvalidAxis {
+        /// Joint name.
+        joint: String,
+    },
+    /// A chain without joints was given.
+    #[error("a robot needs at least one joint, the chain is empty")]
+    EmptyChain,
+    /// A joint type letter other than `R` or `P`.
+    #[error("joint_types[{index}] is {got:?}: use 'R' (revolute) or 'P' (prismatic)")]
+    InvalidJointType {
+        /// Position in the joint-type string.
+        index: usize,
+        /// What was given.
+        got: String,
+    },
+    /// A DH convention name other than `standard` or `modified`.
+    #[error("unknown DH convention {got:?}: valid conventions are 'standard', 'modified'")]
+    UnknownConvention {
+        /// What was given.
+        got: String,
+    },
+    /// A built-in robot name that does not exist.
+    #[error("unknown robot {name:?}; valid robots: {}", valid.join(", "))]
+    UnknownRobot {
+        /// What was asked for.
+        name: String,
+        /// Every valid name.
+        valid: Vec<String>,
+    },
+    /// A task-space name that does not exist.
+    #[error("unknown task {name:?}; valid tasks: {}", valid.join(", "))]
+    UnknownTask {
+        /// What was asked for.
+        name: String,
+        /// Every valid name.
+        valid: Vec<String>,
+    },
+    /// A goal of the wrong dimension for the task, or a task the robot cannot do.
+    #[error("task mismatch: {reason}")]
+    TaskMismatch {
+        /// What does not fit.
+        reason: String,
+    },
+    /// An IK method name that does not exist.
+    #[error("unknown method {name:?}; valid methods: {}", valid.join(", "))]
+    UnknownMethod {
+        /// What was asked for.
+        name: String,
+        /// Every valid method id.
+        valid: Vec<String>,
+    },
+    /// A method parameter that the method does not have.
+    #[error("method {method:?} has no parameter {name:?}; valid parameters: {}", valid.join(", "))]
+    UnknownParameter {
+        /// Method id.
+        method: String,
+        /// The parameter given.
+        name: String,
+        /// Every valid parameter of the method.
+        valid: Vec<String>,
+    },
+    /// A parameter or option outside its valid range.
+    #[error("{name} = {value} is out of range: {reason}")]
+    ParameterOutOfRange {
+        /// Parameter or option name.
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The valid range in words.
+        reason: String,
+    },
+    /// A URDF document that cannot be used.
+    #[error("URDF: {reason}")]
+    Urdf {
+        /// What is wrong with the document.
+        reason: String,
+    },
+    /// A link name that does not exist in a URDF document.
+    #[error("URDF: unknown link {name:?}; available links: {}", available.join(", "))]
+    UnknownLink {
+        /// The link asked for.
+        name: String,
+        /// Every link of the document.
+        available: Vec<String>,
+    },
+    /// An analytic solver applied to a robot it is not made for.
+    #[error("analytic solver {solver:?} does not apply: {reason}")]
+    AnalyticNotApplicable {
+        /// Solver name.
+        solver: String,
+        /// Why it does not apply.
+        reason: String,
+    },
+}
+
+impl Error {
+    /// The variant's name, used by the bindings to pick the exception class.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::NonFinite { .. } => "NonFinite",
+            Error::WrongLength { .. } => "WrongLength",
+            Error::WrongShape { .. } => "WrongShape",
+            Error::NotRigidTransform { .. } => "NotRigidTransform",
+            Error::JointLimitsInverted { .. } => "JointLimitsInverted",
+            Error::JointLimitsNonFinite { .. } => "JointLimitsNonFinite",
+            Error::InvalidAxis { .. } => "InvalidAxis",
+            Error::EmptyChain => "EmptyChain",
+            Error::InvalidJointType { .. } => "InvalidJointType",
+            Error::UnknownConvention { .. } => "UnknownConvention",
+            Error::UnknownRobot { .. } => "UnknownRobot",
+            Error::UnknownTask { .. } => "UnknownTask",
+            Error::TaskMismatch { .. } => "TaskMismatch",
+            Error::UnknownMethod { .. } => "UnknownMethod",
+            Error::UnknownParameter { .. } => "UnknownParameter",
+            Error::ParameterOutOfRange { .. } => "ParameterOutOfRange",
+            Error::Urdf { .. } => "Urdf",
+            Error::UnknownLink { .. } => "UnknownLink",
+            Error::AnalyticNotApplicable { .. } => "AnalyticNotApplicable",
+        }
+    }
+}
+
+/// Checks that every entry of `values` is finite; `what` names the field.
+pub fn check_finite(what: &str, values: &[f64]) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::NonFinite {
+            what: format!("{what}[{i}]"),
+            value: values[i],
+        }),
+    }
+}
+
+/// Checks that `values` has `expected` entries; `what` names the field.
+pub fn check_length(what: &str, values: &[f64], expected: usize) -> Result<()> {
+    if values.len() == expected {
+        Ok(())
+    } else {
+        Err(Error::WrongLength {
+            what: what.to_string(),
+            expected,
+            got: values.len(),
+        })
+    }
+}

@@ -1,0 +1,45 @@
+//! Forward kinematics (thesis section 2.2: `T_ee^b = T_0^b T_1^0 ... T_m^{m-1} T_ee^m`).
+
+use super::workspace::Workspace;
+use crate::error::Result;
+use crate::model::{Model, Transform};
+
+/// Fills `ws.frames` and `ws.tool` for configuration `q` (no checks, no allocation).
+///
+/// `q` must have [`Model::dof`] entries (checked in debug builds only).
+pub fn update_frames(model: &Model, ws: &mut Workspace, q: &[f64]) {
+    debug_assert_eq!(q.len(), model.dof());
+    let mut pose = *model.base();
+    ws.frames[0] = pose;
+    for (i, joint) in model.joints().iter().enumerate() {
+        pose = pose * joint.origin * joint.motion(joint.value(q));
+        ws.frames[i + 1] = pose;
+    }
+    ws.tool = pose * model.flange() * model.tool();
+}
+
+/// World pose of the tool frame at `q` [m, rad].
+///
+/// Errors: [`crate::Error::WrongLength`] or [`crate::Error::NonFinite`] for a bad `q`.
+pub fn fk(model: &Model, q: &[f64]) -> Result<Transform> {
+    model.check_q(q)?;
+    Ok(tool_pose(model, q))
+}
+
+/// World pose of the tool at `q` without checks or allocation (`q.len() == dof`).
+pub fn tool_pose(model: &Model, q: &[f64]) -> Transform {
+    let mut pose = *model.base();
+    for joint in model.joints() {
+        pose = pose * joint.origin * joint.motion(joint.value(q));
+    }
+    pose * model.flange() * model.tool()
+}
+
+/// World poses of the base and of every joint frame after its motion:
+/// `n_joints + 1` transforms, as [`Workspace::frames`]. The tool pose is [`fk`].
+pub fn fk_frames(model: &Model, q: &[f64]) -> Result<Vec<Transform>> {
+    model.check_q(q)?;
+    let mut ws = Workspace::new(model);
+    update_frames(model, &mut ws, q);
+    Ok(ws.frames)
+}

@@ -1,0 +1,38 @@
+//! # smoothik
+//!
+//! Inverse kinematics for serial, redundant robot arms, after the master thesis
+//! *Smooth Inverse Kinematics Algorithms for Serial Redundant Robots*.
+//!
+//! The crate is organised as the thesis is:
+//!
+//! - [`model`]: a robot [`Model`] (joints, limits, base and tool frames), built
+//!   from Denavit-Hartenberg tables (thesis section 2.2) or joint by joint, and
+//!   the built-in robots of [`model::robots`].
+//! - [`kinematics`]: forward kinematics, the geometric Jacobian (section 3.1),
+//!   task spaces and errors (section 3.2, eqs. (2)-(3)) and the redundancy
+//!   criteria (section 3.3).
+//!
+//! Conventions used everywhere: lengths in metres, angles in radians, poses as
+//! [`Transform`] (a rotation matrix and a translation) expressed in the *world*
+//! frame, which is the frame the base transform is given in. Jacobians are
+//! `6 x nv` with linear rows first (`[v; w]`), both expressed in world axes,
+//! with the linear part taken at the tool-frame origin.
+//!
+//! A [`Model`] is immutable and can be shared between threads; per-thread
+//! scratch space lives in a [`Workspace`].
+//!
+//! ```
+//! use smoothik::{model::robots, kinematics};
+//! let wam = robots::wam();
+//! let tool = kinematics::fk(&wam, &[0.0; 7]).unwrap();
+//! assert!((tool.translation.z - 0.91).abs() < 1e-12);
+//! ```
+
+pub mod error;
+pub mod kinematics;
+pub mod linalg;
+pub mod model;
+
+pub use error::{Error, Result};
+pub use kinematics::workspace::Workspace;
+pub use model::{Model, Transform};

@@ -1,0 +1,426 @@
+//! The robot model: a serial chain of joints, each a fixed transform followed
+//! by a motion about (revolute) or along (prismatic) a unit axis.
+//!
+//! Denavit-Hartenberg tables ([`dh`]) and URDF files are only constructors of
+//! this one representation. A [`Model`] is immutable once built; all scratch
+//! space lives in [`crate::Workspace`].
+//!
+//! The model distinguishes *joints* (the physical chain, `n_joints`) from
+//! *variables* (the solver's unknowns, `dof`): a mimic joint has no variable of
+//! its own and follows a leader as `multiplier * q[leader] + offset`. For every
+//! DH-built robot each joint has its own variable.
+
+pub mod dh;
+pub mod robots;
+pub mod transform;
+
+use nalgebra::{Unit, Vector3};
+
+use crate::error::{check_finite, check_length, Error, Result};
+pub use transform::{transform_from_matrix, Transform};
+
+/// The motion a joint performs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the joint axis by the joint value [rad].
+    Revolute,
+    /// Translation along the joint axis by the joint value [m].
+    Prismatic,
+}
+
+impl JointKind {
+    /// The letter used in joint-type strings: `R` or `P`.
+    pub fn letter(self) -> char {
+        match self {
+            JointKind::Revolute => 'R',
+            JointKind::Prismatic => 'P',
+        }
+    }
+}
+
+/// How a joint's value follows another joint (URDF `<mimic>`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mimic {
+    /// Index, in the joint list, of the joint followed; it must not itself be a mimic joint.
+    pub leader: usize,
+    /// Factor on the leader's value.
+    pub multiplier: f64,
+    /// Added to `multiplier * leader value` [rad or m].
+    pub offset: f64,
+}
+
+/// Everything needed to add one joint to a chain (input of [`Model::new`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointSpec {
+    /// Joint name, unique within the robot.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Placement of the joint frame in the frame of the previous joint (after
+    /// that joint's motion), or in the base frame for the first joint.
+    pub origin: Transform,
+    /// Motion axis in the joint frame; normalised on construction.
+    pub axis: Vector3<f64>,
+    /// Constant added to the variable before the motion (the DH `theta` or `d` offset).
+    pub offset: f64,
+    /// `Some((lower, upper))` on the joint value *before* the offset is added;
+    /// `None` for an unbounded (continuous) joint.
+    pub limits: Option<(f64, f64)>,
+    /// `Some` when the joint follows another joint and has no variable of its own.
+    pub mimic: Option<Mimic>,
+}
+
+/// One joint of a built model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// Joint name.
+    pub name: String,
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Placement of the joint frame in the previous joint frame (before this joint's motion).
+    pub origin: Transform,
+    /// Unit motion axis in the joint frame.
+    pub axis: Unit<Vector3<f64>>,
+    /// Index of the variable that drives the joint.
+    pub variable: usize,
+    /// Joint value = `multiplier * q[variable] + offset`.
+    pub multiplier: f64,
+    /// Joint value = `multiplier * q[variable] + offset` [rad or m].
+    pub offset: f64,
+}
+
+impl Joint {
+    /// The joint value for configuration `q` [rad or m].
+    #[inline]
+    pub fn value(&self, q: &[f64]) -> f64 {
+        self.multiplier * q[self.variable] + self.offset
+    }
+
+    /// The joint's motion for joint value `value`: a rotation about or a
+    /// translation along [`Joint::axis`], in the joint frame.
+    #[inline]
+    pub fn motion(&self, value: f64) -> Transform {
+        match self.kind {
+            JointKind::Revolute => Transform::from_parts(
+                nalgebra::Translation3::identity(),
+                nalgebra::Rotation3::from_axis_angle(&self.axis, value),
+            ),
+            JointKind::Prismatic => Transform::from_parts(
+                nalgebra::Translation3::from(self.axis.into_inner() * value),
+                nalgebra::Rotation3::identity(),
+            ),
+        }
+    }
+}
+
+/// A solver variable: one independent joint, with its limits.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Name of the joint the variable belongs to.
+    pub name: String,
+    /// Kind of that joint.
+    pub kind: JointKind,
+    /// Lower limit [rad or m]; `-inf` for a continuous joint.
+    pub lower: f64,
+    /// Upper limit [rad or m]; `+inf` for a continuous joint.
+    pub upper: f64,
+}
+
+impl Variable {
+    /// Whether both limits are finite.
+    pub fn is_bounded(&self) -> bool {
+        self.lower.is_finite() && self.upper.is_finite()
+    }
+
+    /// Middle of the range (0 for an unbounded variable).
+    pub fn middle(&self) -> f64 {
+        if self.is_bounded() {
+            0.5 * (self.lower + self.upper)
+        } else {
+            0.0
+        }
+    }
+}
+
+/// An immutable serial robot: base transform, joints, flange and tool transforms.
+///
+/// World pose of the tool: `base * (origin_1 * motion_1) * ... * (origin_n * motion_n) * flange * tool`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    name: String,
+    base: Transform,
+    joints: Vec<Joint>,
+    variables: Vec<Variable>,
+    flange: Transform,
+    tool: Transform,
+    planar: bool,
+}
+
+impl Model {
+    /// Builds a model from its joints.
+    ///
+    /// - `base`: pose of the chain's root frame in the world frame.
+    /// - `flange`: fixed transform after the last joint's motion (the trailing
+    ///   part of a standard DH row, or fixed URDF joints after the tip joint).
+    /// - `tool`: the user's tool (TCP) frame in the flange frame.
+    ///
+    /// Errors: [`Error::EmptyChain`], [`Error::InvalidAxis`],
+    /// [`Error::JointLimitsInverted`], [`Error::JointLimitsNonFinite`] (NaN
+    /// limits), [`Error::NonFinite`] for offsets, and [`Error::Urdf`] for a
+    /// mimic joint whose leader is missing or itself a mimic joint.
+    pub fn new(
+        name: impl Into<String>,
+        base: Transform,
+        joints: Vec<JointSpec>,
+        flange: Transform,
+        tool: Transform,
+    ) -> Result<Model> {
+        if joints.is_empty() {
+            return Err(Error::EmptyChain);
+        }
+        let (variables, var_of_joint) = collect_variables(&joints)?;
+        let built = (0..joints.len())
+            .map(|i| build_joint(&joints, i, &var_of_joint))
+            .collect::<Result<Vec<_>>>()?;
+        let mut model = Model {
+            name: name.into(),
+            base,
+            joints: built,
+            variables,
+            flange,
+            tool,
+            planar: false,
+        };
+        model.planar = model.detect_planar();
+        Ok(model)
+    }
+
+    /// Robot name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Number of solver variables (degrees of freedom), the length of every `q`.
+    pub fn dof(&self) -> usize {
+        self.variables.len()
+    }
+
+    /// Number of joints in the chain (equal to [`Model::dof`] without mimic joints).
+    pub fn n_joints(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints, base to tip.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The solver variables with their limits.
+    pub fn variables(&self) -> &[Variable] {
+        &self.variables
+    }
+
+    /// Pose of the chain's root in the world frame.
+    pub fn base(&self) -> &Transform {
+        &self.base
+    }
+
+    /// Fixed transform after the last joint.
+    pub fn flange(&self) -> &Transform {
+        &self.flange
+    }
+
+    /// Tool (TCP) frame in the flange frame.
+    pub fn tool(&self) -> &Transform {
+        &self.tool
+    }
+
+    /// Whether every motion keeps the tool in the world xy plane (all revolute
+    /// axes along world z, all prismatic axes in the xy plane): such robots
+    /// accept planar task spaces by default.
+    pub fn is_planar(&self) -> bool {
+        self.planar
+    }
+
+    /// A copy of the model with another base transform.
+    pub fn with_base(&self, base: Transform) -> Model {
+        Model {
+            base,
+            ..self.clone()
+        }
+        .redetected()
+    }
+
+    /// A copy of the model with another flange transform (fixed, after the last joint).
+    pub fn with_flange(&self, flange: Transform) -> Model {
+        Model {
+            flange,
+            ..self.clone()
+        }
+    }
+
+    /// A copy of the model with another name.
+    pub fn with_name(&self, name: impl Into<String>) -> Model {
+        Model {
+            name: name.into(),
+            ..self.clone()
+        }
+    }
+
+    /// A copy of the model with another tool transform.
+    pub fn with_tool(&self, tool: Transform) -> Model {
+        Model {
+            tool,
+            ..self.clone()
+        }
+    }
+
+    /// Lower limits of every variable [rad or m].
+    pub fn lower(&self) -> impl Iterator<Item = f64> + '_ {
+        self.variables.iter().map(|v| v.lower)
+    }
+
+    /// Upper limits of every variable [rad or m].
+    pub fn upper(&self) -> impl Iterator<Item = f64> + '_ {
+        self.variables.iter().map(|v| v.upper)
+    }
+
+    /// Middle of each variable's range (0 for unbounded variables).
+    pub fn middle(&self) -> Vec<f64> {
+        self.variables.iter().map(Variable::middle).collect()
+    }
+
+    /// Checks that `q` has [`Model::dof`] finite entries.
+    pub fn check_q(&self, q: &[f64]) -> Result<()> {
+        check_length("q", q, self.dof())?;
+        check_finite("q", q)
+    }
+
+    /// Whether `q` lies within every limit, with slack `tol` [rad or m].
+    pub fn within_limits(&self, q: &[f64], tol: f64) -> bool {
+        self.variables
+            .iter()
+            .zip(q)
+            .all(|(v, &x)| x >= v.lower - tol && x <= v.upper + tol)
+    }
+
+    /// `q` with every entry clamped into its limits.
+    pub fn clamp(&self, q: &mut [f64]) {
+        for (v, x) in self.variables.iter().zip(q.iter_mut()) {
+            *x = x.clamp(v.lower, v.upper);
+        }
+    }
+
+    fn redetected(mut self) -> Model {
+        self.planar = self.detect_planar();
+        self
+    }
+
+    fn detect_planar(&self) -> bool {
+        let z = Vector3::z();
+        let mut pose = self.base;
+        for joint in &self.joints {
+            pose *= joint.origin;
+            let axis = pose.rotation * joint.axis.into_inner();
+            let ok = match joint.kind {
+                JointKind::Revolute => axis.cross(&z).norm() < 1e-9,
+                JointKind::Prismatic => axis.dot(&z).abs() < 1e-9,
+            };
+            if !ok {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// Assigns a variable to every non-mimic joint; returns the variables and, per
+/// joint, the variable index (`usize::MAX` for mimic joints).
+fn collect_variables(joints: &[JointSpec]) -> Result<(Vec<Variable>, Vec<usize>)> {
+    let mut variables = Vec::new();
+    let mut var_of_joint = Vec::with_capacity(joints.len());
+    for spec in joints {
+        if spec.mimic.is_some() {
+            var_of_joint.push(usize::MAX);
+            continue;
+        }
+        let (lower, upper) = spec.limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+        check_limits(&spec.name, lower, upper, spec.limits.is_none())?;
+        var_of_joint.push(variables.len());
+        variables.push(Variable {
+            name: spec.name.clone(),
+            kind: spec.kind,
+            lower,
+            upper,
+        });
+    }
+    Ok((variables, var_of_joint))
+}
+
+/// Validates one joint's limits: no NaN, infinite only when unbounded, lower < upper.
+pub(crate) fn check_limits(joint: &str, lower: f64, upper: f64, unbounded: bool) -> Result<()> {
+    if lower.is_nan() || upper.is_nan() || (!unbounded && !(lower.is_finite() && upper.is_finite()))
+    {
+        return Err(Error::JointLimitsNonFinite {
+            joint: joint.to_string(),
+            lower,
+            upper,
+        });
+    }
+    if lower >= upper {
+        return Err(Error::JointLimitsInverted {
+            joint: joint.to_string(),
+            lower,
+            upper,
+        });
+    }
+    Ok(())
+}
+
+fn build_joint(specs: &[JointSpec], index: usize, var_of_joint: &[usize]) -> Result<Joint> {
+    let spec = &specs[index];
+    let norm = spec.axis.norm();
+    if !norm.is_finite() || norm < 1e-12 {
+        return Err(Error::InvalidAxis {
+            joint: spec.name.clone(),
+        });
+    }
+    check_finite(&format!("joint {} offset", spec.name), &[spec.offset])?;
+    let (variable, multiplier, offset) = match spec.mimic {
+        None => (var_of_joint[index], 1.0, spec.offset),
+        Some(m) => {
+            mimic_leader(&spec.name, m, var_of_joint)?;
+            check_finite(
+                &format!("joint {} mimic", spec.name),
+                &[m.multiplier, m.offset],
+            )?;
+            let lead_offset = specs[m.leader].offset;
+            (
+                var_of_joint[m.leader],
+                m.multiplier,
+                m.multiplier * lead_offset + m.offset + spec.offset,
+            )
+        }
+    };
+    Ok(Joint {
+        name: spec.name.clone(),
+        kind: spec.kind,
+        origin: spec.origin,
+        axis: Unit::new_normalize(spec.axis),
+        variable,
+        multiplier,
+        offset,
+    })
+}
+
+/// Checks that a mimic joint's leader is a non-mimic joint of the chain.
+fn mimic_leader(name: &str, m: Mimic, var_of_joint: &[usize]) -> Result<()> {
+    let bad = |why: &str| Error::Urdf {
+        reason: format!("mimic joint {name}: {why}"),
+    };
+    match var_of_joint.get(m.leader) {
+        None => Err(bad("its leader is not in the chain")),
+        Some(&usize::MAX) => Err(bad("its leader is itself a mimic joint")),
+        Some(_) => Ok(()),
+    }
+}

@@ -1,0 +1,109 @@
+//! Rigid transforms: the [`Transform`] type, elementary rotations and
+//! translations, and validation of user-given 4x4 matrices.
+
+use nalgebra::{Matrix3, Matrix4, Rotation3, Translation3, Vector3};
+
+use crate::error::{check_finite, Error, Result};
+
+/// A rigid transform (rotation matrix and translation), as used for every pose.
+///
+/// `T.rotation` is a proper rotation, `T.translation` is in metres.
+pub type Transform = nalgebra::IsometryMatrix3<f64>;
+
+/// Tolerance for accepting a user matrix as a rotation: `|R^T R - I|` and `|det R - 1|`.
+pub const RIGID_TOLERANCE: f64 = 1e-6;
+
+/// Rotation about x by `angle` [rad].
+pub fn rot_x(angle: f64) -> Transform {
+    Transform::from_parts(
+        Translation3::identity(),
+        Rotation3::from_axis_angle(&Vector3::x_axis(), angle),
+    )
+}
+
+/// Rotation about y by `angle` [rad].
+pub fn rot_y(angle: f64) -> Transform {
+    Transform::from_parts(
+        Translation3::identity(),
+        Rotation3::from_axis_angle(&Vector3::y_axis(), angle),
+    )
+}
+
+/// Rotation about z by `angle` [rad].
+pub fn rot_z(angle: f64) -> Transform {
+    Transform::from_parts(
+        Translation3::identity(),
+        Rotation3::from_axis_angle(&Vector3::z_axis(), angle),
+    )
+}
+
+/// Translation by `(x, y, z)` [m].
+pub fn translation(x: f64, y: f64, z: f64) -> Transform {
+    Transform::from_parts(Translation3::new(x, y, z), Rotation3::identity())
+}
+
+/// Rotation from roll, pitch, yaw (URDF convention: `Rz(yaw) Ry(pitch) Rx(roll)`) [rad].
+pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Rotation3<f64> {
+    Rotation3::from_euler_angles(roll, pitch, yaw)
+}
+
+/// The 4x4 homogeneous matrix of a transform.
+pub fn to_matrix(t: &Transform) -> Matrix4<f64> {
+    t.to_homogeneous()
+}
+
+/// Reads a 4x4 homogeneous matrix as a rigid transform.
+///
+/// `what` names the field in errors. Errors: [`Error::NonFinite`] for NaN or
+/// infinite entries, [`Error::NotRigidTransform`] when the last row is not
+/// `[0, 0, 0, 1]` or the rotation block is not orthonormal with determinant +1
+/// (within [`RIGID_TOLERANCE`]). The rotation is re-orthonormalised so that
+/// the returned transform is exact.
+pub fn transform_from_matrix(what: &str, m: &Matrix4<f64>) -> Result<Transform> {
+    check_finite(what, m.as_slice())?;
+    let bottom = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
+    if (bottom[0].abs() + bottom[1].abs() + bottom[2].abs() + (bottom[3] - 1.0).abs()) > 1e-9 {
+        return Err(Error::NotRigidTransform {
+            what: what.to_string(),
+            reason: format!("last row is {bottom:?}, expected [0, 0, 0, 1]"),
+        });
+    }
+    let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
+    let ortho = (r.transpose() * r - Matrix3::identity()).abs().max();
+    let det = r.determinant();
+    if ortho > RIGID_TOLERANCE || (det - 1.0).abs() > RIGID_TOLERANCE {
+        return Err(Error::NotRigidTransform {
+            what: what.to_string(),
+            reason: format!(
+                "rotation block is not a rotation (|R^T R - I| = {ortho:.3e}, det R = {det:.6})"
+            ),
+        });
+    }
+    let rotation = Rotation3::from_matrix_eps(&r, 1e-15, 100, Rotation3::identity());
+    let t = Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
+    Ok(Transform::from_parts(t, rotation))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accepts_a_rotation_and_rejects_a_shear() {
+        let t = rot_z(0.3) * translation(1.0, 2.0, 3.0);
+        let back = transform_from_matrix("T", &to_matrix(&t)).unwrap();
+        assert!((to_matrix(&back) - to_matrix(&t)).abs().max() < 1e-12);
+        let mut sheared = to_matrix(&t);
+        sheared[(0, 1)] += 0.1;
+        assert!(matches!(
+            transform_from_matrix("T", &sheared),
+            Err(Error::NotRigidTransform { .. })
+        ));
+        let mut reflected = Matrix4::identity();
+        reflected[(2, 2)] = -1.0;
+        assert!(transform_from_matrix("T", &reflected).is_err());
+        let mut bad_row = Matrix4::identity();
+        bad_row[(3, 0)] = 1.0;
+        assert!(transform_from_matrix("T", &bad_row).is_err());
+    }
+}
