@@ -296,9 +296,26 @@ pub fn goal_distance(goal: &Goal, pose: &Transform) -> (f64, f64) {
         Goal::Position(d) => ((d - p).norm(), 0.0),
         Goal::Pose(d) => (
             (d.translation.vector - p).norm(),
-            pose.rotation.angle_to(&d.rotation),
+            rotation_angle(pose.rotation.matrix(), d.rotation.matrix()),
         ),
     }
+}
+
+/// Geodesic angle between two rotations, `|log(A^T B)|` in `[0, pi]` [rad].
+///
+/// Computed as `atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)` with `R = A^T B`,
+/// accurate to machine precision for small angles (unlike `acos` of the trace).
+pub fn rotation_angle(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    let r = a.transpose() * b;
+    let s = 0.5
+        * Vector3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        )
+        .norm();
+    let c = 0.5 * (r.trace() - 1.0);
+    s.atan2(c)
 }
 
 /// Checks a goal's numbers are finite.

@@ -359,8 +359,8 @@ fn collect_variables(joints: &[JointSpec]) -> Result<(Vec<Variable>, Vec<usize>)
 
 /// Validates one joint's limits: no NaN, infinite only when unbounded, lower < upper.
 pub(crate) fn check_limits(joint: &str, lower: f64, upper: f64, unbounded: bool) -> Result<()> {
-    if lower.is_nan() || upper.is_nan() || (!unbounded && !(lower.is_finite() && upper.is_finite()))
-    {
+    let finite = lower.is_finite() && upper.is_finite();
+    if lower.is_nan() || upper.is_nan() || !(unbounded || finite) {
         return Err(Error::JointLimitsNonFinite {
             joint: joint.to_string(),
             lower,

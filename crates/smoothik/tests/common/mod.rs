@@ -1,0 +1,32 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use proptest::prelude::*;
+use smoothik::Model;
+
+/// A strategy for configurations within the limits of `model` (unbounded
+/// variables are drawn from `[-pi, pi]`).
+pub fn config_within_limits(model: &Model) -> impl Strategy<Value = Vec<f64>> {
+    let ranges: Vec<_> = model
+        .variables()
+        .iter()
+        .map(|v| {
+            if v.is_bounded() {
+                v.lower..v.upper
+            } else {
+                -std::f64::consts::PI..std::f64::consts::PI
+            }
+        })
+        .collect();
+    ranges
+}
+
+/// A strategy for a built-in robot together with a configuration within its limits.
+pub fn robot_and_config() -> impl Strategy<Value = (Model, Vec<f64>)> {
+    let robots = smoothik::model::robots::all();
+    (0..robots.len()).prop_flat_map(move |i| {
+        let model = robots[i].clone();
+        let m2 = model.clone();
+        config_within_limits(&model).prop_map(move |q| (m2.clone(), q))
+    })
+}
