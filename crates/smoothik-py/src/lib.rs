@@ -1,1 +1,44 @@
-//! placeholder
+//! Python bindings of smoothik: the private extension module `smoothik._core`.
+//!
+//! A thin layer: conversions (`convert`), one exception class per core error
+//! variant (`errors`), and classes over the core's types (`robot`). All
+//! behaviour lives in the `smoothik` crate.
+
+mod convert;
+mod errors;
+mod robot;
+
+use pyo3::prelude::*;
+
+/// Names of the built-in robots, sorted.
+#[pyfunction]
+fn robot_names() -> Vec<&'static str> {
+    smoothik::model::robots::names()
+}
+
+/// Names of the task spaces: planar_position, planar_pose, position, pose.
+#[pyfunction]
+fn task_names() -> Vec<&'static str> {
+    smoothik::kinematics::TaskSpace::ALL
+        .iter()
+        .map(|t| t.name())
+        .collect()
+}
+
+/// Names of every exception class the module defines.
+#[pyfunction]
+fn exception_names() -> Vec<&'static str> {
+    errors::EXCEPTION_NAMES.to_vec()
+}
+
+/// The extension module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<robot::Robot>()?;
+    m.add_function(wrap_pyfunction!(robot_names, m)?)?;
+    m.add_function(wrap_pyfunction!(task_names, m)?)?;
+    m.add_function(wrap_pyfunction!(exception_names, m)?)?;
+    errors::register(m)?;
+    Ok(())
+}

@@ -36,3 +36,8 @@ pub mod model;
 pub use error::{Error, Result};
 pub use kinematics::workspace::Workspace;
 pub use model::{Model, Transform};
+
+/// The README's Rust examples, compiled and run as doctests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

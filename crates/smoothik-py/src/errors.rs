@@ -1,0 +1,76 @@
+//! One Python exception class per Rust error variant, all subclasses of
+//! `smoothik.SmoothikError`, itself a subclass of `ValueError`.
+
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::{create_exception, PyErr};
+use smoothik::Error;
+
+create_exception!(
+    smoothik,
+    SmoothikError,
+    PyValueError,
+    "Base class of every smoothik error (a ValueError)."
+);
+
+/// Declares each exception class, the mapping from `Error::kind()` and the
+/// registration function, from one table.
+macro_rules! exceptions {
+    ($(($kind:literal, $class:ident, $doc:literal)),* $(,)?) => {
+        $(create_exception!(smoothik, $class, SmoothikError, $doc);)*
+
+        /// Converts a core error into the Python exception of its variant.
+        pub fn to_py(err: Error) -> PyErr {
+            let message = err.to_string();
+            match err.kind() {
+                $($kind => PyErr::new::<$class, _>(message),)*
+                _ => PyErr::new::<SmoothikError, _>(message),
+            }
+        }
+
+        /// Adds `SmoothikError` and every subclass to the module.
+        pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+            let py = m.py();
+            m.add("SmoothikError", py.get_type::<SmoothikError>())?;
+            $(m.add(stringify!($class), py.get_type::<$class>())?;)*
+            Ok(())
+        }
+
+        /// Names of every exception class (for the stub test).
+        pub const EXCEPTION_NAMES: &[&str] = &["SmoothikError", $(stringify!($class)),*];
+    };
+}
+
+exceptions! {
+    ("NonFinite", NonFiniteError, "A value that must be finite is NaN or infinite."),
+    ("WrongLength", WrongLengthError, "A vector or table has the wrong number of entries."),
+    ("WrongShape", WrongShapeError, "An array has the wrong shape."),
+    ("NotRigidTransform", NotRigidTransformError, "A 4x4 matrix is not a rigid transform."),
+    ("JointLimitsInverted", JointLimitsInvertedError, "A joint's lower limit is not below its upper limit."),
+    ("JointLimitsNonFinite", JointLimitsNonFiniteError, "A joint limit is NaN or infinite where finite limits are required."),
+    ("InvalidAxis", InvalidAxisError, "A joint axis is zero or not finite."),
+    ("EmptyChain", EmptyChainError, "A robot without joints."),
+    ("InvalidJointType", InvalidJointTypeError, "A joint type letter other than 'R' or 'P'."),
+    ("UnknownConvention", UnknownConventionError, "A DH convention other than 'standard' or 'modified'."),
+    ("UnknownRobot", UnknownRobotError, "A built-in robot name that does not exist."),
+    ("UnknownTask", UnknownTaskError, "A task-space name that does not exist."),
+    ("TaskMismatch", TaskMismatchError, "A goal that does not fit the task or the robot."),
+    ("UnknownMethod", UnknownMethodError, "An IK method id that does not exist."),
+    ("UnknownParameter", UnknownParameterError, "A parameter the method does not have."),
+    ("ParameterOutOfRange", ParameterOutOfRangeError, "A parameter or option outside its valid range."),
+    ("Urdf", UrdfError, "A URDF document that cannot be used."),
+    ("UnknownLink", UnknownLinkError, "A link name that does not exist in the URDF document."),
+    ("AnalyticNotApplicable", AnalyticNotApplicableError, "An analytic solver applied to a robot it does not solve."),
+}
+
+/// `Result` alias of the bindings: core errors become their exception class.
+pub trait IntoPyResult<T> {
+    /// Maps the error to its Python exception.
+    fn py(self) -> PyResult<T>;
+}
+
+impl<T> IntoPyResult<T> for Result<T, Error> {
+    fn py(self) -> PyResult<T> {
+        self.map_err(to_py)
+    }
+}

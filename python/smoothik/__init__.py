@@ -1,0 +1,68 @@
+"""smoothik: smooth inverse kinematics for serial redundant robots.
+
+A Rust core (forward kinematics, geometric Jacobians, task errors, redundancy
+criteria, and the IK methods of the thesis *Smooth Inverse Kinematics
+Algorithms for Serial Redundant Robots*) with a numpy API.
+
+Units: metres and radians. Poses are (4, 4) homogeneous transforms in the world
+frame; Jacobians are (6, n) with rows [v; w] in world axes.
+
+>>> import smoothik as sik
+>>> robot = sik.robots.wam()
+>>> round(float(robot.fk([0.0] * 7)[2, 3]), 6)
+0.91
+"""
+
+from smoothik import robots
+from smoothik._core import (
+    AnalyticNotApplicableError,
+    EmptyChainError,
+    InvalidAxisError,
+    InvalidJointTypeError,
+    JointLimitsInvertedError,
+    JointLimitsNonFiniteError,
+    NonFiniteError,
+    NotRigidTransformError,
+    ParameterOutOfRangeError,
+    Robot,
+    SmoothikError,
+    TaskMismatchError,
+    UnknownConventionError,
+    UnknownLinkError,
+    UnknownMethodError,
+    UnknownParameterError,
+    UnknownRobotError,
+    UnknownTaskError,
+    UrdfError,
+    WrongLengthError,
+    WrongShapeError,
+    __version__,
+    task_names,
+)
+
+__all__ = [
+    "AnalyticNotApplicableError",
+    "EmptyChainError",
+    "InvalidAxisError",
+    "InvalidJointTypeError",
+    "JointLimitsInvertedError",
+    "JointLimitsNonFiniteError",
+    "NonFiniteError",
+    "NotRigidTransformError",
+    "ParameterOutOfRangeError",
+    "Robot",
+    "SmoothikError",
+    "TaskMismatchError",
+    "UnknownConventionError",
+    "UnknownLinkError",
+    "UnknownMethodError",
+    "UnknownParameterError",
+    "UnknownRobotError",
+    "UnknownTaskError",
+    "UrdfError",
+    "WrongLengthError",
+    "WrongShapeError",
+    "__version__",
+    "robots",
+    "task_names",
+]

@@ -1,0 +1,7 @@
+"""``python -m smoothik``: the command line."""
+
+import sys
+
+from smoothik.cli import main
+
+sys.exit(main())

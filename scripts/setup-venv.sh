@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Creates .venv (if missing), installs the Python tools, and builds the
+# smoothik extension into it in release mode. Idempotent; safe on a fresh clone.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+    "$PY" -m venv .venv
+fi
+. .venv/bin/activate
+python -m pip install --quiet --upgrade pip
+python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7" \
+    "pytest>=8" "hypothesis>=6.100" "mypy>=1.10" "ruff>=0.6"
+maturin develop --release --quiet

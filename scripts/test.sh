@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Runs every check and test: formatting, clippy, cargo tests, the Python build
+# in a fresh-or-existing .venv, ruff, and pytest (slow tests included).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+echo "== cargo fmt --check"
+cargo fmt --all -- --check
+echo "== cargo clippy -D warnings"
+cargo clippy --workspace --all-targets -- -D warnings
+echo "== cargo test"
+cargo test -p smoothik
+echo "== Python build"
+bash scripts/setup-venv.sh
+. .venv/bin/activate
+echo "== ruff"
+ruff check python tests
+ruff format --check python tests
+echo "== pytest"
+python -m pytest -q

@@ -1,0 +1,40 @@
+"""Hypothesis property tests over random configurations of every built-in robot."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import smoothik as sik
+
+ROBOTS = {name: sik.robots.load(name) for name in sik.robots.names()}
+
+
+@st.composite
+def robot_and_q(draw):
+    """A built-in robot and a configuration within its limits."""
+    name = draw(st.sampled_from(sorted(ROBOTS)))
+    robot = ROBOTS[name]
+    q = [draw(st.floats(float(lo), float(hi))) for lo, hi in robot.limits]
+    return robot, np.array(q)
+
+
+@settings(max_examples=150, deadline=None)
+@given(robot_and_q())
+def test_rotations_stay_orthonormal(case):
+    """Every frame's rotation is orthonormal with determinant 1 to 1e-12."""
+    robot, q = case
+    for T in [*robot.fk_frames(q), robot.fk(q)]:
+        R = T[:3, :3]
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+        assert abs(np.linalg.det(R) - 1.0) < 1e-12
+        np.testing.assert_array_equal(T[3], [0, 0, 0, 1])
+
+
+@settings(max_examples=100, deadline=None)
+@given(robot_and_q())
+def test_last_frame_and_tool_differ_by_fixed_transform(case):
+    """The tool pose is the last joint frame times a constant (flange and tool)."""
+    robot, q = case
+    rel = np.linalg.inv(robot.fk_frames(q)[-1]) @ robot.fk(q)
+    rel0 = np.linalg.inv(robot.fk_frames(robot.middle())[-1]) @ robot.fk(robot.middle())
+    np.testing.assert_allclose(rel, rel0, atol=1e-9)
