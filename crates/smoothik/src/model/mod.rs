@@ -13,6 +13,7 @@
 pub mod dh;
 pub mod robots;
 pub mod transform;
+pub mod urdf;
 
 use nalgebra::{Unit, Vector3};
 
