@@ -74,7 +74,7 @@ pub fn config_from_unit(model: &Model, u: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Unit samples for up to 8 variables (take the first `dof`).
+/// Unit samples for up to 12 variables (take the first `dof`).
 pub fn unit_samples() -> impl Strategy<Value = Vec<f64>> {
-    prop::collection::vec(0.0..1.0f64, 8)
+    prop::collection::vec(0.0..1.0f64, 12)
 }
