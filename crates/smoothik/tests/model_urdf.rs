@@ -8,7 +8,9 @@ mod model_urdf_common;
 
 use std::f64::consts::{FRAC_PI_4, PI};
 
-use model_urdf_common::{config_from_unit, data_path, fd_jacobian, pose_error, read_data, unit_samples};
+use model_urdf_common::{
+    config_from_unit, data_path, fd_jacobian, pose_error, read_data, unit_samples,
+};
 use proptest::prelude::*;
 use smoothik::kinematics::{fk, jacobian};
 use smoothik::model::transform::{rot_z, translation};
@@ -77,8 +79,16 @@ fn real_urdfs_have_the_joints_and_limits_of_their_data_sheets() {
             }
         }
     }
-    let names: Vec<_> = panda_urdf().variables().iter().map(|v| v.name.clone()).collect();
-    let built: Vec<_> = robots::panda().variables().iter().map(|v| v.name.clone()).collect();
+    let names: Vec<_> = panda_urdf()
+        .variables()
+        .iter()
+        .map(|v| v.name.clone())
+        .collect();
+    let built: Vec<_> = robots::panda()
+        .variables()
+        .iter()
+        .map(|v| v.name.clone())
+        .collect();
     assert_eq!(names, built);
 }
 
@@ -145,7 +155,9 @@ fn default_tip_lists_the_leaves_when_there_are_several() {
     for leaf in ["panda_hand_tcp", "panda_leftfinger", "panda_rightfinger"] {
         assert!(reason.contains(leaf), "{reason}");
     }
-    let err = urdf::from_urdf_file(data_path(UR5), None, None).unwrap_err().to_string();
+    let err = urdf::from_urdf_file(data_path(UR5), None, None)
+        .unwrap_err()
+        .to_string();
     for leaf in ["ee_link", "base", "tool0"] {
         assert!(err.contains(&format!("\"{leaf}\"")), "{err}");
     }
@@ -202,7 +214,10 @@ fn panda_finger_chain_adds_a_prismatic_variable() {
     let model = import(PANDA, None, Some("panda_leftfinger"));
     assert_eq!(model.dof(), 8);
     assert_eq!(model.variables()[7].kind, JointKind::Prismatic);
-    assert_eq!((model.variables()[7].lower, model.variables()[7].upper), (0.0, 0.04));
+    assert_eq!(
+        (model.variables()[7].lower, model.variables()[7].upper),
+        (0.0, 0.04)
+    );
     let mut q = vec![0.1, -0.2, 0.3, -1.5, 0.2, 1.2, 0.4, 0.0];
     let closed = fk(&model, &q).unwrap();
     q[7] = 0.03;
@@ -218,7 +233,10 @@ fn panda_right_finger_mimic_leader_off_the_chain_is_an_error() {
     let err = urdf::from_urdf_file(data_path(PANDA), None, Some("panda_rightfinger")).unwrap_err();
     let text = err.to_string();
     assert!(matches!(err, Error::Urdf { .. }), "{err:?}");
-    assert!(text.contains("panda_finger_joint2") && text.contains("panda_finger_joint1"), "{text}");
+    assert!(
+        text.contains("panda_finger_joint2") && text.contains("panda_finger_joint1"),
+        "{text}"
+    );
     assert!(text.contains("not on the chain"), "{text}");
 }
 

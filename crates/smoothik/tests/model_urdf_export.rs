@@ -25,7 +25,9 @@ fn assert_same_robot(a: &Model, b: &Model, q: &[f64]) {
     assert_eq!(a.variables(), b.variables(), "{}", a.name());
     let err = pose_error(&fk(a, q).unwrap(), &fk(b, q).unwrap());
     assert!(err < 1e-12, "{}: FK differs by {err:e}", a.name());
-    let jerr = (jacobian(a, q).unwrap() - jacobian(b, q).unwrap()).abs().max();
+    let jerr = (jacobian(a, q).unwrap() - jacobian(b, q).unwrap())
+        .abs()
+        .max();
     assert!(jerr < 1e-12, "{}: Jacobian differs by {jerr:e}", a.name());
 }
 
@@ -85,7 +87,10 @@ fn exported_links_name_the_flange_and_the_tool() {
     let xml = to_urdf(&model);
     let to_flange = from_urdf_str(&xml, Some("base_link"), Some("flange")).unwrap();
     let q = [0.1, 0.2, -0.3, -1.0, 0.5, 1.5, 0.2];
-    let err = pose_error(&(fk(&to_flange, &q).unwrap() * tool), &fk(&model, &q).unwrap());
+    let err = pose_error(
+        &(fk(&to_flange, &q).unwrap() * tool),
+        &fk(&model, &q).unwrap(),
+    );
     assert!(err < 1e-12);
     let last = from_urdf_str(&xml, Some("world"), Some("link7")).unwrap();
     assert_eq!(last.dof(), 7);
@@ -141,15 +146,31 @@ fn awkward_models_round_trip() {
     assert_eq!(back.name(), "awk<ward>");
     assert_eq!(back.dof(), 4);
     let names: Vec<_> = back.joints().iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(names, ["a&<\"b'>", "flange_joint", "joint3", "flange_joint_2", "twin"]);
+    assert_eq!(
+        names,
+        [
+            "a&<\"b'>",
+            "flange_joint",
+            "joint3",
+            "flange_joint_2",
+            "twin"
+        ]
+    );
     assert!(!back.variables()[1].is_bounded() && back.variables()[1].kind == JointKind::Prismatic);
     for q in [[0.3, 0.1, -2.0, 0.2], [-0.9, -4.0, 7.0, 0.0]] {
         let err = pose_error(&fk(&model, &q).unwrap(), &fk(&back, &q).unwrap());
         assert!(err < 1e-12, "FK differs by {err:e}");
-        let jerr = (jacobian(&model, &q).unwrap() - jacobian(&back, &q).unwrap()).abs().max();
+        let jerr = (jacobian(&model, &q).unwrap() - jacobian(&back, &q).unwrap())
+            .abs()
+            .max();
         assert!(jerr < 1e-12, "Jacobian differs by {jerr:e}");
     }
-    let bounds = |m: &Model| m.variables().iter().map(|v| (v.lower, v.upper)).collect::<Vec<_>>();
+    let bounds = |m: &Model| {
+        m.variables()
+            .iter()
+            .map(|v| (v.lower, v.upper))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(bounds(&back), bounds(&model));
 }
 

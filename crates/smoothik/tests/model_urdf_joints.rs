@@ -22,14 +22,18 @@ fn small(name: &str) -> Model {
 
 /// The URDF origin `xyz`, `rpy` composed from elementary rotations.
 fn origin(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
-    let rot = |axis: Vector3<f64>, angle| Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle);
+    let rot =
+        |axis: Vector3<f64>, angle| Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle);
     let r = rot(Vector3::z(), rpy[2]) * rot(Vector3::y(), rpy[1]) * rot(Vector3::x(), rpy[0]);
     Transform::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), r)
 }
 
 fn turn(axis: [f64; 3], angle: f64) -> Transform {
     let axis = Unit::new_normalize(Vector3::from(axis));
-    Transform::from_parts(Translation3::identity(), Rotation3::from_axis_angle(&axis, angle))
+    Transform::from_parts(
+        Translation3::identity(),
+        Rotation3::from_axis_angle(&axis, angle),
+    )
 }
 
 fn slide(axis: [f64; 3], distance: f64) -> Transform {
@@ -147,7 +151,13 @@ fn two_joint_document(xyz: [f64; 3], rpy: [f64; 3], axis: [f64; 3], fixed_rpy: [
           <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
         <joint name="f" type="fixed"><parent link="c"/><child link="d"/>
           <origin xyz="0.1 0 0" rpy="{}"/></joint></robot>"#,
-        v(xyz), v(rpy), v(axis), v(rpy), v(xyz), v(axis), v(fixed_rpy)
+        v(xyz),
+        v(rpy),
+        v(axis),
+        v(rpy),
+        v(xyz),
+        v(axis),
+        v(fixed_rpy)
     )
 }
 
@@ -155,7 +165,11 @@ fn two_joint_document(xyz: [f64; 3], rpy: [f64; 3], axis: [f64; 3], fixed_rpy: [
 #[test]
 fn continuous_variables_have_infinite_limits() {
     let model = small("continuous");
-    let bounds: Vec<_> = model.variables().iter().map(|v| (v.lower, v.upper)).collect();
+    let bounds: Vec<_> = model
+        .variables()
+        .iter()
+        .map(|v| (v.lower, v.upper))
+        .collect();
     assert_eq!(bounds[0], (f64::NEG_INFINITY, f64::INFINITY));
     assert_eq!(bounds[1], (-1.0, 1.0));
     assert_eq!(bounds[2], (f64::NEG_INFINITY, f64::INFINITY));

@@ -25,7 +25,7 @@ const LINKS: usize = 8;
 /// Numbers as they may be written: ordinary, special and malformed.
 fn number() -> impl Strategy<Value = String> {
     prop_oneof![
-        8 => (-3.0..3.0f64).prop_map(|v| format!("{v}")),
+        200 => (-3.0..3.0f64).prop_map(|v| format!("{v}")),
         1 => prop::sample::select(vec![
             "nan", "inf", "-inf", "1e308", "-1e308", "1e-320", "0", "-0", "", "abc", "1e", "+.5",
         ])
@@ -35,24 +35,24 @@ fn number() -> impl Strategy<Value = String> {
 
 fn vector() -> impl Strategy<Value = String> {
     prop_oneof![
-        9 => (number(), number(), number()).prop_map(|(a, b, c)| format!("{a} {b} {c}")),
+        100 => (number(), number(), number()).prop_map(|(a, b, c)| format!("{a} {b} {c}")),
         1 => prop::sample::select(vec!["0 0 0", "1 2", "1 2 3 4", "", "0 0 1"]).prop_map(String::from),
     ]
 }
 
 fn joint_type() -> impl Strategy<Value = &'static str> {
-    prop::sample::select(vec![
-        "revolute", "revolute", "revolute", "continuous", "prismatic", "fixed", "fixed",
-        "floating", "planar", "spherical", "hinge",
-    ])
+    prop_oneof![
+        30 => prop::sample::select(vec!["revolute", "revolute", "continuous", "prismatic", "fixed"]),
+        1 => prop::sample::select(vec!["floating", "planar", "spherical", "hinge"]),
+    ]
 }
 
 fn limit() -> impl Strategy<Value = String> {
     prop_oneof![
-        6 => (number(), number()).prop_map(|(lo, hi)| {
+        1 => (number(), number()).prop_map(|(lo, hi)| {
             format!("<limit lower=\"{lo}\" upper=\"{hi}\" effort=\"1\" velocity=\"1\"/>")
         }),
-        2 => (-3.0..0.0f64, 0.1..3.0f64).prop_map(|(lo, hi)| {
+        12 => (-3.0..0.0f64, 0.1..3.0f64).prop_map(|(lo, hi)| {
             format!("<limit lower=\"{lo}\" upper=\"{hi}\" effort=\"1\" velocity=\"1\"/>")
         }),
         1 => Just("<limit/>".to_string()),
@@ -62,7 +62,7 @@ fn limit() -> impl Strategy<Value = String> {
 
 fn mimic() -> impl Strategy<Value = String> {
     prop_oneof![
-        6 => Just(String::new()),
+        20 => Just(String::new()),
         1 => (0..LINKS + 1, number(), number()).prop_map(|(j, m, o)| {
             format!("<mimic joint=\"j{j}\" multiplier=\"{m}\" offset=\"{o}\"/>")
         }),
@@ -73,17 +73,25 @@ fn mimic() -> impl Strategy<Value = String> {
 /// One `<joint>`; `child` is usually `l{index + 1}` and `parent` an earlier
 /// link, so that most documents are trees, but not always.
 fn joint(index: usize) -> impl Strategy<Value = String> {
-    let parent = prop_oneof![9 => 0..index + 1, 1 => 0..LINKS + 1];
-    let child = prop_oneof![9 => Just(index + 1), 1 => 0..LINKS + 1];
-    (parent, child, joint_type(), vector(), vector(), vector(), limit(), mimic()).prop_map(
-        move |(p, c, kind, xyz, rpy, axis, limit, mimic)| {
+    let parent = prop_oneof![12 => Just(index), 4 => 0..index + 1, 1 => 0..LINKS + 1];
+    let child = prop_oneof![40 => Just(index + 1), 1 => 0..LINKS + 1];
+    (
+        parent,
+        child,
+        joint_type(),
+        vector(),
+        vector(),
+        vector(),
+        limit(),
+        mimic(),
+    )
+        .prop_map(move |(p, c, kind, xyz, rpy, axis, limit, mimic)| {
             format!(
                 "<joint name=\"j{index}\" type=\"{kind}\"><parent link=\"l{p}\"/>\
                  <child link=\"l{c}\"/><origin xyz=\"{xyz}\" rpy=\"{rpy}\"/>\
                  <axis xyz=\"{axis}\"/>{limit}{mimic}</joint>"
             )
-        },
-    )
+        })
 }
 
 /// A generated document: up to `LINKS` links joined by mostly valid joints.
@@ -93,13 +101,24 @@ pub fn generated_case() -> impl Strategy<Value = FuzzCase> {
         .prop_flat_map(|(n, version)| {
             let joints: Vec<_> = (0..n).map(joint).collect();
             let extra_link = prop::bool::weighted(0.1);
-            (joints, extra_link, link_choice(), link_choice(), Just((n, version)))
+            (
+                joints,
+                extra_link,
+                link_choice(),
+                link_choice(),
+                Just((n, version)),
+            )
         })
         .prop_map(|(joints, extra, base, tip, (n, version))| {
             let count = n + 1 + usize::from(extra);
-            let links: String = (0..count).map(|i| format!("<link name=\"l{i}\"/>")).collect();
+            let links: String = (0..count)
+                .map(|i| format!("<link name=\"l{i}\"/>"))
+                .collect();
             FuzzCase {
-                xml: format!("<robot name=\"fuzz\"{version}>{links}{}</robot>", joints.concat()),
+                xml: format!(
+                    "<robot name=\"fuzz\"{version}>{links}{}</robot>",
+                    joints.concat()
+                ),
                 base,
                 tip,
             }
@@ -108,16 +127,38 @@ pub fn generated_case() -> impl Strategy<Value = FuzzCase> {
 
 fn link_choice() -> impl Strategy<Value = Option<String>> {
     prop_oneof![
-        3 => Just(None),
-        1 => (0..LINKS + 2).prop_map(|i| Some(format!("l{i}"))),
+        6 => Just(None),
+        2 => (0..LINKS).prop_map(|i| Some(format!("l{i}"))),
+        1 => Just(Some("missing".to_string())),
     ]
 }
 
 /// Snippets inserted by mutation.
 const TOKENS: &[&str] = &[
-    "<", ">", "/>", "\"", "=", "<joint", "</joint>", "<link name=\"x\"/>", "type=\"fixed\"",
-    "type=\"continuous\"", "nan", "inf", "-", "<mimic joint=\"panda_joint1\"/>", "<!--", "-->",
-    "&amp;", "&", "<![CDATA[", "]]>", "\u{0}", "\u{feff}", "version=\"1.2\"", "<limit/>",
+    "<",
+    ">",
+    "/>",
+    "\"",
+    "=",
+    "<joint",
+    "</joint>",
+    "<link name=\"x\"/>",
+    "type=\"fixed\"",
+    "type=\"continuous\"",
+    "nan",
+    "inf",
+    "-",
+    "<mimic joint=\"panda_joint1\"/>",
+    "<!--",
+    "-->",
+    "&amp;",
+    "&",
+    "<![CDATA[",
+    "]]>",
+    "\u{0}",
+    "\u{feff}",
+    "version=\"1.2\"",
+    "<limit/>",
 ];
 
 /// How to mutate a seed document.
@@ -173,13 +214,16 @@ pub fn mutate(seed: &str, mutations: &[Mutation]) -> String {
 /// A mutated copy of one of `seeds`, with default links or a named tip.
 pub fn mutated_case(seeds: Vec<String>) -> impl Strategy<Value = FuzzCase> {
     let count = seeds.len();
-    (0..count, prop::collection::vec(mutation(), 1..5), link_choice()).prop_map(
-        move |(s, mutations, tip)| FuzzCase {
+    (
+        0..count,
+        prop::collection::vec(mutation(), 1..5),
+        link_choice(),
+    )
+        .prop_map(move |(s, mutations, tip)| FuzzCase {
             xml: mutate(&seeds[s], &mutations),
             base: None,
             tip,
-        },
-    )
+        })
 }
 
 /// Runs the importer on `case`: it must return, without panicking; an
@@ -203,7 +247,11 @@ pub fn check_case(case: &FuzzCase) -> Result<bool, String> {
     let err = (back.to_homogeneous() - pose.to_homogeneous()).abs().max();
     let scale = 1.0 + pose.translation.vector.abs().max();
     if err > 1e-9 * scale || again.dof() != model.dof() {
-        return Err(format!("round trip changed FK by {err:e} (dof {} -> {})", model.dof(), again.dof()));
+        return Err(format!(
+            "round trip changed FK by {err:e} (dof {} -> {})",
+            model.dof(),
+            again.dof()
+        ));
     }
     Ok(true)
 }

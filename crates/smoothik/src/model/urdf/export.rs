@@ -147,7 +147,11 @@ fn moving_joint(out: &mut String, model: &Model, joint: &Joint, spec: &ExportedJ
     let _ = writeln!(out, "    <parent link=\"{}\"/>", spec.parent);
     let _ = writeln!(out, "    <child link=\"{}\"/>", spec.child);
     write_origin(out, &origin);
-    let _ = writeln!(out, "    <axis xyz=\"{}\"/>", triple(&joint.axis.into_inner()));
+    let _ = writeln!(
+        out,
+        "    <axis xyz=\"{}\"/>",
+        triple(&joint.axis.into_inner())
+    );
     match (limits, joint.kind) {
         (Some((lo, hi)), _) => {
             let _ = writeln!(

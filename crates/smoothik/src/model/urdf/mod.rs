@@ -34,7 +34,8 @@
 //!   tip link (the TCP in the tip frame), stored as [`Model::tool`].
 //!
 //! Errors, never panics: malformed XML ([`Error::Urdf`] with the parser's
-//! message), unknown link names ([`Error::UnknownLink`], listing every link),
+//! message; elements nested more than 100 levels deep are refused before
+//! parsing, as the parser would overflow the stack), unknown link names ([`Error::UnknownLink`], listing every link),
 //! a base that is not an ancestor of the tip, a link with two parents, a
 //! cycle, duplicate names, joints between undeclared links, floating, planar
 //! or spherical joints on the chain, revolute or prismatic joints without
@@ -48,6 +49,7 @@
 //! [`to_urdf`] writes any model as a URDF document whose import (with the
 //! default base and tip) has the same forward kinematics, Jacobian and limits.
 
+mod depth;
 mod export;
 mod import;
 mod tree;
@@ -83,11 +85,7 @@ impl UrdfOptions {
 
 /// Imports the chain from `base_link` to `tip_link` of a URDF document given
 /// as text (see the [module documentation](self) for defaults and errors).
-pub fn from_urdf_str(
-    xml: &str,
-    base_link: Option<&str>,
-    tip_link: Option<&str>,
-) -> Result<Model> {
+pub fn from_urdf_str(xml: &str, base_link: Option<&str>, tip_link: Option<&str>) -> Result<Model> {
     from_urdf_str_with(xml, &UrdfOptions::links(base_link, tip_link))
 }
 
@@ -104,7 +102,9 @@ pub fn from_urdf_file(
 
 /// Imports a URDF document given as text, with all options.
 pub fn from_urdf_str_with(xml: &str, options: &UrdfOptions) -> Result<Model> {
-    let robot = urdf_rs::read_from_string(xml.trim_start_matches('\u{feff}')).map_err(|e| Error::Urdf {
+    let xml = xml.trim_start_matches('\u{feff}');
+    depth::check_depth(xml)?;
+    let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::Urdf {
         reason: format!("malformed document: {e}"),
     })?;
     let request = import::ChainRequest {
