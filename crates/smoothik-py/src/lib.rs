@@ -7,6 +7,7 @@
 mod convert;
 mod errors;
 mod robot;
+mod robot_urdf;
 
 use pyo3::prelude::*;
 
