@@ -95,7 +95,7 @@ pub fn joint_limit_potential_gradient(model: &Model, q: &[f64], out: &mut [f64])
 }
 
 /// Joint-centring cost `H(q) = 1/2 sum_i ((q_i - c_i) / (u_i - l_i))^2` with
-/// `c_i` the middle of each range, over the bounded variables [1].
+/// `c_i` the middle of each range, over the bounded variables (dimensionless).
 pub fn joint_centring(model: &Model, q: &[f64]) -> f64 {
     model
         .variables()

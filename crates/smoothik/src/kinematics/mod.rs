@@ -2,7 +2,7 @@
 //! redundancy criteria (thesis sections 2.1, 3.1, 3.2 and 3.3).
 //!
 //! Free functions over `(model, workspace, q)`, as Pinocchio's algorithms:
-//! the checked entry points ([`fk`], [`fk_frames`], [`jacobian`]) validate
+//! the checked entry points ([`fk()`], [`fk_frames`], [`jacobian()`]) validate
 //! their input and allocate their result; the `update_*`/`compute_*`
 //! functions fill a [`Workspace`] without allocating, for solver loops.
 

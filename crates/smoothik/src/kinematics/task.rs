@@ -94,11 +94,11 @@ impl TaskSpace {
 /// A goal in one task space, in the world frame [m, rad].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Goal {
-    /// Target `(x, y)` [m].
+    /// Target `(x, y)` (m).
     PlanarPosition(Vector2<f64>),
-    /// Target `(x, y)` [m] and rotation `phi` about world z [rad].
+    /// Target `(x, y)` (m) and rotation `phi` about world z (rad).
     PlanarPose(Vector2<f64>, f64),
-    /// Target `(x, y, z)` [m].
+    /// Target `(x, y, z)` (m).
     Position(Vector3<f64>),
     /// Target pose of the tool frame.
     Pose(Transform),
@@ -162,7 +162,7 @@ impl Goal {
 /// Weights on the position and orientation parts of errors and Jacobians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TaskWeights {
-    /// Scale on position rows [1].
+    /// Scale on position rows (dimensionless).
     pub position: f64,
     /// Scale on orientation rows [m/rad: converts radians to metres].
     pub orientation: f64,
@@ -204,7 +204,7 @@ impl TaskWeights {
     }
 }
 
-/// Position error of eq. (3): `e_P = x_d - x_e` [m].
+/// Position error of eq. (3): `e_P = x_d - x_e` (m).
 pub fn position_error(desired: &Vector3<f64>, current: &Vector3<f64>) -> Vector3<f64> {
     desired - current
 }
@@ -220,13 +220,13 @@ pub fn orientation_error(current: &Matrix3<f64>, desired: &Matrix3<f64>) -> Vect
     0.5 * e
 }
 
-/// Rotation of a pose about world z, `atan2(R[1,0], R[0,0])` [rad].
+/// Rotation of a pose about world z, `atan2(R[1,0], R[0,0])` (rad).
 pub fn planar_angle(pose: &Transform) -> f64 {
     let r = pose.rotation.matrix();
     r[(1, 0)].atan2(r[(0, 0)])
 }
 
-/// Wraps an angle into `(-pi, pi]` [rad].
+/// Wraps an angle into `(-pi, pi]` (rad).
 pub fn wrap_angle(a: f64) -> f64 {
     let w = (a + PI).rem_euclid(2.0 * PI) - PI;
     if w <= -PI {
@@ -279,7 +279,7 @@ pub fn task_jacobian(
     }
 }
 
-/// Unweighted distance of a pose to a goal: `(position [m], orientation [rad])`.
+/// Unweighted distance of a pose to a goal: `(position (m), orientation (rad))`.
 ///
 /// Position: Euclidean norm of eq. (3) over the task's coordinates.
 /// Orientation: the geodesic angle between current and desired rotation for
@@ -301,7 +301,7 @@ pub fn goal_distance(goal: &Goal, pose: &Transform) -> (f64, f64) {
     }
 }
 
-/// Geodesic angle between two rotations, `|log(A^T B)|` in `[0, pi]` [rad].
+/// Geodesic angle between two rotations, `|log(A^T B)|` in `[0, pi]` (rad).
 ///
 /// Computed as `atan2(|vee(R - R^T)| / 2, (tr R - 1) / 2)` with `R = A^T B`,
 /// accurate to machine precision for small angles (unlike `acos` of the trace).

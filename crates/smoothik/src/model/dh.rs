@@ -42,13 +42,13 @@ impl Convention {
 /// variable (before the offset).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhRow {
-    /// Link length `a` [m].
+    /// Link length `a` (m).
     pub a: f64,
-    /// Link twist `alpha` [rad].
+    /// Link twist `alpha` (rad).
     pub alpha: f64,
-    /// Link offset `d` [m]; the variable's offset for a prismatic joint.
+    /// Link offset `d` (m); the variable's offset for a prismatic joint.
     pub d: f64,
-    /// Joint angle `theta` [rad]; the variable's offset for a revolute joint.
+    /// Joint angle `theta` (rad); the variable's offset for a revolute joint.
     pub theta: f64,
     /// Revolute or prismatic.
     pub kind: JointKind,

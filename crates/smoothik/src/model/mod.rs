@@ -23,9 +23,9 @@ pub use transform::{transform_from_matrix, Transform};
 /// The motion a joint performs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
-    /// Rotation about the joint axis by the joint value [rad].
+    /// Rotation about the joint axis by the joint value (rad).
     Revolute,
-    /// Translation along the joint axis by the joint value [m].
+    /// Translation along the joint axis by the joint value (m).
     Prismatic,
 }
 

@@ -13,7 +13,7 @@ pub type Transform = nalgebra::IsometryMatrix3<f64>;
 /// Tolerance for accepting a user matrix as a rotation: `|R^T R - I|` and `|det R - 1|`.
 pub const RIGID_TOLERANCE: f64 = 1e-6;
 
-/// Rotation about x by `angle` [rad].
+/// Rotation about x by `angle` (rad).
 pub fn rot_x(angle: f64) -> Transform {
     Transform::from_parts(
         Translation3::identity(),
@@ -21,7 +21,7 @@ pub fn rot_x(angle: f64) -> Transform {
     )
 }
 
-/// Rotation about y by `angle` [rad].
+/// Rotation about y by `angle` (rad).
 pub fn rot_y(angle: f64) -> Transform {
     Transform::from_parts(
         Translation3::identity(),
@@ -29,7 +29,7 @@ pub fn rot_y(angle: f64) -> Transform {
     )
 }
 
-/// Rotation about z by `angle` [rad].
+/// Rotation about z by `angle` (rad).
 pub fn rot_z(angle: f64) -> Transform {
     Transform::from_parts(
         Translation3::identity(),
@@ -37,12 +37,12 @@ pub fn rot_z(angle: f64) -> Transform {
     )
 }
 
-/// Translation by `(x, y, z)` [m].
+/// Translation by `(x, y, z)` (m).
 pub fn translation(x: f64, y: f64, z: f64) -> Transform {
     Transform::from_parts(Translation3::new(x, y, z), Rotation3::identity())
 }
 
-/// Rotation from roll, pitch, yaw (URDF convention: `Rz(yaw) Ry(pitch) Rx(roll)`) [rad].
+/// Rotation from roll, pitch, yaw (URDF convention: `Rz(yaw) Ry(pitch) Rx(roll)`) (rad).
 pub fn rpy(roll: f64, pitch: f64, yaw: f64) -> Rotation3<f64> {
     Rotation3::from_euler_angles(roll, pitch, yaw)
 }

@@ -6,7 +6,7 @@ use super::built_in;
 use crate::model::dh::{Convention, DhRow};
 use crate::model::Model;
 
-/// The link dimensions the thesis leaves as symbols (`a`, `l2`, `l3`, `l4`) [m].
+/// The link dimensions the thesis leaves as symbols (`a`, `l2`, `l3`, `l4`) (m).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LaparoscopicDims {
     /// Offset `a` of row 3.

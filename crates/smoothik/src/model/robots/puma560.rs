@@ -10,7 +10,7 @@ use crate::model::Model;
 /// `d = 0, 0, 0.15005, 0.4318, 0, 0` m, `alpha = pi/2, 0, -pi/2, pi/2, -pi/2, 0`.
 ///
 /// Source: P. Corke, "A robotics toolbox for MATLAB" (the `puma560` model,
-/// after Armstrong, Khatib and Burdick 1986), with its joint limits [deg]:
+/// after Armstrong, Khatib and Burdick 1986), with its joint limits (deg):
 /// `[-160, 160], [-45, 225], [-225, 45], [-110, 170], [-100, 100], [-266, 266]`.
 pub fn puma560() -> Model {
     let a = [0.0, 0.4318, 0.0203, 0.0, 0.0, 0.0];

@@ -6,13 +6,13 @@ use super::built_in;
 use crate::model::dh::{Convention, DhRow};
 use crate::model::Model;
 
-/// The WAM's elbow offset `a` [m] (`a3 = +a`, `a4 = -a`).
+/// The WAM's elbow offset `a` (m) (`a3 = +a`, `a4 = -a`).
 pub const WAM_A: f64 = 0.045;
-/// The WAM's upper-arm length `d3` [m].
+/// The WAM's upper-arm length `d3` (m).
 pub const WAM_D3: f64 = 0.55;
-/// The WAM's forearm length `d5` [m].
+/// The WAM's forearm length `d5` (m).
 pub const WAM_D5: f64 = 0.3;
-/// The WAM's wrist-to-flange distance `d7` [m].
+/// The WAM's wrist-to-flange distance `d7` (m).
 pub const WAM_D7: f64 = 0.06;
 
 const NAMES: [&str; 7] = ["j1", "j2", "j3", "j4", "j5", "j6", "j7"];
