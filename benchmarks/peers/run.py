@@ -194,8 +194,8 @@ def bench_robot(name: str, args, solvers: list[str], tol: Tolerance, work: Path,
                 batch_verdicts,
             )
             section["rows"].append(row)
-            if info["errors"]:
-                section["unavailable"].append((f"{label} ({mode})", "raised " + info["errors"][0]))
+            for error in info["errors"]:
+                section["unavailable"].append((f"{label} ({mode})", "raised " + error))
         log(
             f"  {name} {label}: done in {time.perf_counter() - started:.1f} s, FK diff "
             f"{section['fk'].get(label, float('nan')):.1e}"

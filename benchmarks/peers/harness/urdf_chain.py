@@ -112,7 +112,10 @@ def _parse_joint(element: ET.Element) -> Joint:
     origin[:3, 3] = xyz
     axis_el = element.find("axis")
     axis = _floats(axis_el.get("xyz") if axis_el is not None else None, "1 0 0")
-    axis = axis / np.linalg.norm(axis)
+    norm = np.linalg.norm(axis)
+    if kind in MOVABLE and not norm > 0:
+        raise ValueError(f"joint {element.get('name')!r} has a zero axis")
+    axis = axis / norm if norm > 0 else axis  # a fixed joint's axis is never used
     limit_el = element.find("limit")
     lower, upper = -np.inf, np.inf
     if kind in ("revolute", "prismatic") and limit_el is not None:

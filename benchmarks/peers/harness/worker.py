@@ -104,9 +104,16 @@ def main(spec_path: str) -> int:
         arrays[f"times_{mode}"] = result["times"]
         info = {"errors": result["errors"]}
         if hasattr(solver, "solve_batch"):
-            q_batch, total_ns = run_batch(solver, goals, seeds)
-            arrays[f"batch_{mode}"] = q_batch
-            info["batch_ns"] = int(total_ns)
+            try:
+                q_batch, total_ns = run_batch(solver, goals, seeds)
+            except Exception as err:
+                info["errors"].append(f"batch: {type(err).__name__}: {err}")
+            else:
+                if q_batch.shape == seeds.shape:
+                    arrays[f"batch_{mode}"] = q_batch
+                    info["batch_ns"] = int(total_ns)
+                else:
+                    info["errors"].append(f"batch: q has shape {q_batch.shape}, not {seeds.shape}")
         meta["modes"][mode] = info
     return write(spec["out"], meta, arrays)
 
