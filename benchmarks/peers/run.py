@@ -20,6 +20,7 @@ import tempfile
 import time
 import zlib
 from datetime import datetime, timezone
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -139,6 +140,7 @@ def bench_robot(name: str, args, solvers: list[str], tol: Tolerance, work: Path,
     except FileNotFoundError as err:
         section["error"] = str(err)
         return section
+    section["versions"][spec.package] = metadata.version(spec.package)  # the URDF's source
     urdf = chain_copy(source, spec.base, spec.tip, work / f"{name}.urdf")
     chain = load_chain(urdf, spec.base, spec.tip)
     section.update(
