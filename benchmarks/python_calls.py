@@ -23,7 +23,9 @@ def per_call_us(fn, repeat: int = 5, number: int = 20000) -> float:
 
 def main() -> None:
     """Print a Markdown table of per-call costs."""
-    print(f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}")
+    print(
+        f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}"
+    )
     print(f"smoothik {sik.__version__}, numpy {np.__version__}\n")
     print("| robot | call | µs per call |")
     print("|---|---|---|")

@@ -15,7 +15,7 @@ echo "== Python build"
 bash scripts/setup-venv.sh
 . .venv/bin/activate
 echo "== ruff"
-ruff check python tests
-ruff format --check python tests
+ruff check python tests benchmarks
+ruff format --check python tests benchmarks
 echo "== pytest"
 python -m pytest -q
