@@ -11,6 +11,8 @@
 //! - [`kinematics`]: forward kinematics, the geometric Jacobian (section 3.1),
 //!   task spaces and errors (section 3.2, eqs. (2)-(3)) and the redundancy
 //!   criteria (section 3.3).
+//! - [`analytic`]: closed-form IK of the planar 3R, the WAM and the
+//!   laparoscopic arm (section 4).
 //!
 //! Conventions used everywhere: lengths in metres, angles in radians, poses as
 //! [`Transform`] (a rotation matrix and a translation) expressed in the *world*
@@ -28,6 +30,7 @@
 //! assert!((tool.translation.z - 0.91).abs() < 1e-12);
 //! ```
 
+pub mod analytic;
 pub mod error;
 pub mod kinematics;
 pub mod linalg;

@@ -1,0 +1,283 @@
+//! What the analytic solvers return ([`Solution`], [`Interval`]) and the
+//! costs they rank solutions by ([`Cost`]).
+
+use std::f64::consts::PI;
+
+use crate::error::{check_finite, check_length, Result};
+use crate::kinematics::criteria::joint_centring;
+use crate::model::{JointKind, Model};
+
+/// Which assembly mode a solution belongs to. Each field is `+1` or `-1`,
+/// or `0` where the solver has no such choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Branch {
+    /// Elbow: for the planar arms the sign of the elbow angle; for the WAM
+    /// `+1` when `theta4` is the larger root of the distance equation (bent
+    /// past the stretched arm), `-1` for the smaller one; for the
+    /// laparoscopic arm the root of `theta4 + theta5`.
+    pub elbow: i8,
+    /// Shoulder: for the WAM the sign of `theta2` (the two z-y-z solutions
+    /// of the shoulder); for the laparoscopic arm the `theta3` solution.
+    pub shoulder: i8,
+    /// Wrist: for the WAM the sign of `theta6` (`epsilon` of section 4.2);
+    /// for the laparoscopic arm the sign of the passive `theta7`.
+    pub wrist: i8,
+}
+
+/// One inverse-kinematics solution of an analytic solver.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// Joint values, one per model variable [rad or m], each revolute value
+    /// moved by a multiple of `2 pi` into its limits where possible.
+    pub q: Vec<f64>,
+    /// Whether every entry of `q` lies within the model's limits.
+    pub within_limits: bool,
+    /// The cost the solver ranked by (lower is better; `+inf` when the
+    /// caller's cost returned NaN).
+    pub cost: f64,
+    /// The swivel (elbow) angle `phi` of the WAM [rad], `None` for other solvers.
+    pub swivel: Option<f64>,
+    /// The assembly mode.
+    pub branch: Branch,
+    /// `true` when the goal is reached exactly; `false` for the closest
+    /// answer of a solver that may fall short (the laparoscopic `theta7`
+    /// target of eq. (11)).
+    pub exact: bool,
+}
+
+/// A closed interval `[lo, hi]` of one joint variable [rad or m].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end (`>= lo`).
+    pub hi: f64,
+}
+
+impl Interval {
+    /// Whether `x` lies in `[lo - tol, hi + tol]`.
+    pub fn contains(&self, x: f64, tol: f64) -> bool {
+        x >= self.lo - tol && x <= self.hi + tol
+    }
+
+    /// Length `hi - lo`.
+    pub fn length(&self) -> f64 {
+        self.hi - self.lo
+    }
+}
+
+/// The weights `W = diag(2.5, 2, 2, 1.5, 1, 1, 1)` of the WAM optimisation
+/// (thesis section 4.4.3).
+pub const WAM_WEIGHTS: [f64; 7] = [2.5, 2.0, 2.0, 1.5, 1.0, 1.0, 1.0];
+
+/// A cost on configurations, to rank solutions and to optimise the
+/// redundant parameter over (thesis section 4.3).
+#[derive(Clone, Copy)]
+pub enum Cost<'a> {
+    /// `(q - reference)^T diag(weights) (q - reference)` (thesis section
+    /// 4.4.3); both slices have one entry per variable.
+    Weighted {
+        /// The reference configuration [rad or m].
+        reference: &'a [f64],
+        /// The diagonal of `W`.
+        weights: &'a [f64],
+    },
+    /// The joint-centring criterion
+    /// [`joint_centring`](crate::kinematics::criteria::joint_centring).
+    JointCentring,
+    /// Any function of `q` given by the caller; NaN counts as `+inf`.
+    Custom(&'a dyn Fn(&[f64]) -> f64),
+}
+
+impl std::fmt::Debug for Cost<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Cost::Weighted { reference, weights } => f
+                .debug_struct("Weighted")
+                .field("reference", reference)
+                .field("weights", weights)
+                .finish(),
+            Cost::JointCentring => f.write_str("JointCentring"),
+            Cost::Custom(_) => f.write_str("Custom(..)"),
+        }
+    }
+}
+
+impl<'a> Cost<'a> {
+    /// Validates the slices of [`Cost::Weighted`] against `dof`:
+    /// [`crate::Error::WrongLength`] or [`crate::Error::NonFinite`].
+    pub fn check(&self, dof: usize) -> Result<()> {
+        if let Cost::Weighted { reference, weights } = self {
+            check_length("reference", reference, dof)?;
+            check_length("weights", weights, dof)?;
+            check_finite("reference", reference)?;
+            check_finite("weights", weights)?;
+        }
+        Ok(())
+    }
+
+    /// The cost of `q` (`+inf` for NaN).
+    pub fn eval(&self, model: &Model, q: &[f64]) -> f64 {
+        let c = match self {
+            Cost::Weighted { reference, weights } => q
+                .iter()
+                .zip(reference.iter())
+                .zip(weights.iter())
+                .map(|((x, r), w)| w * (x - r) * (x - r))
+                .sum(),
+            Cost::JointCentring => joint_centring(model, q),
+            Cost::Custom(f) => f(q),
+        };
+        if c.is_nan() {
+            f64::INFINITY
+        } else {
+            c
+        }
+    }
+
+    /// The configuration singular angles are taken from: the reference of a
+    /// weighted cost, otherwise the middle of the limits.
+    pub fn hint(&self, model: &Model) -> Vec<f64> {
+        match self {
+            Cost::Weighted { reference, .. } if reference.len() == model.dof() => {
+                reference.to_vec()
+            }
+            _ => model.middle(),
+        }
+    }
+}
+
+/// Moves a revolute value by multiples of `2 pi` into `[lo, hi]`, choosing
+/// the copy nearest `near` when several fit; when none fits, the copy
+/// nearest the interval. Unbounded joints take the copy nearest `near`.
+pub fn fit_angle(theta: f64, lo: f64, hi: f64, near: f64) -> f64 {
+    let two_pi = 2.0 * PI;
+    let (lo_c, hi_c) = if lo.is_finite() && hi.is_finite() {
+        (lo, hi)
+    } else {
+        (near - PI, near + PI)
+    };
+    let k_min = ((lo_c - theta) / two_pi).ceil();
+    let k_max = ((hi_c - theta) / two_pi).floor();
+    if k_min <= k_max {
+        let k_near = ((near - theta) / two_pi).round().clamp(k_min, k_max);
+        return theta + k_near * two_pi;
+    }
+    // No copy inside: the copies just below `lo` and just above `hi`.
+    let below = theta + k_max * two_pi;
+    let above = theta + k_min * two_pi;
+    if lo_c - below <= above - hi_c {
+        below
+    } else {
+        above
+    }
+}
+
+/// Turns joint values (after offsets) into a [`Solution`]: fits revolute
+/// values into the limits (nearest `hint`), flags the limits and evaluates `cost`.
+pub fn make_solution(
+    model: &Model,
+    mut q: Vec<f64>,
+    hint: &[f64],
+    cost: &Cost,
+    branch: Branch,
+) -> Solution {
+    for (i, v) in model.variables().iter().enumerate() {
+        if v.kind == JointKind::Revolute {
+            q[i] = fit_angle(q[i], v.lower, v.upper, hint[i]);
+        }
+    }
+    let within_limits = model.within_limits(&q, 0.0);
+    let cost = cost.eval(model, &q);
+    Solution {
+        q,
+        within_limits,
+        cost,
+        swivel: None,
+        branch,
+        exact: true,
+    }
+}
+
+/// Orders solutions best first: within limits before outside, then by cost,
+/// and drops duplicates (every joint within `1e-9`).
+pub fn rank(mut solutions: Vec<Solution>) -> Vec<Solution> {
+    solutions.sort_by(|a, b| {
+        b.within_limits
+            .cmp(&a.within_limits)
+            .then(a.cost.total_cmp(&b.cost))
+    });
+    let mut out: Vec<Solution> = Vec::with_capacity(solutions.len());
+    for s in solutions {
+        let duplicate = out.iter().any(|o| {
+            o.q.iter()
+                .zip(&s.q)
+                .all(|(a, b)| (a - b).abs() <= 1e-9)
+        });
+        if !duplicate {
+            out.push(s);
+        }
+    }
+    out
+}
+
+/// Sorts intervals and merges those that overlap or touch (within `1e-12`).
+pub fn merge_intervals(mut intervals: Vec<Interval>) -> Vec<Interval> {
+    intervals.sort_by(|a, b| a.lo.total_cmp(&b.lo));
+    let mut out: Vec<Interval> = Vec::with_capacity(intervals.len());
+    for iv in intervals {
+        match out.last_mut() {
+            Some(last) if iv.lo <= last.hi + 1e-12 => last.hi = last.hi.max(iv.hi),
+            _ => out.push(iv),
+        }
+    }
+    out
+}
+
+/// The parts of the periodic arcs `[start, start + length]` [rad] (any
+/// `start`, `0 <= length <= 2 pi`) that lie in the joint range `[lo, hi]`
+/// (`[-pi, pi]` when unbounded), sorted and merged.
+pub fn arcs_in_range(arcs: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Interval> {
+    let (lo, hi) = if lo.is_finite() && hi.is_finite() {
+        (lo, hi)
+    } else {
+        (-PI, PI)
+    };
+    let two_pi = 2.0 * PI;
+    let mut out = Vec::new();
+    for &(start, length) in arcs {
+        let k0 = ((lo - start - length) / two_pi).ceil() as i64;
+        let k1 = ((hi - start) / two_pi).floor() as i64;
+        for k in k0..=k1 {
+            let s = start + k as f64 * two_pi;
+            let (a, b) = (s.max(lo), (s + length).min(hi));
+            if a <= b {
+                out.push(Interval { lo: a, hi: b });
+            }
+        }
+    }
+    merge_intervals(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fit_angle_moves_into_limits_or_nearest() {
+        assert!((fit_angle(2.0, -4.8, 1.3, 0.0) - (2.0 - 2.0 * PI)).abs() < 1e-15);
+        assert_eq!(fit_angle(0.5, -2.6, 2.6, 0.0), 0.5);
+        // Outside every copy: 2.9 is nearer 2.6 than 2.9 - 2 pi is to -2.6.
+        assert_eq!(fit_angle(2.9, -2.6, 2.6, 0.0), 2.9);
+        assert!((fit_angle(3.0, f64::NEG_INFINITY, f64::INFINITY, -3.0) + 2.0 * PI - 3.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn arcs_wrap_into_the_range() {
+        let iv = arcs_in_range(&[(3.0, 1.0)], -PI, PI);
+        assert_eq!(iv.len(), 2);
+        assert!((iv[0].lo + PI).abs() < 1e-15 && (iv[1].hi - PI).abs() < 1e-15);
+        let total: f64 = iv.iter().map(Interval::length).sum();
+        assert!((total - 1.0).abs() < 1e-12);
+    }
+}

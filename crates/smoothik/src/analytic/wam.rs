@@ -1,0 +1,452 @@
+//! The Barrett WAM, full 6-D pose (thesis section 4.4.3): `theta4` from the
+//! wrist distance, then `theta1` fixed (eqs. (13)-(15)) or `theta3` fixed
+//! (the thesis's "Analytical theta3", after its reference [11]), the wrist
+//! as in section 4.2, and the outward search over the fixed joint.
+//!
+//! The family: the standard DH rows `(0, -pi/2, 0)`, `(0, pi/2, 0)`,
+//! `(a, -pi/2, d3)`, `(-a, pi/2, 0)`, `(0, -pi/2, d5)`, `(0, pi/2, 0)`,
+//! `(0, 0, d7)` of [`robots::wam`](crate::model::robots::wam) with any
+//! `a, d3 > 0, d5 > 0, d7`, joint offsets and limits, base, flange and tool.
+//!
+//! Geometry used throughout (derived from that table). Joints 1-3 form a
+//! spherical shoulder at the base origin, `R_S = Rz(t1) Ry(t2) Rz(t3)`
+//! (since `Rx(-pi/2) Rz(t) Rx(pi/2) = Ry(t)`); the wrist centre, `d7` behind
+//! the flange, is `P_w = R_S v(t4)` with
+//! `v(t4) = (a (1 - cos t4) + d5 sin t4, 0, d3 + a sin t4 + d5 cos t4)`;
+//! the rotation to the wrist is `R_S Ry(t4)` and the wrist is
+//! `Rz(t5) Ry(t6) Rz(t7)`.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::family::{check_family, not_applicable, origin_translation, Chain, FamilyRow};
+use super::solution::{fit_angle, rank, Branch, Cost, Solution};
+use super::subproblems::{trig_equation, wrist_centre, zyz_angles, Few};
+use crate::error::{check_finite, Error, Result};
+use crate::kinematics::task::wrap_angle;
+use crate::model::{JointKind, Model, Transform};
+
+/// Solver name used in errors.
+pub(crate) const SOLVER: &str = "wam";
+
+/// Default step of the outward search over the fixed joint [rad].
+pub const WAM_SEARCH_STEP: f64 = 0.01;
+
+/// The WAM's lengths [m] (`a3 = a`, `a4 = -a`, `d3`, `d5`, `d7`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WamDims {
+    /// Elbow offset `a`.
+    pub a: f64,
+    /// Upper-arm length `d3`.
+    pub d3: f64,
+    /// Forearm length `d5`.
+    pub d5: f64,
+    /// Wrist-centre-to-flange distance `d7`.
+    pub d7: f64,
+}
+
+impl WamDims {
+    fn rows(&self) -> [FamilyRow; 7] {
+        use std::f64::consts::FRAC_PI_2 as H;
+        let r = JointKind::Revolute;
+        [
+            (0.0, -H, 0.0, r),
+            (0.0, H, 0.0, r),
+            (self.a, -H, self.d3, r),
+            (-self.a, H, 0.0, r),
+            (0.0, -H, self.d5, r),
+            (0.0, H, 0.0, r),
+            (0.0, 0.0, self.d7, r),
+        ]
+    }
+
+    /// `v(t4)` in the x-z plane of the shoulder frame: `(v_x, v_z)` [m].
+    pub(crate) fn v(&self, t4: f64) -> (f64, f64) {
+        let (s4, c4) = t4.sin_cos();
+        (
+            self.a * (1.0 - c4) + self.d5 * s4,
+            self.d3 + self.a * s4 + self.d5 * c4,
+        )
+    }
+}
+
+/// One raw solution: DH joint angles and assembly mode.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Raw {
+    pub theta: [f64; 7],
+    pub branch: Branch,
+}
+
+/// A candidate after offsets and limits: variables, flag and cost.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Candidate {
+    pub q: [f64; 7],
+    pub within: bool,
+    pub cost: f64,
+    pub branch: Branch,
+}
+
+/// A pose goal prepared for the WAM, in the DH base frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct WamGoal {
+    /// Rotation of the last DH frame.
+    pub r: Matrix3<f64>,
+    /// Wrist centre [m].
+    pub pw: Vector3<f64>,
+    /// The roots of the distance equation with their elbow sign.
+    pub elbows: Few<(f64, i8), 2>,
+}
+
+/// Which joint the fixed-joint solver fixes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FixedJoint {
+    /// `theta1` fixed (thesis eqs. (13)-(15), its preferred choice).
+    Theta1,
+    /// `theta3` fixed (the thesis's reference [11]).
+    Theta3,
+}
+
+/// A [`Model`] recognised as a WAM, ready to solve.
+#[derive(Debug, Clone)]
+pub struct Wam<'m> {
+    pub(crate) model: &'m Model,
+    pub(crate) chain: Chain,
+    pub(crate) dims: WamDims,
+    lower: [f64; 7],
+    upper: [f64; 7],
+}
+
+impl<'m> Wam<'m> {
+    /// Recognises `model` as a WAM (lengths read off its joint origins and
+    /// the whole chain compared with the family's DH table);
+    /// [`Error::AnalyticNotApplicable`] otherwise.
+    pub fn new(model: &'m Model) -> Result<Wam<'m>> {
+        let dims = WamDims {
+            a: origin_translation(model, 3).x,
+            d3: -origin_translation(model, 2).y,
+            d5: -origin_translation(model, 4).y,
+            d7: -origin_translation(model, 6).y,
+        };
+        let chain = check_family(model, SOLVER, &dims.rows())?;
+        if !(dims.d3 > 0.0 && dims.d5 > 0.0) {
+            return Err(not_applicable(SOLVER, "d3 and d5 must be positive"));
+        }
+        let mut lower = [0.0; 7];
+        let mut upper = [0.0; 7];
+        for (i, v) in model.variables().iter().enumerate() {
+            lower[i] = v.lower;
+            upper[i] = v.upper;
+        }
+        Ok(Wam {
+            model,
+            chain,
+            dims,
+            lower,
+            upper,
+        })
+    }
+
+    /// The lengths read off the model.
+    pub fn dims(&self) -> WamDims {
+        self.dims
+    }
+
+    /// The model solved.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// Prepares a world goal of the tool: chain goal, wrist centre
+    /// `P_w = P - d7 R_z` and the two `theta4` of the distance equation
+    /// `|P_w|² = d3² + d5² + 2a² + 2a(d3 + d5) sin t4 + 2(d3 d5 - a²) cos t4`
+    /// (the thesis prints `d7²` for `2a²` and `+a²` for `-a²`: `P_w`
+    /// excludes `d7`, and expanding `|v(t4)|²` gives these terms).
+    pub(crate) fn prepare(&self, goal: &Transform) -> Result<WamGoal> {
+        check_finite("goal", goal.to_homogeneous().as_slice())?;
+        let t = self.chain.chain_goal(goal);
+        let pw = wrist_centre(&t, self.dims.d7);
+        let WamDims { a, d3, d5, .. } = self.dims;
+        let (ca, cb) = (2.0 * (d3 * d5 - a * a), 2.0 * a * (d3 + d5));
+        let c = pw.norm_squared() - d3 * d3 - d5 * d5 - 2.0 * a * a;
+        let stretched = cb.atan2(ca);
+        let mut elbows = Few::default();
+        for &t4 in trig_equation(ca, cb, c).as_slice() {
+            let sign = if wrap_angle(t4 - stretched) < 0.0 { -1 } else { 1 };
+            elbows.push((t4, sign));
+        }
+        Ok(WamGoal {
+            r: *t.rotation.matrix(),
+            pw,
+            elbows,
+        })
+    }
+
+    /// Completes a solution from the shoulder rotation `rs` and its angles:
+    /// the wrist `Rz(t5) Ry(t6) Rz(t7) = (R_S Ry(t4))^T R`, both `epsilon`.
+    pub(crate) fn finish(
+        &self,
+        g: &WamGoal,
+        rs: &Matrix3<f64>,
+        shoulder: [f64; 4],
+        elbow: i8,
+        hint5: f64,
+        out: &mut Few<Raw, 8>,
+    ) {
+        let r04 = rs * rot_y(shoulder[3]);
+        let r47 = r04.transpose() * g.r;
+        for w in zyz_angles(&r47, hint5) {
+            let theta = [
+                shoulder[0], shoulder[1], shoulder[2], shoulder[3], w[0], w[1], w[2],
+            ];
+            out.push(Raw {
+                theta,
+                branch: Branch {
+                    elbow,
+                    shoulder: sign(shoulder[1]),
+                    wrist: sign(w[1]),
+                },
+            });
+        }
+    }
+
+    /// DH angles with `t1` fixed (eqs. (13)-(15)): for each `theta4`,
+    /// eq. (13) `Pz cos t2 + (c1 Px + s1 Py) sin t2 = v_z` gives two `t2`,
+    /// then `v_x cos t3 = c2 (c1 Px + s1 Py) - s2 Pz` (eq. (14); the thesis
+    /// prints `s1 c2 Px` for `c1 c2 Px`) and `v_x sin t3 = -s1 Px + c1 Py`
+    /// (eq. (15)) give `t3`; up to 8 solutions.
+    pub(crate) fn solve_theta1(&self, g: &WamGoal, t1: f64, hint: &[f64; 7]) -> Few<Raw, 8> {
+        let mut out = Few::default();
+        let (s1, c1) = t1.sin_cos();
+        let p = g.pw;
+        let u = c1 * p.x + s1 * p.y;
+        let w = -s1 * p.x + c1 * p.y;
+        for &(t4, elbow) in g.elbows.as_slice() {
+            let (vx, vz) = self.dims.v(t4);
+            for &t2 in roots_or_hint(trig_equation(p.z, u, vz), hint[1]).as_slice() {
+                let (s2, c2) = t2.sin_cos();
+                let x = c2 * u - s2 * p.z;
+                let t3 = if vx.abs() > 1e-12 {
+                    (w * vx.signum()).atan2(x * vx.signum())
+                } else {
+                    hint[2]
+                };
+                let rs = shoulder_rotation(t1, t2, t3);
+                self.finish(g, &rs, [t1, t2, t3, t4], elbow, hint[4], &mut out);
+            }
+        }
+        out
+    }
+
+    /// DH angles with `t3` fixed: `v' = Rz(t3) v` and `Rz(t1) Ry(t2) v' = P_w`;
+    /// the z row `-v'_x sin t2 + v'_z cos t2 = Pz` gives two `t2`, then
+    /// `t1 = atan2(Py, Px) - atan2(v'_y, c2 v'_x + s2 v'_z)`; up to 8 solutions.
+    pub(crate) fn solve_theta3(&self, g: &WamGoal, t3: f64, hint: &[f64; 7]) -> Few<Raw, 8> {
+        let mut out = Few::default();
+        let (s3, c3) = t3.sin_cos();
+        let p = g.pw;
+        for &(t4, elbow) in g.elbows.as_slice() {
+            let (vx, vz) = self.dims.v(t4);
+            let (wx, wy) = (c3 * vx, s3 * vx);
+            for &t2 in roots_or_hint(trig_equation(vz, -wx, p.z), hint[1]).as_slice() {
+                let (s2, c2) = t2.sin_cos();
+                let m = c2 * wx + s2 * vz;
+                let t1 = if p.x.hypot(p.y) > 1e-12 || m.hypot(wy) > 1e-12 {
+                    wrap_angle(p.y.atan2(p.x) - wy.atan2(m))
+                } else {
+                    hint[0]
+                };
+                let rs = shoulder_rotation(t1, t2, t3);
+                self.finish(g, &rs, [t1, t2, t3, t4], elbow, hint[4], &mut out);
+            }
+        }
+        out
+    }
+
+    /// DH hint angles from a variable-space hint.
+    pub(crate) fn theta_hint(&self, hint: &[f64]) -> [f64; 7] {
+        let mut h = [0.0; 7];
+        for i in 0..7 {
+            h[i] = hint[i] + self.chain.offsets[i];
+        }
+        h
+    }
+
+    /// Offsets removed, revolute values fitted into the limits (nearest
+    /// `hint`), limits flagged, cost evaluated.
+    pub(crate) fn evaluate(&self, raw: &Raw, hint: &[f64], cost: &Cost) -> Candidate {
+        let mut q = [0.0; 7];
+        let mut within = true;
+        for i in 0..7 {
+            let v = raw.theta[i] - self.chain.offsets[i];
+            q[i] = fit_angle(v, self.lower[i], self.upper[i], hint[i]);
+            within &= q[i] >= self.lower[i] && q[i] <= self.upper[i];
+        }
+        let cost = cost.eval(self.model, &q);
+        Candidate {
+            q,
+            within,
+            cost,
+            branch: raw.branch,
+        }
+    }
+
+    /// A [`Candidate`] as a public [`Solution`], with its swivel angle.
+    pub(crate) fn to_solution(&self, c: &Candidate) -> Solution {
+        Solution {
+            q: c.q.to_vec(),
+            within_limits: c.within,
+            cost: c.cost,
+            swivel: Some(self.swivel_of_q(&c.q)),
+            branch: c.branch,
+            exact: true,
+        }
+    }
+
+    /// Every solution with the variable of `joint` fixed at `value` [rad],
+    /// ranked by `cost` (within limits first); empty when there is none.
+    /// Singular angles (shoulder or wrist aligned, arm stretched) are taken
+    /// from [`Cost::hint`].
+    pub fn fixed(
+        &self,
+        goal: &Transform,
+        joint: FixedJoint,
+        value: f64,
+        cost: &Cost,
+    ) -> Result<Vec<Solution>> {
+        check_finite("value", &[value])?;
+        cost.check(7)?;
+        let hint = cost.hint(self.model);
+        let g = self.prepare(goal)?;
+        let found = self.fixed_candidates(&g, joint, value, &hint, cost);
+        Ok(rank(found.iter().map(|c| self.to_solution(c)).collect()))
+    }
+
+    /// Candidates with the variable of `joint` at `value`.
+    fn fixed_candidates(
+        &self,
+        g: &WamGoal,
+        joint: FixedJoint,
+        value: f64,
+        hint: &[f64],
+        cost: &Cost,
+    ) -> Vec<Candidate> {
+        let th = self.theta_hint(hint);
+        let raws = match joint {
+            FixedJoint::Theta1 => self.solve_theta1(g, value + self.chain.offsets[0], &th),
+            FixedJoint::Theta3 => self.solve_theta3(g, value + self.chain.offsets[2], &th),
+        };
+        raws.as_slice()
+            .iter()
+            .map(|r| self.evaluate(r, hint, cost))
+            .collect()
+    }
+
+    /// The outward search of section 4.4.3: fixes `joint` at its value in
+    /// `reference`, then at `reference ± k step` (`k = 1, 2, ...`, alternating,
+    /// within the joint's limits) until some solution lies within limits;
+    /// returns every solution at that value, ranked by `cost`. When no value
+    /// gives a solution within limits, the solutions at the value nearest the
+    /// reference that has any (flagged); empty when the pose is unreachable.
+    /// Errors: [`Error::ParameterOutOfRange`] for `step` outside `[1e-6, pi]`.
+    pub fn search(
+        &self,
+        goal: &Transform,
+        joint: FixedJoint,
+        reference: &[f64],
+        cost: &Cost,
+        step: f64,
+    ) -> Result<Vec<Solution>> {
+        self.model.check_q(reference)?;
+        cost.check(7)?;
+        if !(1e-6..=std::f64::consts::PI).contains(&step) {
+            return Err(Error::ParameterOutOfRange {
+                name: "step".into(),
+                value: step,
+                reason: "the search step must lie in [1e-6, pi] rad".into(),
+            });
+        }
+        let g = self.prepare(goal)?;
+        let hint = cost.hint(self.model);
+        let j = joint.index();
+        let (lo, hi) = if self.lower[j].is_finite() && self.upper[j].is_finite() {
+            (self.lower[j], self.upper[j])
+        } else {
+            (reference[j] - std::f64::consts::PI, reference[j] + std::f64::consts::PI)
+        };
+        let start = reference[j].clamp(lo, hi);
+        let mut fallback: Option<Vec<Candidate>> = None;
+        let steps = ((hi - lo) / step).ceil() as usize + 1;
+        for k in 0..=steps {
+            let offset = k as f64 * step;
+            let values = [start + offset, start - offset];
+            for &value in &values[..if k == 0 { 1 } else { 2 }] {
+                if value < lo || value > hi {
+                    continue;
+                }
+                let found = self.fixed_candidates(&g, joint, value, &hint, cost);
+                if found.iter().any(|c| c.within) {
+                    return Ok(rank(found.iter().map(|c| self.to_solution(c)).collect()));
+                }
+                if fallback.is_none() && !found.is_empty() {
+                    fallback = Some(found);
+                }
+            }
+        }
+        let found = fallback.unwrap_or_default();
+        Ok(rank(found.iter().map(|c| self.to_solution(c)).collect()))
+    }
+}
+
+impl FixedJoint {
+    /// Index of the fixed variable (0 for `theta1`, 2 for `theta3`).
+    pub fn index(self) -> usize {
+        match self {
+            FixedJoint::Theta1 => 0,
+            FixedJoint::Theta3 => 2,
+        }
+    }
+}
+
+/// The isolated roots, or the hint when every angle solves the equation.
+fn roots_or_hint(roots: super::subproblems::TrigRoots, hint: f64) -> Few<f64, 2> {
+    let mut out = Few::default();
+    if roots.every_angle() {
+        out.push(hint);
+    }
+    for &r in roots.as_slice() {
+        out.push(r);
+    }
+    out
+}
+
+/// `+1` for non-negative values, `-1` otherwise.
+fn sign(x: f64) -> i8 {
+    if x >= 0.0 {
+        1
+    } else {
+        -1
+    }
+}
+
+/// Rotation about y by `t` [rad].
+pub(crate) fn rot_y(t: f64) -> Matrix3<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+}
+
+/// The shoulder rotation `R_S = Rz(t1) Ry(t2) Rz(t3)`.
+pub(crate) fn shoulder_rotation(t1: f64, t2: f64, t3: f64) -> Matrix3<f64> {
+    let (s1, c1) = t1.sin_cos();
+    let (s2, c2) = t2.sin_cos();
+    let (s3, c3) = t3.sin_cos();
+    Matrix3::new(
+        c1 * c2 * c3 - s1 * s3,
+        -c1 * c2 * s3 - s1 * c3,
+        c1 * s2,
+        s1 * c2 * c3 + c1 * s3,
+        -s1 * c2 * s3 + c1 * c3,
+        s1 * s2,
+        -s2 * c3,
+        s2 * s3,
+        c2,
+    )
+}
