@@ -111,8 +111,8 @@ pub struct Wam<'m> {
     pub(crate) model: &'m Model,
     pub(crate) chain: Chain,
     pub(crate) dims: WamDims,
-    lower: [f64; 7],
-    upper: [f64; 7],
+    pub(crate) lower: [f64; 7],
+    pub(crate) upper: [f64; 7],
 }
 
 impl<'m> Wam<'m> {

@@ -28,6 +28,8 @@ const JUMP: f64 = 0.2;
 const MAX_DEPTH: usize = 40;
 /// Bisection steps to a limit crossing.
 const BISECTIONS: usize = 50;
+/// Halvings of a segment outside the limits looking for an island inside.
+const ISLAND_DEPTH: usize = 8;
 
 /// One band of one joint: the interval `[lo, hi]` [rad] and configurations
 /// within limits, on the self-motion of the pose, attaining its two edges.
@@ -43,40 +45,73 @@ pub struct Band {
     pub q_hi: Vec<f64>,
 }
 
-/// A point of a branch: swivel angle, variables, limit flag.
+/// A point of a branch: swivel angle, variables, limit flag and the largest
+/// limit violation (negative inside the limits) [rad].
 #[derive(Debug, Clone, Copy)]
 struct Pt {
     phi: f64,
     q: [f64; 7],
     within: bool,
+    violation: f64,
+}
+
+impl Wam<'_> {
+    fn point(&self, phi: f64, q: [f64; 7], within: bool) -> Pt {
+        let violation = (0..7)
+            .map(|j| (self.lower[j] - q[j]).max(q[j] - self.upper[j]))
+            .fold(f64::NEG_INFINITY, f64::max);
+        Pt {
+            phi,
+            q,
+            within,
+            violation,
+        }
+    }
 }
 
 /// Per joint: lowest and highest value seen with their configurations.
 type Extent = [(f64, [f64; 7], f64, [f64; 7]); 7];
 
-/// Accumulates continuous runs of one branch and the finished extents.
+/// The traced points of one branch within limits, in order of `phi`;
+/// `None` separates runs that are not joined continuously.
 #[derive(Default)]
-struct Collector {
-    run: Option<Extent>,
-    done: Vec<Extent>,
+struct Path {
+    points: Vec<Option<Pt>>,
 }
 
-impl Collector {
-    fn extend(&mut self, p: &Pt) {
-        let run = self.run.get_or_insert_with(|| [(p.q[0], p.q, p.q[0], p.q); 7]);
-        for (j, e) in run.iter_mut().enumerate() {
-            if p.q[j] < e.0 {
-                (e.0, e.1) = (p.q[j], p.q);
+impl Path {
+    fn push(&mut self, p: Pt) {
+        if let Some(Some(last)) = self.points.last() {
+            if last.phi == p.phi {
+                return;
             }
-            if p.q[j] > e.2 {
-                (e.2, e.3) = (p.q[j], p.q);
-            }
+        }
+        self.points.push(Some(p));
+    }
+
+    fn cut(&mut self) {
+        if let Some(Some(_)) = self.points.last() {
+            self.points.push(None);
         }
     }
 
-    fn flush(&mut self) {
-        if let Some(run) = self.run.take() {
-            self.done.push(run);
+    /// The runs: maximal sequences of points joined continuously.
+    fn runs(&self) -> impl Iterator<Item = Vec<Pt>> + '_ {
+        self.points
+            .split(Option::is_none)
+            .filter(|run| !run.is_empty())
+            .map(|run| run.iter().flatten().copied().collect())
+    }
+}
+
+/// Widens `e` to include `p`.
+fn widen(e: &mut Extent, p: &Pt) {
+    for (j, x) in e.iter_mut().enumerate() {
+        if p.q[j] < x.0 {
+            (x.0, x.1) = (p.q[j], p.q);
+        }
+        if p.q[j] > x.2 {
+            (x.2, x.3) = (p.q[j], p.q);
         }
     }
 }
@@ -102,11 +137,7 @@ impl Tracer<'_, '_> {
             &self.hint,
             &super::solution::Cost::JointCentring,
         )?;
-        Some(Pt {
-            phi,
-            q: c.q,
-            within: c.within,
-        })
+        Some(self.wam.point(phi, c.q, c.within))
     }
 
     /// The last point within limits between `inside` and `outside`.
@@ -122,75 +153,120 @@ impl Tracer<'_, '_> {
         a
     }
 
-    /// A segment between two samples of the branch.
-    fn segment(&self, a: Pt, b: Pt, acc: &mut Collector) {
+    /// A segment between two samples of the branch; `depth` counts the
+    /// halvings spent looking for an island within limits between two
+    /// points outside.
+    fn segment(&self, a: Pt, b: Pt, depth: usize, path: &mut Path) {
         match (a.within, b.within) {
-            (true, true) => self.span(a, b, 0, acc),
+            (true, true) => self.span(a, b, 0, path),
             (true, false) => {
                 let c = self.boundary(a, b);
-                self.span(a, c, 0, acc);
-                acc.flush();
+                self.span_halved(a, c, path);
+                path.cut();
             }
             (false, true) => {
-                acc.flush();
+                path.cut();
                 let c = self.boundary(b, a);
-                self.span(c, b, 0, acc);
+                self.span_halved(c, b, path);
             }
-            (false, false) => acc.flush(),
+            (false, false) => {
+                // The violation changes by at most about the joint motion
+                // over the segment: look inside only when it could reach 0.
+                let could_dip = a.violation + b.violation < 2.0 * distance(&a, &b);
+                if depth < ISLAND_DEPTH && could_dip {
+                    if let Some(m) = self.eval(0.5 * (a.phi + b.phi)) {
+                        self.segment(a, m, depth + 1, path);
+                        self.segment(m, b, depth + 1, path);
+                        return;
+                    }
+                }
+                path.cut();
+            }
+        }
+    }
+
+    /// As [`Tracer::span`] through the midpoint when it is within limits,
+    /// so that a run ending at a limit has three points in its last segment.
+    fn span_halved(&self, a: Pt, b: Pt, path: &mut Path) {
+        match self.eval(0.5 * (a.phi + b.phi)) {
+            Some(m) if m.within => {
+                self.span(a, m, 0, path);
+                self.span(m, b, 0, path);
+            }
+            _ => self.span(a, b, 0, path),
         }
     }
 
     /// Two points within limits: continuous, halved, or a jump.
-    fn span(&self, a: Pt, b: Pt, depth: usize, acc: &mut Collector) {
+    fn span(&self, a: Pt, b: Pt, depth: usize, path: &mut Path) {
         if distance(&a, &b) <= JUMP {
-            acc.extend(&a);
-            acc.extend(&b);
+            path.push(a);
+            path.push(b);
             return;
         }
         if depth >= MAX_DEPTH {
-            acc.extend(&a);
-            acc.flush();
-            acc.extend(&b);
+            path.push(a);
+            path.cut();
+            path.push(b);
             return;
         }
         let Some(m) = self.eval(0.5 * (a.phi + b.phi)) else {
             return;
         };
         if m.within {
-            self.span(a, m, depth + 1, acc);
-            self.span(m, b, depth + 1, acc);
+            self.span(a, m, depth + 1, path);
+            self.span(m, b, depth + 1, path);
         } else {
             let c1 = self.boundary(a, m);
-            self.span(a, c1, depth + 1, acc);
-            acc.flush();
+            self.span(a, c1, depth + 1, path);
+            path.cut();
             let c2 = self.boundary(b, m);
-            self.span(c2, b, depth + 1, acc);
+            self.span(c2, b, depth + 1, path);
         }
     }
 
-    /// Refines the extrema of every joint at sample `k` between its neighbours.
-    fn extrema(&self, prev: &Pt, cur: &Pt, next: &Pt, acc: &mut Collector) {
-        if !(prev.within && cur.within && next.within)
-            || distance(prev, cur) > JUMP
-            || distance(cur, next) > JUMP
-        {
-            return;
+    /// The extent of one run: its points and, for each joint with a discrete
+    /// extremum at an interior point, the extremum refined by golden section
+    /// between the point's neighbours.
+    fn extent(&self, run: &[Pt]) -> Extent {
+        let first = &run[0];
+        let mut e: Extent = std::array::from_fn(|j| (first.q[j], first.q, first.q[j], first.q));
+        for p in run {
+            widen(&mut e, p);
         }
-        for j in 0..7 {
-            let (d0, d1) = (cur.q[j] - prev.q[j], next.q[j] - cur.q[j]);
-            if d0 * d1 > 0.0 || d0.abs() + d1.abs() < 1e-15 {
-                continue;
-            }
-            let sign = if d0 > 0.0 || d1 < 0.0 { -1.0 } else { 1.0 };
-            let mut f = |phi: f64| match self.eval(phi) {
-                Some(p) if p.within && distance(&p, cur) <= JUMP => sign * p.q[j],
-                _ => f64::INFINITY,
-            };
-            let (phi, _) = golden(&mut f, prev.phi, next.phi, (cur.phi, sign * cur.q[j]), 1e-8);
-            if let Some(p) = self.eval(phi).filter(|p| p.within) {
-                acc.extend(&p);
+        for w in run.windows(3) {
+            for j in 0..7 {
+                if let Some(p) = self.extremum(&w[0], &w[1], &w[2], j) {
+                    widen(&mut e, &p);
+                }
             }
         }
+        e
+    }
+
+    /// The refined extremum of joint `j` between `prev` and `next` when the
+    /// parabola through the three points has its vertex there (which holds
+    /// for a discrete extremum at `cur`, and also catches one between `cur`
+    /// and an end of the run).
+    fn extremum(&self, prev: &Pt, cur: &Pt, next: &Pt, j: usize) -> Option<Pt> {
+        let (x0, x1, x2) = (prev.phi, cur.phi, next.phi);
+        let (y0, y1, y2) = (prev.q[j], cur.q[j], next.q[j]);
+        let curvature = ((y2 - y1) / (x2 - x1) - (y1 - y0) / (x1 - x0)) / (x2 - x0);
+        let denom = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
+        if curvature == 0.0 || denom == 0.0 || !curvature.is_finite() {
+            return None;
+        }
+        let vertex = x1 - 0.5 * ((x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0)) / denom;
+        if !(vertex > x0 && vertex < x2) {
+            return None;
+        }
+        let sign = if curvature < 0.0 { -1.0 } else { 1.0 };
+        let mut f = |phi: f64| match self.eval(phi) {
+            Some(p) if p.within && (p.q[j] - cur.q[j]).abs() <= JUMP => sign * p.q[j],
+            _ => f64::INFINITY,
+        };
+        let (phi, _) = golden(&mut f, x0, x2, (x1, sign * y1), 1e-9);
+        self.eval(phi).filter(|p| p.within)
     }
 }
 
@@ -219,7 +295,7 @@ impl Wam<'_> {
         let hint = self.model.middle();
         let th = self.theta_hint(&hint);
         let grid = self.band_grid(&g, &frame, samples, &th, &hint);
-        let mut acc = Collector::default();
+        let mut extents = Vec::new();
         for (branch, pts) in grid.iter().enumerate() {
             let tracer = Tracer {
                 wam: self,
@@ -229,17 +305,13 @@ impl Wam<'_> {
                 th,
                 hint: hint.clone(),
             };
+            let mut path = Path::default();
             for k in 0..samples {
-                let mut prev = pts[if k == 0 { samples - 1 } else { k - 1 }];
-                if k == 0 {
-                    prev.phi -= 2.0 * PI;
-                }
-                tracer.extrema(&prev, &pts[k], &pts[k + 1], &mut acc);
-                tracer.segment(pts[k], pts[k + 1], &mut acc);
+                tracer.segment(pts[k], pts[k + 1], 0, &mut path);
             }
-            acc.flush();
+            extents.extend(path.runs().map(|run| tracer.extent(&run)));
         }
-        Ok(merge_extents(&acc.done))
+        Ok(merge_extents(&extents))
     }
 
     /// Every branch sampled at `phi = 2 pi k / samples`, `k = 0..=samples`.
@@ -259,11 +331,7 @@ impl Wam<'_> {
             let raws = self.raw_at_swivel(g, frame, phi, None, th);
             for (b, r) in raws.as_slice().iter().enumerate() {
                 let c = self.evaluate(r, hint, &cost);
-                grid[b].push(Pt {
-                    phi,
-                    q: c.q,
-                    within: c.within,
-                });
+                grid[b].push(self.point(phi, c.q, c.within));
             }
         }
         grid
