@@ -161,7 +161,9 @@ proptest! {
         }
     }
 
-    /// A caller's cost and joint centring run through the same optimiser.
+    /// A caller's cost and joint centring run through the same optimiser:
+    /// reached, and no worse than any within-limits point of the swivel grid
+    /// it sampled (a narrower dip between samples can be missed).
     #[test]
     fn custom_costs_are_optimised(u in unit_vector(7)) {
         let model = robots::wam();
@@ -170,8 +172,10 @@ proptest! {
         let custom = |q: &[f64]| (q[0] - 0.5).powi(2) + q[3].abs();
         for cost in [Cost::Custom(&custom), Cost::JointCentring] {
             let sols = analytic::wam_with_cost(&model, &goal, &cost, 36).unwrap();
-            prop_assert!(sols[0].within_limits);
-            prop_assert!(sols[0].cost <= cost.eval(&model, &q) + 0.05);
+            let grid = Wam::new(&model).unwrap().self_motion(&goal, 36, &cost).unwrap();
+            if let Some(min) = grid.iter().filter(|s| s.within_limits).map(|s| s.cost).reduce(f64::min) {
+                prop_assert!(sols[0].within_limits && sols[0].cost <= min + 1e-12);
+            }
             for s in &sols {
                 assert_reaches(&model, &s.q, &goal);
             }

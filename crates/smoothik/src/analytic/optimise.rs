@@ -32,13 +32,14 @@ pub(crate) fn golden(
         if b - a <= tol {
             break;
         }
-        // Prefer the side of the best point when both are infinite.
-        let go_left = if fc.is_infinite() && fd.is_infinite() {
-            best.0 < 0.5 * (a + b)
-        } else {
-            fc < fd
-        };
-        if go_left {
+        if fc.is_infinite() && fd.is_infinite() {
+            // A feasible region narrower than the probes: zoom on the best point.
+            a = 0.5 * (a + best.0);
+            b = 0.5 * (b + best.0);
+            c = b - ratio * (b - a);
+            d = a + ratio * (b - a);
+            (fc, fd) = (f(c), f(d));
+        } else if fc < fd {
             b = d;
             d = c;
             fd = fc;
@@ -55,8 +56,40 @@ pub(crate) fn golden(
     best
 }
 
+/// Compass search from the known point `(x0, f0)`: tries `x ± step`, moves
+/// to any improvement, halves the step otherwise, until it is below `tol`.
+/// Converges to a local minimum even where golden section cannot: a
+/// feasible window narrower than the bracket beside a worse valley.
+pub(crate) fn polish(
+    f: &mut dyn FnMut(f64) -> f64,
+    (x0, f0): (f64, f64),
+    step: f64,
+    tol: f64,
+) -> (f64, f64) {
+    let mut best = (x0, f0);
+    let mut step = step;
+    for _ in 0..400 {
+        if step < tol {
+            break;
+        }
+        let mut moved = false;
+        for x in [best.0 - step, best.0 + step] {
+            let fx = f(x);
+            if fx < best.1 {
+                best = (x, fx);
+                moved = true;
+                break;
+            }
+        }
+        if !moved {
+            step *= 0.5;
+        }
+    }
+    best
+}
+
 /// Minimises `f` over `[lo, hi]`: `n >= 2` samples including both ends, then
-/// [`golden`] between the neighbours of the best sample. Returns `None` when
+/// [`golden`] between the neighbours of the best sample and [`polish`]. Returns `None` when
 /// every sample is `+inf`.
 pub(crate) fn minimise_interval(
     f: &mut dyn FnMut(f64) -> f64,
@@ -79,7 +112,10 @@ pub(crate) fn minimise_interval(
     }
     let (i, v) = best?;
     let x = lo + i as f64 * h;
-    Some(golden(f, (x - h).max(lo), (x + h).min(hi), (x, v), 1e-12 * (1.0 + hi.abs().max(lo.abs()))))
+    let tol = 1e-12 * (1.0 + hi.abs().max(lo.abs()));
+    let found = golden(f, (x - h).max(lo), (x + h).min(hi), (x, v), tol);
+    let mut bounded = |t: f64| if t < lo || t > hi { f64::INFINITY } else { f(t) };
+    Some(polish(&mut bounded, found, 0.25 * h, tol))
 }
 
 #[cfg(test)]

@@ -17,6 +17,10 @@ use crate::model::Transform;
 /// pushes a hair outside, still get their (degenerate) solution.
 pub const EDGE_TOLERANCE: f64 = 1e-12;
 
+/// Relative distance below `1` of `|c| / r` (or `|cos theta2|`) at which two
+/// roots that rounding has split are merged into the double root.
+pub const DOUBLE_ROOT_TOLERANCE: f64 = 1e-14;
+
 /// Below this value of `sin(middle angle)` a z-y-z decomposition is singular
 /// (first and last axes aligned) and the first angle is taken from the hint.
 /// The rotation error this causes is at most this value [rad].
@@ -91,8 +95,8 @@ impl TrigRoots {
 /// With `r = hypot(a, b)` and `psi = atan2(b, a)` the equation is
 /// `r cos(x - psi) = c`, so `x = psi ± atan2(sqrt(r² - c²), c)`; `sqrt` is
 /// taken as `sqrt((r - c)(r + c))` for accuracy near a double root. Returns
-/// two roots for `|c| < r`, one for `|c| = r` (within [`EDGE_TOLERANCE`]),
-/// none beyond, and every angle for `a = b = c = 0`. Never NaN.
+/// two roots for `|c| < r`, one for `|c| = r` (from `(1 -`
+/// [`DOUBLE_ROOT_TOLERANCE`]`) r` to `(1 +` [`EDGE_TOLERANCE`]`) r`), none beyond, and every angle for `a = b = c = 0`. Never NaN.
 pub fn trig_equation(a: f64, b: f64, c: f64) -> TrigRoots {
     let mut out = TrigRoots {
         roots: Few::default(),
@@ -109,7 +113,11 @@ pub fn trig_equation(a: f64, b: f64, c: f64) -> TrigRoots {
     if c.abs() > r * (1.0 + EDGE_TOLERANCE) {
         return out;
     }
-    let c = c.clamp(-r, r);
+    let c = if c.abs() >= r * (1.0 - DOUBLE_ROOT_TOLERANCE) {
+        r.copysign(c)
+    } else {
+        c
+    };
     let psi = b.atan2(a);
     let half = ((r - c) * (r + c)).max(0.0).sqrt().atan2(c);
     if half == 0.0 || half == std::f64::consts::PI {
@@ -153,7 +161,11 @@ pub fn two_link_planar(px: f64, py: f64, l1: f64, l2: f64, hint: f64) -> Few<Two
     if c2.abs() > 1.0 + EDGE_TOLERANCE {
         return out;
     }
-    let c2 = c2.clamp(-1.0, 1.0);
+    let c2 = if c2.abs() >= 1.0 - DOUBLE_ROOT_TOLERANCE {
+        1f64.copysign(c2)
+    } else {
+        c2
+    };
     let s2 = ((1.0 - c2) * (1.0 + c2)).sqrt();
     let signs: &[f64] = if s2 == 0.0 { &[1.0] } else { &[1.0, -1.0] };
     for &sign in signs {

@@ -21,6 +21,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::family::{check_family, not_applicable, origin_translation, Chain, FamilyRow};
 use super::solution::{fit_angle, rank, Branch, Cost, Solution};
 use super::subproblems::{trig_equation, wrist_centre, zyz_angles, Few};
+use super::wam_swivel::SwivelFrame;
 use crate::error::{check_finite, Error, Result};
 use crate::kinematics::task::wrap_angle;
 use crate::model::{JointKind, Model, Transform};
@@ -74,6 +75,8 @@ impl WamDims {
 pub(crate) struct Raw {
     pub theta: [f64; 7],
     pub branch: Branch,
+    /// Swivel angle [rad].
+    pub swivel: f64,
 }
 
 /// A candidate after offsets and limits: variables, flag and cost.
@@ -83,6 +86,7 @@ pub(crate) struct Candidate {
     pub within: bool,
     pub cost: f64,
     pub branch: Branch,
+    pub swivel: f64,
 }
 
 /// A pose goal prepared for the WAM, in the DH base frame.
@@ -94,6 +98,8 @@ pub(crate) struct WamGoal {
     pub pw: Vector3<f64>,
     /// The roots of the distance equation with their elbow sign.
     pub elbows: Few<(f64, i8), 2>,
+    /// The frame of the swivel angle (`None`: wrist centre at the shoulder).
+    pub frame: Option<SwivelFrame>,
 }
 
 /// Which joint the fixed-joint solver fixes.
@@ -177,35 +183,46 @@ impl<'m> Wam<'m> {
             r: *t.rotation.matrix(),
             pw,
             elbows,
+            frame: SwivelFrame::new(&pw),
         })
     }
 
-    /// Completes a solution from the shoulder rotation `rs` and its angles:
-    /// the wrist `Rz(t5) Ry(t6) Rz(t7) = (R_S Ry(t4))^T R`, both `epsilon`.
+    /// Completes the solutions of a shoulder rotation `rs` (the shoulder
+    /// angles `shoulders` all represent it) and elbow `t4`: the wrist
+    /// `Rz(t5) Ry(t6) Rz(t7) = (R_S Ry(t4))^T R`, both `epsilon`, computed
+    /// once for every shoulder solution.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn finish(
         &self,
         g: &WamGoal,
         rs: &Matrix3<f64>,
-        shoulder: [f64; 4],
-        elbow: i8,
+        shoulders: &[[f64; 3]],
+        (t4, elbow): (f64, i8),
         hint5: f64,
+        swivel: f64,
         out: &mut Few<Raw, 8>,
     ) {
-        let r04 = rs * rot_y(shoulder[3]);
-        let r47 = r04.transpose() * g.r;
-        for w in zyz_angles(&r47, hint5) {
-            let theta = [
-                shoulder[0], shoulder[1], shoulder[2], shoulder[3], w[0], w[1], w[2],
-            ];
-            out.push(Raw {
-                theta,
-                branch: Branch {
-                    elbow,
-                    shoulder: sign(shoulder[1]),
-                    wrist: sign(w[1]),
-                },
-            });
+        let r04 = rs * rot_y(t4);
+        let wrists = zyz_angles(&(r04.transpose() * g.r), hint5);
+        for s in shoulders {
+            for w in &wrists {
+                out.push(Raw {
+                    theta: [s[0], s[1], s[2], t4, w[0], w[1], w[2]],
+                    branch: Branch {
+                        elbow,
+                        shoulder: sign(s[1]),
+                        wrist: sign(w[1]),
+                    },
+                    swivel,
+                });
+            }
         }
+    }
+
+    /// The swivel angle of a shoulder rotation for the goal `g`.
+    fn swivel_of(&self, g: &WamGoal, rs: &Matrix3<f64>, t4: f64) -> f64 {
+        let (vx, vz) = self.dims.v(t4);
+        g.frame.map_or(0.0, |f| f.angle_of(rs, vx, vz))
     }
 
     /// DH angles with `t1` fixed (eqs. (13)-(15)): for each `theta4`,
@@ -230,7 +247,8 @@ impl<'m> Wam<'m> {
                     hint[2]
                 };
                 let rs = shoulder_rotation(t1, t2, t3);
-                self.finish(g, &rs, [t1, t2, t3, t4], elbow, hint[4], &mut out);
+                let phi = self.swivel_of(g, &rs, t4);
+                self.finish(g, &rs, &[[t1, t2, t3]], (t4, elbow), hint[4], phi, &mut out);
             }
         }
         out
@@ -255,7 +273,8 @@ impl<'m> Wam<'m> {
                     hint[0]
                 };
                 let rs = shoulder_rotation(t1, t2, t3);
-                self.finish(g, &rs, [t1, t2, t3, t4], elbow, hint[4], &mut out);
+                let phi = self.swivel_of(g, &rs, t4);
+                self.finish(g, &rs, &[[t1, t2, t3]], (t4, elbow), hint[4], phi, &mut out);
             }
         }
         out
@@ -286,6 +305,7 @@ impl<'m> Wam<'m> {
             within,
             cost,
             branch: raw.branch,
+            swivel: raw.swivel,
         }
     }
 
@@ -295,7 +315,7 @@ impl<'m> Wam<'m> {
             q: c.q.to_vec(),
             within_limits: c.within,
             cost: c.cost,
-            swivel: Some(self.swivel_of_q(&c.q)),
+            swivel: Some(wrap_angle(c.swivel)),
             branch: c.branch,
             exact: true,
         }

@@ -21,7 +21,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::optimise::golden;
+use super::optimise::polish;
 use super::solution::{rank, Cost, Solution};
 use super::subproblems::{zyz_angles, Few};
 use super::wam::{shoulder_rotation, Candidate, Raw, Wam, WamGoal};
@@ -117,9 +117,8 @@ impl Wam<'_> {
             }
             let (vx, vz) = self.dims.v(t4);
             let rs = frame.shoulder(vx, vz, phi);
-            for s in zyz_angles(&rs, hint[0]) {
-                self.finish(g, &rs, [s[0], s[1], s[2], t4], elbow, hint[4], &mut out);
-            }
+            let shoulders = zyz_angles(&rs, hint[0]);
+            self.finish(g, &rs, &shoulders, (t4, elbow), hint[4], phi, &mut out);
         }
         out
     }
@@ -139,15 +138,9 @@ impl Wam<'_> {
         Ok(rank(
             raws.as_slice()
                 .iter()
-                .map(|r| self.with_swivel(&self.evaluate(r, &hint, cost), phi))
+                .map(|r| self.to_solution(&self.evaluate(r, &hint, cost)))
                 .collect(),
         ))
-    }
-
-    fn with_swivel(&self, c: &Candidate, phi: f64) -> Solution {
-        let mut s = self.to_solution(c);
-        s.swivel = Some(wrap(phi));
-        s
     }
 
     /// The self-motion sampled at `samples` swivel angles `2 pi k / samples`:
@@ -165,7 +158,7 @@ impl Wam<'_> {
         for k in 0..samples {
             let phi = 2.0 * PI * k as f64 / samples as f64;
             for r in self.raw_at_swivel(&g, &frame, phi, None, &th).as_slice() {
-                out.push(self.with_swivel(&self.evaluate(r, &hint, cost), phi));
+                out.push(self.to_solution(&self.evaluate(r, &hint, cost)));
             }
         }
         Ok(out)
@@ -173,9 +166,10 @@ impl Wam<'_> {
 
     /// Optimises `cost` over the swivel angle (thesis section 4.4.3): for
     /// each of the eight branches (elbow, shoulder, wrist), `samples` values
-    /// of `phi` over a turn, then golden-section refinement around the best,
-    /// inside the limits when any sample of the branch is (otherwise the
-    /// unconstrained optimum, flagged). Returns the optimum of every branch,
+    /// of `phi` over a turn, then a compass search from the best (which,
+    /// unlike golden section, also converges inside the narrow windows
+    /// within limits near singularities), inside the limits when any sample
+    /// of the branch is (otherwise the unconstrained optimum, flagged). Returns the optimum of every branch,
     /// distinct, ranked best first (within limits first, then by cost);
     /// empty when the pose is unreachable.
     pub fn optimise(&self, goal: &Transform, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
@@ -214,12 +208,12 @@ impl Wam<'_> {
                 _ => f64::INFINITY,
             };
             let (phi, _) = if f0.is_finite() {
-                golden(&mut f, phi0 - h, phi0 + h, (phi0, f0), 1e-10)
+                polish(&mut f, (phi0, f0), 0.5 * h, 1e-9)
             } else {
                 (phi0, f0)
             };
             if let Some(c) = self.branch_candidate(&g, &frame, phi, b, &th, &hint, cost) {
-                found.push(self.with_swivel(&c, phi));
+                found.push(self.to_solution(&c));
             }
         }
         Ok(rank(found))
@@ -241,11 +235,6 @@ impl Wam<'_> {
         let raws = self.raw_at_swivel(g, frame, phi, Some(b / 4), th);
         raws.as_slice().get(b % 4).map(|r| self.evaluate(r, hint, cost))
     }
-}
-
-/// Wraps an angle into `(-pi, pi]`.
-fn wrap(phi: f64) -> f64 {
-    crate::kinematics::task::wrap_angle(phi)
 }
 
 /// [`Error::ParameterOutOfRange`] unless `samples` lies in `[4, 100000]`.

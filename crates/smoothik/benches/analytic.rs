@@ -1,0 +1,71 @@
+//! Criterion benchmarks of the analytic solvers: one WAM solve at fixed
+//! theta1 (up to 8 solutions), the optimised solve over the swivel angle,
+//! the feasible bands, and the planar and laparoscopic solvers.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::Vector3;
+use smoothik::analytic::{
+    self, Cost, FixedJoint, Laparoscopic, Planar3r, Wam, REDUNDANT3R_SAMPLES, WAM_BAND_SAMPLES,
+    WAM_SWIVEL_SAMPLES, WAM_WEIGHTS,
+};
+use smoothik::kinematics::fk;
+use smoothik::model::robots;
+use std::hint::black_box;
+
+fn bench_wam(c: &mut Criterion) {
+    let model = robots::wam();
+    let q = [0.3, 0.5, -0.2, 1.2, 0.4, 0.7, -0.1];
+    let goal = fk(&model, &q).unwrap();
+    let wam = Wam::new(&model).unwrap();
+    let zeros = [0.0; 7];
+    let cost = Cost::Weighted {
+        reference: &zeros,
+        weights: &WAM_WEIGHTS,
+    };
+    let n = wam.fixed(&goal, FixedJoint::Theta1, q[0], &cost).unwrap().len();
+    println!("wam fixed theta1: {n} solutions per solve");
+    c.bench_function("analytic/wam_fixed_theta1", |b| {
+        b.iter(|| black_box(wam.fixed(black_box(&goal), FixedJoint::Theta1, q[0], &cost)))
+    });
+    c.bench_function("analytic/wam_fixed_theta3", |b| {
+        b.iter(|| black_box(wam.fixed(black_box(&goal), FixedJoint::Theta3, q[2], &cost)))
+    });
+    c.bench_function("analytic/wam_optimised", |b| {
+        b.iter(|| black_box(wam.optimise(black_box(&goal), &cost, WAM_SWIVEL_SAMPLES)))
+    });
+    c.bench_function("analytic/wam_optimised_entry", |b| {
+        b.iter(|| black_box(analytic::wam(&model, black_box(&goal), None, None)))
+    });
+    c.bench_function("analytic/wam_analytic_method", |b| {
+        b.iter(|| black_box(analytic::wam_analytic(&model, black_box(&goal), &q)))
+    });
+    c.bench_function("analytic/wam_feasible_bands", |b| {
+        b.iter(|| black_box(wam.feasible_bands(black_box(&goal), WAM_BAND_SAMPLES)))
+    });
+}
+
+fn bench_others(c: &mut Criterion) {
+    let model = robots::planar3r();
+    let arm = Planar3r::new(&model).unwrap();
+    c.bench_function("analytic/planar3r_pose", |b| {
+        b.iter(|| black_box(arm.pose(black_box(0.5), 0.2, 0.3, &Cost::JointCentring)))
+    });
+    c.bench_function("analytic/redundant3r_optimised", |b| {
+        b.iter(|| {
+            black_box(arm.position(black_box(0.5), 0.2, &Cost::JointCentring, REDUNDANT3R_SAMPLES))
+        })
+    });
+    let model = robots::laparoscopic();
+    let lap = Laparoscopic::new(&model).unwrap();
+    let q: Vec<f64> = vec![0.05, 0.3, -0.2, 0.4, 0.3, 0.2, 0.5, 0.1, -0.2, 0.3];
+    let frames = smoothik::kinematics::fk_frames(&model, &q).unwrap();
+    let (c7, tip) = (frames[7].translation.vector, frames[8].translation.vector);
+    let trocar: Vector3<f64> = c7 + 0.6 * (tip - c7);
+    let cost = Cost::JointCentring;
+    c.bench_function("analytic/laparoscopic_position", |b| {
+        b.iter(|| black_box(lap.position(black_box(&trocar), &tip, &q, &cost)))
+    });
+}
+
+criterion_group!(benches, bench_wam, bench_others);
+criterion_main!(benches);
