@@ -33,6 +33,7 @@ fn bench_wam(c: &mut Criterion) {
     c.bench_function("analytic/wam_optimised", |b| {
         b.iter(|| black_box(wam.optimise(black_box(&goal), &cost, WAM_SWIVEL_SAMPLES)))
     });
+    c.bench_function("analytic/wam_new", |b| b.iter(|| black_box(Wam::new(black_box(&model)))));
     c.bench_function("analytic/wam_optimised_entry", |b| {
         b.iter(|| black_box(analytic::wam(&model, black_box(&goal), None, None)))
     });

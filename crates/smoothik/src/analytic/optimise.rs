@@ -57,7 +57,9 @@ pub(crate) fn golden(
 }
 
 /// Compass search from the known point `(x0, f0)`: tries `x ± step`, moves
-/// to any improvement, halves the step otherwise, until it is below `tol`.
+/// to any improvement; when both are worse, jumps to the vertex of the
+/// parabola through the three points if that improves and divides the step
+/// by 8 (by 2 when a neighbour is infinite), until it is below `tol`.
 /// Converges to a local minimum even where golden section cannot: a
 /// feasible window narrower than the bracket beside a worse valley.
 pub(crate) fn polish(
@@ -72,16 +74,26 @@ pub(crate) fn polish(
         if step < tol {
             break;
         }
-        let mut moved = false;
-        for x in [best.0 - step, best.0 + step] {
-            let fx = f(x);
-            if fx < best.1 {
-                best = (x, fx);
-                moved = true;
-                break;
-            }
+        let (x, fx) = best;
+        let fl = f(x - step);
+        if fl < fx {
+            best = (x - step, fl);
+            continue;
         }
-        if !moved {
+        let fr = f(x + step);
+        if fr < fx {
+            best = (x + step, fr);
+            continue;
+        }
+        let curvature = fl - 2.0 * fx + fr;
+        if fl.is_finite() && fr.is_finite() && curvature > 0.0 {
+            let v = x + 0.5 * step * (fl - fr) / curvature;
+            let fv = f(v);
+            if fv < fx {
+                best = (v, fv);
+            }
+            step *= 0.125;
+        } else {
             step *= 0.5;
         }
     }

@@ -152,6 +152,14 @@ impl<'a> Cost<'a> {
 /// nearest the interval. Unbounded joints take the copy nearest `near`.
 pub fn fit_angle(theta: f64, lo: f64, hi: f64, near: f64) -> f64 {
     let two_pi = 2.0 * PI;
+    // Fast path: a range narrower than a turn holds at most one copy.
+    if hi - lo < two_pi {
+        for t in [theta, theta - two_pi, theta + two_pi] {
+            if t >= lo && t <= hi {
+                return t;
+            }
+        }
+    }
     let (lo_c, hi_c) = if lo.is_finite() && hi.is_finite() {
         (lo, hi)
     } else {

@@ -206,7 +206,8 @@ pub fn zyz_angles(r: &Matrix3<f64>, hint: f64) -> [[f64; 3]; 2] {
         (hint.cos(), hint.sin(), hint)
     };
     let t2 = s.atan2(az);
-    let (c2, s2) = (t2.cos(), t2.sin());
+    // |a| = 1: (s, az) are (sin t2, cos t2) up to rounding.
+    let (c2, s2) = (az, s);
     // Columns 0 and 1 of M = Rz(t1) Ry(t2), dotted with column 0 of R.
     let m0 = Vector3::new(c1 * c2, s1 * c2, -s2);
     let m1 = Vector3::new(-s1, c1, 0.0);

@@ -89,6 +89,20 @@ pub(crate) struct Candidate {
     pub swivel: f64,
 }
 
+/// One root of the distance equation with what the solvers reuse of it.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Elbow {
+    /// `theta4` [rad].
+    pub t4: f64,
+    /// `+1` above the stretched arm, `-1` below.
+    pub sign: i8,
+    /// `v(t4)` components [m].
+    pub vx: f64,
+    pub vz: f64,
+    /// `Ry(t4)`.
+    pub ry: Matrix3<f64>,
+}
+
 /// A pose goal prepared for the WAM, in the DH base frame.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct WamGoal {
@@ -96,8 +110,8 @@ pub(crate) struct WamGoal {
     pub r: Matrix3<f64>,
     /// Wrist centre [m].
     pub pw: Vector3<f64>,
-    /// The roots of the distance equation with their elbow sign.
-    pub elbows: Few<(f64, i8), 2>,
+    /// The roots of the distance equation.
+    pub elbows: Few<Elbow, 2>,
     /// The frame of the swivel angle (`None`: wrist centre at the shoulder).
     pub frame: Option<SwivelFrame>,
 }
@@ -177,7 +191,14 @@ impl<'m> Wam<'m> {
         let mut elbows = Few::default();
         for &t4 in trig_equation(ca, cb, c).as_slice() {
             let sign = if wrap_angle(t4 - stretched) < 0.0 { -1 } else { 1 };
-            elbows.push((t4, sign));
+            let (vx, vz) = self.dims.v(t4);
+            elbows.push(Elbow {
+                t4,
+                sign,
+                vx,
+                vz,
+                ry: rot_y(t4),
+            });
         }
         Ok(WamGoal {
             r: *t.rotation.matrix(),
@@ -197,12 +218,13 @@ impl<'m> Wam<'m> {
         g: &WamGoal,
         rs: &Matrix3<f64>,
         shoulders: &[[f64; 3]],
-        (t4, elbow): (f64, i8),
+        e: &Elbow,
         hint5: f64,
         swivel: f64,
         out: &mut Few<Raw, 8>,
     ) {
-        let r04 = rs * rot_y(t4);
+        let (t4, elbow) = (e.t4, e.sign);
+        let r04 = rs * e.ry;
         let wrists = zyz_angles(&(r04.transpose() * g.r), hint5);
         for s in shoulders {
             for w in &wrists {
@@ -220,9 +242,8 @@ impl<'m> Wam<'m> {
     }
 
     /// The swivel angle of a shoulder rotation for the goal `g`.
-    fn swivel_of(&self, g: &WamGoal, rs: &Matrix3<f64>, t4: f64) -> f64 {
-        let (vx, vz) = self.dims.v(t4);
-        g.frame.map_or(0.0, |f| f.angle_of(rs, vx, vz))
+    fn swivel_of(&self, g: &WamGoal, rs: &Matrix3<f64>, e: &Elbow) -> f64 {
+        g.frame.map_or(0.0, |f| f.angle_of(rs, e.vx, e.vz))
     }
 
     /// DH angles with `t1` fixed (eqs. (13)-(15)): for each `theta4`,
@@ -236,8 +257,8 @@ impl<'m> Wam<'m> {
         let p = g.pw;
         let u = c1 * p.x + s1 * p.y;
         let w = -s1 * p.x + c1 * p.y;
-        for &(t4, elbow) in g.elbows.as_slice() {
-            let (vx, vz) = self.dims.v(t4);
+        for e in g.elbows.as_slice() {
+            let (vx, vz) = (e.vx, e.vz);
             for &t2 in roots_or_hint(trig_equation(p.z, u, vz), hint[1]).as_slice() {
                 let (s2, c2) = t2.sin_cos();
                 let x = c2 * u - s2 * p.z;
@@ -247,8 +268,8 @@ impl<'m> Wam<'m> {
                     hint[2]
                 };
                 let rs = shoulder_rotation(t1, t2, t3);
-                let phi = self.swivel_of(g, &rs, t4);
-                self.finish(g, &rs, &[[t1, t2, t3]], (t4, elbow), hint[4], phi, &mut out);
+                let phi = self.swivel_of(g, &rs, e);
+                self.finish(g, &rs, &[[t1, t2, t3]], e, hint[4], phi, &mut out);
             }
         }
         out
@@ -261,8 +282,8 @@ impl<'m> Wam<'m> {
         let mut out = Few::default();
         let (s3, c3) = t3.sin_cos();
         let p = g.pw;
-        for &(t4, elbow) in g.elbows.as_slice() {
-            let (vx, vz) = self.dims.v(t4);
+        for e in g.elbows.as_slice() {
+            let (vx, vz) = (e.vx, e.vz);
             let (wx, wy) = (c3 * vx, s3 * vx);
             for &t2 in roots_or_hint(trig_equation(vz, -wx, p.z), hint[1]).as_slice() {
                 let (s2, c2) = t2.sin_cos();
@@ -273,8 +294,8 @@ impl<'m> Wam<'m> {
                     hint[0]
                 };
                 let rs = shoulder_rotation(t1, t2, t3);
-                let phi = self.swivel_of(g, &rs, t4);
-                self.finish(g, &rs, &[[t1, t2, t3]], (t4, elbow), hint[4], phi, &mut out);
+                let phi = self.swivel_of(g, &rs, e);
+                self.finish(g, &rs, &[[t1, t2, t3]], e, hint[4], phi, &mut out);
             }
         }
         out

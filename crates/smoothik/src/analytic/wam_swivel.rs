@@ -31,6 +31,10 @@ use crate::model::Transform;
 /// Default number of samples of `phi` over a turn for the optimisation.
 pub const WAM_SWIVEL_SAMPLES: usize = 72;
 
+/// Resolution of the optimal swivel angle [rad]. Every solution is exact
+/// whatever its `phi`; only the cost is optimal to within `O(tol²)`.
+const SWIVEL_TOLERANCE: f64 = 1e-5;
+
 /// The frame `(u, r1, r2)` of the swivel angle for a wrist centre.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SwivelFrame {
@@ -111,14 +115,13 @@ impl Wam<'_> {
         hint: &[f64; 7],
     ) -> Few<Raw, 8> {
         let mut out = Few::default();
-        for (k, &(t4, elbow)) in g.elbows.as_slice().iter().enumerate() {
-            if elbow_index.is_some_and(|e| e != k) {
+        for (k, e) in g.elbows.as_slice().iter().enumerate() {
+            if elbow_index.is_some_and(|i| i != k) {
                 continue;
             }
-            let (vx, vz) = self.dims.v(t4);
-            let rs = frame.shoulder(vx, vz, phi);
+            let rs = frame.shoulder(e.vx, e.vz, phi);
             let shoulders = zyz_angles(&rs, hint[0]);
-            self.finish(g, &rs, &shoulders, (t4, elbow), hint[4], phi, &mut out);
+            self.finish(g, &rs, &shoulders, e, hint[4], phi, &mut out);
         }
         out
     }
@@ -208,7 +211,7 @@ impl Wam<'_> {
                 _ => f64::INFINITY,
             };
             let (phi, _) = if f0.is_finite() {
-                polish(&mut f, (phi0, f0), 0.5 * h, 1e-9)
+                polish(&mut f, (phi0, f0), 0.5 * h, SWIVEL_TOLERANCE)
             } else {
                 (phi0, f0)
             };
