@@ -22,7 +22,10 @@ fn bench_wam(c: &mut Criterion) {
         reference: &zeros,
         weights: &WAM_WEIGHTS,
     };
-    let n = wam.fixed(&goal, FixedJoint::Theta1, q[0], &cost).unwrap().len();
+    let n = wam
+        .fixed(&goal, FixedJoint::Theta1, q[0], &cost)
+        .unwrap()
+        .len();
     println!("wam fixed theta1: {n} solutions per solve");
     c.bench_function("analytic/wam_fixed_theta1", |b| {
         b.iter(|| black_box(wam.fixed(black_box(&goal), FixedJoint::Theta1, q[0], &cost)))
@@ -33,7 +36,9 @@ fn bench_wam(c: &mut Criterion) {
     c.bench_function("analytic/wam_optimised", |b| {
         b.iter(|| black_box(wam.optimise(black_box(&goal), &cost, WAM_SWIVEL_SAMPLES)))
     });
-    c.bench_function("analytic/wam_new", |b| b.iter(|| black_box(Wam::new(black_box(&model)))));
+    c.bench_function("analytic/wam_new", |b| {
+        b.iter(|| black_box(Wam::new(black_box(&model))))
+    });
     c.bench_function("analytic/wam_optimised_entry", |b| {
         b.iter(|| black_box(analytic::wam(&model, black_box(&goal), None, None)))
     });
@@ -53,7 +58,12 @@ fn bench_others(c: &mut Criterion) {
     });
     c.bench_function("analytic/redundant3r_optimised", |b| {
         b.iter(|| {
-            black_box(arm.position(black_box(0.5), 0.2, &Cost::JointCentring, REDUNDANT3R_SAMPLES))
+            black_box(arm.position(
+                black_box(0.5),
+                0.2,
+                &Cost::JointCentring,
+                REDUNDANT3R_SAMPLES,
+            ))
         })
     });
     let model = robots::laparoscopic();

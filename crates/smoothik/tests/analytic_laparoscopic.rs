@@ -32,14 +32,19 @@ fn segment_distance(p: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>) -> f64
 fn mounted(pick: bool) -> Model {
     let model = robots::laparoscopic();
     if pick {
-        model.with_base(translation(0.2, -0.1, 0.8) * rot_x(0.3) * rot_z(1.1)).with_tool(rot_z(0.4))
+        model
+            .with_base(translation(0.2, -0.1, 0.8) * rot_x(0.3) * rot_z(1.1))
+            .with_tool(rot_z(0.4))
     } else {
         model
     }
 }
 
 fn angle_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| wrap_angle(x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| wrap_angle(x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 proptest! {
@@ -132,16 +137,32 @@ fn unreachable_degenerate_and_refused() {
     let (c, tip) = shaft(&model, &q);
     let trocar = 0.5 * (c + tip);
     let far = tip + Vector3::new(3.0, 0.0, 0.0);
-    assert!(analytic::laparoscopic(&model, &(far + (trocar - tip)), &far, &q).unwrap().is_empty());
-    assert!(analytic::laparoscopic(&model, &tip, &tip, &q).unwrap().is_empty());
+    assert!(
+        analytic::laparoscopic(&model, &(far + (trocar - tip)), &far, &q)
+            .unwrap()
+            .is_empty()
+    );
+    assert!(analytic::laparoscopic(&model, &tip, &tip, &q)
+        .unwrap()
+        .is_empty());
     let beyond = tip + (c - tip) * 1.5;
-    assert!(analytic::laparoscopic(&model, &beyond, &tip, &q).unwrap().is_empty());
+    assert!(analytic::laparoscopic(&model, &beyond, &tip, &q)
+        .unwrap()
+        .is_empty());
     let sols = analytic::laparoscopic(&model, &trocar, &tip, &q).unwrap();
     assert!(sols.iter().all(|s| s.q.iter().all(|x| x.is_finite())));
-    assert!(analytic::laparoscopic_passive(&model, &q, &c).unwrap().is_empty());
-    assert!(matches!(Laparoscopic::new(&robots::wam()), Err(Error::AnalyticNotApplicable { .. })));
+    assert!(analytic::laparoscopic_passive(&model, &q, &c)
+        .unwrap()
+        .is_empty());
+    assert!(matches!(
+        Laparoscopic::new(&robots::wam()),
+        Err(Error::AnalyticNotApplicable { .. })
+    ));
     let offset_tool = model.with_tool(translation(0.0, 0.0, 0.05));
-    assert!(matches!(Laparoscopic::new(&offset_tool), Err(Error::AnalyticNotApplicable { .. })));
+    assert!(matches!(
+        Laparoscopic::new(&offset_tool),
+        Err(Error::AnalyticNotApplicable { .. })
+    ));
     let dims = Laparoscopic::new(&model).unwrap().dims();
     assert_eq!(dims, robots::LAPAROSCOPIC);
 }

@@ -24,12 +24,18 @@ fn assert_planar(model: &Model, q: &[f64], goal: (f64, f64, f64)) {
     let (x, y, phi) = planar(&fk(model, q).unwrap());
     let dp = (x - goal.0).hypot(y - goal.1);
     let dr = wrap_angle(phi - goal.2).abs();
-    assert!(dp < POSE_TOLERANCE && dr < POSE_TOLERANCE, "{q:?}: {dp:.3e} m, {dr:.3e} rad");
+    assert!(
+        dp < POSE_TOLERANCE && dr < POSE_TOLERANCE,
+        "{q:?}: {dp:.3e} m, {dr:.3e} rad"
+    );
 }
 
 /// Largest wrapped angle difference.
 fn angle_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| wrap_angle(x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| wrap_angle(x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 fn mounted(b: &[f64], t: &[f64]) -> Model {
@@ -67,9 +73,13 @@ proptest! {
 #[test]
 fn unreachable_boundary_and_centre_goals() {
     let model = robots::planar3r();
-    assert!(analytic::planar3r(&model, 1.0, 0.0, 0.0).unwrap().is_empty());
+    assert!(analytic::planar3r(&model, 1.0, 0.0, 0.0)
+        .unwrap()
+        .is_empty());
     // The wrist point at the base, closer than l1 - l2 = 0.1.
-    assert!(analytic::planar3r(&model, 0.2, 0.0, 0.0).unwrap().is_empty());
+    assert!(analytic::planar3r(&model, 0.2, 0.0, 0.0)
+        .unwrap()
+        .is_empty());
     for q in [[0.3, 0.0, 0.5], [0.3, std::f64::consts::PI, -0.5], [0.0; 3]] {
         let goal = planar(&fk(&model, &q).unwrap());
         let sols = analytic::planar3r(&model, goal.0, goal.1, goal.2).unwrap();
@@ -82,7 +92,15 @@ fn unreachable_boundary_and_centre_goals() {
         .iter()
         .map(|&a| DhRow::revolute(a, 0.0, 0.0, 0.1, -3.0, 3.0))
         .collect();
-    let equal = from_dh("equal", Convention::Standard, &rows, &[], Transform::identity(), Transform::identity()).unwrap();
+    let equal = from_dh(
+        "equal",
+        Convention::Standard,
+        &rows,
+        &[],
+        Transform::identity(),
+        Transform::identity(),
+    )
+    .unwrap();
     // DH theta2 = pi: the wrist point at joint 1, theta1 free.
     let q = [0.4, std::f64::consts::PI - 0.1, -1.0];
     let goal = planar(&fk(&equal, &q).unwrap());
@@ -96,7 +114,11 @@ fn unreachable_boundary_and_centre_goals() {
 /// Other robots, a tilted base and bad numbers are refused.
 #[test]
 fn applicability_and_input_errors() {
-    for model in [robots::wam(), robots::planar4r(), robots::planar3r().with_base(rot_x(0.2))] {
+    for model in [
+        robots::wam(),
+        robots::planar4r(),
+        robots::planar3r().with_base(rot_x(0.2)),
+    ] {
         assert!(matches!(
             analytic::planar3r(&model, 0.5, 0.1, 0.0),
             Err(Error::AnalyticNotApplicable { .. })

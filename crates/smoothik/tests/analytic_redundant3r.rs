@@ -106,15 +106,28 @@ proptest! {
 #[test]
 fn unreachable_stretched_and_near_base_goals() {
     let model = robots::planar3r();
-    assert!(analytic::redundant3r_interval(&model, 1.0, 0.0).unwrap().is_empty());
-    assert!(analytic::redundant3r(&model, 1.0, 0.0, &Cost::JointCentring, 50).unwrap().is_empty());
-    assert!(analytic::redundant3r_family(&model, 1.0, 0.0, &Cost::JointCentring, 50).unwrap().is_empty());
+    assert!(analytic::redundant3r_interval(&model, 1.0, 0.0)
+        .unwrap()
+        .is_empty());
+    assert!(
+        analytic::redundant3r(&model, 1.0, 0.0, &Cost::JointCentring, 50)
+            .unwrap()
+            .is_empty()
+    );
+    assert!(
+        analytic::redundant3r_family(&model, 1.0, 0.0, &Cost::JointCentring, 50)
+            .unwrap()
+            .is_empty()
+    );
     let angle = 0.7f64;
     let reach = 0.9;
     let (x, y) = (reach * angle.cos(), reach * angle.sin());
     let iv: Vec<Interval> = analytic::redundant3r_interval(&model, x, y).unwrap();
     assert_eq!(iv.len(), 1);
-    assert!(iv[0].length() < 1e-5 && iv[0].contains(angle, 1e-5), "{iv:?}");
+    assert!(
+        iv[0].length() < 1e-5 && iv[0].contains(angle, 1e-5),
+        "{iv:?}"
+    );
     for sol in analytic::redundant3r(&model, x, y, &Cost::JointCentring, 20).unwrap() {
         let p = fk(&model, &sol.q).unwrap().translation;
         assert!((p.x - x).hypot(p.y - y) < 1e-6);
@@ -124,13 +137,19 @@ fn unreachable_stretched_and_near_base_goals() {
     let iv = analytic::redundant3r_interval(&model, 0.4, 0.0).unwrap();
     assert_eq!(iv.len(), 2, "{iv:?}");
     for i in &iv {
-        let sols = analytic::redundant3r_at(&model, 0.4, 0.0, 0.5 * (i.lo + i.hi), &Cost::JointCentring).unwrap();
+        let sols =
+            analytic::redundant3r_at(&model, 0.4, 0.0, 0.5 * (i.lo + i.hi), &Cost::JointCentring)
+                .unwrap();
         assert_eq!(sols.len(), 2);
         for sol in &sols {
             assert_position(&model, &sol.q, 0.4, 0.0);
         }
     }
-    assert!(analytic::redundant3r_at(&model, 0.4, 0.0, 0.0, &Cost::JointCentring).unwrap().is_empty());
+    assert!(
+        analytic::redundant3r_at(&model, 0.4, 0.0, 0.0, &Cost::JointCentring)
+            .unwrap()
+            .is_empty()
+    );
     // A tool point on joint 3's axis leaves no redundancy: refused.
     let flat = model.with_flange(smoothik::Transform::identity());
     assert!(analytic::redundant3r_interval(&flat, 0.3, 0.0).is_err());

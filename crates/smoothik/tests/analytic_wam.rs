@@ -221,18 +221,30 @@ fn unreachable_goals_give_empty_answers() {
     let model = robots::wam();
     let goal = translation(2.0, 0.0, 0.5);
     assert!(analytic::wam(&model, &goal, None, None).unwrap().is_empty());
-    assert!(analytic::wam_fixed(&model, &goal, FixedJoint::Theta1, 0.0, None)
+    assert!(
+        analytic::wam_fixed(&model, &goal, FixedJoint::Theta1, 0.0, None)
+            .unwrap()
+            .is_empty()
+    );
+    assert!(analytic::wam_analytic(&model, &goal, &[0.0; 7])
+        .unwrap()
+        .is_none());
+    assert!(analytic::wam_analytic_theta3(&model, &goal, &[0.0; 7])
+        .unwrap()
+        .is_none());
+    assert!(analytic::wam_at_swivel(&model, &goal, 0.3, None)
         .unwrap()
         .is_empty());
-    assert!(analytic::wam_analytic(&model, &goal, &[0.0; 7]).unwrap().is_none());
-    assert!(analytic::wam_analytic_theta3(&model, &goal, &[0.0; 7]).unwrap().is_none());
-    assert!(analytic::wam_at_swivel(&model, &goal, 0.3, None).unwrap().is_empty());
-    assert!(analytic::wam_self_motion(&model, &goal, 16, None).unwrap().is_empty());
+    assert!(analytic::wam_self_motion(&model, &goal, 16, None)
+        .unwrap()
+        .is_empty());
     let bands = analytic::wam_feasible_bands(&model, &goal, 36).unwrap();
     assert!(bands.len() == 7 && bands.iter().all(Vec::is_empty));
     // The wrist centre at the shoulder: no direction to swivel about.
     let at_shoulder = translation(0.0, 0.0, robots::WAM_D7);
-    assert!(analytic::wam(&model, &at_shoulder, None, None).unwrap().is_empty());
+    assert!(analytic::wam(&model, &at_shoulder, None, None)
+        .unwrap()
+        .is_empty());
 }
 
 /// Goals exactly at the boundary (arm stretched: a double root of the
@@ -273,13 +285,25 @@ fn boundary_and_singular_goals_are_solved() {
         for s in &sols {
             assert_reaches(&model, &s.q, &goal);
         }
-        for b in analytic::wam_feasible_bands(&model, &goal, 90).unwrap().iter().flatten() {
+        for b in analytic::wam_feasible_bands(&model, &goal, 90)
+            .unwrap()
+            .iter()
+            .flatten()
+        {
             assert!(b.lo.is_finite() && b.hi.is_finite() && b.lo <= b.hi);
         }
     }
     // The folded arm (the other end of the distance equation) lies outside
     // theta4's limits: still solved, flagged.
-    let folded = [0.3, 0.5, -0.2, stretched + std::f64::consts::PI, 0.4, 0.7, -0.1];
+    let folded = [
+        0.3,
+        0.5,
+        -0.2,
+        stretched + std::f64::consts::PI,
+        0.4,
+        0.7,
+        -0.1,
+    ];
     let goal = goal_of(&model, &folded);
     let sols = analytic::wam_fixed(&model, &goal, FixedJoint::Theta1, 0.3, None).unwrap();
     assert!(!sols.is_empty() && sols.iter().all(|s| !s.within_limits));
@@ -292,8 +316,16 @@ fn boundary_and_singular_goals_are_solved() {
 /// variants and generic lengths are accepted.
 #[test]
 fn applicability_and_input_errors() {
-    for model in [robots::panda(), robots::iiwa14(), robots::planar3r(), robots::laparoscopic()] {
-        assert!(matches!(Wam::new(&model), Err(Error::AnalyticNotApplicable { .. })));
+    for model in [
+        robots::panda(),
+        robots::iiwa14(),
+        robots::planar3r(),
+        robots::laparoscopic(),
+    ] {
+        assert!(matches!(
+            Wam::new(&model),
+            Err(Error::AnalyticNotApplicable { .. })
+        ));
     }
     let model = robots::wam();
     let mut bad = translation(0.3, 0.0, 0.5);
@@ -307,7 +339,13 @@ fn applicability_and_input_errors() {
         Err(Error::WrongLength { .. })
     ));
     assert!(matches!(
-        analytic::wam_search(&model, &translation(0.3, 0.0, 0.5), FixedJoint::Theta1, &[0.0; 7], 0.0),
+        analytic::wam_search(
+            &model,
+            &translation(0.3, 0.0, 0.5),
+            FixedJoint::Theta1,
+            &[0.0; 7],
+            0.0
+        ),
         Err(Error::ParameterOutOfRange { .. })
     ));
     assert!(matches!(
@@ -318,6 +356,11 @@ fn applicability_and_input_errors() {
     let dims = Wam::new(&model).unwrap().dims();
     assert_eq!(
         [dims.a, dims.d3, dims.d5, dims.d7],
-        [robots::WAM_A, robots::WAM_D3, robots::WAM_D5, robots::WAM_D7]
+        [
+            robots::WAM_A,
+            robots::WAM_D3,
+            robots::WAM_D5,
+            robots::WAM_D7
+        ]
     );
 }

@@ -50,15 +50,15 @@ proptest! {
         let goal = fk(&model, &q).unwrap();
         let bands = analytic::wam_feasible_bands(&model, &goal, WAM_BAND_SAMPLES).unwrap();
         check_bands(&model, &goal, &bands);
-        for j in 0..7 {
-            prop_assert!(in_bands(&bands[j], q[j], 1e-9), "generator's q{} = {} outside {:?}", j + 1, q[j], bands[j]);
+        for (j, joint) in bands.iter().enumerate() {
+            prop_assert!(in_bands(joint, q[j], 1e-9), "generator's q{} = {} outside {:?}", j + 1, q[j], joint);
         }
         let motion = analytic::wam_self_motion(&model, &goal, 997, None).unwrap();
         for s in motion.iter().filter(|s| s.within_limits) {
-            for j in 0..7 {
+            for (j, joint) in bands.iter().enumerate() {
                 prop_assert!(
-                    in_bands(&bands[j], s.q[j], 1e-6),
-                    "q{} = {} of phi = {:?} outside {:?}", j + 1, s.q[j], s.swivel, bands[j]
+                    in_bands(joint, s.q[j], 1e-6),
+                    "q{} = {} of phi = {:?} outside {:?}", j + 1, s.q[j], s.swivel, joint
                 );
             }
         }

@@ -45,7 +45,11 @@ impl Chain {
 
     /// Joint values after offsets (`theta`) to variables `q = theta - offset`.
     pub fn to_q(&self, theta: &[f64]) -> Vec<f64> {
-        theta.iter().zip(&self.offsets).map(|(t, o)| t - o).collect()
+        theta
+            .iter()
+            .zip(&self.offsets)
+            .map(|(t, o)| t - o)
+            .collect()
     }
 }
 
@@ -86,7 +90,9 @@ pub(crate) fn check_family(model: &Model, solver: &str, rows: &[FamilyRow]) -> R
     let reference = family_model(rows, &offsets)?;
     for (i, (mine, theirs)) in joints.iter().zip(reference.joints()).enumerate() {
         let d_origin = transform_difference(&mine.origin, &theirs.origin);
-        let d_axis = (mine.axis.into_inner() - theirs.axis.into_inner()).abs().max();
+        let d_axis = (mine.axis.into_inner() - theirs.axis.into_inner())
+            .abs()
+            .max();
         if d_origin > MATCH_TOLERANCE || d_axis > MATCH_TOLERANCE {
             return Err(not_applicable(
                 solver,

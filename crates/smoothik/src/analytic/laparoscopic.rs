@@ -100,16 +100,21 @@ impl<'m> Laparoscopic<'m> {
             dh(0.0, 0.0, 0.0, t[3]),
             dh(0.0, FRAC_PI_2, 0.0, t[4]),
         ];
-        links[..upto].iter().fold(Transform::identity(), |acc, l| acc * l)
+        links[..upto]
+            .iter()
+            .fold(Transform::identity(), |acc, l| acc * l)
     }
 
     /// DH values `t` (length 10) from variables.
     fn theta(&self, q: &[f64]) -> Vec<f64> {
-        q.iter().zip(&self.chain.offsets).map(|(x, o)| x + o).collect()
+        q.iter()
+            .zip(&self.chain.offsets)
+            .map(|(x, o)| x + o)
+            .collect()
     }
 
     /// Position IK through the trocar: the tool tip at `tip`, the instrument
-    /// through `trocar` (both world points [m]), `d1` and the split of
+    /// through `trocar` (both world points \[m\]), `d1` and the split of
     /// `theta4 + theta5` taken from `reference` (`theta4` kept), the wrist
     /// joints 8-10 copied from it. Up to 8 solutions (two `t45` roots of the
     /// distance equation `2 l3 (l2 cos t45 + a sin t45) = |C - h z|² - a² -
@@ -173,7 +178,13 @@ impl<'m> Laparoscopic<'m> {
     }
 
     /// `(theta3, theta2, sign)` for a given `t45`.
-    fn theta3_theta2(&self, c: &Vector3<f64>, h: f64, t45: f64, t_ref: &[f64]) -> Vec<(f64, f64, i8)> {
+    fn theta3_theta2(
+        &self,
+        c: &Vector3<f64>,
+        h: f64,
+        t45: f64,
+        t_ref: &[f64],
+    ) -> Vec<(f64, f64, i8)> {
         let LaparoscopicDims { a, l2, l3, .. } = self.dims;
         let rho = a + l3 * t45.sin();
         let m = l2 + l3 * t45.cos();
@@ -211,8 +222,8 @@ impl<'m> Laparoscopic<'m> {
             .collect()
     }
 
-    /// The passive joints (variables `q6, q7` [rad], both solutions) that
-    /// keep the instrument through the `trocar` (world point [m]) for the
+    /// The passive joints (variables `q6, q7` \[rad\], both solutions) that
+    /// keep the instrument through the `trocar` (world point \[m\]) for the
     /// active joints `q[0..5]` of `q` (section 4.4.2, "passive joints
     /// calculation": the shaft direction in frame 5 is
     /// `(c6 s7, s6 s7, c7)`; the thesis prints `c6 c7` for `c6 s7`).
@@ -239,7 +250,7 @@ impl<'m> Laparoscopic<'m> {
     /// Eq. (11): with `d1, theta2, theta3, theta4` of `q` fixed, the `theta5`
     /// that make the passive `theta7 = pi/2` (the instrument perpendicular
     /// to the arm, for manoeuvrability) with the instrument through the
-    /// `trocar` (world point [m]). With `P^4 = (x4, y4, z4)` the trocar in DH
+    /// `trocar` (world point \[m\]). With `P^4 = (x4, y4, z4)` the trocar in DH
     /// frame 4, `x4 s5 - y4 c5 = l3 + gamma c7`, and `c7 = 0` gives
     /// `theta5 = atan2(x4, -y4) ± acos(l3 / hypot(x4, y4))` (so `gamma`
     /// drops out). When `l3 > hypot(x4, y4)` no `theta5` gives `pi/2` and
@@ -272,7 +283,14 @@ impl<'m> Laparoscopic<'m> {
 
     /// The configuration with DH `theta5 = t5` and the passive joints
     /// (`theta7 >= 0`) through the trocar `p` (base frame).
-    fn with_theta5(&self, t: &[f64], t5: f64, p: &Vector3<f64>, q: &[f64], exact: bool) -> Option<Solution> {
+    fn with_theta5(
+        &self,
+        t: &[f64],
+        t5: f64,
+        p: &Vector3<f64>,
+        q: &[f64],
+        exact: bool,
+    ) -> Option<Solution> {
         let mut t = t.to_vec();
         t[4] = t5;
         let f5 = self.frame(&t, 5);

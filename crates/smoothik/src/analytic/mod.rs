@@ -69,13 +69,25 @@ pub fn redundant3r_interval(model: &Model, x: f64, y: f64) -> Result<Vec<Interva
 
 /// Redundant 3R, position `(x, y)` with `q1` fixed: the two solutions
 /// ([`Planar3r::position_at`]).
-pub fn redundant3r_at(model: &Model, x: f64, y: f64, q1: f64, cost: &Cost) -> Result<Vec<Solution>> {
+pub fn redundant3r_at(
+    model: &Model,
+    x: f64,
+    y: f64,
+    q1: f64,
+    cost: &Cost,
+) -> Result<Vec<Solution>> {
     Planar3r::new(model)?.position_at(x, y, q1, cost)
 }
 
 /// Redundant 3R, position `(x, y)`: `cost` optimised over `q1` with
 /// `samples` samples ([`Planar3r::position`]); best first.
-pub fn redundant3r(model: &Model, x: f64, y: f64, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
+pub fn redundant3r(
+    model: &Model,
+    x: f64,
+    y: f64,
+    cost: &Cost,
+    samples: usize,
+) -> Result<Vec<Solution>> {
     Planar3r::new(model)?.position(x, y, cost, samples)
 }
 
@@ -105,11 +117,16 @@ pub fn wam(
 }
 
 /// WAM: any [`Cost`] optimised over the swivel angle with `samples` samples.
-pub fn wam_with_cost(model: &Model, goal: &Transform, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
+pub fn wam_with_cost(
+    model: &Model,
+    goal: &Transform,
+    cost: &Cost,
+    samples: usize,
+) -> Result<Vec<Solution>> {
     Wam::new(model)?.optimise(goal, cost, samples)
 }
 
-/// WAM with `theta1` or `theta3` fixed at `value` [rad]: up to 8 solutions
+/// WAM with `theta1` or `theta3` fixed at `value` \[rad\]: up to 8 solutions
 /// ranked by the default weighted norm around `reference` ([`Wam::fixed`]).
 pub fn wam_fixed(
     model: &Model,
@@ -122,7 +139,7 @@ pub fn wam_fixed(
 }
 
 /// WAM: the outward search from the reference's `theta1` or `theta3` in
-/// steps of `step` [rad] until a solution within limits ([`Wam::search`]).
+/// steps of `step` \[rad\] until a solution within limits ([`Wam::search`]).
 pub fn wam_search(
     model: &Model,
     goal: &Transform,
@@ -130,10 +147,16 @@ pub fn wam_search(
     reference: &[f64],
     step: f64,
 ) -> Result<Vec<Solution>> {
-    Wam::new(model)?.search(goal, joint, reference, &wam_cost(Some(reference), None), step)
+    Wam::new(model)?.search(
+        goal,
+        joint,
+        reference,
+        &wam_cost(Some(reference), None),
+        step,
+    )
 }
 
-/// WAM: the (up to) eight solutions at swivel angle `phi` [rad] ([`Wam::at_swivel`]).
+/// WAM: the (up to) eight solutions at swivel angle `phi` \[rad\] ([`Wam::at_swivel`]).
 pub fn wam_at_swivel(
     model: &Model,
     goal: &Transform,
@@ -143,7 +166,7 @@ pub fn wam_at_swivel(
     Wam::new(model)?.at_swivel(goal, phi, &wam_cost(reference, None))
 }
 
-/// WAM: the swivel angle of configuration `q` [rad] ([`Wam::swivel_angle`]).
+/// WAM: the swivel angle of configuration `q` \[rad\] ([`Wam::swivel_angle`]).
 pub fn wam_swivel_angle(model: &Model, q: &[f64]) -> Result<f64> {
     Wam::new(model)?.swivel_angle(q)
 }
@@ -161,7 +184,11 @@ pub fn wam_self_motion(
 /// WAM: the feasible bands of every joint over the self-motion within
 /// limits, with `samples` swivel samples ([`Wam::feasible_bands`];
 /// [`WAM_BAND_SAMPLES`] is a good default).
-pub fn wam_feasible_bands(model: &Model, goal: &Transform, samples: usize) -> Result<Vec<Vec<Band>>> {
+pub fn wam_feasible_bands(
+    model: &Model,
+    goal: &Transform,
+    samples: usize,
+) -> Result<Vec<Vec<Band>>> {
     Wam::new(model)?.feasible_bands(goal, samples)
 }
 
@@ -170,20 +197,28 @@ pub fn wam_feasible_bands(model: &Model, goal: &Transform, samples: usize) -> Re
 /// weighted norm around `q0`; the best solution within limits, else the best
 /// one found (flagged), `None` when the pose is unreachable.
 pub fn wam_analytic(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
-    Ok(wam_search(model, goal, FixedJoint::Theta1, q0, WAM_SEARCH_STEP)?
-        .into_iter()
-        .next())
+    Ok(
+        wam_search(model, goal, FixedJoint::Theta1, q0, WAM_SEARCH_STEP)?
+            .into_iter()
+            .next(),
+    )
 }
 
 /// IK method `wam_analytic_theta3`: as [`wam_analytic`] with `theta3` fixed
 /// and searched (the thesis's "Analytical theta3").
-pub fn wam_analytic_theta3(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
-    Ok(wam_search(model, goal, FixedJoint::Theta3, q0, WAM_SEARCH_STEP)?
-        .into_iter()
-        .next())
+pub fn wam_analytic_theta3(
+    model: &Model,
+    goal: &Transform,
+    q0: &[f64],
+) -> Result<Option<Solution>> {
+    Ok(
+        wam_search(model, goal, FixedJoint::Theta3, q0, WAM_SEARCH_STEP)?
+            .into_iter()
+            .next(),
+    )
 }
 
-/// Laparoscopic arm: position IK through the trocar, both world points [m];
+/// Laparoscopic arm: position IK through the trocar, both world points \[m\];
 /// `d1`, `theta4` and the wrist from `reference`; ranked by distance to it
 /// ([`Laparoscopic::position`]).
 pub fn laparoscopic(
@@ -202,12 +237,20 @@ pub fn laparoscopic(
 
 /// Laparoscopic arm: the passive joints `[q6, q7]` through the trocar for
 /// the active joints of `q` ([`Laparoscopic::passive`]).
-pub fn laparoscopic_passive(model: &Model, q: &[f64], trocar: &Vector3<f64>) -> Result<Vec<[f64; 2]>> {
+pub fn laparoscopic_passive(
+    model: &Model,
+    q: &[f64],
+    trocar: &Vector3<f64>,
+) -> Result<Vec<[f64; 2]>> {
     Laparoscopic::new(model)?.passive(q, trocar)
 }
 
 /// Laparoscopic arm, eq. (11): the `theta5` keeping `theta7` at `pi/2`
 /// ([`Laparoscopic::theta5_for_theta7`]).
-pub fn laparoscopic_theta5(model: &Model, q: &[f64], trocar: &Vector3<f64>) -> Result<Vec<Solution>> {
+pub fn laparoscopic_theta5(
+    model: &Model,
+    q: &[f64],
+    trocar: &Vector3<f64>,
+) -> Result<Vec<Solution>> {
     Laparoscopic::new(model)?.theta5_for_theta7(q, trocar)
 }

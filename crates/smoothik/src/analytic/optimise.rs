@@ -126,7 +126,13 @@ pub(crate) fn minimise_interval(
     let x = lo + i as f64 * h;
     let tol = 1e-12 * (1.0 + hi.abs().max(lo.abs()));
     let found = golden(f, (x - h).max(lo), (x + h).min(hi), (x, v), tol);
-    let mut bounded = |t: f64| if t < lo || t > hi { f64::INFINITY } else { f(t) };
+    let mut bounded = |t: f64| {
+        if t < lo || t > hi {
+            f64::INFINITY
+        } else {
+            f(t)
+        }
+    };
     Some(polish(&mut bounded, found, 0.25 * h, tol))
 }
 
@@ -140,7 +146,13 @@ mod tests {
         let (x, _) = minimise_interval(&mut f, -1.0, 1.0, 7).unwrap();
         assert!((x - 0.3).abs() < 1e-6);
         // Infeasible beyond 0.1: the optimum is the edge.
-        let mut g = |x: f64| if x > 0.1 { f64::INFINITY } else { (x - 0.3).powi(2) };
+        let mut g = |x: f64| {
+            if x > 0.1 {
+                f64::INFINITY
+            } else {
+                (x - 0.3).powi(2)
+            }
+        };
         let (x, _) = minimise_interval(&mut g, -1.0, 1.0, 7).unwrap();
         assert!((x - 0.1).abs() < 1e-9 && x <= 0.1);
         let mut never = |_: f64| f64::INFINITY;

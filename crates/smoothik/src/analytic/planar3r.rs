@@ -19,12 +19,12 @@ use crate::model::{JointKind, Model, Transform};
 /// Solver name used in errors.
 const SOLVER: &str = "planar3r";
 
-/// A planar transform: rotation `angle` [rad] about z and an in-plane offset [m].
+/// A planar transform: rotation `angle` \[rad\] about z and an in-plane offset \[m\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Planar2d {
-    /// Rotation about z [rad].
+    /// Rotation about z \[rad\].
     pub angle: f64,
-    /// In-plane translation [m].
+    /// In-plane translation \[m\].
     pub offset: Vector2<f64>,
 }
 
@@ -42,7 +42,7 @@ impl Planar2d {
     }
 }
 
-/// Rotates a plane vector by `angle` [rad].
+/// Rotates a plane vector by `angle` \[rad\].
 pub(crate) fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
     let (s, c) = angle.sin_cos();
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
@@ -53,7 +53,7 @@ pub(crate) fn rotate(v: Vector2<f64>, angle: f64) -> Vector2<f64> {
 pub struct Planar3r<'m> {
     pub(crate) model: &'m Model,
     pub(crate) chain: Chain,
-    /// Link lengths `l1, l2` [m].
+    /// Link lengths `l1, l2` \[m\].
     pub(crate) l1: f64,
     pub(crate) l2: f64,
     /// The base in the world, planar.
@@ -75,13 +75,15 @@ impl<'m> Planar3r<'m> {
         ];
         let chain = check_family(model, SOLVER, &rows)?;
         if !(l1 > 0.0 && l2 > 0.0) {
-            return Err(not_applicable(SOLVER, "link lengths l1, l2 must be positive"));
+            return Err(not_applicable(
+                SOLVER,
+                "link lengths l1, l2 must be positive",
+            ));
         }
         let base = Planar2d::of(model.base())
             .ok_or_else(|| not_applicable(SOLVER, "the base must be a rotation about z"))?;
-        let end = Planar2d::of(&chain.end).ok_or_else(|| {
-            not_applicable(SOLVER, "flange and tool must be rotations about z")
-        })?;
+        let end = Planar2d::of(&chain.end)
+            .ok_or_else(|| not_applicable(SOLVER, "flange and tool must be rotations about z"))?;
         Ok(Planar3r {
             model,
             chain,

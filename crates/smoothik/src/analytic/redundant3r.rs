@@ -18,8 +18,8 @@ use super::subproblems::{two_link_planar, EDGE_TOLERANCE};
 use crate::error::{check_finite, Result};
 
 impl Planar3r<'_> {
-    /// Length of the last link (joint 3 to the tool point) [m] and its angle
-    /// on link 3 [rad]; [`crate::Error::AnalyticNotApplicable`] when the tool
+    /// Length of the last link (joint 3 to the tool point) \[m\] and its angle
+    /// on link 3 \[rad\]; [`crate::Error::AnalyticNotApplicable`] when the tool
     /// point lies on joint 3's axis (no redundancy left to use).
     fn last_link(&self) -> Result<(f64, f64)> {
         let e = self.end.offset;
@@ -33,8 +33,8 @@ impl Planar3r<'_> {
         Ok((l3, e.y.atan2(e.x)))
     }
 
-    /// The values of the variable `q1` [rad] for which the position `(x, y)`
-    /// [m] can be reached, within `q1`'s limits (Figure 7): the set where the
+    /// The values of the variable `q1` \[rad\] for which the position `(x, y)`
+    /// \[m\] can be reached, within `q1`'s limits (Figure 7): the set where the
     /// distance from joint 2 to the goal lies in `[|l2 - l3|, l2 + l3]`.
     ///
     /// With `r`, `psi` the goal's polar coordinates in the base frame, that
@@ -57,7 +57,7 @@ impl Planar3r<'_> {
     }
 
     /// The (up to) two solutions for the position `(x, y)` with `q1` fixed
-    /// [rad] (the thesis's 2x2 system of section 4.4.1, solved as a two-link
+    /// \[rad\] (the thesis's 2x2 system of section 4.4.1, solved as a two-link
     /// arm from joint 2), ranked by `cost`; empty when `q1` is not feasible.
     pub fn position_at(&self, x: f64, y: f64, q1: f64, cost: &Cost) -> Result<Vec<Solution>> {
         check_finite("goal", &[x, y, q1])?;
@@ -98,14 +98,22 @@ impl Planar3r<'_> {
     }
 
     /// The solution of one elbow at `q1`, if it exists.
-    fn elbow_at(&self, x: f64, y: f64, q1: f64, elbow: i8, cost: &Cost, hint: &[f64]) -> Option<Solution> {
+    fn elbow_at(
+        &self,
+        x: f64,
+        y: f64,
+        q1: f64,
+        elbow: i8,
+        cost: &Cost,
+        hint: &[f64],
+    ) -> Option<Solution> {
         self.at_theta1(x, y, q1, cost, hint)
             .ok()?
             .into_iter()
             .find(|s| s.branch.elbow == elbow)
     }
 
-    /// Optimises `cost` over `q1` for the position `(x, y)` [m]: on each
+    /// Optimises `cost` over `q1` for the position `(x, y)` \[m\]: on each
     /// feasible interval and each elbow, `samples` points (spread over the
     /// intervals by length, at least 3 each) then golden-section refinement,
     /// preferring configurations within limits. Returns each (interval,
@@ -169,7 +177,11 @@ impl Planar3r<'_> {
         for iv in &intervals {
             let n = per_interval(samples, iv.length(), total);
             for i in 0..n {
-                let t = if n > 1 { i as f64 / (n - 1) as f64 } else { 0.0 };
+                let t = if n > 1 {
+                    i as f64 / (n - 1) as f64
+                } else {
+                    0.0
+                };
                 out.extend(self.at_theta1(x, y, iv.lo + t * iv.length(), cost, &hint)?);
             }
         }
@@ -183,15 +195,19 @@ fn per_interval(samples: usize, length: f64, total: f64) -> usize {
     ((samples as f64 * share).ceil() as usize).max(3)
 }
 
-/// The arcs `(start, length)` of `theta1` [rad] for which the point `p`
-/// [m] is at a distance in `[|l2 - l3|, l2 + l3]` from joint 2.
+/// The arcs `(start, length)` of `theta1` \[rad\] for which the point `p`
+/// \[m\] is at a distance in `[|l2 - l3|, l2 + l3]` from joint 2.
 fn theta1_arcs(p: Vector2<f64>, l1: f64, l2: f64, l3: f64) -> Vec<(f64, f64)> {
     let (rmin, rmax) = ((l2 - l3).abs(), l2 + l3);
     let r = p.norm();
     if r <= 1e-15 {
         // Joint 2 is always at distance l1 from the goal.
         let inside = l1 >= rmin * (1.0 - EDGE_TOLERANCE) && l1 <= rmax * (1.0 + EDGE_TOLERANCE);
-        return if inside { vec![(-PI, 2.0 * PI)] } else { vec![] };
+        return if inside {
+            vec![(-PI, 2.0 * PI)]
+        } else {
+            vec![]
+        };
     }
     let psi = p.y.atan2(p.x);
     let denom = 2.0 * l1 * r;

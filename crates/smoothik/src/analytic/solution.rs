@@ -35,7 +35,7 @@ pub struct Solution {
     /// The cost the solver ranked by (lower is better; `+inf` when the
     /// caller's cost returned NaN).
     pub cost: f64,
-    /// The swivel (elbow) angle `phi` of the WAM [rad], `None` for other solvers.
+    /// The swivel (elbow) angle `phi` of the WAM \[rad\], `None` for other solvers.
     pub swivel: Option<f64>,
     /// The assembly mode.
     pub branch: Branch,
@@ -83,7 +83,7 @@ pub enum Cost<'a> {
         weights: &'a [f64],
     },
     /// The joint-centring criterion
-    /// [`joint_centring`](crate::kinematics::criteria::joint_centring).
+    /// [`joint_centring`].
     JointCentring,
     /// Any function of `q` given by the caller; NaN counts as `+inf`.
     Custom(&'a dyn Fn(&[f64]) -> f64),
@@ -217,11 +217,9 @@ pub fn rank(mut solutions: Vec<Solution>) -> Vec<Solution> {
     });
     let mut out: Vec<Solution> = Vec::with_capacity(solutions.len());
     for s in solutions {
-        let duplicate = out.iter().any(|o| {
-            o.q.iter()
-                .zip(&s.q)
-                .all(|(a, b)| (a - b).abs() <= 1e-9)
-        });
+        let duplicate = out
+            .iter()
+            .any(|o| o.q.iter().zip(&s.q).all(|(a, b)| (a - b).abs() <= 1e-9));
         if !duplicate {
             out.push(s);
         }
@@ -242,7 +240,7 @@ pub fn merge_intervals(mut intervals: Vec<Interval>) -> Vec<Interval> {
     out
 }
 
-/// The parts of the periodic arcs `[start, start + length]` [rad] (any
+/// The parts of the periodic arcs `[start, start + length]` \[rad\] (any
 /// `start`, `0 <= length <= 2 pi`) that lie in the joint range `[lo, hi]`
 /// (`[-pi, pi]` when unbounded), sorted and merged.
 pub fn arcs_in_range(arcs: &[(f64, f64)], lo: f64, hi: f64) -> Vec<Interval> {
@@ -277,7 +275,9 @@ mod tests {
         assert_eq!(fit_angle(0.5, -2.6, 2.6, 0.0), 0.5);
         // Outside every copy: 2.9 is nearer 2.6 than 2.9 - 2 pi is to -2.6.
         assert_eq!(fit_angle(2.9, -2.6, 2.6, 0.0), 2.9);
-        assert!((fit_angle(3.0, f64::NEG_INFINITY, f64::INFINITY, -3.0) + 2.0 * PI - 3.0).abs() < 1e-15);
+        assert!(
+            (fit_angle(3.0, f64::NEG_INFINITY, f64::INFINITY, -3.0) + 2.0 * PI - 3.0).abs() < 1e-15
+        );
     }
 
     #[test]

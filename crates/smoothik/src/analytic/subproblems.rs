@@ -23,7 +23,7 @@ pub const DOUBLE_ROOT_TOLERANCE: f64 = 1e-14;
 
 /// Below this value of `sin(middle angle)` a z-y-z decomposition is singular
 /// (first and last axes aligned) and the first angle is taken from the hint.
-/// The rotation error this causes is at most this value [rad].
+/// The rotation error this causes is at most this value \[rad\].
 pub const SINGULAR_TOLERANCE: f64 = 1e-12;
 
 /// Up to `N` values of a copyable type, without allocation.
@@ -77,7 +77,7 @@ pub struct TrigRoots {
 }
 
 impl TrigRoots {
-    /// The isolated roots [rad], in `(-pi, pi]`; empty when there are none or
+    /// The isolated roots \[rad\], in `(-pi, pi]`; empty when there are none or
     /// when [`TrigRoots::every_angle`] holds.
     pub fn as_slice(&self) -> &[f64] {
         self.roots.as_slice()
@@ -90,7 +90,7 @@ impl TrigRoots {
     }
 }
 
-/// Solves `a cos x + b sin x = c` for `x` [rad].
+/// Solves `a cos x + b sin x = c` for `x` \[rad\].
 ///
 /// With `r = hypot(a, b)` and `psi = atan2(b, a)` the equation is
 /// `r cos(x - psi) = c`, so `x = psi ± atan2(sqrt(r² - c²), c)`; `sqrt` is
@@ -130,20 +130,20 @@ pub fn trig_equation(a: f64, b: f64, c: f64) -> TrigRoots {
 }
 
 /// One solution of the two-link planar arm: the first joint angle, the
-/// second (relative) joint angle [rad] and the elbow sign (`+1` when the
+/// second (relative) joint angle \[rad\] and the elbow sign (`+1` when the
 /// second angle is positive, `-1` otherwise).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TwoLink {
-    /// Angle of the first link from the x axis [rad].
+    /// Angle of the first link from the x axis \[rad\].
     pub theta1: f64,
-    /// Angle of the second link relative to the first [rad].
+    /// Angle of the second link relative to the first \[rad\].
     pub theta2: f64,
     /// `+1` or `-1`: the sign of `theta2` (the assembly mode).
     pub elbow: i8,
 }
 
 /// Two-link planar arm (thesis section 4.1.1, eq. (8)): the angles that put
-/// the tip of links `l1`, `l2` [m] at `(px, py)` [m].
+/// the tip of links `l1`, `l2` \[m\] at `(px, py)` \[m\].
 ///
 /// `cos theta2 = (px² + py² - l1² - l2²) / (2 l1 l2)` and
 /// `theta1 = atan2(py, px) - atan2(l2 sin theta2, l1 + l2 cos theta2)`, the
@@ -234,7 +234,7 @@ pub fn spherical_wrist(r: &Matrix3<f64>, hint: f64) -> [[f64; 3]; 2] {
 }
 
 /// Wrist-centre decoupling (thesis sections 4.2 and 4.4.3):
-/// `P_w = P_e - d z_e`, the point `d` [m] behind the goal's origin along its
+/// `P_w = P_e - d z_e`, the point `d` \[m\] behind the goal's origin along its
 /// z axis, in the goal's frame of expression.
 pub fn wrist_centre(goal: &Transform, d: f64) -> Vector3<f64> {
     goal.translation.vector - d * goal.rotation.matrix().column(2)
@@ -262,7 +262,10 @@ mod tests {
             }
         }
         let r = 2f64.hypot(1.0);
-        assert_eq!(trig_equation(2.0, 1.0, r * (1.0 + 1e-14)).as_slice().len(), 1);
+        assert_eq!(
+            trig_equation(2.0, 1.0, r * (1.0 + 1e-14)).as_slice().len(),
+            1
+        );
         assert!(trig_equation(2.0, 1.0, r * 1.001).as_slice().is_empty());
         assert!(trig_equation(0.0, 0.0, 0.0).every_angle());
         assert!(trig_equation(0.0, 0.0, 1.0).as_slice().is_empty());
@@ -271,7 +274,11 @@ mod tests {
 
     #[test]
     fn zyz_recovers_the_rotation_including_the_singularity() {
-        for t in [[0.3, 1.1, -2.0], [2.9, 0.0, 1.0], [-1.0, 3.141592653589793, 0.4]] {
+        for t in [
+            [0.3, 1.1, -2.0],
+            [2.9, 0.0, 1.0],
+            [-1.0, std::f64::consts::PI, 0.4],
+        ] {
             let r = zyz(t);
             for sol in zyz_angles(&r, 0.7) {
                 assert!((zyz(sol) - r).abs().max() < 1e-14, "{sol:?} for {t:?}");
@@ -292,6 +299,9 @@ mod tests {
         }
         assert_eq!(two_link_planar(0.7, 0.0, 0.4, 0.3, 0.0).len(), 1);
         assert!(two_link_planar(0.8, 0.0, 0.4, 0.3, 0.0).is_empty());
-        assert_eq!(two_link_planar(0.0, 0.0, 0.3, 0.3, 0.5).as_slice()[0].theta1, 0.5);
+        assert_eq!(
+            two_link_planar(0.0, 0.0, 0.3, 0.3, 0.5).as_slice()[0].theta1,
+            0.5
+        );
     }
 }

@@ -1,6 +1,6 @@
 //! The Barrett WAM, full 6-D pose (thesis section 4.4.3): `theta4` from the
 //! wrist distance, then `theta1` fixed (eqs. (13)-(15)) or `theta3` fixed
-//! (the thesis's "Analytical theta3", after its reference [11]), the wrist
+//! (the thesis's "Analytical theta3", after its reference \[11\]), the wrist
 //! as in section 4.2, and the outward search over the fixed joint.
 //!
 //! The family: the standard DH rows `(0, -pi/2, 0)`, `(0, pi/2, 0)`,
@@ -29,10 +29,10 @@ use crate::model::{JointKind, Model, Transform};
 /// Solver name used in errors.
 pub(crate) const SOLVER: &str = "wam";
 
-/// Default step of the outward search over the fixed joint [rad].
+/// Default step of the outward search over the fixed joint \[rad\].
 pub const WAM_SEARCH_STEP: f64 = 0.01;
 
-/// The WAM's lengths [m] (`a3 = a`, `a4 = -a`, `d3`, `d5`, `d7`).
+/// The WAM's lengths \[m\] (`a3 = a`, `a4 = -a`, `d3`, `d5`, `d7`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WamDims {
     /// Elbow offset `a`.
@@ -60,7 +60,7 @@ impl WamDims {
         ]
     }
 
-    /// `v(t4)` in the x-z plane of the shoulder frame: `(v_x, v_z)` [m].
+    /// `v(t4)` in the x-z plane of the shoulder frame: `(v_x, v_z)` \[m\].
     pub(crate) fn v(&self, t4: f64) -> (f64, f64) {
         let (s4, c4) = t4.sin_cos();
         (
@@ -75,7 +75,7 @@ impl WamDims {
 pub(crate) struct Raw {
     pub theta: [f64; 7],
     pub branch: Branch,
-    /// Swivel angle [rad].
+    /// Swivel angle \[rad\].
     pub swivel: f64,
 }
 
@@ -92,11 +92,11 @@ pub(crate) struct Candidate {
 /// One root of the distance equation with what the solvers reuse of it.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Elbow {
-    /// `theta4` [rad].
+    /// `theta4` \[rad\].
     pub t4: f64,
     /// `+1` above the stretched arm, `-1` below.
     pub sign: i8,
-    /// `v(t4)` components [m].
+    /// `v(t4)` components \[m\].
     pub vx: f64,
     pub vz: f64,
     /// `Ry(t4)`.
@@ -108,7 +108,7 @@ pub(crate) struct Elbow {
 pub(crate) struct WamGoal {
     /// Rotation of the last DH frame.
     pub r: Matrix3<f64>,
-    /// Wrist centre [m].
+    /// Wrist centre \[m\].
     pub pw: Vector3<f64>,
     /// The roots of the distance equation.
     pub elbows: Few<Elbow, 2>,
@@ -121,7 +121,7 @@ pub(crate) struct WamGoal {
 pub enum FixedJoint {
     /// `theta1` fixed (thesis eqs. (13)-(15), its preferred choice).
     Theta1,
-    /// `theta3` fixed (the thesis's reference [11]).
+    /// `theta3` fixed (the thesis's reference \[11\]).
     Theta3,
 }
 
@@ -190,7 +190,11 @@ impl<'m> Wam<'m> {
         let stretched = cb.atan2(ca);
         let mut elbows = Few::default();
         for &t4 in trig_equation(ca, cb, c).as_slice() {
-            let sign = if wrap_angle(t4 - stretched) < 0.0 { -1 } else { 1 };
+            let sign = if wrap_angle(t4 - stretched) < 0.0 {
+                -1
+            } else {
+                1
+            };
             let (vx, vz) = self.dims.v(t4);
             elbows.push(Elbow {
                 t4,
@@ -342,7 +346,7 @@ impl<'m> Wam<'m> {
         }
     }
 
-    /// Every solution with the variable of `joint` fixed at `value` [rad],
+    /// Every solution with the variable of `joint` fixed at `value` \[rad\],
     /// ranked by `cost` (within limits first); empty when there is none.
     /// Singular angles (shoulder or wrist aligned, arm stretched) are taken
     /// from [`Cost::hint`].
@@ -411,7 +415,10 @@ impl<'m> Wam<'m> {
         let (lo, hi) = if self.lower[j].is_finite() && self.upper[j].is_finite() {
             (self.lower[j], self.upper[j])
         } else {
-            (reference[j] - std::f64::consts::PI, reference[j] + std::f64::consts::PI)
+            (
+                reference[j] - std::f64::consts::PI,
+                reference[j] + std::f64::consts::PI,
+            )
         };
         let start = reference[j].clamp(lo, hi);
         let mut fallback: Option<Vec<Candidate>> = None;
@@ -468,7 +475,7 @@ fn sign(x: f64) -> i8 {
     }
 }
 
-/// Rotation about y by `t` [rad].
+/// Rotation about y by `t` \[rad\].
 pub(crate) fn rot_y(t: f64) -> Matrix3<f64> {
     let (s, c) = t.sin_cos();
     Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)

@@ -2,14 +2,24 @@
 //! over the whole self-motion while every joint stays within its limits
 //! (the "blue stripes" of the thesis's Figures 48-54, section 6.2).
 //!
-//! Each of the eight branches of [`Wam::raw_at_swivel`] is a closed curve in
-//! joint space, continuous except where the shoulder or wrist passes through
-//! its singularity. Along a branch the swivel angle is sampled; between two
-//! samples within limits the joint values are taken as continuous when no
-//! joint moves more than [`JUMP`] (the segment is halved until it does, or
-//! declared a true jump); limit crossings are found by bisection; interior
-//! extrema of each joint by golden-section search. Each band's edges come
-//! with a configuration within limits that attains them.
+//! Each of the eight branches of the self-motion (see [`super::wam_swivel`])
+//! is a closed curve in joint space, continuous except where the shoulder or
+//! wrist passes exactly through its singularity. Along each branch the
+//! swivel angle is sampled, and between two samples:
+//!
+//! - both within limits: the joint values are taken as continuous when no
+//!   joint moves more than 0.2 rad; otherwise the segment is halved (fast
+//!   motion near a singularity) until it is, or declared a true jump;
+//! - one within limits: the limit crossing is found by bisection;
+//! - both outside: the segment is halved while the limit violation could
+//!   dip below zero in it (an island within limits between two samples).
+//!
+//! Each continuous run's extent is widened by the extrema of every joint,
+//! found where the parabola through three consecutive points has its vertex
+//! between them and refined by golden section. Each band's edges come with a
+//! configuration within limits that attains them. Resolution: a feasible
+//! window of the swivel angle much narrower than the sample spacing can
+//! still be missed.
 
 use std::f64::consts::PI;
 
@@ -22,7 +32,7 @@ use crate::model::Transform;
 /// Default number of swivel samples over a turn for the bands.
 pub const WAM_BAND_SAMPLES: usize = 360;
 
-/// Largest joint motion [rad] between two samples still taken as continuous.
+/// Largest joint motion \[rad\] between two samples still taken as continuous.
 const JUMP: f64 = 0.2;
 /// Halvings of a segment before a large motion counts as a discontinuity.
 const MAX_DEPTH: usize = 40;
@@ -31,13 +41,13 @@ const BISECTIONS: usize = 50;
 /// Halvings of a segment outside the limits looking for an island inside.
 const ISLAND_DEPTH: usize = 8;
 
-/// One band of one joint: the interval `[lo, hi]` [rad] and configurations
+/// One band of one joint: the interval `[lo, hi]` \[rad\] and configurations
 /// within limits, on the self-motion of the pose, attaining its two edges.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Band {
-    /// Lower edge [rad].
+    /// Lower edge \[rad\].
     pub lo: f64,
-    /// Upper edge [rad].
+    /// Upper edge \[rad\].
     pub hi: f64,
     /// A configuration within limits reaching the pose with `q[j] = lo`.
     pub q_lo: Vec<f64>,
@@ -46,7 +56,7 @@ pub struct Band {
 }
 
 /// A point of a branch: swivel angle, variables, limit flag and the largest
-/// limit violation (negative inside the limits) [rad].
+/// limit violation (negative inside the limits) \[rad\].
 #[derive(Debug, Clone, Copy)]
 struct Pt {
     phi: f64,
@@ -256,7 +266,8 @@ impl Tracer<'_, '_> {
         if curvature == 0.0 || denom == 0.0 || !curvature.is_finite() {
             return None;
         }
-        let vertex = x1 - 0.5 * ((x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0)) / denom;
+        let vertex =
+            x1 - 0.5 * ((x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0)) / denom;
         if !(vertex > x0 && vertex < x2) {
             return None;
         }
@@ -270,7 +281,7 @@ impl Tracer<'_, '_> {
     }
 }
 
-/// Largest joint difference of two points [rad].
+/// Largest joint difference of two points \[rad\].
 fn distance(a: &Pt, b: &Pt) -> f64 {
     a.q.iter()
         .zip(&b.q)

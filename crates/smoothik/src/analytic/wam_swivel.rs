@@ -1,6 +1,6 @@
 //! The WAM's self-motion: the swivel (elbow) rotation by `phi` about the
-//! shoulder-wrist axis (thesis section 4.4.3, after its references [18],
-//! [21]) and the optimisation of a cost over `phi`.
+//! shoulder-wrist axis (thesis section 4.4.3, after its references \[18\],
+//! \[21\]) and the optimisation of a cost over `phi`.
 //!
 //! Definition of `phi` used here. Let `u = P_w / |P_w|` (base frame) and
 //! `r1` the unit component of the base z axis perpendicular to `u` (of the
@@ -31,7 +31,7 @@ use crate::model::Transform;
 /// Default number of samples of `phi` over a turn for the optimisation.
 pub const WAM_SWIVEL_SAMPLES: usize = 72;
 
-/// Resolution of the optimal swivel angle [rad]. Every solution is exact
+/// Resolution of the optimal swivel angle \[rad\]. Every solution is exact
 /// whatever its `phi`; only the cost is optimal to within `O(tol²)`.
 const SWIVEL_TOLERANCE: f64 = 1e-5;
 
@@ -47,7 +47,7 @@ impl SwivelFrame {
     /// `None` when the wrist centre is at the shoulder.
     pub(crate) fn new(pw: &Vector3<f64>) -> Option<SwivelFrame> {
         let norm = pw.norm();
-        if !(norm > 1e-12) {
+        if norm.is_nan() || norm <= 1e-12 {
             return None;
         }
         let u = pw / norm;
@@ -85,7 +85,7 @@ impl SwivelFrame {
 }
 
 impl Wam<'_> {
-    /// The swivel angle `phi` [rad] of a configuration `q` (the module's
+    /// The swivel angle `phi` \[rad\] of a configuration `q` (the module's
     /// definition, with the wrist centre of `q` itself).
     pub fn swivel_angle(&self, q: &[f64]) -> Result<f64> {
         self.model.check_q(q)?;
@@ -127,7 +127,7 @@ impl Wam<'_> {
     }
 
     /// The eight (four on a boundary of the elbow) solutions at swivel angle
-    /// `phi` [rad], ranked by `cost`; empty when the pose is unreachable.
+    /// `phi` \[rad\], ranked by `cost`; empty when the pose is unreachable.
     pub fn at_swivel(&self, goal: &Transform, phi: f64, cost: &Cost) -> Result<Vec<Solution>> {
         check_finite("phi", &[phi])?;
         cost.check(7)?;
@@ -148,7 +148,12 @@ impl Wam<'_> {
 
     /// The self-motion sampled at `samples` swivel angles `2 pi k / samples`:
     /// all solutions at each, in order of `phi`, each flagged and costed.
-    pub fn self_motion(&self, goal: &Transform, samples: usize, cost: &Cost) -> Result<Vec<Solution>> {
+    pub fn self_motion(
+        &self,
+        goal: &Transform,
+        samples: usize,
+        cost: &Cost,
+    ) -> Result<Vec<Solution>> {
         check_samples(samples)?;
         cost.check(7)?;
         let hint = cost.hint(self.model);
@@ -206,7 +211,8 @@ impl Wam<'_> {
         for b in 0..n_branches {
             let limited = within[b].1.is_finite();
             let (phi0, f0) = if limited { within[b] } else { overall[b] };
-            let mut f = |phi: f64| match self.branch_candidate(&g, &frame, phi, b, &th, &hint, cost) {
+            let mut f = |phi: f64| match self.branch_candidate(&g, &frame, phi, b, &th, &hint, cost)
+            {
                 Some(c) if c.within || !limited => c.cost,
                 _ => f64::INFINITY,
             };
@@ -236,7 +242,9 @@ impl Wam<'_> {
         cost: &Cost,
     ) -> Option<Candidate> {
         let raws = self.raw_at_swivel(g, frame, phi, Some(b / 4), th);
-        raws.as_slice().get(b % 4).map(|r| self.evaluate(r, hint, cost))
+        raws.as_slice()
+            .get(b % 4)
+            .map(|r| self.evaluate(r, hint, cost))
     }
 }
 
@@ -252,4 +260,3 @@ pub(crate) fn check_samples(samples: usize) -> Result<()> {
         })
     }
 }
-

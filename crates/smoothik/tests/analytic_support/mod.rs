@@ -41,7 +41,11 @@ pub fn pose_error(model: &Model, q: &[f64], goal: &Transform) -> (f64, f64) {
 /// resolves about `1e-8` rad.
 pub fn rotation_angle(a: &Transform, b: &Transform) -> f64 {
     let m = a.rotation.matrix().transpose() * b.rotation.matrix();
-    let v = nalgebra::Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]);
+    let v = nalgebra::Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    );
     (0.5 * v.norm()).atan2(0.5 * (m.trace() - 1.0))
 }
 
@@ -57,12 +61,21 @@ pub fn assert_reaches(model: &Model, q: &[f64], goal: &Transform) {
 
 /// Largest entry of `a - b`.
 pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// Damped least squares on the full pose (eqs. (2)-(3)) from `q0`:
 /// `dq = J^T (J J^T + lambda² I)^-1 e`, `iterations` steps.
-pub fn dls(model: &Model, goal: &Transform, q0: &[f64], iterations: usize, lambda: f64) -> Vec<f64> {
+pub fn dls(
+    model: &Model,
+    goal: &Transform,
+    q0: &[f64],
+    iterations: usize,
+    lambda: f64,
+) -> Vec<f64> {
     let mut q = q0.to_vec();
     for _ in 0..iterations {
         let pose = fk(model, &q).unwrap();
