@@ -225,9 +225,11 @@ impl<'m> Laparoscopic<'m> {
     /// The passive joints (variables `q6, q7` \[rad\], both solutions) that
     /// keep the instrument through the `trocar` (world point \[m\]) for the
     /// active joints `q[0..5]` of `q` (section 4.4.2, "passive joints
-    /// calculation": the shaft direction in frame 5 is
-    /// `(c6 s7, s6 s7, c7)`; the thesis prints `c6 c7` for `c6 s7`).
-    /// Empty when the trocar is at the point `C`.
+    /// calculation": the tip in frame 5 is `(l4 c6 s7, l4 s6 s7, l3 + l4 c7)`,
+    /// so `theta6 = atan2(Qy, Qx)` and `c7 = (Qz - l3) / l4`; the thesis
+    /// prints `c6 c7` for `c6 s7` and drops the `/ l4`). We use the unit
+    /// direction from `C` to the trocar, which is the same line. Empty when
+    /// the trocar is at the point `C`.
     pub fn passive(&self, q: &[f64], trocar: &Vector3<f64>) -> Result<Vec<[f64; 2]>> {
         self.model.check_q(q)?;
         check_finite("trocar", trocar.as_slice())?;
