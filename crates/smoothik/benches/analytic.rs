@@ -36,6 +36,9 @@ fn bench_wam(c: &mut Criterion) {
     c.bench_function("analytic/wam_optimised", |b| {
         b.iter(|| black_box(wam.optimise(black_box(&goal), &cost, WAM_SWIVEL_SAMPLES)))
     });
+    c.bench_function("analytic/wam_optimised_36", |b| {
+        b.iter(|| black_box(wam.optimise(black_box(&goal), &cost, 36)))
+    });
     c.bench_function("analytic/wam_new", |b| {
         b.iter(|| black_box(Wam::new(black_box(&model))))
     });

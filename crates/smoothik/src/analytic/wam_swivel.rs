@@ -176,8 +176,8 @@ impl Wam<'_> {
     /// each of the eight branches (elbow, shoulder, wrist), `samples` values
     /// of `phi` over a turn, then a compass search from the best (which,
     /// unlike golden section, also converges inside the narrow windows
-    /// within limits near singularities), inside the limits when any sample
-    /// of the branch is (otherwise the unconstrained optimum, flagged). Returns the optimum of every branch,
+    /// within limits near singularities), inside the limits; a branch with
+    /// no sample within limits gives its best sample, flagged. Returns the optimum of every branch,
     /// distinct, ranked best first (within limits first, then by cost);
     /// empty when the pose is unreachable.
     pub fn optimise(&self, goal: &Transform, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
@@ -209,14 +209,16 @@ impl Wam<'_> {
         let h = 2.0 * PI / samples as f64;
         let mut found = Vec::with_capacity(n_branches);
         for b in 0..n_branches {
+            // A branch with no sample within limits is only a flagged
+            // fallback: its best sample, not refined.
             let limited = within[b].1.is_finite();
             let (phi0, f0) = if limited { within[b] } else { overall[b] };
             let mut f = |phi: f64| match self.branch_candidate(&g, &frame, phi, b, &th, &hint, cost)
             {
-                Some(c) if c.within || !limited => c.cost,
+                Some(c) if c.within => c.cost,
                 _ => f64::INFINITY,
             };
-            let (phi, _) = if f0.is_finite() {
+            let (phi, _) = if limited {
                 polish(&mut f, (phi0, f0), 0.5 * h, SWIVEL_TOLERANCE)
             } else {
                 (phi0, f0)
