@@ -3,6 +3,9 @@
 # in a fresh-or-existing .venv, ruff, and pytest (slow tests included).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# Property tests draw from a fixed seed so that a run is reproducible; override
+# PROPTEST_RNG_SEED (or set SMOOTHIK_RANDOM_SEEDS=1 for hypothesis) to explore.
+export PROPTEST_RNG_SEED=${PROPTEST_RNG_SEED:-20261213}
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"

@@ -2,10 +2,19 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
+from hypothesis import settings
 
 import smoothik as sik
+
+# Reproducible by default (as the cargo property tests): derandomized examples
+# unless SMOOTHIK_RANDOM_SEEDS is set.
+settings.register_profile("reproducible", derandomize=True)
+settings.register_profile("random", derandomize=False)
+settings.load_profile("random" if os.environ.get("SMOOTHIK_RANDOM_SEEDS") else "reproducible")
 
 
 def random_config(robot: sik.Robot, rng: np.random.Generator) -> np.ndarray:

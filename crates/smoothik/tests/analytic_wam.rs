@@ -20,6 +20,10 @@ fn mounted_wam() -> Model {
         .with_tool(translation(0.01, 0.02, 0.1) * rot_z(0.3))
 }
 
+/// Distance to the theta4 = 0 singularity below which the generator is not
+/// unique to 1e-6 (theta3 and theta5 are coupled there).
+const ELBOW_SINGULAR: f64 = 1e-3;
+
 fn goal_of(model: &Model, q: &[f64]) -> Transform {
     fk(model, q).unwrap()
 }
@@ -41,7 +45,12 @@ proptest! {
             prop_assert!((s.q[0] - q[0]).abs() < 1e-12);
         }
         let best = sols.iter().map(|s| max_diff(&s.q, &q)).fold(f64::INFINITY, f64::min);
-        prop_assert!(best < 1e-6, "generator not found: {best:.3e}");
+        // At theta4 = 0 the wrist centre lies on joint 3's axis (the
+        // coefficient 0.3 s4 - 0.045 c4 + 0.045 of eqs. (14)-(15) vanishes):
+        // theta3 and theta5 trade off, so only reaching the goal is asserted.
+        if q[3].abs() > ELBOW_SINGULAR {
+            prop_assert!(best < 1e-6, "generator not found: {best:.3e}");
+        }
     }
 
     /// With theta3 fixed, the same (the thesis's "Analytical theta3").
@@ -55,7 +64,12 @@ proptest! {
             assert_reaches(&model, &s.q, &goal);
         }
         let best = sols.iter().map(|s| max_diff(&s.q, &q)).fold(f64::INFINITY, f64::min);
-        prop_assert!(best < 1e-6, "generator not found: {best:.3e}");
+        // At theta4 = 0 the wrist centre lies on joint 3's axis (the
+        // coefficient 0.3 s4 - 0.045 c4 + 0.045 of eqs. (14)-(15) vanishes):
+        // theta3 and theta5 trade off, so only reaching the goal is asserted.
+        if q[3].abs() > ELBOW_SINGULAR {
+            prop_assert!(best < 1e-6, "generator not found: {best:.3e}");
+        }
     }
 
     /// At the generator's swivel angle the self-motion contains the generator,
