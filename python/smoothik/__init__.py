@@ -13,7 +13,7 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import robots
+from smoothik import analytic, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     EmptyChainError,
@@ -63,6 +63,7 @@ __all__ = [
     "WrongLengthError",
     "WrongShapeError",
     "__version__",
+    "analytic",
     "robots",
     "task_names",
 ]

@@ -1,5 +1,6 @@
 """Type stubs of the compiled extension ``smoothik._core`` (checked by tests/test_stubs.py)."""
 
+from collections.abc import Callable
 from typing import TypeAlias, final
 
 import numpy as np
@@ -84,6 +85,70 @@ class Robot:
     def joint_limit_potential_gradient(self, q: _ArrayLike) -> _F64: ...
     def joint_centring(self, q: _ArrayLike) -> float: ...
     def joint_centring_gradient(self, q: _ArrayLike) -> _F64: ...
+
+@final
+class AnalyticSolution:
+    @property
+    def q(self) -> _F64: ...
+    @property
+    def within_limits(self) -> bool: ...
+    @property
+    def cost(self) -> float: ...
+    @property
+    def swivel(self) -> float | None: ...
+    @property
+    def branch(self) -> tuple[int, int, int]: ...
+    @property
+    def exact(self) -> bool: ...
+
+def analytic_wam(
+    robot: Robot,
+    goal: _ArrayLike,
+    reference: _ArrayLike | None = None,
+    weights: _ArrayLike | None = None,
+    cost: str | Callable[[_F64], float] | None = None,
+    samples: int = 72,
+) -> list[AnalyticSolution]: ...
+def analytic_wam_fixed(
+    robot: Robot,
+    goal: _ArrayLike,
+    value: float,
+    joint: str = "theta1",
+    reference: _ArrayLike | None = None,
+) -> list[AnalyticSolution]: ...
+def analytic_wam_search(
+    robot: Robot,
+    goal: _ArrayLike,
+    reference: _ArrayLike | None = None,
+    joint: str = "theta1",
+    step: float = 0.01,
+) -> list[AnalyticSolution]: ...
+def analytic_wam_at_swivel(
+    robot: Robot, goal: _ArrayLike, phi: float, reference: _ArrayLike | None = None
+) -> list[AnalyticSolution]: ...
+def analytic_wam_swivel_angle(robot: Robot, q: _ArrayLike) -> float: ...
+def analytic_wam_self_motion(
+    robot: Robot, goal: _ArrayLike, samples: int = 72, reference: _ArrayLike | None = None
+) -> list[AnalyticSolution]: ...
+def analytic_wam_feasible_bands(
+    robot: Robot, goal: _ArrayLike, samples: int = 360
+) -> list[list[tuple[float, float]]]: ...
+def analytic_planar3r(robot: Robot, x: float, y: float, phi: float) -> list[AnalyticSolution]: ...
+def analytic_redundant3r_interval(
+    robot: Robot, x: float, y: float
+) -> list[tuple[float, float]]: ...
+def analytic_redundant3r(
+    robot: Robot,
+    x: float,
+    y: float,
+    reference: _ArrayLike | None = None,
+    cost: str | Callable[[_F64], float] | None = None,
+    samples: int = 100,
+    family: bool = False,
+) -> list[AnalyticSolution]: ...
+def analytic_laparoscopic(
+    robot: Robot, trocar: _ArrayLike, tip: _ArrayLike, reference: _ArrayLike | None = None
+) -> list[AnalyticSolution]: ...
 
 class SmoothikError(ValueError): ...
 class NonFiniteError(SmoothikError): ...

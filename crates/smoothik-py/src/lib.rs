@@ -4,6 +4,7 @@
 //! variant (`errors`), and classes over the core's types (`robot`). All
 //! behaviour lives in the `smoothik` crate.
 
+mod analytic;
 mod convert;
 mod errors;
 mod robot;
@@ -41,5 +42,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(task_names, m)?)?;
     m.add_function(wrap_pyfunction!(exception_names, m)?)?;
     errors::register(m)?;
+    analytic::register(m)?;
     Ok(())
 }

@@ -1,0 +1,365 @@
+//! Bindings of the analytic solvers (thesis section 4): `smoothik.analytic`.
+
+use std::cell::RefCell;
+
+use nalgebra::Vector3;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use smoothik::analytic::{
+    self, Cost, FixedJoint, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP, WAM_SWIVEL_SAMPLES,
+};
+use smoothik::{Error, Model};
+
+use crate::convert::{self, ArrayLike};
+use crate::errors::IntoPyResult;
+use crate::robot::Robot;
+
+/// One analytic IK solution: q (rad or m), whether it is within the joint
+/// limits, its cost (lower is better), the swivel angle phi (rad, WAM only),
+/// the branch signs (elbow, shoulder, wrist) and whether it is exact.
+#[pyclass(frozen, module = "smoothik._core", name = "AnalyticSolution")]
+pub struct PySolution {
+    inner: Solution,
+}
+
+#[pymethods]
+impl PySolution {
+    /// Joint values, shape (n,).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::array1(py, &self.inner.q)
+    }
+    /// Whether q lies within the joint limits.
+    #[getter]
+    fn within_limits(&self) -> bool {
+        self.inner.within_limits
+    }
+    /// Cost of the solution under the solver's criterion.
+    #[getter]
+    fn cost(&self) -> f64 {
+        self.inner.cost
+    }
+    /// Swivel (elbow) angle about the shoulder-wrist axis [rad], or None.
+    #[getter]
+    fn swivel(&self) -> Option<f64> {
+        self.inner.swivel
+    }
+    /// Branch signs (elbow, shoulder, wrist), each -1, 0 or +1.
+    #[getter]
+    fn branch(&self) -> (i8, i8, i8) {
+        let b = self.inner.branch;
+        (b.elbow, b.shoulder, b.wrist)
+    }
+    /// Whether the solution meets the goal exactly (False: closest in a least-squares sense).
+    #[getter]
+    fn exact(&self) -> bool {
+        self.inner.exact
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "AnalyticSolution(q={:?}, within_limits={}, cost={:.6e}, swivel={:?})",
+            self.inner.q, self.inner.within_limits, self.inner.cost, self.inner.swivel
+        )
+    }
+}
+
+// The signatures above spell the defaults as literals (so Python shows them);
+// these checks keep them equal to the core's constants.
+const _: () = assert!(WAM_SWIVEL_SAMPLES == 72);
+const _: () = assert!(WAM_BAND_SAMPLES == 360);
+const _: () = assert!(analytic::REDUNDANT3R_SAMPLES == 100);
+const _: () = assert!(WAM_SEARCH_STEP == 0.01);
+
+fn wrap(solutions: Vec<Solution>) -> Vec<PySolution> {
+    solutions
+        .into_iter()
+        .map(|inner| PySolution { inner })
+        .collect()
+}
+
+fn fixed_joint(name: &str) -> PyResult<FixedJoint> {
+    match name {
+        "theta1" => Ok(FixedJoint::Theta1),
+        "theta3" => Ok(FixedJoint::Theta3),
+        other => Err(Error::ParameterOutOfRange {
+            name: format!("joint {other:?}"),
+            value: f64::NAN,
+            reason: "the fixed joint is 'theta1' or 'theta3'".into(),
+        })
+        .py(),
+    }
+}
+
+fn optional_config(
+    model: &Model,
+    what: &str,
+    a: Option<ArrayLike<'_>>,
+) -> PyResult<Option<Vec<f64>>> {
+    a.map(|a| convert::config(what, &a, model.dof()))
+        .transpose()
+}
+
+/// Runs `f` with the caller's cost: None (the solver's default, given by
+/// `default`), "centring", or a Python callable q -> float. An exception
+/// raised by the callable is re-raised after the solve.
+fn with_cost<T>(
+    py: Python<'_>,
+    cost: Option<&Bound<'_, PyAny>>,
+    default: Cost<'_>,
+    f: impl FnOnce(&Cost<'_>) -> PyResult<T>,
+) -> PyResult<T> {
+    let Some(cost) = cost else { return f(&default) };
+    if let Ok(name) = cost.extract::<String>() {
+        return match name.as_str() {
+            "centring" | "centering" => f(&Cost::JointCentring),
+            other => Err(Error::ParameterOutOfRange {
+                name: format!("cost {other:?}"),
+                value: f64::NAN,
+                reason: "a cost is None, 'centring' or a callable q -> float".into(),
+            })
+            .py(),
+        };
+    }
+    let failure: RefCell<Option<PyErr>> = RefCell::new(None);
+    let call = |q: &[f64]| -> f64 {
+        let result = cost
+            .call1((convert::array1(py, q),))
+            .and_then(|v| v.extract::<f64>());
+        result.unwrap_or_else(|err| {
+            failure.borrow_mut().get_or_insert(err);
+            f64::INFINITY
+        })
+    };
+    let out = f(&Cost::Custom(&call))?;
+    match failure.into_inner() {
+        Some(err) => Err(err),
+        None => Ok(out),
+    }
+}
+
+/// WAM (thesis section 4.4.3): the optimum over the swivel angle of every
+/// branch, best first. Default cost: (q - reference)^T diag(weights) (q - reference)
+/// with reference zeros and weights (2.5, 2, 2, 1.5, 1, 1, 1); or pass cost.
+#[pyfunction(name = "analytic_wam")]
+#[pyo3(signature = (robot, goal, reference=None, weights=None, cost=None, samples=72))]
+pub fn wam(
+    py: Python<'_>,
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    reference: Option<ArrayLike<'_>>,
+    weights: Option<ArrayLike<'_>>,
+    cost: Option<Bound<'_, PyAny>>,
+    samples: usize,
+) -> PyResult<Vec<PySolution>> {
+    let m = &robot.model;
+    let goal = convert::transform("goal", &goal)?;
+    let reference = optional_config(m, "reference", reference)?;
+    let weights = optional_config(m, "weights", weights)?;
+    if cost.is_none() && samples == WAM_SWIVEL_SAMPLES {
+        return analytic::wam(m, &goal, reference.as_deref(), weights.as_deref())
+            .map(wrap)
+            .py();
+    }
+    let zeros = vec![0.0; m.dof()];
+    let default = Cost::Weighted {
+        reference: reference.as_deref().unwrap_or(&zeros),
+        weights: weights.as_deref().unwrap_or(&analytic::WAM_WEIGHTS),
+    };
+    with_cost(py, cost.as_ref(), default, |c| {
+        analytic::wam_with_cost(m, &goal, c, samples).py()
+    })
+    .map(wrap)
+}
+
+/// WAM with theta1 or theta3 ("theta1"/"theta3") fixed at value [rad]: up to eight solutions.
+#[pyfunction(name = "analytic_wam_fixed")]
+#[pyo3(signature = (robot, goal, value, joint="theta1", reference=None))]
+pub fn wam_fixed(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    value: f64,
+    joint: &str,
+    reference: Option<ArrayLike<'_>>,
+) -> PyResult<Vec<PySolution>> {
+    let goal = convert::transform("goal", &goal)?;
+    let reference = optional_config(&robot.model, "reference", reference)?;
+    analytic::wam_fixed(
+        &robot.model,
+        &goal,
+        fixed_joint(joint)?,
+        value,
+        reference.as_deref(),
+    )
+    .map(wrap)
+    .py()
+}
+
+/// WAM: search outward from the reference's theta1 (or theta3) in steps of
+/// step [rad] until a solution within limits is found (thesis section 4.4.3).
+#[pyfunction(name = "analytic_wam_search")]
+#[pyo3(signature = (robot, goal, reference=None, joint="theta1", step=0.01))]
+pub fn wam_search(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    reference: Option<ArrayLike<'_>>,
+    joint: &str,
+    step: f64,
+) -> PyResult<Vec<PySolution>> {
+    let goal = convert::transform("goal", &goal)?;
+    let reference = optional_config(&robot.model, "reference", reference)?
+        .unwrap_or_else(|| vec![0.0; robot.model.dof()]);
+    analytic::wam_search(&robot.model, &goal, fixed_joint(joint)?, &reference, step)
+        .map(wrap)
+        .py()
+}
+
+/// WAM: the (up to) eight solutions at swivel angle phi [rad].
+#[pyfunction(name = "analytic_wam_at_swivel")]
+#[pyo3(signature = (robot, goal, phi, reference=None))]
+pub fn wam_at_swivel(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    phi: f64,
+    reference: Option<ArrayLike<'_>>,
+) -> PyResult<Vec<PySolution>> {
+    let goal = convert::transform("goal", &goal)?;
+    let reference = optional_config(&robot.model, "reference", reference)?;
+    analytic::wam_at_swivel(&robot.model, &goal, phi, reference.as_deref())
+        .map(wrap)
+        .py()
+}
+
+/// WAM: the swivel angle of configuration q [rad].
+#[pyfunction(name = "analytic_wam_swivel_angle")]
+pub fn wam_swivel_angle(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
+    let q = convert::config("q", &q, robot.model.dof())?;
+    analytic::wam_swivel_angle(&robot.model, &q).py()
+}
+
+/// WAM: the self-motion of a pose sampled at `samples` swivel angles.
+#[pyfunction(name = "analytic_wam_self_motion")]
+#[pyo3(signature = (robot, goal, samples=72, reference=None))]
+pub fn wam_self_motion(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    samples: usize,
+    reference: Option<ArrayLike<'_>>,
+) -> PyResult<Vec<PySolution>> {
+    let goal = convert::transform("goal", &goal)?;
+    let reference = optional_config(&robot.model, "reference", reference)?;
+    analytic::wam_self_motion(&robot.model, &goal, samples, reference.as_deref())
+        .map(wrap)
+        .py()
+}
+
+/// WAM: per joint, the list of intervals (lo, hi) [rad] the joint takes over
+/// the whole self-motion within limits (the blue stripes of thesis Figures 48-54).
+#[pyfunction(name = "analytic_wam_feasible_bands")]
+#[pyo3(signature = (robot, goal, samples=360))]
+pub fn wam_feasible_bands(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    samples: usize,
+) -> PyResult<Vec<Vec<(f64, f64)>>> {
+    let goal = convert::transform("goal", &goal)?;
+    let bands = analytic::wam_feasible_bands(&robot.model, &goal, samples).py()?;
+    Ok(bands
+        .into_iter()
+        .map(|joint| joint.into_iter().map(|b| (b.lo, b.hi)).collect())
+        .collect())
+}
+
+/// 3R planar arm, planar pose (x, y, phi) [m, rad]: both assembly modes (thesis section 4.1.1).
+#[pyfunction(name = "analytic_planar3r")]
+pub fn planar3r(robot: &Robot, x: f64, y: f64, phi: f64) -> PyResult<Vec<PySolution>> {
+    analytic::planar3r(&robot.model, x, y, phi).map(wrap).py()
+}
+
+/// Redundant 3R, position (x, y) [m]: the feasible intervals of q1 [rad] (thesis section 4.4.1).
+#[pyfunction(name = "analytic_redundant3r_interval")]
+pub fn redundant3r_interval(robot: &Robot, x: f64, y: f64) -> PyResult<Vec<(f64, f64)>> {
+    let iv = analytic::redundant3r_interval(&robot.model, x, y).py()?;
+    Ok(iv.into_iter().map(|i| (i.lo, i.hi)).collect())
+}
+
+/// Redundant 3R, position (x, y): the optimum over q1 of cost (default:
+/// distance to reference, or joint centring when reference is None), or with
+/// family=True the whole sampled family.
+#[pyfunction(name = "analytic_redundant3r")]
+#[pyo3(signature = (robot, x, y, reference=None, cost=None, samples=100, family=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn redundant3r(
+    py: Python<'_>,
+    robot: &Robot,
+    x: f64,
+    y: f64,
+    reference: Option<ArrayLike<'_>>,
+    cost: Option<Bound<'_, PyAny>>,
+    samples: usize,
+    family: bool,
+) -> PyResult<Vec<PySolution>> {
+    let m = &robot.model;
+    let reference = optional_config(m, "reference", reference)?;
+    let ones = vec![1.0; m.dof()];
+    let default = match &reference {
+        Some(r) => Cost::Weighted {
+            reference: r,
+            weights: &ones,
+        },
+        None => Cost::JointCentring,
+    };
+    with_cost(py, cost.as_ref(), default, |c| {
+        if family {
+            analytic::redundant3r_family(m, x, y, c, samples).py()
+        } else {
+            analytic::redundant3r(m, x, y, c, samples).py()
+        }
+    })
+    .map(wrap)
+}
+
+/// Laparoscopic arm (thesis section 4.4.2): position IK of the tool tip
+/// through the trocar point (both (3,) in the world, m), d1, theta4 and the
+/// wrist taken from reference (default: mid-range).
+#[pyfunction(name = "analytic_laparoscopic")]
+#[pyo3(signature = (robot, trocar, tip, reference=None))]
+pub fn laparoscopic(
+    robot: &Robot,
+    trocar: ArrayLike<'_>,
+    tip: ArrayLike<'_>,
+    reference: Option<ArrayLike<'_>>,
+) -> PyResult<Vec<PySolution>> {
+    let m = &robot.model;
+    let t = convert::config("trocar", &trocar, 3)?;
+    let p = convert::config("tip", &tip, 3)?;
+    let reference = optional_config(m, "reference", reference)?.unwrap_or_else(|| m.middle());
+    analytic::laparoscopic(
+        m,
+        &Vector3::new(t[0], t[1], t[2]),
+        &Vector3::new(p[0], p[1], p[2]),
+        &reference,
+    )
+    .map(wrap)
+    .py()
+}
+
+/// Adds the analytic functions and the solution class to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PySolution>()?;
+    for f in [
+        wrap_pyfunction!(wam, m)?,
+        wrap_pyfunction!(wam_fixed, m)?,
+        wrap_pyfunction!(wam_search, m)?,
+        wrap_pyfunction!(wam_at_swivel, m)?,
+        wrap_pyfunction!(wam_swivel_angle, m)?,
+        wrap_pyfunction!(wam_self_motion, m)?,
+        wrap_pyfunction!(wam_feasible_bands, m)?,
+        wrap_pyfunction!(planar3r, m)?,
+        wrap_pyfunction!(redundant3r_interval, m)?,
+        wrap_pyfunction!(redundant3r, m)?,
+        wrap_pyfunction!(laparoscopic, m)?,
+    ] {
+        m.add_function(f)?;
+    }
+    Ok(())
+}
