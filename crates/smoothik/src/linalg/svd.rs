@@ -1,0 +1,247 @@
+//! Allocation-free singular value decomposition of a small `m x n` matrix
+//! (thesis eq. (16): `J = U Σ V^T = Σ_i σ_i u_i v_i^T`).
+//!
+//! One-sided (Hestenes) Jacobi on the rows of `A`: plane rotations `U^T A = W`
+//! make the rows of `W` mutually orthogonal; then `σ_i = |w_i|`,
+//! `v_i = w_i / σ_i` and `A = Σ_i σ_i u_i v_i^T`. Accurate to working
+//! precision also for tiny singular values, and everything lives in fixed
+//! arrays, so repeated decompositions in a solver loop do not allocate
+//! (nalgebra's dynamic SVD does).
+//!
+//! The decomposition is thin: `m` triplets, singular values sorted
+//! descending. A right vector whose singular value is exactly zero (a zero
+//! row of `W`, e.g. the 4R arm stretched along x, where the x row of `J` is
+//! zero) is completed to a unit vector orthogonal to the others by
+//! Gram-Schmidt on the coordinate axes, so that filters acting on zero
+//! singular values (section 5.4.1) have a direction to act along. When
+//! `m > n` no such completion exists for the surplus triplets and their `v` is zero.
+
+use super::mat::{axpy, dot, norm, TaskMatrix, MAX_DOF, MAX_TASK};
+
+/// Sweeps after which Jacobi stops even if not converged (never reached in
+/// practice: convergence is quadratic, a few sweeps suffice).
+const MAX_SWEEPS: usize = 40;
+/// Rotate a pair of rows while `|w_p . w_q| > TOL * |w_p| |w_q|`.
+const TOL: f64 = 1e-15;
+
+/// The thin SVD of an `m x n` matrix, `m <= 6`, `n <= 16`.
+#[derive(Debug, Clone)]
+pub struct Svd {
+    m: usize,
+    n: usize,
+    sigma: [f64; MAX_TASK],
+    /// `u[i]`: the i-th left singular vector (length `m`).
+    u: [[f64; MAX_TASK]; MAX_TASK],
+    /// `v[i]`: the i-th right singular vector (length `n`).
+    v: [[f64; MAX_DOF]; MAX_TASK],
+    sweeps: usize,
+}
+
+impl Default for Svd {
+    fn default() -> Self {
+        Svd::new()
+    }
+}
+
+impl Svd {
+    /// An empty decomposition (fill it with [`Svd::compute`]).
+    pub fn new() -> Svd {
+        Svd {
+            m: 0,
+            n: 0,
+            sigma: [0.0; MAX_TASK],
+            u: [[0.0; MAX_TASK]; MAX_TASK],
+            v: [[0.0; MAX_DOF]; MAX_TASK],
+            sweeps: 0,
+        }
+    }
+
+    /// Decomposes `a` (`m x n`), overwriting the previous decomposition.
+    pub fn compute(&mut self, a: &TaskMatrix) {
+        let (m, n) = (a.rows(), a.cols());
+        self.m = m;
+        self.n = n;
+        for i in 0..m {
+            self.v[i][..n].copy_from_slice(a.row(i));
+            self.u[i] = [0.0; MAX_TASK];
+            self.u[i][i] = 1.0;
+        }
+        self.sweeps = self.rotate_until_orthogonal();
+        self.normalise_and_sort();
+        self.complete_null_vectors();
+    }
+
+    /// Rows `m` of the decomposed matrix.
+    #[inline]
+    pub fn rows(&self) -> usize {
+        self.m
+    }
+
+    /// Columns `n` of the decomposed matrix.
+    #[inline]
+    pub fn cols(&self) -> usize {
+        self.n
+    }
+
+    /// The `m` singular values, descending.
+    #[inline]
+    pub fn singular_values(&self) -> &[f64] {
+        &self.sigma[..self.m]
+    }
+
+    /// Left singular vector `u_i` (length `m`, task space).
+    #[inline]
+    pub fn u(&self, i: usize) -> &[f64] {
+        &self.u[i][..self.m]
+    }
+
+    /// Right singular vector `v_i` (length `n`, joint space).
+    #[inline]
+    pub fn v(&self, i: usize) -> &[f64] {
+        &self.v[i][..self.n]
+    }
+
+    /// Largest singular value (0 for an empty matrix).
+    pub fn largest(&self) -> f64 {
+        if self.m == 0 {
+            0.0
+        } else {
+            self.sigma[0]
+        }
+    }
+
+    /// Smallest of the `m` singular values (0 for an empty matrix).
+    pub fn smallest(&self) -> f64 {
+        if self.m == 0 {
+            0.0
+        } else {
+            self.sigma[self.m - 1]
+        }
+    }
+
+    /// Singular values at or below this count as zero:
+    /// `max(m, n) * eps * σ_1`, as numpy's `pinv` and `matrix_rank`.
+    pub fn rank_tolerance(&self) -> f64 {
+        self.m.max(self.n) as f64 * f64::EPSILON * self.largest()
+    }
+
+    /// Numerical rank: singular values above [`Svd::rank_tolerance`].
+    pub fn rank(&self) -> usize {
+        let tol = self.rank_tolerance();
+        self.singular_values().iter().filter(|&&s| s > tol).count()
+    }
+
+    /// Jacobi sweeps used by the last [`Svd::compute`].
+    pub fn sweeps(&self) -> usize {
+        self.sweeps
+    }
+
+    /// Cyclic Jacobi sweeps over all row pairs; returns the sweeps done.
+    fn rotate_until_orthogonal(&mut self) -> usize {
+        let (m, n) = (self.m, self.n);
+        for sweep in 0..MAX_SWEEPS {
+            let mut rotated = false;
+            for p in 0..m {
+                for q in p + 1..m {
+                    rotated |= self.rotate_pair(p, q, n);
+                }
+            }
+            if !rotated {
+                return sweep;
+            }
+        }
+        MAX_SWEEPS
+    }
+
+    /// Orthogonalises rows `p` and `q` of `W` by one plane rotation (and
+    /// columns `p`, `q` of `U` alike). Returns whether it rotated.
+    #[inline]
+    fn rotate_pair(&mut self, p: usize, q: usize, n: usize) -> bool {
+        let (wp, wq) = (&self.v[p][..n], &self.v[q][..n]);
+        let alpha = dot(wp, wp);
+        let beta = dot(wq, wq);
+        let gamma = dot(wp, wq);
+        if gamma.abs() <= TOL * (alpha * beta).sqrt() || gamma == 0.0 {
+            return false;
+        }
+        let zeta = (beta - alpha) / (2.0 * gamma);
+        let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+        let c = 1.0 / (1.0 + t * t).sqrt();
+        let s = c * t;
+        rotate(&mut self.v, p, q, c, s, n);
+        rotate(&mut self.u, p, q, c, s, self.m);
+        true
+    }
+
+    /// `σ_i = |w_i|`, `v_i = w_i / σ_i`, then sorts the triplets by `σ` descending.
+    fn normalise_and_sort(&mut self) {
+        let (m, n) = (self.m, self.n);
+        for i in 0..m {
+            let s = norm(&self.v[i][..n]);
+            self.sigma[i] = s;
+            if s > 0.0 {
+                self.v[i][..n].iter_mut().for_each(|x| *x /= s);
+            }
+        }
+        for i in 0..m {
+            let best = (i..m)
+                .max_by(|&a, &b| self.sigma[a].total_cmp(&self.sigma[b]))
+                .unwrap_or(i);
+            if best != i {
+                self.sigma.swap(i, best);
+                self.u.swap(i, best);
+                self.v.swap(i, best);
+            }
+        }
+    }
+
+    /// Gives every exactly-zero singular value a unit right vector orthogonal
+    /// to the others (Gram-Schmidt on the coordinate axis with the largest
+    /// residual), when `n` leaves room for one.
+    fn complete_null_vectors(&mut self) {
+        let (m, n) = (self.m, self.n);
+        for i in 0..m {
+            if self.sigma[i] > 0.0 {
+                continue;
+            }
+            let mut best = [0.0; MAX_DOF];
+            let mut best_norm = 0.0;
+            for k in 0..n {
+                let mut cand = [0.0; MAX_DOF];
+                cand[k] = 1.0;
+                // Twice: classical Gram-Schmidt, re-orthogonalised.
+                for _ in 0..2 {
+                    for j in (0..m).filter(|&j| j != i && (self.sigma[j] > 0.0 || j < i)) {
+                        let vj = &self.v[j][..n];
+                        let c = dot(&cand[..n], vj);
+                        axpy(-c, vj, &mut cand[..n]);
+                    }
+                }
+                let r = norm(&cand[..n]);
+                if r > best_norm + 1e-12 {
+                    best_norm = r;
+                    best = cand;
+                }
+            }
+            self.v[i] = [0.0; MAX_DOF];
+            if best_norm > 1e-8 {
+                for k in 0..n {
+                    self.v[i][k] = best[k] / best_norm;
+                }
+            }
+        }
+    }
+}
+
+/// Rotates entries `p` and `q` of an array of vectors:
+/// `x_p <- c x_p - s x_q`, `x_q <- s x_p + c x_q` on the first `len` entries.
+#[inline]
+fn rotate<const L: usize>(x: &mut [[f64; L]; MAX_TASK], p: usize, q: usize, c: f64, s: f64, len: usize) {
+    let (lo, hi) = x.split_at_mut(q);
+    let (xp, xq) = (&mut lo[p], &mut hi[0]);
+    for k in 0..len {
+        let (a, b) = (xp[k], xq[k]);
+        xp[k] = c * a - s * b;
+        xq[k] = s * a + c * b;
+    }
+}

@@ -1,0 +1,99 @@
+//! The SVD pseudoinverse against closed forms and the Penrose conditions.
+//!
+//! The reference is a rank factorisation `J = C R` with `R` of full row rank
+//! and `C` of full column rank, `J^† = R^T (R R^T)^{-1} (C^T C)^{-1} C^T`,
+//! computed with nalgebra's inverse (nalgebra's own `pseudo_inverse` loses
+//! about 1e-3 on rank-deficient matrices, so it is not used as the reference).
+
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+use smoothik::linalg::{pseudoinverse, InverseMatrix, Svd, TaskMatrix};
+
+fn dense_task(a: &TaskMatrix) -> DMatrix<f64> {
+    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
+}
+
+fn dense_inv(a: &InverseMatrix) -> DMatrix<f64> {
+    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
+}
+
+/// Rows of `a` that repeat row 0 (made by [`matrices`]).
+fn deficient_rows(a: &TaskMatrix) -> usize {
+    let m = a.rows();
+    usize::from(m > 1 && a.row(m - 1) == a.row(0))
+}
+
+/// `J^†` from `J = C R`, where the last `dup` rows of `J` repeat row 0.
+fn rank_factorisation_pinv(j: &DMatrix<f64>, dup: usize) -> DMatrix<f64> {
+    let (m, n) = (j.nrows(), j.ncols());
+    let r = j.rows(0, m - dup).into_owned();
+    let mut c = DMatrix::zeros(m, m - dup);
+    for i in 0..m - dup {
+        c[(i, i)] = 1.0;
+    }
+    if dup == 1 {
+        c[(m - 1, 0)] = 1.0;
+    }
+    let rows_full = r.nrows() <= n;
+    assert!(rows_full, "test matrices have m <= n");
+    let rp = r.transpose() * (&r * r.transpose()).try_inverse().unwrap();
+    let cp = (c.transpose() * &c).try_inverse().unwrap() * c.transpose();
+    rp * cp
+}
+
+fn matrices() -> impl Strategy<Value = TaskMatrix> {
+    (1usize..=6, 0usize..=6, any::<bool>()).prop_flat_map(|(m, extra, deficient)| {
+        let n = (m + extra).min(12);
+        prop::collection::vec(-2.0f64..2.0, m * n).prop_map(move |v| {
+            let mut a = TaskMatrix::zeros(m, n);
+            for i in 0..m {
+                for j in 0..n {
+                    a[(i, j)] = v[i * n + j];
+                }
+            }
+            if deficient && m > 1 {
+                // Row m-1 repeats row 0: rank drops by one.
+                for j in 0..n {
+                    a[(m - 1, j)] = a[(0, j)];
+                }
+            }
+            a
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// `J^†` satisfies the four Penrose conditions and matches the rank
+    /// factorisation formula, also on rank-deficient `J` (a repeated row).
+    #[test]
+    fn penrose_conditions(a in matrices()) {
+        let mut svd = Svd::new();
+        svd.compute(&a);
+        let mut p = InverseMatrix::default();
+        pseudoinverse(&svd, &mut p);
+        let (j, jp) = (dense_task(&a), dense_inv(&p));
+        let tol = 1e-8 * (1.0 + jp.norm()).powi(2);
+        prop_assert!((&j * &jp * &j - &j).norm() < tol);
+        prop_assert!((&jp * &j * &jp - &jp).norm() < tol);
+        prop_assert!(((&j * &jp).transpose() - &j * &jp).norm() < tol);
+        prop_assert!(((&jp * &j).transpose() - &jp * &j).norm() < tol);
+        let want = rank_factorisation_pinv(&j, deficient_rows(&a));
+        prop_assert!((jp - &want).norm() < 1e-9 * (1.0 + want.norm()));
+    }
+}
+
+/// The 4R arm at `q = 0`: `J = [0; v]`, and `J^† e = 0` for `e` along x
+/// (thesis section 5.3.1, "horizontal end position").
+#[test]
+fn horizontal_error_lies_in_the_kernel() {
+    let a = TaskMatrix::from_rows(&[&[0.0; 4], &[1.0, 0.6, 0.3, 0.1]]);
+    let mut svd = Svd::new();
+    svd.compute(&a);
+    let mut p = InverseMatrix::default();
+    pseudoinverse(&svd, &mut p);
+    let mut dq = [0.0; 4];
+    p.mul_vec(&[0.5, 0.0], &mut dq);
+    assert_eq!(dq, [0.0; 4]);
+}
