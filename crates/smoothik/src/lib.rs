@@ -11,6 +11,9 @@
 //! - [`kinematics`]: forward kinematics, the geometric Jacobian (section 3.1),
 //!   task spaces and errors (section 3.2, eqs. (2)-(3)) and the redundancy
 //!   criteria (section 3.3).
+//! - [`linalg`]: allocation-free SVD and the inverse operators of section 5.
+//! - [`methods`]: the thirteen control-based IK methods of section 5 and their registry.
+//! - [`solve`]: the one solver loop, its options, results and traces.
 //!
 //! Conventions used everywhere: lengths in metres, angles in radians, poses as
 //! [`Transform`] (a rotation matrix and a translation) expressed in the *world*
@@ -31,7 +34,9 @@
 pub mod error;
 pub mod kinematics;
 pub mod linalg;
+pub mod methods;
 pub mod model;
+pub mod solve;
 
 pub use error::{Error, Result};
 pub use kinematics::workspace::Workspace;

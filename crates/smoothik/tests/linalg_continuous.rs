@@ -34,7 +34,10 @@ fn masked_pinv(j: &DMatrix<f64>, q: u32) -> DMatrix<f64> {
     let ap = if cols.len() >= m {
         a.transpose() * (&a * a.transpose()).try_inverse().expect("full row rank")
     } else {
-        (a.transpose() * &a).try_inverse().expect("full column rank") * a.transpose()
+        (a.transpose() * &a)
+            .try_inverse()
+            .expect("full column rank")
+            * a.transpose()
     };
     for (k, &c) in cols.iter().enumerate() {
         out.row_mut(c).copy_from(&ap.row(k));

@@ -43,8 +43,14 @@ fn check_decomposition(a: &TaskMatrix, svd: &Svd) {
     let scale = 1.0 + a.norm();
     for i in 0..m {
         for j in 0..n {
-            let r: f64 = (0..m).map(|k| svd.singular_values()[k] * svd.u(k)[i] * svd.v(k)[j]).sum();
-            assert!((r - a[(i, j)]).abs() < 1e-12 * scale, "reconstruction ({i},{j}): {r} vs {}", a[(i, j)]);
+            let r: f64 = (0..m)
+                .map(|k| svd.singular_values()[k] * svd.u(k)[i] * svd.v(k)[j])
+                .sum();
+            assert!(
+                (r - a[(i, j)]).abs() < 1e-12 * scale,
+                "reconstruction ({i},{j}): {r} vs {}",
+                a[(i, j)]
+            );
         }
     }
     for p in 0..m {
@@ -94,7 +100,10 @@ fn zero_row_gets_completed_null_vector() {
     let v1 = svd.v(1);
     let norm: f64 = v1.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!((norm - 1.0).abs() < 1e-12);
-    assert_eq!(svd.u(1).iter().map(|x| x.abs()).collect::<Vec<_>>(), vec![1.0, 0.0]);
+    assert_eq!(
+        svd.u(1).iter().map(|x| x.abs()).collect::<Vec<_>>(),
+        vec![1.0, 0.0]
+    );
 }
 
 /// A zero matrix: all singular values zero, rank 0, finite factors.
@@ -119,8 +128,8 @@ fn tall_matrix() {
     let want = dense(&a).singular_values();
     let mut want: Vec<f64> = want.iter().copied().collect();
     want.sort_by(|x, y| y.total_cmp(x));
-    for k in 0..4 {
-        assert!((svd.singular_values()[k] - want[k]).abs() < 1e-12);
+    for (got, want) in svd.singular_values().iter().zip(&want).take(4) {
+        assert!((got - want).abs() < 1e-12);
     }
     assert!(svd.singular_values()[4..].iter().all(|&s| s < 1e-12));
     check_decomposition(&a, &svd);

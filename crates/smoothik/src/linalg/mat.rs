@@ -57,7 +57,10 @@ impl<const R: usize, const C: usize> Mat<R, C> {
 
     /// Resizes to `rows x cols` and zeroes the active entries.
     pub fn reset(&mut self, rows: usize, cols: usize) {
-        assert!(rows <= R && cols <= C, "{rows}x{cols} exceeds capacity {R}x{C}");
+        assert!(
+            rows <= R && cols <= C,
+            "{rows}x{cols} exceeds capacity {R}x{C}"
+        );
         self.rows = rows;
         self.cols = cols;
         for row in &mut self.data[..rows] {

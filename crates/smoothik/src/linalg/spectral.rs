@@ -23,10 +23,7 @@ impl Gains {
         for (i, &s) in svd.singular_values().iter().enumerate() {
             g[i] = f(i, s);
         }
-        Gains {
-            g,
-            len: svd.rows(),
-        }
+        Gains { g, len: svd.rows() }
     }
 
     /// The gains, one per singular triplet (singular values descending).

@@ -225,8 +225,8 @@ impl Svd {
             }
             self.v[i] = [0.0; MAX_DOF];
             if best_norm > 1e-8 {
-                for k in 0..n {
-                    self.v[i][k] = best[k] / best_norm;
+                for (dst, &b) in self.v[i][..n].iter_mut().zip(&best[..n]) {
+                    *dst = b / best_norm;
                 }
             }
         }
@@ -236,7 +236,14 @@ impl Svd {
 /// Rotates entries `p` and `q` of an array of vectors:
 /// `x_p <- c x_p - s x_q`, `x_q <- s x_p + c x_q` on the first `len` entries.
 #[inline]
-fn rotate<const L: usize>(x: &mut [[f64; L]; MAX_TASK], p: usize, q: usize, c: f64, s: f64, len: usize) {
+fn rotate<const L: usize>(
+    x: &mut [[f64; L]; MAX_TASK],
+    p: usize,
+    q: usize,
+    c: f64,
+    s: f64,
+    len: usize,
+) {
     let (lo, hi) = x.split_at_mut(q);
     let (xp, xq) = (&mut lo[p], &mut hi[0]);
     for k in 0..len {

@@ -1,0 +1,114 @@
+//! `cont_tp_clamping`: task priority with the continuous inverse of Mansard
+//! et al., section 5.3.9, eqs. (29)-(34). With `J_1 = I`, `e_1 = -λ_jl (θ - θ_mid)`
+//! and the joint-limit activation `H = diag(h_i)` of eq. (28),
+//! `Δθ_1 = I^{H⊕} e_1 = H e_1` and eq. (34) becomes
+//!
+//! `Δθ = α [H e_1 + J^{(I-H)⊕} (e - J H e_1)]`,
+//!
+//! where `J^{(I-H)⊕}` is the continuous inverse of eq. (31) with joint
+//! activation `1 - h_i` (a joint in the middle of its range is fully
+//! available to the goal, one at its limit not at all). The operator is
+//! continuous in `H`, so joints enter and leave the limit task smoothly.
+//! `α` multiplies the whole step (the thesis runs it with `α = 1`).
+
+use super::base::{
+    activations, decompose_operator, joint_limit_error, operator_condition, Scratch, Step,
+    StepInput, ALPHA, BETA, LAMBDA_JL,
+};
+use super::{Method, MethodInfo, Params};
+use crate::kinematics::Workspace;
+use crate::linalg::mat::{MAX_DOF, MAX_TASK};
+use crate::linalg::{ContinuousInverse, InverseMatrix, TaskMatrix};
+
+/// Registry entry of `cont_tp_clamping`.
+pub const INFO: MethodInfo = MethodInfo {
+    id: "cont_tp_clamping",
+    description:
+        "task priority with the continuous inverse: joint limits first, continuously activated",
+    handles_limits: true,
+    iterative: true,
+    section: "5.3.9, eqs. (29)-(34)",
+    params: &[ALPHA, LAMBDA_JL, BETA],
+};
+
+/// Continuous task-priority clamping.
+#[derive(Debug, Clone, Copy)]
+pub struct ContTpClamping {
+    /// Step size `α`.
+    pub alpha: f64,
+    /// Joint-limit task gain `λ_jl`.
+    pub lambda_jl: f64,
+    /// Activation band `β`.
+    pub beta: f64,
+}
+
+/// Builds `cont_tp_clamping` from its parameters.
+pub fn build(p: &Params) -> Box<dyn Method> {
+    Box::new(ContTpClamping {
+        alpha: p.value("alpha"),
+        lambda_jl: p.value("lambda_jl"),
+        beta: p.value("beta"),
+    })
+}
+
+impl Method for ContTpClamping {
+    fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
+        let n = input.dof();
+        s.svd.compute(input.jacobian);
+        out.sigma_min = s.svd.smallest();
+        activations(input.model, input.q, self.beta, &mut out.activation[..n]);
+        let mut he1 = [0.0; MAX_DOF];
+        limit_motion(input, &out.activation[..n], self.lambda_jl, &mut he1[..n]);
+        continuous_priority_step(
+            input.jacobian,
+            input.error,
+            &out.activation[..n],
+            &he1[..n],
+            &mut s.continuous,
+            &mut s.inverse,
+            &mut out.dq,
+        );
+        out.scale(n, self.alpha);
+        if input.diagnostics {
+            decompose_operator(&s.inverse, &mut s.task2, &mut s.svd2);
+            out.condition = operator_condition(&s.svd2);
+        }
+    }
+}
+
+/// `out = H e_1`: the joint-limit task's motion, `h_i (-λ_jl (θ_i - θ_mid))`.
+pub fn limit_motion(input: &StepInput<'_>, h: &[f64], lambda_jl: f64, out: &mut [f64]) {
+    joint_limit_error(input.model, input.q, lambda_jl, out);
+    for (o, &hi) in out.iter_mut().zip(h) {
+        *o *= hi;
+    }
+}
+
+/// `dq = H e_1 + K (e - J H e_1)` with `K = J^{(I-H)⊕}` written to `k`
+/// (eq. (34)); `j` is the Jacobian used (`J`, or the filtered `Ĵ`), `h` the
+/// activations, `he1 = H e_1`. Shared with `cont_tp_clamping_sf`.
+pub fn continuous_priority_step(
+    j: &TaskMatrix,
+    e: &[f64],
+    h: &[f64],
+    he1: &[f64],
+    continuous: &mut ContinuousInverse,
+    k: &mut InverseMatrix,
+    dq: &mut [f64],
+) {
+    let (m, n) = (j.rows(), j.cols());
+    let mut free = [0.0; MAX_DOF];
+    for (f, &hi) in free[..n].iter_mut().zip(h) {
+        *f = 1.0 - hi;
+    }
+    continuous.compute(j, &free[..n], k);
+    let mut residual = [0.0; MAX_TASK];
+    j.mul_vec(he1, &mut residual);
+    for (r, &ei) in residual[..m].iter_mut().zip(e) {
+        *r = ei - *r;
+    }
+    k.mul_vec(&residual[..m], dq);
+    for (d, &x) in dq[..n].iter_mut().zip(he1) {
+        *d += x;
+    }
+}

@@ -1,0 +1,108 @@
+//! The result of a solve: configuration, status, errors by independent FK,
+//! the method and parameters used, and the optional trace.
+
+use super::trace::Trace;
+use crate::kinematics::fk::tool_pose;
+use crate::kinematics::task::goal_distance;
+use crate::kinematics::Goal;
+use crate::methods::Params;
+use crate::model::Model;
+
+/// Slack on joint limits when judging `within_limits` [rad or m].
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
+/// Why a solve stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Status {
+    /// The goal was reached within the tolerances.
+    Converged,
+    /// `max_iter` steps were taken without converging.
+    IterationLimit,
+    /// The method stopped making progress (zero step, or no improvement of
+    /// the error over the stall window).
+    Stalled,
+    /// A step or the state became NaN or infinite; `q` is the last finite state.
+    NonFinite,
+}
+
+impl Status {
+    /// The name used by the bindings: `converged`, `iteration_limit`, `stalled`, `non_finite`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Converged => "converged",
+            Status::IterationLimit => "iteration_limit",
+            Status::Stalled => "stalled",
+            Status::NonFinite => "non_finite",
+        }
+    }
+}
+
+/// How a solve ended: its status and the number of steps taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stop {
+    /// Why it stopped.
+    pub status: Status,
+    /// Steps taken.
+    pub iterations: usize,
+}
+
+/// The outcome of one solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkResult {
+    /// Final configuration (dof entries) [rad or m].
+    pub q: Vec<f64>,
+    /// Why the solve stopped.
+    pub status: Status,
+    /// `status == Converged`.
+    pub converged: bool,
+    /// Whether `q` is within every joint limit (slack [`LIMIT_TOLERANCE`]).
+    pub within_limits: bool,
+    /// Whether the start `q0` was within the limits (a start outside is
+    /// allowed, and flagged here).
+    pub q0_within_limits: bool,
+    /// Steps taken.
+    pub iterations: usize,
+    /// Final position error by independent FK [m]
+    /// ([`crate::kinematics::task::goal_distance`]).
+    pub position_error: f64,
+    /// Final orientation error by independent FK [rad] (0 for position tasks).
+    pub orientation_error: f64,
+    /// Method id.
+    pub method: &'static str,
+    /// The parameters used (defaults plus overrides).
+    pub params: Params,
+    /// Per-iteration trace, when asked for.
+    pub trace: Option<Trace>,
+}
+
+impl IkResult {
+    /// A result for `q`, with the errors measured by independent FK and the
+    /// limit flags computed from `model`; used by the loop and by direct
+    /// (e.g. analytic) solvers.
+    pub fn new(
+        model: &Model,
+        goal: &Goal,
+        q: Vec<f64>,
+        q0: &[f64],
+        stop: Stop,
+        params: Params,
+        trace: Option<Trace>,
+    ) -> IkResult {
+        let Stop { status, iterations } = stop;
+        let (position_error, orientation_error) = goal_distance(goal, &tool_pose(model, &q));
+        IkResult {
+            within_limits: model.within_limits(&q, LIMIT_TOLERANCE),
+            q0_within_limits: model.within_limits(q0, LIMIT_TOLERANCE),
+            q,
+            status,
+            converged: status == Status::Converged,
+            iterations,
+            position_error,
+            orientation_error,
+            method: params.method().id,
+            params,
+            trace,
+        }
+    }
+}

@@ -1,0 +1,39 @@
+//! Input checks done once before a solve (never inside the loop).
+
+use super::options::Options;
+use crate::error::{Error, Result};
+use crate::kinematics::task::check_goal;
+use crate::kinematics::Goal;
+use crate::linalg::MAX_DOF;
+use crate::model::Model;
+
+/// Checks the model size, `q0`, the goal and the options.
+///
+/// Errors: [`Error::TaskMismatch`] for a robot with more than [`MAX_DOF`]
+/// variables or fewer variables than the task has dimensions;
+/// [`Error::WrongLength`] / [`Error::NonFinite`] for `q0`;
+/// [`Error::NonFinite`] for the goal; [`Error::ParameterOutOfRange`] for options.
+pub fn check_inputs(model: &Model, goal: &Goal, q0: &[f64], options: &Options) -> Result<()> {
+    let (n, task) = (model.dof(), goal.task());
+    if n > MAX_DOF {
+        return Err(Error::TaskMismatch {
+            reason: format!(
+                "robot {} has {n} variables; the iterative methods support at most {MAX_DOF}",
+                model.name()
+            ),
+        });
+    }
+    if task.dim() > n {
+        return Err(Error::TaskMismatch {
+            reason: format!(
+                "a {} goal has {} dimensions but robot {} has only {n} variables",
+                task.name(),
+                task.dim(),
+                model.name()
+            ),
+        });
+    }
+    model.check_q(q0)?;
+    check_goal(goal)?;
+    options.check()
+}
