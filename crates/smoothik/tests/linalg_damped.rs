@@ -63,3 +63,27 @@ fn zero_damping_is_pseudoinverse() {
     pseudoinverse(&svd, &mut p);
     assert!((dense_inv(&d) - dense_inv(&p)).norm() < 1e-14);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The Cholesky route of `PseudoInverse::apply_damped` (or its SVD
+    /// fallback) equals the SVD form applied to a vector.
+    #[test]
+    fn cholesky_route_equals_svd(m in 1usize..=6, extra in 0usize..=4, lambda in 0.0f64..0.5,
+                                 v in prop::collection::vec(-2.0f64..2.0, 60),
+                                 e in prop::collection::vec(-1.0f64..1.0, 6)) {
+        let n = m + extra;
+        let a = random(m, n, &v);
+        let mut svd = Svd::new();
+        svd.compute(&a);
+        let mut want = vec![0.0; n];
+        smoothik::linalg::damped_gains(&svd, lambda).apply(&svd, &e[..m], &mut want);
+        let mut got = vec![0.0; n];
+        smoothik::linalg::PseudoInverse::new().apply_damped(&a, lambda, &e[..m], &mut got);
+        let scale = 1.0 + want.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        for (g, w) in got.iter().zip(&want) {
+            prop_assert!((g - w).abs() < 1e-9 * scale, "{g} vs {w}");
+        }
+    }
+}

@@ -7,7 +7,7 @@
 
 use nalgebra::DMatrix;
 use proptest::prelude::*;
-use smoothik::linalg::{pseudoinverse, InverseMatrix, Svd, TaskMatrix};
+use smoothik::linalg::{pseudoinverse, InverseMatrix, PseudoInverse, Svd, TaskMatrix};
 
 fn dense_task(a: &TaskMatrix) -> DMatrix<f64> {
     DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
@@ -96,4 +96,78 @@ fn horizontal_error_lies_in_the_kernel() {
     let mut dq = [0.0; 4];
     p.mul_vec(&[0.5, 0.0], &mut dq);
     assert_eq!(dq, [0.0; 4]);
+}
+
+/// Matrices with some columns zeroed (masked joints), of either shape.
+fn masked() -> impl Strategy<Value = TaskMatrix> {
+    (
+        1usize..=6,
+        1usize..=9,
+        prop::collection::vec(any::<bool>(), 9),
+    )
+        .prop_flat_map(|(m, n, keep)| {
+            prop::collection::vec(-2.0f64..2.0, m * n).prop_map(move |v| {
+                let mut a = TaskMatrix::zeros(m, n);
+                for i in 0..m {
+                    for j in 0..n {
+                        a[(i, j)] = if keep[j] { v[i * n + j] } else { 0.0 };
+                    }
+                }
+                a
+            })
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The Cholesky paths (by rows, or by the non-zero columns) and the SVD
+    /// fallback of [`PseudoInverse`] all equal the SVD pseudoinverse, in
+    /// matrix form and applied to a vector.
+    #[test]
+    fn fast_path_equals_svd(a in masked(), e in prop::collection::vec(-1.0f64..1.0, 6)) {
+        let mut svd = Svd::new();
+        svd.compute(&a);
+        let mut want = InverseMatrix::default();
+        pseudoinverse(&svd, &mut want);
+        let mut fast = PseudoInverse::new();
+        let mut got = InverseMatrix::default();
+        fast.form(&a, &mut got);
+        let scale = 1.0 + dense_inv(&want).norm();
+        prop_assert!((dense_inv(&got) - dense_inv(&want)).norm() < 1e-9 * scale,
+            "used_svd = {}", fast.used_svd());
+        let (m, n) = (a.rows(), a.cols());
+        let mut x = vec![0.0; n];
+        fast.apply(&a, &e[..m], &mut x);
+        let mut y = vec![0.0; n];
+        want.mul_vec(&e[..m], &mut y);
+        for (p, q) in x.iter().zip(&y) {
+            prop_assert!((p - q).abs() < 1e-9 * scale);
+        }
+    }
+}
+
+/// A well-conditioned wide matrix takes the Cholesky path; a rank-deficient
+/// one falls back to the SVD; a tall one with independent columns takes the
+/// column path.
+#[test]
+fn path_selection() {
+    let mut fast = PseudoInverse::new();
+    let mut out = InverseMatrix::default();
+    fast.form(
+        &TaskMatrix::from_rows(&[&[1.0, 0.2, 0.0], &[0.1, 1.0, 0.3]]),
+        &mut out,
+    );
+    assert!(!fast.used_svd());
+    fast.form(
+        &TaskMatrix::from_rows(&[&[1.0, 2.0, 0.0], &[0.5, 1.0, 0.0]]),
+        &mut out,
+    );
+    assert!(fast.used_svd());
+    fast.form(
+        &TaskMatrix::from_rows(&[&[1.0, 0.0, 0.0], &[0.0, 0.0, 1.0], &[0.2, 0.0, 0.1]]),
+        &mut out,
+    );
+    assert!(!fast.used_svd());
+    assert_eq!(out.row(1), &[0.0, 0.0, 0.0]);
 }

@@ -13,13 +13,12 @@
 //! the fully active ones in every term, the blocked ones in none.
 
 use super::mat::{InverseMatrix, TaskMatrix, MAX_DOF};
-use super::pinv::pseudoinverse_gains;
-use super::svd::Svd;
+use super::pinv::PseudoInverse;
 
 /// Scratch for [`ContinuousInverse::compute`] (no allocation per call).
 #[derive(Debug, Clone, Default)]
 pub struct ContinuousInverse {
-    svd: Svd,
+    pinv: PseudoInverse,
     masked: TaskMatrix,
     term: InverseMatrix,
 }
@@ -74,8 +73,7 @@ impl ContinuousInverse {
                 self.masked.scale_column(c, 0.0);
             }
         }
-        self.svd.compute(&self.masked);
-        pseudoinverse_gains(&self.svd).form(&self.svd, &mut self.term);
+        self.pinv.form(&self.masked, &mut self.term);
         out.add_scaled(weight, &self.term);
     }
 }

@@ -21,7 +21,7 @@ pub use continuous::ContinuousInverse;
 pub use damped::{damped_gains, damped_pseudoinverse};
 pub use filtered::{filter_damping, filtered_gains, filtered_pseudoinverse};
 pub use mat::{InverseMatrix, Mat, TaskMatrix, MAX_DOF, MAX_TASK};
-pub use pinv::{pseudoinverse, pseudoinverse_gains, pseudoinverse_of};
+pub use pinv::{pseudoinverse, pseudoinverse_gains, pseudoinverse_of, PseudoInverse};
 pub use smooth_filter::{smooth_filter, smooth_filter_gains, smooth_filtered_matrix};
 pub use spectral::Gains;
 pub use svd::Svd;

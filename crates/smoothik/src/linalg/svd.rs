@@ -15,6 +15,7 @@
 //! Gram-Schmidt on the coordinate axes, so that filters acting on zero
 //! singular values (section 5.4.1) have a direction to act along. When
 //! `m > n` no such completion exists for the surplus triplets and their `v` is zero.
+//! Rows whose norm is rounding noise (`|w_i| <= eps |A|_F`) count as exact zeros.
 
 use super::mat::{axpy, dot, norm, TaskMatrix, MAX_DOF, MAX_TASK};
 
@@ -62,12 +63,20 @@ impl Svd {
         self.m = m;
         self.n = n;
         for i in 0..m {
+            self.v[i] = [0.0; MAX_DOF];
             self.v[i][..n].copy_from_slice(a.row(i));
             self.u[i] = [0.0; MAX_TASK];
             self.u[i][i] = 1.0;
         }
-        self.sweeps = self.rotate_until_orthogonal();
-        self.normalise_and_sort();
+        let total: f64 = (0..m).map(|i| dot(a.row(i), a.row(i))).sum();
+        let negligible = (f64::EPSILON * f64::EPSILON) * total;
+        // Rows are zero-padded: fixed-width loops let the compiler unroll them.
+        self.sweeps = if n <= 8 {
+            self.rotate_until_orthogonal::<8>(negligible)
+        } else {
+            self.rotate_until_orthogonal::<MAX_DOF>(negligible)
+        };
+        self.normalise_and_sort(negligible);
         self.complete_null_vectors();
     }
 
@@ -137,13 +146,27 @@ impl Svd {
     }
 
     /// Cyclic Jacobi sweeps over all row pairs; returns the sweeps done.
-    fn rotate_until_orthogonal(&mut self) -> usize {
-        let (m, n) = (self.m, self.n);
+    ///
+    /// Row norms are recomputed at the start of each sweep and updated after
+    /// each rotation (`|w_p|² -= t γ`, `|w_q|² += t γ`, Hestenes), so a pair
+    /// costs one dot product. Rows whose squared norm is below
+    /// `(eps |A|_F)²` count as zero and are never rotated (rotating rounding
+    /// noise would never converge).
+    fn rotate_until_orthogonal<const W: usize>(&mut self, negligible: f64) -> usize {
+        let m = self.m;
+        let mut norms = [0.0; MAX_TASK];
+        let rounds = tournament(m);
         for sweep in 0..MAX_SWEEPS {
+            for (nrm, row) in norms[..m].iter_mut().zip(&self.v) {
+                let r = head::<W>(row);
+                *nrm = dot(r, r);
+            }
             let mut rotated = false;
-            for p in 0..m {
-                for q in p + 1..m {
-                    rotated |= self.rotate_pair(p, q, n);
+            for &round in rounds {
+                for &(p, q) in round {
+                    if q < m {
+                        rotated |= self.rotate_pair::<W>(p, q, &mut norms, negligible);
+                    }
                 }
             }
             if !rotated {
@@ -156,31 +179,45 @@ impl Svd {
     /// Orthogonalises rows `p` and `q` of `W` by one plane rotation (and
     /// columns `p`, `q` of `U` alike). Returns whether it rotated.
     #[inline]
-    fn rotate_pair(&mut self, p: usize, q: usize, n: usize) -> bool {
-        let (wp, wq) = (&self.v[p][..n], &self.v[q][..n]);
-        let alpha = dot(wp, wp);
-        let beta = dot(wq, wq);
-        let gamma = dot(wp, wq);
-        if gamma.abs() <= TOL * (alpha * beta).sqrt() || gamma == 0.0 {
+    fn rotate_pair<const W: usize>(
+        &mut self,
+        p: usize,
+        q: usize,
+        norms: &mut [f64; MAX_TASK],
+        negligible: f64,
+    ) -> bool {
+        let (alpha, beta) = (norms[p], norms[q]);
+        if alpha <= negligible || beta <= negligible {
+            return false;
+        }
+        let gamma = dot(head::<W>(&self.v[p]), head::<W>(&self.v[q]));
+        if gamma * gamma <= TOL * TOL * alpha * beta {
             return false;
         }
         let zeta = (beta - alpha) / (2.0 * gamma);
         let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
         let c = 1.0 / (1.0 + t * t).sqrt();
         let s = c * t;
-        rotate(&mut self.v, p, q, c, s, n);
-        rotate(&mut self.u, p, q, c, s, self.m);
+        rotate::<MAX_DOF, W>(&mut self.v, p, q, c, s);
+        rotate::<MAX_TASK, MAX_TASK>(&mut self.u, p, q, c, s);
+        norms[p] = alpha - t * gamma;
+        norms[q] = beta + t * gamma;
         true
     }
 
-    /// `σ_i = |w_i|`, `v_i = w_i / σ_i`, then sorts the triplets by `σ` descending.
-    fn normalise_and_sort(&mut self) {
+    /// `σ_i = |w_i|`, `v_i = w_i / σ_i`, then sorts the triplets by `σ`
+    /// descending. Rows of negligible norm (rounding noise of a rank
+    /// deficiency, `|w_i|² <= negligible`) become exact zero singular values.
+    fn normalise_and_sort(&mut self, negligible: f64) {
         let (m, n) = (self.m, self.n);
         for i in 0..m {
             let s = norm(&self.v[i][..n]);
-            self.sigma[i] = s;
-            if s > 0.0 {
+            if s * s > negligible && s > 0.0 {
+                self.sigma[i] = s;
                 self.v[i][..n].iter_mut().for_each(|x| *x /= s);
+            } else {
+                self.sigma[i] = 0.0;
+                self.v[i] = [0.0; MAX_DOF];
             }
         }
         for i in 0..m {
@@ -233,22 +270,52 @@ impl Svd {
     }
 }
 
-/// Rotates entries `p` and `q` of an array of vectors:
-/// `x_p <- c x_p - s x_q`, `x_q <- s x_p + c x_q` on the first `len` entries.
+/// Round-robin (tournament) order of the row pairs: each round holds
+/// disjoint pairs, whose rotations are independent and overlap in the CPU.
+/// Indices `>= m` (the padding of an odd or small `m`) are skipped.
+type Rounds = &'static [&'static [(usize, usize)]];
+
+/// The tournament for `m` rows (`m <= 6`): 6 players for `m` in 5..=6, 4 for
+/// 3..=4, 2 for 1..=2; pairs are `(p, q)` with `p < q`.
+fn tournament(m: usize) -> Rounds {
+    const SIX: Rounds = &[
+        &[(0, 5), (1, 4), (2, 3)],
+        &[(0, 4), (3, 5), (1, 2)],
+        &[(0, 3), (2, 4), (1, 5)],
+        &[(0, 2), (1, 3), (4, 5)],
+        &[(0, 1), (2, 5), (3, 4)],
+    ];
+    const FOUR: Rounds = &[&[(0, 3), (1, 2)], &[(0, 2), (1, 3)], &[(0, 1), (2, 3)]];
+    const TWO: Rounds = &[&[(0, 1)]];
+    match m {
+        0..=2 => TWO,
+        3..=4 => FOUR,
+        _ => SIX,
+    }
+}
+
+/// The first `W` entries of a padded row, as a fixed-size array.
 #[inline]
-fn rotate<const L: usize>(
+fn head<const W: usize>(row: &[f64; MAX_DOF]) -> &[f64; W] {
+    row.first_chunk::<W>().expect("W <= MAX_DOF")
+}
+
+/// Rotates entries `p` and `q` of an array of zero-padded vectors:
+/// `x_p <- c x_p - s x_q`, `x_q <- s x_p + c x_q` on the first `W` entries.
+#[inline]
+fn rotate<const L: usize, const W: usize>(
     x: &mut [[f64; L]; MAX_TASK],
     p: usize,
     q: usize,
     c: f64,
     s: f64,
-    len: usize,
 ) {
     let (lo, hi) = x.split_at_mut(q);
-    let (xp, xq) = (&mut lo[p], &mut hi[0]);
-    for k in 0..len {
-        let (a, b) = (xp[k], xq[k]);
-        xp[k] = c * a - s * b;
-        xq[k] = s * a + c * b;
+    let xp = lo[p].first_chunk_mut::<W>().expect("W <= L");
+    let xq = hi[0].first_chunk_mut::<W>().expect("W <= L");
+    for (a, b) in xp.iter_mut().zip(xq.iter_mut()) {
+        let (u, v) = (*a, *b);
+        *a = c * u - s * v;
+        *b = s * u + c * v;
     }
 }

@@ -5,7 +5,8 @@
 
 use crate::kinematics::{TaskSpace, TaskWeights};
 use crate::linalg::{
-    mat::norm_inf, ContinuousInverse, InverseMatrix, Svd, TaskMatrix, MAX_DOF, MAX_TASK,
+    mat::norm_inf, pseudoinverse_gains, ContinuousInverse, InverseMatrix, PseudoInverse, Svd,
+    TaskMatrix, MAX_DOF, MAX_TASK,
 };
 use crate::model::Model;
 
@@ -92,6 +93,8 @@ pub struct Scratch {
     pub svd: Svd,
     /// SVD of a second matrix (an operator, a masked Jacobian).
     pub svd2: Svd,
+    /// Pseudoinverse by Cholesky with SVD fallback.
+    pub pinv: PseudoInverse,
     /// Continuous-inverse scratch.
     pub continuous: ContinuousInverse,
     /// A task-space matrix (e.g. the filtered Jacobian `Ĵ`).
@@ -291,4 +294,15 @@ pub fn operator_condition(svd: &Svd) -> f64 {
 pub fn decompose_operator(k: &InverseMatrix, transposed: &mut TaskMatrix, svd: &mut Svd) {
     k.transpose_into(transposed);
     svd.compute(transposed);
+}
+
+/// Condition number of `a^†` (`σ_1 / σ_r` of `a`), decomposing `a` into
+/// `svd`, only when `diagnostics` (NaN otherwise).
+pub fn pseudoinverse_condition(a: &TaskMatrix, svd: &mut Svd, diagnostics: bool) -> f64 {
+    if diagnostics {
+        svd.compute(a);
+        pseudoinverse_gains(svd).condition(svd)
+    } else {
+        f64::NAN
+    }
 }

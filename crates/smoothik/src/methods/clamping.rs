@@ -8,10 +8,11 @@
 //! blocked: nothing pushes it back, and `H (J H)^†` is discontinuous at
 //! `1 - h_i = 0`.
 
-use super::base::{activations, jacobian_sigma_min, Scratch, Step, StepInput, ALPHA, BETA};
+use super::base::{
+    activations, jacobian_sigma_min, pseudoinverse_condition, Scratch, Step, StepInput, ALPHA, BETA,
+};
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
-use crate::linalg::pseudoinverse_gains;
 
 /// Registry entry of `clamping`.
 pub const INFO: MethodInfo = MethodInfo {
@@ -49,13 +50,11 @@ impl Method for Clamping {
         for (c, &h) in out.activation[..n].iter().enumerate() {
             s.task.scale_column(c, 1.0 - h);
         }
-        s.svd2.compute(&s.task);
-        let gains = pseudoinverse_gains(&s.svd2);
-        gains.apply(&s.svd2, input.error, &mut out.dq);
+        s.pinv.apply(&s.task, input.error, &mut out.dq);
         for (d, &h) in out.dq[..n].iter_mut().zip(&out.activation[..n]) {
             *d *= 1.0 - h;
         }
         out.scale(n, self.alpha);
-        out.condition = gains.condition(&s.svd2);
+        out.condition = pseudoinverse_condition(&s.task, &mut s.svd2, input.diagnostics);
     }
 }

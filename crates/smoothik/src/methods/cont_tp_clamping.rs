@@ -12,8 +12,8 @@
 //! `α` multiplies the whole step (the thesis runs it with `α = 1`).
 
 use super::base::{
-    activations, decompose_operator, joint_limit_error, operator_condition, Scratch, Step,
-    StepInput, ALPHA, BETA, LAMBDA_JL,
+    activations, decompose_operator, jacobian_sigma_min, joint_limit_error, operator_condition,
+    Scratch, Step, StepInput, ALPHA, BETA, LAMBDA_JL,
 };
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
@@ -54,8 +54,7 @@ pub fn build(p: &Params) -> Box<dyn Method> {
 impl Method for ContTpClamping {
     fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
         let n = input.dof();
-        s.svd.compute(input.jacobian);
-        out.sigma_min = s.svd.smallest();
+        out.sigma_min = jacobian_sigma_min(input, s);
         activations(input.model, input.q, self.beta, &mut out.activation[..n]);
         let mut he1 = [0.0; MAX_DOF];
         limit_motion(input, &out.activation[..n], self.lambda_jl, &mut he1[..n]);

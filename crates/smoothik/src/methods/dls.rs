@@ -1,9 +1,10 @@
 //! `dls`: damped least squares, section 5.3.3:
 //! `Δθ = α J^T (J J^T + λ² I)^{-1} e = α Σ_i σ_i / (σ_i² + λ²) v_i u_i^T e`.
 //! The thesis writes `J (J J^T + λ² I)^{-1}`; the transpose is intended (see
-//! [`crate::linalg::damped`]).
+//! [`crate::linalg::damped`]). Computed by Cholesky of `J J^T + λ² I` when
+//! well conditioned ([`crate::linalg::PseudoInverse::apply_damped`]).
 
-use super::base::{Scratch, Step, StepInput, ALPHA};
+use super::base::{jacobian_sigma_min, Scratch, Step, StepInput, ALPHA};
 use super::{Method, MethodInfo, ParamSpec, Params};
 use crate::kinematics::Workspace;
 use crate::linalg::damped_gains;
@@ -47,11 +48,12 @@ pub fn build(p: &Params) -> Box<dyn Method> {
 
 impl Method for Dls {
     fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
-        s.svd.compute(input.jacobian);
-        let gains = damped_gains(&s.svd, self.lambda);
-        gains.apply(&s.svd, input.error, &mut out.dq);
+        s.pinv
+            .apply_damped(input.jacobian, self.lambda, input.error, &mut out.dq);
         out.scale(input.dof(), self.alpha);
-        out.sigma_min = s.svd.smallest();
-        out.condition = gains.condition(&s.svd);
+        out.sigma_min = jacobian_sigma_min(input, s);
+        if input.diagnostics {
+            out.condition = damped_gains(&s.svd, self.lambda).condition(&s.svd);
+        }
     }
 }

@@ -1,7 +1,9 @@
 //! `pinv`: the Jacobian pseudoinverse method, section 5.3.1:
-//! `Δθ = α J^† e`, with `J^† = Σ_{σ_i > tol} σ_i^{-1} v_i u_i^T`.
+//! `Δθ = α J^† e`, with `J^† = Σ_{σ_i > tol} σ_i^{-1} v_i u_i^T`
+//! (computed as `J^T (J J^T)^{-1}` when `J` is well conditioned, see
+//! [`crate::linalg::PseudoInverse`]).
 
-use super::base::{Scratch, Step, StepInput, ALPHA};
+use super::base::{jacobian_sigma_min, Scratch, Step, StepInput, ALPHA};
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
 use crate::linalg::pseudoinverse_gains;
@@ -32,11 +34,11 @@ pub fn build(p: &Params) -> Box<dyn Method> {
 
 impl Method for Pinv {
     fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
-        s.svd.compute(input.jacobian);
-        let gains = pseudoinverse_gains(&s.svd);
-        gains.apply(&s.svd, input.error, &mut out.dq);
+        s.pinv.apply(input.jacobian, input.error, &mut out.dq);
         out.scale(input.dof(), self.alpha);
-        out.sigma_min = s.svd.smallest();
-        out.condition = gains.condition(&s.svd);
+        out.sigma_min = jacobian_sigma_min(input, s);
+        if input.diagnostics {
+            out.condition = pseudoinverse_gains(&s.svd).condition(&s.svd);
+        }
     }
 }

@@ -16,13 +16,12 @@
 //! shows in its Figure 28 and that `cont_tp_clamping` removes.
 
 use super::base::{
-    activations, jacobian_sigma_min, joint_limit_error, Scratch, Step, StepInput, ALPHA, BETA,
-    LAMBDA_JL,
+    activations, jacobian_sigma_min, joint_limit_error, pseudoinverse_condition, Scratch, Step,
+    StepInput, ALPHA, BETA, LAMBDA_JL,
 };
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
 use crate::linalg::mat::{MAX_DOF, MAX_TASK};
-use crate::linalg::pseudoinverse_gains;
 
 /// Registry entry of `tp_clamping`.
 pub const INFO: MethodInfo = MethodInfo {
@@ -77,13 +76,11 @@ impl Method for TpClamping {
         for (r, &e) in residual[..m].iter_mut().zip(input.error) {
             *r = e - *r;
         }
-        s.svd2.compute(&s.task);
-        let gains = pseudoinverse_gains(&s.svd2);
-        gains.apply(&s.svd2, &residual[..m], &mut out.dq);
+        s.pinv.apply(&s.task, &residual[..m], &mut out.dq);
         for (d, &d1) in out.dq[..n].iter_mut().zip(&dq1[..n]) {
             *d += d1;
         }
         out.scale(n, self.alpha);
-        out.condition = gains.condition(&s.svd2);
+        out.condition = pseudoinverse_condition(&s.task, &mut s.svd2, input.diagnostics);
     }
 }

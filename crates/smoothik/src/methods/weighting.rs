@@ -16,11 +16,10 @@
 //! The trace's activation column holds `1 - 1/ω_i`: 0 for an unweighted
 //! joint, near 1 for a frozen one.
 
-use super::base::{jacobian_sigma_min, Scratch, Step, StepInput, ALPHA};
+use super::base::{jacobian_sigma_min, pseudoinverse_condition, Scratch, Step, StepInput, ALPHA};
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
 use crate::linalg::mat::MAX_DOF;
-use crate::linalg::pseudoinverse_gains;
 use crate::model::Model;
 
 /// Cap on `|∂H/∂θ_i|` at or beyond a limit.
@@ -88,13 +87,11 @@ impl Method for Weighting {
         for (c, &w) in inv_sqrt_w[..n].iter().enumerate() {
             s.task.scale_column(c, w);
         }
-        s.svd2.compute(&s.task);
-        let gains = pseudoinverse_gains(&s.svd2);
-        gains.apply(&s.svd2, input.error, &mut out.dq);
+        s.pinv.apply(&s.task, input.error, &mut out.dq);
         for (d, &w) in out.dq[..n].iter_mut().zip(&inv_sqrt_w[..n]) {
             *d *= w;
         }
         out.scale(n, self.alpha);
-        out.condition = gains.condition(&s.svd2);
+        out.condition = pseudoinverse_condition(&s.task, &mut s.svd2, input.diagnostics);
     }
 }

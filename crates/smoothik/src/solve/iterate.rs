@@ -89,7 +89,7 @@ pub(crate) fn iterate(
 
 /// Copies the rows of the 6-D Jacobian `j6` that `task` keeps, scaled by the
 /// task weights, into `out` (`m x n`).
-pub(crate) fn fill_task_jacobian(
+pub fn fill_task_jacobian(
     task: TaskSpace,
     weights: &TaskWeights,
     j6: &nalgebra::Matrix6xX<f64>,
