@@ -1,0 +1,93 @@
+//! `tp_clamping` (section 5.3.6, eqs. (21)-(23)): convergence; far from the
+//! limits it is `pinv`; a joint in the activation band is driven by the
+//! joint-limit task only; the binary kernel makes the step jump as a joint
+//! enters the band (the discontinuity of the thesis's Figure 28).
+
+mod methods_common;
+
+use methods_common::*;
+use nalgebra::{DVector, Vector2};
+use smoothik::kinematics::{fk, Goal, TaskSpace};
+use smoothik::methods::base::activation;
+use smoothik::model::robots;
+use smoothik::solve::Options;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+#[test]
+fn converges_on_nearby_goals() {
+    let o = Options::default();
+    assert_all_converge(
+        &robots::planar4r(),
+        TaskSpace::PlanarPosition,
+        "tp_clamping",
+        20,
+        0.2,
+        &o,
+    );
+    assert_all_converge(&robots::wam(), TaskSpace::Pose, "tp_clamping", 20, 0.05, &o);
+}
+
+/// With every joint out of its band (`H_m = 0`, `P_1 = I`) the step is `J^† e`.
+#[test]
+fn mid_range_is_pinv() {
+    let arm = robots::planar4r();
+    let q0 = [0.3, 0.4, -0.2, 0.5];
+    let goal = Goal::PlanarPosition(Vector2::new(0.5, 0.6));
+    let (dq, r) = one_step(&arm, &goal, "tp_clamping", &q0, &[]);
+    assert_close(&dq, &pinv_step(&arm, &goal, &q0), 1e-10, "tp step");
+    assert!(r.trace.unwrap().activation_at(0).iter().all(|&h| h == 0.0));
+}
+
+/// A joint inside its band moves by `α h_i e_1,i` only
+/// (`e_1 = -λ_jl (θ - θ_mid)`), and the other joints solve the rest of the
+/// task: `J_free Δθ_free = e - J_i Δθ_i`.
+#[test]
+fn joint_in_band_follows_limit_task() {
+    let arm = robots::planar4r();
+    let q0 = [1.45, 0.3, -0.4, 0.2];
+    let goal = Goal::PlanarPosition(Vector2::new(0.2, 0.8));
+    let (dq, r) = one_step(
+        &arm,
+        &goal,
+        "tp_clamping",
+        &q0,
+        &[("lambda_jl", 0.5), ("beta", 0.1)],
+    );
+    let h0 = activation(1.45, -FRAC_PI_2, FRAC_PI_2, 0.1);
+    assert!(h0 > 0.0 && h0 < 1.0);
+    assert_eq!(r.trace.unwrap().activation_at(0)[0], h0);
+    assert!((dq[0] - h0 * (-0.5 * 1.45)).abs() < 1e-12);
+    let j = task_jacobian(&arm, TaskSpace::PlanarPosition, &q0);
+    let e = DVector::from_vec(error_at(&arm, &goal, &q0));
+    let lin = &j * DVector::from_vec(dq);
+    assert_close(lin.as_slice(), e.as_slice(), 1e-10, "J dq = e");
+}
+
+/// Entering the band switches a joint from the goal to the limit task at
+/// once: at the band edge (`h = 0`) joint 1 moves as in `pinv`, 0.02 rad
+/// inside (`h ≈ 4e-13`) it hardly moves. `cont_tp_clamping` changes only a
+/// little over the same 0.02 rad (see `methods_cont_tp_clamping.rs`).
+#[test]
+fn kernel_switch_is_discontinuous() {
+    let arm = robots::planar4r();
+    let edge = FRAC_PI_2 - 0.1 * PI;
+    let goal_q = [edge + 0.4, 0.1, 0.1, 0.1];
+    let p = fk(&arm, &goal_q).unwrap().translation.vector;
+    let goal = Goal::PlanarPosition(Vector2::new(p.x, p.y));
+    let (at_edge, _) = one_step(&arm, &goal, "tp_clamping", &[edge, 0.1, 0.1, 0.1], &[]);
+    let (inside, r) = one_step(
+        &arm,
+        &goal,
+        "tp_clamping",
+        &[edge + 0.02, 0.1, 0.1, 0.1],
+        &[],
+    );
+    let h = r.trace.unwrap().activation_at(0)[0];
+    assert!(h > 0.0 && h < 1e-10, "h = {h}");
+    assert!(
+        at_edge[0].abs() > 0.1,
+        "pinv-like motion at the edge: {}",
+        at_edge[0]
+    );
+    assert!(inside[0].abs() < 1e-9, "blocked inside: {}", inside[0]);
+}
