@@ -129,10 +129,8 @@ impl PseudoInverse {
             }
         } else {
             // (a_S^T a_S)^{-1} a_S^T: row c_k is Σ_j G^{-1}[k][j] a[..][c_j]
-            for k in 0..g {
-                let ck = self.columns[k];
-                for (j, &cj) in self.columns[..g].iter().enumerate() {
-                    let w = ginv[k][j];
+            for (gk, &ck) in ginv[..g].iter().zip(&self.columns[..g]) {
+                for (&w, &cj) in gk[..g].iter().zip(&self.columns[..g]) {
                     for i in 0..m {
                         out[(ck, i)] += w * a[(i, cj)];
                     }

@@ -26,7 +26,7 @@ pub const INFO: MethodInfo = MethodInfo {
 /// Selectively damped least squares with largest joint change `γ_max`.
 #[derive(Debug, Clone, Copy)]
 pub struct Sdls {
-    /// Largest joint change `γ_max` [rad].
+    /// Largest joint change `γ_max` \[rad\].
     pub gamma_max: f64,
 }
 

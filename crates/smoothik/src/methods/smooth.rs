@@ -63,7 +63,7 @@ pub const INFO: MethodInfo = MethodInfo {
 /// Continuous clamping with smooth filtering and selective damping.
 #[derive(Debug, Clone, Copy)]
 pub struct Smooth {
-    /// Largest joint change `γ_max` [rad].
+    /// Largest joint change `γ_max` \[rad\].
     pub gamma_max: f64,
     /// Joint-limit task gain `λ_jl`.
     pub lambda_jl: f64,

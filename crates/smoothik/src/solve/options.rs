@@ -8,9 +8,9 @@ use crate::methods::ParamValue;
 /// Options of one solve. Build with `Options::default()` and struct update syntax.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
-    /// Converged when the position error is at most this [m] (default 1e-4).
+    /// Converged when the position error is at most this \[m\] (default 1e-4).
     pub tol_position: f64,
-    /// ... and the orientation error at most this [rad] (default 1e-3;
+    /// ... and the orientation error at most this \[rad\] (default 1e-3;
     /// ignored by position-only tasks).
     pub tol_orientation: f64,
     /// Largest number of steps (default 1000, as the thesis's experiments).

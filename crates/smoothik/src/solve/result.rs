@@ -63,10 +63,10 @@ pub struct IkResult {
     pub q0_within_limits: bool,
     /// Steps taken.
     pub iterations: usize,
-    /// Final position error by independent FK [m]
+    /// Final position error by independent FK \[m\]
     /// ([`crate::kinematics::task::goal_distance`]).
     pub position_error: f64,
-    /// Final orientation error by independent FK [rad] (0 for position tasks).
+    /// Final orientation error by independent FK \[rad\] (0 for position tasks).
     pub orientation_error: f64,
     /// Method id.
     pub method: &'static str,

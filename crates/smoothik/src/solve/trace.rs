@@ -17,7 +17,7 @@ pub struct Trace {
     pub q: Vec<f64>,
     /// Norm of the weighted task error at each state.
     pub error: Vec<f64>,
-    /// Steps: `iterations x step_width`: `α`, or the `γ_s` [rad].
+    /// Steps: `iterations x step_width`: `α`, or the `γ_s` \[rad\].
     pub step: Vec<f64>,
     /// Smallest singular value of the task Jacobian at each step.
     pub sigma_min: Vec<f64>,
