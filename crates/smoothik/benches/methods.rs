@@ -1,6 +1,8 @@
-//! Criterion benchmarks of every iterative method on the 4R arm (planar
-//! position) and the WAM (full pose): one iteration (FK, Jacobian, task
-//! error, the method's step) and one whole solve from a nearby start.
+//! Criterion benchmarks of every registered method on the 4R arm (planar
+//! position) and the WAM (full pose): for the iterative ones one iteration
+//! (FK, Jacobian, task error, the method's step), and for all one whole
+//! solve from a nearby start (direct solvers that do not apply to a robot
+//! are skipped).
 //!
 //! Bench ids: `iteration/<robot>/<method>`, `solve/<robot>/<method>`, and
 //! `iteration_transition/<robot>/<method>` for the joint-limit methods at a
@@ -185,9 +187,19 @@ fn bench_methods(c: &mut Criterion) {
     for case in cases() {
         let mut ws = SolverWorkspace::new(&case.model);
         let options = Options::default();
-        for id in methods::ids() {
-            bench_iteration(c, "iteration", &case, &case.q0, id);
+        for info in methods::all() {
+            let id = info.id;
+            if info.iterative {
+                bench_iteration(c, "iteration", &case, &case.q0, id);
+            }
             let solver = Solver::new(id).unwrap();
+            // Direct solvers (e.g. analytic ones) may not apply to every robot.
+            if solver
+                .solve_with(&case.model, &case.goal, &case.q0, &options, &mut ws)
+                .is_err()
+            {
+                continue;
+            }
             c.bench_function(&format!("solve/{}/{id}", case.model.name()), |b| {
                 b.iter(|| {
                     let r = solver
@@ -204,7 +216,10 @@ fn bench_methods(c: &mut Criterion) {
             });
         }
         let q = two_in_transition(&case.model);
-        for id in methods::all().filter(|i| i.handles_limits).map(|i| i.id) {
+        for id in methods::all()
+            .filter(|i| i.iterative && i.handles_limits)
+            .map(|i| i.id)
+        {
             bench_iteration(c, "iteration_transition", &case, &q, id);
         }
     }

@@ -30,7 +30,7 @@ fn allocations_do_not_grow_with_iterations() {
     let far = [1.2, -0.5, 0.7, 0.4, -1.0, 1.1, 0.8];
     let goal = Goal::of_pose(TaskSpace::Pose, &fk(&wam, &far).unwrap());
     let mut ws = SolverWorkspace::new(&wam);
-    for id in methods::ids() {
+    for id in methods::all().filter(|m| m.iterative).map(|m| m.id) {
         let solver = Solver::new(id).unwrap();
         for trace in [false, true] {
             let run = |max_iter: usize, ws: &mut SolverWorkspace| {

@@ -20,7 +20,7 @@ fn unknown_method_lists_ids() {
     match &err {
         Error::UnknownMethod { name, valid } => {
             assert_eq!(name, "newton");
-            assert_eq!(valid.len(), 13);
+            assert_eq!(valid, &methods::ids());
             assert!(valid.iter().any(|v| v == "smooth"));
         }
         other => panic!("{other:?}"),

@@ -9,11 +9,15 @@ use smoothik::methods::{self, Builder, ParamValue, Params};
 use smoothik::model::robots;
 use smoothik::solve::{solve, Options, Solver, SolverWorkspace};
 
-/// The thirteen methods of section 5, in the thesis's order, with the
-/// joint-limit flag the thesis's tables use.
+/// The thirteen iterative methods of section 5, in the thesis's order, with
+/// the joint-limit flag the thesis's tables use (direct solvers, e.g. the
+/// analytic WAM solvers, may be registered after them).
 #[test]
 fn lists_the_thirteen_methods() {
-    let ids = methods::ids();
+    let ids: Vec<&str> = methods::all()
+        .filter(|m| m.iterative)
+        .map(|m| m.id)
+        .collect();
     assert_eq!(
         ids,
         [

@@ -11,6 +11,14 @@ use smoothik::methods::{self, base::activation};
 use smoothik::model::robots;
 use smoothik::solve::{solve, Options};
 
+/// Ids of the iterative methods (the ones that record a trace).
+fn iterative_ids() -> Vec<&'static str> {
+    methods::all()
+        .filter(|m| m.iterative)
+        .map(|m| m.id)
+        .collect()
+}
+
 fn traced() -> Options {
     Options {
         trace: true,
@@ -25,7 +33,7 @@ fn traced() -> Options {
 fn shapes_and_states() {
     let wam = robots::wam();
     let (q0, goal) = nearby_cases(&wam, TaskSpace::Pose, 1, 0.3, 7).remove(0);
-    for id in methods::ids() {
+    for id in iterative_ids() {
         let r = solve(&wam, &goal, id, &q0, &traced()).unwrap();
         let t = r.trace.as_ref().unwrap();
         assert_eq!(t.len(), r.iterations + 1, "{id}");
@@ -73,7 +81,7 @@ fn step_column() {
 fn singular_values_and_condition() {
     let wam = robots::wam();
     let (q0, goal) = nearby_cases(&wam, TaskSpace::Pose, 1, 0.3, 9).remove(0);
-    for id in methods::ids() {
+    for id in iterative_ids() {
         let r = solve(&wam, &goal, id, &q0, &traced()).unwrap();
         let t = r.trace.as_ref().unwrap();
         for k in 0..t.steps() {
@@ -138,7 +146,7 @@ fn activations() {
 fn tracing_does_not_change_the_result() {
     let wam = robots::wam();
     for (q0, goal) in nearby_cases(&wam, TaskSpace::Pose, 3, 0.5, 13) {
-        for id in methods::ids() {
+        for id in iterative_ids() {
             let plain = solve(&wam, &goal, id, &q0, &Options::default()).unwrap();
             assert!(plain.trace.is_none());
             let traced = solve(&wam, &goal, id, &q0, &traced()).unwrap();
