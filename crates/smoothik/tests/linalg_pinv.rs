@@ -79,7 +79,14 @@ proptest! {
         prop_assert!((&jp * &j * &jp - &jp).norm() < tol);
         prop_assert!(((&j * &jp).transpose() - &j * &jp).norm() < tol);
         prop_assert!(((&jp * &j).transpose() - &jp * &j).norm() < tol);
-        let want = rank_factorisation_pinv(&j, deficient_rows(&a));
+        // The closed form is only a fair reference when the non-deficient
+        // part is well conditioned: random square matrices can be nearly
+        // singular, and then any truncation threshold changes the answer.
+        let dup = deficient_rows(&a);
+        let mut sv: Vec<f64> = j.clone().svd(false, false).singular_values.iter().copied().collect();
+        sv.sort_by(|x, y| y.total_cmp(x));
+        prop_assume!(sv[a.rows() - dup - 1] > 1e-3 * sv[0]);
+        let want = rank_factorisation_pinv(&j, dup);
         prop_assert!((jp - &want).norm() < 1e-9 * (1.0 + want.norm()));
     }
 }

@@ -187,7 +187,7 @@ pub const GAMMA_MAX: ParamSpec = ParamSpec::real(
 /// (a distance `β` from the limit) and 0 at the limit, the opposite of what
 /// eq. (28) and its text need (0 at a distance `β`, 1 on the limit, 1 beyond)
 /// and discontinuous at both ends of the band. The sign is fixed here:
-/// `½ (1 + tanh(1/(1 - x/β) - β/x))`, the function of Mansard et al. [12].
+/// `½ (1 + tanh(1/(1 - x/β) - β/x))`, the function of Mansard et al. (thesis reference 12).
 pub fn band_function(x: f64, beta: f64) -> f64 {
     if x <= 0.0 {
         0.0

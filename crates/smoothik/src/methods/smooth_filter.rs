@@ -1,7 +1,7 @@
 //! `smooth_filter`: the thesis's smooth eigenvalue filtering, section 5.4.1:
 //! `Δθ = α Ĵ^† e`, `Ĵ^† = Σ_i h(σ_i)^{-1} v_i u_i^T`,
 //! `h(σ) = (σ³ + ν σ² + 2σ + 2σ0) / (σ² + ν σ + 2)` (see
-//! [`crate::linalg::smooth_filter`]). The filtered Jacobian has singular
+//! [`crate::linalg::smooth_filter()`]). The filtered Jacobian has singular
 //! values at least `σ0`, so the gains stay below `1/σ0` and the method can
 //! leave an exactly singular start.
 

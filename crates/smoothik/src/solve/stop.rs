@@ -5,7 +5,7 @@
 const PROGRESS: f64 = 1e-9;
 
 /// Detects a stall: the error norm has not improved on its best value by a
-/// relative [`PROGRESS`] for `window` iterations (never, if `window` is 0).
+/// relative 1e-9 for `window` iterations (never, if `window` is 0).
 #[derive(Debug, Clone, Copy)]
 pub struct StallDetector {
     window: usize,
