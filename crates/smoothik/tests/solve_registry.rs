@@ -37,7 +37,7 @@ fn lists_the_thirteen_methods() {
         ]
     );
     let limits: Vec<&str> = methods::all()
-        .filter(|m| m.handles_limits)
+        .filter(|m| m.iterative && m.handles_limits)
         .map(|m| m.id)
         .collect();
     assert_eq!(
@@ -53,11 +53,8 @@ fn lists_the_thirteen_methods() {
     );
     for info in methods::all() {
         assert!(!info.description.is_empty() && !info.section.is_empty());
-        assert!(info.iterative);
-        assert!(matches!(
-            methods::entry(info.id).unwrap().builder,
-            Builder::Iterative(_)
-        ));
+        let builder = methods::entry(info.id).unwrap().builder;
+        assert_eq!(info.iterative, matches!(builder, Builder::Iterative(_)));
         for spec in info.params {
             assert!(
                 !spec.doc.is_empty(),

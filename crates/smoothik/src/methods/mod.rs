@@ -44,6 +44,8 @@ pub mod smooth;
 pub mod smooth_filter;
 pub mod tp_clamping;
 pub mod transpose;
+pub mod wam_analytic;
+pub mod wam_analytic_theta3;
 pub mod weighting;
 
 use std::fmt::Debug;
@@ -131,6 +133,14 @@ const REGISTRY: &[Entry] = &[
     iterative(&smooth_filter::INFO, smooth_filter::build),
     iterative(&cont_tp_clamping_sf::INFO, cont_tp_clamping_sf::build),
     iterative(&smooth::INFO, smooth::build),
+    Entry {
+        info: &wam_analytic::INFO,
+        builder: Builder::Direct(wam_analytic::solve),
+    },
+    Entry {
+        info: &wam_analytic_theta3::INFO,
+        builder: Builder::Direct(wam_analytic_theta3::solve),
+    },
 ];
 
 const fn iterative(info: &'static MethodInfo, build: fn(&Params) -> Box<dyn Method>) -> Entry {

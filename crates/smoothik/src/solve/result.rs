@@ -24,16 +24,24 @@ pub enum Status {
     Stalled,
     /// A step or the state became NaN or infinite; `q` is the last finite state.
     NonFinite,
+    /// A direct (analytic) solver found that the goal is out of reach; `q` is the start.
+    Unreachable,
+    /// A solve with a time or restart budget used it up without converging;
+    /// `q` is the best configuration found.
+    Budget,
 }
 
 impl Status {
-    /// The name used by the bindings: `converged`, `iteration_limit`, `stalled`, `non_finite`.
+    /// The name used by the bindings: `converged`, `iteration_limit`,
+    /// `stalled`, `non_finite`, `unreachable`, `budget`.
     pub fn name(self) -> &'static str {
         match self {
             Status::Converged => "converged",
             Status::IterationLimit => "iteration_limit",
             Status::Stalled => "stalled",
             Status::NonFinite => "non_finite",
+            Status::Unreachable => "unreachable",
+            Status::Budget => "budget",
         }
     }
 }
