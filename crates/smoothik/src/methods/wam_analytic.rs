@@ -64,7 +64,7 @@ pub(crate) fn solve_with(
             status: Status::Converged,
             iterations: 1,
         },
-        params.clone(),
+        *params,
         None,
     );
     let meets = result.position_error <= options.tol_position
