@@ -17,6 +17,7 @@ from smoothik import analytic, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     EmptyChainError,
+    IkResult,
     InvalidAxisError,
     InvalidJointTypeError,
     JointLimitsInvertedError,
@@ -27,6 +28,7 @@ from smoothik._core import (
     Robot,
     SmoothikError,
     TaskMismatchError,
+    Trace,
     UnknownConventionError,
     UnknownLinkError,
     UnknownMethodError,
@@ -39,10 +41,12 @@ from smoothik._core import (
     __version__,
     task_names,
 )
+from smoothik._core import method_list as methods
 
 __all__ = [
     "AnalyticNotApplicableError",
     "EmptyChainError",
+    "IkResult",
     "InvalidAxisError",
     "InvalidJointTypeError",
     "JointLimitsInvertedError",
@@ -53,6 +57,7 @@ __all__ = [
     "Robot",
     "SmoothikError",
     "TaskMismatchError",
+    "Trace",
     "UnknownConventionError",
     "UnknownLinkError",
     "UnknownMethodError",
@@ -64,6 +69,7 @@ __all__ = [
     "WrongShapeError",
     "__version__",
     "analytic",
+    "methods",
     "robots",
     "task_names",
 ]

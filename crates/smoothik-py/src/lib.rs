@@ -9,6 +9,7 @@ mod convert;
 mod errors;
 mod robot;
 mod robot_urdf;
+mod solve;
 
 use pyo3::prelude::*;
 
@@ -43,5 +44,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(exception_names, m)?)?;
     errors::register(m)?;
     analytic::register(m)?;
+    solve::register(m)?;
     Ok(())
 }

@@ -1,0 +1,293 @@
+//! `Robot.ik` and `smoothik.methods()`: the control-based solvers of thesis
+//! section 5 (and every registered method) from Python.
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyFloat, PyString};
+use smoothik::kinematics::TaskWeights;
+use smoothik::methods::{self, ParamValue};
+use smoothik::solve::{self, IkResult, Options, Trace};
+use smoothik::Error;
+
+use crate::convert::{self, ArrayLike};
+use crate::errors::IntoPyResult;
+use crate::robot::Robot;
+
+/// Per-iteration record of a solve. State arrays (q, error) have
+/// iterations + 1 rows (the start, then after each step); step arrays
+/// (step, sigma_min, condition, activation) have iterations rows.
+#[pyclass(frozen, module = "smoothik._core", name = "Trace")]
+pub struct PyTrace {
+    inner: Trace,
+}
+
+fn rows<'py>(py: Python<'py>, data: &[f64], width: usize) -> Bound<'py, PyArray2<f64>> {
+    let n = data.len().checked_div(width).unwrap_or(0);
+    convert::array2(py, n, width, |r, c| data[r * width + c])
+}
+
+#[pymethods]
+impl PyTrace {
+    /// Configurations, shape (iterations + 1, n) [rad or m].
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, &self.inner.q, self.inner.dof)
+    }
+    /// Norm of the weighted task error at each state, shape (iterations + 1,).
+    #[getter]
+    fn error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::array1(py, &self.inner.error)
+    }
+    /// Step of each iteration, shape (iterations, w): alpha (w = 1) or the
+    /// gamma_s of selectively damped methods (w = task dimension).
+    #[getter]
+    fn step<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, &self.inner.step, self.inner.step_width)
+    }
+    /// Smallest singular value of the task Jacobian at each step, shape (iterations,).
+    #[getter]
+    fn sigma_min<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::array1(py, &self.inner.sigma_min)
+    }
+    /// Condition number of the inverse operator used at each step, shape (iterations,).
+    #[getter]
+    fn condition<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::array1(py, &self.inner.condition)
+    }
+    /// Joint-limit activations h_i at each step, shape (iterations, n).
+    #[getter]
+    fn activation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        rows(py, &self.inner.activation, self.inner.dof)
+    }
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+}
+
+/// The result of one IK solve. position_error (m) and orientation_error
+/// (rad) are measured by independent FK of q against the goal; converged
+/// means they meet the tolerances.
+#[pyclass(frozen, module = "smoothik._core", name = "IkResult")]
+pub struct PyIkResult {
+    inner: IkResult,
+}
+
+#[pymethods]
+impl PyIkResult {
+    /// The configuration found, shape (n,).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::array1(py, &self.inner.q)
+    }
+    /// Why the solve stopped: converged, iteration_limit, stalled, non_finite, unreachable or budget.
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.inner.status.name()
+    }
+    /// Whether FK of q meets the tolerances.
+    #[getter]
+    fn converged(&self) -> bool {
+        self.inner.converged
+    }
+    /// Whether q lies within the joint limits (slack 1e-9).
+    #[getter]
+    fn within_limits(&self) -> bool {
+        self.inner.within_limits
+    }
+    /// Whether the start q0 lay within the joint limits.
+    #[getter]
+    fn q0_within_limits(&self) -> bool {
+        self.inner.q0_within_limits
+    }
+    /// Iterations taken.
+    #[getter]
+    fn iterations(&self) -> usize {
+        self.inner.iterations
+    }
+    /// Position error of q by FK [m].
+    #[getter]
+    fn position_error(&self) -> f64 {
+        self.inner.position_error
+    }
+    /// Orientation error of q by FK [rad] (0 for position-only tasks).
+    #[getter]
+    fn orientation_error(&self) -> f64 {
+        self.inner.orientation_error
+    }
+    /// The method id used.
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.inner.method
+    }
+    /// Every parameter of the method with the value used (choices by name).
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let p = &self.inner.params;
+        for (name, value) in p.iter() {
+            match p.choice(name) {
+                Some(c) => d.set_item(name, c)?,
+                None => d.set_item(name, value)?,
+            }
+        }
+        Ok(d)
+    }
+    /// The per-iteration trace, or None when not requested.
+    #[getter]
+    fn trace(&self) -> Option<PyTrace> {
+        self.inner.trace.clone().map(|inner| PyTrace { inner })
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "IkResult(method={:?}, status={:?}, converged={}, within_limits={}, iterations={}, position_error={:.3e}, orientation_error={:.3e})",
+            self.inner.method, self.inner.status.name(), self.inner.converged, self.inner.within_limits,
+            self.inner.iterations, self.inner.position_error, self.inner.orientation_error
+        )
+    }
+}
+
+/// Reads `params={"name": value}`: floats, or strings for choice parameters.
+fn read_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, ParamValue)>> {
+    let Some(params) = params else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::with_capacity(params.len());
+    for (k, v) in params.iter() {
+        let name: String = k.extract()?;
+        let value = if v.is_instance_of::<PyString>() {
+            ParamValue::Choice(v.extract()?)
+        } else if v.is_instance_of::<PyFloat>() || v.extract::<f64>().is_ok() {
+            ParamValue::Number(v.extract()?)
+        } else {
+            return Err(Error::ParameterOutOfRange {
+                name,
+                value: f64::NAN,
+                reason: "a parameter is a number or, for a choice, a string".into(),
+            })
+            .py();
+        };
+        out.push((name, value));
+    }
+    Ok(out)
+}
+
+/// Everything `ik` takes besides the goal and the start, as core options.
+pub struct IkArgs<'py> {
+    pub tol: f64,
+    pub tol_orientation: f64,
+    pub max_iter: usize,
+    pub trace: bool,
+    pub params: Option<Bound<'py, PyDict>>,
+    pub position_weight: f64,
+    pub orientation_weight: f64,
+}
+
+impl IkArgs<'_> {
+    /// Core options; errors for bad parameters surface when the solve checks them.
+    pub fn options(&self) -> PyResult<Options> {
+        Ok(Options {
+            tol_position: self.tol,
+            tol_orientation: self.tol_orientation,
+            max_iter: self.max_iter,
+            trace: self.trace,
+            weights: TaskWeights {
+                position: self.position_weight,
+                orientation: self.orientation_weight,
+            },
+            params: read_params(self.params.as_ref())?,
+            ..Options::default()
+        })
+    }
+}
+
+impl Robot {
+    /// The start configuration: q0, or the middle of the joint ranges.
+    pub fn start(&self, q0: Option<ArrayLike<'_>>) -> PyResult<Vec<f64>> {
+        match q0 {
+            Some(q) => convert::config("q0", &q, self.model.dof()),
+            None => Ok(self.model.middle()),
+        }
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Solves the IK of one goal with a method of `smoothik.methods()`.
+    ///
+    /// goal: a (4, 4) pose, or coordinates of the task `task` ("pose",
+    /// "position", "planar_position", "planar_pose"; inferred from the goal's
+    /// shape when None). q0: the start (default: the middle of the joint
+    /// ranges). tol (m) and tol_orientation (rad): convergence tolerances,
+    /// checked by FK. max_iter: iteration limit. trace: record every
+    /// iteration. params: method parameters by name, e.g. {"gamma_max": 0.5}.
+    /// position_weight / orientation_weight scale the task rows. The GIL is
+    /// released while solving.
+    #[pyo3(signature = (goal, method="smooth", q0=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik(
+        &self,
+        py: Python<'_>,
+        goal: ArrayLike<'_>,
+        method: &str,
+        q0: Option<ArrayLike<'_>>,
+        task: Option<&str>,
+        tol: f64,
+        tol_orientation: f64,
+        max_iter: usize,
+        trace: bool,
+        params: Option<Bound<'_, PyDict>>,
+        position_weight: f64,
+        orientation_weight: f64,
+    ) -> PyResult<PyIkResult> {
+        let goal = convert::goal(&self.model, &goal, task)?;
+        let q0 = self.start(q0)?;
+        let args = IkArgs {
+            tol,
+            tol_orientation,
+            max_iter,
+            trace,
+            params,
+            position_weight,
+            orientation_weight,
+        };
+        let options = args.options()?;
+        let model = self.model.clone();
+        let method = method.to_string();
+        let result = py.detach(move || solve::solve(&model, &goal, &method, &q0, &options));
+        result.map(|inner| PyIkResult { inner }).py()
+    }
+}
+
+/// Every registered method: a list of dicts with id, description,
+/// handles_limits, iterative, section and params (name -> default, with
+/// choices by name).
+#[pyfunction]
+pub fn method_list(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
+    methods::all()
+        .map(|info| {
+            let d = PyDict::new(py);
+            d.set_item("id", info.id)?;
+            d.set_item("description", info.description)?;
+            d.set_item("handles_limits", info.handles_limits)?;
+            d.set_item("iterative", info.iterative)?;
+            d.set_item("section", info.section)?;
+            let p = PyDict::new(py);
+            for spec in info.params {
+                match spec.choices.get(spec.default as usize) {
+                    Some(c) if !spec.choices.is_empty() => p.set_item(spec.name, *c)?,
+                    _ => p.set_item(spec.name, spec.default)?,
+                }
+            }
+            d.set_item("params", p)?;
+            Ok(d)
+        })
+        .collect()
+}
+
+/// Adds the solver classes and functions to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyIkResult>()?;
+    m.add_class::<PyTrace>()?;
+    m.add_function(wrap_pyfunction!(method_list, m)?)?;
+    Ok(())
+}
