@@ -7,6 +7,7 @@
 mod analytic;
 mod convert;
 mod errors;
+mod linalg;
 mod robot;
 mod robot_urdf;
 mod solve;
@@ -45,5 +46,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     analytic::register(m)?;
     solve::register(m)?;
+    linalg::register(m)?;
     Ok(())
 }

@@ -1,0 +1,109 @@
+"""Timed solves: one solve at a time on one thread, ``time.perf_counter_ns``
+around ``robot.ik`` only, then an independent FK check of the answer. A solve
+counts as *solved* only when FK of the returned q is within the position
+tolerance (m) and, for pose goals, the orientation tolerance (rad)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from smoothik._core import Robot
+from smoothik.bench.goals import Problem, task_of
+from smoothik.bench.progress import Progress
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Tolerances (m, rad) and the iteration cap of every solve (thesis: 1000)."""
+
+    tol: float = 1e-4
+    tol_orientation: float = 1e-3
+    max_iter: int = 1000
+
+
+@dataclass(frozen=True)
+class Record:
+    """One solve: what was asked, what came back, and the FK check."""
+
+    table: str
+    robot: str
+    method: str
+    index: int
+    time_us: float
+    iterations: int
+    status: str
+    solved: bool
+    within_limits: bool
+    solved_within_limits: bool
+    position_error: float
+    orientation_error: float
+
+    def as_dict(self) -> dict:
+        """The record as a plain dict (JSON/CSV row)."""
+        return asdict(self)
+
+
+def fk_check(robot: Robot, goal: np.ndarray, q: np.ndarray, settings: Settings) -> tuple:
+    """Independent FK check of ``q``: (solved, position error m, orientation error rad)."""
+    task = task_of(robot)
+    pos, ori = robot.goal_distance(goal, q, task)
+    ok = bool(np.all(np.isfinite(q))) and pos <= settings.tol
+    if task == "pose":
+        ok = ok and ori <= settings.tol_orientation
+    return ok, float(pos), float(ori)
+
+
+def solve_one(
+    robot: Robot, method: str, problem: Problem, settings: Settings, table: str
+) -> Record:
+    """Solve ``problem`` with ``method`` (default parameters), timed alone."""
+    task = task_of(robot)
+    start = time.perf_counter_ns()
+    result = robot.ik(
+        problem.goal,
+        method=method,
+        q0=problem.q0,
+        task=task,
+        tol=settings.tol,
+        tol_orientation=settings.tol_orientation,
+        max_iter=settings.max_iter,
+    )
+    elapsed = time.perf_counter_ns() - start
+    solved, pos, ori = fk_check(robot, problem.goal, result.q, settings)
+    within = bool(robot.within_limits(result.q))
+    return Record(
+        table=table,
+        robot=robot.name,
+        method=method,
+        index=problem.index,
+        time_us=elapsed / 1e3,
+        iterations=int(result.iterations),
+        status=result.status,
+        solved=solved,
+        within_limits=within,
+        solved_within_limits=solved and within,
+        position_error=pos,
+        orientation_error=ori,
+    )
+
+
+def run_table(
+    robot: Robot,
+    methods: list[str],
+    problems: list[Problem],
+    settings: Settings,
+    table: str,
+    progress: bool = True,
+) -> list[Record]:
+    """Every method on every problem, method by method (a warm-up solve first)."""
+    records: list[Record] = []
+    with Progress(len(methods) * len(problems), table, progress) as bar:
+        for method in methods:
+            solve_one(robot, method, problems[0], settings, table)  # warm caches
+            for problem in problems:
+                records.append(solve_one(robot, method, problem, settings, table))
+                bar.step()
+    return records
