@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The main job: builds smoothik into .venv and runs it. Until the thesis
-# benchmark lands this is the demo (FK and Jacobian of every built-in robot).
+# The main job: builds smoothik into .venv and runs the thesis benchmark,
+# writing report/ (report.md, results.json, results.csv, PNGs). Extra
+# arguments go to `smoothik bench` (e.g. --quick, --out DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup-venv.sh
 . .venv/bin/activate
-smoothik demo "$@"
+smoothik bench --out report "$@"

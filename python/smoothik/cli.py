@@ -1,7 +1,9 @@
 """The ``smoothik`` command line.
 
-``smoothik demo`` prints FK and the Jacobian of every built-in robot at the
-middle of its joint ranges (the main job until the thesis benchmark lands).
+``smoothik bench`` reproduces the thesis's experiments (Tables 1-4, the
+figures of sections 5 and 6.2, the claims) into a report folder; ``smoothik
+demo`` prints FK and the Jacobian of every built-in robot at the middle of its
+joint ranges.
 """
 
 from __future__ import annotations
@@ -9,10 +11,13 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
 from smoothik import robots
+from smoothik.bench.report import ROBOTS, BenchError, Options, run_bench
+from smoothik.bench.run import Settings
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -31,6 +36,70 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    value = float(text)
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    return value
+
+
+def _names(text: str) -> list[str]:
+    return [n.strip() for n in text.split(",") if n.strip()]
+
+
+def _bench(args: argparse.Namespace) -> int:
+    opts = Options(
+        robots=args.robots,
+        methods=args.methods,
+        goals=args.goals,
+        seed=args.seed,
+        settings=Settings(tol=args.tol, tol_orientation=args.tol_orientation),
+        out=Path(args.out),
+        quick=args.quick,
+        progress=not args.no_progress,
+    )
+    try:
+        out = run_bench(opts)
+    except BenchError as err:
+        print(f"smoothik bench: error: {err}", file=sys.stderr)
+        return 2
+    print(f"report written to {out / 'report.md'}")
+    return 0
+
+
+def _add_bench(sub) -> None:
+    bench = sub.add_parser("bench", help="the thesis benchmark: tables, figures, claims")
+    bench.add_argument(
+        "--robots",
+        type=_names,
+        default=list(ROBOTS),
+        help="comma-separated: planar4r (Tables 1-2), wam (Tables 3-4, trajectory)",
+    )
+    bench.add_argument(
+        "--methods",
+        type=_names,
+        default=None,
+        help="comma-separated method ids (default: every registered method)",
+    )
+    bench.add_argument("--goals", type=_positive_int, default=1000, help="goals per table")
+    bench.add_argument("--seed", type=int, default=2024, help="seed of goals and starts")
+    bench.add_argument("--tol", type=_positive_float, default=1e-4, help="position tolerance m")
+    bench.add_argument(
+        "--tol-orientation", type=_positive_float, default=1e-3, help="orientation tolerance rad"
+    )
+    bench.add_argument("--out", default="report", help="report folder (replaced at the end)")
+    bench.add_argument("--quick", action="store_true", help="50 goals per table")
+    bench.add_argument("--no-progress", action="store_true", help="no progress bar")
+    bench.set_defaults(run=_bench)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``smoothik`` command."""
     parser = argparse.ArgumentParser(prog="smoothik", description=__doc__.splitlines()[0])
@@ -38,6 +107,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="FK and Jacobian of every built-in robot")
     demo.add_argument("--no-jacobian", dest="jacobian", action="store_false")
     demo.set_defaults(run=_demo)
+    _add_bench(sub)
     return parser
 
 

@@ -44,6 +44,7 @@ class Progress:
 
     def __exit__(self, *exc: object) -> None:
         if self.enabled:
-            self._draw(time.perf_counter())
+            if self.done < self.total:
+                self._draw(time.perf_counter())
             self.stream.write("\n")
             self.stream.flush()

@@ -1,0 +1,150 @@
+"""The WAM trajectory of thesis section 6.2 (Figures 47-54).
+
+``x0 = f(0, 0, 0, 2.2, 0, 0, 0)``, ``x(t) = x0 + (-0.05 t, 0.2 t cos 4πt,
+0.1 sin 4πt)`` for 50 equidistant ``t`` in [0, 1], the orientation held at
+the start's. Each method starts at that configuration and is seeded at every
+waypoint with its previous solution.
+
+An *assembly-mode switch* between two waypoints is a sign change of the
+shoulder (q2), elbow (q4) or wrist (q6) joint (each ignored within 1e-3 rad
+of 0), or any joint jumping by more than :data:`JUMP_BOUND` rad.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from smoothik import analytic
+from smoothik._core import Robot
+from smoothik.bench.progress import Progress
+from smoothik.bench.run import Settings
+
+#: The start configuration of section 6.2 [rad].
+Q_START = np.array([0.0, 0.0, 0.0, 2.2, 0.0, 0.0, 0.0])
+#: Number of waypoints.
+STEPS = 50
+#: A joint change above this between waypoints counts as a mode switch [rad].
+JUMP_BOUND = 0.5
+#: Joints whose sign defines the assembly mode (0-based: shoulder q2, elbow q4, wrist q6).
+MODE_JOINTS = (1, 3, 5)
+
+
+def waypoints(robot: Robot) -> tuple[np.ndarray, list[np.ndarray]]:
+    """The times t (STEPS,) and the goal poses (4, 4) along the path."""
+    T0 = robot.fk(Q_START)
+    ts = np.linspace(0.0, 1.0, STEPS)
+    goals = []
+    for t in ts:
+        T = T0.copy()
+        T[:3, 3] += [-0.05 * t, 0.2 * t * np.cos(4 * np.pi * t), 0.1 * np.sin(4 * np.pi * t)]
+        goals.append(T)
+    return ts, goals
+
+
+@dataclass(frozen=True)
+class Summary:
+    """The per-method table of section 6.2 (errors m / rad, joints rad)."""
+
+    method: str
+    max_position_error: float
+    max_orientation_error: float
+    reached: int
+    limit_violations: int
+    max_jump: float
+    path_length: float
+    mode_switches: int
+
+
+def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Settings) -> dict:
+    """Joint values (STEPS, n), position and orientation errors (STEPS,) of ``method``."""
+    q = Q_START.copy()
+    qs, pos, ori = [], [], []
+    for T in goals:
+        result = robot.ik(
+            T,
+            method=method,
+            q0=q,
+            task="pose",
+            tol=settings.tol,
+            tol_orientation=settings.tol_orientation,
+            max_iter=settings.max_iter,
+        )
+        if np.all(np.isfinite(result.q)):
+            q = np.asarray(result.q, float)
+        p, o = robot.goal_distance(T, q, "pose")
+        qs.append(q.copy())
+        pos.append(p)
+        ori.append(o)
+    return {"q": np.array(qs), "position_error": np.array(pos), "orientation_error": np.array(ori)}
+
+
+def mode_switches(qs: np.ndarray) -> int:
+    """Assembly-mode switches along ``qs`` (see the module doc)."""
+    signs = np.sign(np.where(np.abs(qs[:, MODE_JOINTS]) < 1e-3, 0.0, qs[:, MODE_JOINTS]))
+    count = 0
+    last = signs[0].copy()
+    for k in range(1, len(qs)):
+        flipped = np.any((signs[k] != 0) & (last != 0) & (signs[k] != last))
+        jumped = np.max(np.abs(qs[k] - qs[k - 1])) > JUMP_BOUND
+        count += int(flipped or jumped)
+        last = np.where(signs[k] != 0, signs[k], last)
+    return count
+
+
+def summarise(robot: Robot, method: str, path: dict, settings: Settings) -> Summary:
+    """The table row of one method's path."""
+    qs = np.vstack([Q_START, path["q"]])
+    steps = np.diff(qs, axis=0)
+    reached = (path["position_error"] <= settings.tol) & (
+        path["orientation_error"] <= settings.tol_orientation
+    )
+    return Summary(
+        method=method,
+        max_position_error=float(np.max(path["position_error"])),
+        max_orientation_error=float(np.max(path["orientation_error"])),
+        reached=int(reached.sum()),
+        limit_violations=int(sum(not robot.within_limits(q) for q in path["q"])),
+        max_jump=float(np.max(np.abs(steps))),
+        path_length=float(np.sum(np.linalg.norm(steps, axis=1))),
+        mode_switches=mode_switches(qs),
+    )
+
+
+def run_trajectory(robot: Robot, methods: list[str], settings: Settings, progress: bool) -> dict:
+    """Every method along the path, the feasible bands and the table rows."""
+    ts, goals = waypoints(robot)
+    paths, rows = {}, []
+    with Progress(len(methods), "trajectory (6.2)", progress) as bar:
+        for method in methods:
+            paths[method] = follow(robot, method, goals, settings)
+            rows.append(summarise(robot, method, paths[method], settings))
+            bar.step()
+    bands = [analytic.wam_feasible_bands(robot, T) for T in goals]
+    return {"t": ts, "paths": paths, "rows": rows, "bands": bands}
+
+
+def markdown(rows: list[Summary]) -> str:
+    """The per-method table of the trajectory."""
+    head = (
+        f"| method | max pos. error m | max orient. error rad | waypoints reached (of {STEPS}) "
+        "| limit violations | largest joint jump rad | joint path length rad "
+        "| mode switches |\n|---|--:|--:|--:|--:|--:|--:|--:|\n"
+    )
+    body = "\n".join(
+        f"| `{r.method}` | {r.max_position_error:.2e} | {r.max_orientation_error:.2e} "
+        f"| {r.reached} | {r.limit_violations} | {r.max_jump:.3f} | {r.path_length:.2f} "
+        f"| {r.mode_switches} |"
+        for r in rows
+    )
+    return head + body + "\n"
+
+
+def as_json(result: dict) -> dict:
+    """The trajectory's rows and per-waypoint paths as plain lists."""
+    return {
+        "t": result["t"].tolist(),
+        "rows": [asdict(r) for r in result["rows"]],
+        "paths": {m: {k: v.tolist() for k, v in p.items()} for m, p in result["paths"].items()},
+    }
