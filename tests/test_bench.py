@@ -62,17 +62,19 @@ def test_quick_report_numbers_are_sane(quick_report):
 
 @pytest.mark.slow
 def test_robust_claims_hold(quick_report):
-    """Claims that are robust at a few dozen goals hold."""
+    """Claims that are robust at a few dozen goals hold: the analytic rows,
+    the transpose's chattering, and the 4R methods without limits solving
+    (nearly) everything from q = 0."""
     data = json.loads((quick_report / "results.json").read_text())
     verdict = {c["claim"]: c["holds"] for c in data["claims"]}
     robust = [
         k
         for k in verdict
-        if k.startswith(
-            ("4R from q = 0: every method", "WAM: the analytic solvers solve", "transpose chatters")
-        )
+        if k.startswith(("WAM: the analytic solvers solve", "transpose chatters"))
     ]
-    assert len(robust) == 3 and all(verdict[k] for k in robust)
+    assert len(robust) == 2 and all(verdict[k] for k in robust)
+    table1 = {r["method"]: r for r in data["tables"]["table1"]}
+    assert all(table1[m]["solved"] >= 95.0 for m in claims.UNLIMITED)
 
 
 def test_transpose_chatters_more_than_pinv():

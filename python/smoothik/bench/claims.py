@@ -294,6 +294,29 @@ def chatter_claim() -> Claim:
     )
 
 
+#: The case of Figures 45-46 (section 6.1): start q0 [rad] and goal (x, y) [m].
+FIGURE_45 = ((1.1211, 1.0413, -0.4748, 1.4810), (0.2430, -0.8709))
+
+
+def figure45_claim() -> Claim:
+    """Figures 45-46: smooth gets stuck on this case, cont_tp_clamping_sf reaches it."""
+    q0, goal = FIGURE_45
+    robot = robots.planar4r()
+    res = {
+        m: robot.ik(goal, method=m, q0=q0, task="planar_position", tol=SCENARIO_TOL, max_iter=1000)
+        for m in ("smooth", "cont_tp_clamping_sf")
+    }
+    ok = {m: r.position_error <= SCENARIO_TOL for m, r in res.items()}
+    return Claim(
+        "4R, the case of Figure 45: smooth gets stuck at the joint limits, "
+        "cont_tp_clamping_sf reaches the goal (Figure 46)",
+        "6.1, Figs. 45-46",
+        "Figs. 45-46",
+        (not ok["smooth"]) and ok["cont_tp_clamping_sf"],
+        ", ".join(f"{m}: {r.status}, error {r.position_error:.3g} m" for m, r in res.items()),
+    )
+
+
 def trajectory_claims(rows: dict) -> list[Claim]:
     """Claims about the section 6.2 trajectory (``rows``: method -> Summary)."""
     out = []
@@ -311,6 +334,17 @@ def trajectory_claims(rows: dict) -> list[Claim]:
                 f"smooth: {s.limit_violations} violations, largest jump {s.max_jump:.3f} rad; "
                 f"smallest jump: {best}; "
                 + ", ".join(f"{m} {rows[m].max_jump:.2f}" for m in limited),
+            )
+        )
+    if "smooth" in rows:
+        out.append(
+            Claim(
+                "trajectory: smooth converges at every waypoint",
+                "6.2, Fig. 47",
+                "Fig. 47",
+                rows["smooth"].reached == 50,
+                f"smooth reaches {rows['smooth'].reached} of 50 waypoints, largest error "
+                f"{rows['smooth'].max_position_error:.3g} m",
             )
         )
     if "cont_tp_clamping" in rows and "cont_tp_clamping_sf" in rows:

@@ -170,6 +170,7 @@ def trajectory_figures(out: Path, result: dict, joint_methods: list[str]) -> dic
     robot = robots.wam()
     k = np.arange(STEPS)
     fig, ax = plt.subplots(figsize=(8, 5))
+    ax.set_prop_cycle(color=plt.get_cmap("tab20").colors)
     for method, path in result["paths"].items():
         ax.semilogy(k, np.maximum(path["position_error"], 1e-12), label=method)
     ax.set_xlabel("waypoint")
@@ -184,7 +185,7 @@ def trajectory_figures(out: Path, result: dict, joint_methods: list[str]) -> dic
             for lo, hi in bands[j]:
                 ax.plot(
                     [i, i],
-                    [lo, hi] if hi > lo else [lo - 0.01, hi + 0.01],
+                    [lo, hi] if hi > lo else [lo - 0.04, hi + 0.04],
                     color="tab:blue",
                     alpha=0.25,
                     lw=5,

@@ -104,6 +104,20 @@ def _figures(pngs: dict, cond_summary: dict) -> list[str]:
     return out
 
 
+NOTES = """## Notes on reading the numbers
+
+- `filtered` follows eq. (18) as printed: `lambda_max` bounds the damping *squared*
+  (default 1e-3 = 5 lambda), so near a singularity it damps far more than `dls` with
+  lambda = 2e-4; that is why its condition curve (Figure 35) is not the thesis's
+  "identical to dls" and why it solves almost every WAM goal where the thesis's found 4.7 %.
+- Our times are for compiled code, in µs; the thesis's are Matlab, in ms: compare the
+  ranking, not the values.
+- Table 2 of the thesis is copied as printed; its rows look shifted by one.
+- A claim that does not hold is reported as such: these are our measurements with the
+  default parameters of each method, not a tuning to match the thesis.
+"""
+
+
 def write_markdown(path: Path, info, rows, traj, checks, pngs, cond_summary, methods) -> None:
     """Writes report.md."""
     lines = (

@@ -170,6 +170,8 @@ def run_bench(opts: Options) -> Path:
         checks = claims.table_claims(rows)
         if "planar4r" in opts.robots and {"transpose", "pinv"} <= set(methods):
             checks.append(claims.chatter_claim())
+        if "planar4r" in opts.robots and {"smooth", "cont_tp_clamping_sf"} <= set(methods):
+            checks.append(claims.figure45_claim())
         if traj is not None:
             checks += claims.trajectory_claims({r.method: r for r in traj["rows"]})
         info = {
