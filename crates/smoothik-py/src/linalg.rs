@@ -45,6 +45,9 @@ fn task_matrix(jacobian: &ArrayLike<'_>) -> PyResult<TaskMatrix> {
     Ok(TaskMatrix::from_rows(&refs))
 }
 
+/// Singular values, gains (both `(m,)`) and the condition number.
+type OperatorSpectrum<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, f64);
+
 /// Singular values `σ_i` of `jacobian` (descending), the gains `g_i` of the
 /// chosen inverse operator `K = Σ g_i v_i u_i^T` and its condition number:
 /// `pinv` (1/σ), `dls` (σ/(σ² + λ²)), `filtered` (eq. (18) on the smallest,
@@ -69,7 +72,7 @@ fn operator_gains<'py>(
     lambda_max: f64,
     nu: f64,
     sigma0: f64,
-) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, f64)> {
+) -> PyResult<OperatorSpectrum<'py>> {
     let a = task_matrix(&jacobian)?;
     let mut svd = Svd::new();
     svd.compute(&a);
