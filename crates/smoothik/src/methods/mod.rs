@@ -29,7 +29,9 @@
 //! | `smooth_filter` | smooth eigenvalue filtering | 5.4.1 |
 //! | `cont_tp_clamping_sf` | `cont_tp_clamping` on the filtered Jacobian | 5.4.1 + 5.3.9 |
 //! | `smooth` | continuous clamping, smooth filter, selective damping | 5.4.2, eqs. (35)-(38) |
+//! | `auto` | DLS by Cholesky, limits, restarts in a budget (the solver to pick first) | beyond the thesis |
 
+pub mod auto;
 pub mod base;
 pub mod clamping;
 pub mod cont_tp_clamping;
@@ -140,6 +142,10 @@ const REGISTRY: &[Entry] = &[
     Entry {
         info: &wam_analytic_theta3::INFO,
         builder: Builder::Direct(wam_analytic_theta3::solve),
+    },
+    Entry {
+        info: &auto::INFO,
+        builder: Builder::Direct(auto::solve),
     },
 ];
 

@@ -21,12 +21,15 @@
 //! `non_finite` as soon as an error, a step or the next state is not finite
 //! (that step is not applied).
 
+pub mod auto;
+pub mod batch;
 pub mod iterate;
 pub mod options;
 pub mod result;
 pub mod solver;
 pub mod stop;
 pub mod trace;
+pub mod trajectory;
 pub mod validate;
 pub mod workspace;
 

@@ -1,0 +1,108 @@
+//! `auto`: the solver to pick first. A fast local step (damped least
+//! squares by Cholesky of the `m x m` matrix `J J^T + λ² I`, Sugihara's
+//! adaptive damping, an error-decrease check, joint limits respected at every
+//! step) from `q0`, then restarts inside a budget: the WAM's analytic
+//! solutions (for full-pose goals on a WAM), the middle of the ranges, then
+//! deterministic random seeds (as TRAC-IK does). Beyond the thesis, which
+//! stops at one local solve from one start ([`crate::solve::auto`]).
+//!
+//! Converged means independent FK confirms both tolerances (the tighter of
+//! [`Options`]' and the parameters `tol_position` / `tol_orientation`,
+//! i.e. 1e-5 m and 1e-4 rad with the defaults) and `q` is within limits. A
+//! goal not reached returns the best state found, `converged = false`, status
+//! [`Status::Unreachable`] when the WAM's closed form proves the pose out of
+//! reach, else [`Status::Budget`].
+//!
+//! Determinism: the same inputs and `seed` give bit-identical answers, on any
+//! thread, as long as the deterministic budget (`max_restarts`,
+//! `local_iter`) ends the search before the wall-clock cap `time_budget`.
+//! `options.max_iter`, `stall_window`, `min_step` and `trace` are not used.
+//!
+//! [`Status::Unreachable`]: crate::solve::Status::Unreachable
+//! [`Status::Budget`]: crate::solve::Status::Budget
+
+use super::{MethodInfo, ParamSpec, Params};
+use crate::error::Result;
+use crate::kinematics::Goal;
+use crate::model::Model;
+use crate::solve::{auto, IkResult, Options};
+
+/// Registry entry of `auto`.
+pub const INFO: MethodInfo = MethodInfo {
+    id: "auto",
+    description: "damped least squares by Cholesky, limits at every step, restarts from \
+                  analytic, mid-range and random seeds within a budget (first or closest valid)",
+    handles_limits: true,
+    iterative: false,
+    section: "beyond the thesis (its section 7 outlook); TRAC-IK's restarts",
+    params: &[
+        ParamSpec::real(
+            "tol_position",
+            1e-5,
+            0.0,
+            true,
+            1.0,
+            "position tolerance confirmed by FK [m]; the tighter of this and Options.tol_position",
+        ),
+        ParamSpec::real(
+            "tol_orientation",
+            1e-4,
+            0.0,
+            true,
+            std::f64::consts::PI,
+            "orientation tolerance confirmed by FK [rad]; the tighter of this and \
+             Options.tol_orientation",
+        ),
+        ParamSpec::choice(
+            "mode",
+            0,
+            &["speed", "distance"],
+            "speed: the first valid solution; distance: the valid solution closest to q0 \
+             found within the budget (TRAC-IK's modes)",
+        ),
+        ParamSpec::real(
+            "time_budget",
+            5e-3,
+            0.0,
+            true,
+            3600.0,
+            "wall-clock cap [s], checked after each seed; cuts only a search that runs longer \
+             than the deterministic budget (then answers may differ between runs)",
+        ),
+        ParamSpec::real(
+            "max_restarts",
+            100.0,
+            0.0,
+            false,
+            1e6,
+            "seeds tried after q0 (deterministic budget; 0: one local solve from q0)",
+        ),
+        ParamSpec::real(
+            "local_iter",
+            30.0,
+            1.0,
+            false,
+            1e6,
+            "iterations (Jacobian evaluations) per local solve",
+        ),
+        ParamSpec::real(
+            "seed",
+            0.0,
+            0.0,
+            false,
+            9007199254740992.0,
+            "seed of the random restarts (an integer; same seed, same answer)",
+        ),
+    ],
+};
+
+/// The direct solver of `auto` (inputs checked by the caller).
+pub fn solve(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    params: &Params,
+) -> Result<IkResult> {
+    Ok(auto::run(model, goal, q0, options, params))
+}

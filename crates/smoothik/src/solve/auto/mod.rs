@@ -1,0 +1,196 @@
+//! The search of method `auto` ([`crate::methods::auto`]): a local
+//! damped-least-squares solve ([`local`]) from the start, then restarts from
+//! new seeds ([`seeds`]) until a solution within limits is confirmed by FK
+//! (mode `speed`) or the budget is used up (mode `distance`: the valid
+//! solution closest to the start), as TRAC-IK does.
+//!
+//! Budgets: `max_restarts` seeds after the start and `local_iter`
+//! iterations per seed are the deterministic budget; `time_budget` is a
+//! wall-clock cap checked after every seed, which only cuts a search that
+//! runs longer (then the answer may differ between runs).
+
+pub mod local;
+pub mod seeds;
+
+use std::cell::RefCell;
+use std::time::{Duration, Instant};
+
+use local::{Local, Tolerance};
+use seeds::Seeds;
+
+use crate::kinematics::Goal;
+use crate::linalg::MAX_DOF;
+use crate::methods::Params;
+use crate::model::Model;
+use crate::solve::{IkResult, Options, Status, Stop};
+
+/// What `auto` returns once a solution is valid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// The first valid solution.
+    Speed,
+    /// The valid solution closest to `q0` (Euclidean in joint space) among
+    /// all found within the budget.
+    Distance,
+}
+
+/// `auto`'s settings, read from its parameters and the options.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    /// The tolerance FK must confirm: the tighter of the options' and the
+    /// parameters' \[m, rad\].
+    pub tol_position: f64,
+    /// See `tol_position`.
+    pub tol_orientation: f64,
+    /// Speed or distance.
+    pub mode: Mode,
+    /// Wall-clock cap \[s\].
+    pub time_budget: f64,
+    /// Seeds tried after the start.
+    pub max_restarts: usize,
+    /// Iterations per local solve.
+    pub local_iter: usize,
+    /// Seed of the random restarts.
+    pub seed: u64,
+}
+
+impl Settings {
+    /// From `auto`'s parameters and `options` (tolerances: the tighter).
+    pub fn new(params: &Params, options: &Options) -> Settings {
+        let mode = match params.choice("mode") {
+            Some("distance") => Mode::Distance,
+            _ => Mode::Speed,
+        };
+        let get = |name: &str| params.get(name).unwrap_or(0.0);
+        Settings {
+            tol_position: get("tol_position").min(options.tol_position),
+            tol_orientation: get("tol_orientation").min(options.tol_orientation),
+            mode,
+            time_budget: get("time_budget"),
+            max_restarts: get("max_restarts") as usize,
+            local_iter: get("local_iter") as usize,
+            seed: get("seed") as u64,
+        }
+    }
+}
+
+thread_local! {
+    static SCRATCH: RefCell<Option<Local>> = const { RefCell::new(None) };
+}
+
+/// The best state seen: a valid one (with its distance to `q0`) beats any
+/// invalid one; invalid ones are ranked by squared weighted error.
+struct Best {
+    q: [f64; MAX_DOF],
+    valid: bool,
+    score: f64,
+}
+
+impl Best {
+    fn offer(&mut self, q: &[f64], valid: bool, score: f64) {
+        let better = match (valid, self.valid) {
+            (true, false) => true,
+            (false, true) => false,
+            _ => score < self.score,
+        };
+        if better {
+            self.q[..q.len()].copy_from_slice(q);
+            self.valid = valid;
+            self.score = score;
+        }
+    }
+}
+
+/// Runs the search (inputs already checked) and wraps the best state in an
+/// [`IkResult`] whose errors are measured by independent FK.
+pub fn run(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    params: &Params,
+) -> IkResult {
+    let settings = Settings::new(params, options);
+    let (best, iterations) = SCRATCH.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        let local = slot.get_or_insert_with(|| Local::new(model));
+        local.fit(model);
+        search(model, goal, q0, options, &settings, local)
+    });
+    let n = model.dof();
+    let mut result = IkResult::new(
+        model,
+        goal,
+        best.q[..n].to_vec(),
+        q0,
+        Stop {
+            status: Status::Budget,
+            iterations,
+        },
+        *params,
+        None,
+    );
+    let meets = result.position_error <= settings.tol_position
+        && result.orientation_error <= settings.tol_orientation;
+    result.status = if meets && result.within_limits {
+        Status::Converged
+    } else if seeds::wam_proves_unreachable(model, goal, q0) == Some(true) {
+        Status::Unreachable
+    } else {
+        Status::Budget
+    };
+    result.converged = result.status == Status::Converged;
+    result
+}
+
+/// The restart loop; returns the best state and the iterations taken.
+fn search(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    s: &Settings,
+    local: &mut Local,
+) -> (Best, usize) {
+    let n = model.dof();
+    let start = Instant::now();
+    let cap = Duration::try_from_secs_f64(s.time_budget).unwrap_or(Duration::MAX);
+    let tol = Tolerance {
+        position: s.tol_position,
+        orientation: s.tol_orientation,
+    };
+    let mut seeds = Seeds::new(s.seed);
+    let mut seed = [0.0; MAX_DOF];
+    seed[..n].copy_from_slice(q0);
+    let mut best = Best {
+        q: seed,
+        valid: false,
+        score: f64::INFINITY,
+    };
+    let mut iterations = 0;
+    for restart in 0..=s.max_restarts {
+        if restart > 0 {
+            seeds.next(model, goal, q0, &mut seed[..n]);
+        }
+        local.load(&seed[..n]);
+        let out = local.solve(model, goal, &options.weights, tol, s.local_iter);
+        iterations += out.iterations;
+        let q = &local.q[..n];
+        if out.converged {
+            best.offer(q, true, distance2(q, q0));
+            if s.mode == Mode::Speed {
+                break;
+            }
+        } else {
+            best.offer(q, false, out.error);
+        }
+        if start.elapsed() > cap {
+            break;
+        }
+    }
+    (best, iterations)
+}
+
+fn distance2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}

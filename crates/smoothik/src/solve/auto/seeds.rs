@@ -1,0 +1,133 @@
+//! Seeds of `auto`'s restarts: the start, the analytic solutions of the WAM,
+//! the middle of the ranges, then uniform random configurations from a
+//! deterministic SplitMix64 generator.
+
+use std::f64::consts::PI;
+
+use crate::analytic::{Cost, FixedJoint, Wam, WAM_WEIGHTS};
+use crate::kinematics::Goal;
+use crate::linalg::MAX_DOF;
+use crate::model::Model;
+
+/// SplitMix64 (Steele, Lea and Flood 2014): a tiny, fast, deterministic
+/// 64-bit generator; the same seed gives the same sequence on every platform.
+#[derive(Debug, Clone)]
+pub struct SplitMix64 {
+    state: u64,
+}
+
+impl SplitMix64 {
+    /// A generator started at `seed`.
+    pub fn new(seed: u64) -> SplitMix64 {
+        SplitMix64 { state: seed }
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform number in `[0, 1)` (53 random bits).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A uniform configuration within `model`'s limits into `out` (`dof`
+    /// entries); an unbounded variable is drawn in `[-pi, pi)`.
+    pub fn configuration(&mut self, model: &Model, out: &mut [f64]) {
+        for (x, v) in out.iter_mut().zip(model.variables()) {
+            let (lo, hi) = if v.is_bounded() {
+                (v.lower, v.upper)
+            } else {
+                (-PI, PI)
+            };
+            *x = lo + (hi - lo) * self.next_f64();
+        }
+    }
+}
+
+/// The seed sequence of one solve: index 0 the start, then the analytic
+/// solutions (WAM full-pose goals only, computed on first use), the middle of
+/// the ranges, then random configurations.
+#[derive(Debug)]
+pub(crate) struct Seeds {
+    rng: SplitMix64,
+    analytic: Vec<Vec<f64>>,
+    analytic_done: bool,
+    next_analytic: usize,
+    middle_done: bool,
+}
+
+impl Seeds {
+    /// A sequence whose random part starts at `seed`.
+    pub fn new(seed: u64) -> Seeds {
+        Seeds {
+            rng: SplitMix64::new(seed),
+            analytic: Vec::new(),
+            analytic_done: false,
+            next_analytic: 0,
+            middle_done: false,
+        }
+    }
+
+    /// Writes the next seed after the start into `out`.
+    pub fn next(&mut self, model: &Model, goal: &Goal, q0: &[f64], out: &mut [f64]) {
+        if !self.analytic_done {
+            self.analytic_done = true;
+            self.analytic = analytic_seeds(model, goal, q0);
+        }
+        if let Some(s) = self.analytic.get(self.next_analytic) {
+            self.next_analytic += 1;
+            out.copy_from_slice(s);
+            return;
+        }
+        if !self.middle_done {
+            self.middle_done = true;
+            for (x, v) in out.iter_mut().zip(model.variables()) {
+                *x = v.middle();
+            }
+            if out != q0 {
+                return;
+            }
+        }
+        self.rng.configuration(model, out);
+    }
+}
+
+/// The WAM's closed-form solutions with `theta1` at `q0`'s value (each one an
+/// exact solution, possibly outside the limits, ranked within limits first and
+/// then by the weighted distance to `q0`); empty for other robots and goals.
+fn analytic_seeds(model: &Model, goal: &Goal, q0: &[f64]) -> Vec<Vec<f64>> {
+    let Goal::Pose(pose) = goal else {
+        return Vec::new();
+    };
+    if model.dof() != 7 || model.dof() > MAX_DOF {
+        return Vec::new();
+    }
+    let Ok(wam) = Wam::new(model) else {
+        return Vec::new();
+    };
+    let cost = Cost::Weighted {
+        reference: q0,
+        weights: &WAM_WEIGHTS,
+    };
+    wam.fixed(pose, FixedJoint::Theta1, q0[0], &cost)
+        .map(|sols| sols.into_iter().map(|s| s.q).collect())
+        .unwrap_or_default()
+}
+
+/// Whether the WAM's closed form proves `goal` out of reach (`None` when
+/// the robot is not a WAM or the goal not a full pose).
+pub(crate) fn wam_proves_unreachable(model: &Model, goal: &Goal, q0: &[f64]) -> Option<bool> {
+    let Goal::Pose(pose) = goal else {
+        return None;
+    };
+    Wam::new(model).ok()?;
+    crate::analytic::wam_analytic(model, pose, q0)
+        .ok()
+        .map(|s| s.is_none())
+}

@@ -1,0 +1,137 @@
+//! A path of goals solved waypoint by waypoint, each seeded by the previous
+//! solution, keeping the joint path continuous where a continuous solution
+//! exists.
+
+use super::options::Options;
+use super::result::IkResult;
+use super::solver::Solver;
+use super::workspace::SolverWorkspace;
+use crate::error::{Error, Result};
+use crate::kinematics::Goal;
+use crate::methods::ParamValue;
+use crate::model::Model;
+
+/// The joint-jump bound used when none is given \[rad or m, largest joint change per step\].
+pub const DEFAULT_MAX_JUMP: f64 = 0.5;
+
+/// The joint path of a trajectory and how well each waypoint was met.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryResult {
+    /// One configuration per waypoint (`dof` entries each) [rad or m].
+    pub q: Vec<Vec<f64>>,
+    /// Per waypoint: whether it was reached within tolerance and limits.
+    pub converged: Vec<bool>,
+    /// Per waypoint: position error by independent FK \[m\].
+    pub position_errors: Vec<f64>,
+    /// Per waypoint: orientation error by independent FK \[rad\].
+    pub orientation_errors: Vec<f64>,
+    /// Per waypoint: the largest joint change from the previous configuration
+    /// (from `q0` for the first) [rad or m].
+    pub jumps: Vec<f64>,
+    /// Per waypoint: iterations taken.
+    pub iterations: Vec<usize>,
+    /// Waypoints whose jump exceeds the bound: an assembly-mode switch or a
+    /// jump that no continuous solution found within the budget avoided.
+    pub switches: Vec<usize>,
+    /// The bound used [rad or m].
+    pub max_jump: f64,
+}
+
+/// Solves `poses` in order with `method` (parameters from `options.params`),
+/// waypoint `k` seeded by the solution of waypoint `k - 1` (`q0` for the
+/// first). When the answer jumps by more than `max_jump` (default
+/// [`DEFAULT_MAX_JUMP`]) and the method is `auto`, it is solved again in
+/// mode `distance` (the valid solution closest to the previous one within the
+/// budget) and the smaller jump kept; a waypoint still above the bound is
+/// listed in [`TrajectoryResult::switches`].
+///
+/// Errors: those of [`super::solve`]; [`Error::ParameterOutOfRange`] for a
+/// `max_jump` that is not finite and positive.
+pub fn solve_trajectory(
+    model: &Model,
+    poses: &[Goal],
+    q0: &[f64],
+    method: &str,
+    options: &Options,
+    max_jump: Option<f64>,
+) -> Result<TrajectoryResult> {
+    let bound = max_jump.unwrap_or(DEFAULT_MAX_JUMP);
+    if !(bound.is_finite() && bound > 0.0) {
+        return Err(Error::ParameterOutOfRange {
+            name: "max_jump".into(),
+            value: bound,
+            reason: "must be finite and > 0".into(),
+        });
+    }
+    model.check_q(q0)?;
+    let solver = Solver::with_params(method, &options.params)?;
+    let closest = closest_solver(method, options)?;
+    let mut ws = SolverWorkspace::new(model);
+    let mut out = TrajectoryResult {
+        q: Vec::with_capacity(poses.len()),
+        converged: Vec::with_capacity(poses.len()),
+        position_errors: Vec::with_capacity(poses.len()),
+        orientation_errors: Vec::with_capacity(poses.len()),
+        jumps: Vec::with_capacity(poses.len()),
+        iterations: Vec::with_capacity(poses.len()),
+        switches: Vec::new(),
+        max_jump: bound,
+    };
+    let mut prev = q0.to_vec();
+    for (k, goal) in poses.iter().enumerate() {
+        let mut res = solver.solve_with(model, goal, &prev, options, &mut ws)?;
+        let mut jump = largest_jump(&res.q, &prev);
+        if jump > bound || !res.converged {
+            if let Some(closest) = &closest {
+                let other = closest.solve_with(model, goal, &prev, options, &mut ws)?;
+                let other_jump = largest_jump(&other.q, &prev);
+                if prefer(&other, other_jump, &res, jump) {
+                    (res, jump) = (other, other_jump);
+                }
+            }
+        }
+        if jump > bound {
+            out.switches.push(k);
+        }
+        push(&mut out, &res, jump);
+        prev.clone_from(&res.q);
+    }
+    Ok(out)
+}
+
+/// `auto` in mode `distance` with the caller's other parameters; `None` for
+/// other methods.
+fn closest_solver(method: &str, options: &Options) -> Result<Option<Solver>> {
+    if method != "auto" {
+        return Ok(None);
+    }
+    let mut params = options.params.clone();
+    params.push(("mode".into(), ParamValue::from("distance")));
+    Solver::with_params(method, &params).map(Some)
+}
+
+/// Whether `a` (jump `ja`) is better than `b`: converged first, then the smaller jump.
+fn prefer(a: &IkResult, ja: f64, b: &IkResult, jb: f64) -> bool {
+    match (a.converged, b.converged) {
+        (true, false) => true,
+        (false, true) => false,
+        _ => ja < jb,
+    }
+}
+
+fn push(out: &mut TrajectoryResult, res: &IkResult, jump: f64) {
+    out.q.push(res.q.clone());
+    out.converged.push(res.converged && res.within_limits);
+    out.position_errors.push(res.position_error);
+    out.orientation_errors.push(res.orientation_error);
+    out.jumps.push(jump);
+    out.iterations.push(res.iterations);
+}
+
+/// The largest absolute joint change between two configurations.
+pub fn largest_jump(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
