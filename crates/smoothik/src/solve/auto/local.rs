@@ -1,7 +1,8 @@
 //! The local step of `auto`: Levenberg-Marquardt damped least squares
 //! `Δθ = J^T (J J^T + λ² I)^{-1} e` solved by a Cholesky factorisation of the
 //! `m x m` matrix (`m <= 6`, no SVD), with Sugihara's damping
-//! `λ² = E + w̄` (`E = ½ |e|²` of the weighted error), joints at a limit that
+//! `λ² = μ E + w̄` (`E = ½ |e|²` of the weighted error, `μ` adapted as in
+//! Levenberg-Marquardt), joints at a limit that
 //! the step pushes outward locked (their column removed, one re-solve), every
 //! trial state projected into the limits, and a step accepted only when it
 //! decreases the error (else `λ²` grows tenfold, at most four trials).
@@ -12,15 +13,27 @@
 //! the damped step cannot decrease ends the local solve, so that a restart
 //! takes over). A non-finite pivot ends the local solve as failed.
 
+use nalgebra::{Matrix3, Vector3};
+
 use crate::kinematics::task::{goal_distance, task_error};
 use crate::kinematics::{compute_jacobian, update_frames, Goal, TaskWeights, Workspace};
 use crate::linalg::{TaskMatrix, MAX_DOF, MAX_TASK};
-use crate::model::Model;
+use crate::model::{Model, Transform};
 use crate::solve::iterate::fill_task_jacobian;
 
 /// Sugihara's constant damping term `w̄` [m²]: keeps the step bounded near
 /// singularities and the factorisation positive definite.
 pub(crate) const DAMPING_FLOOR: f64 = 1e-6;
+
+/// Levenberg-Marquardt factor on Sugihara's damping `λ² = μ E + w̄` at the
+/// start of a local solve; multiplied by [`MU_DECREASE`] after an accepted
+/// step (down to [`MU_MIN`]) and by 10 after a rejected one (tuned on the
+/// `auto_benchmark` goals).
+const MU_START: f64 = 0.1;
+/// See [`MU_START`].
+const MU_DECREASE: f64 = 0.3;
+/// See [`MU_START`].
+const MU_MIN: f64 = 1e-6;
 
 /// Most trials (damping increases) per iteration before the local solve gives up.
 const TRIALS: usize = 4;
@@ -59,6 +72,7 @@ pub(crate) struct Local {
     pub q: [f64; MAX_DOF],
     lower: [f64; MAX_DOF],
     upper: [f64; MAX_DOF],
+    mu: f64,
     joints: usize,
     dof: usize,
 }
@@ -85,6 +99,7 @@ impl Local {
             q: [0.0; MAX_DOF],
             lower,
             upper,
+            mu: 1.0,
             joints: model.n_joints(),
             dof: model.dof(),
         }
@@ -120,9 +135,10 @@ impl Local {
     ) -> LocalOutcome {
         let (n, m) = (self.dof, goal.task().dim());
         update_frames(model, &mut self.kin, &self.q[..n]);
-        task_error(goal, &self.kin.tool, weights, &mut self.e[..m]);
+        error(goal, &self.kin.tool, weights, &mut self.e[..m]);
         let mut err = sq(&self.e[..m]);
         let mut k = 0;
+        self.mu = MU_START;
         loop {
             let (dp, dr) = goal_distance(goal, &self.kin.tool);
             let converged = dp <= tol.position && dr <= tol.orientation;
@@ -153,8 +169,8 @@ impl Local {
         let (n, m) = (self.dof, goal.task().dim());
         compute_jacobian(model, &mut self.kin);
         fill_task_jacobian(goal.task(), w, &self.kin.jacobian, &mut self.jac);
-        let mut lambda2 = 0.5 * err + DAMPING_FLOOR;
         for _ in 0..TRIALS {
+            let lambda2 = self.mu * 0.5 * err + DAMPING_FLOOR;
             if !self.damped_step(lambda2) {
                 return None;
             }
@@ -162,14 +178,15 @@ impl Local {
                 self.q_trial[i] = (self.q[i] + self.dq[i]).clamp(self.lower[i], self.upper[i]);
             }
             update_frames(model, &mut self.kin, &self.q_trial[..n]);
-            task_error(goal, &self.kin.tool, w, &mut self.e_trial[..m]);
+            error(goal, &self.kin.tool, w, &mut self.e_trial[..m]);
             let trial = sq(&self.e_trial[..m]);
             if trial < err {
                 self.q[..n].copy_from_slice(&self.q_trial[..n]);
                 self.e[..m].copy_from_slice(&self.e_trial[..m]);
+                self.mu = (self.mu * MU_DECREASE).max(MU_MIN);
                 return Some(trial);
             }
-            lambda2 *= 10.0;
+            self.mu *= 10.0;
         }
         None
     }
@@ -204,6 +221,52 @@ impl Local {
             &mut self.dq,
         )
     }
+}
+
+/// The weighted task error at `pose`: [`task_error`] for every task but the
+/// full pose, whose orientation part is the rotation vector `angle * axis`
+/// of `R_d R^T` (world axes) rather than eq. (2)'s `sin(angle) * axis`,
+/// whose norm decreases beyond 90° and vanishes at 180° (a false minimum
+/// that would stall the local solve).
+fn error(goal: &Goal, pose: &Transform, w: &TaskWeights, out: &mut [f64]) {
+    let Goal::Pose(d) = goal else {
+        return task_error(goal, pose, w, out);
+    };
+    let p = d.translation.vector - pose.translation.vector;
+    let r = rotation_vector(&(d.rotation.matrix() * pose.rotation.matrix().transpose()));
+    for i in 0..3 {
+        out[i] = w.position * p[i];
+        out[i + 3] = w.orientation * r[i];
+    }
+}
+
+/// `angle * axis` of the rotation `r` (angle in `[0, pi]`).
+fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
+    let s = 0.5 * v.norm();
+    let c = 0.5 * (r.trace() - 1.0);
+    let angle = s.atan2(c);
+    if s > 1e-6 {
+        return v * (0.5 * angle / s);
+    }
+    if c > 0.0 {
+        return 0.5 * v;
+    }
+    // Near pi: the axis is the column of `(R + I) / 2 = a a^T` of largest diagonal.
+    let k = (0..3)
+        .max_by(|&i, &j| r[(i, i)].total_cmp(&r[(j, j)]))
+        .unwrap_or(0);
+    let mut a = Vector3::new(r[(0, k)], r[(1, k)], r[(2, k)]);
+    a[k] += 1.0;
+    let n = a.norm();
+    if n == 0.0 || !n.is_finite() {
+        return Vector3::zeros();
+    }
+    let mut a = a / n;
+    if a.dot(&v) < 0.0 {
+        a = -a;
+    }
+    a * angle
 }
 
 /// Squared norm.
@@ -280,6 +343,17 @@ mod tests {
     use super::cholesky_solve;
 
     #[test]
+    fn rotation_vector_is_angle_times_axis_up_to_pi() {
+        use nalgebra::{Rotation3, Unit, Vector3};
+        let axis = Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        for angle in [0.0, 1e-9, 0.4, 2.0, 3.1, std::f64::consts::PI - 1e-9] {
+            let r = Rotation3::from_axis_angle(&axis, angle);
+            let v = super::rotation_vector(r.matrix());
+            assert!((v - axis.into_inner() * angle).norm() < 1e-7, "{angle}: {v}");
+        }
+    }
+
+    #[test]
     fn cholesky_solves_a_spd_system() {
         // A = [[4, 2], [2, 3]], b = A [1, -2] = [0, -4].
         let mut a = [4.0, 0.0, 2.0, 3.0];
@@ -290,3 +364,4 @@ mod tests {
         assert!(!cholesky_solve(&mut singular, 2, &mut [1.0, 1.0]));
     }
 }
+

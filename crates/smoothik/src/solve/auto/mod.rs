@@ -18,6 +18,7 @@ use std::time::{Duration, Instant};
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
+use crate::analytic::Wam;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::methods::Params;
@@ -74,8 +75,18 @@ impl Settings {
     }
 }
 
+/// Per-thread state kept between solves: the model last solved (compared in
+/// full, so that another model with the same address is never mistaken for
+/// it), whether it is a WAM (recognising one costs microseconds) and the
+/// local solver's scratch.
+struct Cache {
+    model: Model,
+    is_wam: bool,
+    local: Local,
+}
+
 thread_local! {
-    static SCRATCH: RefCell<Option<Local>> = const { RefCell::new(None) };
+    static CACHE: RefCell<Option<Cache>> = const { RefCell::new(None) };
 }
 
 /// The best state seen: a valid one (with its distance to `q0`) beats any
@@ -111,11 +122,19 @@ pub fn run(
     params: &Params,
 ) -> IkResult {
     let settings = Settings::new(params, options);
-    let (best, iterations) = SCRATCH.with(|cell| {
+    let (best, iterations, is_wam) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
-        let local = slot.get_or_insert_with(|| Local::new(model));
-        local.fit(model);
-        search(model, goal, q0, options, &settings, local)
+        if slot.as_ref().is_none_or(|c| c.model != *model) {
+            *slot = Some(Cache {
+                model: model.clone(),
+                is_wam: Wam::new(model).is_ok(),
+                local: Local::new(model),
+            });
+        }
+        let cache = slot.as_mut().expect("filled above");
+        let mut seeds = Seeds::new(settings.seed, cache.is_wam);
+        let (best, iterations) = search(model, goal, q0, options, &settings, &mut cache.local, &mut seeds);
+        (best, iterations, cache.is_wam)
     });
     let n = model.dof();
     let mut result = IkResult::new(
@@ -134,7 +153,7 @@ pub fn run(
         && result.orientation_error <= settings.tol_orientation;
     result.status = if meets && result.within_limits {
         Status::Converged
-    } else if seeds::wam_proves_unreachable(model, goal, q0) == Some(true) {
+    } else if is_wam && seeds::wam_proves_unreachable(model, goal, q0) {
         Status::Unreachable
     } else {
         Status::Budget
@@ -151,6 +170,7 @@ fn search(
     options: &Options,
     s: &Settings,
     local: &mut Local,
+    seeds: &mut Seeds,
 ) -> (Best, usize) {
     let n = model.dof();
     let start = Instant::now();
@@ -159,7 +179,6 @@ fn search(
         position: s.tol_position,
         orientation: s.tol_orientation,
     };
-    let mut seeds = Seeds::new(s.seed);
     let mut seed = [0.0; MAX_DOF];
     seed[..n].copy_from_slice(q0);
     let mut best = Best {

@@ -63,12 +63,13 @@ pub(crate) struct Seeds {
 }
 
 impl Seeds {
-    /// A sequence whose random part starts at `seed`.
-    pub fn new(seed: u64) -> Seeds {
+    /// A sequence whose random part starts at `seed`; analytic seeds only
+    /// when `is_wam`.
+    pub fn new(seed: u64, is_wam: bool) -> Seeds {
         Seeds {
             rng: SplitMix64::new(seed),
             analytic: Vec::new(),
-            analytic_done: false,
+            analytic_done: !is_wam,
             next_analytic: 0,
             middle_done: false,
         }
@@ -120,14 +121,11 @@ fn analytic_seeds(model: &Model, goal: &Goal, q0: &[f64]) -> Vec<Vec<f64>> {
         .unwrap_or_default()
 }
 
-/// Whether the WAM's closed form proves `goal` out of reach (`None` when
-/// the robot is not a WAM or the goal not a full pose).
-pub(crate) fn wam_proves_unreachable(model: &Model, goal: &Goal, q0: &[f64]) -> Option<bool> {
+/// Whether the WAM's closed form proves the full-pose `goal` out of reach
+/// (false for other goals, or when `model` is not a WAM).
+pub(crate) fn wam_proves_unreachable(model: &Model, goal: &Goal, q0: &[f64]) -> bool {
     let Goal::Pose(pose) = goal else {
-        return None;
+        return false;
     };
-    Wam::new(model).ok()?;
-    crate::analytic::wam_analytic(model, pose, q0)
-        .ok()
-        .map(|s| s.is_none())
+    matches!(crate::analytic::wam_analytic(model, pose, q0), Ok(None))
 }
