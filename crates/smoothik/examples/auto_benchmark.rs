@@ -4,7 +4,9 @@
 //! 1e-5 m and 1e-4 rad, and within limits, checked here independently),
 //! median, mean and p99 time per solve \[µs\], per robot and seed mode.
 //!
-//! `cargo run --release --example auto_benchmark -- 10000`
+//! `cargo run --release --example auto_benchmark -- 10000`; parameters of
+//! `auto` can be overridden by environment variables `AUTO_<NAME>`, e.g.
+//! `AUTO_LOCAL_ITER=20`.
 
 use std::time::Instant;
 
@@ -33,7 +35,14 @@ fn main() {
 
 fn run(model: &Model, name: &str, mode: &str, n: usize) {
     let dof = model.dof();
-    let solver = Solver::new("auto").expect("auto is registered");
+    let mut solver = Solver::new("auto").expect("auto is registered");
+    for (key, value) in std::env::vars() {
+        if let (Some(name), Ok(v)) = (key.strip_prefix("AUTO_"), value.parse::<f64>()) {
+            solver
+                .set(&name.to_lowercase(), v)
+                .expect("a parameter of auto");
+        }
+    }
     let options = Options::default();
     let mut ws = SolverWorkspace::new(model);
     let mut rng = SplitMix64::new(12345);

@@ -35,6 +35,13 @@ const MU_DECREASE: f64 = 0.3;
 /// See [`MU_START`].
 const MU_MIN: f64 = 1e-6;
 
+/// A local solve gives up after this many consecutive accepted steps that
+/// each reduce the squared error by less than `1 - SLOW_RATIO` (a local
+/// minimum, often against a limit): a restart is cheaper.
+const SLOW_STEPS: usize = 3;
+/// See [`SLOW_STEPS`].
+const SLOW_RATIO: f64 = 0.9;
+
 /// Most trials (damping increases) per iteration before the local solve gives up.
 const TRIALS: usize = 4;
 
@@ -61,7 +68,8 @@ pub(crate) struct LocalOutcome {
 pub(crate) struct Local {
     kin: Workspace,
     jac: TaskMatrix,
-    locked_jac: TaskMatrix,
+    gram: [f64; MAX_TASK * MAX_TASK],
+    locked: [bool; MAX_DOF],
     e: [f64; MAX_TASK],
     e_trial: [f64; MAX_TASK],
     y: [f64; MAX_TASK],
@@ -73,7 +81,6 @@ pub(crate) struct Local {
     lower: [f64; MAX_DOF],
     upper: [f64; MAX_DOF],
     mu: f64,
-    joints: usize,
     dof: usize,
 }
 
@@ -89,7 +96,8 @@ impl Local {
         Local {
             kin: Workspace::new(model),
             jac: TaskMatrix::default(),
-            locked_jac: TaskMatrix::default(),
+            gram: [0.0; MAX_TASK * MAX_TASK],
+            locked: [false; MAX_DOF],
             e: [0.0; MAX_TASK],
             e_trial: [0.0; MAX_TASK],
             y: [0.0; MAX_TASK],
@@ -100,20 +108,7 @@ impl Local {
             lower,
             upper,
             mu: 1.0,
-            joints: model.n_joints(),
             dof: model.dof(),
-        }
-    }
-
-    /// Refits the scratch when `model` differs (size or limits).
-    pub fn fit(&mut self, model: &Model) {
-        let same_limits = model
-            .variables()
-            .iter()
-            .enumerate()
-            .all(|(i, v)| self.lower[i] == v.lower && self.upper[i] == v.upper);
-        if self.joints != model.n_joints() || self.dof != model.dof() || !same_limits {
-            *self = Local::new(model);
         }
     }
 
@@ -138,6 +133,7 @@ impl Local {
         error(goal, &self.kin.tool, weights, &mut self.e[..m]);
         let mut err = sq(&self.e[..m]);
         let mut k = 0;
+        let mut slow = 0;
         self.mu = MU_START;
         loop {
             let (dp, dr) = goal_distance(goal, &self.kin.tool);
@@ -151,8 +147,11 @@ impl Local {
             }
             k += 1;
             match self.iterate(model, goal, weights, err) {
-                Some(next) => err = next,
-                None => {
+                Some(next) if slow < SLOW_STEPS => {
+                    slow = if next > SLOW_RATIO * err { slow + 1 } else { 0 };
+                    err = next;
+                }
+                _ => {
                     return LocalOutcome {
                         converged: false,
                         iterations: k,
@@ -169,9 +168,10 @@ impl Local {
         let (n, m) = (self.dof, goal.task().dim());
         compute_jacobian(model, &mut self.kin);
         fill_task_jacobian(goal.task(), w, &self.kin.jacobian, &mut self.jac);
+        gram(&self.jac, &mut self.gram);
         for _ in 0..TRIALS {
             let lambda2 = self.mu * 0.5 * err + DAMPING_FLOOR;
-            if !self.damped_step(lambda2) {
+            if !self.damped_step(m, lambda2) {
                 return None;
             }
             for i in 0..n {
@@ -192,34 +192,68 @@ impl Local {
     }
 
     /// `dq = J^T (J J^T + λ² I)^{-1} e`, then once more with the columns of
-    /// joints at a limit that `dq` pushes outward removed. False on a
-    /// non-finite factorisation.
-    fn damped_step(&mut self, lambda2: f64) -> bool {
+    /// joints at a limit that `dq` pushes outward removed (their terms
+    /// subtracted from the Gram matrix `J J^T`, computed once per
+    /// iteration). False on a non-finite factorisation.
+    fn damped_step(&mut self, m: usize, lambda2: f64) -> bool {
         let n = self.dof;
-        if !solve_dls(&self.jac, &self.e, lambda2, &mut self.a, &mut self.y, &mut self.dq) {
+        self.a[..m * m].copy_from_slice(&self.gram[..m * m]);
+        if !self.solve_with_a(m, lambda2) {
             return false;
         }
         let mut any = false;
-        self.locked_jac.copy_from(&self.jac);
         for i in 0..n {
             let at_lower = self.q[i] <= self.lower[i] && self.dq[i] < 0.0;
             let at_upper = self.q[i] >= self.upper[i] && self.dq[i] > 0.0;
-            if at_lower || at_upper {
-                self.locked_jac.scale_column(i, 0.0);
-                any = true;
-            }
+            self.locked[i] = at_lower || at_upper;
+            any |= self.locked[i];
         }
         if !any {
             return true;
         }
-        solve_dls(
-            &self.locked_jac,
-            &self.e,
-            lambda2,
-            &mut self.a,
-            &mut self.y,
-            &mut self.dq,
-        )
+        self.a[..m * m].copy_from_slice(&self.gram[..m * m]);
+        for c in (0..n).filter(|&c| self.locked[c]) {
+            for r in 0..m {
+                for k in 0..=r {
+                    self.a[r * m + k] -= self.jac[(r, c)] * self.jac[(k, c)];
+                }
+            }
+        }
+        if !self.solve_with_a(m, lambda2) {
+            return false;
+        }
+        for i in (0..n).filter(|&i| self.locked[i]) {
+            self.dq[i] = 0.0;
+        }
+        true
+    }
+
+    /// `dq = J^T (A + λ² I)^{-1} e` with `A` in `self.a` (lower triangle).
+    fn solve_with_a(&mut self, m: usize, lambda2: f64) -> bool {
+        for r in 0..m {
+            self.a[r * m + r] += lambda2;
+        }
+        self.y[..m].copy_from_slice(&self.e[..m]);
+        if !cholesky_solve(&mut self.a[..m * m], m, &mut self.y[..m]) {
+            return false;
+        }
+        self.jac.tr_mul_vec(&self.y[..m], &mut self.dq[..self.dof]);
+        true
+    }
+}
+
+/// Lower triangle of `J J^T` (`m x m`, row-major) for `J` (`m x n`),
+/// accumulated column by column (independent sums, which pipeline well).
+fn gram(j: &TaskMatrix, out: &mut [f64]) {
+    let (m, n) = (j.rows(), j.cols());
+    out[..m * m].fill(0.0);
+    for c in 0..n {
+        for r in 0..m {
+            let jr = j[(r, c)];
+            for k in 0..=r {
+                out[r * m + k] += jr * j[(k, c)];
+            }
+        }
     }
 }
 
@@ -274,36 +308,10 @@ fn sq(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum()
 }
 
-/// `dq = J^T (J J^T + λ² I)^{-1} e` for `J` (`m x n`) by Cholesky; false
-/// when a pivot is not finite and positive.
-fn solve_dls(
-    j: &TaskMatrix,
-    e: &[f64; MAX_TASK],
-    lambda2: f64,
-    a: &mut [f64; MAX_TASK * MAX_TASK],
-    y: &mut [f64; MAX_TASK],
-    dq: &mut [f64; MAX_DOF],
-) -> bool {
-    let (m, n) = (j.rows(), j.cols());
-    for r in 0..m {
-        for c in 0..=r {
-            let v: f64 = j.row(r).iter().zip(j.row(c)).map(|(a, b)| a * b).sum();
-            a[r * m + c] = v;
-        }
-        a[r * m + r] += lambda2;
-    }
-    y[..m].copy_from_slice(&e[..m]);
-    if !cholesky_solve(&mut a[..m * m], m, &mut y[..m]) {
-        return false;
-    }
-    j.tr_mul_vec(&y[..m], &mut dq[..n]);
-    true
-}
-
 /// Solves `A x = b` in place (`b` becomes `x`) for a symmetric positive
 /// definite `m x m` matrix given by its lower triangle (row-major);
 /// `A` is overwritten by its Cholesky factor. False on a pivot that is not
-/// finite and positive.
+/// finite and positive. The factor's diagonal is stored inverted.
 pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
     for r in 0..m {
         for c in 0..=r {
@@ -315,9 +323,10 @@ pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
                 if !(s > 0.0 && s.is_finite()) {
                     return false;
                 }
-                a[r * m + r] = s.sqrt();
+                // The diagonal holds the reciprocal of the pivot.
+                a[r * m + r] = 1.0 / s.sqrt();
             } else {
-                a[r * m + c] = s / a[c * m + c];
+                a[r * m + c] = s * a[c * m + c];
             }
         }
     }
@@ -326,14 +335,14 @@ pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
         for k in 0..r {
             s -= a[r * m + k] * b[k];
         }
-        b[r] = s / a[r * m + r];
+        b[r] = s * a[r * m + r];
     }
     for r in (0..m).rev() {
         let mut s = b[r];
         for k in r + 1..m {
             s -= a[k * m + r] * b[k];
         }
-        b[r] = s / a[r * m + r];
+        b[r] = s * a[r * m + r];
     }
     true
 }
