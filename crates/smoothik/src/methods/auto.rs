@@ -93,6 +93,15 @@ pub const INFO: MethodInfo = MethodInfo {
             9007199254740992.0,
             "seed of the random restarts (an integer; same seed, same answer)",
         ),
+        ParamSpec::real(
+            "centring",
+            0.0,
+            0.0,
+            false,
+            1.0,
+            "gain of a joint-centring step in the task's kernel, keeping joints away from \
+             their limits (0: none, fastest; solve_trajectory uses 0.1 unless set)",
+        ),
     ],
 };
 

@@ -14,6 +14,11 @@ use crate::model::Model;
 /// The joint-jump bound used when none is given \[rad or m, largest joint change per step\].
 pub const DEFAULT_MAX_JUMP: f64 = 0.5;
 
+/// The gain of `auto`'s joint-centring step used along a trajectory unless
+/// the caller sets `centring`: it keeps the joints away from their limits,
+/// so that the tracked assembly mode does not run into one.
+pub const TRAJECTORY_CENTRING: f64 = 0.1;
+
 /// The joint path of a trajectory and how well each waypoint was met.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrajectoryResult {
@@ -43,7 +48,8 @@ pub struct TrajectoryResult {
 /// [`DEFAULT_MAX_JUMP`]) and the method is `auto`, it is solved again in
 /// mode `distance` (the valid solution closest to the previous one within the
 /// budget) and the smaller jump kept; a waypoint still above the bound is
-/// listed in [`TrajectoryResult::switches`].
+/// listed in [`TrajectoryResult::switches`]. With `auto`, `centring`
+/// defaults to [`TRAJECTORY_CENTRING`] here.
 ///
 /// Errors: those of [`super::solve`]; [`Error::ParameterOutOfRange`] for a
 /// `max_jump` that is not finite and positive.
@@ -64,8 +70,9 @@ pub fn solve_trajectory(
         });
     }
     model.check_q(q0)?;
-    let solver = Solver::with_params(method, &options.params)?;
-    let closest = closest_solver(method, options)?;
+    let params = trajectory_params(method, options);
+    let solver = Solver::with_params(method, &params)?;
+    let closest = closest_solver(method, &params)?;
     let mut ws = SolverWorkspace::new(model);
     let mut out = TrajectoryResult {
         q: Vec::with_capacity(poses.len()),
@@ -99,13 +106,22 @@ pub fn solve_trajectory(
     Ok(out)
 }
 
-/// `auto` in mode `distance` with the caller's other parameters; `None` for
-/// other methods.
-fn closest_solver(method: &str, options: &Options) -> Result<Option<Solver>> {
+/// The caller's parameters; for `auto`, with `centring` =
+/// [`TRAJECTORY_CENTRING`] unless the caller set it.
+fn trajectory_params(method: &str, options: &Options) -> Vec<(String, ParamValue)> {
+    let mut params = options.params.clone();
+    if method == "auto" && !params.iter().any(|(k, _)| k == "centring") {
+        params.insert(0, ("centring".into(), ParamValue::Number(TRAJECTORY_CENTRING)));
+    }
+    params
+}
+
+/// `auto` in mode `distance` with the other parameters; `None` for other methods.
+fn closest_solver(method: &str, params: &[(String, ParamValue)]) -> Result<Option<Solver>> {
     if method != "auto" {
         return Ok(None);
     }
-    let mut params = options.params.clone();
+    let mut params = params.to_vec();
     params.push(("mode".into(), ParamValue::from("distance")));
     Solver::with_params(method, &params).map(Some)
 }

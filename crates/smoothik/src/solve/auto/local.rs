@@ -81,6 +81,11 @@ pub(crate) struct Local {
     lower: [f64; MAX_DOF],
     upper: [f64; MAX_DOF],
     mu: f64,
+    /// Gain of the joint-centring step in the task's kernel (0: none).
+    pub centring: f64,
+    z: [f64; MAX_DOF],
+    dz: [f64; MAX_DOF],
+    w: [f64; MAX_TASK],
     dof: usize,
 }
 
@@ -108,6 +113,10 @@ impl Local {
             lower,
             upper,
             mu: 1.0,
+            centring: 0.0,
+            z: [0.0; MAX_DOF],
+            dz: [0.0; MAX_DOF],
+            w: [0.0; MAX_TASK],
             dof: model.dof(),
         }
     }
@@ -169,10 +178,13 @@ impl Local {
         compute_jacobian(model, &mut self.kin);
         fill_task_jacobian(goal.task(), w, &self.kin.jacobian, &mut self.jac);
         gram(&self.jac, &mut self.gram);
-        for _ in 0..TRIALS {
+        for trial in 0..TRIALS {
             let lambda2 = self.mu * 0.5 * err + DAMPING_FLOOR;
             if !self.damped_step(m, lambda2) {
                 return None;
+            }
+            if trial == 0 && self.centring > 0.0 {
+                self.add_centring(m);
             }
             for i in 0..n {
                 self.q_trial[i] = (self.q[i] + self.dq[i]).clamp(self.lower[i], self.upper[i]);
@@ -226,6 +238,31 @@ impl Local {
             self.dq[i] = 0.0;
         }
         true
+    }
+
+    /// Adds the joint-centring step projected on the (damped) kernel of the
+    /// task, `z - J^T (J J^T + λ² I)^{-1} J z` with `z = c (middle - q)`
+    /// (free joints only), using the factor of the last solve. Only on the
+    /// first trial of an iteration: a rejected step retries without it, so
+    /// the error-decrease check keeps its guarantee.
+    fn add_centring(&mut self, m: usize) {
+        let n = self.dof;
+        for i in 0..n {
+            let free = !self.locked[i] && self.lower[i].is_finite() && self.upper[i].is_finite();
+            self.z[i] = if free {
+                self.centring * (0.5 * (self.lower[i] + self.upper[i]) - self.q[i])
+            } else {
+                0.0
+            };
+        }
+        self.jac.mul_vec(&self.z[..n], &mut self.w[..m]);
+        cholesky_substitute(&self.a[..m * m], m, &mut self.w[..m]);
+        self.jac.tr_mul_vec(&self.w[..m], &mut self.dz[..n]);
+        for i in 0..n {
+            if !self.locked[i] {
+                self.dq[i] += self.z[i] - self.dz[i];
+            }
+        }
     }
 
     /// `dq = J^T (A + λ² I)^{-1} e` with `A` in `self.a` (lower triangle).
@@ -310,9 +347,19 @@ fn sq(v: &[f64]) -> f64 {
 
 /// Solves `A x = b` in place (`b` becomes `x`) for a symmetric positive
 /// definite `m x m` matrix given by its lower triangle (row-major);
-/// `A` is overwritten by its Cholesky factor. False on a pivot that is not
-/// finite and positive. The factor's diagonal is stored inverted.
+/// `A` is overwritten by its Cholesky factor (diagonal stored inverted).
+/// False on a pivot that is not finite and positive.
 pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
+    if !cholesky_factor(a, m) {
+        return false;
+    }
+    cholesky_substitute(a, m, b);
+    true
+}
+
+/// The Cholesky factor `L` of `A = L L^T` in place (lower triangle, the
+/// diagonal holding `1 / L_ii`); false on a pivot that is not finite and positive.
+fn cholesky_factor(a: &mut [f64], m: usize) -> bool {
     for r in 0..m {
         for c in 0..=r {
             let mut s = a[r * m + c];
@@ -323,13 +370,17 @@ pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
                 if !(s > 0.0 && s.is_finite()) {
                     return false;
                 }
-                // The diagonal holds the reciprocal of the pivot.
                 a[r * m + r] = 1.0 / s.sqrt();
             } else {
                 a[r * m + c] = s * a[c * m + c];
             }
         }
     }
+    true
+}
+
+/// Solves `L L^T x = b` in place with the factor of [`cholesky_factor`].
+fn cholesky_substitute(a: &[f64], m: usize, b: &mut [f64]) {
     for r in 0..m {
         let mut s = b[r];
         for k in 0..r {
@@ -344,7 +395,6 @@ pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
         }
         b[r] = s * a[r * m + r];
     }
-    true
 }
 
 #[cfg(test)]

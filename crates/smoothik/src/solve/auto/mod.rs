@@ -53,6 +53,8 @@ pub struct Settings {
     pub local_iter: usize,
     /// Seed of the random restarts.
     pub seed: u64,
+    /// Gain of the joint-centring step in the task's kernel.
+    pub centring: f64,
 }
 
 impl Settings {
@@ -71,6 +73,7 @@ impl Settings {
             max_restarts: get("max_restarts") as usize,
             local_iter: get("local_iter") as usize,
             seed: get("seed") as u64,
+            centring: get("centring"),
         }
     }
 }
@@ -187,6 +190,7 @@ fn search(
         score: f64::INFINITY,
     };
     let mut iterations = 0;
+    local.centring = s.centring;
     for restart in 0..=s.max_restarts {
         if restart > 0 {
             seeds.next(model, goal, q0, &mut seed[..n]);

@@ -1,0 +1,121 @@
+//! `solve_trajectory`: the thesis's WAM trajectory of section 6.2 (all
+//! waypoints reached within limits with small joint jumps), the flagging of
+//! an unavoidable jump, and bad input.
+
+use std::f64::consts::PI;
+
+use nalgebra::Vector3;
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::task::goal_distance;
+use smoothik::kinematics::Goal;
+use smoothik::model::robots;
+use smoothik::model::transform::translation;
+use smoothik::solve::trajectory::{largest_jump, solve_trajectory};
+use smoothik::solve::{Options, LIMIT_TOLERANCE};
+use smoothik::Error;
+
+const Q0: [f64; 7] = [0.0, 0.0, 0.0, 2.2, 0.0, 0.0, 0.0];
+
+/// Thesis section 6.2: `x(t) = x0 + (-0.05 t, 0.2 t cos 4 pi t, 0.1 sin 4 pi t)`,
+/// `x0 = f(0, 0, 0, 2.2, 0, 0, 0)`, orientation held, `t` in 50 equidistant steps of [0, 1].
+fn thesis_trajectory() -> Vec<Goal> {
+    let x0 = tool_pose(&robots::wam(), &Q0);
+    (0..50)
+        .map(|k| {
+            let t = k as f64 / 49.0;
+            let d = Vector3::new(
+                -0.05 * t,
+                0.2 * t * (4.0 * PI * t).cos(),
+                0.1 * (4.0 * PI * t).sin(),
+            );
+            let mut pose = x0;
+            pose.translation.vector += d;
+            Goal::Pose(pose)
+        })
+        .collect()
+}
+
+#[test]
+fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
+    let model = robots::wam();
+    let poses = thesis_trajectory();
+    // A generous time cap: the restart budget (deterministic) ends every search.
+    let opts = Options {
+        params: vec![("time_budget".into(), 60.0.into())],
+        ..Options::default()
+    };
+    let traj = solve_trajectory(&model, &poses, &Q0, "auto", &opts, None).unwrap();
+    assert_eq!(traj.q.len(), 50);
+    assert!(traj.converged.iter().all(|&c| c), "{:?}", traj.converged);
+    let above: Vec<usize> = (0..50).filter(|&k| traj.jumps[k] > traj.max_jump).collect();
+    assert_eq!(traj.switches, above);
+    let mut prev = Q0.to_vec();
+    for (k, q) in traj.q.iter().enumerate() {
+        assert!(model.within_limits(q, LIMIT_TOLERANCE));
+        let (dp, dr) = goal_distance(&poses[k], &tool_pose(&model, q));
+        assert!(dp <= 1e-5 && dr <= 1e-4);
+        assert_eq!((dp, dr), (traj.position_errors[k], traj.orientation_errors[k]));
+        assert_eq!(traj.jumps[k], largest_jump(q, &prev));
+        prev.clone_from(q);
+    }
+    // Waypoints a few cm apart: most steps move every joint by little; where
+    // the tracked branch runs into a limit (the thesis's "holes" in the
+    // feasible bands) the closest valid solution is taken and flagged. The
+    // thesis's smooth method leaps there too.
+    let mut sorted = traj.jumps.clone();
+    sorted.sort_by(f64::total_cmp);
+    assert!(sorted[25] < 0.2, "median jump {}", sorted[25]);
+    assert!(traj.switches.len() <= 5, "{:?}", traj.switches);
+    assert!(sorted[49] < 1.0, "largest jump {}", sorted[49]);
+}
+
+#[test]
+fn other_methods_follow_the_same_api() {
+    let model = robots::wam();
+    let poses = thesis_trajectory();
+    let traj = solve_trajectory(&model, &poses, &Q0, "smooth", &Options::default(), Some(1.0))
+        .unwrap();
+    assert_eq!(traj.q.len(), poses.len());
+    assert_eq!(traj.max_jump, 1.0);
+    for (k, &j) in traj.jumps.iter().enumerate() {
+        assert_eq!(j > 1.0, traj.switches.contains(&k));
+    }
+}
+
+#[test]
+fn a_jump_that_no_continuous_solution_avoids_is_flagged() {
+    let model = robots::panda();
+    let a = tool_pose(&model, &model.middle());
+    let mut q_far = model.middle();
+    q_far[0] += 2.0;
+    q_far[3] = -0.3;
+    let b = tool_pose(&model, &q_far);
+    let poses = [Goal::Pose(a), Goal::Pose(b)];
+    let traj = solve_trajectory(
+        &model,
+        &poses,
+        &model.middle(),
+        "auto",
+        &Options::default(),
+        Some(0.05),
+    )
+    .unwrap();
+    assert!(traj.converged.iter().all(|&c| c));
+    assert_eq!(traj.switches, vec![1]);
+    assert!(traj.jumps[1] > 0.05);
+}
+
+#[test]
+fn bad_trajectories_are_errors() {
+    let model = robots::wam();
+    let poses = [Goal::Pose(translation(0.3, 0.0, 0.5))];
+    let opts = Options::default();
+    for bound in [0.0, -1.0, f64::NAN] {
+        let r = solve_trajectory(&model, &poses, &Q0, "auto", &opts, Some(bound));
+        assert!(matches!(r, Err(Error::ParameterOutOfRange { .. })));
+    }
+    let r = solve_trajectory(&model, &poses, &Q0[..3], "auto", &opts, None);
+    assert!(matches!(r, Err(Error::WrongLength { .. })));
+    let r = solve_trajectory(&model, &poses, &Q0, "unknown", &opts, None);
+    assert!(matches!(r, Err(Error::UnknownMethod { .. })));
+}
