@@ -46,7 +46,11 @@ fn cases(model: &Model, count: usize, seed: u64) -> Vec<(Goal, Vec<f64>)> {
 /// limits, and the reported errors are those of FK.
 fn assert_valid(model: &Model, goal: &Goal, r: &IkResult) {
     let (dp, dr) = goal_distance(goal, &tool_pose(model, &r.q));
-    assert!(r.converged && r.status == Status::Converged, "{:?}", r.status);
+    assert!(
+        r.converged && r.status == Status::Converged,
+        "{:?}",
+        r.status
+    );
     assert!(dp <= 1e-5 && dr <= 1e-4, "FK: {dp} m, {dr} rad");
     assert_eq!((dp, dr), (r.position_error, r.orientation_error));
     assert!(model.within_limits(&r.q, LIMIT_TOLERANCE) && r.within_limits);
@@ -95,10 +99,7 @@ fn same_inputs_give_bit_identical_answers_on_any_thread() {
 #[test]
 fn distance_mode_is_never_farther_from_q0_than_speed_mode() {
     let dist = |a: &[f64], b: &[f64]| -> f64 {
-        a.iter()
-            .zip(b)
-            .map(|(x, y)| (x - y) * (x - y))
-            .sum::<f64>()
+        a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>()
     };
     for name in ["panda", "ur5"] {
         let model = robots::load(name).unwrap();
@@ -198,8 +199,17 @@ fn zero_budgets_are_errors_or_one_local_solve() {
     let model = robots::panda();
     let (goal, q0) = cases(&model, 1, 19).remove(0);
     for (name, value) in [("time_budget", 0.0), ("local_iter", 0.0)] {
-        let err = solve(&model, &goal, "auto", &q0, &options(&[(name, value.into())]));
-        assert!(matches!(err, Err(Error::ParameterOutOfRange { .. })), "{name}");
+        let err = solve(
+            &model,
+            &goal,
+            "auto",
+            &q0,
+            &options(&[(name, value.into())]),
+        );
+        assert!(
+            matches!(err, Err(Error::ParameterOutOfRange { .. })),
+            "{name}"
+        );
     }
     let one = options(&[("max_restarts", 0.0.into()), ("local_iter", 3.0.into())]);
     let r = solve(&model, &goal, "auto", &q0, &one).unwrap();
@@ -221,7 +231,13 @@ fn non_finite_inputs_are_errors() {
     let nan_goal = Goal::Position(Vector3::new(0.1, f64::NAN, 0.2));
     let r = solve(&model, &nan_goal, "auto", &q0, &options(&[]));
     assert!(matches!(r, Err(Error::NonFinite { .. })));
-    let r = solve(&model, &goal, "auto", &q0, &options(&[("mode", "fastest".into())]));
+    let r = solve(
+        &model,
+        &goal,
+        "auto",
+        &q0,
+        &options(&[("mode", "fastest".into())]),
+    );
     assert!(matches!(r, Err(Error::ParameterOutOfRange { .. })));
 }
 

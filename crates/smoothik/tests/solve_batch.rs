@@ -56,8 +56,8 @@ fn batch_equals_sequential_for_any_thread_count() {
             .collect();
         assert!(sequential.iter().all(|r| r.converged && r.within_limits));
         for threads in [None, Some(1), Some(2), Some(3)] {
-            let batch = solve_batch(&model, &goals, Seeds::Each(&seeds), "auto", &opts, threads)
-                .unwrap();
+            let batch =
+                solve_batch(&model, &goals, Seeds::Each(&seeds), "auto", &opts, threads).unwrap();
             same(&batch, &sequential);
         }
     }

@@ -54,7 +54,10 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
         assert!(model.within_limits(q, LIMIT_TOLERANCE));
         let (dp, dr) = goal_distance(&poses[k], &tool_pose(&model, q));
         assert!(dp <= 1e-5 && dr <= 1e-4);
-        assert_eq!((dp, dr), (traj.position_errors[k], traj.orientation_errors[k]));
+        assert_eq!(
+            (dp, dr),
+            (traj.position_errors[k], traj.orientation_errors[k])
+        );
         assert_eq!(traj.jumps[k], largest_jump(q, &prev));
         prev.clone_from(q);
     }
@@ -73,8 +76,15 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
 fn other_methods_follow_the_same_api() {
     let model = robots::wam();
     let poses = thesis_trajectory();
-    let traj = solve_trajectory(&model, &poses, &Q0, "smooth", &Options::default(), Some(1.0))
-        .unwrap();
+    let traj = solve_trajectory(
+        &model,
+        &poses,
+        &Q0,
+        "smooth",
+        &Options::default(),
+        Some(1.0),
+    )
+    .unwrap();
     assert_eq!(traj.q.len(), poses.len());
     assert_eq!(traj.max_jump, 1.0);
     for (k, &j) in traj.jumps.iter().enumerate() {

@@ -111,7 +111,10 @@ pub fn solve_trajectory(
 fn trajectory_params(method: &str, options: &Options) -> Vec<(String, ParamValue)> {
     let mut params = options.params.clone();
     if method == "auto" && !params.iter().any(|(k, _)| k == "centring") {
-        params.insert(0, ("centring".into(), ParamValue::Number(TRAJECTORY_CENTRING)));
+        params.insert(
+            0,
+            ("centring".into(), ParamValue::Number(TRAJECTORY_CENTRING)),
+        );
     }
     params
 }

@@ -313,7 +313,11 @@ fn error(goal: &Goal, pose: &Transform, w: &TaskWeights, out: &mut [f64]) {
 
 /// `angle * axis` of the rotation `r` (angle in `[0, pi]`).
 fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
-    let v = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]);
+    let v = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    );
     let s = 0.5 * v.norm();
     let c = 0.5 * (r.trace() - 1.0);
     let angle = s.atan2(c);
@@ -408,7 +412,10 @@ mod tests {
         for angle in [0.0, 1e-9, 0.4, 2.0, 3.1, std::f64::consts::PI - 1e-9] {
             let r = Rotation3::from_axis_angle(&axis, angle);
             let v = super::rotation_vector(r.matrix());
-            assert!((v - axis.into_inner() * angle).norm() < 1e-7, "{angle}: {v}");
+            assert!(
+                (v - axis.into_inner() * angle).norm() < 1e-7,
+                "{angle}: {v}"
+            );
         }
     }
 
@@ -423,4 +430,3 @@ mod tests {
         assert!(!cholesky_solve(&mut singular, 2, &mut [1.0, 1.0]));
     }
 }
-

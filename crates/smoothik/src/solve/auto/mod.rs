@@ -117,17 +117,11 @@ impl Best {
 
 /// Runs the search (inputs already checked) and wraps the best state in an
 /// [`IkResult`] whose errors are measured by independent FK.
-pub fn run(
-    model: &Model,
-    goal: &Goal,
-    q0: &[f64],
-    options: &Options,
-    params: &Params,
-) -> IkResult {
+pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &Params) -> IkResult {
     let settings = Settings::new(params, options);
     let (best, iterations, is_wam) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
-        if slot.as_ref().is_none_or(|c| c.model != *model) {
+        if !slot.as_ref().is_some_and(|c| c.model == *model) {
             *slot = Some(Cache {
                 model: model.clone(),
                 is_wam: Wam::new(model).is_ok(),
@@ -136,7 +130,15 @@ pub fn run(
         }
         let cache = slot.as_mut().expect("filled above");
         let mut seeds = Seeds::new(settings.seed, cache.is_wam);
-        let (best, iterations) = search(model, goal, q0, options, &settings, &mut cache.local, &mut seeds);
+        let (best, iterations) = search(
+            model,
+            goal,
+            q0,
+            options,
+            &settings,
+            &mut cache.local,
+            &mut seeds,
+        );
         (best, iterations, cache.is_wam)
     });
     let n = model.dof();
