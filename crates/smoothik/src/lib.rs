@@ -13,7 +13,8 @@
 //!   criteria (section 3.3).
 //! - [`linalg`]: allocation-free SVD and the inverse operators of section 5.
 //! - [`methods`]: the thirteen control-based IK methods of section 5 and their registry.
-//! - [`solve`]: the one solver loop, its options, results and traces.
+//! - [`solve`]: the one solver loop, its options, results and traces; the
+//!   `auto` search, batches ([`solve::batch`]) and trajectories ([`solve::trajectory`]).
 //! - [`analytic`]: closed-form IK of the planar 3R, the WAM and the
 //!   laparoscopic arm (section 4).
 //!
