@@ -47,8 +47,9 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
     let traj = solve_trajectory(&model, &poses, &Q0, "auto", &opts, None).unwrap();
     assert_eq!(traj.q.len(), 50);
     assert!(traj.converged.iter().all(|&c| c), "{:?}", traj.converged);
-    let above: Vec<usize> = (0..50).filter(|&k| traj.jumps[k] > traj.max_jump).collect();
-    assert_eq!(traj.switches, above);
+    // Only waypoints that jump beyond the bound can be flagged (a large jump
+    // along a continuous path, near a singularity, is not a switch).
+    assert!(traj.switches.iter().all(|&k| traj.jumps[k] > traj.max_jump));
     let mut prev = Q0.to_vec();
     for (k, q) in traj.q.iter().enumerate() {
         assert!(model.within_limits(q, LIMIT_TOLERANCE));
@@ -68,8 +69,10 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
     let mut sorted = traj.jumps.clone();
     sorted.sort_by(f64::total_cmp);
     assert!(sorted[25] < 0.2, "median jump {}", sorted[25]);
-    assert!(traj.switches.len() <= 5, "{:?}", traj.switches);
-    assert!(sorted[49] < 1.0, "largest jump {}", sorted[49]);
+    assert!(traj.switches.len() <= 3, "{:?}", traj.switches);
+    for &k in &traj.switches {
+        assert!(traj.jumps[k] < 1.0, "switch at {k}: {}", traj.jumps[k]);
+    }
 }
 
 #[test]
@@ -87,6 +90,7 @@ fn other_methods_follow_the_same_api() {
     .unwrap();
     assert_eq!(traj.q.len(), poses.len());
     assert_eq!(traj.max_jump, 1.0);
+    // Without continuation (not `auto`), every jump above the bound is flagged.
     for (k, &j) in traj.jumps.iter().enumerate() {
         assert_eq!(j > 1.0, traj.switches.contains(&k));
     }

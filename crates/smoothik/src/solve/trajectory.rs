@@ -7,9 +7,10 @@ use super::result::IkResult;
 use super::solver::Solver;
 use super::workspace::SolverWorkspace;
 use crate::error::{Error, Result};
+use crate::kinematics::fk::tool_pose;
 use crate::kinematics::Goal;
 use crate::methods::ParamValue;
-use crate::model::Model;
+use crate::model::{Model, Transform};
 
 /// The joint-jump bound used when none is given \[rad or m, largest joint change per step\].
 pub const DEFAULT_MAX_JUMP: f64 = 0.5;
@@ -35,8 +36,11 @@ pub struct TrajectoryResult {
     pub jumps: Vec<f64>,
     /// Per waypoint: iterations taken.
     pub iterations: Vec<usize>,
-    /// Waypoints whose jump exceeds the bound: an assembly-mode switch or a
-    /// jump that no continuous solution found within the budget avoided.
+    /// Waypoints whose jump exceeds the bound and for which no continuous
+    /// path was found (`auto`: tracking [`SUBSTEPS`] interpolated sub-goals
+    /// from the previous solution failed): an assembly-mode switch or a jump
+    /// that the budget could not avoid. A large jump along a continuous path
+    /// (fast joint motion near a singularity) is in `jumps` but not here.
     pub switches: Vec<usize>,
     /// The bound used [rad or m].
     pub max_jump: f64,
@@ -45,10 +49,12 @@ pub struct TrajectoryResult {
 /// Solves `poses` in order with `method` (parameters from `options.params`),
 /// waypoint `k` seeded by the solution of waypoint `k - 1` (`q0` for the
 /// first). When the answer jumps by more than `max_jump` (default
-/// [`DEFAULT_MAX_JUMP`]) and the method is `auto`, it is solved again in
-/// mode `distance` (the valid solution closest to the previous one within the
-/// budget) and the smaller jump kept; a waypoint still above the bound is
-/// listed in [`TrajectoryResult::switches`]. With `auto`, `centring`
+/// [`DEFAULT_MAX_JUMP`]) or is not reached and the method is `auto`, the
+/// waypoint is tracked from the previous solution through interpolated
+/// sub-goals ([`SUBSTEPS`]); when that fails too, it is solved again in mode
+/// `distance` (the valid solution closest to the previous one within the
+/// budget), the better answer kept, and the waypoint listed in
+/// [`TrajectoryResult::switches`] if its jump exceeds the bound. With `auto`, `centring`
 /// defaults to [`TRAJECTORY_CENTRING`] here.
 ///
 /// Errors: those of [`super::solve`]; [`Error::ParameterOutOfRange`] for a
@@ -73,6 +79,7 @@ pub fn solve_trajectory(
     let params = trajectory_params(method, options);
     let solver = Solver::with_params(method, &params)?;
     let closest = closest_solver(method, &params)?;
+    let local = local_solver(method, &params)?;
     let mut ws = SolverWorkspace::new(model);
     let mut out = TrajectoryResult {
         q: Vec::with_capacity(poses.len()),
@@ -88,7 +95,16 @@ pub fn solve_trajectory(
     for (k, goal) in poses.iter().enumerate() {
         let mut res = solver.solve_with(model, goal, &prev, options, &mut ws)?;
         let mut jump = largest_jump(&res.q, &prev);
-        if jump > bound || !res.converged {
+        let mut continuous = jump <= bound && res.converged;
+        if !continuous {
+            if let Some(local) = &local {
+                if let Some(tracked) = track(model, goal, &prev, local, options, &mut ws, bound)? {
+                    jump = largest_jump(&tracked.q, &prev);
+                    (res, continuous) = (tracked, true);
+                }
+            }
+        }
+        if !continuous {
             if let Some(closest) = &closest {
                 let other = closest.solve_with(model, goal, &prev, options, &mut ws)?;
                 let other_jump = largest_jump(&other.q, &prev);
@@ -97,7 +113,7 @@ pub fn solve_trajectory(
                 }
             }
         }
-        if jump > bound {
+        if jump > bound && !continuous {
             out.switches.push(k);
         }
         push(&mut out, &res, jump);
@@ -117,6 +133,60 @@ fn trajectory_params(method: &str, options: &Options) -> Vec<(String, ParamValue
         );
     }
     params
+}
+
+/// Sub-goals a waypoint is split into when its direct solve jumps: the
+/// pose is interpolated (translation linearly, rotation by slerp) from the
+/// previous solution's pose and tracked by local solves.
+pub const SUBSTEPS: usize = 10;
+
+/// `auto` limited to one local solve (no restarts) with the other
+/// parameters; `None` for other methods.
+fn local_solver(method: &str, params: &[(String, ParamValue)]) -> Result<Option<Solver>> {
+    if method != "auto" {
+        return Ok(None);
+    }
+    let mut params = params.to_vec();
+    params.push(("max_restarts".into(), ParamValue::Number(0.0)));
+    Solver::with_params(method, &params).map(Some)
+}
+
+/// Tracks `goal` from `prev` through [`SUBSTEPS`] interpolated sub-goals by
+/// local solves, each seeded by the last; the final result when every
+/// sub-goal is reached with a sub-step jump within `bound` (a continuous
+/// path), else `None`. Full-pose and position goals only.
+fn track(
+    model: &Model,
+    goal: &Goal,
+    prev: &[f64],
+    local: &Solver,
+    options: &Options,
+    ws: &mut SolverWorkspace,
+    bound: f64,
+) -> Result<Option<IkResult>> {
+    let start = tool_pose(model, prev);
+    let mut q = prev.to_vec();
+    let mut last = None;
+    for s in 1..=SUBSTEPS {
+        let t = s as f64 / SUBSTEPS as f64;
+        let sub = match goal {
+            Goal::Pose(end) => {
+                let p = start.translation.vector.lerp(&end.translation.vector, t);
+                let r = start.rotation.slerp(&end.rotation, t);
+                Goal::Pose(Transform::from_parts(p.into(), r))
+            }
+            Goal::Position(end) => Goal::Position(start.translation.vector.lerp(end, t)),
+            _ => return Ok(None),
+        };
+        let sub = if s == SUBSTEPS { *goal } else { sub };
+        let r = local.solve_with(model, &sub, &q, options, ws)?;
+        if !r.converged || largest_jump(&r.q, &q) > bound {
+            return Ok(None);
+        }
+        q.clone_from(&r.q);
+        last = Some(r);
+    }
+    Ok(last)
 }
 
 /// `auto` in mode `distance` with the other parameters; `None` for other methods.
