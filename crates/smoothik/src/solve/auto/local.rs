@@ -15,6 +15,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::cholesky::{cholesky_solve, cholesky_substitute, gram};
 use crate::kinematics::task::{goal_distance, task_error};
 use crate::kinematics::{compute_jacobian, update_frames, Goal, TaskWeights, Workspace};
 use crate::linalg::{TaskMatrix, MAX_DOF, MAX_TASK};
@@ -279,21 +280,6 @@ impl Local {
     }
 }
 
-/// Lower triangle of `J J^T` (`m x m`, row-major) for `J` (`m x n`),
-/// accumulated column by column (independent sums, which pipeline well).
-fn gram(j: &TaskMatrix, out: &mut [f64]) {
-    let (m, n) = (j.rows(), j.cols());
-    out[..m * m].fill(0.0);
-    for c in 0..n {
-        for r in 0..m {
-            let jr = j[(r, c)];
-            for k in 0..=r {
-                out[r * m + k] += jr * j[(k, c)];
-            }
-        }
-    }
-}
-
 /// The weighted task error at `pose`: [`task_error`] for every task but the
 /// full pose, whose orientation part is the rotation vector `angle * axis`
 /// of `R_d R^T` (world axes) rather than eq. (2)'s `sin(angle) * axis`,
@@ -349,62 +335,8 @@ fn sq(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum()
 }
 
-/// Solves `A x = b` in place (`b` becomes `x`) for a symmetric positive
-/// definite `m x m` matrix given by its lower triangle (row-major);
-/// `A` is overwritten by its Cholesky factor (diagonal stored inverted).
-/// False on a pivot that is not finite and positive.
-pub(crate) fn cholesky_solve(a: &mut [f64], m: usize, b: &mut [f64]) -> bool {
-    if !cholesky_factor(a, m) {
-        return false;
-    }
-    cholesky_substitute(a, m, b);
-    true
-}
-
-/// The Cholesky factor `L` of `A = L L^T` in place (lower triangle, the
-/// diagonal holding `1 / L_ii`); false on a pivot that is not finite and positive.
-fn cholesky_factor(a: &mut [f64], m: usize) -> bool {
-    for r in 0..m {
-        for c in 0..=r {
-            let mut s = a[r * m + c];
-            for k in 0..c {
-                s -= a[r * m + k] * a[c * m + k];
-            }
-            if r == c {
-                if !(s > 0.0 && s.is_finite()) {
-                    return false;
-                }
-                a[r * m + r] = 1.0 / s.sqrt();
-            } else {
-                a[r * m + c] = s * a[c * m + c];
-            }
-        }
-    }
-    true
-}
-
-/// Solves `L L^T x = b` in place with the factor of [`cholesky_factor`].
-fn cholesky_substitute(a: &[f64], m: usize, b: &mut [f64]) {
-    for r in 0..m {
-        let mut s = b[r];
-        for k in 0..r {
-            s -= a[r * m + k] * b[k];
-        }
-        b[r] = s * a[r * m + r];
-    }
-    for r in (0..m).rev() {
-        let mut s = b[r];
-        for k in r + 1..m {
-            s -= a[k * m + r] * b[k];
-        }
-        b[r] = s * a[r * m + r];
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use super::cholesky_solve;
-
     #[test]
     fn rotation_vector_is_angle_times_axis_up_to_pi() {
         use nalgebra::{Rotation3, Unit, Vector3};
@@ -417,16 +349,5 @@ mod tests {
                 "{angle}: {v}"
             );
         }
-    }
-
-    #[test]
-    fn cholesky_solves_a_spd_system() {
-        // A = [[4, 2], [2, 3]], b = A [1, -2] = [0, -4].
-        let mut a = [4.0, 0.0, 2.0, 3.0];
-        let mut b = [0.0, -4.0];
-        assert!(cholesky_solve(&mut a, 2, &mut b));
-        assert!((b[0] - 1.0).abs() < 1e-14 && (b[1] + 2.0).abs() < 1e-14);
-        let mut singular = [0.0, 0.0, 0.0, 1.0];
-        assert!(!cholesky_solve(&mut singular, 2, &mut [1.0, 1.0]));
     }
 }

@@ -9,6 +9,7 @@
 //! wall-clock cap checked after every seed, which only cuts a search that
 //! runs longer (then the answer may differ between runs).
 
+pub mod cholesky;
 pub mod local;
 pub mod seeds;
 
