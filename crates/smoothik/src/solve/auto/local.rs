@@ -1,0 +1,353 @@
+//! The local step of `auto`: Levenberg-Marquardt damped least squares
+//! `Δθ = J^T (J J^T + λ² I)^{-1} e` solved by a Cholesky factorisation of the
+//! `m x m` matrix (`m <= 6`, no SVD), with Sugihara's damping
+//! `λ² = μ E + w̄` (`E = ½ |e|²` of the weighted error, `μ` adapted as in
+//! Levenberg-Marquardt), joints at a limit that
+//! the step pushes outward locked (their column removed, one re-solve), every
+//! trial state projected into the limits, and a step accepted only when it
+//! decreases the error (else `λ²` grows tenfold, at most four trials).
+//!
+//! `λ² >= w̄ > 0` keeps `J J^T + λ² I` positive definite, so the
+//! factorisation cannot fail on a finite Jacobian, also at singularities:
+//! the damping plays the role of the smooth filter there (and an error that
+//! the damped step cannot decrease ends the local solve, so that a restart
+//! takes over). A non-finite pivot ends the local solve as failed.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::cholesky::{cholesky_solve, cholesky_substitute, gram};
+use crate::kinematics::task::{goal_distance, task_error};
+use crate::kinematics::{compute_jacobian, update_frames, Goal, TaskWeights, Workspace};
+use crate::linalg::{TaskMatrix, MAX_DOF, MAX_TASK};
+use crate::model::{Model, Transform};
+use crate::solve::iterate::fill_task_jacobian;
+
+/// Sugihara's constant damping term `w̄` [m²]: keeps the step bounded near
+/// singularities and the factorisation positive definite.
+pub(crate) const DAMPING_FLOOR: f64 = 1e-6;
+
+/// Levenberg-Marquardt factor on Sugihara's damping `λ² = μ E + w̄` at the
+/// start of a local solve; multiplied by [`MU_DECREASE`] after an accepted
+/// step (down to [`MU_MIN`]) and by 10 after a rejected one (tuned on the
+/// `auto_benchmark` goals).
+const MU_START: f64 = 0.1;
+/// See [`MU_START`].
+const MU_DECREASE: f64 = 0.3;
+/// See [`MU_START`].
+const MU_MIN: f64 = 1e-6;
+
+/// A local solve gives up after this many consecutive accepted steps that
+/// each reduce the squared error by less than `1 - SLOW_RATIO` (a local
+/// minimum, often against a limit): a restart is cheaper.
+const SLOW_STEPS: usize = 3;
+/// See [`SLOW_STEPS`].
+const SLOW_RATIO: f64 = 0.9;
+
+/// Most trials (damping increases) per iteration before the local solve gives up.
+const TRIALS: usize = 4;
+
+/// Tolerances of one solve, position \[m\] and orientation \[rad\].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Tolerance {
+    pub position: f64,
+    pub orientation: f64,
+}
+
+/// How one local solve ended.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LocalOutcome {
+    /// FK confirms the tolerance (the state is within limits by construction).
+    pub converged: bool,
+    /// Iterations (Jacobian evaluations) taken.
+    pub iterations: usize,
+    /// Squared norm of the weighted task error at the final state.
+    pub error: f64,
+}
+
+/// Scratch of the local solver, sized for one model; `q` holds the state.
+#[derive(Debug, Clone)]
+pub(crate) struct Local {
+    kin: Workspace,
+    jac: TaskMatrix,
+    gram: [f64; MAX_TASK * MAX_TASK],
+    locked: [bool; MAX_DOF],
+    e: [f64; MAX_TASK],
+    e_trial: [f64; MAX_TASK],
+    y: [f64; MAX_TASK],
+    a: [f64; MAX_TASK * MAX_TASK],
+    dq: [f64; MAX_DOF],
+    q_trial: [f64; MAX_DOF],
+    /// The current state (first `dof` entries).
+    pub q: [f64; MAX_DOF],
+    lower: [f64; MAX_DOF],
+    upper: [f64; MAX_DOF],
+    mu: f64,
+    /// Gain of the joint-centring step in the task's kernel (0: none).
+    pub centring: f64,
+    z: [f64; MAX_DOF],
+    dz: [f64; MAX_DOF],
+    w: [f64; MAX_TASK],
+    dof: usize,
+}
+
+impl Local {
+    /// Scratch for `model`.
+    pub fn new(model: &Model) -> Local {
+        let mut lower = [0.0; MAX_DOF];
+        let mut upper = [0.0; MAX_DOF];
+        for (i, v) in model.variables().iter().enumerate().take(MAX_DOF) {
+            lower[i] = v.lower;
+            upper[i] = v.upper;
+        }
+        Local {
+            kin: Workspace::new(model),
+            jac: TaskMatrix::default(),
+            gram: [0.0; MAX_TASK * MAX_TASK],
+            locked: [false; MAX_DOF],
+            e: [0.0; MAX_TASK],
+            e_trial: [0.0; MAX_TASK],
+            y: [0.0; MAX_TASK],
+            a: [0.0; MAX_TASK * MAX_TASK],
+            dq: [0.0; MAX_DOF],
+            q_trial: [0.0; MAX_DOF],
+            q: [0.0; MAX_DOF],
+            lower,
+            upper,
+            mu: 1.0,
+            centring: 0.0,
+            z: [0.0; MAX_DOF],
+            dz: [0.0; MAX_DOF],
+            w: [0.0; MAX_TASK],
+            dof: model.dof(),
+        }
+    }
+
+    /// Loads `seed` projected into the limits as the state.
+    pub fn load(&mut self, seed: &[f64]) {
+        for (i, &s) in seed.iter().enumerate() {
+            self.q[i] = s.clamp(self.lower[i], self.upper[i]);
+        }
+    }
+
+    /// Runs at most `max_iter` iterations from the loaded state.
+    pub fn solve(
+        &mut self,
+        model: &Model,
+        goal: &Goal,
+        weights: &TaskWeights,
+        tol: Tolerance,
+        max_iter: usize,
+    ) -> LocalOutcome {
+        let (n, m) = (self.dof, goal.task().dim());
+        update_frames(model, &mut self.kin, &self.q[..n]);
+        error(goal, &self.kin.tool, weights, &mut self.e[..m]);
+        let mut err = sq(&self.e[..m]);
+        let mut k = 0;
+        let mut slow = 0;
+        self.mu = MU_START;
+        loop {
+            let (dp, dr) = goal_distance(goal, &self.kin.tool);
+            let converged = dp <= tol.position && dr <= tol.orientation;
+            if converged || k >= max_iter || !err.is_finite() {
+                return LocalOutcome {
+                    converged,
+                    iterations: k,
+                    error: err,
+                };
+            }
+            k += 1;
+            match self.iterate(model, goal, weights, err) {
+                Some(next) if slow < SLOW_STEPS => {
+                    slow = if next > SLOW_RATIO * err { slow + 1 } else { 0 };
+                    err = next;
+                }
+                _ => {
+                    return LocalOutcome {
+                        converged: false,
+                        iterations: k,
+                        error: err,
+                    }
+                }
+            }
+        }
+    }
+
+    /// One accepted step from the state (frames up to date); the new squared
+    /// error, or `None` when no trial decreased it.
+    fn iterate(&mut self, model: &Model, goal: &Goal, w: &TaskWeights, err: f64) -> Option<f64> {
+        let (n, m) = (self.dof, goal.task().dim());
+        compute_jacobian(model, &mut self.kin);
+        fill_task_jacobian(goal.task(), w, &self.kin.jacobian, &mut self.jac);
+        gram(&self.jac, &mut self.gram);
+        for trial in 0..TRIALS {
+            let lambda2 = self.mu * 0.5 * err + DAMPING_FLOOR;
+            if !self.damped_step(m, lambda2) {
+                return None;
+            }
+            if trial == 0 && self.centring > 0.0 {
+                self.add_centring(m);
+            }
+            for i in 0..n {
+                self.q_trial[i] = (self.q[i] + self.dq[i]).clamp(self.lower[i], self.upper[i]);
+            }
+            update_frames(model, &mut self.kin, &self.q_trial[..n]);
+            error(goal, &self.kin.tool, w, &mut self.e_trial[..m]);
+            let trial = sq(&self.e_trial[..m]);
+            if trial < err {
+                self.q[..n].copy_from_slice(&self.q_trial[..n]);
+                self.e[..m].copy_from_slice(&self.e_trial[..m]);
+                self.mu = (self.mu * MU_DECREASE).max(MU_MIN);
+                return Some(trial);
+            }
+            self.mu *= 10.0;
+        }
+        None
+    }
+
+    /// `dq = J^T (J J^T + λ² I)^{-1} e`, then once more with the columns of
+    /// joints at a limit that `dq` pushes outward removed (their terms
+    /// subtracted from the Gram matrix `J J^T`, computed once per
+    /// iteration). False on a non-finite factorisation.
+    fn damped_step(&mut self, m: usize, lambda2: f64) -> bool {
+        let n = self.dof;
+        self.a[..m * m].copy_from_slice(&self.gram[..m * m]);
+        if !self.solve_with_a(m, lambda2) {
+            return false;
+        }
+        let mut any = false;
+        for i in 0..n {
+            let at_lower = self.q[i] <= self.lower[i] && self.dq[i] < 0.0;
+            let at_upper = self.q[i] >= self.upper[i] && self.dq[i] > 0.0;
+            self.locked[i] = at_lower || at_upper;
+            any |= self.locked[i];
+        }
+        if !any {
+            return true;
+        }
+        self.a[..m * m].copy_from_slice(&self.gram[..m * m]);
+        for c in (0..n).filter(|&c| self.locked[c]) {
+            for r in 0..m {
+                for k in 0..=r {
+                    self.a[r * m + k] -= self.jac[(r, c)] * self.jac[(k, c)];
+                }
+            }
+        }
+        if !self.solve_with_a(m, lambda2) {
+            return false;
+        }
+        for i in (0..n).filter(|&i| self.locked[i]) {
+            self.dq[i] = 0.0;
+        }
+        true
+    }
+
+    /// Adds the joint-centring step projected on the (damped) kernel of the
+    /// task, `z - J^T (J J^T + λ² I)^{-1} J z` with `z = c (middle - q)`
+    /// (free joints only), using the factor of the last solve. Only on the
+    /// first trial of an iteration: a rejected step retries without it, so
+    /// the error-decrease check keeps its guarantee.
+    fn add_centring(&mut self, m: usize) {
+        let n = self.dof;
+        for i in 0..n {
+            let free = !self.locked[i] && self.lower[i].is_finite() && self.upper[i].is_finite();
+            self.z[i] = if free {
+                self.centring * (0.5 * (self.lower[i] + self.upper[i]) - self.q[i])
+            } else {
+                0.0
+            };
+        }
+        self.jac.mul_vec(&self.z[..n], &mut self.w[..m]);
+        cholesky_substitute(&self.a[..m * m], m, &mut self.w[..m]);
+        self.jac.tr_mul_vec(&self.w[..m], &mut self.dz[..n]);
+        for i in 0..n {
+            if !self.locked[i] {
+                self.dq[i] += self.z[i] - self.dz[i];
+            }
+        }
+    }
+
+    /// `dq = J^T (A + λ² I)^{-1} e` with `A` in `self.a` (lower triangle).
+    fn solve_with_a(&mut self, m: usize, lambda2: f64) -> bool {
+        for r in 0..m {
+            self.a[r * m + r] += lambda2;
+        }
+        self.y[..m].copy_from_slice(&self.e[..m]);
+        if !cholesky_solve(&mut self.a[..m * m], m, &mut self.y[..m]) {
+            return false;
+        }
+        self.jac.tr_mul_vec(&self.y[..m], &mut self.dq[..self.dof]);
+        true
+    }
+}
+
+/// The weighted task error at `pose`: [`task_error`] for every task but the
+/// full pose, whose orientation part is the rotation vector `angle * axis`
+/// of `R_d R^T` (world axes) rather than eq. (2)'s `sin(angle) * axis`,
+/// whose norm decreases beyond 90° and vanishes at 180° (a false minimum
+/// that would stall the local solve).
+fn error(goal: &Goal, pose: &Transform, w: &TaskWeights, out: &mut [f64]) {
+    let Goal::Pose(d) = goal else {
+        return task_error(goal, pose, w, out);
+    };
+    let p = d.translation.vector - pose.translation.vector;
+    let r = rotation_vector(&(d.rotation.matrix() * pose.rotation.matrix().transpose()));
+    for i in 0..3 {
+        out[i] = w.position * p[i];
+        out[i + 3] = w.orientation * r[i];
+    }
+}
+
+/// `angle * axis` of the rotation `r` (angle in `[0, pi]`).
+fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    );
+    let s = 0.5 * v.norm();
+    let c = 0.5 * (r.trace() - 1.0);
+    let angle = s.atan2(c);
+    if s > 1e-6 {
+        return v * (0.5 * angle / s);
+    }
+    if c > 0.0 {
+        return 0.5 * v;
+    }
+    // Near pi: the axis is the column of `(R + I) / 2 = a a^T` of largest diagonal.
+    let k = (0..3)
+        .max_by(|&i, &j| r[(i, i)].total_cmp(&r[(j, j)]))
+        .unwrap_or(0);
+    let mut a = Vector3::new(r[(0, k)], r[(1, k)], r[(2, k)]);
+    a[k] += 1.0;
+    let n = a.norm();
+    if n == 0.0 || !n.is_finite() {
+        return Vector3::zeros();
+    }
+    let mut a = a / n;
+    if a.dot(&v) < 0.0 {
+        a = -a;
+    }
+    a * angle
+}
+
+/// Squared norm.
+fn sq(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rotation_vector_is_angle_times_axis_up_to_pi() {
+        use nalgebra::{Rotation3, Unit, Vector3};
+        let axis = Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        for angle in [0.0, 1e-9, 0.4, 2.0, 3.1, std::f64::consts::PI - 1e-9] {
+            let r = Rotation3::from_axis_angle(&axis, angle);
+            let v = super::rotation_vector(r.matrix());
+            assert!(
+                (v - axis.into_inner() * angle).norm() < 1e-7,
+                "{angle}: {v}"
+            );
+        }
+    }
+}

@@ -1,0 +1,226 @@
+//! A path of goals solved waypoint by waypoint, each seeded by the previous
+//! solution, keeping the joint path continuous where a continuous solution
+//! exists.
+
+use super::options::Options;
+use super::result::IkResult;
+use super::solver::Solver;
+use super::workspace::SolverWorkspace;
+use crate::error::{Error, Result};
+use crate::kinematics::fk::tool_pose;
+use crate::kinematics::Goal;
+use crate::methods::ParamValue;
+use crate::model::{Model, Transform};
+
+/// The joint-jump bound used when none is given \[rad or m, largest joint change per step\].
+pub const DEFAULT_MAX_JUMP: f64 = 0.5;
+
+/// The gain of `auto`'s joint-centring step used along a trajectory unless
+/// the caller sets `centring`: it keeps the joints away from their limits,
+/// so that the tracked assembly mode does not run into one.
+pub const TRAJECTORY_CENTRING: f64 = 0.1;
+
+/// The joint path of a trajectory and how well each waypoint was met.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryResult {
+    /// One configuration per waypoint (`dof` entries each) [rad or m].
+    pub q: Vec<Vec<f64>>,
+    /// Per waypoint: whether it was reached within tolerance and limits.
+    pub converged: Vec<bool>,
+    /// Per waypoint: position error by independent FK \[m\].
+    pub position_errors: Vec<f64>,
+    /// Per waypoint: orientation error by independent FK \[rad\].
+    pub orientation_errors: Vec<f64>,
+    /// Per waypoint: the largest joint change from the previous configuration
+    /// (from `q0` for the first) [rad or m].
+    pub jumps: Vec<f64>,
+    /// Per waypoint: iterations taken.
+    pub iterations: Vec<usize>,
+    /// Waypoints whose jump exceeds the bound and for which no continuous
+    /// path was found (`auto`: tracking [`SUBSTEPS`] interpolated sub-goals
+    /// from the previous solution failed): an assembly-mode switch or a jump
+    /// that the budget could not avoid. A large jump along a continuous path
+    /// (fast joint motion near a singularity) is in `jumps` but not here.
+    pub switches: Vec<usize>,
+    /// The bound used [rad or m].
+    pub max_jump: f64,
+}
+
+/// Solves `poses` in order with `method` (parameters from `options.params`),
+/// waypoint `k` seeded by the solution of waypoint `k - 1` (`q0` for the
+/// first). When the answer jumps by more than `max_jump` (default
+/// [`DEFAULT_MAX_JUMP`]) or is not reached and the method is `auto`, the
+/// waypoint is tracked from the previous solution through interpolated
+/// sub-goals ([`SUBSTEPS`]); when that fails too, it is solved again in mode
+/// `distance` (the valid solution closest to the previous one within the
+/// budget), the better answer kept, and the waypoint listed in
+/// [`TrajectoryResult::switches`] if its jump exceeds the bound. With `auto`, `centring`
+/// defaults to [`TRAJECTORY_CENTRING`] here.
+///
+/// Errors: those of [`super::solve`]; [`Error::ParameterOutOfRange`] for a
+/// `max_jump` that is not finite and positive.
+pub fn solve_trajectory(
+    model: &Model,
+    poses: &[Goal],
+    q0: &[f64],
+    method: &str,
+    options: &Options,
+    max_jump: Option<f64>,
+) -> Result<TrajectoryResult> {
+    let bound = max_jump.unwrap_or(DEFAULT_MAX_JUMP);
+    if !(bound.is_finite() && bound > 0.0) {
+        return Err(Error::ParameterOutOfRange {
+            name: "max_jump".into(),
+            value: bound,
+            reason: "must be finite and > 0".into(),
+        });
+    }
+    model.check_q(q0)?;
+    let params = trajectory_params(method, options);
+    let solver = Solver::with_params(method, &params)?;
+    let closest = closest_solver(method, &params)?;
+    let local = local_solver(method, &params)?;
+    let mut ws = SolverWorkspace::new(model);
+    let mut out = TrajectoryResult {
+        q: Vec::with_capacity(poses.len()),
+        converged: Vec::with_capacity(poses.len()),
+        position_errors: Vec::with_capacity(poses.len()),
+        orientation_errors: Vec::with_capacity(poses.len()),
+        jumps: Vec::with_capacity(poses.len()),
+        iterations: Vec::with_capacity(poses.len()),
+        switches: Vec::new(),
+        max_jump: bound,
+    };
+    let mut prev = q0.to_vec();
+    for (k, goal) in poses.iter().enumerate() {
+        let mut res = solver.solve_with(model, goal, &prev, options, &mut ws)?;
+        let mut jump = largest_jump(&res.q, &prev);
+        let mut continuous = jump <= bound && res.converged;
+        if !continuous {
+            if let Some(local) = &local {
+                if let Some(tracked) = track(model, goal, &prev, local, options, &mut ws, bound)? {
+                    jump = largest_jump(&tracked.q, &prev);
+                    (res, continuous) = (tracked, true);
+                }
+            }
+        }
+        if !continuous {
+            if let Some(closest) = &closest {
+                let other = closest.solve_with(model, goal, &prev, options, &mut ws)?;
+                let other_jump = largest_jump(&other.q, &prev);
+                if prefer(&other, other_jump, &res, jump) {
+                    (res, jump) = (other, other_jump);
+                }
+            }
+        }
+        if jump > bound && !continuous {
+            out.switches.push(k);
+        }
+        push(&mut out, &res, jump);
+        prev.clone_from(&res.q);
+    }
+    Ok(out)
+}
+
+/// The caller's parameters; for `auto`, with `centring` =
+/// [`TRAJECTORY_CENTRING`] unless the caller set it.
+fn trajectory_params(method: &str, options: &Options) -> Vec<(String, ParamValue)> {
+    let mut params = options.params.clone();
+    if method == "auto" && !params.iter().any(|(k, _)| k == "centring") {
+        params.insert(
+            0,
+            ("centring".into(), ParamValue::Number(TRAJECTORY_CENTRING)),
+        );
+    }
+    params
+}
+
+/// Sub-goals a waypoint is split into when its direct solve jumps: the
+/// pose is interpolated (translation linearly, rotation by slerp) from the
+/// previous solution's pose and tracked by local solves.
+pub const SUBSTEPS: usize = 10;
+
+/// `auto` limited to one local solve (no restarts) with the other
+/// parameters; `None` for other methods.
+fn local_solver(method: &str, params: &[(String, ParamValue)]) -> Result<Option<Solver>> {
+    if method != "auto" {
+        return Ok(None);
+    }
+    let mut params = params.to_vec();
+    params.push(("max_restarts".into(), ParamValue::Number(0.0)));
+    Solver::with_params(method, &params).map(Some)
+}
+
+/// Tracks `goal` from `prev` through [`SUBSTEPS`] interpolated sub-goals by
+/// local solves, each seeded by the last; the final result when every
+/// sub-goal is reached with a sub-step jump within `bound` (a continuous
+/// path), else `None`. Full-pose and position goals only.
+fn track(
+    model: &Model,
+    goal: &Goal,
+    prev: &[f64],
+    local: &Solver,
+    options: &Options,
+    ws: &mut SolverWorkspace,
+    bound: f64,
+) -> Result<Option<IkResult>> {
+    let start = tool_pose(model, prev);
+    let mut q = prev.to_vec();
+    let mut last = None;
+    for s in 1..=SUBSTEPS {
+        let t = s as f64 / SUBSTEPS as f64;
+        let sub = match goal {
+            Goal::Pose(end) => {
+                let p = start.translation.vector.lerp(&end.translation.vector, t);
+                let r = start.rotation.slerp(&end.rotation, t);
+                Goal::Pose(Transform::from_parts(p.into(), r))
+            }
+            Goal::Position(end) => Goal::Position(start.translation.vector.lerp(end, t)),
+            _ => return Ok(None),
+        };
+        let sub = if s == SUBSTEPS { *goal } else { sub };
+        let r = local.solve_with(model, &sub, &q, options, ws)?;
+        if !r.converged || largest_jump(&r.q, &q) > bound {
+            return Ok(None);
+        }
+        q.clone_from(&r.q);
+        last = Some(r);
+    }
+    Ok(last)
+}
+
+/// `auto` in mode `distance` with the other parameters; `None` for other methods.
+fn closest_solver(method: &str, params: &[(String, ParamValue)]) -> Result<Option<Solver>> {
+    if method != "auto" {
+        return Ok(None);
+    }
+    let mut params = params.to_vec();
+    params.push(("mode".into(), ParamValue::from("distance")));
+    Solver::with_params(method, &params).map(Some)
+}
+
+/// Whether `a` (jump `ja`) is better than `b`: converged first, then the smaller jump.
+fn prefer(a: &IkResult, ja: f64, b: &IkResult, jb: f64) -> bool {
+    match (a.converged, b.converged) {
+        (true, false) => true,
+        (false, true) => false,
+        _ => ja < jb,
+    }
+}
+
+fn push(out: &mut TrajectoryResult, res: &IkResult, jump: f64) {
+    out.q.push(res.q.clone());
+    out.converged.push(res.converged && res.within_limits);
+    out.position_errors.push(res.position_error);
+    out.orientation_errors.push(res.orientation_error);
+    out.jumps.push(jump);
+    out.iterations.push(res.iterations);
+}
+
+/// The largest absolute joint change between two configurations.
+pub fn largest_jump(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
