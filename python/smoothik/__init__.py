@@ -16,6 +16,7 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 from smoothik import analytic, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
+    BatchResult,
     EmptyChainError,
     IkResult,
     InvalidAxisError,
@@ -29,6 +30,7 @@ from smoothik._core import (
     SmoothikError,
     TaskMismatchError,
     Trace,
+    TrajectoryResult,
     UnknownConventionError,
     UnknownLinkError,
     UnknownMethodError,
@@ -45,6 +47,7 @@ from smoothik._core import method_list as methods
 
 __all__ = [
     "AnalyticNotApplicableError",
+    "BatchResult",
     "EmptyChainError",
     "IkResult",
     "InvalidAxisError",
@@ -58,6 +61,7 @@ __all__ = [
     "SmoothikError",
     "TaskMismatchError",
     "Trace",
+    "TrajectoryResult",
     "UnknownConventionError",
     "UnknownLinkError",
     "UnknownMethodError",

@@ -52,6 +52,34 @@ class Robot:
         position_weight: float = 1.0,
         orientation_weight: float = 1.0,
     ) -> IkResult: ...
+    def ik_batch(
+        self,
+        goals: _ArrayLike,
+        q0: _ArrayLike | None = None,
+        method: str = "auto",
+        threads: int | None = None,
+        task: str | None = None,
+        tol: float = 1e-4,
+        tol_orientation: float = 1e-3,
+        max_iter: int = 1000,
+        params: dict[str, float | str] | None = None,
+        position_weight: float = 1.0,
+        orientation_weight: float = 1.0,
+    ) -> BatchResult: ...
+    def ik_trajectory(
+        self,
+        poses: _ArrayLike,
+        q0: _ArrayLike | None = None,
+        method: str = "auto",
+        max_jump: float | None = None,
+        task: str | None = None,
+        tol: float = 1e-4,
+        tol_orientation: float = 1e-3,
+        max_iter: int = 1000,
+        params: dict[str, float | str] | None = None,
+        position_weight: float = 1.0,
+        orientation_weight: float = 1.0,
+    ) -> TrajectoryResult: ...
     @property
     def name(self) -> str: ...
     @property
@@ -140,6 +168,43 @@ class IkResult:
     def params(self) -> dict[str, float | str]: ...
     @property
     def trace(self) -> Trace | None: ...
+
+@final
+class BatchResult:
+    @property
+    def q(self) -> _F64: ...
+    @property
+    def converged(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def within_limits(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def position_error(self) -> _F64: ...
+    @property
+    def orientation_error(self) -> _F64: ...
+    @property
+    def iterations(self) -> npt.NDArray[np.uint64]: ...
+    @property
+    def status(self) -> list[str]: ...
+    def __len__(self) -> int: ...
+
+@final
+class TrajectoryResult:
+    @property
+    def q(self) -> _F64: ...
+    @property
+    def converged(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def position_errors(self) -> _F64: ...
+    @property
+    def orientation_errors(self) -> _F64: ...
+    @property
+    def jumps(self) -> _F64: ...
+    @property
+    def iterations(self) -> npt.NDArray[np.uint64]: ...
+    @property
+    def switches(self) -> list[int]: ...
+    @property
+    def max_jump(self) -> float: ...
 
 def method_list() -> list[dict[str, Any]]: ...
 

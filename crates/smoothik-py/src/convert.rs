@@ -35,14 +35,6 @@ fn shape_string(shape: &[usize]) -> String {
     }
 }
 
-/// A 1-D array as a `Vec` (any length).
-pub fn vector(what: &str, a: &ArrayLike<'_>) -> PyResult<Vec<f64>> {
-    if a.ndim() != 1 {
-        return Err(shape_error(what, "(n,)", a.shape())).py();
-    }
-    Ok(a.as_array().iter().copied().collect())
-}
-
 /// A 1-D array of exactly `n` entries, checked finite.
 pub fn config(what: &str, a: &ArrayLike<'_>, n: usize) -> PyResult<Vec<f64>> {
     if a.ndim() != 1 {
@@ -129,16 +121,33 @@ pub fn array2<'py>(
 /// pose on a planar robot, else position). A (4, 4) goal with `task =
 /// "position"` uses its translation.
 pub fn goal(model: &Model, a: &ArrayLike<'_>, task: Option<&str>) -> PyResult<Goal> {
+    let data: Vec<f64> = a.as_array().iter().copied().collect();
+    goal_from_data(model, a.shape(), &data, task)
+}
+
+/// [`goal`] from a shape and its row-major data (one row of a batch).
+pub fn goal_from_data(
+    model: &Model,
+    shape: &[usize],
+    data: &[f64],
+    task: Option<&str>,
+) -> PyResult<Goal> {
     let task = task.map(TaskSpace::from_name).transpose().py()?;
-    if a.ndim() == 2 {
-        let t = transform("goal", a)?;
+    if shape.len() == 2 {
+        if shape != [4, 4] {
+            return Err(shape_error("goal", "(4, 4)", shape)).py();
+        }
+        let m = Matrix4::from_row_slice(data);
+        let t = transform_from_matrix("goal", &m).py()?;
         return match task {
             None | Some(TaskSpace::Pose) => Ok(Goal::Pose(t)),
             Some(other) => Ok(Goal::of_pose(other, &t)),
         };
     }
-    let v = vector("goal", a)?;
-    let inferred = match (task, v.len()) {
+    if shape.len() != 1 {
+        return Err(shape_error("goal", "(4, 4) or (m,)", shape)).py();
+    }
+    let inferred = match (task, data.len()) {
         (Some(t), _) => t,
         (None, 2) => TaskSpace::PlanarPosition,
         (None, 3) if model.is_planar() => TaskSpace::PlanarPose,
@@ -156,5 +165,20 @@ pub fn goal(model: &Model, a: &ArrayLike<'_>, task: Option<&str>) -> PyResult<Go
         })
         .py();
     }
-    Goal::from_coordinates(inferred, &v).py()
+    Goal::from_coordinates(inferred, data).py()
+}
+
+/// Reads a batch of goals: (N, 4, 4) poses or (N, m) coordinates.
+pub fn goals(model: &Model, a: &ArrayLike<'_>, task: Option<&str>) -> PyResult<Vec<Goal>> {
+    let shape = a.shape();
+    if !(shape.len() == 3 || shape.len() == 2) {
+        return Err(shape_error("goals", "(N, 4, 4) or (N, m)", shape)).py();
+    }
+    let data: Vec<f64> = a.as_array().iter().copied().collect();
+    let inner = &shape[1..];
+    let size: usize = inner.iter().product();
+    data.chunks(size.max(1))
+        .take(shape[0])
+        .map(|row| goal_from_data(model, inner, row, task))
+        .collect()
 }

@@ -5,6 +5,7 @@
 //! behaviour lives in the `smoothik` crate.
 
 mod analytic;
+mod batch;
 mod convert;
 mod errors;
 mod linalg;
@@ -46,6 +47,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     analytic::register(m)?;
     solve::register(m)?;
+    batch::register(m)?;
     linalg::register(m)?;
     Ok(())
 }

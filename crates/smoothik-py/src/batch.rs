@@ -1,0 +1,248 @@
+//! `Robot.ik_batch` and `Robot.ik_trajectory`: many goals at once (in
+//! parallel, GIL released) and a path of poses solved in sequence.
+
+use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use smoothik::solve::batch::{solve_batch, Seeds};
+use smoothik::solve::trajectory::{solve_trajectory, TrajectoryResult};
+use smoothik::solve::IkResult;
+use smoothik::Error;
+
+use crate::convert::{self, ArrayLike};
+use crate::errors::IntoPyResult;
+use crate::robot::Robot;
+use crate::solve::IkArgs;
+
+/// The answers of a batch, as arrays: q (N, n), converged, within_limits,
+/// position_error (m), orientation_error (rad), iterations, each (N,), and
+/// status (list of N names).
+#[pyclass(frozen, module = "smoothik._core", name = "BatchResult")]
+pub struct PyBatchResult {
+    results: Vec<IkResult>,
+    dof: usize,
+}
+
+#[pymethods]
+impl PyBatchResult {
+    /// Configurations, shape (N, n).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        convert::array2(py, self.results.len(), self.dof, |r, c| {
+            self.results[r].q[c]
+        })
+    }
+    /// Whether FK of each answer meets the tolerances, shape (N,).
+    #[getter]
+    fn converged<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.results.iter().map(|r| r.converged))
+    }
+    /// Whether each answer lies within the joint limits, shape (N,).
+    #[getter]
+    fn within_limits<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.results.iter().map(|r| r.within_limits))
+    }
+    /// Position error of each answer by FK (m), shape (N,).
+    #[getter]
+    fn position_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.results.iter().map(|r| r.position_error))
+    }
+    /// Orientation error of each answer by FK (rad), shape (N,).
+    #[getter]
+    fn orientation_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.results.iter().map(|r| r.orientation_error))
+    }
+    /// Iterations of each solve, shape (N,).
+    #[getter]
+    fn iterations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        PyArray1::from_iter(py, self.results.iter().map(|r| r.iterations as u64))
+    }
+    /// Status name of each solve.
+    #[getter]
+    fn status(&self) -> Vec<&'static str> {
+        self.results.iter().map(|r| r.status.name()).collect()
+    }
+    fn __len__(&self) -> usize {
+        self.results.len()
+    }
+}
+
+/// A joint path through a sequence of poses: q (K, n), per-waypoint
+/// converged, position_errors (m), orientation_errors (rad), jumps (largest
+/// joint change from the previous waypoint), iterations, switches (the
+/// waypoints reached only by leaving the continuous branch, with a jump above
+/// max_jump: an assembly-mode switch no continuous solution was found to
+/// avoid; a large jump tracked continuously through sub-goals is not one),
+/// and the bound max_jump.
+#[pyclass(frozen, module = "smoothik._core", name = "TrajectoryResult")]
+pub struct PyTrajectoryResult {
+    inner: TrajectoryResult,
+    dof: usize,
+}
+
+#[pymethods]
+impl PyTrajectoryResult {
+    /// Configurations, shape (K, n).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        convert::array2(py, self.inner.q.len(), self.dof, |r, c| self.inner.q[r][c])
+    }
+    /// Whether each waypoint was reached within tolerance and limits, shape (K,).
+    #[getter]
+    fn converged<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, &self.inner.converged)
+    }
+    /// Position error per waypoint by FK (m), shape (K,).
+    #[getter]
+    fn position_errors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.position_errors)
+    }
+    /// Orientation error per waypoint by FK (rad), shape (K,).
+    #[getter]
+    fn orientation_errors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.orientation_errors)
+    }
+    /// Largest joint change from the previous waypoint (from q0 for the first), shape (K,).
+    #[getter]
+    fn jumps<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.jumps)
+    }
+    /// Iterations per waypoint, shape (K,).
+    #[getter]
+    fn iterations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        PyArray1::from_iter(py, self.inner.iterations.iter().map(|&i| i as u64))
+    }
+    /// Waypoints reached only by an assembly-mode switch (a discontinuous jump above max_jump).
+    #[getter]
+    fn switches(&self) -> Vec<usize> {
+        self.inner.switches.clone()
+    }
+    /// The jump bound used (rad or m).
+    #[getter]
+    fn max_jump(&self) -> f64 {
+        self.inner.max_jump
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Solves N goals, in parallel on `threads` threads (None: one per core)
+    /// with the GIL released; answer i equals robot.ik(goals[i], q0=seed_i, ...).
+    ///
+    /// goals: (N, 4, 4) poses or (N, m) coordinates; q0: one start (n,) or one
+    /// per goal (N, n) (default: the middle of the ranges). Other arguments as
+    /// Robot.ik.
+    #[pyo3(signature = (goals, q0=None, method="auto", threads=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik_batch(
+        &self,
+        py: Python<'_>,
+        goals: ArrayLike<'_>,
+        q0: Option<ArrayLike<'_>>,
+        method: &str,
+        threads: Option<usize>,
+        task: Option<&str>,
+        tol: f64,
+        tol_orientation: f64,
+        max_iter: usize,
+        params: Option<Bound<'_, PyDict>>,
+        position_weight: f64,
+        orientation_weight: f64,
+    ) -> PyResult<PyBatchResult> {
+        let goals = convert::goals(&self.model, &goals, task)?;
+        let n = self.model.dof();
+        let (seeds, each) = match q0 {
+            None => (self.model.middle(), false),
+            Some(a) if a.ndim() == 1 => (convert::config("q0", &a, n)?, false),
+            Some(a) => {
+                let rows = convert::table("q0", &a, n)?;
+                if rows.len() != goals.len() {
+                    return Err(Error::WrongLength {
+                        what: "q0 rows".into(),
+                        expected: goals.len(),
+                        got: rows.len(),
+                    })
+                    .py();
+                }
+                let flat: Vec<f64> = rows.concat();
+                smoothik::error::check_finite("q0", &flat).py()?;
+                (flat, true)
+            }
+        };
+        let args = IkArgs {
+            tol,
+            tol_orientation,
+            max_iter,
+            trace: false,
+            params,
+            position_weight,
+            orientation_weight,
+        };
+        let options = args.options()?;
+        let model = self.model.clone();
+        let method = method.to_string();
+        let results = py.detach(move || {
+            let seeds = if each {
+                Seeds::Each(&seeds)
+            } else {
+                Seeds::One(&seeds)
+            };
+            solve_batch(&model, &goals, seeds, &method, &options, threads)
+        });
+        Ok(PyBatchResult {
+            results: results.py()?,
+            dof: n,
+        })
+    }
+
+    /// Solves a sequence of poses, each waypoint seeded by the previous
+    /// solution (q0 for the first; default the middle of the ranges). With
+    /// method "auto", a jump above max_jump (rad, default 0.5) is retried for
+    /// the solution closest to the previous one; jumps that remain are listed
+    /// in `switches`. poses: (K, 4, 4) or (K, m) coordinates.
+    #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik_trajectory(
+        &self,
+        py: Python<'_>,
+        poses: ArrayLike<'_>,
+        q0: Option<ArrayLike<'_>>,
+        method: &str,
+        max_jump: Option<f64>,
+        task: Option<&str>,
+        tol: f64,
+        tol_orientation: f64,
+        max_iter: usize,
+        params: Option<Bound<'_, PyDict>>,
+        position_weight: f64,
+        orientation_weight: f64,
+    ) -> PyResult<PyTrajectoryResult> {
+        let poses = convert::goals(&self.model, &poses, task)?;
+        let q0 = self.start(q0)?;
+        let args = IkArgs {
+            tol,
+            tol_orientation,
+            max_iter,
+            trace: false,
+            params,
+            position_weight,
+            orientation_weight,
+        };
+        let options = args.options()?;
+        let model = self.model.clone();
+        let method = method.to_string();
+        let result =
+            py.detach(move || solve_trajectory(&model, &poses, &q0, &method, &options, max_jump));
+        Ok(PyTrajectoryResult {
+            inner: result.py()?,
+            dof: self.model.dof(),
+        })
+    }
+}
+
+/// Adds the batch and trajectory result classes to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyBatchResult>()?;
+    m.add_class::<PyTrajectoryResult>()?;
+    Ok(())
+}

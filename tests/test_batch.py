@@ -1,0 +1,81 @@
+"""Robot.ik_batch and Robot.ik_trajectory: the same answers as one at a time,
+FK-checked, and the thesis's WAM trajectory (section 6.2) followed."""
+
+import numpy as np
+import pytest
+
+import smoothik as sik
+from conftest import random_config
+
+
+def goals_of(robot, rng, n):
+    """n reachable poses: FK of random configurations within the limits."""
+    return np.array([robot.fk(random_config(robot, rng)) for _ in range(n)])
+
+
+@pytest.mark.parametrize("name", ["panda", "iiwa14", "ur5", "wam"])
+def test_auto_solves_reachable_goals_within_limits(name, rng):
+    """`auto` returns, for every reachable pose, an answer within limits that FK confirms."""
+    robot = sik.robots.load(name)
+    goals = goals_of(robot, rng, 40)
+    res = robot.ik_batch(goals, method="auto")
+    assert len(res) == 40
+    for i, T in enumerate(goals):
+        pos, rot = robot.goal_distance(T, res.q[i])
+        assert (pos, rot) == pytest.approx(
+            (res.position_error[i], res.orientation_error[i]), abs=1e-12
+        )
+        if res.converged[i]:
+            assert pos <= 1e-5 and rot <= 1e-4
+            assert robot.within_limits(res.q[i], 1e-9)
+    assert res.converged.mean() >= 0.95
+
+
+def test_batch_equals_one_at_a_time(rng):
+    """Batch answers equal single solves, whatever the thread count."""
+    robot = sik.robots.panda()
+    goals = goals_of(robot, rng, 12)
+    seeds = np.array([random_config(robot, rng) for _ in range(12)])
+    params = {"time_budget": 1.0, "max_restarts": 50}
+    one = [robot.ik(T, method="auto", q0=s, params=params).q for T, s in zip(goals, seeds)]
+    for threads in [1, 2]:
+        res = robot.ik_batch(goals, q0=seeds, method="auto", threads=threads, params=params)
+        np.testing.assert_array_equal(res.q, np.array(one))
+
+
+def test_batch_of_planar_coordinates_and_bad_shapes():
+    """(N, 2) goals for a planar arm; bad shapes and seed counts raise."""
+    robot = sik.robots.planar4r()
+    res = robot.ik_batch(np.array([[0.5, 0.3], [0.2, 0.6]]), q0=np.zeros(4), method="dls")
+    assert res.q.shape == (2, 4)
+    with pytest.raises(sik.WrongShapeError):
+        robot.ik_batch(np.zeros(5), method="dls")
+    with pytest.raises(sik.WrongLengthError):
+        robot.ik_batch(np.array([[0.5, 0.3]]), q0=np.zeros((3, 4)), method="dls")
+
+
+def test_thesis_wam_trajectory_is_followed_smoothly():
+    """Section 6.2: x(t) = x0 + (-0.05 t, 0.2 t cos 4 pi t, 0.1 sin 4 pi t), 50 steps,
+    orientation held; every waypoint reached within limits, with small joint jumps."""
+    robot = sik.robots.wam()
+    q0 = np.array([0, 0, 0, 2.2, 0, 0, 0.0])
+    T0 = robot.fk(q0)
+    poses = []
+    for t in np.linspace(0, 1, 50):
+        T = T0.copy()
+        T[:3, 3] += [-0.05 * t, 0.2 * t * np.cos(4 * np.pi * t), 0.1 * np.sin(4 * np.pi * t)]
+        poses.append(T)
+    res = robot.ik_trajectory(np.array(poses), q0=q0, method="auto")
+    assert res.q.shape == (50, 7)
+    assert res.converged.all()
+    for T, q in zip(poses, res.q):
+        pos, rot = robot.goal_distance(T, q)
+        assert pos <= 1e-5 and rot <= 1e-4
+        assert robot.within_limits(q, 1e-9)
+    # A switch is a waypoint reached only by leaving the continuous branch;
+    # it always jumps above the bound. Large jumps that were tracked through
+    # sub-goals (a continuous motion) are not switches.
+    above = [k for k, jump in enumerate(res.jumps) if jump > res.max_jump]
+    assert set(res.switches) <= set(above)
+    assert len(res.switches) <= 3
+    assert np.median(res.jumps) < 0.2
