@@ -50,6 +50,8 @@ def scenario_figures(out: Path, methods: list[str]) -> dict[str, str]:
                 trace=True,
             )
             tr = res.trace
+            if tr is None:  # a direct solver (e.g. auto) records no iterations
+                continue
             steps = tr.step if tr.step.size else np.zeros((max(len(tr.error) - 1, 1), 1))
             title = (
                 f"{scenario} ({where}): {method}, {res.status} in {res.iterations} "

@@ -58,7 +58,27 @@ class Summary:
 
 
 def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Settings) -> dict:
-    """Joint values (STEPS, n), position and orientation errors (STEPS,) of ``method``."""
+    """Joint values (STEPS, n), position and orientation errors (STEPS,) of ``method``.
+
+    ``auto`` goes through ``Robot.ik_trajectory`` (the library's trajectory API,
+    which keeps to one assembly mode where it can); the thesis's methods are
+    seeded with their previous solution one waypoint at a time, as in section 6.2.
+    """
+    if method == "auto":
+        path = robot.ik_trajectory(
+            np.array(goals),
+            q0=Q_START,
+            method="auto",
+            tol=settings.tol,
+            tol_orientation=settings.tol_orientation,
+        )
+        qs = np.asarray(path.q, float)
+        dist = [robot.goal_distance(T, q, "pose") for T, q in zip(goals, qs)]
+        return {
+            "q": qs,
+            "position_error": np.array([d[0] for d in dist]),
+            "orientation_error": np.array([d[1] for d in dist]),
+        }
     q = Q_START.copy()
     qs, pos, ori = [], [], []
     for T in goals:
