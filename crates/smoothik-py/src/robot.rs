@@ -376,7 +376,8 @@ impl Robot {
             task,
             &TaskWeights::default(),
             &mut g,
-        );
+        )
+        .py()?;
         Ok(convert::array1(py, &g))
     }
 

@@ -61,7 +61,7 @@ proptest! {
         update_frames(&model, &mut ws, &q);
         compute_jacobian(&model, &mut ws);
         let mut g = vec![0.0; model.dof()];
-        manipulability_gradient(&model, &mut ws, task, &TaskWeights::default(), &mut g);
+        manipulability_gradient(&model, &mut ws, task, &TaskWeights::default(), &mut g).unwrap();
         let fd = fd_gradient(|x| task_manipulability(&model, x, task), &q);
         for (a, b) in g.iter().zip(&fd) {
             prop_assert!((a - b).abs() < 1e-5 * (1.0 + b.abs()), "{}: {a} vs {b}", model.name());
@@ -122,7 +122,8 @@ fn manipulability_gradient_escapes_the_stretched_singularity() {
         TaskSpace::PlanarPosition,
         &TaskWeights::default(),
         &mut g,
-    );
+    )
+    .unwrap();
     assert!(g.iter().all(|x| x.is_finite()));
     let norm = g.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(norm > 1e-3, "gradient {g:?}");

@@ -7,9 +7,9 @@ mod methods_common;
 
 use methods_common::*;
 use nalgebra::{DMatrix, DVector, Vector2};
+use smoothik::kinematics::criteria::manipulability_gradient_svd;
 use smoothik::kinematics::{self, Goal, TaskSpace, TaskWeights, Workspace};
 use smoothik::linalg::{Svd, TaskMatrix};
-use smoothik::methods::gradient_projection::manipulability_gradient;
 use smoothik::methods::ParamValue;
 use smoothik::model::{robots, Model};
 use smoothik::solve::iterate::fill_task_jacobian;
@@ -87,7 +87,14 @@ fn manipulability_gradient_matches_finite_differences() {
             let mut svd = Svd::new();
             svd.compute(&j);
             let mut g = vec![0.0; model.dof()];
-            manipulability_gradient(&model, &mut kin, task, TaskWeights::default(), &svd, &mut g);
+            manipulability_gradient_svd(
+                &model,
+                &mut kin,
+                task,
+                &TaskWeights::default(),
+                &svd,
+                &mut g,
+            );
             let h = 1e-6;
             for k in 0..model.dof() {
                 let (mut qp, mut qm) = (q.clone(), q.clone());

@@ -4,8 +4,10 @@
 use nalgebra::DMatrix;
 
 use super::jacobian::jacobian_derivative;
-use super::task::{task_jacobian, TaskSpace, TaskWeights};
+use super::task::{TaskSpace, TaskWeights};
 use super::workspace::Workspace;
+use crate::error::{Error, Result};
+use crate::linalg::{Svd, TaskMatrix, MAX_DOF, MAX_TASK};
 use crate::model::Model;
 
 /// Yoshikawa's manipulability of a task Jacobian `j` (`m x n`), section 3.3.1:
@@ -18,38 +20,81 @@ pub fn manipulability(j: &DMatrix<f64>) -> f64 {
 /// Gradient of the manipulability of the task Jacobian with respect to `q`,
 /// written to `out` (length dof), from the frames of the last
 /// [`super::update_frames`] and the Jacobian of the last
-/// [`super::compute_jacobian`].
+/// [`super::compute_jacobian`]: builds the weighted task Jacobian, takes its
+/// allocation-free SVD and applies [`manipulability_gradient_svd`].
 ///
-/// With `J = U S V^T` and `w = prod(sigma_i)`:
-/// `dw/dq_k = sum_i (prod_{j != i} sigma_j) u_i^T (dJ/dq_k) v_i`, which stays
-/// finite and non-zero at a simple singularity (there `w = |sigma_m|` has a
-/// kink and the formula gives one of its one-sided slopes), so a gradient
-/// step can leave the singular configuration (thesis Figure 27). Uses an SVD
-/// and allocates: meant for gradient-projection steps, not inner loops.
+/// Errors: [`Error::TaskMismatch`] for more than [`MAX_DOF`] variables (the
+/// SVD's capacity).
 pub fn manipulability_gradient(
     model: &Model,
     ws: &mut Workspace,
     task: TaskSpace,
     weights: &TaskWeights,
     out: &mut [f64],
-) {
+) -> Result<()> {
     let (m, n) = (task.dim(), model.dof());
-    let mut j = DMatrix::zeros(m, n);
-    task_jacobian(task, weights, &ws.jacobian, &mut j);
-    let r = m.min(n);
-    let svd = j.svd(true, true);
-    let (u, vt) = (svd.u.expect("u requested"), svd.v_t.expect("v_t requested"));
-    let sigma = svd.singular_values;
-    let others: Vec<f64> = (0..r)
-        .map(|i| (0..r).filter(|&k| k != i).map(|k| sigma[k]).product())
-        .collect();
-    let mut dj = DMatrix::zeros(m, n);
+    if n > MAX_DOF {
+        return Err(Error::TaskMismatch {
+            reason: format!("the manipulability gradient handles at most {MAX_DOF} variables, the robot has {n}"),
+        });
+    }
+    let mut j = TaskMatrix::zeros(m, n);
+    for (r, &row) in task.rows().iter().enumerate() {
+        let w = if task.is_orientation_row(r) {
+            weights.orientation
+        } else {
+            weights.position
+        };
+        for c in 0..n {
+            j[(r, c)] = w * ws.jacobian[(row, c)];
+        }
+    }
+    let mut svd = Svd::new();
+    svd.compute(&j);
+    manipulability_gradient_svd(model, ws, task, weights, &svd, out);
+    Ok(())
+}
+
+/// Gradient of the manipulability `M = Π_i σ_i` of the weighted task
+/// Jacobian, written to `out` (`n` entries), without allocating:
+/// `∂M/∂q_k = Σ_i (Π_{j≠i} σ_j) u_i^T (∂J/∂q_k) v_i`, from the SVD `svd` of
+/// `J` and the frames in `kin` (the SVD is of the weighted task Jacobian of `task`). At a
+/// simple singularity it is one of the one-sided slopes of `M`, non-zero, so
+/// the secondary motion can leave the singular configuration (Figure 27).
+pub fn manipulability_gradient_svd(
+    model: &Model,
+    kin: &mut Workspace,
+    task: TaskSpace,
+    weights: &TaskWeights,
+    svd: &Svd,
+    out: &mut [f64],
+) {
+    let sigma = svd.singular_values();
+    let m = sigma.len();
+    let mut others = [0.0; MAX_TASK];
+    for (i, o) in others[..m].iter_mut().enumerate() {
+        *o = (0..m).filter(|&k| k != i).map(|k| sigma[k]).product();
+    }
+    let rows = task.rows();
     for (k, g) in out.iter_mut().enumerate() {
-        jacobian_derivative(model, ws, k);
-        task_jacobian(task, weights, &ws.djacobian, &mut dj);
-        *g = (0..r)
-            .map(|i| others[i] * (u.column(i).transpose() * &dj * vt.row(i).transpose())[0])
-            .sum();
+        jacobian_derivative(model, kin, k);
+        let dj = &kin.djacobian;
+        let mut sum = 0.0;
+        for i in (0..m).filter(|&i| others[i] != 0.0) {
+            let (u, v) = (svd.u(i), svd.v(i));
+            let mut uv = 0.0;
+            for (r, &row) in rows.iter().enumerate() {
+                let w = if task.is_orientation_row(r) {
+                    weights.orientation
+                } else {
+                    weights.position
+                };
+                let djv: f64 = v.iter().enumerate().map(|(c, &vc)| dj[(row, c)] * vc).sum();
+                uv += u[r] * w * djv;
+            }
+            sum += others[i] * uv;
+        }
+        *g = sum;
     }
 }
 

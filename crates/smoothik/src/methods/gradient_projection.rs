@@ -10,11 +10,10 @@
 
 use super::base::{Scratch, Step, StepInput, ALPHA};
 use super::{Method, MethodInfo, ParamSpec, Params};
-use crate::kinematics::jacobian::jacobian_derivative;
-use crate::kinematics::{TaskSpace, TaskWeights, Workspace};
+use crate::kinematics::criteria::manipulability_gradient_svd;
+use crate::kinematics::Workspace;
 use crate::linalg::mat::{axpy, MAX_DOF, MAX_TASK};
-use crate::linalg::{pseudoinverse_gains, Svd};
-use crate::model::Model;
+use crate::linalg::pseudoinverse_gains;
 
 /// The secondary objective.
 pub const SECONDARY: ParamSpec = ParamSpec::choice(
@@ -87,11 +86,11 @@ impl Method for GradientProjection {
         out.scale(n, self.alpha);
         let mut z = [0.0; MAX_DOF];
         match self.secondary {
-            Secondary::Manipulability => manipulability_gradient(
+            Secondary::Manipulability => manipulability_gradient_svd(
                 input.model,
                 kin,
                 input.task,
-                input.weights,
+                &input.weights,
                 &s.svd,
                 &mut z[..n],
             ),
@@ -110,48 +109,5 @@ impl Method for GradientProjection {
         axpy(self.mu, &z[..n], &mut out.dq[..n]);
         out.sigma_min = s.svd.smallest();
         out.condition = gains.condition(&s.svd);
-    }
-}
-
-/// Gradient of the manipulability `M = Π_i σ_i` of the weighted task
-/// Jacobian, written to `out` (`n` entries), without allocating:
-/// `∂M/∂q_k = Σ_i (Π_{j≠i} σ_j) u_i^T (∂J/∂q_k) v_i`, from the SVD `svd` of
-/// `J` and the frames in `kin` (see [`crate::kinematics::criteria`]). At a
-/// simple singularity it is one of the one-sided slopes of `M`, non-zero, so
-/// the secondary motion can leave the singular configuration (Figure 27).
-pub fn manipulability_gradient(
-    model: &Model,
-    kin: &mut Workspace,
-    task: TaskSpace,
-    weights: TaskWeights,
-    svd: &Svd,
-    out: &mut [f64],
-) {
-    let sigma = svd.singular_values();
-    let m = sigma.len();
-    let mut others = [0.0; MAX_TASK];
-    for (i, o) in others[..m].iter_mut().enumerate() {
-        *o = (0..m).filter(|&k| k != i).map(|k| sigma[k]).product();
-    }
-    let rows = task.rows();
-    for (k, g) in out.iter_mut().enumerate() {
-        jacobian_derivative(model, kin, k);
-        let dj = &kin.djacobian;
-        let mut sum = 0.0;
-        for i in (0..m).filter(|&i| others[i] != 0.0) {
-            let (u, v) = (svd.u(i), svd.v(i));
-            let mut uv = 0.0;
-            for (r, &row) in rows.iter().enumerate() {
-                let w = if task.is_orientation_row(r) {
-                    weights.orientation
-                } else {
-                    weights.position
-                };
-                let djv: f64 = v.iter().enumerate().map(|(c, &vc)| dj[(row, c)] * vc).sum();
-                uv += u[r] * w * djv;
-            }
-            sum += others[i] * uv;
-        }
-        *g = sum;
     }
 }
