@@ -155,11 +155,6 @@ pub fn wam(
     let goal = convert::transform("goal", &goal)?;
     let reference = optional_config(m, "reference", reference)?;
     let weights = optional_config(m, "weights", weights)?;
-    if cost.is_none() && samples == WAM_SWIVEL_SAMPLES {
-        return analytic::wam(m, &goal, reference.as_deref(), weights.as_deref())
-            .map(wrap)
-            .py();
-    }
     let zeros = vec![0.0; m.dof()];
     let default = Cost::Weighted {
         reference: reference.as_deref().unwrap_or(&zeros),
