@@ -12,7 +12,7 @@ pub fn update_frames(model: &Model, ws: &mut Workspace, q: &[f64]) {
     let mut pose = *model.base();
     ws.frames[0] = pose;
     for (i, joint) in model.joints().iter().enumerate() {
-        pose = pose * joint.origin * joint.motion(joint.value(q));
+        pose = joint.child_pose(&pose, joint.value(q));
         ws.frames[i + 1] = pose;
     }
     ws.tool = pose * model.flange() * model.tool();
@@ -30,7 +30,7 @@ pub fn fk(model: &Model, q: &[f64]) -> Result<Transform> {
 pub fn tool_pose(model: &Model, q: &[f64]) -> Transform {
     let mut pose = *model.base();
     for joint in model.joints() {
-        pose = pose * joint.origin * joint.motion(joint.value(q));
+        pose = joint.child_pose(&pose, joint.value(q));
     }
     pose * model.flange() * model.tool()
 }

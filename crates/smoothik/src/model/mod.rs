@@ -11,6 +11,7 @@
 //! DH-built robot each joint has its own variable.
 
 pub mod dh;
+mod motion;
 pub mod robots;
 pub mod transform;
 pub mod urdf;
@@ -88,6 +89,8 @@ pub struct Joint {
     pub multiplier: f64,
     /// Joint value = `multiplier * q[variable] + offset` [rad or m].
     pub offset: f64,
+    /// Whether `axis` is a coordinate axis, precomputed for [`Joint::child_pose`].
+    axis_kind: motion::AxisKind,
 }
 
 impl Joint {
@@ -411,6 +414,7 @@ fn build_joint(specs: &[JointSpec], index: usize, var_of_joint: &[usize]) -> Res
         variable,
         multiplier,
         offset,
+        axis_kind: motion::AxisKind::of(&Unit::new_normalize(spec.axis)),
     })
 }
 

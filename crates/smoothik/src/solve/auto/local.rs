@@ -13,13 +13,15 @@
 //! the damped step cannot decrease ends the local solve, so that a restart
 //! takes over). A non-finite pivot ends the local solve as failed.
 
+use std::f64::consts::TAU;
+
 use nalgebra::{Matrix3, Vector3};
 
-use super::cholesky::{cholesky_solve, cholesky_substitute, gram};
+use super::cholesky::{cholesky_solve, cholesky_substitute, gram, Sym};
 use crate::kinematics::task::{goal_distance, task_error};
 use crate::kinematics::{compute_jacobian, update_frames, Goal, TaskWeights, Workspace};
 use crate::linalg::{TaskMatrix, MAX_DOF, MAX_TASK};
-use crate::model::{Model, Transform};
+use crate::model::{JointKind, Model, Transform};
 use crate::solve::iterate::fill_task_jacobian;
 
 /// Sugihara's constant damping term `w̄` [m²]: keeps the step bounded near
@@ -38,7 +40,9 @@ const MU_MIN: f64 = 1e-6;
 
 /// A local solve gives up after this many consecutive accepted steps that
 /// each reduce the squared error by less than `1 - SLOW_RATIO` (a local
-/// minimum, often against a limit): a restart is cheaper.
+/// minimum, often against a limit), or after one such step while more
+/// joints are locked at their limits than the task leaves redundant: a
+/// restart is cheaper.
 const SLOW_STEPS: usize = 3;
 /// See [`SLOW_STEPS`].
 const SLOW_RATIO: f64 = 0.9;
@@ -69,12 +73,12 @@ pub(crate) struct LocalOutcome {
 pub(crate) struct Local {
     kin: Workspace,
     jac: TaskMatrix,
-    gram: [f64; MAX_TASK * MAX_TASK],
+    gram: Sym,
     locked: [bool; MAX_DOF],
     e: [f64; MAX_TASK],
     e_trial: [f64; MAX_TASK],
     y: [f64; MAX_TASK],
-    a: [f64; MAX_TASK * MAX_TASK],
+    a: Sym,
     dq: [f64; MAX_DOF],
     q_trial: [f64; MAX_DOF],
     /// The current state (first `dof` entries).
@@ -87,6 +91,7 @@ pub(crate) struct Local {
     z: [f64; MAX_DOF],
     dz: [f64; MAX_DOF],
     w: [f64; MAX_TASK],
+    wrap: [bool; MAX_DOF],
     dof: usize,
 }
 
@@ -102,12 +107,12 @@ impl Local {
         Local {
             kin: Workspace::new(model),
             jac: TaskMatrix::default(),
-            gram: [0.0; MAX_TASK * MAX_TASK],
+            gram: Sym::default(),
             locked: [false; MAX_DOF],
             e: [0.0; MAX_TASK],
             e_trial: [0.0; MAX_TASK],
             y: [0.0; MAX_TASK],
-            a: [0.0; MAX_TASK * MAX_TASK],
+            a: Sym::default(),
             dq: [0.0; MAX_DOF],
             q_trial: [0.0; MAX_DOF],
             q: [0.0; MAX_DOF],
@@ -118,8 +123,26 @@ impl Local {
             z: [0.0; MAX_DOF],
             dz: [0.0; MAX_DOF],
             w: [0.0; MAX_TASK],
+            wrap: full_turn_joints(model),
             dof: model.dof(),
         }
+    }
+
+    /// Variable `i`'s value `x` projected into its limits: a revolute joint
+    /// whose range spans a full turn is first turned by `∓2π` back into
+    /// range when that suffices (the same joint position), others are clamped.
+    #[inline]
+    fn project(&self, i: usize, x: f64) -> f64 {
+        let (lo, hi) = (self.lower[i], self.upper[i]);
+        if self.wrap[i] {
+            if x > hi && x - TAU >= lo {
+                return x - TAU;
+            }
+            if x < lo && x + TAU <= hi {
+                return x + TAU;
+            }
+        }
+        x.clamp(lo, hi)
     }
 
     /// Loads `seed` projected into the limits as the state.
@@ -158,7 +181,11 @@ impl Local {
             k += 1;
             match self.iterate(model, goal, weights, err) {
                 Some(next) if slow < SLOW_STEPS => {
-                    slow = if next > SLOW_RATIO * err { slow + 1 } else { 0 };
+                    slow = match (next > SLOW_RATIO * err, self.overconstrained(m)) {
+                        (false, _) => 0,
+                        (true, false) => slow + 1,
+                        (true, true) => SLOW_STEPS,
+                    };
                     err = next;
                 }
                 _ => {
@@ -170,6 +197,14 @@ impl Local {
                 }
             }
         }
+    }
+
+    /// Whether more joints are locked at a limit than the task leaves
+    /// redundant (`locked > n - m`): a slow step then means a minimum
+    /// against the limits, and the local solve ends at once.
+    fn overconstrained(&self, m: usize) -> bool {
+        let locked = self.locked[..self.dof].iter().filter(|&&l| l).count();
+        locked + m > self.dof
     }
 
     /// One accepted step from the state (frames up to date); the new squared
@@ -188,7 +223,7 @@ impl Local {
                 self.add_centring(m);
             }
             for i in 0..n {
-                self.q_trial[i] = (self.q[i] + self.dq[i]).clamp(self.lower[i], self.upper[i]);
+                self.q_trial[i] = self.project(i, self.q[i] + self.dq[i]);
             }
             update_frames(model, &mut self.kin, &self.q_trial[..n]);
             error(goal, &self.kin.tool, w, &mut self.e_trial[..m]);
@@ -210,7 +245,7 @@ impl Local {
     /// iteration). False on a non-finite factorisation.
     fn damped_step(&mut self, m: usize, lambda2: f64) -> bool {
         let n = self.dof;
-        self.a[..m * m].copy_from_slice(&self.gram[..m * m]);
+        self.a = self.gram;
         if !self.solve_with_a(m, lambda2) {
             return false;
         }
@@ -224,11 +259,11 @@ impl Local {
         if !any {
             return true;
         }
-        self.a[..m * m].copy_from_slice(&self.gram[..m * m]);
+        self.a = self.gram;
         for c in (0..n).filter(|&c| self.locked[c]) {
             for r in 0..m {
                 for k in 0..=r {
-                    self.a[r * m + k] -= self.jac[(r, c)] * self.jac[(k, c)];
+                    self.a[r][k] -= self.jac[(r, c)] * self.jac[(k, c)];
                 }
             }
         }
@@ -257,7 +292,7 @@ impl Local {
             };
         }
         self.jac.mul_vec(&self.z[..n], &mut self.w[..m]);
-        cholesky_substitute(&self.a[..m * m], m, &mut self.w[..m]);
+        cholesky_substitute(&self.a, m, &mut self.w);
         self.jac.tr_mul_vec(&self.w[..m], &mut self.dz[..n]);
         for i in 0..n {
             if !self.locked[i] {
@@ -269,10 +304,10 @@ impl Local {
     /// `dq = J^T (A + λ² I)^{-1} e` with `A` in `self.a` (lower triangle).
     fn solve_with_a(&mut self, m: usize, lambda2: f64) -> bool {
         for r in 0..m {
-            self.a[r * m + r] += lambda2;
+            self.a[r][r] += lambda2;
         }
         self.y[..m].copy_from_slice(&self.e[..m]);
-        if !cholesky_solve(&mut self.a[..m * m], m, &mut self.y[..m]) {
+        if !cholesky_solve(&mut self.a, m, &mut self.y) {
             return false;
         }
         self.jac.tr_mul_vec(&self.y[..m], &mut self.dq[..self.dof]);
@@ -330,6 +365,15 @@ fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
     a * angle
 }
 
+/// Per variable: a revolute joint whose finite range spans at least a full turn.
+fn full_turn_joints(model: &Model) -> [bool; MAX_DOF] {
+    let mut out = [false; MAX_DOF];
+    for (o, v) in out.iter_mut().zip(model.variables()) {
+        *o = v.kind == JointKind::Revolute && v.is_bounded() && v.upper - v.lower >= TAU;
+    }
+    out
+}
+
 /// Squared norm.
 fn sq(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum()
@@ -337,6 +381,22 @@ fn sq(v: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn full_turn_joints_wrap_and_others_clamp() {
+        use std::f64::consts::{PI, TAU};
+        // UR5: every joint in [-2 pi, 2 pi]; Panda: every range shorter than a turn.
+        let ur5 = crate::model::robots::load("ur5").expect("built-in");
+        let local = super::Local::new(&ur5);
+        let x = 2.0 * PI + 0.3;
+        assert!((local.project(0, x) - (x - TAU)).abs() < 1e-15);
+        assert!((local.project(0, -x) - (TAU - x)).abs() < 1e-15);
+        assert_eq!(local.project(0, 1.0), 1.0);
+        let panda = crate::model::robots::load("panda").expect("built-in");
+        let local = super::Local::new(&panda);
+        let upper = panda.variables()[0].upper;
+        assert_eq!(local.project(0, upper + 0.3), upper);
+    }
+
     #[test]
     fn rotation_vector_is_angle_times_axis_up_to_pi() {
         use nalgebra::{Rotation3, Unit, Vector3};
