@@ -15,14 +15,11 @@
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Matrix3, Vector3};
-
 use super::cholesky::{cholesky_solve, cholesky_substitute, gram, Sym};
-use crate::kinematics::task::{goal_distance, task_error};
-use crate::kinematics::{compute_jacobian, update_frames, Goal, TaskWeights, Workspace};
+use super::task_terms::{error, jacobian};
+use crate::kinematics::{update_frames, Goal, TaskWeights, Workspace};
 use crate::linalg::{TaskMatrix, MAX_DOF, MAX_TASK};
-use crate::model::{JointKind, Model, Transform};
-use crate::solve::iterate::fill_task_jacobian;
+use crate::model::{JointKind, Model};
 
 /// Sugihara's constant damping term `w̄` [m²]: keeps the step bounded near
 /// singularities and the factorisation positive definite.
@@ -46,6 +43,9 @@ const MU_MIN: f64 = 1e-6;
 const SLOW_STEPS: usize = 3;
 /// See [`SLOW_STEPS`].
 const SLOW_RATIO: f64 = 0.9;
+
+/// Factor on the tolerances for the local convergence test (see [`Local::solve`]).
+const MARGIN: f64 = 1.0 - 1e-9;
 
 /// Most trials (damping increases) per iteration before the local solve gives up.
 const TRIALS: usize = 4;
@@ -163,15 +163,15 @@ impl Local {
     ) -> LocalOutcome {
         let (n, m) = (self.dof, goal.task().dim());
         update_frames(model, &mut self.kin, &self.q[..n]);
-        error(goal, &self.kin.tool, weights, &mut self.e[..m]);
+        let mut dist = error(goal, &self.kin.tool, weights, &mut self.e[..m]);
         let mut err = sq(&self.e[..m]);
-        let mut k = 0;
-        let mut slow = 0;
+        let (mut k, mut slow) = (0, 0);
         self.mu = MU_START;
         loop {
-            let (dp, dr) = goal_distance(goal, &self.kin.tool);
-            let converged = dp <= tol.position && dr <= tol.orientation;
-            if converged || k >= max_iter || !err.is_finite() {
+            // The margin keeps rounding from calling converged a state that
+            // the independent FK check of the result would not.
+            let converged = dist.0 <= tol.position * MARGIN && dist.1 <= tol.orientation * MARGIN;
+            if converged || k >= max_iter || !err.is_finite() || slow >= SLOW_STEPS {
                 return LocalOutcome {
                     converged,
                     iterations: k,
@@ -179,23 +179,19 @@ impl Local {
                 };
             }
             k += 1;
-            match self.iterate(model, goal, weights, err) {
-                Some(next) if slow < SLOW_STEPS => {
-                    slow = match (next > SLOW_RATIO * err, self.overconstrained(m)) {
-                        (false, _) => 0,
-                        (true, false) => slow + 1,
-                        (true, true) => SLOW_STEPS,
-                    };
-                    err = next;
-                }
-                _ => {
-                    return LocalOutcome {
-                        converged: false,
-                        iterations: k,
-                        error: err,
-                    }
-                }
-            }
+            let Some((next, d)) = self.iterate(model, goal, weights, err) else {
+                return LocalOutcome {
+                    converged: false,
+                    iterations: k,
+                    error: err,
+                };
+            };
+            slow = match (next > SLOW_RATIO * err, self.overconstrained(m)) {
+                (false, _) => 0,
+                (true, false) => slow + 1,
+                (true, true) => SLOW_STEPS,
+            };
+            (err, dist) = (next, d);
         }
     }
 
@@ -208,11 +204,16 @@ impl Local {
     }
 
     /// One accepted step from the state (frames up to date); the new squared
-    /// error, or `None` when no trial decreased it.
-    fn iterate(&mut self, model: &Model, goal: &Goal, w: &TaskWeights, err: f64) -> Option<f64> {
+    /// error and distances (m, rad), or `None` when no trial decreased it.
+    fn iterate(
+        &mut self,
+        model: &Model,
+        goal: &Goal,
+        w: &TaskWeights,
+        err: f64,
+    ) -> Option<(f64, (f64, f64))> {
         let (n, m) = (self.dof, goal.task().dim());
-        compute_jacobian(model, &mut self.kin);
-        fill_task_jacobian(goal.task(), w, &self.kin.jacobian, &mut self.jac);
+        jacobian(model, goal, w, &mut self.kin, &mut self.jac);
         gram(&self.jac, &mut self.gram);
         for trial in 0..TRIALS {
             let lambda2 = self.mu * 0.5 * err + DAMPING_FLOOR;
@@ -226,13 +227,13 @@ impl Local {
                 self.q_trial[i] = self.project(i, self.q[i] + self.dq[i]);
             }
             update_frames(model, &mut self.kin, &self.q_trial[..n]);
-            error(goal, &self.kin.tool, w, &mut self.e_trial[..m]);
+            let dist = error(goal, &self.kin.tool, w, &mut self.e_trial[..m]);
             let trial = sq(&self.e_trial[..m]);
             if trial < err {
                 self.q[..n].copy_from_slice(&self.q_trial[..n]);
                 self.e[..m].copy_from_slice(&self.e_trial[..m]);
                 self.mu = (self.mu * MU_DECREASE).max(MU_MIN);
-                return Some(trial);
+                return Some((trial, dist));
             }
             self.mu *= 10.0;
         }
@@ -315,56 +316,6 @@ impl Local {
     }
 }
 
-/// The weighted task error at `pose`: [`task_error`] for every task but the
-/// full pose, whose orientation part is the rotation vector `angle * axis`
-/// of `R_d R^T` (world axes) rather than eq. (2)'s `sin(angle) * axis`,
-/// whose norm decreases beyond 90° and vanishes at 180° (a false minimum
-/// that would stall the local solve).
-fn error(goal: &Goal, pose: &Transform, w: &TaskWeights, out: &mut [f64]) {
-    let Goal::Pose(d) = goal else {
-        return task_error(goal, pose, w, out);
-    };
-    let p = d.translation.vector - pose.translation.vector;
-    let r = rotation_vector(&(d.rotation.matrix() * pose.rotation.matrix().transpose()));
-    for i in 0..3 {
-        out[i] = w.position * p[i];
-        out[i + 3] = w.orientation * r[i];
-    }
-}
-
-/// `angle * axis` of the rotation `r` (angle in `[0, pi]`).
-fn rotation_vector(r: &Matrix3<f64>) -> Vector3<f64> {
-    let v = Vector3::new(
-        r[(2, 1)] - r[(1, 2)],
-        r[(0, 2)] - r[(2, 0)],
-        r[(1, 0)] - r[(0, 1)],
-    );
-    let s = 0.5 * v.norm();
-    let c = 0.5 * (r.trace() - 1.0);
-    let angle = s.atan2(c);
-    if s > 1e-6 {
-        return v * (0.5 * angle / s);
-    }
-    if c > 0.0 {
-        return 0.5 * v;
-    }
-    // Near pi: the axis is the column of `(R + I) / 2 = a a^T` of largest diagonal.
-    let k = (0..3)
-        .max_by(|&i, &j| r[(i, i)].total_cmp(&r[(j, j)]))
-        .unwrap_or(0);
-    let mut a = Vector3::new(r[(0, k)], r[(1, k)], r[(2, k)]);
-    a[k] += 1.0;
-    let n = a.norm();
-    if n == 0.0 || !n.is_finite() {
-        return Vector3::zeros();
-    }
-    let mut a = a / n;
-    if a.dot(&v) < 0.0 {
-        a = -a;
-    }
-    a * angle
-}
-
 /// Per variable: a revolute joint whose finite range spans at least a full turn.
 fn full_turn_joints(model: &Model) -> [bool; MAX_DOF] {
     let mut out = [false; MAX_DOF];
@@ -395,19 +346,5 @@ mod tests {
         let local = super::Local::new(&panda);
         let upper = panda.variables()[0].upper;
         assert_eq!(local.project(0, upper + 0.3), upper);
-    }
-
-    #[test]
-    fn rotation_vector_is_angle_times_axis_up_to_pi() {
-        use nalgebra::{Rotation3, Unit, Vector3};
-        let axis = Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
-        for angle in [0.0, 1e-9, 0.4, 2.0, 3.1, std::f64::consts::PI - 1e-9] {
-            let r = Rotation3::from_axis_angle(&axis, angle);
-            let v = super::rotation_vector(r.matrix());
-            assert!(
-                (v - axis.into_inner() * angle).norm() < 1e-7,
-                "{angle}: {v}"
-            );
-        }
     }
 }

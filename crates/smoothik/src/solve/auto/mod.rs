@@ -12,6 +12,7 @@
 pub mod cholesky;
 pub mod local;
 pub mod seeds;
+mod task_terms;
 
 use std::cell::RefCell;
 use std::time::{Duration, Instant};
