@@ -6,6 +6,9 @@
 //! lower triangle is used, so that every index is provably in bounds and the
 //! loops compile without checks.
 
+// Index loops read as the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use crate::linalg::mat::dot;
 use crate::linalg::{TaskMatrix, MAX_TASK};
 
