@@ -21,6 +21,8 @@ use local::{Local, Tolerance};
 use seeds::Seeds;
 
 use crate::analytic::Wam;
+use crate::kinematics::fk::tool_pose;
+use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::methods::Params;
@@ -195,8 +197,11 @@ fn search(
     };
     let mut iterations = 0;
     local.centring = s.centring;
+    let pulled = pull_far_start(model, goal, &mut seed[..n]);
     for restart in 0..=s.max_restarts {
-        if restart > 0 {
+        if restart == 1 && pulled && s.mode == Mode::Distance {
+            seed[..n].copy_from_slice(q0);
+        } else if restart > 0 {
             seeds.next(model, goal, q0, &mut seed[..n]);
         }
         local.load(&seed[..n]);
@@ -216,6 +221,38 @@ fn search(
         }
     }
     (best, iterations)
+}
+
+/// A start whose tool is farther than this from the goal (m) is pulled
+/// toward the middle of the ranges by [`pull_far_start`].
+pub const FAR_POSITION: f64 = 0.1;
+/// See [`FAR_POSITION`] (rad).
+pub const FAR_ORIENTATION: f64 = 0.5;
+/// The fraction of its offset from the middle of the ranges that a far start keeps.
+pub const PULL: f64 = 0.5;
+
+/// Moves `q` (the start) to `middle + PULL (q - middle)` on every bounded
+/// variable when its tool is far from the goal ([`FAR_POSITION`],
+/// [`FAR_ORIENTATION`]); true when it did.
+///
+/// A far start says little about the solution but may lie next to the joint
+/// limits, where a damped least-squares step with clamping stalls: from
+/// uniform random starts about half of the first local solves fail on the
+/// Panda, and pulling the start halfway to the middle roughly halves the
+/// median solve time there (`examples/auto_benchmark.rs`). A near start
+/// (tracking, a previous solution) is used as given. In mode `distance` the
+/// unmodified start is the next seed.
+fn pull_far_start(model: &Model, goal: &Goal, q: &mut [f64]) -> bool {
+    let (dp, dr) = goal_distance(goal, &tool_pose(model, q));
+    if dp <= FAR_POSITION && dr <= FAR_ORIENTATION {
+        return false;
+    }
+    for (x, v) in q.iter_mut().zip(model.variables()) {
+        if v.is_bounded() {
+            *x = v.middle() + PULL * (*x - v.middle());
+        }
+    }
+    true
 }
 
 fn distance2(a: &[f64], b: &[f64]) -> f64 {
