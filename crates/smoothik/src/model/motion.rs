@@ -12,8 +12,10 @@ use super::{Joint, JointKind, Transform};
 /// The coordinate axis a unit vector is, with its sign, if it is one exactly.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum AxisKind {
-    /// `±x`, `±y` or `±z`: index 0, 1, 2 and the sign (+1 or -1).
-    Coordinate(usize, f64),
+    /// `±x`, `±y` or `±z`: the indices `(i, j)` of the two other axes in
+    /// cyclic order (`(1, 2)` for `x`, `(2, 0)` for `y`, `(0, 1)` for `z`)
+    /// and the sign (+1 or -1).
+    Coordinate(usize, usize, f64),
     /// Any other unit vector.
     General,
 }
@@ -24,7 +26,7 @@ impl AxisKind {
         for k in 0..3 {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             if a[i] == 0.0 && a[j] == 0.0 && a[k].abs() == 1.0 {
-                return AxisKind::Coordinate(k, a[k]);
+                return AxisKind::Coordinate(i, j, a[k]);
             }
         }
         AxisKind::General
@@ -46,8 +48,8 @@ impl Joint {
             }
             JointKind::Revolute => {
                 let r = match self.axis_kind {
-                    AxisKind::Coordinate(k, sign) => {
-                        rotate_columns(m.rotation.matrix(), k, sign * value)
+                    AxisKind::Coordinate(i, j, sign) => {
+                        rotate_columns(m.rotation.matrix(), i, j, sign * value)
                     }
                     AxisKind::General => m.rotation * Rotation3::from_axis_angle(&self.axis, value),
                 };
@@ -80,11 +82,11 @@ pub(crate) fn compose(a: &Transform, b: &Transform) -> Transform {
 }
 
 /// `r * R_k(angle)` for a rotation about coordinate axis `k` (0 = x, 1 = y,
-/// 2 = z): column `k` is kept, the other two are rotated into each other.
+/// 2 = z) whose other axes are `(i, j)` in cyclic order: column `k` is
+/// kept, columns `i` and `j` are rotated into each other.
 #[inline]
-fn rotate_columns(r: &Matrix3<f64>, k: usize, angle: f64) -> Rotation3<f64> {
+fn rotate_columns(r: &Matrix3<f64>, i: usize, j: usize, angle: f64) -> Rotation3<f64> {
     let (s, c) = angle.sin_cos();
-    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
     let mut out = r.data.0;
     let (ci, cj) = (out[i], out[j]);
     for row in 0..3 {
