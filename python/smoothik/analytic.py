@@ -22,6 +22,7 @@ from smoothik._core import analytic_redundant3r as redundant3r
 from smoothik._core import analytic_redundant3r_interval as redundant3r_interval
 from smoothik._core import analytic_wam as wam
 from smoothik._core import analytic_wam_at_swivel as wam_at_swivel
+from smoothik._core import analytic_wam_continuous as wam_continuous
 from smoothik._core import analytic_wam_feasible_bands as wam_feasible_bands
 from smoothik._core import analytic_wam_fixed as wam_fixed
 from smoothik._core import analytic_wam_search as wam_search
@@ -36,6 +37,7 @@ __all__ = [
     "redundant3r_interval",
     "wam",
     "wam_at_swivel",
+    "wam_continuous",
     "wam_feasible_bands",
     "wam_fixed",
     "wam_search",

@@ -264,6 +264,33 @@ pub fn wam_feasible_bands(
         .collect())
 }
 
+/// WAM: whether q_end (a configuration of the pose goal) is joined to q_start
+/// by a continuous path within the joint limits as the pose moves from
+/// q_start's along the segment to goal (sampled with sub_poses steps and
+/// samples swivel angles per turn; a proof by sampling, see the Rust
+/// `Wam::continuity`).
+#[pyfunction(name = "analytic_wam_continuous")]
+#[pyo3(signature = (robot, q_start, goal, q_end, sub_poses=100, samples=1440))]
+pub fn wam_continuous(
+    py: Python<'_>,
+    robot: &Robot,
+    q_start: ArrayLike<'_>,
+    goal: ArrayLike<'_>,
+    q_end: ArrayLike<'_>,
+    sub_poses: usize,
+    samples: usize,
+) -> PyResult<bool> {
+    let dof = robot.model.dof();
+    let q_start = convert::config("q_start", &q_start, dof)?;
+    let q_end = convert::config("q_end", &q_end, dof)?;
+    let goal = convert::transform("goal", &goal)?;
+    let model = robot.model.clone();
+    py.detach(move || {
+        analytic::Wam::new(&model)?.continuous_to(&q_start, &goal, &q_end, sub_poses, samples)
+    })
+    .py()
+}
+
 /// 3R planar arm, planar pose (x, y, phi) [m, rad]: both assembly modes (thesis section 4.1.1).
 #[pyfunction(name = "analytic_planar3r")]
 pub fn planar3r(robot: &Robot, x: f64, y: f64, phi: f64) -> PyResult<Vec<PySolution>> {
@@ -349,6 +376,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(wam_swivel_angle, m)?,
         wrap_pyfunction!(wam_self_motion, m)?,
         wrap_pyfunction!(wam_feasible_bands, m)?,
+        wrap_pyfunction!(wam_continuous, m)?,
         wrap_pyfunction!(planar3r, m)?,
         wrap_pyfunction!(redundant3r_interval, m)?,
         wrap_pyfunction!(redundant3r, m)?,

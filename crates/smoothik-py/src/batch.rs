@@ -5,7 +5,7 @@ use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use smoothik::solve::batch::{solve_batch, Seeds};
-use smoothik::solve::trajectory::{solve_trajectory, TrajectoryResult};
+use smoothik::solve::trajectory::{solve_trajectory, SwitchReason, TrajectoryResult};
 use smoothik::solve::IkResult;
 use smoothik::Error;
 
@@ -72,8 +72,10 @@ impl PyBatchResult {
 /// joint change from the previous waypoint), iterations, switches (the
 /// waypoints reached only by leaving the continuous branch, with a jump above
 /// max_jump: an assembly-mode switch no continuous solution was found to
-/// avoid; a large jump tracked continuously through sub-goals is not one),
-/// and the bound max_jump.
+/// avoid; a large jump tracked continuously through sub-goals or the WAM's
+/// analytic continuation is not one), switch_reasons and switches_proven
+/// (per switch: why, and whether the WAM's analytic check proved it
+/// unavoidable), and the bound max_jump.
 #[pyclass(frozen, module = "smoothik._core", name = "TrajectoryResult")]
 pub struct PyTrajectoryResult {
     inner: TrajectoryResult,
@@ -116,6 +118,23 @@ impl PyTrajectoryResult {
     #[getter]
     fn switches(&self) -> Vec<usize> {
         self.inner.switches.clone()
+    }
+    /// Per switch, why it is listed: "no_continuous_path" (the WAM's analytic
+    /// check found none within limits from the previous configuration),
+    /// "avoidable" (the check found one, which the method does not follow) or
+    /// "unchecked" (not a WAM or not a pose goal).
+    #[getter]
+    fn switch_reasons(&self) -> Vec<&'static str> {
+        self.inner.switch_reasons.iter().map(|r| r.name()).collect()
+    }
+    /// Per switch: whether the analytic check proved it unavoidable.
+    #[getter]
+    fn switches_proven(&self) -> Vec<bool> {
+        self.inner
+            .switch_reasons
+            .iter()
+            .map(|r| matches!(r, SwitchReason::NoContinuousPath { .. }))
+            .collect()
     }
     /// The jump bound used (rad or m).
     #[getter]
@@ -197,7 +216,8 @@ impl Robot {
 
     /// Solves a sequence of poses, each waypoint seeded by the previous
     /// solution (q0 for the first; default the middle of the ranges). With
-    /// method "auto", a jump above max_jump (rad, default 0.5) is retried for
+    /// method "auto", a jump above max_jump (rad, default 0.5) is retried by
+    /// tracking sub-goals, on the WAM by the analytic continuation, then for
     /// the solution closest to the previous one; jumps that remain are listed
     /// in `switches`. poses: (K, 4, 4) or (K, m) coordinates.
     #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, params=None, position_weight=1.0, orientation_weight=1.0))]

@@ -8,7 +8,7 @@
 //!    [`Model`] (which it checks is of the family, else
 //!    [`crate::Error::AnalyticNotApplicable`]; base, flange and tool are
 //!    honoured): [`Planar3r`] (sections 4.1.1 and 4.4.1), [`Wam`] (4.4.3,
-//!    with [`wam_swivel`] and [`wam_bands`]) and [`Laparoscopic`] (4.4.2).
+//!    with [`wam_swivel`], [`wam_bands`] and [`wam_continuity`]) and [`Laparoscopic`] (4.4.2).
 //! 3. The free functions below: thin entry points taking `(model, goal, ...)`.
 //!
 //! Every solver returns [`Solution`]s (`q`, `within_limits`, `cost`,
@@ -27,6 +27,7 @@ pub mod solution;
 pub mod subproblems;
 pub mod wam;
 pub mod wam_bands;
+pub mod wam_continuity;
 pub mod wam_swivel;
 
 use nalgebra::Vector3;
@@ -36,6 +37,7 @@ pub use planar3r::Planar3r;
 pub use solution::{Branch, Cost, Interval, Solution, WAM_WEIGHTS};
 pub use wam::{FixedJoint, Wam, WamDims, WAM_SEARCH_STEP};
 pub use wam_bands::{Band, WAM_BAND_SAMPLES};
+pub use wam_continuity::{Continuity, WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
 pub use wam_swivel::WAM_SWIVEL_SAMPLES;
 
 use crate::error::Result;

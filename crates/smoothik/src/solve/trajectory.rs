@@ -1,13 +1,20 @@
 //! A path of goals solved waypoint by waypoint, each seeded by the previous
 //! solution, keeping the joint path continuous where a continuous solution
-//! exists.
+//! exists. On the WAM, a waypoint that the local solves cannot reach
+//! continuously is decided by the analytic continuity check
+//! ([`crate::analytic::wam_continuity`]).
 
 use super::options::Options;
 use super::result::IkResult;
 use super::solver::Solver;
 use super::workspace::SolverWorkspace;
+use crate::analytic::wam_continuity::{
+    Continuity, WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES,
+};
+use crate::analytic::Wam;
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
+use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::methods::ParamValue;
 use crate::model::{Model, Transform};
@@ -38,12 +45,45 @@ pub struct TrajectoryResult {
     pub iterations: Vec<usize>,
     /// Waypoints whose jump exceeds the bound and for which no continuous
     /// path was found (`auto`: tracking [`SUBSTEPS`] interpolated sub-goals
-    /// from the previous solution failed): an assembly-mode switch or a jump
-    /// that the budget could not avoid. A large jump along a continuous path
-    /// (fast joint motion near a singularity) is in `jumps` but not here.
+    /// from the previous solution failed and, on the WAM, so did the
+    /// analytic continuation): an assembly-mode switch or a jump that the
+    /// budget could not avoid. A large jump along a continuous path (fast
+    /// joint motion near a singularity) is in `jumps` but not here.
     pub switches: Vec<usize>,
+    /// Per entry of `switches`: why it is there.
+    pub switch_reasons: Vec<SwitchReason>,
     /// The bound used [rad or m].
     pub max_jump: f64,
+}
+
+/// Why a waypoint is in [`TrajectoryResult::switches`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SwitchReason {
+    /// Unavoidable: the WAM's analytic check ([`Wam::continuity`], at its
+    /// default resolution) found that the within-limits solutions joined to
+    /// the previous configuration vanish at `fraction` (0 to 1) of the
+    /// segment from its pose to the waypoint.
+    NoContinuousPath {
+        /// Where along the segment they vanish.
+        fraction: f64,
+    },
+    /// Avoidable: the check found a continuous path within limits, which
+    /// this method (not `auto`) does not follow.
+    Avoidable,
+    /// Not checked: not a WAM, not a full-pose goal, or the previous
+    /// configuration outside the limits.
+    Unchecked,
+}
+
+impl SwitchReason {
+    /// The name used by the bindings: `no_continuous_path`, `avoidable`, `unchecked`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SwitchReason::NoContinuousPath { .. } => "no_continuous_path",
+            SwitchReason::Avoidable => "avoidable",
+            SwitchReason::Unchecked => "unchecked",
+        }
+    }
 }
 
 /// Solves `poses` in order with `method` (parameters from `options.params`),
@@ -51,11 +91,15 @@ pub struct TrajectoryResult {
 /// first). When the answer jumps by more than `max_jump` (default
 /// [`DEFAULT_MAX_JUMP`]) or is not reached and the method is `auto`, the
 /// waypoint is tracked from the previous solution through interpolated
-/// sub-goals ([`SUBSTEPS`]); when that fails too, it is solved again in mode
-/// `distance` (the valid solution closest to the previous one within the
-/// budget), the better answer kept, and the waypoint listed in
-/// [`TrajectoryResult::switches`] if its jump exceeds the bound. With `auto`, `centring`
-/// defaults to [`TRAJECTORY_CENTRING`] here.
+/// sub-goals ([`SUBSTEPS`]); on the WAM with a pose goal, then by the
+/// analytic continuation ([`Wam::continuity`]: the end of the continuous
+/// path within limits, exact); when no continuous path is found, it is
+/// solved again in mode `distance` (the valid solution closest to the
+/// previous one within the budget), the better answer kept, and the
+/// waypoint listed in [`TrajectoryResult::switches`] if its jump exceeds
+/// the bound, with its [`SwitchReason`] (for every method, the WAM's check
+/// classifies each such switch). With `auto`, `centring` defaults to
+/// [`TRAJECTORY_CENTRING`] here.
 ///
 /// Errors: those of [`super::solve`]; [`Error::ParameterOutOfRange`] for a
 /// `max_jump` that is not finite and positive.
@@ -81,6 +125,7 @@ pub fn solve_trajectory(
     let closest = closest_solver(method, &params)?;
     let local = local_solver(method, &params)?;
     let mut ws = SolverWorkspace::new(model);
+    let wam = Wam::new(model).ok();
     let mut out = TrajectoryResult {
         q: Vec::with_capacity(poses.len()),
         converged: Vec::with_capacity(poses.len()),
@@ -89,6 +134,7 @@ pub fn solve_trajectory(
         jumps: Vec::with_capacity(poses.len()),
         iterations: Vec::with_capacity(poses.len()),
         switches: Vec::new(),
+        switch_reasons: Vec::new(),
         max_jump: bound,
     };
     let mut prev = q0.to_vec();
@@ -104,6 +150,22 @@ pub fn solve_trajectory(
                 }
             }
         }
+        let mut reason = SwitchReason::Unchecked;
+        if !continuous && (local.is_some() || jump > bound) {
+            let check = wam_continuity(wam.as_ref(), model, goal, &prev)?;
+            match check {
+                Some(Continuity::Path(path)) if local.is_some() => {
+                    let end = path.last().expect("a path ends on the waypoint");
+                    res = analytic_result(model, goal, end, options, res);
+                    (jump, continuous) = (largest_jump(&res.q, &prev), res.converged);
+                }
+                Some(Continuity::Path(_)) => reason = SwitchReason::Avoidable,
+                Some(Continuity::Vanishes { fraction, .. }) => {
+                    reason = SwitchReason::NoContinuousPath { fraction };
+                }
+                None => {}
+            }
+        }
         if !continuous {
             if let Some(closest) = &closest {
                 let other = closest.solve_with(model, goal, &prev, options, &mut ws)?;
@@ -115,11 +177,58 @@ pub fn solve_trajectory(
         }
         if jump > bound && !continuous {
             out.switches.push(k);
+            out.switch_reasons.push(reason);
         }
         push(&mut out, &res, jump);
         prev.clone_from(&res.q);
     }
     Ok(out)
+}
+
+/// The WAM's continuity check from `prev` to a pose goal at the default
+/// resolution; `None` when it does not apply (not a WAM, not a pose goal,
+/// `prev` outside the limits).
+fn wam_continuity(
+    wam: Option<&Wam<'_>>,
+    model: &Model,
+    goal: &Goal,
+    prev: &[f64],
+) -> Result<Option<Continuity>> {
+    let (Some(wam), Goal::Pose(end)) = (wam, goal) else {
+        return Ok(None);
+    };
+    if !model.within_limits(prev, super::LIMIT_TOLERANCE) {
+        return Ok(None);
+    }
+    wam.continuity(prev, end, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)
+        .map(Some)
+}
+
+/// `fallback` with its configuration replaced by the analytic `q`, its
+/// errors by independent FK and its status by whether they meet the
+/// tolerances (within limits by construction).
+fn analytic_result(
+    model: &Model,
+    goal: &Goal,
+    q: &[f64],
+    options: &Options,
+    fallback: IkResult,
+) -> IkResult {
+    let (dp, dr) = goal_distance(goal, &tool_pose(model, q));
+    let converged = dp <= options.tol_position && dr <= options.tol_orientation;
+    IkResult {
+        q: q.to_vec(),
+        status: if converged {
+            super::result::Status::Converged
+        } else {
+            fallback.status
+        },
+        converged,
+        within_limits: model.within_limits(q, super::LIMIT_TOLERANCE),
+        position_error: dp,
+        orientation_error: dr,
+        ..fallback
+    }
 }
 
 /// The caller's parameters; for `auto`, with `centring` =
