@@ -1,16 +1,21 @@
 //! `solve_trajectory`: the thesis's WAM trajectory of section 6.2 (all
-//! waypoints reached within limits with small joint jumps), the flagging of
-//! an unavoidable jump, and bad input.
+//! waypoints reached within limits; every listed switch proven unavoidable
+//! and every large unlisted jump proven continuous by the WAM's analytic
+//! check), the flagging of an unavoidable jump, and bad input.
 
 use std::f64::consts::PI;
 
 use nalgebra::Vector3;
+use smoothik::analytic::wam_continuity::{
+    Continuity, WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES,
+};
+use smoothik::analytic::Wam;
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::task::goal_distance;
 use smoothik::kinematics::Goal;
 use smoothik::model::robots;
 use smoothik::model::transform::translation;
-use smoothik::solve::trajectory::{largest_jump, solve_trajectory};
+use smoothik::solve::trajectory::{largest_jump, solve_trajectory, SwitchReason};
 use smoothik::solve::{Options, LIMIT_TOLERANCE};
 use smoothik::Error;
 
@@ -62,16 +67,34 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
         assert_eq!(traj.jumps[k], largest_jump(q, &prev));
         prev.clone_from(q);
     }
-    // Waypoints a few cm apart: most steps move every joint by little; where
-    // the tracked branch runs into a limit (the thesis's "holes" in the
-    // feasible bands) the closest valid solution is taken and flagged. The
-    // thesis's smooth method leaps there too.
+    // Waypoints a few cm apart: most steps move every joint by little.
     let mut sorted = traj.jumps.clone();
     sorted.sort_by(f64::total_cmp);
     assert!(sorted[25] < 0.2, "median jump {}", sorted[25]);
-    assert!(traj.switches.len() <= 3, "{:?}", traj.switches);
-    for &k in &traj.switches {
-        assert!(traj.jumps[k] < 1.0, "switch at {k}: {}", traj.jumps[k]);
+    assert_eq!(traj.switch_reasons.len(), traj.switches.len());
+    let wam = Wam::new(&model).unwrap();
+    let (sub, samples) = (WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES);
+    for k in 1..poses.len() {
+        let Goal::Pose(pose) = poses[k] else {
+            unreachable!()
+        };
+        let prev = &traj.q[k - 1];
+        if let Some(i) = traj.switches.iter().position(|&s| s == k) {
+            // Listed: the check confirms that no continuous path exists.
+            let check = wam.continuity(prev, &pose, sub, samples).unwrap();
+            let Continuity::Vanishes { fraction, .. } = check else {
+                panic!("switch at {k} but a continuous path exists");
+            };
+            assert_eq!(
+                traj.switch_reasons[i],
+                SwitchReason::NoContinuousPath { fraction }
+            );
+        } else if traj.jumps[k] > traj.max_jump {
+            // Unlisted and large: a continuous path within limits (fast
+            // self-motion), confirmed by the check.
+            let joined = wam.continuous_to(prev, &pose, &traj.q[k], sub, samples);
+            assert!(joined.unwrap(), "jump {} at {k}", traj.jumps[k]);
+        }
     }
 }
 
@@ -90,9 +113,39 @@ fn other_methods_follow_the_same_api() {
     .unwrap();
     assert_eq!(traj.q.len(), poses.len());
     assert_eq!(traj.max_jump, 1.0);
-    // Without continuation (not `auto`), every jump above the bound is flagged.
+    // Without continuation (not `auto`), every jump above the bound is
+    // flagged; on the WAM, checked whenever the previous configuration is
+    // within limits.
     for (k, &j) in traj.jumps.iter().enumerate() {
         assert_eq!(j > 1.0, traj.switches.contains(&k));
+    }
+    for (&k, reason) in traj.switches.iter().zip(&traj.switch_reasons) {
+        let prev = if k == 0 {
+            Q0.to_vec()
+        } else {
+            traj.q[k - 1].clone()
+        };
+        let checked = model.within_limits(&prev, LIMIT_TOLERANCE);
+        assert_eq!(
+            checked,
+            *reason != SwitchReason::Unchecked,
+            "{k}: {reason:?}"
+        );
+        if checked {
+            let Goal::Pose(pose) = poses[k] else {
+                unreachable!()
+            };
+            let check = Wam::new(&model)
+                .unwrap()
+                .continuity(
+                    &prev,
+                    &pose,
+                    WAM_CONTINUITY_SUB_POSES,
+                    WAM_CONTINUITY_SAMPLES,
+                )
+                .unwrap();
+            assert_eq!(check.is_path(), *reason == SwitchReason::Avoidable);
+        }
     }
 }
 
@@ -117,6 +170,8 @@ fn a_jump_that_no_continuous_solution_avoids_is_flagged() {
     assert!(traj.converged.iter().all(|&c| c));
     assert_eq!(traj.switches, vec![1]);
     assert!(traj.jumps[1] > 0.05);
+    // No analytic check for the Panda.
+    assert_eq!(traj.switch_reasons, vec![SwitchReason::Unchecked]);
 }
 
 #[test]
