@@ -262,7 +262,6 @@ def analytic_wam_feasible_bands(
 def analytic_wam_continuous(
     robot: Robot,
     q_start: _ArrayLike,
-    goal: _ArrayLike,
     q_end: _ArrayLike,
     sub_poses: int = 100,
     samples: int = 1440,

@@ -264,18 +264,17 @@ pub fn wam_feasible_bands(
         .collect())
 }
 
-/// WAM: whether q_end (a configuration of the pose goal) is joined to q_start
-/// by a continuous path within the joint limits as the pose moves from
-/// q_start's along the segment to goal (sampled with sub_poses steps and
-/// samples swivel angles per turn; a proof by sampling, see the Rust
-/// `Wam::continuity`).
+/// WAM: whether q_end is joined to q_start (both within limits, rad) by a
+/// continuous path within the joint limits as the pose moves along the
+/// segment from q_start's to q_end's (sampled with sub_poses steps and
+/// samples swivel angles per turn: a proof by sampling, see the Rust
+/// `Wam::continuity`); False when q_end is outside the limits.
 #[pyfunction(name = "analytic_wam_continuous")]
-#[pyo3(signature = (robot, q_start, goal, q_end, sub_poses=100, samples=1440))]
+#[pyo3(signature = (robot, q_start, q_end, sub_poses=100, samples=1440))]
 pub fn wam_continuous(
     py: Python<'_>,
     robot: &Robot,
     q_start: ArrayLike<'_>,
-    goal: ArrayLike<'_>,
     q_end: ArrayLike<'_>,
     sub_poses: usize,
     samples: usize,
@@ -283,10 +282,9 @@ pub fn wam_continuous(
     let dof = robot.model.dof();
     let q_start = convert::config("q_start", &q_start, dof)?;
     let q_end = convert::config("q_end", &q_end, dof)?;
-    let goal = convert::transform("goal", &goal)?;
     let model = robot.model.clone();
     py.detach(move || {
-        analytic::Wam::new(&model)?.continuous_to(&q_start, &goal, &q_end, sub_poses, samples)
+        analytic::Wam::new(&model)?.continuous_between(&q_start, &q_end, sub_poses, samples)
     })
     .py()
 }

@@ -12,8 +12,9 @@ use smoothik::analytic::{Cost, Wam};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::model::robots;
 use smoothik::Error;
+use std::f64::consts::PI;
 
-const START: [f64; 7] = [0.3, 0.6, 0.2, -0.8, 0.4, 0.5, 0.1];
+const START: [f64; 7] = [0.3, 0.6, 0.2, -0.8, 0.4, 0.5, 1.2];
 
 #[test]
 fn a_regular_segment_is_followed_by_exact_configurations_within_limits() {
@@ -37,10 +38,15 @@ fn a_regular_segment_is_followed_by_exact_configurations_within_limits() {
     // to (up to the swivel sample spacing), which is joined continuously.
     let last = path.last().unwrap();
     assert!(max_diff(last, &START) <= max_diff(&q_end, &START) + 0.02);
-    assert!(wam.continuous_to(&START, &end, &q_end, 20, 720).unwrap());
-    assert!(wam.continuous_to(&START, &end, last, 20, 720).unwrap());
-    // A configuration that does not reach the end pose is not joined.
-    assert!(!wam.continuous_to(&START, &end, &START, 20, 720).unwrap());
+    assert!(wam.continuous_between(&START, &q_end, 20, 720).unwrap());
+    assert!(wam.continuous_between(&START, last, 20, 720).unwrap());
+    // The other wrist solution of the same pose (joints 5 and 7 half a turn
+    // away), within limits too, lies on another band.
+    let mut flipped = q_end;
+    (flipped[4], flipped[5], flipped[6]) = (q_end[4] - PI, -q_end[5], q_end[6] - PI);
+    assert_reaches(&model, &flipped, &end);
+    assert!(model.within_limits(&flipped, 0.0));
+    assert!(!wam.continuous_between(&START, &flipped, 20, 720).unwrap());
 }
 
 /// The elbow variable `q4` of the root continuous with `START` along the
@@ -86,7 +92,7 @@ fn the_band_vanishes_where_the_elbow_leaves_its_limits() {
     // No within-limits configuration of the end pose is joined to the start.
     for s in wam.self_motion(&end, 36, &Cost::JointCentring).unwrap() {
         if s.within_limits {
-            assert!(!wam.continuous_to(&START, &end, &s.q, steps, 720).unwrap());
+            assert!(!wam.continuous_between(&START, &s.q, steps, 720).unwrap());
         }
     }
 }

@@ -74,8 +74,8 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
     assert_eq!(traj.switch_reasons.len(), traj.switches.len());
     let wam = Wam::new(&model).unwrap();
     let (sub, samples) = (WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES);
-    for k in 1..poses.len() {
-        let Goal::Pose(pose) = poses[k] else {
+    for (k, goal) in poses.iter().enumerate().skip(1) {
+        let Goal::Pose(pose) = *goal else {
             unreachable!()
         };
         let prev = &traj.q[k - 1];
@@ -92,7 +92,7 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
         } else if traj.jumps[k] > traj.max_jump {
             // Unlisted and large: a continuous path within limits (fast
             // self-motion), confirmed by the check.
-            let joined = wam.continuous_to(prev, &pose, &traj.q[k], sub, samples);
+            let joined = wam.continuous_between(prev, &traj.q[k], sub, samples);
             assert!(joined.unwrap(), "jump {} at {k}", traj.jumps[k]);
         }
     }

@@ -145,6 +145,17 @@ impl Search<'_, '_> {
 
     /// The within-limits configurations at swivel `phi` (by branch index).
     fn solutions(&self, layer: &Layer, phi: f64) -> [Option<[f64; 7]>; PER_SAMPLE] {
+        self.configurations(layer, phi, true)
+    }
+
+    /// The configurations at swivel `phi` (by branch index), only those
+    /// within limits when `within_only`.
+    fn configurations(
+        &self,
+        layer: &Layer,
+        phi: f64,
+        within_only: bool,
+    ) -> [Option<[f64; 7]>; PER_SAMPLE] {
         let mut out = [None; PER_SAMPLE];
         let Some(frame) = &layer.frame else {
             return out;
@@ -154,7 +165,7 @@ impl Search<'_, '_> {
             .raw_at_swivel(&layer.goal, frame, phi, None, &self.th);
         for (j, r) in raws.as_slice().iter().enumerate() {
             let c = self.wam.evaluate(r, &self.hint, &Cost::JointCentring);
-            if c.within {
+            if c.within || !within_only {
                 out[j] = Some(c.q);
             }
         }
@@ -298,10 +309,11 @@ impl Search<'_, '_> {
         Ok(queue)
     }
 
-    /// The solution of `layer` at swivel `phi` nearest `q`: its largest
+    /// The solution of `layer` at swivel `phi` nearest `q` (limits ignored,
+    /// so that a configuration on a limit finds its branch): its largest
     /// joint difference from `q` and its branch index.
     fn nearest(&self, layer: &Layer, q: &[f64; 7], phi: f64) -> Option<(f64, usize)> {
-        self.solutions(layer, phi)
+        self.configurations(layer, phi, false)
             .iter()
             .enumerate()
             .filter_map(|(j, c)| c.map(|c| (distance(q, &c), j)))
@@ -384,21 +396,24 @@ impl<'m> Wam<'m> {
         }
     }
 
-    /// Whether `q_end` (7 values, rad; a configuration of the pose `end`)
-    /// is joined to `start` by a continuous path within limits along the
-    /// segment, as in [`Wam::continuity`] (the same sampled graph and
-    /// resolution): `false` also when `q_end` is outside the limits or does
-    /// not reach `end`. Errors as [`Wam::continuity`], and for `q_end`'s length.
-    pub fn continuous_to(
+    /// Whether the configuration `end` (7 values, rad) is joined to `start`
+    /// by a continuous path within limits as the pose moves from that of
+    /// `start` to that of `end`, on the sampled graph of [`Wam::continuity`]
+    /// (same resolution): `false` also when `end` is outside the limits.
+    /// Errors as [`Wam::continuity`], and for `end`'s length or values.
+    pub fn continuous_between(
         &self,
         start: &[f64],
-        end: &Transform,
-        q_end: &[f64],
+        end: &[f64],
         sub_poses: usize,
         samples: usize,
     ) -> Result<bool> {
-        self.model.check_q(q_end)?;
-        let (search, layers) = self.reach(start, end, sub_poses, samples)?;
+        self.model.check_q(end)?;
+        if !self.model.within_limits(end, crate::solve::LIMIT_TOLERANCE) {
+            return Ok(false);
+        }
+        let pose = tool_pose(self.model, end);
+        let (search, layers) = self.reach(start, &pose, sub_poses, samples)?;
         let Ok(mut layers) = layers else {
             return Ok(false);
         };
@@ -407,12 +422,12 @@ impl<'m> Wam<'m> {
             return Ok(false);
         };
         let mut q = [0.0; 7];
-        q.copy_from_slice(q_end);
+        q.copy_from_slice(end);
         let phi = self.swivel_in(&q, &frame);
-        let Some(j) = search.nearest(last, &q, phi).filter(|&(d, _)| d <= 1e-6) else {
+        let Some((_, j)) = search.nearest(last, &q, phi).filter(|&(d, _)| d <= 1e-6) else {
             return Ok(false);
         };
-        let joined = search.around(last, &q, phi, j.1);
+        let joined = search.around(last, &q, phi, j);
         Ok(joined.iter().any(|&i| last.links[i] != Link::Unreached))
     }
 
@@ -513,7 +528,7 @@ impl Search<'_, '_> {
             }
             if let Some(q) = self.node(&mut layers[last], idx) {
                 let d = distance(&q, &s0);
-                if best.is_none_or(|(_, bd)| d < bd) {
+                if best.map_or(true, |(_, bd)| d < bd) {
                     best = Some((idx, d));
                 }
             }
