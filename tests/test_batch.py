@@ -78,4 +78,12 @@ def test_thesis_wam_trajectory_is_followed_smoothly():
     above = [k for k, jump in enumerate(res.jumps) if jump > res.max_jump]
     assert set(res.switches) <= set(above)
     assert len(res.switches) <= 3
+    # On the WAM each switch is classified by the analytic continuity check:
+    # auto continues wherever a continuous path exists, so every switch left
+    # is proven unavoidable, and every large unlisted jump is continuous.
+    assert len(res.switch_reasons) == len(res.switches_proven) == len(res.switches)
+    assert all(res.switches_proven)
+    assert all(r == "no_continuous_path" for r in res.switch_reasons)
+    for k in set(above) - set(res.switches):
+        assert sik.analytic.wam_continuous(robot, res.q[k - 1], res.q[k])
     assert np.median(res.jumps) < 0.2

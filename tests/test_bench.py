@@ -195,6 +195,21 @@ def test_mode_switches_counts_sign_flips_and_jumps():
     assert mode_switches(qs) == 2
 
 
+def test_a_continuous_zero_crossing_is_not_a_mode_switch_on_the_wam():
+    """q6 crossing 0 in small steps within limits: the sign rule counts a switch,
+    the analytic continuity check (used within limits on the WAM) none; the
+    other wrist solution of the same pose (q5, q7 half a turn away) is one."""
+    robot = robots.wam()
+    a = np.array([0.3, 0.6, 0.2, 1.0, 0.4, 0.05, 1.2])
+    qs = np.linspace(a, a * [1, 1, 1, 1, 1, -1, 1], 4)
+    assert mode_switches(qs) == 1
+    assert mode_switches(qs, robot) == 0
+    flipped = a + [0, 0, 0, 0, -np.pi, -0.1, -np.pi]
+    assert robot.within_limits(flipped)
+    np.testing.assert_allclose(robot.fk(flipped), robot.fk(a), atol=1e-12)
+    assert mode_switches(np.array([a, flipped]), robot) == 1
+
+
 def test_output_under_a_file_is_refused(tmp_path, capsys):
     """An output folder whose parent is a file cannot be written: message, exit 2."""
     blocker = tmp_path / "a_file"

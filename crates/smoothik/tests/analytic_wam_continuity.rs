@@ -115,3 +115,24 @@ fn bad_input_is_an_error() {
     let r = wam.continuity(&START, &bad, 10, 360);
     assert!(matches!(r, Err(Error::NonFinite { .. })));
 }
+
+#[test]
+fn a_path_through_the_wrist_singularity_is_continuous() {
+    // q6 crossing 0 with every other joint fixed: continuous in joint space,
+    // though the swivel parametrisation is degenerate at the crossing.
+    let model = robots::wam();
+    let wam = Wam::new(&model).unwrap();
+    for (a6, b6) in [(0.02, -0.02), (0.2, -0.2)] {
+        let mut a = START;
+        a[3] = 1.0;
+        a[5] = a6;
+        let mut b = a;
+        b[5] = b6;
+        assert!(wam.continuous_between(&a, &b, 50, 720).unwrap());
+        let Continuity::Path(path) = wam.continuity(&a, &tool_pose(&model, &b), 50, 720).unwrap()
+        else {
+            panic!("no path through the singularity");
+        };
+        assert!(max_diff(path.last().unwrap(), &a) < 0.5);
+    }
+}

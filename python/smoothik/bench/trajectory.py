@@ -5,9 +5,20 @@
 the start's. Each method starts at that configuration and is seeded at every
 waypoint with its previous solution.
 
-An *assembly-mode switch* between two waypoints is a sign change of the
-shoulder (q2), elbow (q4) or wrist (q6) joint (each ignored within 1e-3 rad
-of 0), or any joint jumping by more than :data:`JUMP_BOUND` rad.
+An *assembly-mode switch* between two waypoints is a step whose joint path
+cannot be continuous. Where both configurations are within the joint limits
+it is decided by the WAM's analytic continuity check
+(``analytic.wam_continuous``: is the second configuration joined to the first
+by a continuous within-limits path as the pose moves between theirs, on the
+self-motion sampled at 1440 swivel angles and 100 sub-poses; a proof by
+sampling), so a continuous zero crossing of q2 or q6 and a fast continuous
+self-motion are not switches, whatever the jump. Where either configuration
+is outside the limits (the check is defined within them) the heuristic rule
+applies: a sign change of the shoulder (q2), elbow (q4) or wrist (q6) joint
+(each ignored within 1e-3 rad of 0), or any joint jumping by more than
+:data:`JUMP_BOUND` rad. Both rules apply to every method alike. For ``auto``
+the table also lists the switches that ``Robot.ik_trajectory`` reports and
+how many of them the check proved unavoidable.
 """
 
 from __future__ import annotations
@@ -55,6 +66,10 @@ class Summary:
     max_jump: float
     path_length: float
     mode_switches: int
+    #: ``auto`` only: the waypoints ``ik_trajectory`` lists as switches, and
+    #: how many of them its analytic check proved unavoidable (else None).
+    reported_switches: list[int] | None = None
+    proven_switches: int | None = None
 
 
 def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Settings) -> dict:
@@ -78,6 +93,8 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
             "q": qs,
             "position_error": np.array([d[0] for d in dist]),
             "orientation_error": np.array([d[1] for d in dist]),
+            "switches": np.array(path.switches, int),
+            "switches_proven": np.array(path.switches_proven, bool),
         }
     q = Q_START.copy()
     qs, pos, ori = [], [], []
@@ -100,15 +117,21 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
     return {"q": np.array(qs), "position_error": np.array(pos), "orientation_error": np.array(ori)}
 
 
-def mode_switches(qs: np.ndarray) -> int:
-    """Assembly-mode switches along ``qs`` (see the module doc)."""
+def mode_switches(qs: np.ndarray, robot: Robot | None = None) -> int:
+    """Assembly-mode switches along ``qs`` (see the module doc): with ``robot``
+    (a WAM), steps within limits are decided by the analytic continuity check;
+    without it, or for steps with an end outside the limits, by the sign and
+    jump rule."""
     signs = np.sign(np.where(np.abs(qs[:, MODE_JOINTS]) < 1e-3, 0.0, qs[:, MODE_JOINTS]))
     count = 0
     last = signs[0].copy()
     for k in range(1, len(qs)):
-        flipped = np.any((signs[k] != 0) & (last != 0) & (signs[k] != last))
-        jumped = np.max(np.abs(qs[k] - qs[k - 1])) > JUMP_BOUND
-        count += int(flipped or jumped)
+        if robot is not None and robot.within_limits(qs[k - 1]) and robot.within_limits(qs[k]):
+            count += int(not analytic.wam_continuous(robot, qs[k - 1], qs[k]))
+        else:
+            flipped = np.any((signs[k] != 0) & (last != 0) & (signs[k] != last))
+            jumped = np.max(np.abs(qs[k] - qs[k - 1])) > JUMP_BOUND
+            count += int(flipped or jumped)
         last = np.where(signs[k] != 0, signs[k], last)
     return count
 
@@ -128,7 +151,9 @@ def summarise(robot: Robot, method: str, path: dict, settings: Settings) -> Summ
         limit_violations=int(sum(not robot.within_limits(q) for q in path["q"])),
         max_jump=float(np.max(np.abs(steps))),
         path_length=float(np.sum(np.linalg.norm(steps, axis=1))),
-        mode_switches=mode_switches(qs),
+        mode_switches=mode_switches(qs, robot),
+        reported_switches=path["switches"].tolist() if "switches" in path else None,
+        proven_switches=int(path["switches_proven"].sum()) if "switches" in path else None,
     )
 
 
@@ -150,15 +175,23 @@ def markdown(rows: list[Summary]) -> str:
     head = (
         f"| method | max pos. error m | max orient. error rad | waypoints reached (of {STEPS}) "
         "| limit violations | largest joint jump rad | joint path length rad "
-        "| mode switches |\n|---|--:|--:|--:|--:|--:|--:|--:|\n"
+        "| mode switches | switches reported (proven unavoidable) |"
+        "\n|---|--:|--:|--:|--:|--:|--:|--:|--|\n"
     )
     body = "\n".join(
         f"| `{r.method}` | {r.max_position_error:.2e} | {r.max_orientation_error:.2e} "
         f"| {r.reached} | {r.limit_violations} | {r.max_jump:.3f} | {r.path_length:.2f} "
-        f"| {r.mode_switches} |"
+        f"| {r.mode_switches} | {reported(r)} |"
         for r in rows
     )
     return head + body + "\n"
+
+
+def reported(row: Summary) -> str:
+    """The switches ``ik_trajectory`` reported, e.g. ``[37, 47] (2)``; ``-`` for other methods."""
+    if row.reported_switches is None:
+        return "-"
+    return f"{row.reported_switches} ({row.proven_switches})"
 
 
 def as_json(result: dict) -> dict:

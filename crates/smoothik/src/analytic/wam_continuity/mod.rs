@@ -1,0 +1,252 @@
+//! Whether the WAM can follow a segment of poses continuously within its
+//! joint limits from a given configuration (issue 7: is an assembly-mode
+//! switch along a trajectory avoidable?).
+//!
+//! The segment from the pose of the start configuration to the end pose is
+//! cut into `sub_poses` steps (translation interpolated linearly, rotation
+//! by slerp, in the world frame). The within-limits solution set of each
+//! sub-pose is the union of swivel intervals of its eight branches (see
+//! [`super::wam_swivel`] and [`super::wam_bands`]); it is sampled at
+//! `samples` swivel angles per turn, every sample giving up to eight
+//! configurations (nodes). Two nodes are joined when
+//!
+//! - they are at neighbouring swivel samples of the same sub-pose and no
+//!   joint differs by more than a step of 0.1 rad; for two nodes of the
+//!   same branch that differ by more, the swivel interval between them is
+//!   halved (up to 16 times) and joined when every piece is: this follows
+//!   the fast motion of joints 5 and 7 close to the wrist singularity;
+//! - or they are at the same or a neighbouring swivel sample of two
+//!   consecutive sub-poses and no joint differs by more than the step;
+//!   a reached node with no such partner is carried over instead: the
+//!   solution of the next sub-pose at its own swivel angle nearest it when
+//!   within a step, else the configuration that damped Newton steps move it
+//!   to (needed through a shoulder or wrist singularity, where the swivel
+//!   parametrisation is degenerate), else through the sub-pose halfway (up
+//!   to 16 halvings); the carried node is kept (off the grid) and joined to
+//!   the swivel samples around it.
+//!
+//! A continuous path exists (at this resolution) when the nodes joined to
+//! the start reach the end pose; otherwise the band holding the start
+//! vanishes, and the sub-pose where it vanished is reported.
+//!
+//! Resolution, honestly: both answers are statements about the sampled
+//! graph. Nodes are exact solutions within limits, but a path between two
+//! joined nodes is only known at the samples, so it may leave the limits by
+//! a little between them. A "vanishes" answer is a proof by sampling: a
+//! within-limits window of the swivel angle narrower than the sample
+//! spacing `2 pi / samples`, or joint motion faster than a step per sample
+//! that the halving does not resolve (another branch very close to a
+//! singularity), can hide a continuous path. Joints with a range of a full
+//! turn or more are compared by their values as fitted near the start.
+//!
+//! The graph itself (nodes, links, the search) is in `graph`, the Newton
+//! continuation in `newton`.
+
+mod graph;
+mod newton;
+
+use graph::{Layer, Link, Search};
+
+use crate::error::{Error, Result};
+use crate::kinematics::fk::tool_pose;
+use crate::model::Transform;
+
+use super::wam::{shoulder_rotation, Wam};
+use super::wam_swivel::{check_samples, SwivelFrame};
+
+/// Default number of steps the segment is cut into.
+pub const WAM_CONTINUITY_SUB_POSES: usize = 100;
+
+/// Default number of swivel samples per turn for each sub-pose.
+pub const WAM_CONTINUITY_SAMPLES: usize = 1440;
+
+/// The answer of [`Wam::continuity`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Continuity {
+    /// A continuous path within limits: `q[i]` (7 values, rad) reaches
+    /// sub-pose `i` exactly, `q[0]` the start pose and the last the end
+    /// pose; of the reachable configurations of the end pose, the last is
+    /// the one with the smallest largest joint change from the start.
+    /// Between consecutive entries the path may also move along the
+    /// self-motion of a sub-pose.
+    Path(Vec<Vec<f64>>),
+    /// The within-limits solutions joined to the start do not reach sub-pose
+    /// `vanished` (`1..=sub_poses`), at the fraction `fraction` of the
+    /// segment: no continuous path at this resolution.
+    Vanishes {
+        /// The first sub-pose that no joined node reaches.
+        vanished: usize,
+        /// `vanished / sub_poses`.
+        fraction: f64,
+    },
+}
+
+impl Continuity {
+    /// Whether a continuous path was found.
+    pub fn is_path(&self) -> bool {
+        matches!(self, Continuity::Path(_))
+    }
+}
+
+/// The poses of the segment from `from` to `to` in `steps` equal steps
+/// (`steps + 1` poses, both ends included): translation linear, rotation by
+/// slerp, world frame.
+pub fn segment_poses(from: &Transform, to: &Transform, steps: usize) -> Vec<Transform> {
+    (0..=steps)
+        .map(|i| interpolate(from, to, i as f64 / steps.max(1) as f64))
+        .collect()
+}
+
+/// The pose at the fraction `t` from `from` to `to` (see [`segment_poses`]).
+pub(crate) fn interpolate(from: &Transform, to: &Transform, t: f64) -> Transform {
+    let p = from.translation.vector.lerp(&to.translation.vector, t);
+    let r = from.rotation.slerp(&to.rotation, t);
+    Transform::from_parts(p.into(), r)
+}
+
+impl<'m> Wam<'m> {
+    /// Whether the segment from the pose of `start` (within limits, 7
+    /// values, rad) to the world pose `end` can be followed continuously
+    /// within the joint limits (see the module for the sampled graph and its
+    /// resolution): the path, or the sub-pose where the solutions joined to
+    /// the start vanish. Defaults: [`WAM_CONTINUITY_SUB_POSES`],
+    /// [`WAM_CONTINUITY_SAMPLES`].
+    ///
+    /// Errors: [`Error::WrongLength`] / [`Error::NonFinite`] for `start`,
+    /// [`Error::ParameterOutOfRange`] for a start outside the limits,
+    /// `sub_poses` outside `[1, 10000]` or `samples` outside `[4, 100000]`,
+    /// [`Error::NonFinite`] for `end`.
+    pub fn continuity(
+        &self,
+        start: &[f64],
+        end: &Transform,
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<Continuity> {
+        let (search, layers) = self.reach(start, end, sub_poses, samples)?;
+        match layers {
+            Ok(mut layers) => Ok(Continuity::Path(search.walk_back(&mut layers, start))),
+            Err(vanished) => Ok(Continuity::Vanishes {
+                vanished,
+                fraction: vanished as f64 / sub_poses as f64,
+            }),
+        }
+    }
+
+    /// Whether the configuration `end` (7 values, rad) is joined to `start`
+    /// by a continuous path within limits as the pose moves from that of
+    /// `start` to that of `end`, on the sampled graph of [`Wam::continuity`]
+    /// (same resolution): `false` also when `end` is outside the limits.
+    /// Errors as [`Wam::continuity`], and for `end`'s length or values.
+    pub fn continuous_between(
+        &self,
+        start: &[f64],
+        end: &[f64],
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<bool> {
+        self.model.check_q(end)?;
+        if !self.model.within_limits(end, crate::solve::LIMIT_TOLERANCE) {
+            return Ok(false);
+        }
+        let pose = tool_pose(self.model, end);
+        let (search, layers) = self.reach(start, &pose, sub_poses, samples)?;
+        let Ok(mut layers) = layers else {
+            return Ok(false);
+        };
+        let last = layers.last_mut().expect("layer 0 is always there");
+        let Some(frame) = last.frame else {
+            return Ok(false);
+        };
+        let mut q = [0.0; 7];
+        q.copy_from_slice(end);
+        let phi = self.swivel_in(&q, &frame);
+        let Some((_, j)) = search.nearest(last, &q, phi).filter(|&(d, _)| d <= 1e-6) else {
+            return Ok(false);
+        };
+        let joined = search.around(last, &q, phi, j);
+        Ok(joined.iter().any(|&i| last.links[i] != Link::Unreached))
+    }
+
+    /// The layers of the sampled graph flooded from `start`, or the first
+    /// sub-pose that no joined node reaches.
+    #[allow(clippy::type_complexity)]
+    fn reach<'a>(
+        &'a self,
+        start: &[f64],
+        end: &Transform,
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<(Search<'a, 'm>, std::result::Result<Vec<Layer>, usize>)> {
+        self.check_continuity_input(start, sub_poses, samples)?;
+        let mut q0 = [0.0; 7];
+        q0.copy_from_slice(start);
+        let search = Search {
+            wam: self,
+            from: tool_pose(self.model, start),
+            to: *end,
+            sub_poses,
+            samples,
+            hint: start.to_vec(),
+            th: self.theta_hint(start),
+        };
+        let mut first = search.layer(&search.from)?;
+        let phi0 = first.frame.map_or(0.0, |f| self.swivel_in(&q0, &f));
+        let j0 = search.nearest(&first, &q0, phi0).map_or(0, |(_, j)| j);
+        let seeds = search.around(&mut first, &q0, phi0, j0);
+        for &i in &seeds {
+            first.links[i] = Link::Start;
+        }
+        search.flood(&mut first, seeds.into());
+        let mut layers = vec![first];
+        for i in 1..=sub_poses {
+            let mut next = search.layer(&search.pose_at(i as f64 / sub_poses as f64))?;
+            let prev = layers.last_mut().expect("layer 0 is pushed first");
+            let queue = search.seed_next(prev, &mut next, i)?;
+            if next.links.iter().all(|l| *l == Link::Unreached) {
+                return Ok((search, Err(i)));
+            }
+            search.flood(&mut next, queue);
+            // Only the links of earlier sub-poses are kept (nodes are recomputed).
+            prev.cells = Vec::new();
+            layers.push(next);
+        }
+        Ok((search, Ok(layers)))
+    }
+
+    /// The swivel angle of `q` in the swivel frame of another pose.
+    fn swivel_in(&self, q: &[f64; 7], frame: &SwivelFrame) -> f64 {
+        let o = &self.chain.offsets;
+        let rs = shoulder_rotation(q[0] + o[0], q[1] + o[1], q[2] + o[2]);
+        let (vx, vz) = self.dims.v(q[3] + o[3]);
+        frame.angle_of(&rs, vx, vz)
+    }
+
+    fn check_continuity_input(
+        &self,
+        start: &[f64],
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<()> {
+        self.model.check_q(start)?;
+        check_samples(samples)?;
+        if !(1..=10_000).contains(&sub_poses) {
+            return Err(Error::ParameterOutOfRange {
+                name: "sub_poses".into(),
+                value: sub_poses as f64,
+                reason: "cut the segment into between 1 and 10000 steps".into(),
+            });
+        }
+        if !self
+            .model
+            .within_limits(start, crate::solve::LIMIT_TOLERANCE)
+        {
+            return Err(Error::ParameterOutOfRange {
+                name: "start".into(),
+                value: f64::NAN,
+                reason: "the start configuration must be within the joint limits".into(),
+            });
+        }
+        Ok(())
+    }
+}
