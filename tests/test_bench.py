@@ -204,7 +204,7 @@ def test_a_continuous_zero_crossing_is_not_a_mode_switch_on_the_wam():
     qs = np.linspace(a, a * [1, 1, 1, 1, 1, -1, 1], 4)
     assert mode_switches(qs) == 1
     assert mode_switches(qs, robot) == 0
-    flipped = a + [0, 0, 0, 0, -np.pi, -0.1, -np.pi]
+    flipped = a + np.array([0, 0, 0, 0, -np.pi, -0.1, -np.pi])
     assert robot.within_limits(flipped)
     np.testing.assert_allclose(robot.fk(flipped), robot.fk(a), atol=1e-12)
     assert mode_switches(np.array([a, flipped]), robot) == 1

@@ -48,7 +48,10 @@ pub struct TrajectoryResult {
     /// from the previous solution failed and, on the WAM, so did the
     /// analytic continuation): an assembly-mode switch or a jump that the
     /// budget could not avoid. A large jump along a continuous path (fast
-    /// joint motion near a singularity) is in `jumps` but not here.
+    /// joint motion near a singularity) is in `jumps` but not here. Only
+    /// jumps above the bound are examined: a change of band with a smaller
+    /// jump is not listed (on the thesis's WAM trajectory, waypoint 24, 0.33
+    /// rad); [`Wam::continuous_between`] tells such steps apart.
     pub switches: Vec<usize>,
     /// Per entry of `switches`: why it is there.
     pub switch_reasons: Vec<SwitchReason>,
