@@ -24,12 +24,16 @@ pub(crate) fn not_applicable(solver: &str, reason: impl Into<String>) -> Error {
 /// (the variable's offset and limits are taken from the model).
 pub(crate) type FamilyRow = (f64, f64, f64, JointKind);
 
-/// What the solvers need from a model that passed [`check_family`].
+/// Most joints of a family (the laparoscopic arm's ten).
+pub(crate) const MAX_FAMILY_JOINTS: usize = 10;
+
+/// What the solvers need from a model that passed [`check_family`]; no heap
+/// data, so that a solver kept between solves is rebuilt without allocating.
 #[derive(Debug, Clone)]
 pub(crate) struct Chain {
     /// Per joint: the DH joint value is `q[i] + offset[i]` (`theta` of a
-    /// revolute joint, `d` of a prismatic one).
-    pub offsets: Vec<f64>,
+    /// revolute joint, `d` of a prismatic one); zeros past the last joint.
+    pub offsets: [f64; MAX_FAMILY_JOINTS],
     /// Inverse of the model's base transform.
     pub base_inv: Transform,
     /// `flange * tool`: the tool frame in the last DH frame.
@@ -61,6 +65,7 @@ impl Chain {
 /// [`Error::AnalyticNotApplicable`] naming the first difference.
 pub(crate) fn check_family(model: &Model, solver: &str, rows: &[FamilyRow]) -> Result<Chain> {
     let n = rows.len();
+    debug_assert!(n <= MAX_FAMILY_JOINTS, "a family of {n} joints");
     if model.n_joints() != n || model.dof() != n {
         return Err(not_applicable(
             solver,
@@ -86,8 +91,11 @@ pub(crate) fn check_family(model: &Model, solver: &str, rows: &[FamilyRow]) -> R
             ));
         }
     }
-    let offsets: Vec<f64> = joints.iter().map(|j| j.offset).collect();
-    let reference = family_model(rows, &offsets)?;
+    let mut offsets = [0.0; MAX_FAMILY_JOINTS];
+    for (o, j) in offsets.iter_mut().zip(joints) {
+        *o = j.offset;
+    }
+    let reference = family_model(rows, &offsets[..n])?;
     for (i, (mine, theirs)) in joints.iter().zip(reference.joints()).enumerate() {
         let d_origin = transform_difference(&mine.origin, &theirs.origin);
         let d_axis = (mine.axis.into_inner() - theirs.axis.into_inner())

@@ -8,7 +8,7 @@
 //!    [`Model`] (which it checks is of the family, else
 //!    [`crate::Error::AnalyticNotApplicable`]; base, flange and tool are
 //!    honoured): [`Planar3r`] (sections 4.1.1 and 4.4.1), [`Wam`] (4.4.3,
-//!    with [`wam_swivel`] and [`wam_bands`]) and [`Laparoscopic`] (4.4.2).
+//!    with [`wam_fixed`](mod@wam_fixed), [`wam_swivel`] and [`wam_bands`]) and [`Laparoscopic`] (4.4.2).
 //! 3. The free functions below: thin entry points taking `(model, goal, ...)`.
 //!
 //! Every solver returns [`Solution`]s (`q`, `within_limits`, `cost`,
@@ -27,6 +27,7 @@ pub mod solution;
 pub mod subproblems;
 pub mod wam;
 pub mod wam_bands;
+pub mod wam_fixed;
 pub mod wam_swivel;
 
 use nalgebra::Vector3;

@@ -138,11 +138,23 @@ impl<'a> Cost<'a> {
     /// The configuration singular angles are taken from: the reference of a
     /// weighted cost, otherwise the middle of the limits.
     pub fn hint(&self, model: &Model) -> Vec<f64> {
+        let mut hint = vec![0.0; model.dof()];
+        self.hint_into(model, &mut hint);
+        hint
+    }
+
+    /// [`Cost::hint`] written into `out` (one entry per variable), without
+    /// allocating.
+    pub fn hint_into(&self, model: &Model, out: &mut [f64]) {
         match self {
             Cost::Weighted { reference, .. } if reference.len() == model.dof() => {
-                reference.to_vec()
+                out.copy_from_slice(reference);
             }
-            _ => model.middle(),
+            _ => {
+                for (x, v) in out.iter_mut().zip(model.variables()) {
+                    *x = v.middle();
+                }
+            }
         }
     }
 }
@@ -210,21 +222,47 @@ pub fn make_solution(
 /// Orders solutions best first: within limits before outside, then by cost,
 /// and drops duplicates (every joint within `1e-9`).
 pub fn rank(mut solutions: Vec<Solution>) -> Vec<Solution> {
-    solutions.sort_by(|a, b| {
-        b.within_limits
-            .cmp(&a.within_limits)
-            .then(a.cost.total_cmp(&b.cost))
+    let kept = rank_in_place(&mut solutions);
+    solutions.truncate(kept);
+    solutions
+}
+
+/// What [`rank_in_place`] orders by: within limits, cost and joint values.
+pub(crate) trait Ranked {
+    /// `(within limits, cost, q)`.
+    fn rank_key(&self) -> (bool, f64, &[f64]);
+}
+
+impl Ranked for Solution {
+    fn rank_key(&self) -> (bool, f64, &[f64]) {
+        (self.within_limits, self.cost, &self.q)
+    }
+}
+
+/// [`rank`] in place, without allocating: sorts `items` (stable; within
+/// limits first, then by cost), moves the distinct ones (first of each
+/// duplicate group kept) to the front, in order, and returns their number.
+pub(crate) fn rank_in_place<T: Ranked>(items: &mut [T]) -> usize {
+    items.sort_by(|a, b| {
+        let (a, b) = (a.rank_key(), b.rank_key());
+        b.0.cmp(&a.0).then(a.1.total_cmp(&b.1))
     });
-    let mut out: Vec<Solution> = Vec::with_capacity(solutions.len());
-    for s in solutions {
-        let duplicate = out
-            .iter()
-            .any(|o| o.q.iter().zip(&s.q).all(|(a, b)| (a - b).abs() <= 1e-9));
+    let mut kept = 0;
+    for i in 0..items.len() {
+        let q = items[i].rank_key().2;
+        let duplicate = items[..kept].iter().any(|o| {
+            o.rank_key()
+                .2
+                .iter()
+                .zip(q)
+                .all(|(a, b)| (a - b).abs() <= 1e-9)
+        });
         if !duplicate {
-            out.push(s);
+            items.swap(kept, i);
+            kept += 1;
         }
     }
-    out
+    kept
 }
 
 /// Sorts intervals and merges those that overlap or touch (within `1e-12`).

@@ -57,6 +57,21 @@ impl<T: Copy + Default, const N: usize> Few<T, N> {
         &self.items[..self.len]
     }
 
+    /// The values held, mutable.
+    pub fn as_mut_slice(&mut self) -> &mut [T] {
+        &mut self.items[..self.len]
+    }
+
+    /// Keeps the first `len` values (no change when `len` is not smaller).
+    pub fn truncate(&mut self, len: usize) {
+        self.len = self.len.min(len);
+    }
+
+    /// Drops every value.
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
     /// Number of values held.
     pub fn len(&self) -> usize {
         self.len

@@ -1,7 +1,7 @@
-//! The Barrett WAM, full 6-D pose (thesis section 4.4.3): `theta4` from the
-//! wrist distance, then `theta1` fixed (eqs. (13)-(15)) or `theta3` fixed
-//! (the thesis's "Analytical theta3", after its reference \[11\]), the wrist
-//! as in section 4.2, and the outward search over the fixed joint.
+//! The Barrett WAM, full 6-D pose (thesis section 4.4.3): recognising the
+//! family, `theta4` from the wrist distance and the wrist as in section 4.2;
+//! `theta1` or `theta3` fixed and the outward search over it are in
+//! [`wam_fixed`](mod@super::wam_fixed), the swivel parametrisation in [`super::wam_swivel`].
 //!
 //! The family: the standard DH rows `(0, -pi/2, 0)`, `(0, pi/2, 0)`,
 //! `(a, -pi/2, d3)`, `(-a, pi/2, 0)`, `(0, -pi/2, d5)`, `(0, pi/2, 0)`,
@@ -19,15 +19,17 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::family::{check_family, not_applicable, origin_translation, Chain, FamilyRow};
-use super::solution::{fit_angle, rank, Branch, Cost, Solution};
+use super::solution::{fit_angle, Branch, Cost, Ranked, Solution};
 use super::subproblems::{trig_equation, wrist_centre, zyz_angles, Few};
 use super::wam_swivel::SwivelFrame;
-use crate::error::{check_finite, Error, Result};
+use crate::error::{check_finite, Result};
 use crate::kinematics::task::wrap_angle;
 use crate::model::{JointKind, Model, Transform};
 
 /// Solver name used in errors.
 pub(crate) const SOLVER: &str = "wam";
+
+pub use super::wam_fixed::FixedJoint;
 
 /// Default step of the outward search over the fixed joint \[rad\].
 pub const WAM_SEARCH_STEP: f64 = 0.01;
@@ -80,13 +82,19 @@ pub(crate) struct Raw {
 }
 
 /// A candidate after offsets and limits: variables, flag and cost.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Candidate {
     pub q: [f64; 7],
     pub within: bool,
     pub cost: f64,
     pub branch: Branch,
     pub swivel: f64,
+}
+
+impl Ranked for Candidate {
+    fn rank_key(&self) -> (bool, f64, &[f64]) {
+        (self.within, self.cost, &self.q)
+    }
 }
 
 /// One root of the distance equation with what the solvers reuse of it.
@@ -116,15 +124,6 @@ pub(crate) struct WamGoal {
     pub frame: Option<SwivelFrame>,
 }
 
-/// Which joint the fixed-joint solver fixes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FixedJoint {
-    /// `theta1` fixed (thesis eqs. (13)-(15), its preferred choice).
-    Theta1,
-    /// `theta3` fixed (the thesis's reference \[11\]).
-    Theta3,
-}
-
 /// A [`Model`] recognised as a WAM, ready to solve.
 #[derive(Debug, Clone)]
 pub struct Wam<'m> {
@@ -135,10 +134,41 @@ pub struct Wam<'m> {
     pub(crate) upper: [f64; 7],
 }
 
+/// A [`Wam`] without its model: kept between solves (`auto` keeps one per
+/// thread) and turned back into the solver without allocating or checking
+/// the family again.
+#[derive(Debug, Clone)]
+pub(crate) struct WamParts {
+    chain: Chain,
+    dims: WamDims,
+    lower: [f64; 7],
+    upper: [f64; 7],
+}
+
+impl WamParts {
+    /// The solver for `model`, which must be the model these parts were
+    /// taken from (or equal to it).
+    pub(crate) fn with_model(self, model: &Model) -> Wam<'_> {
+        let WamParts {
+            chain,
+            dims,
+            lower,
+            upper,
+        } = self;
+        Wam {
+            model,
+            chain,
+            dims,
+            lower,
+            upper,
+        }
+    }
+}
+
 impl<'m> Wam<'m> {
     /// Recognises `model` as a WAM (lengths read off its joint origins and
     /// the whole chain compared with the family's DH table);
-    /// [`Error::AnalyticNotApplicable`] otherwise.
+    /// [`crate::Error::AnalyticNotApplicable`] otherwise.
     pub fn new(model: &'m Model) -> Result<Wam<'m>> {
         let dims = WamDims {
             a: origin_translation(model, 3).x,
@@ -163,6 +193,23 @@ impl<'m> Wam<'m> {
             lower,
             upper,
         })
+    }
+
+    /// The solver without its model borrow ([`WamParts::with_model`] undoes it).
+    pub(crate) fn parts(&self) -> WamParts {
+        WamParts {
+            chain: self.chain.clone(),
+            dims: self.dims,
+            lower: self.lower,
+            upper: self.upper,
+        }
+    }
+
+    /// [`Cost::hint`] without allocating.
+    pub(crate) fn hint(&self, cost: &Cost) -> [f64; 7] {
+        let mut hint = [0.0; 7];
+        cost.hint_into(self.model, &mut hint);
+        hint
     }
 
     /// The lengths read off the model.
@@ -245,66 +292,6 @@ impl<'m> Wam<'m> {
         }
     }
 
-    /// The swivel angle of a shoulder rotation for the goal `g`.
-    fn swivel_of(&self, g: &WamGoal, rs: &Matrix3<f64>, e: &Elbow) -> f64 {
-        g.frame.map_or(0.0, |f| f.angle_of(rs, e.vx, e.vz))
-    }
-
-    /// DH angles with `t1` fixed (eqs. (13)-(15)): for each `theta4`,
-    /// eq. (13) `Pz cos t2 + (c1 Px + s1 Py) sin t2 = v_z` gives two `t2`,
-    /// then `v_x cos t3 = c2 (c1 Px + s1 Py) - s2 Pz` (eq. (14); the thesis
-    /// prints `s1 c2 Px` for `c1 c2 Px`) and `v_x sin t3 = -s1 Px + c1 Py`
-    /// (eq. (15)) give `t3`; up to 8 solutions.
-    pub(crate) fn solve_theta1(&self, g: &WamGoal, t1: f64, hint: &[f64; 7]) -> Few<Raw, 8> {
-        let mut out = Few::default();
-        let (s1, c1) = t1.sin_cos();
-        let p = g.pw;
-        let u = c1 * p.x + s1 * p.y;
-        let w = -s1 * p.x + c1 * p.y;
-        for e in g.elbows.as_slice() {
-            let (vx, vz) = (e.vx, e.vz);
-            for &t2 in roots_or_hint(trig_equation(p.z, u, vz), hint[1]).as_slice() {
-                let (s2, c2) = t2.sin_cos();
-                let x = c2 * u - s2 * p.z;
-                let t3 = if vx.abs() > 1e-12 {
-                    (w * vx.signum()).atan2(x * vx.signum())
-                } else {
-                    hint[2]
-                };
-                let rs = shoulder_rotation(t1, t2, t3);
-                let phi = self.swivel_of(g, &rs, e);
-                self.finish(g, &rs, &[[t1, t2, t3]], e, hint[4], phi, &mut out);
-            }
-        }
-        out
-    }
-
-    /// DH angles with `t3` fixed: `v' = Rz(t3) v` and `Rz(t1) Ry(t2) v' = P_w`;
-    /// the z row `-v'_x sin t2 + v'_z cos t2 = Pz` gives two `t2`, then
-    /// `t1 = atan2(Py, Px) - atan2(v'_y, c2 v'_x + s2 v'_z)`; up to 8 solutions.
-    pub(crate) fn solve_theta3(&self, g: &WamGoal, t3: f64, hint: &[f64; 7]) -> Few<Raw, 8> {
-        let mut out = Few::default();
-        let (s3, c3) = t3.sin_cos();
-        let p = g.pw;
-        for e in g.elbows.as_slice() {
-            let (vx, vz) = (e.vx, e.vz);
-            let (wx, wy) = (c3 * vx, s3 * vx);
-            for &t2 in roots_or_hint(trig_equation(vz, -wx, p.z), hint[1]).as_slice() {
-                let (s2, c2) = t2.sin_cos();
-                let m = c2 * wx + s2 * vz;
-                let t1 = if p.x.hypot(p.y) > 1e-12 || m.hypot(wy) > 1e-12 {
-                    wrap_angle(p.y.atan2(p.x) - wy.atan2(m))
-                } else {
-                    hint[0]
-                };
-                let rs = shoulder_rotation(t1, t2, t3);
-                let phi = self.swivel_of(g, &rs, e);
-                self.finish(g, &rs, &[[t1, t2, t3]], e, hint[4], phi, &mut out);
-            }
-        }
-        out
-    }
-
     /// DH hint angles from a variable-space hint.
     pub(crate) fn theta_hint(&self, hint: &[f64]) -> [f64; 7] {
         let mut h = [0.0; 7];
@@ -345,125 +332,6 @@ impl<'m> Wam<'m> {
             exact: true,
         }
     }
-
-    /// Every solution with the variable of `joint` fixed at `value` \[rad\],
-    /// ranked by `cost` (within limits first); empty when there is none.
-    /// Singular angles (shoulder or wrist aligned, arm stretched) are taken
-    /// from [`Cost::hint`].
-    pub fn fixed(
-        &self,
-        goal: &Transform,
-        joint: FixedJoint,
-        value: f64,
-        cost: &Cost,
-    ) -> Result<Vec<Solution>> {
-        check_finite("value", &[value])?;
-        cost.check(7)?;
-        let hint = cost.hint(self.model);
-        let g = self.prepare(goal)?;
-        let found = self.fixed_candidates(&g, joint, value, &hint, cost);
-        Ok(rank(found.iter().map(|c| self.to_solution(c)).collect()))
-    }
-
-    /// Candidates with the variable of `joint` at `value`.
-    fn fixed_candidates(
-        &self,
-        g: &WamGoal,
-        joint: FixedJoint,
-        value: f64,
-        hint: &[f64],
-        cost: &Cost,
-    ) -> Vec<Candidate> {
-        let th = self.theta_hint(hint);
-        let raws = match joint {
-            FixedJoint::Theta1 => self.solve_theta1(g, value + self.chain.offsets[0], &th),
-            FixedJoint::Theta3 => self.solve_theta3(g, value + self.chain.offsets[2], &th),
-        };
-        raws.as_slice()
-            .iter()
-            .map(|r| self.evaluate(r, hint, cost))
-            .collect()
-    }
-
-    /// The outward search of section 4.4.3: fixes `joint` at its value in
-    /// `reference`, then at `reference ± k step` (`k = 1, 2, ...`, alternating,
-    /// within the joint's limits) until some solution lies within limits;
-    /// returns every solution at that value, ranked by `cost`. When no value
-    /// gives a solution within limits, the solutions at the value nearest the
-    /// reference that has any (flagged); empty when the pose is unreachable.
-    /// Errors: [`Error::ParameterOutOfRange`] for `step` outside `[1e-6, pi]`.
-    pub fn search(
-        &self,
-        goal: &Transform,
-        joint: FixedJoint,
-        reference: &[f64],
-        cost: &Cost,
-        step: f64,
-    ) -> Result<Vec<Solution>> {
-        self.model.check_q(reference)?;
-        cost.check(7)?;
-        if !(1e-6..=std::f64::consts::PI).contains(&step) {
-            return Err(Error::ParameterOutOfRange {
-                name: "step".into(),
-                value: step,
-                reason: "the search step must lie in [1e-6, pi] rad".into(),
-            });
-        }
-        let g = self.prepare(goal)?;
-        let hint = cost.hint(self.model);
-        let j = joint.index();
-        let (lo, hi) = if self.lower[j].is_finite() && self.upper[j].is_finite() {
-            (self.lower[j], self.upper[j])
-        } else {
-            (
-                reference[j] - std::f64::consts::PI,
-                reference[j] + std::f64::consts::PI,
-            )
-        };
-        let start = reference[j].clamp(lo, hi);
-        let mut fallback: Option<Vec<Candidate>> = None;
-        let steps = ((hi - lo) / step).ceil() as usize + 1;
-        for k in 0..=steps {
-            let offset = k as f64 * step;
-            let values = [start + offset, start - offset];
-            for &value in &values[..if k == 0 { 1 } else { 2 }] {
-                if value < lo || value > hi {
-                    continue;
-                }
-                let found = self.fixed_candidates(&g, joint, value, &hint, cost);
-                if found.iter().any(|c| c.within) {
-                    return Ok(rank(found.iter().map(|c| self.to_solution(c)).collect()));
-                }
-                if fallback.is_none() && !found.is_empty() {
-                    fallback = Some(found);
-                }
-            }
-        }
-        let found = fallback.unwrap_or_default();
-        Ok(rank(found.iter().map(|c| self.to_solution(c)).collect()))
-    }
-}
-
-impl FixedJoint {
-    /// Index of the fixed variable (0 for `theta1`, 2 for `theta3`).
-    pub fn index(self) -> usize {
-        match self {
-            FixedJoint::Theta1 => 0,
-            FixedJoint::Theta3 => 2,
-        }
-    }
-}
-
-/// The isolated roots, or the hint when every angle solves the equation.
-fn roots_or_hint(roots: super::subproblems::TrigRoots, hint: f64) -> Few<f64, 2> {
-    let mut out = Few::default();
-    if roots.every_angle() {
-        out.push(hint);
-    }
-    for &r in roots.as_slice() {
-        out.push(r);
-    }
-    out
 }
 
 /// `+1` for non-negative values, `-1` otherwise.

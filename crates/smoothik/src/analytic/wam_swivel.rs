@@ -131,7 +131,7 @@ impl Wam<'_> {
     pub fn at_swivel(&self, goal: &Transform, phi: f64, cost: &Cost) -> Result<Vec<Solution>> {
         check_finite("phi", &[phi])?;
         cost.check(7)?;
-        let hint = cost.hint(self.model);
+        let hint = self.hint(cost);
         let g = self.prepare(goal)?;
         let Some(frame) = SwivelFrame::new(&g.pw) else {
             return Ok(Vec::new());
@@ -156,7 +156,7 @@ impl Wam<'_> {
     ) -> Result<Vec<Solution>> {
         check_samples(samples)?;
         cost.check(7)?;
-        let hint = cost.hint(self.model);
+        let hint = self.hint(cost);
         let g = self.prepare(goal)?;
         let Some(frame) = SwivelFrame::new(&g.pw) else {
             return Ok(Vec::new());
@@ -183,7 +183,7 @@ impl Wam<'_> {
     pub fn optimise(&self, goal: &Transform, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
         check_samples(samples)?;
         cost.check(7)?;
-        let hint = cost.hint(self.model);
+        let hint = self.hint(cost);
         let g = self.prepare(goal)?;
         let Some(frame) = SwivelFrame::new(&g.pw) else {
             return Ok(Vec::new());

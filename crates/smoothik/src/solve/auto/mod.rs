@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
+use crate::analytic::wam::WamParts;
 use crate::analytic::Wam;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
@@ -81,11 +82,11 @@ impl Settings {
 
 /// Per-thread state kept between solves: the model last solved (compared in
 /// full, so that another model with the same address is never mistaken for
-/// it), whether it is a WAM (recognising one costs microseconds) and the
-/// local solver's scratch.
+/// it), its WAM solver if it is a WAM (recognising one costs microseconds and
+/// allocates) and the local solver's scratch.
 struct Cache {
     model: Model,
-    is_wam: bool,
+    wam: Option<WamParts>,
     local: Local,
 }
 
@@ -120,17 +121,17 @@ impl Best {
 /// [`IkResult`] whose errors are measured by independent FK.
 pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &Params) -> IkResult {
     let settings = Settings::new(params, options);
-    let (best, iterations, is_wam) = CACHE.with(|cell| {
+    let (best, iterations, wam) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         if !slot.as_ref().is_some_and(|c| c.model == *model) {
             *slot = Some(Cache {
                 model: model.clone(),
-                is_wam: Wam::new(model).is_ok(),
+                wam: Wam::new(model).ok().map(|w| w.parts()),
                 local: Local::new(model),
             });
         }
         let cache = slot.as_mut().expect("filled above");
-        let mut seeds = Seeds::new(settings.seed, cache.is_wam);
+        let mut seeds = Seeds::new(settings.seed, cache.wam.clone());
         let (best, iterations) = search(
             model,
             goal,
@@ -140,7 +141,7 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
             &mut cache.local,
             &mut seeds,
         );
-        (best, iterations, cache.is_wam)
+        (best, iterations, cache.wam.clone())
     });
     let n = model.dof();
     let mut result = IkResult::new(
@@ -159,7 +160,7 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
         && result.orientation_error <= settings.tol_orientation;
     result.status = if meets && result.within_limits {
         Status::Converged
-    } else if is_wam && seeds::wam_proves_unreachable(model, goal, q0) {
+    } else if wam.is_some_and(|w| seeds::wam_proves_unreachable(&w.with_model(model), goal, q0)) {
         Status::Unreachable
     } else {
         Status::Budget

@@ -4,9 +4,10 @@
 
 use std::f64::consts::PI;
 
-use crate::analytic::{Cost, FixedJoint, Wam, WAM_WEIGHTS};
+use crate::analytic::wam::WamParts;
+use crate::analytic::wam_fixed::Candidates;
+use crate::analytic::{Cost, FixedJoint, Wam, WAM_SEARCH_STEP, WAM_WEIGHTS};
 use crate::kinematics::Goal;
-use crate::linalg::MAX_DOF;
 use crate::model::Model;
 
 /// SplitMix64 (Steele, Lea and Flood 2014): a tiny, fast, deterministic
@@ -52,24 +53,26 @@ impl SplitMix64 {
 
 /// The seed sequence of one solve: index 0 the start, then the analytic
 /// solutions (WAM full-pose goals only, computed on first use), the middle of
-/// the ranges, then random configurations.
+/// the ranges, then random configurations. Allocation-free: the analytic
+/// solutions are held in a fixed-capacity buffer.
 #[derive(Debug)]
 pub(crate) struct Seeds {
     rng: SplitMix64,
-    analytic: Vec<Vec<f64>>,
-    analytic_done: bool,
+    /// The WAM's solver until its seeds are computed (on first use).
+    wam: Option<WamParts>,
+    analytic: Candidates,
     next_analytic: usize,
     middle_done: bool,
 }
 
 impl Seeds {
     /// A sequence whose random part starts at `seed`; analytic seeds only
-    /// when `is_wam`.
-    pub fn new(seed: u64, is_wam: bool) -> Seeds {
+    /// when the model is a WAM (`wam`: its solver's parts).
+    pub fn new(seed: u64, wam: Option<WamParts>) -> Seeds {
         Seeds {
             rng: SplitMix64::new(seed),
-            analytic: Vec::new(),
-            analytic_done: !is_wam,
+            wam,
+            analytic: Candidates::default(),
             next_analytic: 0,
             middle_done: false,
         }
@@ -77,13 +80,12 @@ impl Seeds {
 
     /// Writes the next seed after the start into `out`.
     pub fn next(&mut self, model: &Model, goal: &Goal, q0: &[f64], out: &mut [f64]) {
-        if !self.analytic_done {
-            self.analytic_done = true;
-            self.analytic = analytic_seeds(model, goal, q0);
+        if let Some(parts) = self.wam.take() {
+            analytic_seeds(&parts.with_model(model), goal, q0, &mut self.analytic);
         }
-        if let Some(s) = self.analytic.get(self.next_analytic) {
+        if let Some(s) = self.analytic.as_slice().get(self.next_analytic) {
             self.next_analytic += 1;
-            out.copy_from_slice(s);
+            out.copy_from_slice(&s.q);
             return;
         }
         if !self.middle_done {
@@ -99,33 +101,34 @@ impl Seeds {
     }
 }
 
-/// The WAM's closed-form solutions with `theta1` at `q0`'s value (each one an
-/// exact solution, possibly outside the limits, ranked within limits first and
-/// then by the weighted distance to `q0`); empty for other robots and goals.
-fn analytic_seeds(model: &Model, goal: &Goal, q0: &[f64]) -> Vec<Vec<f64>> {
+/// The WAM's closed-form solutions with `theta1` at `q0`'s value into `out`
+/// (each one an exact solution, possibly outside the limits, ranked within
+/// limits first and then by the weighted distance to `q0`); empty for goals
+/// other than full poses.
+fn analytic_seeds(wam: &Wam, goal: &Goal, q0: &[f64], out: &mut Candidates) {
+    out.clear();
     let Goal::Pose(pose) = goal else {
-        return Vec::new();
-    };
-    if model.dof() != 7 || model.dof() > MAX_DOF {
-        return Vec::new();
-    }
-    let Ok(wam) = Wam::new(model) else {
-        return Vec::new();
+        return;
     };
     let cost = Cost::Weighted {
         reference: q0,
         weights: &WAM_WEIGHTS,
     };
-    wam.fixed(pose, FixedJoint::Theta1, q0[0], &cost)
-        .map(|sols| sols.into_iter().map(|s| s.q).collect())
-        .unwrap_or_default()
+    // An error (a non-finite goal, caught earlier) leaves `out` empty.
+    let _ = wam.fixed_into(pose, FixedJoint::Theta1, q0[0], &cost, out);
 }
 
 /// Whether the WAM's closed form proves the full-pose `goal` out of reach
-/// (false for other goals, or when `model` is not a WAM).
-pub(crate) fn wam_proves_unreachable(model: &Model, goal: &Goal, q0: &[f64]) -> bool {
+/// (false for other goals): the outward search of method `wam_analytic`
+/// ([`crate::analytic::wam_analytic`]) finds no solution at any `theta1`.
+pub(crate) fn wam_proves_unreachable(wam: &Wam, goal: &Goal, q0: &[f64]) -> bool {
     let Goal::Pose(pose) = goal else {
         return false;
     };
-    matches!(crate::analytic::wam_analytic(model, pose, q0), Ok(None))
+    let cost = Cost::Weighted {
+        reference: q0,
+        weights: &WAM_WEIGHTS,
+    };
+    wam.search(pose, FixedJoint::Theta1, q0, &cost, WAM_SEARCH_STEP)
+        .is_ok_and(|found| found.is_empty())
 }
