@@ -158,7 +158,7 @@ impl Params {
     ) -> Result<Params> {
         let mut p = Params::defaults(info);
         for (name, value) in overrides {
-            p.set(name, value.clone())?;
+            p.set_value(name, value)?;
         }
         Ok(p)
     }
@@ -168,31 +168,37 @@ impl Params {
         self.info
     }
 
+    /// The index of parameter `name`, or `None` (without building an error).
+    fn position(&self, name: &str) -> Option<usize> {
+        self.info.params.iter().position(|s| s.name == name)
+    }
+
     fn index(&self, name: &str) -> Result<usize> {
-        self.info
-            .params
-            .iter()
-            .position(|s| s.name == name)
-            .ok_or_else(|| Error::UnknownParameter {
-                method: self.info.id.to_string(),
-                name: name.to_string(),
-                valid: self
-                    .info
-                    .params
-                    .iter()
-                    .map(|s| s.name.to_string())
-                    .collect(),
-            })
+        self.position(name).ok_or_else(|| Error::UnknownParameter {
+            method: self.info.id.to_string(),
+            name: name.to_string(),
+            valid: self
+                .info
+                .params
+                .iter()
+                .map(|s| s.name.to_string())
+                .collect(),
+        })
     }
 
     /// Sets one parameter. Errors: [`Error::UnknownParameter`] (lists the
     /// method's parameters), [`Error::ParameterOutOfRange`] (a value outside
     /// the range, NaN, or an unknown option name, reported with value NaN).
     pub fn set(&mut self, name: &str, value: impl Into<ParamValue>) -> Result<()> {
+        self.set_value(name, &value.into())
+    }
+
+    /// [`Params::set`] from a borrowed value.
+    fn set_value(&mut self, name: &str, value: &ParamValue) -> Result<()> {
         let i = self.index(name)?;
         let spec = &self.info.params[i];
-        let number = match value.into() {
-            ParamValue::Number(v) => v,
+        let number = match value {
+            ParamValue::Number(v) => *v,
             ParamValue::Choice(option) => match spec.choices.iter().position(|c| *c == option) {
                 Some(k) => k as f64,
                 None => {
@@ -210,12 +216,12 @@ impl Params {
 
     /// The value of a parameter (a choice's index as a number), or `None`.
     pub fn get(&self, name: &str) -> Option<f64> {
-        self.index(name).ok().map(|i| self.values[i])
+        self.position(name).map(|i| self.values[i])
     }
 
     /// The option name of a choice parameter, or `None`.
     pub fn choice(&self, name: &str) -> Option<&'static str> {
-        let i = self.index(name).ok()?;
+        let i = self.position(name)?;
         let spec = &self.info.params[i];
         spec.choices.get(self.values[i] as usize).copied()
     }

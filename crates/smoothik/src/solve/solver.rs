@@ -81,7 +81,8 @@ impl Solver {
         &self.params
     }
 
-    /// Solves from `q0` with a fresh workspace (allocates it).
+    /// Solves from `q0` with a fresh workspace (allocates it; a direct
+    /// method needs none and gets none).
     pub fn solve(
         &self,
         model: &Model,
@@ -89,6 +90,10 @@ impl Solver {
         q0: &[f64],
         options: &Options,
     ) -> Result<IkResult> {
+        if let Builder::Direct(solve) = self.entry.builder {
+            check_inputs(model, goal, q0, options)?;
+            return solve(model, goal, q0, options, &self.params);
+        }
         self.solve_with(model, goal, q0, options, &mut SolverWorkspace::new(model))
     }
 
