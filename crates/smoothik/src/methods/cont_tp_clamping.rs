@@ -53,13 +53,42 @@ pub fn build(p: &Params) -> Box<dyn Method> {
 
 impl Method for ContTpClamping {
     fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
-        let n = input.dof();
         out.sigma_min = jacobian_sigma_min(input, s);
+        self.step_on(input, Inverted::Jacobian, s, out);
+    }
+}
+
+/// The matrix whose continuous inverse eq. (34) takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Inverted {
+    /// The task Jacobian `J` of the input.
+    Jacobian,
+    /// The filtered `Ĵ`, already written to the scratch's `task` matrix
+    /// (`cont_tp_clamping_sf`).
+    Filtered,
+}
+
+impl ContTpClamping {
+    /// Eq. (34) with `J` or `Ĵ` (`inverted`): activations, `H e_1`, the
+    /// continuous-inverse step scaled by `α`, and the operator's condition
+    /// when diagnostics are on; `out.sigma_min` is the caller's.
+    pub(crate) fn step_on(
+        &self,
+        input: &StepInput<'_>,
+        inverted: Inverted,
+        s: &mut Scratch,
+        out: &mut Step,
+    ) {
+        let n = input.dof();
         activations(input.model, input.q, self.beta, &mut out.activation[..n]);
         let mut he1 = [0.0; MAX_DOF];
         limit_motion(input, &out.activation[..n], self.lambda_jl, &mut he1[..n]);
+        let j = match inverted {
+            Inverted::Jacobian => input.jacobian,
+            Inverted::Filtered => &s.task,
+        };
         continuous_priority_step(
-            input.jacobian,
+            j,
             input.error,
             &out.activation[..n],
             &he1[..n],

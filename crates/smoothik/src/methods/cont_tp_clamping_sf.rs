@@ -4,14 +4,10 @@
 //! singular value of `Ĵ` at least `σ0`, so the continuous inverse stays
 //! bounded at singularities (the thesis's Figure 41 and Table 1).
 
-use super::base::{
-    activations, decompose_operator, operator_condition, Scratch, Step, StepInput, ALPHA, BETA,
-    LAMBDA_JL, NU, SIGMA0,
-};
-use super::cont_tp_clamping::{continuous_priority_step, limit_motion};
+use super::base::{Scratch, Step, StepInput, ALPHA, BETA, LAMBDA_JL, NU, SIGMA0};
+use super::cont_tp_clamping::{ContTpClamping, Inverted};
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
-use crate::linalg::mat::MAX_DOF;
 use crate::linalg::smooth_filtered_matrix;
 
 /// Registry entry of `cont_tp_clamping_sf`.
@@ -52,26 +48,14 @@ pub fn build(p: &Params) -> Box<dyn Method> {
 
 impl Method for ContTpClampingSf {
     fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
-        let n = input.dof();
         s.svd.compute(input.jacobian);
         out.sigma_min = s.svd.smallest();
         smooth_filtered_matrix(&s.svd, self.nu, self.sigma0, &mut s.task);
-        activations(input.model, input.q, self.beta, &mut out.activation[..n]);
-        let mut he1 = [0.0; MAX_DOF];
-        limit_motion(input, &out.activation[..n], self.lambda_jl, &mut he1[..n]);
-        continuous_priority_step(
-            &s.task,
-            input.error,
-            &out.activation[..n],
-            &he1[..n],
-            &mut s.continuous,
-            &mut s.inverse,
-            &mut out.dq,
-        );
-        out.scale(n, self.alpha);
-        if input.diagnostics {
-            decompose_operator(&s.inverse, &mut s.task2, &mut s.svd2);
-            out.condition = operator_condition(&s.svd2);
-        }
+        let clamping = ContTpClamping {
+            alpha: self.alpha,
+            lambda_jl: self.lambda_jl,
+            beta: self.beta,
+        };
+        clamping.step_on(input, Inverted::Filtered, s, out);
     }
 }
