@@ -12,7 +12,7 @@ use smoothik::Error;
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
 use crate::robot::Robot;
-use crate::solve::IkArgs;
+use crate::solve::ik_options;
 
 /// The answers of a batch, as arrays: q (N, n), converged, within_limits,
 /// position_error (m), orientation_error (rad), iterations, each (N,), and
@@ -152,9 +152,7 @@ impl Robot {
         let goals = convert::goals(&self.model, &goals, task)?;
         let n = self.model.dof();
         let (seeds, each) = match q0 {
-            None => (self.model.middle(), false),
-            Some(a) if a.ndim() == 1 => (convert::config("q0", &a, n)?, false),
-            Some(a) => {
+            Some(a) if a.ndim() != 1 => {
                 let rows = convert::table("q0", &a, n)?;
                 if rows.len() != goals.len() {
                     return Err(Error::WrongLength {
@@ -168,17 +166,17 @@ impl Robot {
                 smoothik::error::check_finite("q0", &flat).py()?;
                 (flat, true)
             }
+            one => (self.start(one)?, false),
         };
-        let args = IkArgs {
+        let options = ik_options(
             tol,
             tol_orientation,
             max_iter,
-            trace: false,
+            false,
             params,
             position_weight,
             orientation_weight,
-        };
-        let options = args.options()?;
+        )?;
         let model = self.model.clone();
         let method = method.to_string();
         let results = py.detach(move || {
@@ -219,16 +217,15 @@ impl Robot {
     ) -> PyResult<PyTrajectoryResult> {
         let poses = convert::goals(&self.model, &poses, task)?;
         let q0 = self.start(q0)?;
-        let args = IkArgs {
+        let options = ik_options(
             tol,
             tol_orientation,
             max_iter,
-            trace: false,
+            false,
             params,
             position_weight,
             orientation_weight,
-        };
-        let options = args.options()?;
+        )?;
         let model = self.model.clone();
         let method = method.to_string();
         let result =

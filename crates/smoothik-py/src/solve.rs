@@ -171,33 +171,31 @@ fn read_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, Para
     Ok(out)
 }
 
-/// Everything `ik` takes besides the goal and the start, as core options.
-pub struct IkArgs<'py> {
-    pub tol: f64,
-    pub tol_orientation: f64,
-    pub max_iter: usize,
-    pub trace: bool,
-    pub params: Option<Bound<'py, PyDict>>,
-    pub position_weight: f64,
-    pub orientation_weight: f64,
-}
-
-impl IkArgs<'_> {
-    /// Core options; errors for bad parameters surface when the solve checks them.
-    pub fn options(&self) -> PyResult<Options> {
-        Ok(Options {
-            tol_position: self.tol,
-            tol_orientation: self.tol_orientation,
-            max_iter: self.max_iter,
-            trace: self.trace,
-            weights: TaskWeights {
-                position: self.position_weight,
-                orientation: self.orientation_weight,
-            },
-            params: read_params(self.params.as_ref())?,
-            ..Options::default()
-        })
-    }
+/// Core options from the arguments `ik`, `ik_batch` and `ik_trajectory`
+/// share (tolerances, iteration limit, trace, method parameters, task
+/// weights); errors for bad parameters surface when the solve checks them.
+#[allow(clippy::too_many_arguments)]
+pub fn ik_options(
+    tol: f64,
+    tol_orientation: f64,
+    max_iter: usize,
+    trace: bool,
+    params: Option<Bound<'_, PyDict>>,
+    position_weight: f64,
+    orientation_weight: f64,
+) -> PyResult<Options> {
+    Ok(Options {
+        tol_position: tol,
+        tol_orientation,
+        max_iter,
+        trace,
+        weights: TaskWeights {
+            position: position_weight,
+            orientation: orientation_weight,
+        },
+        params: read_params(params.as_ref())?,
+        ..Options::default()
+    })
 }
 
 impl Robot {
@@ -241,7 +239,7 @@ impl Robot {
     ) -> PyResult<PyIkResult> {
         let goal = convert::goal(&self.model, &goal, task)?;
         let q0 = self.start(q0)?;
-        let args = IkArgs {
+        let options = ik_options(
             tol,
             tol_orientation,
             max_iter,
@@ -249,8 +247,7 @@ impl Robot {
             params,
             position_weight,
             orientation_weight,
-        };
-        let options = args.options()?;
+        )?;
         let model = self.model.clone();
         let method = method.to_string();
         let result = py.detach(move || solve::solve(&model, &goal, &method, &q0, &options));
