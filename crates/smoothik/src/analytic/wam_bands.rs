@@ -24,8 +24,9 @@
 use std::f64::consts::PI;
 
 use super::optimise::golden;
+use super::solution::Cost;
 use super::wam::{Wam, WamGoal};
-use super::wam_swivel::{check_samples, SwivelFrame};
+use super::wam_swivel::{check_samples, SwivelFrame, SwivelStart};
 use crate::error::Result;
 use crate::model::Transform;
 
@@ -133,7 +134,7 @@ struct Tracer<'a, 'm> {
     frame: &'a SwivelFrame,
     branch: usize,
     th: [f64; 7],
-    hint: Vec<f64>,
+    hint: [f64; 7],
 }
 
 impl Tracer<'_, '_> {
@@ -145,7 +146,7 @@ impl Tracer<'_, '_> {
             self.branch,
             &self.th,
             &self.hint,
-            &super::solution::Cost::JointCentring,
+            &Cost::JointCentring,
         )?;
         Some(self.wam.point(phi, c.q, c.within))
     }
@@ -299,12 +300,11 @@ impl Wam<'_> {
     /// outside `[4, 100000]`, [`crate::Error::NonFinite`] for the goal.
     pub fn feasible_bands(&self, goal: &Transform, samples: usize) -> Result<Vec<Vec<Band>>> {
         check_samples(samples)?;
-        let g = self.prepare(goal)?;
-        let Some(frame) = SwivelFrame::new(&g.pw) else {
+        // Singular angles from the middle of the ranges.
+        let start = self.swivel_start(goal, &Cost::JointCentring)?;
+        let Some(SwivelStart { hint, th, g, frame }) = start else {
             return Ok(vec![Vec::new(); 7]);
         };
-        let hint = self.model.middle();
-        let th = self.theta_hint(&hint);
         let grid = self.band_grid(&g, &frame, samples, &th, &hint);
         let mut extents = Vec::new();
         for (branch, pts) in grid.iter().enumerate() {
@@ -314,7 +314,7 @@ impl Wam<'_> {
                 frame: &frame,
                 branch,
                 th,
-                hint: hint.clone(),
+                hint,
             };
             let mut path = Path::default();
             for k in 0..samples {

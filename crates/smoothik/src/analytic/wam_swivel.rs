@@ -130,13 +130,9 @@ impl Wam<'_> {
     /// `phi` \[rad\], ranked by `cost`; empty when the pose is unreachable.
     pub fn at_swivel(&self, goal: &Transform, phi: f64, cost: &Cost) -> Result<Vec<Solution>> {
         check_finite("phi", &[phi])?;
-        cost.check(7)?;
-        let hint = self.hint(cost);
-        let g = self.prepare(goal)?;
-        let Some(frame) = SwivelFrame::new(&g.pw) else {
+        let Some(SwivelStart { hint, th, g, frame }) = self.swivel_start(goal, cost)? else {
             return Ok(Vec::new());
         };
-        let th = self.theta_hint(&hint);
         let raws = self.raw_at_swivel(&g, &frame, phi, None, &th);
         Ok(rank(
             raws.as_slice()
@@ -155,13 +151,9 @@ impl Wam<'_> {
         cost: &Cost,
     ) -> Result<Vec<Solution>> {
         check_samples(samples)?;
-        cost.check(7)?;
-        let hint = self.hint(cost);
-        let g = self.prepare(goal)?;
-        let Some(frame) = SwivelFrame::new(&g.pw) else {
+        let Some(SwivelStart { hint, th, g, frame }) = self.swivel_start(goal, cost)? else {
             return Ok(Vec::new());
         };
-        let th = self.theta_hint(&hint);
         let mut out = Vec::new();
         for k in 0..samples {
             let phi = 2.0 * PI * k as f64 / samples as f64;
@@ -182,13 +174,9 @@ impl Wam<'_> {
     /// empty when the pose is unreachable.
     pub fn optimise(&self, goal: &Transform, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
         check_samples(samples)?;
-        cost.check(7)?;
-        let hint = self.hint(cost);
-        let g = self.prepare(goal)?;
-        let Some(frame) = SwivelFrame::new(&g.pw) else {
+        let Some(SwivelStart { hint, th, g, frame }) = self.swivel_start(goal, cost)? else {
             return Ok(Vec::new());
         };
-        let th = self.theta_hint(&hint);
         let n_branches = 4 * g.elbows.len();
         // Per branch: best (phi, cost) within limits and overall.
         let mut within = [(0.0, f64::INFINITY); 8];
@@ -247,6 +235,37 @@ impl Wam<'_> {
         raws.as_slice()
             .get(b % 4)
             .map(|r| self.evaluate(r, hint, cost))
+    }
+}
+
+/// What the solvers over the swivel angle start from.
+pub(crate) struct SwivelStart {
+    /// The hint of the cost ([`Cost::hint`]), in variables.
+    pub hint: [f64; 7],
+    /// The same in DH angles.
+    pub th: [f64; 7],
+    /// The prepared goal.
+    pub g: WamGoal,
+    /// Its swivel frame.
+    pub frame: SwivelFrame,
+}
+
+impl Wam<'_> {
+    /// Checks `cost` and prepares `goal`; `None` when the wrist centre is at
+    /// the shoulder (no swivel angle, no solution).
+    pub(crate) fn swivel_start(
+        &self,
+        goal: &Transform,
+        cost: &Cost,
+    ) -> Result<Option<SwivelStart>> {
+        cost.check(7)?;
+        let hint = self.hint(cost);
+        let g = self.prepare(goal)?;
+        let Some(frame) = g.frame else {
+            return Ok(None);
+        };
+        let th = self.theta_hint(&hint);
+        Ok(Some(SwivelStart { hint, th, g, frame }))
     }
 }
 
