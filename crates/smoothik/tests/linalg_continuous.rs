@@ -2,23 +2,13 @@
 //! transition against the brute-force sum over all `2^n` subsets, continuity
 //! in `H`, and equality with Moore-Penrose for binary `H`.
 
+mod common;
+
+use common::{dense_inv, task_matrix};
+
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use smoothik::linalg::{ContinuousInverse, InverseMatrix, TaskMatrix};
-
-fn task(m: usize, n: usize, v: &[f64]) -> TaskMatrix {
-    let mut a = TaskMatrix::zeros(m, n);
-    for i in 0..m {
-        for j in 0..n {
-            a[(i, j)] = v[i * n + j];
-        }
-    }
-    a
-}
-
-fn dense_inv(a: &InverseMatrix) -> DMatrix<f64> {
-    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
-}
 
 /// `(J H_Q)^†` computed independently of the crate's SVD: the active columns
 /// `A` of `J` have full rank for the random test matrices, so
@@ -71,7 +61,7 @@ fn activations(n: usize) -> impl Strategy<Value = Vec<f64>> {
 fn case() -> impl Strategy<Value = (TaskMatrix, Vec<f64>)> {
     (1usize..=3, 1usize..=7).prop_flat_map(|(m, n)| {
         (prop::collection::vec(-1.0f64..1.0, m * n), activations(n))
-            .prop_map(move |(v, h)| (task(m, n, &v), h))
+            .prop_map(move |(v, h)| (task_matrix(m, n, &v), h))
     })
 }
 

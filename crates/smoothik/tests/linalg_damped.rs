@@ -1,23 +1,13 @@
 //! The damped pseudoinverse (section 5.3.3) against its closed form
 //! `J^T (J J^T + λ² I)^{-1}`.
 
+mod common;
+
+use common::{dense_inv, task_matrix};
+
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use smoothik::linalg::{damped_pseudoinverse, pseudoinverse, InverseMatrix, Svd, TaskMatrix};
-
-fn random(m: usize, n: usize, v: &[f64]) -> TaskMatrix {
-    let mut a = TaskMatrix::zeros(m, n);
-    for i in 0..m {
-        for j in 0..n {
-            a[(i, j)] = v[i * n + j];
-        }
-    }
-    a
-}
-
-fn dense_inv(a: &InverseMatrix) -> DMatrix<f64> {
-    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
-}
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
@@ -27,7 +17,7 @@ proptest! {
     fn equals_closed_form(m in 1usize..=6, extra in 0usize..=4, lambda in 1e-3f64..1.0,
                           v in prop::collection::vec(-2.0f64..2.0, 60)) {
         let n = m + extra;
-        let a = random(m, n, &v);
+        let a = task_matrix(m, n, &v);
         let mut svd = Svd::new();
         svd.compute(&a);
         let mut d = InverseMatrix::default();
@@ -43,7 +33,7 @@ proptest! {
     #[test]
     fn gains_bounded(m in 1usize..=6, lambda in 1e-3f64..1.0,
                      v in prop::collection::vec(-2.0f64..2.0, 36)) {
-        let a = random(m, 6, &v);
+        let a = task_matrix(m, 6, &v);
         let mut svd = Svd::new();
         svd.compute(&a);
         for g in smoothik::linalg::damped_gains(&svd, lambda).as_slice() {
@@ -74,7 +64,7 @@ proptest! {
                                  v in prop::collection::vec(-2.0f64..2.0, 60),
                                  e in prop::collection::vec(-1.0f64..1.0, 6)) {
         let n = m + extra;
-        let a = random(m, n, &v);
+        let a = task_matrix(m, n, &v);
         let mut svd = Svd::new();
         svd.compute(&a);
         let mut want = vec![0.0; n];

@@ -1,15 +1,15 @@
 //! The filtered pseudoinverse of eq. (18) against its closed form
 //! `J^T (J J^T + λ² u_n u_n^T)^{-1}`.
 
+mod common;
+
+use common::dense_inv;
+
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use smoothik::linalg::{
     filter_damping, filtered_pseudoinverse, pseudoinverse, InverseMatrix, Svd, TaskMatrix,
 };
-
-fn dense_inv(a: &InverseMatrix) -> DMatrix<f64> {
-    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
-}
 
 /// A `2 x 4` matrix with singular values `s1`, `s2` (random orthonormal frames).
 fn with_singular_values(s1: f64, s2: f64, angle: f64, w: &[f64]) -> TaskMatrix {

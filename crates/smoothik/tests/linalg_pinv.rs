@@ -5,17 +5,13 @@
 //! computed with nalgebra's inverse (nalgebra's own `pseudo_inverse` loses
 //! about 1e-3 on rank-deficient matrices, so it is not used as the reference).
 
+mod common;
+
+use common::{dense_inv, dense_task};
+
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 use smoothik::linalg::{pseudoinverse, InverseMatrix, PseudoInverse, Svd, TaskMatrix};
-
-fn dense_task(a: &TaskMatrix) -> DMatrix<f64> {
-    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
-}
-
-fn dense_inv(a: &InverseMatrix) -> DMatrix<f64> {
-    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
-}
 
 /// Rows of `a` that repeat row 0 (made by [`matrices`]).
 fn deficient_rows(a: &TaskMatrix) -> usize {

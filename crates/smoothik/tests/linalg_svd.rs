@@ -1,23 +1,12 @@
 //! The allocation-free Jacobi SVD against nalgebra's SVD, on random and
 //! rank-deficient matrices up to 6 x 12.
 
-use nalgebra::DMatrix;
+mod common;
+
+use common::{dense_task, task_matrix};
+
 use proptest::prelude::*;
 use smoothik::linalg::{Svd, TaskMatrix};
-
-fn task_matrix(m: usize, n: usize, values: &[f64]) -> TaskMatrix {
-    let mut a = TaskMatrix::zeros(m, n);
-    for i in 0..m {
-        for j in 0..n {
-            a[(i, j)] = values[i * n + j];
-        }
-    }
-    a
-}
-
-fn dense(a: &TaskMatrix) -> DMatrix<f64> {
-    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
-}
 
 /// Random `m x n` matrices with `m <= 6`, `m <= n <= 12`, some with repeated
 /// or zeroed rows (rank-deficient).
@@ -78,7 +67,7 @@ proptest! {
         let mut svd = Svd::new();
         svd.compute(&a);
         check_decomposition(&a, &svd);
-        let mut want: Vec<f64> = dense(&a).singular_values().iter().copied().collect();
+        let mut want: Vec<f64> = dense_task(&a).singular_values().iter().copied().collect();
         want.sort_by(|x, y| y.total_cmp(x));
         let scale = 1.0 + a.norm();
         for (got, want) in svd.singular_values().iter().zip(&want) {
@@ -125,7 +114,7 @@ fn tall_matrix() {
     let a = task_matrix(6, 4, &v);
     let mut svd = Svd::new();
     svd.compute(&a);
-    let want = dense(&a).singular_values();
+    let want = dense_task(&a).singular_values();
     let mut want: Vec<f64> = want.iter().copied().collect();
     want.sort_by(|x, y| y.total_cmp(x));
     for (got, want) in svd.singular_values().iter().zip(&want).take(4) {

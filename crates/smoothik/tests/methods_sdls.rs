@@ -7,7 +7,7 @@ mod methods_common;
 use methods_common::*;
 use smoothik::kinematics::TaskSpace;
 use smoothik::model::robots;
-use smoothik::solve::{solve, Options};
+use smoothik::solve::Options;
 use std::f64::consts::FRAC_PI_4;
 
 #[test]
@@ -28,32 +28,7 @@ fn converges_on_nearby_goals() {
 /// `γ_i = min(1, 1/M_i) γ_max` is at most `γ_max` (one per task direction).
 #[test]
 fn steps_bounded_by_gamma_max() {
-    let wam = robots::wam();
-    for gamma_max in [FRAC_PI_4, 0.1] {
-        let o = Options {
-            trace: true,
-            params: params(&[("gamma_max", gamma_max)]),
-            ..Options::default()
-        };
-        for (q0, goal) in nearby_cases(&wam, TaskSpace::Pose, 5, 1.0, 8) {
-            let r = solve(&wam, &goal, "sdls", &q0, &o).unwrap();
-            let t = r.trace.as_ref().unwrap();
-            assert_eq!(t.step_width, 6);
-            for k in 0..t.steps() {
-                let step = t
-                    .q_at(k + 1)
-                    .iter()
-                    .zip(t.q_at(k))
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                assert!(step <= gamma_max + 1e-12, "step {k}: {step}");
-                assert!(t
-                    .step_at(k)
-                    .iter()
-                    .all(|&g| (0.0..=gamma_max + 1e-15).contains(&g)));
-            }
-        }
-    }
+    assert_steps_bounded("sdls", &[FRAC_PI_4, 0.1], 5, 8);
     assert_eq!(
         smoothik::methods::info("sdls").unwrap().params[0].default,
         FRAC_PI_4

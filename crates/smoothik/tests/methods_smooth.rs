@@ -8,7 +8,7 @@ use methods_common::*;
 use nalgebra::Vector2;
 use smoothik::kinematics::{Goal, TaskSpace};
 use smoothik::model::robots;
-use smoothik::solve::{solve, Options};
+use smoothik::solve::Options;
 
 #[test]
 fn converges_on_nearby_goals() {
@@ -33,32 +33,7 @@ fn converges_on_nearby_goals() {
 /// `γ_s = min(1, 1/M_s) γ_max` is at most `γ_max`; one `γ_s` per task direction.
 #[test]
 fn steps_bounded_by_gamma_max() {
-    let wam = robots::wam();
-    for gamma_max in [0.2, 0.05] {
-        let o = Options {
-            trace: true,
-            params: params(&[("gamma_max", gamma_max)]),
-            ..Options::default()
-        };
-        for (q0, goal) in nearby_cases(&wam, TaskSpace::Pose, 4, 1.0, 19) {
-            let r = solve(&wam, &goal, "smooth", &q0, &o).unwrap();
-            let t = r.trace.as_ref().unwrap();
-            assert_eq!(t.step_width, 6);
-            for k in 0..t.steps() {
-                let step = t
-                    .q_at(k + 1)
-                    .iter()
-                    .zip(t.q_at(k))
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                assert!(step <= gamma_max + 1e-12, "step {k}: {step}");
-                assert!(t
-                    .step_at(k)
-                    .iter()
-                    .all(|&g| (0.0..=gamma_max + 1e-15).contains(&g)));
-            }
-        }
-    }
+    assert_steps_bounded("smooth", &[0.2, 0.05], 4, 19);
 }
 
 /// With no joint in a band and `γ_max` too large to clamp, eq. (35) reduces

@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use nalgebra::DMatrix;
 use proptest::prelude::*;
+use smoothik::linalg::{InverseMatrix, TaskMatrix};
 use smoothik::Model;
 
 /// A strategy for configurations within the limits of `model` (unbounded
@@ -29,4 +31,25 @@ pub fn robot_and_config() -> impl Strategy<Value = (Model, Vec<f64>)> {
         let m2 = model.clone();
         config_within_limits(&model).prop_map(move |q| (m2.clone(), q))
     })
+}
+
+/// An `m x n` task matrix from `values` in row-major order.
+pub fn task_matrix(m: usize, n: usize, values: &[f64]) -> TaskMatrix {
+    let mut a = TaskMatrix::zeros(m, n);
+    for i in 0..m {
+        for j in 0..n {
+            a[(i, j)] = values[i * n + j];
+        }
+    }
+    a
+}
+
+/// A task matrix as a nalgebra matrix.
+pub fn dense_task(a: &TaskMatrix) -> DMatrix<f64> {
+    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
+}
+
+/// An inverse matrix as a nalgebra matrix.
+pub fn dense_inv(a: &InverseMatrix) -> DMatrix<f64> {
+    DMatrix::from_fn(a.rows(), a.cols(), |i, j| a[(i, j)])
 }

@@ -197,3 +197,36 @@ pub fn assert_close(got: &[f64], want: &[f64], tol: f64, what: &str) {
         assert!((g - w).abs() <= tol * scale, "{what}[{i}]: {g} vs {w}");
     }
 }
+
+/// On the WAM's pose goals (`cases` nearby cases from `seed`), for each
+/// `γ_max` of `gamma_maxes`: every joint changes by at most `γ_max` per step
+/// and every recorded `γ` (one per task direction) lies in `[0, γ_max]`
+/// (`sdls` and `smooth` bound their steps so).
+pub fn assert_steps_bounded(id: &str, gamma_maxes: &[f64], cases: usize, seed: u64) {
+    let wam = smoothik::model::robots::wam();
+    for &gamma_max in gamma_maxes {
+        let o = Options {
+            trace: true,
+            params: params(&[("gamma_max", gamma_max)]),
+            ..Options::default()
+        };
+        for (q0, goal) in nearby_cases(&wam, TaskSpace::Pose, cases, 1.0, seed) {
+            let r = solve(&wam, &goal, id, &q0, &o).unwrap();
+            let t = r.trace.as_ref().unwrap();
+            assert_eq!(t.step_width, 6);
+            for k in 0..t.steps() {
+                let step = t
+                    .q_at(k + 1)
+                    .iter()
+                    .zip(t.q_at(k))
+                    .map(|(a, b)| (a - b).abs())
+                    .fold(0.0, f64::max);
+                assert!(step <= gamma_max + 1e-12, "{id}, step {k}: {step}");
+                assert!(t
+                    .step_at(k)
+                    .iter()
+                    .all(|&g| (0.0..=gamma_max + 1e-15).contains(&g)));
+            }
+        }
+    }
+}
