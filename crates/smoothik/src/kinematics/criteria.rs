@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 
 use super::jacobian::jacobian_derivative;
-use super::task::{TaskSpace, TaskWeights};
+use super::task::{fill_task_jacobian, TaskSpace, TaskWeights};
 use super::workspace::Workspace;
 use crate::error::{Error, Result};
 use crate::linalg::{Svd, TaskMatrix, MAX_DOF, MAX_TASK};
@@ -32,23 +32,14 @@ pub fn manipulability_gradient(
     weights: &TaskWeights,
     out: &mut [f64],
 ) -> Result<()> {
-    let (m, n) = (task.dim(), model.dof());
+    let n = model.dof();
     if n > MAX_DOF {
         return Err(Error::TaskMismatch {
             reason: format!("the manipulability gradient handles at most {MAX_DOF} variables, the robot has {n}"),
         });
     }
-    let mut j = TaskMatrix::zeros(m, n);
-    for (r, &row) in task.rows().iter().enumerate() {
-        let w = if task.is_orientation_row(r) {
-            weights.orientation
-        } else {
-            weights.position
-        };
-        for c in 0..n {
-            j[(r, c)] = w * ws.jacobian[(row, c)];
-        }
-    }
+    let mut j = TaskMatrix::default();
+    fill_task_jacobian(task, weights, &ws.jacobian, &mut j);
     let mut svd = Svd::new();
     svd.compute(&j);
     manipulability_gradient_svd(model, ws, task, weights, &svd, out);

@@ -18,6 +18,7 @@ use std::f64::consts::PI;
 use nalgebra::{DMatrix, Matrix3, Matrix6xX, Vector2, Vector3};
 
 use crate::error::{check_finite, Error, Result};
+use crate::linalg::TaskMatrix;
 use crate::model::Transform;
 
 /// The four task spaces of the thesis (section 2.1: n = 2, 3, 3, 6).
@@ -274,6 +275,25 @@ pub fn task_jacobian(
     for (r, &row) in task.rows().iter().enumerate() {
         let w = weights.row(task, r);
         for c in 0..j6.ncols() {
+            out[(r, c)] = w * j6[(row, c)];
+        }
+    }
+}
+
+/// [`task_jacobian`] into a [`TaskMatrix`] (resized to `dim x dof`), without
+/// allocating: the rows of the 6-D Jacobian `j6` that `task` keeps, scaled by
+/// the task weights.
+pub fn fill_task_jacobian(
+    task: TaskSpace,
+    weights: &TaskWeights,
+    j6: &Matrix6xX<f64>,
+    out: &mut TaskMatrix,
+) {
+    let n = j6.ncols();
+    out.reset(task.dim(), n);
+    for (r, &row) in task.rows().iter().enumerate() {
+        let w = weights.row(task, r);
+        for c in 0..n {
             out[(r, c)] = w * j6[(row, c)];
         }
     }

@@ -6,10 +6,10 @@ use super::result::{Status, Stop};
 use super::stop::StallDetector;
 use super::trace::Trace;
 use super::workspace::SolverWorkspace;
+pub use crate::kinematics::task::fill_task_jacobian;
 use crate::kinematics::task::{goal_distance, task_error};
-use crate::kinematics::{compute_jacobian, update_frames, Goal, TaskSpace, TaskWeights};
+use crate::kinematics::{compute_jacobian, update_frames, Goal};
 use crate::linalg::mat::{norm, norm_inf};
-use crate::linalg::TaskMatrix;
 use crate::methods::{Method, StepInput};
 use crate::model::Model;
 
@@ -84,27 +84,5 @@ pub(crate) fn iterate(
     Stop {
         status,
         iterations: k,
-    }
-}
-
-/// Copies the rows of the 6-D Jacobian `j6` that `task` keeps, scaled by the
-/// task weights, into `out` (`m x n`).
-pub fn fill_task_jacobian(
-    task: TaskSpace,
-    weights: &TaskWeights,
-    j6: &nalgebra::Matrix6xX<f64>,
-    out: &mut TaskMatrix,
-) {
-    let n = j6.ncols();
-    out.reset(task.dim(), n);
-    for (r, &row) in task.rows().iter().enumerate() {
-        let w = if task.is_orientation_row(r) {
-            weights.orientation
-        } else {
-            weights.position
-        };
-        for c in 0..n {
-            out[(r, c)] = w * j6[(row, c)];
-        }
     }
 }
