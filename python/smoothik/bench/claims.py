@@ -10,8 +10,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from smoothik import robots
-from smoothik.bench.figures import SCENARIO_TOL, SCENARIOS
+from smoothik.bench.figures import SCENARIO_TOL, SCENARIOS, solve_scenario
 from smoothik.bench.tables import Row
 
 #: Control-based methods that ignore joint limits (thesis Tables 1 and 3, top).
@@ -58,19 +57,30 @@ def _check(text, source, figure, tables, table, methods, test: Callable, show: C
     return Claim(text, source, figure, bool(test(rows)), show(rows))
 
 
+def _smooth_best_within(text, source, figure, tables, table, methods) -> Claim:
+    """The claim that smooth has the highest share within limits among
+    ``methods`` in ``table``; the evidence names the best and every share."""
+
+    def best(r) -> str:
+        return max(methods, key=lambda m: r[m].within)
+
+    return _check(
+        text,
+        source,
+        figure,
+        tables,
+        table,
+        ("smooth",),
+        lambda r: best(r) == "smooth",
+        lambda r: f"best {best(r)}; " + ", ".join(f"{m} {r[m].within:.1f}" for m in methods),
+    )
+
+
 def reversal_fraction(method: str) -> tuple[float, int]:
     """Fraction of successive joint steps that reverse direction (chattering),
     and the iterations, for ``method`` on the vertical singular goal (Fig. 17)."""
     q0, goal, _ = SCENARIOS["vertical_singular_goal"]
-    res = robots.planar4r().ik(
-        goal,
-        method=method,
-        q0=q0,
-        task="planar_position",
-        tol=SCENARIO_TOL,
-        max_iter=1000,
-        trace=True,
-    )
+    res = solve_scenario(q0, goal, method, trace=True)
     d = np.diff(res.trace.q, axis=0)
     if len(d) < 2:
         return 0.0, int(res.iterations)
@@ -222,36 +232,22 @@ def table_claims(t: Tables) -> list[Claim]:
                 pct(r, m) for m in ("smooth", "cont_tp_clamping", "cont_tp_clamping_sf")
             ),
         ),
-        _check(
+        _smooth_best_within(
             "WAM from q = 0: smooth has the highest share within limits among the "
             "control-based methods",
             "6.2, Table 3",
             "Table 3",
             t,
             "table3",
-            ("smooth",),
-            lambda r: max(ctl, key=lambda m: r[m].within) == "smooth",
-            lambda r: (
-                "best "
-                + max(ctl, key=lambda m: r[m].within)
-                + "; "
-                + ", ".join(f"{m} {r[m].within:.1f}" for m in ctl)
-            ),
+            ctl,
         ),
-        _check(
+        _smooth_best_within(
             "WAM, random starts: smooth is still the best control-based method within limits",
             "6.2, after Table 4",
             "Table 4",
             t,
             "table4",
-            ("smooth",),
-            lambda r: max(ctl4, key=lambda m: r[m].within) == "smooth",
-            lambda r: (
-                "best "
-                + max(ctl4, key=lambda m: r[m].within)
-                + "; "
-                + ", ".join(f"{m} {r[m].within:.1f}" for m in ctl4)
-            ),
+            ctl4,
         ),
         _check(
             "WAM: the analytic solvers solve 100 % within limits",
@@ -301,11 +297,7 @@ FIGURE_45 = ((1.1211, 1.0413, -0.4748, 1.4810), (0.2430, -0.8709))
 def figure45_claim() -> Claim:
     """Figures 45-46: smooth gets stuck on this case, cont_tp_clamping_sf reaches it."""
     q0, goal = FIGURE_45
-    robot = robots.planar4r()
-    res = {
-        m: robot.ik(goal, method=m, q0=q0, task="planar_position", tol=SCENARIO_TOL, max_iter=1000)
-        for m in ("smooth", "cont_tp_clamping_sf")
-    }
+    res = {m: solve_scenario(q0, goal, m) for m in ("smooth", "cont_tp_clamping_sf")}
     ok = {m: r.position_error <= SCENARIO_TOL for m, r in res.items()}
     return Claim(
         "4R, the case of Figure 45: smooth gets stuck at the joint limits, "

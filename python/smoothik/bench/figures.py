@@ -28,6 +28,20 @@ LAMBDA = 2e-4
 SIGMA0S = (0.001, 0.0025, 0.005, 0.01, 0.02)
 
 
+def solve_scenario(q0, goal, method: str, trace: bool = False):
+    """``method`` on the planar 4R from ``q0`` to the position ``goal`` as in
+    the scenarios (tolerance :data:`SCENARIO_TOL`, 1000 iterations)."""
+    return robots.planar4r().ik(
+        goal,
+        method=method,
+        q0=q0,
+        task="planar_position",
+        tol=SCENARIO_TOL,
+        max_iter=1000,
+        trace=trace,
+    )
+
+
 def _save(fig, out: Path, name: str) -> str:
     fig.savefig(out / name, dpi=DPI)
     plt.close(fig)
@@ -40,15 +54,7 @@ def scenario_figures(out: Path, methods: list[str]) -> dict[str, str]:
     saved = {}
     for scenario, (q0, goal, where) in SCENARIOS.items():
         for method in methods:
-            res = robot.ik(
-                goal,
-                method=method,
-                q0=q0,
-                task="planar_position",
-                tol=SCENARIO_TOL,
-                max_iter=1000,
-                trace=True,
-            )
+            res = solve_scenario(q0, goal, method, trace=True)
             tr = res.trace
             if tr is None:  # a direct solver (e.g. auto) records no iterations
                 continue
