@@ -107,6 +107,12 @@ def test_bad_input_exits_non_zero(tmp_path, capsys, args, message):
     assert not list(tmp_path.iterdir())
 
 
+def _tiny_bench(out) -> int:
+    """The smallest bench run (planar 4R, pinv, quick) writing to ``out``; its exit code."""
+    args = ["--robots", "planar4r", "--methods", "pinv", "--out", str(out)]
+    return main(["bench", "--quick", "--no-progress", *args])
+
+
 def test_unwritable_output_folder(tmp_path, capsys):
     """An output folder under a read-only parent: message, exit 2, nothing left."""
     parent = tmp_path / "ro"
@@ -115,19 +121,7 @@ def test_unwritable_output_folder(tmp_path, capsys):
     try:
         if os.access(parent, os.W_OK):
             pytest.skip("running as a user who can write anywhere")
-        code = main(
-            [
-                "bench",
-                "--quick",
-                "--no-progress",
-                "--robots",
-                "planar4r",
-                "--methods",
-                "pinv",
-                "--out",
-                str(parent / "report"),
-            ]
-        )
+        code = _tiny_bench(parent / "report")
         assert code == 2
         assert "cannot write" in capsys.readouterr().err
         assert not list(parent.iterdir())
@@ -140,19 +134,7 @@ def test_refuses_to_replace_a_folder_that_is_not_a_report(tmp_path, capsys):
     out = tmp_path / "mine"
     out.mkdir()
     (out / "notes.txt").write_text("keep me")
-    code = main(
-        [
-            "bench",
-            "--quick",
-            "--no-progress",
-            "--robots",
-            "planar4r",
-            "--methods",
-            "pinv",
-            "--out",
-            str(out),
-        ]
-    )
+    code = _tiny_bench(out)
     assert code == 2 and "not a smoothik report" in capsys.readouterr().err
     assert (out / "notes.txt").read_text() == "keep me"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mine"]
