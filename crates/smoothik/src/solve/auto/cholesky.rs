@@ -2,7 +2,7 @@
 //! and a Cholesky factorisation and solve of an `m x m` (`m <= 6`) symmetric
 //! positive definite matrix, allocation-free.
 //!
-//! Matrices are [`Sym`]: fixed `6 x 6` arrays of which the leading `m x m`
+//! Matrices are `Sym`: fixed `6 x 6` arrays of which the leading `m x m`
 //! lower triangle is used, so that every index is provably in bounds and the
 //! loops compile without checks.
 

@@ -4,6 +4,12 @@
 //! (mode `speed`) or the budget is used up (mode `distance`: the valid
 //! solution closest to the start), as TRAC-IK does.
 //!
+//! A start far from the goal (its tool more than [`FAR_POSITION`] or
+//! [`FAR_ORIENTATION`] away) is pulled halfway toward the middle of the
+//! ranges before the first local solve: it says little about the solution
+//! but may lie next to a limit, where the clamped step stalls. A near start
+//! (a previous solution, tracking) is used as given.
+//!
 //! Budgets: `max_restarts` seeds after the start and `local_iter`
 //! iterations per seed are the deterministic budget; `time_budget` is a
 //! wall-clock cap checked after every seed, which only cuts a search that
@@ -225,7 +231,8 @@ fn search(
 }
 
 /// A start whose tool is farther than this from the goal (m) is pulled
-/// toward the middle of the ranges by [`pull_far_start`].
+/// halfway toward the middle of the ranges before the first local solve
+/// (see the module documentation).
 pub const FAR_POSITION: f64 = 0.1;
 /// See [`FAR_POSITION`] (rad).
 pub const FAR_ORIENTATION: f64 = 0.5;
