@@ -79,9 +79,24 @@ pub fn transform_from_matrix(what: &str, m: &Matrix4<f64>) -> Result<Transform> 
             ),
         });
     }
-    let rotation = Rotation3::from_matrix_eps(&r, 1e-15, 100, Rotation3::identity());
+    let rotation = Rotation3::from_matrix_unchecked(orthonormalise(r));
     let t = Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
     Ok(Transform::from_parts(t, rotation))
+}
+
+/// The rotation closest to `r` (its polar factor) for a matrix already
+/// within [`RIGID_TOLERANCE`] of one, by Newton-Schulz steps
+/// `R <- R (3 I - R^T R) / 2`: each squares the distance from
+/// orthonormality, so three steps take `1e-6` to rounding.
+fn orthonormalise(mut r: Matrix3<f64>) -> Matrix3<f64> {
+    for _ in 0..3 {
+        let e = r.transpose() * r;
+        if (e - Matrix3::identity()).abs().max() < 1e-15 {
+            break;
+        }
+        r = r * (Matrix3::identity() * 3.0 - e) * 0.5;
+    }
+    r
 }
 
 #[cfg(test)]
@@ -102,6 +117,12 @@ mod tests {
         let mut reflected = Matrix4::identity();
         reflected[(2, 2)] = -1.0;
         assert!(transform_from_matrix("T", &reflected).is_err());
+        let mut nearly = to_matrix(&t);
+        nearly[(0, 1)] += 5e-7;
+        let fixed = transform_from_matrix("T", &nearly).unwrap();
+        let r = fixed.rotation.matrix();
+        assert!((r.transpose() * r - Matrix3::identity()).abs().max() < 1e-15);
+        assert!((to_matrix(&fixed) - to_matrix(&t)).abs().max() < 1e-6);
         let mut bad_row = Matrix4::identity();
         bad_row[(3, 0)] = 1.0;
         assert!(transform_from_matrix("T", &bad_row).is_err());
