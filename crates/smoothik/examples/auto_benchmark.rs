@@ -22,7 +22,8 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(10_000);
-    println!("auto on {n} random reachable goals per robot (tolerance 1e-5 m, 1e-4 rad)");
+    println!("auto on {n} random reachable goals per robot (tolerance 1e-5 m, 1e-4 rad)\n");
+    print_machine();
     println!("| robot | seed | valid % | median µs | mean µs | p99 µs | max µs | mean iters |");
     println!("|---|---|---|---|---|---|---|---|");
     for name in ["panda", "iiwa14", "ur5", "wam"] {
@@ -31,6 +32,34 @@ fn main() {
             run(&model, name, mode, n);
         }
     }
+}
+
+/// The machine, versions and load, so that a table can be read later.
+fn print_machine() {
+    let read = |path: &str| std::fs::read_to_string(path).unwrap_or_default();
+    let cpu = read("/proc/cpuinfo")
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("model name")
+                .map(|v| v.trim_start_matches([' ', '\t', ':']).to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let rustc = std::process::Command::new("rustc")
+        .arg("--version")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default();
+    println!("- machine: {cpu}, {cores} logical cores; one thread");
+    println!(
+        "- smoothik {}, {rustc}, release profile",
+        env!("CARGO_PKG_VERSION")
+    );
+    println!(
+        "- load average at the start: {}",
+        read("/proc/loadavg").trim()
+    );
+    println!();
 }
 
 fn run(model: &Model, name: &str, mode: &str, n: usize) {
