@@ -23,20 +23,32 @@ fn axis_and_origin(model: &Model, ws: &Workspace, i: usize) -> (Vector3<f64>, Ve
 /// world coordinates and `p_e` the tool origin. A mimic joint adds
 /// `multiplier ×` its column to its leader's variable.
 pub fn compute_jacobian(model: &Model, ws: &mut Workspace) {
-    let pe = ws.tool.translation.vector;
     ws.jacobian.fill(0.0);
     for (i, joint) in model.joints().iter().enumerate() {
-        let (z, p) = axis_and_origin(model, ws, i);
-        let (lin, ang) = match joint.kind {
-            JointKind::Revolute => (z.cross(&(pe - p)), z),
-            JointKind::Prismatic => (z, Vector3::zeros()),
-        };
+        let (lin, ang) = joint_column(model, ws, i);
         let mut col = ws.jacobian.column_mut(joint.variable);
         let k = joint.multiplier;
         for r in 0..3 {
             col[r] += k * lin[r];
             col[r + 3] += k * ang[r];
         }
+    }
+}
+
+/// Joint `i`'s own Jacobian column `(linear, angular)` from the frames of the
+/// last [`update_frames`]: `[z × (p_e - p); z]` for a revolute joint, `[z; 0]`
+/// for a prismatic one (world axes). A mimic joint's column is added,
+/// times its multiplier, to its leader's variable by the caller.
+#[inline]
+pub(crate) fn joint_column(
+    model: &Model,
+    ws: &Workspace,
+    i: usize,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (z, p) = axis_and_origin(model, ws, i);
+    match model.joints()[i].kind {
+        JointKind::Revolute => (z.cross(&(ws.tool.translation.vector - p)), z),
+        JointKind::Prismatic => (z, Vector3::zeros()),
     }
 }
 

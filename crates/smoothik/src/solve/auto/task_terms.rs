@@ -4,10 +4,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::kinematics::jacobian::joint_column;
 use crate::kinematics::task::{goal_distance, task_error};
 use crate::kinematics::{compute_jacobian, Goal, TaskWeights, Workspace};
 use crate::linalg::TaskMatrix;
-use crate::model::{JointKind, Model, Transform};
+use crate::model::{Model, Transform};
 use crate::solve::iterate::fill_task_jacobian;
 
 /// The weighted task error at `pose` into `out` (`m` entries), and the
@@ -36,9 +37,8 @@ pub(crate) fn error(goal: &Goal, pose: &Transform, w: &TaskWeights, out: &mut [f
 
 /// The weighted task Jacobian (`m x dof`) at the frames in `kin` (up to date
 /// for the state) into `jac`. For the full pose it is built straight from
-/// the frames: a revolute joint's column `[z × (p_e - p); z]`, a prismatic
-/// joint's `[z; 0]` (thesis section 3.1), rows scaled by the weights, mimic
-/// joints added to their leader's column; other tasks go through
+/// the joints' columns (thesis section 3.1), rows scaled by the weights,
+/// mimic joints added to their leader's column; other tasks go through
 /// [`compute_jacobian`] and [`fill_task_jacobian`].
 pub(crate) fn jacobian(
     model: &Model,
@@ -52,14 +52,8 @@ pub(crate) fn jacobian(
         return fill_task_jacobian(goal.task(), w, &kin.jacobian, jac);
     }
     jac.reset(6, model.dof());
-    let pe = kin.tool.translation.vector;
     for (i, joint) in model.joints().iter().enumerate() {
-        let frame = &kin.frames[i + 1];
-        let z = frame.rotation * joint.axis.into_inner();
-        let (lin, ang) = match joint.kind {
-            JointKind::Revolute => (z.cross(&(pe - frame.translation.vector)), z),
-            JointKind::Prismatic => (z, Vector3::zeros()),
-        };
+        let (lin, ang) = joint_column(model, kin, i);
         let (kp, ko) = (
             joint.multiplier * w.position,
             joint.multiplier * w.orientation,
