@@ -246,8 +246,8 @@ pub const PULL: f64 = 0.5;
 /// A far start says little about the solution but may lie next to the joint
 /// limits, where a damped least-squares step with clamping stalls: from
 /// uniform random starts about half of the first local solves fail on the
-/// Panda, and pulling the start halfway to the middle roughly halves the
-/// median solve time there (`examples/auto_benchmark.rs`). A near start
+/// Panda, and pulling the start halfway to the middle cuts the median
+/// solve time there by about a third (`examples/auto_benchmark.rs`). A near start
 /// (tracking, a previous solution) is used as given. In mode `distance` the
 /// unmodified start is the next seed.
 fn pull_far_start(model: &Model, goal: &Goal, q: &mut [f64]) -> bool {
@@ -265,4 +265,30 @@ fn pull_far_start(model: &Model, goal: &Goal, q: &mut [f64]) -> bool {
 
 fn distance2(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{pull_far_start, PULL};
+    use crate::kinematics::fk::tool_pose;
+    use crate::kinematics::Goal;
+    use crate::model::robots;
+
+    #[test]
+    fn only_a_far_start_is_pulled_toward_the_middle() {
+        let panda = robots::load("panda").expect("built-in");
+        let middle = panda.middle();
+        let target: Vec<f64> = middle.iter().map(|m| m + 0.4).collect();
+        let goal = Goal::Pose(tool_pose(&panda, &target));
+        let mut near: Vec<f64> = target.iter().map(|x| x + 1e-3).collect();
+        let before = near.clone();
+        assert!(!pull_far_start(&panda, &goal, &mut near));
+        assert_eq!(near, before);
+        let mut far: Vec<f64> = panda.variables().iter().map(|v| v.lower + 0.01).collect();
+        let start = far.clone();
+        assert!(pull_far_start(&panda, &goal, &mut far));
+        for ((x, s), m) in far.iter().zip(&start).zip(&middle) {
+            assert!((x - (m + PULL * (s - m))).abs() < 1e-12);
+        }
+    }
 }
