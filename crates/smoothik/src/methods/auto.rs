@@ -1,7 +1,9 @@
 //! `auto`: the solver to pick first. A fast local step (damped least
 //! squares by Cholesky of the `m x m` matrix `J J^T + λ² I`, Sugihara's
 //! adaptive damping, an error-decrease check, joint limits respected at every
-//! step) from `q0`, then restarts inside a budget: the WAM's analytic
+//! step, full-turn revolute joints wrapped by `2π` rather than clamped) from
+//! `q0` (pulled halfway to the middle of the ranges when its tool is far from
+//! the goal), then restarts inside a budget: the WAM's analytic
 //! solutions (for full-pose goals on a WAM), the middle of the ranges, then
 //! deterministic random seeds (as TRAC-IK does). Beyond the thesis, which
 //! stops at one local solve from one start ([`crate::solve::auto`]).
