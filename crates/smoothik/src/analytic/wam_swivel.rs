@@ -33,7 +33,7 @@ pub const WAM_SWIVEL_SAMPLES: usize = 72;
 
 /// Resolution of the optimal swivel angle \[rad\]. Every solution is exact
 /// whatever its `phi`; only the cost is optimal to within `O(tol²)`.
-const SWIVEL_TOLERANCE: f64 = 1e-5;
+const SWIVEL_TOLERANCE: f64 = 1e-4;
 
 /// The frame `(u, r1, r2)` of the swivel angle for a wrist centre.
 #[derive(Debug, Clone, Copy)]
