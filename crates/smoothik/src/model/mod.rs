@@ -158,6 +158,25 @@ pub struct Model {
     flange: Transform,
     tool: Transform,
     planar: bool,
+    identity: Identity,
+}
+
+/// A number shared only by a model and its clones (see [`Model::identity`]);
+/// it takes no part in comparisons, which look at the content.
+#[derive(Debug, Clone, Copy)]
+struct Identity(u64);
+
+impl Identity {
+    fn fresh() -> Identity {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        Identity(NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+    }
+}
+
+impl PartialEq for Identity {
+    fn eq(&self, _: &Identity) -> bool {
+        true
+    }
 }
 
 impl Model {
@@ -194,6 +213,7 @@ impl Model {
             flange,
             tool,
             planar: false,
+            identity: Identity::fresh(),
         };
         model.planar = model.detect_planar();
         Ok(model)
@@ -253,6 +273,7 @@ impl Model {
             ..self.clone()
         }
         .redetected()
+        .renewed()
     }
 
     /// A copy of the model with another flange transform (fixed, after the last joint).
@@ -261,6 +282,7 @@ impl Model {
             flange,
             ..self.clone()
         }
+        .renewed()
     }
 
     /// A copy of the model with another name.
@@ -269,6 +291,7 @@ impl Model {
             name: name.into(),
             ..self.clone()
         }
+        .renewed()
     }
 
     /// A copy of the model with another tool transform.
@@ -277,6 +300,7 @@ impl Model {
             tool,
             ..self.clone()
         }
+        .renewed()
     }
 
     /// Lower limits of every variable [rad or m].
@@ -313,6 +337,20 @@ impl Model {
         for (v, x) in self.variables.iter().zip(q.iter_mut()) {
             *x = x.clamp(v.lower, v.upper);
         }
+    }
+
+    /// A number that identifies this model's content: equal for a model and
+    /// its clones, different for every model built or derived (`with_*`)
+    /// since, so that a per-thread cache can recognise the model it was
+    /// made for without comparing it in full. Equal identities imply equal
+    /// models; equal models may have different identities.
+    pub fn identity(&self) -> u64 {
+        self.identity.0
+    }
+
+    fn renewed(mut self) -> Model {
+        self.identity = Identity::fresh();
+        self
     }
 
     fn redetected(mut self) -> Model {

@@ -89,12 +89,12 @@ impl Settings {
     }
 }
 
-/// Per-thread state kept between solves: the model last solved (compared in
-/// full, so that another model with the same address is never mistaken for
-/// it), its WAM solver if it is a WAM (recognising one costs microseconds and
+/// Per-thread state kept between solves: the identity of the model last
+/// solved ([`Model::identity`]: a clone of it matches, nothing else does),
+/// its WAM solver if it is a WAM (recognising one costs microseconds and
 /// allocates) and the local solver's scratch.
 struct Cache {
-    model: Model,
+    model: u64,
     wam: Option<WamParts>,
     local: Local,
 }
@@ -132,9 +132,9 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
     let settings = Settings::new(params, options);
     let (best, iterations, wam) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
-        if !slot.as_ref().is_some_and(|c| c.model == *model) {
+        if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
             *slot = Some(Cache {
-                model: model.clone(),
+                model: model.identity(),
                 wam: Wam::new(model).ok().map(|w| w.parts()),
                 local: Local::new(model),
             });
