@@ -1,8 +1,9 @@
 //! Method `auto`: random reachable goals (FK of uniform random configurations
 //! within limits) on the Panda, iiwa14, UR5 and WAM, from the middle of the
 //! ranges and from random seeds; every answer within limits and confirmed by
-//! independent FK; determinism; speed and distance modes; position-only
-//! goals; unreachable goals, NaN and zero budgets.
+//! independent FK; every built-in robot in its natural task; determinism;
+//! speed and distance modes; position-only goals; unreachable goals, NaN and
+//! zero budgets.
 
 use nalgebra::Vector3;
 use smoothik::kinematics::fk::tool_pose;
@@ -253,4 +254,39 @@ fn the_default_time_budget_caps_a_long_search() {
     let r = solve(&model, &far, "auto", &model.middle(), &opts).unwrap();
     assert_eq!(r.status, Status::Budget);
     assert!(r.iterations < 1_000_000 * 30);
+}
+
+/// The task a robot's goals are given in: the full pose for spatial arms
+/// with six or more variables, the position for fewer, the planar position
+/// for planar arms.
+fn natural_goal(model: &Model, q: &[f64]) -> Goal {
+    let pose = tool_pose(model, q);
+    let p = pose.translation.vector;
+    if model.is_planar() {
+        Goal::PlanarPosition(p.xy())
+    } else if model.dof() >= 6 {
+        Goal::Pose(pose)
+    } else {
+        Goal::Position(p)
+    }
+}
+
+#[test]
+fn every_built_in_robot_reaches_goals_in_its_natural_task() {
+    for model in robots::all() {
+        let mut rng = SplitMix64::new(11);
+        let (mut q, mut seed) = (vec![0.0; model.dof()], vec![0.0; model.dof()]);
+        for _ in 0..40 {
+            rng.configuration(&model, &mut q);
+            rng.configuration(&model, &mut seed);
+            let goal = natural_goal(&model, &q);
+            let r = solve(&model, &goal, "auto", &seed, &options(&[])).unwrap();
+            let (dp, dr) = goal_distance(&goal, &tool_pose(&model, &r.q));
+            assert!(
+                r.converged && dp <= 1e-5 && dr <= 1e-4 && r.within_limits,
+                "{}: {goal:?} from {seed:?}: {r:?}",
+                model.name()
+            );
+        }
+    }
 }
