@@ -38,3 +38,33 @@ def test_last_frame_and_tool_differ_by_fixed_transform(case):
     rel = np.linalg.inv(robot.fk_frames(q)[-1]) @ robot.fk(q)
     rel0 = np.linalg.inv(robot.fk_frames(robot.middle())[-1]) @ robot.fk(robot.middle())
     np.testing.assert_allclose(rel, rel0, atol=1e-9)
+
+
+def natural_goal(robot, q):
+    """The goal of `q` in the robot's natural task: planar position, position or full pose."""
+    T = robot.fk(q)
+    if robot.is_planar:
+        return T[:2, 3], "planar_position"
+    if robot.dof >= 6:
+        return T, "pose"
+    return T[:3, 3], "position"
+
+
+@settings(max_examples=120, deadline=None)
+@given(robot_and_q(), robot_and_q())
+def test_auto_answers_are_confirmed_by_fk_within_limits(case, start):
+    """auto reaches FK of any configuration from a random start, within limits, to 1e-5 m / 1e-4 rad."""
+    robot, q = case
+    _, q0 = start
+    if len(q0) != robot.dof:
+        q0 = robot.middle()
+    goal, task = natural_goal(robot, q)
+    res = robot.ik(goal, method="auto", q0=q0, task=task)
+    assert res.converged and res.within_limits, (robot.name, q, q0, res)
+    T = robot.fk(res.q)
+    assert np.linalg.norm(T[:3, 3] - robot.fk(q)[:3, 3]) <= 1e-5
+    if task == "pose":
+        R = T[:3, :3].T @ goal[:3, :3]
+        assert np.arccos(np.clip((np.trace(R) - 1) / 2, -1, 1)) <= 1e-4
+    lo, hi = np.array(robot.limits).T
+    assert np.all(res.q >= lo - 1e-9) and np.all(res.q <= hi + 1e-9)
