@@ -53,7 +53,7 @@ def natural_goal(robot, q):
 @settings(max_examples=120, deadline=None)
 @given(robot_and_q(), robot_and_q())
 def test_auto_answers_are_confirmed_by_fk_within_limits(case, start):
-    """auto reaches FK of any configuration from a random start, within limits, to 1e-5 m / 1e-4 rad."""
+    """auto reaches FK of any configuration from a random start within limits (1e-5 m, 1e-4 rad)."""
     robot, q = case
     _, q0 = start
     if len(q0) != robot.dof:
