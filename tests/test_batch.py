@@ -72,12 +72,12 @@ def test_thesis_wam_trajectory_is_followed_smoothly():
         pos, rot = robot.goal_distance(T, q)
         assert pos <= 1e-5 and rot <= 1e-4
         assert robot.within_limits(q, 1e-9)
-    # A switch is a waypoint reached only by leaving the continuous branch;
-    # it always jumps above the bound. Large jumps that were tracked through
-    # sub-goals (a continuous motion) are not switches.
+    # A switch is a waypoint reached only by leaving the continuous branch:
+    # a jump above the bound, or on the WAM a smaller one that the analytic
+    # check proves to change band (waypoint 24, 0.33 rad). Large jumps that
+    # were tracked continuously are not switches.
     above = [k for k, jump in enumerate(res.jumps) if jump > res.max_jump]
-    assert set(res.switches) <= set(above)
-    assert len(res.switches) <= 3
+    assert res.switches == [24, 37, 47]
     # On the WAM each switch is classified by the analytic continuity check:
     # auto continues wherever a continuous path exists, so every switch left
     # is proven unavoidable, and every large unlisted jump is continuous.

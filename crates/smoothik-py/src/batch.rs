@@ -70,10 +70,11 @@ impl PyBatchResult {
 /// A joint path through a sequence of poses: q (K, n), per-waypoint
 /// converged, position_errors (m), orientation_errors (rad), jumps (largest
 /// joint change from the previous waypoint), iterations, switches (the
-/// waypoints reached only by leaving the continuous branch, with a jump above
-/// max_jump: an assembly-mode switch no continuous solution was found to
-/// avoid; a large jump tracked continuously through sub-goals or the WAM's
-/// analytic continuation is not one), switch_reasons and switches_proven
+/// waypoints reached only by leaving the continuous branch: a jump above
+/// max_jump that no continuous solution was found to avoid, or on the WAM a
+/// jump above half of it that the analytic check proves to change band; a
+/// large jump tracked continuously through sub-goals or the WAM's analytic
+/// continuation is not one), switch_reasons and switches_proven
 /// (per switch: why, and whether the WAM's analytic check proved it
 /// unavoidable), and the bound max_jump.
 #[pyclass(frozen, module = "smoothik._core", name = "TrajectoryResult")]
@@ -217,7 +218,8 @@ impl Robot {
     /// method "auto", a jump above max_jump (rad, default 0.5) is retried by
     /// tracking sub-goals, on the WAM by the analytic continuation, then for
     /// the solution closest to the previous one; jumps that remain are listed
-    /// in `switches`. poses: (K, 4, 4) or (K, m) coordinates.
+    /// in `switches`, with, on the WAM, smaller band changes the analytic
+    /// check proves. poses: (K, 4, 4) or (K, m) coordinates.
     #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_trajectory(

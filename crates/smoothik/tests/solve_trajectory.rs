@@ -15,7 +15,7 @@ use smoothik::kinematics::task::goal_distance;
 use smoothik::kinematics::Goal;
 use smoothik::model::robots;
 use smoothik::model::transform::translation;
-use smoothik::solve::trajectory::{largest_jump, solve_trajectory, SwitchReason};
+use smoothik::solve::trajectory::{largest_jump, solve_trajectory, SwitchReason, CHECKED_FRACTION};
 use smoothik::solve::{Options, LIMIT_TOLERANCE};
 use smoothik::Error;
 
@@ -52,9 +52,12 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
     let traj = solve_trajectory(&model, &poses, &Q0, "auto", &opts, None).unwrap();
     assert_eq!(traj.q.len(), 50);
     assert!(traj.converged.iter().all(|&c| c), "{:?}", traj.converged);
-    // Only waypoints that jump beyond the bound can be flagged (a large jump
-    // along a continuous path, near a singularity, is not a switch).
-    assert!(traj.switches.iter().all(|&k| traj.jumps[k] > traj.max_jump));
+    // A large jump along a continuous path, near a singularity, is not a
+    // switch; every listed switch is proven below, and the thesis's three
+    // band changes (24, 0.33 rad, under the bound; 37 and 47, joint 5 at its
+    // limit) are all found.
+    let checked = CHECKED_FRACTION * traj.max_jump;
+    assert_eq!(traj.switches, vec![24, 37, 47]);
     let mut prev = Q0.to_vec();
     for (k, q) in traj.q.iter().enumerate() {
         assert!(model.within_limits(q, LIMIT_TOLERANCE));
@@ -89,7 +92,7 @@ fn the_thesis_wam_trajectory_is_followed_within_limits_without_leaps() {
                 traj.switch_reasons[i],
                 SwitchReason::NoContinuousPath { fraction }
             );
-        } else if traj.jumps[k] > traj.max_jump {
+        } else if traj.jumps[k] > checked {
             // Unlisted and large: a continuous path within limits (fast
             // self-motion), confirmed by the check.
             let joined = wam.continuous_between(prev, &traj.q[k], sub, samples);
@@ -114,10 +117,15 @@ fn other_methods_follow_the_same_api() {
     assert_eq!(traj.q.len(), poses.len());
     assert_eq!(traj.max_jump, 1.0);
     // Without continuation (not `auto`), every jump above the bound is
-    // flagged; on the WAM, checked whenever the previous configuration is
+    // flagged, and a smaller one above the checked fraction when it changes
+    // band; on the WAM, checked whenever the previous configuration is
     // within limits.
     for (k, &j) in traj.jumps.iter().enumerate() {
-        assert_eq!(j > 1.0, traj.switches.contains(&k));
+        if j > 1.0 {
+            assert!(traj.switches.contains(&k), "{k}: {j}");
+        } else if traj.switches.contains(&k) {
+            assert!(j > CHECKED_FRACTION, "{k}: {j}");
+        }
     }
     for (&k, reason) in traj.switches.iter().zip(&traj.switch_reasons) {
         let prev = if k == 0 {

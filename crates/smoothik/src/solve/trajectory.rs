@@ -43,15 +43,18 @@ pub struct TrajectoryResult {
     pub jumps: Vec<f64>,
     /// Per waypoint: iterations taken.
     pub iterations: Vec<usize>,
-    /// Waypoints whose jump exceeds the bound and for which no continuous
-    /// path was found (`auto`: tracking [`SUBSTEPS`] interpolated sub-goals
-    /// from the previous solution failed and, on the WAM, so did the
-    /// analytic continuation): an assembly-mode switch or a jump that the
-    /// budget could not avoid. A large jump along a continuous path (fast
-    /// joint motion near a singularity) is in `jumps` but not here. Only
-    /// jumps above the bound are examined: a change of band with a smaller
-    /// jump is not listed (on the thesis's WAM trajectory, waypoint 24, 0.33
-    /// rad); [`Wam::continuous_between`] tells such steps apart.
+    /// Waypoints where no continuous path was followed: the jump exceeds the
+    /// bound and no continuous path was found (`auto`: tracking [`SUBSTEPS`]
+    /// interpolated sub-goals from the previous solution failed and, on the
+    /// WAM, so did the analytic continuation), or the WAM's check proved
+    /// that none exists, whatever the jump: an assembly-mode switch or a
+    /// jump that the budget could not avoid. A large jump along a continuous
+    /// path (fast joint motion near a singularity) is in `jumps` but not
+    /// here. On the WAM with pose goals, a jump above [`CHECKED_FRACTION`]
+    /// of the bound that looked continuous is checked too
+    /// ([`Wam::continuous_between`]) and listed when it changes band (the
+    /// thesis's WAM trajectory, waypoint 24: 0.33 rad); smaller jumps, and
+    /// jumps within the bound on other robots, are not examined.
     pub switches: Vec<usize>,
     /// Per entry of `switches`: why it is there.
     pub switch_reasons: Vec<SwitchReason>,
@@ -99,9 +102,9 @@ impl SwitchReason {
 /// path within limits, exact); when no continuous path is found, it is
 /// solved again in mode `distance` (the valid solution closest to the
 /// previous one within the budget), the better answer kept, and the
-/// waypoint listed in [`TrajectoryResult::switches`] if its jump exceeds
-/// the bound, with its [`SwitchReason`] (for every method, the WAM's check
-/// classifies each such switch). With `auto`, `centring` defaults to
+/// waypoint listed in [`TrajectoryResult::switches`] (see there) with its
+/// [`SwitchReason`] (for every method, the WAM's check classifies each
+/// switch). With `auto`, `centring` defaults to
 /// [`TRAJECTORY_CENTRING`] here.
 ///
 /// Errors: those of [`super::solve`]; [`Error::ParameterOutOfRange`] for a
@@ -178,7 +181,28 @@ pub fn solve_trajectory(
                 }
             }
         }
-        if jump > bound && !continuous {
+        // Not continuous: listed when the jump exceeds the bound or the
+        // check proved that no continuous path exists, whatever the jump.
+        let proven = matches!(reason, SwitchReason::NoContinuousPath { .. });
+        let mut switched = !continuous && (jump > bound || proven);
+        if continuous && jump > CHECKED_FRACTION * bound {
+            if let Some(check) = check_joined(wam.as_ref(), model, goal, &prev, &res.q)? {
+                match check {
+                    Continuity::Path(path) if local.is_some() => {
+                        let end = path.last().expect("a path ends on the waypoint");
+                        res = analytic_result(model, goal, end, options, res);
+                        jump = largest_jump(&res.q, &prev);
+                        switched = !res.converged;
+                    }
+                    Continuity::Path(_) => (switched, reason) = (true, SwitchReason::Avoidable),
+                    Continuity::Vanishes { fraction, .. } => {
+                        switched = true;
+                        reason = SwitchReason::NoContinuousPath { fraction };
+                    }
+                }
+            }
+        }
+        if switched {
             out.switches.push(k);
             out.switch_reasons.push(reason);
         }
@@ -205,6 +229,33 @@ fn wam_continuity(
     }
     wam.continuity(prev, end, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)
         .map(Some)
+}
+
+/// On the WAM, a step whose jump exceeds this fraction of the bound (but not
+/// the bound) is checked analytically too: a change of band can be smaller
+/// than the bound (thesis trajectory, waypoint 24: 0.33 rad).
+pub const CHECKED_FRACTION: f64 = 0.5;
+
+/// For a step from `prev` to `q` that looked continuous: `None` when the
+/// WAM's check does not apply or joins the two configurations; else the
+/// continuity check from `prev` to the goal (a path the step did not
+/// follow, or where the band holding `prev` vanishes).
+fn check_joined(
+    wam: Option<&Wam<'_>>,
+    model: &Model,
+    goal: &Goal,
+    prev: &[f64],
+    q: &[f64],
+) -> Result<Option<Continuity>> {
+    let (Some(w), Goal::Pose(_)) = (wam, goal) else {
+        return Ok(None);
+    };
+    if !model.within_limits(prev, super::LIMIT_TOLERANCE)
+        || w.continuous_between(prev, q, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)?
+    {
+        return Ok(None);
+    }
+    wam_continuity(wam, model, goal, prev)
 }
 
 /// `fallback` with its configuration replaced by the analytic `q`, its
