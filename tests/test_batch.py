@@ -1,6 +1,9 @@
 """Robot.ik_batch and Robot.ik_trajectory: the same answers as one at a time,
 FK-checked, and the thesis's WAM trajectory (section 6.2) followed."""
 
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -87,3 +90,16 @@ def test_thesis_wam_trajectory_is_followed_smoothly():
     for k in set(above) - set(res.switches):
         assert sik.analytic.wam_continuous(robot, res.q[k - 1], res.q[k])
     assert np.median(res.jumps) < 0.2
+
+
+def test_recorded_hard_goals_are_reached():
+    """tests/data/auto_hard_goals.json (shared with cargo): every goal reached within limits."""
+    doc = json.loads((Path(__file__).parent / "data" / "auto_hard_goals.json").read_text())
+    assert len(doc["cases"]) >= 32
+    for case in doc["cases"]:
+        robot = sik.robots.load(case["robot"])
+        goal = robot.fk(np.array(case["q_goal"]))
+        res = robot.ik(goal, method="auto", q0=np.array(case["q0"]), params={"time_budget": 60.0})
+        assert res.converged and res.within_limits, (case["robot"], res)
+        pos, rot = robot.goal_distance(goal, res.q)
+        assert pos <= 1e-5 and rot <= 1e-4

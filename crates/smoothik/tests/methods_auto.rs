@@ -290,3 +290,30 @@ fn every_built_in_robot_reaches_goals_in_its_natural_task() {
         }
     }
 }
+
+/// The hardest goals seen (`tests/data/auto_hard_goals.json`, shared with
+/// the Python tests): every one reached within limits, confirmed by FK.
+#[test]
+fn recorded_hard_goals_are_reached() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/auto_hard_goals.json"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let numbers = |v: &serde_json::Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let cases = doc["cases"].as_array().unwrap();
+    assert!(cases.len() >= 32);
+    for case in cases {
+        let model = robots::load(case["robot"].as_str().unwrap()).unwrap();
+        let goal = Goal::Pose(tool_pose(&model, &numbers(&case["q_goal"])));
+        let r = solve(&model, &goal, "auto", &numbers(&case["q0"]), &options(&[])).unwrap();
+        assert_valid(&model, &goal, &r);
+    }
+}

@@ -73,7 +73,7 @@ pub const INFO: MethodInfo = MethodInfo {
         ),
         ParamSpec::real(
             "max_restarts",
-            100.0,
+            200.0,
             0.0,
             false,
             1e6,

@@ -21,9 +21,12 @@ use crate::kinematics::{update_frames, Goal, TaskWeights, Workspace};
 use crate::linalg::{TaskMatrix, MAX_DOF, MAX_TASK};
 use crate::model::{JointKind, Model};
 
-/// Sugihara's constant damping term `w̄` [m²]: keeps the step bounded near
-/// singularities and the factorisation positive definite.
-pub(crate) const DAMPING_FLOOR: f64 = 1e-6;
+/// Sugihara's constant damping term `w̄` (m²): keeps the factorisation
+/// positive definite and the step bounded at singularities. Small, so that a
+/// goal at a singularity is still reached to the tolerance (with 1e-6 a UR5
+/// goal at the wrist singularity stalled 1.2e-5 m short,
+/// `tests/data/auto_hard_goals.json`).
+pub(crate) const DAMPING_FLOOR: f64 = 1e-9;
 
 /// Levenberg-Marquardt factor on Sugihara's damping `λ² = μ E + w̄` at the
 /// start of a local solve; multiplied by [`MU_DECREASE`] after an accepted

@@ -130,7 +130,7 @@ impl Best {
 /// [`IkResult`] whose errors are measured by independent FK.
 pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &Params) -> IkResult {
     let settings = Settings::new(params, options);
-    let (best, iterations, wam) = CACHE.with(|cell| {
+    let (best, iterations, unreachable) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
             *slot = Some(Cache {
@@ -141,16 +141,21 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
         }
         let cache = slot.as_mut().expect("filled above");
         let mut seeds = Seeds::new(settings.seed, cache.wam.clone());
-        let (best, iterations) = search(
+        let wam = &cache.wam;
+        let mut proves_unreachable = || {
+            wam.as_ref().is_some_and(|w| {
+                seeds::wam_proves_unreachable(&w.clone().with_model(model), goal, q0)
+            })
+        };
+        search(
             model,
             goal,
             q0,
             options,
             &settings,
-            &mut cache.local,
-            &mut seeds,
-        );
-        (best, iterations, cache.wam.clone())
+            (&mut cache.local, &mut seeds),
+            &mut proves_unreachable,
+        )
     });
     let n = model.dof();
     let mut result = IkResult::new(
@@ -169,7 +174,7 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
         && result.orientation_error <= settings.tol_orientation;
     result.status = if meets && result.within_limits {
         Status::Converged
-    } else if wam.is_some_and(|w| seeds::wam_proves_unreachable(&w.with_model(model), goal, q0)) {
+    } else if unreachable {
         Status::Unreachable
     } else {
         Status::Budget
@@ -178,16 +183,19 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
     result
 }
 
-/// The restart loop; returns the best state and the iterations taken.
+/// The restart loop; returns the best state, the iterations taken and
+/// whether `proves_unreachable` (asked once, after the first local solve
+/// fails: the WAM's closed form) showed the goal out of reach, which ends
+/// the search at once.
 fn search(
     model: &Model,
     goal: &Goal,
     q0: &[f64],
     options: &Options,
     s: &Settings,
-    local: &mut Local,
-    seeds: &mut Seeds,
-) -> (Best, usize) {
+    (local, seeds): (&mut Local, &mut Seeds),
+    proves_unreachable: &mut dyn FnMut() -> bool,
+) -> (Best, usize, bool) {
     let n = model.dof();
     let start = Instant::now();
     let cap = Duration::try_from_secs_f64(s.time_budget).unwrap_or(Duration::MAX);
@@ -222,12 +230,16 @@ fn search(
             }
         } else {
             best.offer(q, false, out.error);
+            if restart == 0 && !best.valid && proves_unreachable() {
+                return (best, iterations, true);
+            }
         }
         if start.elapsed() > cap {
             break;
         }
     }
-    (best, iterations)
+    let unreachable = !best.valid && proves_unreachable();
+    (best, iterations, unreachable)
 }
 
 /// A start whose tool is farther than this from the goal (m) is pulled
