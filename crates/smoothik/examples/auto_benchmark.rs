@@ -4,7 +4,8 @@
 //! 1e-5 m and 1e-4 rad, and within limits, checked here independently),
 //! median, mean and p99 time per solve \[µs\], per robot and seed mode.
 //!
-//! `cargo run --release --example auto_benchmark -- 10000`; parameters of
+//! `cargo run --release --example auto_benchmark -- 10000 [goal seed, default
+//! 12345]`; parameters of
 //! `auto` can be overridden by environment variables `AUTO_<NAME>`, e.g.
 //! `AUTO_LOCAL_ITER=20`.
 
@@ -22,14 +23,20 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(10_000);
-    println!("auto on {n} random reachable goals per robot (tolerance 1e-5 m, 1e-4 rad)\n");
+    let goal_seed: u64 = std::env::args()
+        .nth(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(12345);
+    println!(
+        "auto on {n} random reachable goals per robot (goal seed {goal_seed}; tolerance 1e-5 m, 1e-4 rad)\n"
+    );
     print_machine();
     println!("| robot | seed | valid % | median µs | mean µs | p99 µs | max µs | mean iters |");
     println!("|---|---|---|---|---|---|---|---|");
     for name in ["panda", "iiwa14", "ur5", "wam"] {
         let model = robots::load(name).expect("built-in robot");
         for mode in ["mid-range", "random"] {
-            run(&model, name, mode, n);
+            run(&model, name, mode, n, goal_seed);
         }
     }
 }
@@ -62,7 +69,7 @@ fn print_machine() {
     println!();
 }
 
-fn run(model: &Model, name: &str, mode: &str, n: usize) {
+fn run(model: &Model, name: &str, mode: &str, n: usize, goal_seed: u64) {
     let dof = model.dof();
     let mut solver = Solver::new("auto").expect("auto is registered");
     for (key, value) in std::env::vars() {
@@ -74,7 +81,7 @@ fn run(model: &Model, name: &str, mode: &str, n: usize) {
     }
     let options = Options::default();
     let mut ws = SolverWorkspace::new(model);
-    let mut rng = SplitMix64::new(12345);
+    let mut rng = SplitMix64::new(goal_seed);
     let mut q = vec![0.0; dof];
     let mut seed = model.middle();
     let (mut times, mut valid, mut iters) = (Vec::with_capacity(n), 0, 0);

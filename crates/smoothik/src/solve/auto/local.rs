@@ -218,8 +218,12 @@ impl Local {
         let (n, m) = (self.dof, goal.task().dim());
         jacobian(model, goal, w, &mut self.kin, &mut self.jac);
         gram(&self.jac, &mut self.gram);
+        let mut lambda2 = 0.0;
         for trial in 0..TRIALS {
-            let lambda2 = self.mu * 0.5 * err + DAMPING_FLOOR;
+            // After a rejected trial the damping grows at least tenfold, also
+            // when the floor dominates `μ E` (a small error next to a
+            // singularity, where the undamped step overshoots).
+            lambda2 = (self.mu * 0.5 * err + DAMPING_FLOOR).max(10.0 * lambda2);
             if !self.damped_step(m, lambda2) {
                 return None;
             }

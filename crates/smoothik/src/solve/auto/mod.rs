@@ -142,9 +142,14 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
         let cache = slot.as_mut().expect("filled above");
         let mut seeds = Seeds::new(settings.seed, cache.wam.clone());
         let wam = &cache.wam;
-        let mut proves_unreachable = || {
+        let mut proves_unreachable = |cheap: bool| {
             wam.as_ref().is_some_and(|w| {
-                seeds::wam_proves_unreachable(&w.clone().with_model(model), goal, q0)
+                let w = w.clone().with_model(model);
+                if cheap {
+                    seeds::wam_wrist_out_of_reach(&w, goal)
+                } else {
+                    seeds::wam_proves_unreachable(&w, goal, q0)
+                }
             })
         };
         search(
@@ -184,9 +189,10 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
 }
 
 /// The restart loop; returns the best state, the iterations taken and
-/// whether `proves_unreachable` (asked once, after the first local solve
-/// fails: the WAM's closed form) showed the goal out of reach, which ends
-/// the search at once.
+/// whether `proves_unreachable` (the WAM's closed form) showed the goal out
+/// of reach: its cheap form (`true`: the wrist centre out of reach) is asked
+/// after the first local solve fails and ends the search at once, the full
+/// one when the search ends without a valid state.
 fn search(
     model: &Model,
     goal: &Goal,
@@ -194,7 +200,7 @@ fn search(
     options: &Options,
     s: &Settings,
     (local, seeds): (&mut Local, &mut Seeds),
-    proves_unreachable: &mut dyn FnMut() -> bool,
+    proves_unreachable: &mut dyn FnMut(bool) -> bool,
 ) -> (Best, usize, bool) {
     let n = model.dof();
     let start = Instant::now();
@@ -230,7 +236,7 @@ fn search(
             }
         } else {
             best.offer(q, false, out.error);
-            if restart == 0 && !best.valid && proves_unreachable() {
+            if restart == 0 && !best.valid && proves_unreachable(true) {
                 return (best, iterations, true);
             }
         }
@@ -238,7 +244,7 @@ fn search(
             break;
         }
     }
-    let unreachable = !best.valid && proves_unreachable();
+    let unreachable = !best.valid && proves_unreachable(false);
     (best, iterations, unreachable)
 }
 

@@ -132,3 +132,14 @@ pub(crate) fn wam_proves_unreachable(wam: &Wam, goal: &Goal, q0: &[f64]) -> bool
     wam.search(pose, FixedJoint::Theta1, q0, &cost, WAM_SEARCH_STEP)
         .is_ok_and(|found| found.is_empty())
 }
+
+/// Whether the WAM's wrist centre for the full-pose `goal` lies outside the
+/// arm's reach (the elbow's distance equation has no root): the cheap part
+/// of [`wam_proves_unreachable`], false for other goals.
+pub(crate) fn wam_wrist_out_of_reach(wam: &Wam, goal: &Goal) -> bool {
+    let Goal::Pose(pose) = goal else {
+        return false;
+    };
+    wam.prepare(pose)
+        .is_ok_and(|g| g.elbows.as_slice().is_empty())
+}
