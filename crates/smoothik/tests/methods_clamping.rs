@@ -7,7 +7,7 @@ mod methods_common;
 
 use methods_common::*;
 use nalgebra::Vector2;
-use smoothik::kinematics::{fk, Goal, TaskSpace};
+use smoothik::kinematics::{Goal, TaskSpace};
 use smoothik::model::robots;
 use smoothik::solve::{solve, Options};
 
@@ -85,36 +85,14 @@ fn joint_on_its_limit_is_blocked() {
     }
 }
 
-/// Share of `count` Table 1 problems (goals by FK of configurations drawn
-/// within the limits, start `q = 0`, 1000 iterations) that `clamping` solves.
-fn table1_solved(overrides: &[(&str, f64)], count: usize) -> f64 {
-    let arm = robots::planar4r();
-    let mut rng = Lcg(7);
-    let o = Options {
-        params: params(overrides),
-        ..Options::default()
-    };
-    let mut solved = 0;
-    for _ in 0..count {
-        let qg: Vec<f64> = arm
-            .variables()
-            .iter()
-            .map(|v| v.upper * rng.sym(1.0))
-            .collect();
-        let goal = Goal::of_pose(TaskSpace::PlanarPosition, &fk(&arm, &qg).unwrap());
-        let r = solve(&arm, &goal, "clamping", &[0.0; 4], &o).unwrap();
-        solved += usize::from(r.converged && r.position_error <= o.tol_position);
-    }
-    100.0 * solved as f64 / count as f64
-}
-
 /// The thesis's Table 1 has `clamping` solving 95.0 % from `q = 0`: the
 /// default reading gets close (95.7 % of 1000 goals), blocking joints beyond
 /// their limits does not (31.7 %: all four joints end frozen).
 #[test]
 fn table1_solve_rates_of_both_readings() {
-    let free = table1_solved(&[], 100);
-    let blocked = table1_solved(&[("beyond", BLOCKED)], 100);
+    let o = Options::default();
+    let free = table1_solved("clamping", &[], 100, &o);
+    let blocked = table1_solved("clamping", &[("beyond", BLOCKED)], 100, &o);
     assert!(free >= 85.0, "free: {free} %");
     assert!(blocked <= 50.0, "blocked: {blocked} %");
 }

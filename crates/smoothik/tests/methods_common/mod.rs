@@ -230,3 +230,27 @@ pub fn assert_steps_bounded(id: &str, gamma_maxes: &[f64], cases: usize, seed: u
         }
     }
 }
+
+/// Percentage of `count` Table 1 problems of the thesis (4R, goals by FK of
+/// configurations drawn within the limits, start `q = 0`) that `id` solves
+/// with `options` plus the parameter `overrides`.
+pub fn table1_solved(id: &str, overrides: &[(&str, f64)], count: usize, options: &Options) -> f64 {
+    let arm = smoothik::model::robots::planar4r();
+    let mut rng = Lcg(7);
+    let o = Options {
+        params: params(overrides),
+        ..options.clone()
+    };
+    let mut solved = 0;
+    for _ in 0..count {
+        let qg: Vec<f64> = arm
+            .variables()
+            .iter()
+            .map(|v| v.upper * rng.sym(1.0))
+            .collect();
+        let goal = Goal::of_pose(TaskSpace::PlanarPosition, &fk(&arm, &qg).unwrap());
+        let r = solve(&arm, &goal, id, &[0.0; 4], &o).unwrap();
+        solved += usize::from(r.converged && r.position_error <= o.tol_position);
+    }
+    100.0 * solved as f64 / count as f64
+}
