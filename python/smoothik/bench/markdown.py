@@ -41,8 +41,10 @@ def _tables(rows: dict, methods: dict) -> list[str]:
     out = [
         "## Tables 1-4",
         "",
-        "Thesis numbers as printed (Table 2's rows look shifted by one in the thesis; "
-        "Table 4 is empty there). Methods that handle joint limits: "
+        "Thesis numbers as printed, except Table 2: its printed rows are shifted down by "
+        "one (the pseudoinverse row is empty), so each is shown beside the method one row "
+        "above it, and `smooth` has none (see `smoothik.bench.thesis_data`). Table 4 is "
+        "empty in the thesis. Methods that handle joint limits: "
         + ", ".join(f"`{m}`" for m, d in methods.items() if d["handles_limits"])
         + ".",
         "",
@@ -112,7 +114,10 @@ NOTES = """## Notes on reading the numbers
   "identical to dls" and why it solves almost every WAM goal where the thesis's found 4.7 %.
 - Our times are for compiled code, in µs; the thesis's are Matlab, in ms: compare the
   ranking, not the values.
-- Table 2 of the thesis is copied as printed; its rows look shifted by one.
+- Table 2 of the thesis is printed with its rows shifted down by one; we compare each
+  printed row with the method one row above it (its times match Table 1's: the row
+  printed as "J. Weighting", 342 / 266 / 250 ms, is Table 1's TP clamping, 340 / 233 /
+  212 ms).
 - A claim that does not hold is reported as such: these are our measurements with the
   default parameters of each method, not a tuning to match the thesis.
 """

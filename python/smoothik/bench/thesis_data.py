@@ -2,10 +2,19 @@
 
 Each row is (% solved, % solved within limits, mean time all, mean time
 solved, mean time solved within limits), times in ms as printed (the
-thesis's Matlab); ``None`` where the thesis leaves a cell empty. Table 2 is
-copied as printed: its pseudoinverse row is empty and the rows below look
-shifted by one (e.g. the ``transpose`` row equals what Table 1 suggests for
-the pseudoinverse); we do not reorder it. Table 4 is empty in the thesis.
+thesis's Matlab); ``None`` where the thesis leaves a cell empty. Table 4 is
+empty in the thesis.
+
+Table 2 is printed with its pseudoinverse row empty and every row below
+shifted down by one (:data:`TABLE2_AS_PRINTED`); :data:`TABLE2` reads each
+printed row as the method one row above it, and has no row for ``smooth``
+(the method printed last). The evidence is the times: the row printed as
+"J. Weighting" (342 / 266 / 250 ms) is Table 1's TP clamping (340 / 233 /
+212 ms), and the one printed as "Cont. TP Clamp." (106 / 17 / 13 ms:
+failures far slower than solves) is Table 1's J. Clamping (107 / 20 / 14
+ms). Our random-start numbers agree with the shifted reading
+(``transpose`` 66 % within against 66.3, ``sdls`` 68 % against 65.2,
+``cont_tp_clamping`` 98 % solved against 98.4).
 """
 
 from __future__ import annotations
@@ -47,7 +56,8 @@ TABLE1: dict[str, Row] = {
     "smooth": (99.8, 99.1, 52, 52, 51),
 }
 
-TABLE2: dict[str, Row] = {
+#: Table 2 exactly as printed (the rows are shifted by one; see :data:`TABLE2`).
+TABLE2_AS_PRINTED: dict[str, Row] = {
     "pinv": (None, None, None, None, None),
     "transpose": (100.0, 49.5, 9, 9, 8),
     "dls": (100.0, 66.3, 53, 53, 60),
@@ -61,6 +71,14 @@ TABLE2: dict[str, Row] = {
     "cont_tp_clamping": (94.5, 63.6, 106, 17, 13),
     "cont_tp_clamping_sf": (98.4, 93.1, 107, 72, 66),
     "smooth": (98.6, 93.0, 127, 81, 77),
+}
+
+#: Order of the methods in Tables 1 and 2.
+_TABLE2_ORDER = list(TABLE1)
+
+#: Table 2 with each printed row given to the method one row above it.
+TABLE2: dict[str, Row] = {
+    method: TABLE2_AS_PRINTED[below] for method, below in zip(_TABLE2_ORDER, _TABLE2_ORDER[1:])
 }
 
 TABLE3: dict[str, Row] = {
