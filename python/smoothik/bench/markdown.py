@@ -112,6 +112,20 @@ NOTES = """## Notes on reading the numbers
   (default 1e-3 = 5 lambda), so near a singularity it damps far more than `dls` with
   lambda = 2e-4; that is why its condition curve (Figure 35) is not the thesis's
   "identical to dls" and why it solves almost every WAM goal where the thesis's found 4.7 %.
+- `smooth_filter` from q = 0 (Tables 1, 3): at the exactly singular start the lifted
+  singular value sigma0 = 0.005 gives the error along the stretched arm a gain of 200,
+  so the first step leaps tens of radians; the answers are right but whole turns outside
+  the limits (4R: 0 % within as returned, about 43 % modulo 2 pi; the thesis's 36.9 % is
+  not reproduced; the WAM's 0.2 % is). See `methods/smooth_filter.rs`.
+- `clamping` lets a joint that has jumped over its limit move again (eq. (28) as printed:
+  H = 1 beyond a limit); blocking it (`beyond = "blocked"`, the rule of the thesis's
+  reference [17]) freezes all four 4R joints in most solves from q = 0 (32 % solved,
+  thesis 95.0 %). The thesis's many answers solved outside the limits need the free reading.
+- `tp_clamping` takes the joint-limit task's step as `J1^+ e1` (eq. (21)), not eq. (23)'s
+  printed `J1 e1`: chaotic, many-step solves as in the thesis's times. The thesis stops
+  only on the tolerance or after 1000 iterations; our solves also stop after 200 iterations
+  without progress, which cuts some of these short (4R from q = 0: 83 % solved, 91 %
+  without that rule, thesis 93.7 %).
 - Our times are for compiled code, in µs; the thesis's are Matlab, in ms: compare the
   ranking, not the values.
 - Table 2 of the thesis is printed with its rows shifted down by one; we compare each

@@ -4,6 +4,21 @@
 //! [`crate::linalg::smooth_filter()`]). The filtered Jacobian has singular
 //! values at least `σ0`, so the gains stay below `1/σ0` and the method can
 //! leave an exactly singular start.
+//!
+//! That first step is a leap: at `q = 0` the 4R arm is stretched along `x`,
+//! `σ_2 = 0` with `u_2 = x`, so `Δθ = (e_x / σ0) v_2 + ...`, 200 `e_x` (rad)
+//! along whatever unit `v_2` the SVD picks in the kernel of `J`: tens of
+//! radians for most goals. The answer is then found near that spot, so its
+//! joint values are whole turns away from the range: of 1000 Table 1 goals
+//! 100 % are solved but 0.0 % within the limits as returned, 42.8 % with
+//! each angle taken modulo 2π (the thesis: 36.9 %; `pinv` 48.7 % and 56.5 %,
+//! thesis 54.8 %). Summing only over `i <= rank(J)` would not leap (about
+//! `pinv`'s 50 %) but would not move at all toward the horizontal goal of
+//! Figure 38, which the thesis says it reaches; and the WAM's Table 3 (from
+//! its singular `q = 0`: thesis 0.2 % within, ours 0.0 %; `pinv` 8.1 %
+//! against our 8.0 %, 36 % modulo 2π) shows the thesis compared raw joint
+//! values there. So the 4R's 36.9 % is not reproduced; `σ0` near 0.3 instead
+//! of the thesis's 0.005 would give it (0.2: 27.6 %, 0.5: 58.9 %).
 
 use super::base::{Scratch, Step, StepInput, ALPHA, NU, SIGMA0};
 use super::{Method, MethodInfo, Params};
