@@ -12,7 +12,7 @@ import pytest
 from smoothik import robots
 from smoothik.bench import claims
 from smoothik.bench.goals import make_problems
-from smoothik.bench.run import Settings, solve_one
+from smoothik.bench.run import Settings, solve_one, within_turns
 from smoothik.bench.trajectory import mode_switches
 from smoothik.cli import main
 
@@ -165,6 +165,23 @@ def test_solved_means_independent_fk_check():
     assert ok.solved and ok.position_error <= 1e-4 and ok.time_us > 0
     strict = solve_one(robot, "pinv", problem, Settings(max_iter=1), "t")
     assert strict.solved == (strict.position_error <= 1e-4 and strict.orientation_error <= 1e-3)
+
+
+def test_within_turns_moves_revolute_joints_by_whole_turns():
+    """A revolute joint whole turns outside its range counts as within; one
+    whose every turn lies outside, or a WAM joint of range < 2 pi off by a
+    non-integral turn, does not; the raw check is unchanged."""
+    arm = robots.planar4r()
+    turned = np.array([2 * np.pi + 0.1, 0.0, -0.3, -4 * np.pi + 1.2])
+    assert within_turns(arm, turned) and not arm.within_limits(turned)
+    assert not within_turns(arm, np.array([3.0, 0.0, 0.0, 0.0]))
+    assert within_turns(arm, np.zeros(4))
+    wam = robots.wam()
+    q = np.zeros(7)
+    q[3] = -0.9 - 2.0  # joint 4's range is about [-0.9, 3.1]: q + 2 pi = 3.38 > 3.1
+    assert not within_turns(wam, q)
+    q[3] = -2 * np.pi + 1.0
+    assert within_turns(wam, q)
 
 
 def test_mode_switches_counts_sign_flips_and_jumps():

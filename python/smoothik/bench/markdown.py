@@ -20,7 +20,9 @@ def _header(info: dict) -> list[str]:
         f"- **Solved** means an independent FK check of the returned q meets the tolerance: "
         f"position <= {o['tol_position_m']:g} m and, for the WAM's 6-D pose goals, "
         f"orientation <= {o['tol_orientation_rad']:g} rad. *Within limits*: solved and every "
-        "joint within its limits.",
+        "joint within its limits. *Within mod 2π*: the same once each revolute joint outside "
+        "its range is moved by whole turns into it where it can be (the same posture); the "
+        "thesis's 4R numbers agree better with this count, its WAM numbers with the first.",
         "- Goals are FK of configurations drawn uniformly within the limits (all reachable); "
         "the q = 0 and random-start tables share the goals.",
         f"- Times: wall clock (`time.perf_counter_ns`) around one `Robot.ik` call, one solve at "

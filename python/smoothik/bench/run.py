@@ -38,6 +38,7 @@ class Record:
     solved: bool
     within_limits: bool
     solved_within_limits: bool
+    solved_within_turns: bool
     position_error: float
     orientation_error: float
 
@@ -54,6 +55,21 @@ def fk_check(robot: Robot, goal: np.ndarray, q: np.ndarray, settings: Settings) 
     if task == "pose":
         ok = ok and ori <= settings.tol_orientation
     return ok, float(pos), float(ori)
+
+
+def within_turns(robot: Robot, q: np.ndarray) -> bool:
+    """Whether ``q`` is within the limits once every revolute joint outside its
+    range is moved by whole turns (2 pi rad) into it where it can be: the same
+    posture, judged as a physical joint would be."""
+    q = np.array(q, dtype=float)
+    lo, hi = robot.limits[:, 0], robot.limits[:, 1]
+    types = robot.joint_types
+    if len(types) == robot.dof:
+        for i, kind in enumerate(types):
+            if kind == "R" and np.isfinite(lo[i]) and not lo[i] <= q[i] <= hi[i]:
+                lifted = q[i] + 2 * np.pi * np.ceil((lo[i] - q[i]) / (2 * np.pi))
+                q[i] = lifted if lifted <= hi[i] else q[i]
+    return bool(robot.within_limits(q))
 
 
 def solve_one(
@@ -85,6 +101,7 @@ def solve_one(
         solved=solved,
         within_limits=within,
         solved_within_limits=solved and within,
+        solved_within_turns=solved and within_turns(robot, result.q),
         position_error=pos,
         orientation_error=ori,
     )

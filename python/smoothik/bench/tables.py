@@ -27,6 +27,7 @@ class Row:
     count: int
     solved: float
     within: float
+    within_turns: float
     mean_all: float
     mean_solved: float
     mean_within: float
@@ -45,11 +46,13 @@ def summarise(records: list[Record], method: str) -> Row:
     t = np.array([r.time_us for r in mine])
     solved = np.array([r.solved for r in mine], bool)
     within = np.array([r.solved_within_limits for r in mine], bool)
+    turns = np.array([r.solved_within_turns for r in mine], bool)
     return Row(
         method=method,
         count=len(mine),
         solved=100.0 * solved.mean(),
         within=100.0 * within.mean(),
+        within_turns=100.0 * turns.mean(),
         mean_all=_mean(t),
         mean_solved=_mean(t[solved]),
         mean_within=_mean(t[within]),
@@ -75,10 +78,10 @@ def markdown(table_id: str, rows: list[Row]) -> str:
     """The table as markdown: ours, then the thesis's numbers (ms) in brackets."""
     thesis = THESIS_TABLES[table_id]
     head = (
-        "| method | % solved | % solved within limits | mean µs (all) | mean µs (solved) "
-        "| mean µs (within) | median µs | p95 µs | mean iter. "
+        "| method | % solved | % solved within limits | % within mod 2π | mean µs (all) "
+        "| mean µs (solved) | mean µs (within) | median µs | p95 µs | mean iter. "
         "| thesis: % sol. / % within / ms all / ms sol. / ms within |\n"
-        "|---|--:|--:|--:|--:|--:|--:|--:|--:|---|\n"
+        "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|---|\n"
     )
     lines = []
     for r in rows:
@@ -86,7 +89,8 @@ def markdown(table_id: str, rows: list[Row]) -> str:
         theirs = " / ".join(_cell(x) for x in t) if t else "-"
         name = f"`{r.method}` ({THESIS_NAMES.get(r.method, 'ours')})"
         lines.append(
-            f"| {name} | {r.solved:.1f} | {r.within:.1f} | {_cell(r.mean_all)} "
+            f"| {name} | {r.solved:.1f} | {r.within:.1f} | {r.within_turns:.1f} "
+            f"| {_cell(r.mean_all)} "
             f"| {_cell(r.mean_solved)} | {_cell(r.mean_within)} | {_cell(r.median)} "
             f"| {_cell(r.p95)} | {_cell(r.iterations)} | {theirs} |"
         )
