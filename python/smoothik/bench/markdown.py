@@ -126,7 +126,7 @@ NOTES = """## Notes on reading the numbers
 - `tp_clamping` takes the joint-limit task's step as `J1^+ e1` (eq. (21)), not eq. (23)'s
   printed `J1 e1`: chaotic, many-step solves as in the thesis's times. The thesis stops
   only on the tolerance or after 1000 iterations; our solves also stop after 200 iterations
-  without progress, which cuts some of these short (4R from q = 0: 83 % solved, 91 %
+  without progress, which cuts some of these short (4R from q = 0: about 80 % solved, 91 %
   without that rule, thesis 93.7 %).
 - Our times are for compiled code, in µs; the thesis's are Matlab, in ms: compare the
   ranking, not the values.
