@@ -20,7 +20,9 @@ def _header(info: dict) -> list[str]:
         f"- **Solved** means an independent FK check of the returned q meets the tolerance: "
         f"position <= {o['tol_position_m']:g} m and, for the WAM's 6-D pose goals, "
         f"orientation <= {o['tol_orientation_rad']:g} rad. *Within limits*: solved and every "
-        "joint within its limits.",
+        "joint within its limits. *Within mod 2π*: the same once each revolute joint outside "
+        "its range is moved by whole turns into it where it can be (the same posture); the "
+        "thesis's 4R numbers agree better with this count, its WAM numbers with the first.",
         "- Goals are FK of configurations drawn uniformly within the limits (all reachable); "
         "the q = 0 and random-start tables share the goals.",
         f"- Times: wall clock (`time.perf_counter_ns`) around one `Robot.ik` call, one solve at "
@@ -41,8 +43,10 @@ def _tables(rows: dict, methods: dict) -> list[str]:
     out = [
         "## Tables 1-4",
         "",
-        "Thesis numbers as printed (Table 2's rows look shifted by one in the thesis; "
-        "Table 4 is empty there). Methods that handle joint limits: "
+        "Thesis numbers as printed, except Table 2: its printed rows are shifted down by "
+        "one (the pseudoinverse row is empty), so each is shown beside the method one row "
+        "above it, and `smooth` has none (see `smoothik.bench.thesis_data`). Table 4 is "
+        "empty in the thesis. Methods that handle joint limits: "
         + ", ".join(f"`{m}`" for m, d in methods.items() if d["handles_limits"])
         + ".",
         "",
@@ -110,9 +114,26 @@ NOTES = """## Notes on reading the numbers
   (default 1e-3 = 5 lambda), so near a singularity it damps far more than `dls` with
   lambda = 2e-4; that is why its condition curve (Figure 35) is not the thesis's
   "identical to dls" and why it solves almost every WAM goal where the thesis's found 4.7 %.
+- `smooth_filter` from q = 0 (Tables 1, 3): at the exactly singular start the lifted
+  singular value sigma0 = 0.005 gives the error along the stretched arm a gain of 200,
+  so the first step leaps tens of radians; the answers are right but whole turns outside
+  the limits (4R: 0 % within as returned, about 43 % modulo 2 pi; the thesis's 36.9 % is
+  not reproduced; the WAM's 0.2 % is). See `methods/smooth_filter.rs`.
+- `clamping` lets a joint that has jumped over its limit move again (eq. (28) as printed:
+  H = 1 beyond a limit); blocking it (`beyond = "blocked"`, the rule of the thesis's
+  reference [17]) freezes all four 4R joints in most solves from q = 0 (32 % solved,
+  thesis 95.0 %). The thesis's many answers solved outside the limits need the free reading.
+- `tp_clamping` takes the joint-limit task's step as `J1^+ e1` (eq. (21)), not eq. (23)'s
+  printed `J1 e1`: chaotic, many-step solves as in the thesis's times. The thesis stops
+  only on the tolerance or after 1000 iterations; our solves also stop after 200 iterations
+  without progress, which cuts some of these short (4R from q = 0: about 80 % solved, 91 %
+  without that rule, thesis 93.7 %).
 - Our times are for compiled code, in µs; the thesis's are Matlab, in ms: compare the
   ranking, not the values.
-- Table 2 of the thesis is copied as printed; its rows look shifted by one.
+- Table 2 of the thesis is printed with its rows shifted down by one; we compare each
+  printed row with the method one row above it (its times match Table 1's: the row
+  printed as "J. Weighting", 342 / 266 / 250 ms, is Table 1's TP clamping, 340 / 233 /
+  212 ms).
 - A claim that does not hold is reported as such: these are our measurements with the
   default parameters of each method, not a tuning to match the thesis.
 """
