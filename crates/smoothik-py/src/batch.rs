@@ -152,7 +152,7 @@ impl Robot {
     /// goals: (N, 4, 4) poses or (N, m) coordinates; q0: one start (n,) or one
     /// per goal (N, n) (default: the middle of the ranges). Other arguments as
     /// Robot.ik.
-    #[pyo3(signature = (goals, q0=None, method="auto", threads=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[pyo3(signature = (goals, q0=None, method="auto", threads=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_batch(
         &self,
@@ -165,6 +165,7 @@ impl Robot {
         tol: f64,
         tol_orientation: f64,
         max_iter: usize,
+        stall_window: usize,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
         orientation_weight: f64,
@@ -192,6 +193,7 @@ impl Robot {
             tol,
             tol_orientation,
             max_iter,
+            stall_window,
             false,
             params,
             position_weight,
@@ -220,7 +222,7 @@ impl Robot {
     /// the solution closest to the previous one; jumps that remain are listed
     /// in `switches`, with, on the WAM, smaller band changes the analytic
     /// check proves. poses: (K, 4, 4) or (K, m) coordinates.
-    #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_trajectory(
         &self,
@@ -233,6 +235,7 @@ impl Robot {
         tol: f64,
         tol_orientation: f64,
         max_iter: usize,
+        stall_window: usize,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
         orientation_weight: f64,
@@ -243,6 +246,7 @@ impl Robot {
             tol,
             tol_orientation,
             max_iter,
+            stall_window,
             false,
             params,
             position_weight,

@@ -172,13 +172,14 @@ fn read_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, Para
 }
 
 /// Core options from the arguments `ik`, `ik_batch` and `ik_trajectory`
-/// share (tolerances, iteration limit, trace, method parameters, task
+/// share (tolerances, iteration limit, stall window, trace, method parameters, task
 /// weights); errors for bad parameters surface when the solve checks them.
 #[allow(clippy::too_many_arguments)]
 pub fn ik_options(
     tol: f64,
     tol_orientation: f64,
     max_iter: usize,
+    stall_window: usize,
     trace: bool,
     params: Option<Bound<'_, PyDict>>,
     position_weight: f64,
@@ -188,6 +189,7 @@ pub fn ik_options(
         tol_position: tol,
         tol_orientation,
         max_iter,
+        stall_window,
         trace,
         weights: TaskWeights {
             position: position_weight,
@@ -216,11 +218,13 @@ impl Robot {
     /// "position", "planar_position", "planar_pose"; inferred from the goal's
     /// shape when None). q0: the start (default: the middle of the joint
     /// ranges). tol (m) and tol_orientation (rad): convergence tolerances,
-    /// checked by FK. max_iter: iteration limit. trace: record every
+    /// checked by FK. max_iter: iteration limit. stall_window: stop as
+    /// stalled after this many iterations without progress (0: never; the
+    /// thesis's experiments stop only on tolerance or max_iter). trace: record every
     /// iteration. params: method parameters by name, e.g. {"gamma_max": 0.5}.
     /// position_weight / orientation_weight scale the task rows. The GIL is
     /// released while solving.
-    #[pyo3(signature = (goal, method="smooth", q0=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[pyo3(signature = (goal, method="smooth", q0=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
         &self,
@@ -232,6 +236,7 @@ impl Robot {
         tol: f64,
         tol_orientation: f64,
         max_iter: usize,
+        stall_window: usize,
         trace: bool,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
@@ -243,6 +248,7 @@ impl Robot {
             tol,
             tol_orientation,
             max_iter,
+            stall_window,
             trace,
             params,
             position_weight,

@@ -124,10 +124,9 @@ NOTES = """## Notes on reading the numbers
   reference [17]) freezes all four 4R joints in most solves from q = 0 (32 % solved,
   thesis 95.0 %). The thesis's many answers solved outside the limits need the free reading.
 - `tp_clamping` takes the joint-limit task's step as `J1^+ e1` (eq. (21)), not eq. (23)'s
-  printed `J1 e1`: chaotic, many-step solves as in the thesis's times. The thesis stops
-  only on the tolerance or after 1000 iterations; our solves also stop after 200 iterations
-  without progress, which cuts some of these short (4R from q = 0: about 80 % solved, 91 %
-  without that rule, thesis 93.7 %).
+  printed `J1 e1`: chaotic, many-step solves as in the thesis's times. As in the thesis,
+  the benchmark's solves stop only on the tolerance or after 1000 iterations (the library's
+  default also stops after 200 iterations without progress, which would cut these short).
 - Our times are for compiled code, in µs; the thesis's are Matlab, in ms: compare the
   ranking, not the values.
 - Table 2 of the thesis is printed with its rows shifted down by one; we compare each

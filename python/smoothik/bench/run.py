@@ -17,11 +17,13 @@ from smoothik.bench.progress import Progress
 
 @dataclass(frozen=True)
 class Settings:
-    """Tolerances (m, rad) and the iteration cap of every solve (thesis: 1000)."""
+    """Tolerances (m, rad), the iteration cap (thesis: 1000) and the stall
+    window of every solve (0: none; the thesis stops only on tolerance or the cap)."""
 
     tol: float = 1e-4
     tol_orientation: float = 1e-3
     max_iter: int = 1000
+    stall_window: int = 0
 
 
 @dataclass(frozen=True)
@@ -86,6 +88,7 @@ def solve_one(
         tol=settings.tol,
         tol_orientation=settings.tol_orientation,
         max_iter=settings.max_iter,
+        stall_window=settings.stall_window,
     )
     elapsed = time.perf_counter_ns() - start
     solved, pos, ori = fk_check(robot, problem.goal, result.q, settings)

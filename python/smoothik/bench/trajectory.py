@@ -12,7 +12,9 @@ it is decided by the WAM's analytic continuity check
 by a continuous within-limits path as the pose moves between theirs, on the
 self-motion sampled at 1440 swivel angles and 100 sub-poses; a proof by
 sampling), so a continuous zero crossing of q2 or q6 and a fast continuous
-self-motion are not switches, whatever the jump. Where either configuration
+self-motion are not switches, whatever the jump; it examines the steps that
+flip a sign or move a joint by more than :data:`CHECKED_JUMP`, smaller steps
+count as continuous. Where either configuration
 is outside the limits (the check is defined within them) the heuristic rule
 applies: a sign change of the shoulder (q2), elbow (q4) or wrist (q6) joint
 (each ignored within 1e-3 rad of 0), or any joint jumping by more than
@@ -38,6 +40,10 @@ Q_START = np.array([0.0, 0.0, 0.0, 2.2, 0.0, 0.0, 0.0])
 STEPS = 50
 #: A joint change above this between waypoints counts as a mode switch [rad].
 JUMP_BOUND = 0.5
+#: Within limits, a step that moves a joint by more than this (or flips the sign
+#: of q2, q4 or q6) is checked analytically; smaller steps count as continuous
+#: (the same fraction of the bound as ``solve_trajectory``'s) [rad].
+CHECKED_JUMP = 0.25
 #: Joints whose sign defines the assembly mode (0-based: shoulder q2, elbow q4, wrist q6).
 MODE_JOINTS = (1, 3, 5)
 
@@ -107,6 +113,7 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
             tol=settings.tol,
             tol_orientation=settings.tol_orientation,
             max_iter=settings.max_iter,
+            stall_window=settings.stall_window,
         )
         if np.all(np.isfinite(result.q)):
             q = np.asarray(result.q, float)
@@ -126,12 +133,13 @@ def mode_switches(qs: np.ndarray, robot: Robot | None = None) -> int:
     count = 0
     last = signs[0].copy()
     for k in range(1, len(qs)):
+        flipped = np.any((signs[k] != 0) & (last != 0) & (signs[k] != last))
+        jump = np.max(np.abs(qs[k] - qs[k - 1]))
         if robot is not None and robot.within_limits(qs[k - 1]) and robot.within_limits(qs[k]):
-            count += int(not analytic.wam_continuous(robot, qs[k - 1], qs[k]))
+            if flipped or jump > CHECKED_JUMP:
+                count += int(not analytic.wam_continuous(robot, qs[k - 1], qs[k]))
         else:
-            flipped = np.any((signs[k] != 0) & (last != 0) & (signs[k] != last))
-            jumped = np.max(np.abs(qs[k] - qs[k - 1])) > JUMP_BOUND
-            count += int(flipped or jumped)
+            count += int(flipped or jump > JUMP_BOUND)
         last = np.where(signs[k] != 0, signs[k], last)
     return count
 
