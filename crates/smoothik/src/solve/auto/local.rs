@@ -4,8 +4,10 @@
 //! `λ² = μ E + w̄` (`E = ½ |e|²` of the weighted error, `μ` adapted as in
 //! Levenberg-Marquardt), joints at a limit that
 //! the step pushes outward locked (their column removed, one re-solve), every
-//! trial state projected into the limits, and a step accepted only when it
-//! decreases the error (else `λ²` grows tenfold, at most four trials).
+//! trial state projected into the limits (a revolute joint whose range spans
+//! a full turn is wrapped by `2π` first), and a step accepted only when it
+//! decreases the error (else `λ²` grows at least tenfold, at most four
+//! trials).
 //!
 //! `λ² >= w̄ > 0` keeps `J J^T + λ² I` positive definite, so the
 //! factorisation cannot fail on a finite Jacobian, also at singularities:
