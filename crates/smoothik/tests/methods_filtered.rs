@@ -6,10 +6,13 @@ mod methods_common;
 
 use methods_common::*;
 use nalgebra::DVector;
-use smoothik::kinematics::TaskSpace;
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::task::goal_distance;
+use smoothik::kinematics::{Goal, TaskSpace};
 use smoothik::linalg::filter_damping;
-use smoothik::model::robots;
-use smoothik::solve::Options;
+use smoothik::methods::ParamValue;
+use smoothik::model::{robots, Model};
+use smoothik::solve::{solve, IkResult, Options, Status};
 
 #[test]
 fn converges_on_nearby_goals() {
@@ -57,5 +60,69 @@ fn step_matches_eq_18() {
         let gram = &j * j.transpose() + &un * un.transpose() * l2;
         let want = j.transpose() * gram.try_inverse().unwrap() * e;
         assert_close(&dq, want.as_slice(), 1e-9, "inside the region");
+    }
+}
+
+/// One solve of `filtered` from `q0` with `small_sigma = choice`.
+fn solve_with_choice(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    choice: &str,
+    max_iter: usize,
+) -> IkResult {
+    let options = Options {
+        max_iter,
+        stall_window: 0,
+        params: vec![("small_sigma".into(), ParamValue::from(choice))],
+        ..Options::default()
+    };
+    solve(model, goal, "filtered", q0, &options).unwrap()
+}
+
+/// The WAM at q = 0 has two zero singular values for the pose task; eq. (18)
+/// damps only the smallest, so the printed step (`small_sigma = "inverse"`)
+/// divides by the other: no finite step, while the default cuts it and
+/// converges (the thesis's Table 3 gap, 4.7 % against our ~100 %).
+#[test]
+fn wam_zero_start_needs_the_rank_cut() {
+    let wam = robots::wam();
+    let q0 = vec![0.0; wam.dof()];
+    let j = task_jacobian(&wam, TaskSpace::Pose, &q0);
+    let zeros = j.singular_values().iter().filter(|&&s| s < 1e-12).count();
+    assert!(zeros >= 2, "expected two zero singular values, got {zeros}");
+    let mut rng = Lcg(3);
+    for _ in 0..5 {
+        let q: Vec<f64> = wam
+            .variables()
+            .iter()
+            .map(|v| v.lower + (v.upper - v.lower) * rng.next())
+            .collect();
+        let goal = Goal::Pose(tool_pose(&wam, &q));
+        let printed = solve_with_choice(&wam, &goal, &q0, "inverse", 1000);
+        assert_eq!(printed.status, Status::NonFinite, "printed step");
+        let cut = solve_with_choice(&wam, &goal, &q0, "cut", 1000);
+        assert!(cut.converged, "cut: {}", cut.status.name());
+        let (dp, dr) = goal_distance(&goal, &tool_pose(&wam, &cut.q));
+        assert!(
+            dp <= 1e-4 && dr <= 1e-3,
+            "FK misses the goal by {dp} m, {dr} rad"
+        );
+    }
+}
+
+/// The 4R at q = 0 has a single zero singular value, which eq. (18) damps:
+/// both readings take the same steps and converge (Table 1: 100 %).
+#[test]
+fn planar_zero_start_is_the_same_in_both_readings() {
+    let arm = robots::planar4r();
+    let q0 = vec![0.0; arm.dof()];
+    for (_, goal) in nearby_cases(&arm, TaskSpace::PlanarPosition, 5, 0.8, 11) {
+        let cut = solve_with_choice(&arm, &goal, &q0, "cut", 1000);
+        let printed = solve_with_choice(&arm, &goal, &q0, "inverse", 1000);
+        assert!(printed.converged, "printed: {}", printed.status.name());
+        let (dp, _) = goal_distance(&goal, &tool_pose(&arm, &printed.q));
+        assert!(dp <= 1e-4, "FK misses the goal by {dp} m");
+        assert_close(&printed.q, &cut.q, 1e-9, "same steps");
     }
 }

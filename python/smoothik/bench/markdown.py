@@ -113,7 +113,14 @@ NOTES = """## Notes on reading the numbers
 - `filtered` follows eq. (18) as printed: `lambda_max` bounds the damping *squared*
   (default 1e-3 = 5 lambda), so near a singularity it damps far more than `dls` with
   lambda = 2e-4; that is why its condition curve (Figure 35) is not the thesis's
-  "identical to dls" and why it solves almost every WAM goal where the thesis's found 4.7 %.
+  "identical to dls". Its WAM rate (Table 3: ours ~100 %, thesis 4.7 % / 0 % within) comes
+  from elsewhere: at q = 0 the WAM has two zero singular values and eq. (18) damps only the
+  smallest. We give the other gain 0 (as the pseudoinverse); the printed step inverts it
+  (`small_sigma = "inverse"`): with our exact zeros no step is finite (0 %), and with the
+  10^-16 to 10^-15 sigma_1 that rounding leaves in a floating-point SVD, 1 % to 7 % of 300
+  goals are solved, none within limits. The 4R at q = 0 has one zero singular value, which
+  eq. (18) damps (100 % either way, as Table 1). Other `epsilon` or `lambda_max` values
+  leave the WAM at 64 % to 100 %. See `methods/filtered.rs`.
 - `smooth_filter` from q = 0 (Tables 1, 3): at the exactly singular start the lifted
   singular value sigma0 = 0.005 gives the error along the stretched arm a gain of 200,
   so the first step leaps tens of radians; the answers are right but whole turns outside

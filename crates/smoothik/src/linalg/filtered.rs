@@ -7,7 +7,10 @@
 //! `λ² = 0` if `σ_n >= ε`, `λ² = (1 - (σ_n/ε)²) λ_max` otherwise (eq. (18)
 //! as printed: `λ_max` bounds `λ²`). As for the damped pseudoinverse the thesis
 //! writes `J (...)^{-1}` for `J^T (...)^{-1}`. Singular values other than the
-//! smallest that are numerically zero get gain 0, as in the pseudoinverse.
+//! smallest that are numerically zero get gain 0, as in the pseudoinverse
+//! ([`filtered_gains`]); the step as printed, `Σ_{i<n} σ_i^{-1} v_i u_i^T e + ...`,
+//! inverts them too ([`filtered_gains_as_printed`]): infinite where two
+//! singular values are zero, as at the WAM's q = 0.
 
 use super::mat::InverseMatrix;
 use super::spectral::Gains;
@@ -36,6 +39,21 @@ pub fn filtered_gains(svd: &Svd, epsilon: f64, lambda_max: f64) -> Gains {
             1.0 / s
         } else {
             0.0
+        }
+    })
+}
+
+/// Gains of eq. (18)'s step as printed: `1/σ_i` for every `i < n`, with no
+/// rank cut (infinite for an exactly zero `σ_i`, about `10^16` for one that
+/// rounding leaves at `10^-16 σ_1`), and `σ_n / (σ_n² + λ²)` for the smallest.
+pub fn filtered_gains_as_printed(svd: &Svd, epsilon: f64, lambda_max: f64) -> Gains {
+    let last = svd.rows().saturating_sub(1);
+    let l2 = filter_damping(svd.smallest(), epsilon, lambda_max);
+    Gains::from_fn(svd, |i, s| {
+        if i == last && l2 > 0.0 {
+            s / (s * s + l2)
+        } else {
+            1.0 / s
         }
     })
 }

@@ -19,7 +19,9 @@ pub mod svd;
 
 pub use continuous::ContinuousInverse;
 pub use damped::{damped_gains, damped_pseudoinverse};
-pub use filtered::{filter_damping, filtered_gains, filtered_pseudoinverse};
+pub use filtered::{
+    filter_damping, filtered_gains, filtered_gains_as_printed, filtered_pseudoinverse,
+};
 pub use mat::{InverseMatrix, Mat, TaskMatrix, MAX_DOF, MAX_TASK};
 pub use pinv::{pseudoinverse, pseudoinverse_gains, pseudoinverse_of, PseudoInverse};
 pub use smooth_filter::{smooth_filter, smooth_filter_gains, smooth_filtered_matrix};
