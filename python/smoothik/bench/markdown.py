@@ -126,6 +126,12 @@ NOTES = """## Notes on reading the numbers
   so the first step leaps tens of radians; the answers are right but whole turns outside
   the limits (4R: 0 % within as returned, about 43 % modulo 2 pi; the thesis's 36.9 % is
   not reproduced; the WAM's 0.2 % is). See `methods/smooth_filter.rs`.
+- `smooth` on the WAM (Table 3: ours ~52 %, thesis 62.1 %, below our `cont_tp_clamping`):
+  the misses end about 0.12 m short with a joint in its activation band, at a fixed point
+  (selectively damped goal step against the undamped joint-limit step of eq. (35)) or
+  alternating between two configurations; gamma_max = pi/4 gives 55 %, and no setting the
+  thesis names reaches its ordering, which needs `cont_tp_clamping` at 29.5 % (ours ~78 %).
+  See `methods/smooth.rs`.
 - `clamping` lets a joint that has jumped over its limit move again (eq. (28) as printed:
   H = 1 beyond a limit); blocking it (`beyond = "blocked"`, the rule of the thesis's
   reference [17]) freezes all four 4R joints in most solves from q = 0 (32 % solved,

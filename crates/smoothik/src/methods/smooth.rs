@@ -20,6 +20,27 @@
 //! Jacobian, the joint motions actually caused; `Ĵ` is the matrix inverted
 //! and projected, so that `I - K Ĵ` is the projector of eq. (35).
 //! The trace records the `γ_s`.
+//!
+//! On the WAM from q = 0 (Table 3: thesis 62.1 %) this solves about half the
+//! goals, fewer than `cont_tp_clamping` (~78 %). On 500 goals (seed 12345,
+//! 1e-4 m / 1e-3 rad, 1000 iterations, no stall rule) 50.2 % are solved; of
+//! the misses, which end a median 0.12 m short with a joint inside its
+//! activation band, 13 % of all goals stop at a fixed point (the step is
+//! exactly balanced: the goal part along the weakest direction of `K`,
+//! clamped to `γ_s = γ_max / M_s` ≈ 0.015 rad, against the undamped
+//! joint-limit part `Δθ*1`), 26 % alternate between two configurations (the
+//! limit part, up to `λ_jl h (θ - θ_mid)` ≈ 0.4 rad, throws a joint out of
+//! its band and the goal part pulls it back; eq. (38)'s clamp cuts both to
+//! `γ_max`) and 10 % wander. The thesis damps only the goal part, so none of
+//! its settings removes this (200 to 300 goals): `γ_max` 0.1 / 0.2 / π/4 /
+//! 1.5 / 3 gives 50 / 51 / 55 / 68 / 74 % (π/4: 54.8 % of the 500), `λ_jl`
+//! 0.05 to 1 moves it by ±3 %, and `ν`, `σ0`, 2-norms in eqs. (37)-(38),
+//! `Ĵ`'s columns in `M_s`, `e_1 = -λ_jl θ` (as printed) or the smooth filter
+//! in every `(J H_Q)^†` of eq. (31) by under 2 %; only a narrower band helps
+//! (`β` 0.05: 60.8 %, 0.02: 68 %), and it helps `cont_tp_clamping` too
+//! (80 -> 87 %).
+//! The thesis's ordering rests on its `cont_tp_clamping` solving 29.5 %;
+//! ours solves 60 to 87 % for `β` from 0.2 to 0.02.
 
 use super::base::{
     activations, clamp_max_abs, column_norms, decompose_operator, operator_condition, Scratch,
@@ -46,7 +67,7 @@ pub const GAMMA_MAX: ParamSpec = ParamSpec::real(
     0.0,
     true,
     f64::MAX,
-    "largest joint change per step γ_max [rad] (0.2: reproduces the thesis's Figures 43 and 45; π/4 is faster but overshoots limits)",
+    "largest joint change per step γ_max (rad) (0.2: reproduces the thesis's Figures 43 and 45; π/4 is faster but overshoots limits)",
 );
 
 /// Registry entry of `smooth`.
@@ -63,7 +84,7 @@ pub const INFO: MethodInfo = MethodInfo {
 /// Continuous clamping with smooth filtering and selective damping.
 #[derive(Debug, Clone, Copy)]
 pub struct Smooth {
-    /// Largest joint change `γ_max` \[rad\].
+    /// Largest joint change `γ_max` (rad).
     pub gamma_max: f64,
     /// Joint-limit task gain `λ_jl`.
     pub lambda_jl: f64,
