@@ -113,12 +113,25 @@ NOTES = """## Notes on reading the numbers
 - `filtered` follows eq. (18) as printed: `lambda_max` bounds the damping *squared*
   (default 1e-3 = 5 lambda), so near a singularity it damps far more than `dls` with
   lambda = 2e-4; that is why its condition curve (Figure 35) is not the thesis's
-  "identical to dls" and why it solves almost every WAM goal where the thesis's found 4.7 %.
+  "identical to dls". Its WAM rate (Table 3: ours ~100 %, thesis 4.7 % / 0 % within) comes
+  from elsewhere: at q = 0 the WAM has two zero singular values and eq. (18) damps only the
+  smallest. We give the other gain 0 (as the pseudoinverse); the printed step inverts it
+  (`small_sigma = "inverse"`): with our exact zeros no step is finite (0 %), and with the
+  10^-16 to 10^-15 sigma_1 that rounding leaves in a floating-point SVD, 1 % to 7 % of 300
+  goals are solved, none within limits. The 4R at q = 0 has one zero singular value, which
+  eq. (18) damps (100 % either way, as Table 1). Other `epsilon` or `lambda_max` values
+  leave the WAM at 64 % to 100 %. See `methods/filtered.rs`.
 - `smooth_filter` from q = 0 (Tables 1, 3): at the exactly singular start the lifted
   singular value sigma0 = 0.005 gives the error along the stretched arm a gain of 200,
   so the first step leaps tens of radians; the answers are right but whole turns outside
   the limits (4R: 0 % within as returned, about 43 % modulo 2 pi; the thesis's 36.9 % is
   not reproduced; the WAM's 0.2 % is). See `methods/smooth_filter.rs`.
+- `smooth` on the WAM (Table 3: ours ~52 %, thesis 62.1 %, below our `cont_tp_clamping`):
+  the misses end about 0.12 m short with a joint in its activation band, at a fixed point
+  (selectively damped goal step against the undamped joint-limit step of eq. (35)) or
+  alternating between two configurations; gamma_max = pi/4 gives 55 %, and no setting the
+  thesis names reaches its ordering, which needs `cont_tp_clamping` at 29.5 % (ours ~78 %).
+  See `methods/smooth.rs`.
 - `clamping` lets a joint that has jumped over its limit move again (eq. (28) as printed:
   H = 1 beyond a limit); blocking it (`beyond = "blocked"`, the rule of the thesis's
   reference [17]) freezes all four 4R joints in most solves from q = 0 (32 % solved,
