@@ -35,11 +35,7 @@ fn converges_on_nearby_goals() {
 /// Out of every band (`H = 0`) the continuous inverse is `J^†` and `Δθ = J^† e`.
 #[test]
 fn mid_range_is_pinv() {
-    let arm = robots::planar4r();
-    let q0 = [0.3, 0.4, -0.2, 0.5];
-    let goal = Goal::PlanarPosition(Vector2::new(0.5, 0.6));
-    let (dq, _) = one_step(&arm, &goal, "cont_tp_clamping", &q0, &[]);
-    assert_close(&dq, &pinv_step(&arm, &goal, &q0), 1e-10, "step");
+    assert_mid_range_step_is_pinv("cont_tp_clamping");
 }
 
 /// A joint beyond its limit (`h = 1`) is not available to the goal

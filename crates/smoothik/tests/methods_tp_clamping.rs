@@ -31,11 +31,7 @@ fn converges_on_nearby_goals() {
 /// With every joint out of its band (`H_m = 0`, `P_1 = I`) the step is `J^† e`.
 #[test]
 fn mid_range_is_pinv() {
-    let arm = robots::planar4r();
-    let q0 = [0.3, 0.4, -0.2, 0.5];
-    let goal = Goal::PlanarPosition(Vector2::new(0.5, 0.6));
-    let (dq, r) = one_step(&arm, &goal, "tp_clamping", &q0, &[]);
-    assert_close(&dq, &pinv_step(&arm, &goal, &q0), 1e-10, "tp step");
+    let r = assert_mid_range_step_is_pinv("tp_clamping");
     assert!(r.trace.unwrap().activation_at(0).iter().all(|&h| h == 0.0));
 }
 

@@ -254,3 +254,15 @@ pub fn table1_solved(id: &str, overrides: &[(&str, f64)], count: usize, options:
     }
     100.0 * solved as f64 / count as f64
 }
+
+/// With every joint of the 4R in the middle of its range (out of every
+/// joint-limit band), `method`'s first step is the pseudoinverse step
+/// `J^† e`; returns the result of that step (its trace recorded).
+pub fn assert_mid_range_step_is_pinv(method: &str) -> IkResult {
+    let arm = smoothik::model::robots::planar4r();
+    let q0 = [0.3, 0.4, -0.2, 0.5];
+    let goal = Goal::PlanarPosition(nalgebra::Vector2::new(0.5, 0.6));
+    let (dq, r) = one_step(&arm, &goal, method, &q0, &[]);
+    assert_close(&dq, &pinv_step(&arm, &goal, &q0), 1e-10, method);
+    r
+}
