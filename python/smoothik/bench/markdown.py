@@ -132,6 +132,12 @@ NOTES = """## Notes on reading the numbers
   alternating between two configurations; gamma_max = pi/4 gives 55 %, and no setting the
   thesis names reaches its ordering, which needs `cont_tp_clamping` at 29.5 % (ours ~78 %).
   See `methods/smooth.rs`.
+- `cont_tp_clamping`, `cont_tp_clamping_sf` on the WAM (Table 3: ours ~78 %, thesis
+  29.5 % / 29.9 %): eqs. (31) and (34) are followed; the rate hangs on beta and lambda_jl,
+  which section 6 does not state. With beta = 0.2 (Figure 29) and lambda_jl = 0.1 (the low
+  end of its "0.1 to 0.5") 200 goals give 24.5 % / 25.5 %, and adding the printed f_beta
+  and e1 = -lambda_jl theta 30.5 %, but the 4R then falls to 90.8 % (thesis 98.7 %); our
+  defaults beta = 0.1, lambda_jl = 0.5 fit Table 1. See `methods/cont_tp_clamping.rs`.
 - `clamping` lets a joint that has jumped over its limit move again (eq. (28) as printed:
   H = 1 beyond a limit); blocking it (`beyond = "blocked"`, the rule of the thesis's
   reference [17]) freezes all four 4R joints in most solves from q = 0 (32 % solved,

@@ -10,6 +10,23 @@
 //! available to the goal, one at its limit not at all). The operator is
 //! continuous in `H`, so joints enter and leave the limit task smoothly.
 //! `α` multiplies the whole step (the thesis runs it with `α = 1`).
+//!
+//! The thesis prints `H` as "the same matrix as defined in (22)", i.e.
+//! `diag(1 - h_i)`; read so, a joint in mid-range would be closed to the goal
+//! (`J^{0⊕} = 0`) and nothing would converge, so `H` is the activation of
+//! eq. (28) (Mansard et al.), which gives Δθ_1 = 0 away from the limits as the
+//! text of section 5.3.6 says.
+//!
+//! WAM, Table 3 (ours ~78 % within limits, thesis 29.5 %): the gap comes
+//! from `β` and `λ_jl`, which section 6 does not state, not from the
+//! operator. From `q = 0` on 200 pose goals (1e-4 (m), 1e-3 (rad), 1000
+//! iterations, no stall window): defaults (`β = 0.1`, `λ_jl = 0.5`) 83.5 %;
+//! `β = 0.2` (Figure 29) 61.5 %; `λ_jl = 0.1` (the low end of the thesis's
+//! 0.1 to 0.5) 50.0 %; both 24.5 % (`cont_tp_clamping_sf` 25.5 %, thesis 29.9 %);
+//! both with the printed `f_β` and `e_1 = -λ_jl θ` 30.5 %. The literal
+//! readings alone cost ~10 points each (printed `f_β` 72.5 %, `e_1 = -λ_jl θ`
+//! 73.5 %). The 4R (1000 goals) falls to 90.8 % with `β = 0.2, λ_jl = 0.1`
+//! (thesis 98.7 %), so the defaults keep fitting Table 1.
 
 use super::base::{
     activations, decompose_operator, jacobian_sigma_min, joint_limit_error, operator_condition,
