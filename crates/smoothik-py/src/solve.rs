@@ -5,8 +5,8 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyString};
 use smoothik::kinematics::TaskWeights;
-use smoothik::methods::{self, ParamValue};
-use smoothik::solve::{self, IkResult, Options, Trace};
+use smoothik::methods::ParamValue;
+use smoothik::solve::{self, registry, IkResult, Options, Trace};
 use smoothik::Error;
 
 use crate::convert::{self, ArrayLike};
@@ -266,7 +266,7 @@ impl Robot {
 /// choices by name).
 #[pyfunction]
 pub fn method_list(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
-    methods::all()
+    registry::all()
         .map(|info| {
             let d = PyDict::new(py);
             d.set_item("id", info.id)?;

@@ -15,11 +15,10 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use smoothik::kinematics::task::task_error;
 use smoothik::kinematics::{compute_jacobian, fk, update_frames, Goal, TaskSpace, TaskWeights};
 use smoothik::linalg::TaskMatrix;
-use smoothik::methods::{
-    self, base::activation, Builder, Method, Params, Scratch, Step, StepInput,
-};
+use smoothik::methods::{base::activation, Method, Params, Scratch, Step, StepInput};
 use smoothik::model::{robots, Model};
 use smoothik::solve::iterate::fill_task_jacobian;
+use smoothik::solve::registry::{self, Builder};
 use smoothik::solve::{Options, Solver, SolverWorkspace};
 use smoothik::Workspace;
 
@@ -93,7 +92,7 @@ fn two_in_transition(model: &Model) -> Vec<f64> {
 }
 
 fn build(id: &str) -> Box<dyn Method> {
-    let entry = methods::entry(id).unwrap();
+    let entry = registry::entry(id).unwrap();
     match entry.builder {
         Builder::Iterative(b) => b(&Params::defaults(entry.info)),
         Builder::Direct(_) => unreachable!("only iterative methods are benchmarked per iteration"),
@@ -187,7 +186,7 @@ fn bench_methods(c: &mut Criterion) {
     for case in cases() {
         let mut ws = SolverWorkspace::new(&case.model);
         let options = Options::default();
-        for info in methods::all() {
+        for info in registry::all() {
             let id = info.id;
             if info.iterative {
                 bench_iteration(c, "iteration", &case, &case.q0, id);
@@ -216,7 +215,7 @@ fn bench_methods(c: &mut Criterion) {
             });
         }
         let q = two_in_transition(&case.model);
-        for id in methods::all()
+        for id in registry::all()
             .filter(|i| i.iterative && i.handles_limits)
             .map(|i| i.id)
         {

@@ -30,7 +30,7 @@ fn converges_on_nearby_goals() {
 fn steps_bounded_by_gamma_max() {
     assert_steps_bounded("sdls", &[FRAC_PI_4, 0.1], 5, 8);
     assert_eq!(
-        smoothik::methods::info("sdls").unwrap().params[0].default,
+        smoothik::solve::registry::info("sdls").unwrap().params[0].default,
         FRAC_PI_4
     );
 }

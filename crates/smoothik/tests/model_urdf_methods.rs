@@ -7,9 +7,8 @@ mod model_urdf_common;
 
 use model_urdf_common::read_data;
 use smoothik::kinematics::{fk, Goal, TaskSpace};
-use smoothik::methods;
 use smoothik::model::{robots, urdf};
-use smoothik::solve::{solve, Options};
+use smoothik::solve::{registry, solve, Options};
 
 fn panda_urdf() -> smoothik::Model {
     urdf::from_urdf_str(
@@ -36,7 +35,7 @@ fn every_iterative_method_agrees_on_imported_and_built_in_panda() {
     let q0 = built_in.middle();
     let goal = nearby_goal(&built_in, &q0, TaskSpace::Pose);
     let options = Options::default();
-    for info in methods::all().filter(|m| m.iterative) {
+    for info in registry::all().filter(|m| m.iterative) {
         let a = solve(&imported, &goal, info.id, &q0, &options).unwrap();
         let b = solve(&built_in, &goal, info.id, &q0, &options).unwrap();
         assert_eq!(a.converged, b.converged, "{}: {a:?} vs {b:?}", info.id);

@@ -6,9 +6,8 @@
 use std::alloc::System;
 
 use smoothik::kinematics::{fk, Goal, TaskSpace};
-use smoothik::methods;
 use smoothik::model::robots;
-use smoothik::solve::{Options, Solver, SolverWorkspace};
+use smoothik::solve::{registry, Options, Solver, SolverWorkspace};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -30,7 +29,7 @@ fn allocations_do_not_grow_with_iterations() {
     let far = [1.2, -0.5, 0.7, 0.4, -1.0, 1.1, 0.8];
     let goal = Goal::of_pose(TaskSpace::Pose, &fk(&wam, &far).unwrap());
     let mut ws = SolverWorkspace::new(&wam);
-    for id in methods::all().filter(|m| m.iterative).map(|m| m.id) {
+    for id in registry::all().filter(|m| m.iterative).map(|m| m.id) {
         let solver = Solver::new(id).unwrap();
         for trace in [false, true] {
             let run = |max_iter: usize, ws: &mut SolverWorkspace| {

@@ -4,9 +4,9 @@
 
 use nalgebra::{Vector2, Vector3};
 use smoothik::kinematics::{Goal, TaskSpace, TaskWeights};
-use smoothik::methods::{self, ParamValue};
+use smoothik::methods::ParamValue;
 use smoothik::model::robots;
-use smoothik::solve::{solve, Options, Solver};
+use smoothik::solve::{registry, solve, Options, Solver};
 use smoothik::{Error, Transform};
 
 fn goal() -> Goal {
@@ -20,7 +20,7 @@ fn unknown_method_lists_ids() {
     match &err {
         Error::UnknownMethod { name, valid } => {
             assert_eq!(name, "newton");
-            assert_eq!(valid, &methods::ids());
+            assert_eq!(valid, &registry::ids());
             assert!(valid.iter().any(|v| v == "smooth"));
         }
         other => panic!("{other:?}"),
@@ -201,9 +201,9 @@ fn q0_outside_limits_is_flagged() {
 /// each of its parameters.
 #[test]
 fn every_parameter_validated() {
-    for info in methods::all() {
+    for info in registry::all() {
         for spec in info.params {
-            let mut p = methods::default_params(info.id).unwrap();
+            let mut p = registry::default_params(info.id).unwrap();
             assert!(
                 p.set(spec.name, spec.default).is_ok(),
                 "{}.{}",

@@ -5,8 +5,9 @@ mod methods_common;
 
 use methods_common::*;
 use smoothik::kinematics::TaskSpace;
-use smoothik::methods::{self, Builder, ParamValue, Params};
+use smoothik::methods::{ParamValue, Params};
 use smoothik::model::robots;
+use smoothik::solve::registry::{self, Builder};
 use smoothik::solve::{solve, Options, Solver, SolverWorkspace};
 
 /// The thirteen iterative methods of section 5, in the thesis's order, with
@@ -14,7 +15,7 @@ use smoothik::solve::{solve, Options, Solver, SolverWorkspace};
 /// analytic WAM solvers, may be registered after them).
 #[test]
 fn lists_the_thirteen_methods() {
-    let ids: Vec<&str> = methods::all()
+    let ids: Vec<&str> = registry::all()
         .filter(|m| m.iterative)
         .map(|m| m.id)
         .collect();
@@ -36,7 +37,7 @@ fn lists_the_thirteen_methods() {
             "smooth"
         ]
     );
-    let limits: Vec<&str> = methods::all()
+    let limits: Vec<&str> = registry::all()
         .filter(|m| m.iterative && m.handles_limits)
         .map(|m| m.id)
         .collect();
@@ -51,9 +52,9 @@ fn lists_the_thirteen_methods() {
             "smooth"
         ]
     );
-    for info in methods::all() {
+    for info in registry::all() {
         assert!(!info.description.is_empty() && !info.section.is_empty());
-        let builder = methods::entry(info.id).unwrap().builder;
+        let builder = registry::entry(info.id).unwrap().builder;
         assert_eq!(info.iterative, matches!(builder, Builder::Iterative(_)));
         for spec in info.params {
             assert!(
@@ -70,7 +71,7 @@ fn lists_the_thirteen_methods() {
 /// ν = 10 and σ0 = 0.005, gradient projection's μ = 0.2.
 #[test]
 fn thesis_defaults() {
-    let get = |id: &str, name: &str| methods::default_params(id).unwrap().get(name).unwrap();
+    let get = |id: &str, name: &str| registry::default_params(id).unwrap().get(name).unwrap();
     assert_eq!(get("sdls", "gamma_max"), std::f64::consts::FRAC_PI_4);
     assert_eq!(
         (get("smooth_filter", "nu"), get("smooth_filter", "sigma0")),
@@ -78,7 +79,7 @@ fn thesis_defaults() {
     );
     assert_eq!(get("gradient_projection", "mu"), 0.2);
     assert_eq!(
-        methods::default_params("gradient_projection")
+        registry::default_params("gradient_projection")
             .unwrap()
             .choice("secondary"),
         Some("manipulability")
@@ -142,7 +143,7 @@ fn solver_with_workspace_matches_solve() {
     }
     assert_eq!(solver.params().get("lambda"), Some(0.01));
     let p = Params::with_overrides(
-        methods::info("dls").unwrap(),
+        registry::info("dls").unwrap(),
         &[("lambda".into(), ParamValue::Number(0.01))],
     )
     .unwrap();

@@ -7,13 +7,13 @@ mod methods_common;
 use methods_common::*;
 use nalgebra::{DMatrix, Vector2};
 use smoothik::kinematics::{Goal, TaskSpace};
-use smoothik::methods::{self, base::activation};
+use smoothik::methods::base::activation;
 use smoothik::model::robots;
-use smoothik::solve::{solve, Options};
+use smoothik::solve::{registry, solve, Options};
 
 /// Ids of the iterative methods (the ones that record a trace).
 fn iterative_ids() -> Vec<&'static str> {
-    methods::all()
+    registry::all()
         .filter(|m| m.iterative)
         .map(|m| m.id)
         .collect()

@@ -21,6 +21,11 @@ use nalgebra::{Unit, Vector3};
 use crate::error::{check_finite, check_length, Error, Result};
 pub use transform::{transform_from_matrix, Transform};
 
+/// Slack on joint limits when judging `within_limits` [rad or m]
+/// (re-exported as `solve::LIMIT_TOLERANCE`; it lives here so that
+/// `analytic` judges limits as `solve` does without importing it).
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
+
 /// The motion a joint performs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {

@@ -1,5 +1,6 @@
 //! The one solver loop of every iterative method, its options, stop rules,
-//! result and trace.
+//! result and trace; the registry of every solver id ([`registry`]), the
+//! direct solvers ([`direct`]), `auto` ([`auto`]), batches and trajectories.
 //!
 //! ```
 //! use smoothik::kinematics::Goal;
@@ -23,8 +24,10 @@
 
 pub mod auto;
 pub mod batch;
+pub mod direct;
 pub mod iterate;
 pub mod options;
+pub mod registry;
 pub mod result;
 pub mod solver;
 pub mod stop;
@@ -44,7 +47,7 @@ use crate::kinematics::Goal;
 use crate::model::Model;
 
 /// Solves `goal` for `model` from `q0` with the method `method` (an id of
-/// [`crate::methods::ids`]) and the parameter overrides in `options.params`.
+/// [`registry::ids`]) and the parameter overrides in `options.params`.
 ///
 /// Errors: [`crate::Error::UnknownMethod`] (lists the ids),
 /// [`crate::Error::UnknownParameter`], [`crate::Error::ParameterOutOfRange`],

@@ -8,8 +8,7 @@ use crate::kinematics::Goal;
 use crate::methods::Params;
 use crate::model::Model;
 
-/// Slack on joint limits when judging `within_limits` [rad or m].
-pub const LIMIT_TOLERANCE: f64 = 1e-9;
+pub use crate::model::LIMIT_TOLERANCE;
 
 /// Why a solve stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -2,13 +2,14 @@
 
 use super::iterate::iterate;
 use super::options::Options;
+use super::registry::{self, Builder, Entry};
 use super::result::IkResult;
 use super::trace::Trace;
 use super::validate::check_inputs;
 use super::workspace::SolverWorkspace;
 use crate::error::Result;
 use crate::kinematics::Goal;
-use crate::methods::{self, Builder, Entry, Method, MethodInfo, ParamValue, Params};
+use crate::methods::{Method, MethodInfo, ParamValue, Params};
 use crate::model::Model;
 
 /// A registered method (iterative or direct) with its parameters.
@@ -23,17 +24,11 @@ pub struct Solver {
     method: Option<Box<dyn Method>>,
 }
 
-impl std::fmt::Debug for Entry {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.info.id)
-    }
-}
-
 impl Solver {
     /// The method `id` with its default parameters; [`crate::Error::UnknownMethod`]
     /// lists the valid ids.
     pub fn new(id: &str) -> Result<Solver> {
-        let entry = methods::entry(id)?;
+        let entry = registry::entry(id)?;
         Ok(Solver::build(entry, Params::defaults(entry.info)))
     }
 
@@ -41,14 +36,14 @@ impl Solver {
     /// [`crate::Error::UnknownMethod`], [`crate::Error::UnknownParameter`],
     /// [`crate::Error::ParameterOutOfRange`]).
     pub fn with_params(id: &str, overrides: &[(String, ParamValue)]) -> Result<Solver> {
-        let entry = methods::entry(id)?;
+        let entry = registry::entry(id)?;
         let params = Params::with_overrides(entry.info, overrides)?;
         Ok(Solver::build(entry, params))
     }
 
     /// The method that `params` belong to, with those parameters.
     pub fn from_params(params: Params) -> Result<Solver> {
-        let entry = methods::entry(params.method().id)?;
+        let entry = registry::entry(params.method().id)?;
         Ok(Solver::build(entry, params))
     }
 

@@ -49,7 +49,7 @@ use graph::{Layer, Link, Search};
 
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
-use crate::model::Transform;
+use crate::model::{Transform, LIMIT_TOLERANCE};
 
 use super::wam::{shoulder_rotation, Wam};
 use super::wam_swivel::{check_samples, SwivelFrame};
@@ -146,7 +146,7 @@ impl<'m> Wam<'m> {
         samples: usize,
     ) -> Result<bool> {
         self.model.check_q(end)?;
-        if !self.model.within_limits(end, crate::solve::LIMIT_TOLERANCE) {
+        if !self.model.within_limits(end, LIMIT_TOLERANCE) {
             return Ok(false);
         }
         let pose = tool_pose(self.model, end);
@@ -239,7 +239,7 @@ impl<'m> Wam<'m> {
         }
         if !self
             .model
-            .within_limits(start, crate::solve::LIMIT_TOLERANCE)
+            .within_limits(start, LIMIT_TOLERANCE)
         {
             return Err(Error::ParameterOutOfRange {
                 name: "start".into(),

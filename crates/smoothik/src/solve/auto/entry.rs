@@ -1,4 +1,5 @@
-//! `auto`: the solver to pick first. A fast local step (damped least
+//! `auto`'s registry entry ([`INFO`], its parameters, and [`solve`]): the
+//! solver to pick first. A fast local step (damped least
 //! squares by Cholesky of the `m x m` matrix `J J^T + λ² I`, Sugihara's
 //! adaptive damping, an error-decrease check, joint limits respected at every
 //! step, full-turn revolute joints wrapped by `2π` rather than clamped) from
@@ -6,7 +7,8 @@
 //! the goal), then restarts inside a budget: the WAM's analytic
 //! solutions (for full-pose goals on a WAM), the middle of the ranges, then
 //! deterministic random seeds (as TRAC-IK does). Beyond the thesis, which
-//! stops at one local solve from one start ([`crate::solve::auto`]).
+//! stops at one local solve from one start. The search itself is in
+//! [`super`] ([`crate::solve::auto`]).
 //!
 //! Converged means independent FK confirms both tolerances (the tighter of
 //! [`Options`]' and the parameters `tol_position` / `tol_orientation`,
@@ -23,11 +25,11 @@
 //! [`Status::Unreachable`]: crate::solve::Status::Unreachable
 //! [`Status::Budget`]: crate::solve::Status::Budget
 
-use super::{MethodInfo, ParamSpec, Params};
 use crate::error::Result;
 use crate::kinematics::Goal;
+use crate::methods::{MethodInfo, ParamSpec, Params};
 use crate::model::Model;
-use crate::solve::{auto, IkResult, Options};
+use crate::solve::{IkResult, Options};
 
 /// Registry entry of `auto`.
 pub const INFO: MethodInfo = MethodInfo {
@@ -115,5 +117,5 @@ pub fn solve(
     options: &Options,
     params: &Params,
 ) -> Result<IkResult> {
-    Ok(auto::run(model, goal, q0, options, params))
+    Ok(super::run(model, goal, q0, options, params))
 }

@@ -1,4 +1,4 @@
-//! The search of method `auto` ([`crate::methods::auto`]): a local
+//! The search of method `auto` (its registry entry: [`entry`]): a local
 //! damped-least-squares solve ([`local`]) from the start, then restarts from
 //! new seeds ([`seeds`]) until a solution within limits is confirmed by FK
 //! (mode `speed`) or the budget is used up (mode `distance`: the valid
@@ -16,6 +16,7 @@
 //! runs longer (then the answer may differ between runs).
 
 pub mod cholesky;
+pub mod entry;
 pub mod local;
 pub mod seeds;
 mod task_terms;

@@ -2,10 +2,10 @@
 //! start's value and searched outward (thesis section 4.4.3), registered as a
 //! direct method so the benchmark runs it beside the iterative ones.
 
-use super::{MethodInfo, Params};
 use crate::analytic::{self, Solution};
 use crate::error::{Error, Result};
 use crate::kinematics::Goal;
+use crate::methods::{MethodInfo, Params};
 use crate::model::{Model, Transform};
 use crate::solve::{IkResult, Options, Status, Stop};
 

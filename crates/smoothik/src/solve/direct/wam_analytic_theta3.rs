@@ -2,10 +2,11 @@
 //! start's value and searched outward (the thesis's "Analytical theta3",
 //! after its reference 11), registered as a direct method.
 
-use super::{wam_analytic, MethodInfo, Params};
+use super::wam_analytic;
 use crate::analytic;
 use crate::error::Result;
 use crate::kinematics::Goal;
+use crate::methods::{MethodInfo, Params};
 use crate::model::Model;
 use crate::solve::{IkResult, Options};
 
