@@ -12,6 +12,10 @@
 //!    [`wam_continuity`]) and [`Laparoscopic`] (4.4.2).
 //! 3. The free functions below: thin entry points taking `(model, goal, ...)`.
 //!
+//! Generic code (`solve`, path mode, the controller) reaches a family only
+//! through the [`ClosedForm`] trait ([`closed_form`]), got once per model
+//! from [`closed_form_for`]; the WAM implements it in [`wam_closed_form`].
+//!
 //! Every solver returns [`Solution`]s (`q`, `within_limits`, `cost`,
 //! `swivel`, `branch`, `exact`), ranked best first (within limits first,
 //! then by cost) and distinct; an unreachable goal gives an empty list, not
@@ -19,6 +23,8 @@
 //! deriving each relation from the built-in DH tables) are stated where the
 //! relation is used.
 
+pub mod closed_form;
+mod families;
 mod family;
 pub mod laparoscopic;
 mod optimise;
@@ -28,18 +34,22 @@ pub mod solution;
 pub mod subproblems;
 pub mod wam;
 pub mod wam_bands;
+pub mod wam_closed_form;
 pub mod wam_continuity;
 pub mod wam_fixed;
+pub mod wam_geometry;
 pub mod wam_swivel;
 
 use nalgebra::Vector3;
 
+pub use closed_form::{ClosedForm, Continuity, Resolution, SeedSet, CANDIDATE_SAMPLES, MAX_SEEDS};
+pub use families::closed_form_for;
 pub use laparoscopic::Laparoscopic;
 pub use planar3r::Planar3r;
 pub use solution::{Branch, Cost, Interval, Solution, WAM_WEIGHTS};
 pub use wam::{FixedJoint, Wam, WamDims, WAM_SEARCH_STEP};
 pub use wam_bands::{Band, WAM_BAND_SAMPLES};
-pub use wam_continuity::{Continuity, WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
+pub use wam_continuity::{WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
 pub use wam_swivel::WAM_SWIVEL_SAMPLES;
 
 use crate::error::Result;

@@ -16,113 +16,23 @@
 //! the rotation to the wrist is `R_S Ry(t4)` and the wrist is
 //! `Rz(t5) Ry(t6) Rz(t7)`.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Matrix3;
 
-use super::family::{check_family, not_applicable, origin_translation, Chain, FamilyRow};
-use super::solution::{fit_angle, Branch, Cost, Ranked, Solution};
+use super::family::{check_family, not_applicable, origin_translation, Chain};
+use super::solution::{fit_angle, Branch, Cost, Solution};
 use super::subproblems::{trig_equation, wrist_centre, zyz_angles, Few};
-use super::wam_swivel::SwivelFrame;
+use super::wam_geometry::{rot_y, Candidate, Elbow, Raw, SwivelFrame, WamGoal};
 use crate::error::{check_finite, Result};
 use crate::kinematics::task::wrap_angle;
-use crate::model::{JointKind, Model, Transform};
+use crate::model::{Model, Transform};
 
 /// Solver name used in errors.
 pub(crate) const SOLVER: &str = "wam";
 
-pub use super::wam_fixed::FixedJoint;
+pub use super::wam_geometry::{FixedJoint, WamDims};
 
 /// Default step of the outward search over the fixed joint \[rad\].
 pub const WAM_SEARCH_STEP: f64 = 0.01;
-
-/// The WAM's lengths \[m\] (`a3 = a`, `a4 = -a`, `d3`, `d5`, `d7`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct WamDims {
-    /// Elbow offset `a`.
-    pub a: f64,
-    /// Upper-arm length `d3`.
-    pub d3: f64,
-    /// Forearm length `d5`.
-    pub d5: f64,
-    /// Wrist-centre-to-flange distance `d7`.
-    pub d7: f64,
-}
-
-impl WamDims {
-    fn rows(&self) -> [FamilyRow; 7] {
-        use std::f64::consts::FRAC_PI_2 as H;
-        let r = JointKind::Revolute;
-        [
-            (0.0, -H, 0.0, r),
-            (0.0, H, 0.0, r),
-            (self.a, -H, self.d3, r),
-            (-self.a, H, 0.0, r),
-            (0.0, -H, self.d5, r),
-            (0.0, H, 0.0, r),
-            (0.0, 0.0, self.d7, r),
-        ]
-    }
-
-    /// `v(t4)` in the x-z plane of the shoulder frame: `(v_x, v_z)` \[m\].
-    pub(crate) fn v(&self, t4: f64) -> (f64, f64) {
-        let (s4, c4) = t4.sin_cos();
-        (
-            self.a * (1.0 - c4) + self.d5 * s4,
-            self.d3 + self.a * s4 + self.d5 * c4,
-        )
-    }
-}
-
-/// One raw solution: DH joint angles and assembly mode.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Raw {
-    pub theta: [f64; 7],
-    pub branch: Branch,
-    /// Swivel angle \[rad\].
-    pub swivel: f64,
-}
-
-/// A candidate after offsets and limits: variables, flag and cost.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Candidate {
-    pub q: [f64; 7],
-    pub within: bool,
-    pub cost: f64,
-    pub branch: Branch,
-    pub swivel: f64,
-}
-
-impl Ranked for Candidate {
-    fn rank_key(&self) -> (bool, f64, &[f64]) {
-        (self.within, self.cost, &self.q)
-    }
-}
-
-/// One root of the distance equation with what the solvers reuse of it.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Elbow {
-    /// `theta4` \[rad\].
-    pub t4: f64,
-    /// `+1` above the stretched arm, `-1` below.
-    pub sign: i8,
-    /// `v(t4)` components \[m\].
-    pub vx: f64,
-    pub vz: f64,
-    /// `Ry(t4)`.
-    pub ry: Matrix3<f64>,
-}
-
-/// A pose goal prepared for the WAM, in the DH base frame.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct WamGoal {
-    /// Rotation of the last DH frame.
-    pub r: Matrix3<f64>,
-    /// Wrist centre \[m\].
-    pub pw: Vector3<f64>,
-    /// The roots of the distance equation.
-    pub elbows: Few<Elbow, 2>,
-    /// The frame of the swivel angle (`None`: wrist centre at the shoulder).
-    pub frame: Option<SwivelFrame>,
-}
 
 /// A [`Model`] recognised as a WAM, ready to solve.
 #[derive(Debug, Clone)]
@@ -341,28 +251,4 @@ fn sign(x: f64) -> i8 {
     } else {
         -1
     }
-}
-
-/// Rotation about y by `t` \[rad\].
-pub(crate) fn rot_y(t: f64) -> Matrix3<f64> {
-    let (s, c) = t.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
-
-/// The shoulder rotation `R_S = Rz(t1) Ry(t2) Rz(t3)`.
-pub(crate) fn shoulder_rotation(t1: f64, t2: f64, t3: f64) -> Matrix3<f64> {
-    let (s1, c1) = t1.sin_cos();
-    let (s2, c2) = t2.sin_cos();
-    let (s3, c3) = t3.sin_cos();
-    Matrix3::new(
-        c1 * c2 * c3 - s1 * s3,
-        -c1 * c2 * s3 - s1 * c3,
-        c1 * s2,
-        s1 * c2 * c3 + c1 * s3,
-        -s1 * c2 * s3 + c1 * c3,
-        s1 * s2,
-        -s2 * c3,
-        s2 * s3,
-        c2,
-    )
 }

@@ -25,8 +25,9 @@ use std::f64::consts::PI;
 
 use super::optimise::golden;
 use super::solution::Cost;
-use super::wam::{Wam, WamGoal};
-use super::wam_swivel::{check_samples, SwivelFrame, SwivelStart};
+use super::wam::Wam;
+use super::wam_geometry::{SwivelFrame, WamGoal};
+use super::wam_swivel::{check_samples, SwivelStart};
 use crate::error::Result;
 use crate::model::Transform;
 

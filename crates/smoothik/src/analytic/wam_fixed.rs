@@ -10,7 +10,9 @@ use nalgebra::Matrix3;
 
 use super::solution::{rank_in_place, Cost, Solution};
 use super::subproblems::{trig_equation, Few, TrigRoots};
-use super::wam::{shoulder_rotation, Candidate, Elbow, Raw, Wam, WamGoal};
+use super::wam::Wam;
+pub use super::wam_geometry::FixedJoint;
+use super::wam_geometry::{shoulder_rotation, Candidate, Elbow, Raw, WamGoal};
 use crate::error::{check_finite, Error, Result};
 use crate::kinematics::task::wrap_angle;
 use crate::model::Transform;
@@ -20,15 +22,6 @@ pub(crate) const MAX_FIXED_SOLUTIONS: usize = 8;
 
 /// The solutions with one joint fixed, in a fixed-capacity buffer.
 pub(crate) type Candidates = Few<Candidate, MAX_FIXED_SOLUTIONS>;
-
-/// Which joint the fixed-joint solver fixes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FixedJoint {
-    /// `theta1` fixed (thesis eqs. (13)-(15), its preferred choice).
-    Theta1,
-    /// `theta3` fixed (the thesis's reference \[11\]).
-    Theta3,
-}
 
 impl Wam<'_> {
     /// The swivel angle of a shoulder rotation for the goal `g`.

@@ -19,12 +19,13 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use super::optimise::polish;
 use super::solution::{rank, Cost, Solution};
 use super::subproblems::{zyz_angles, Few};
-use super::wam::{shoulder_rotation, Candidate, Raw, Wam, WamGoal};
+use super::wam::Wam;
+use super::wam_geometry::{shoulder_rotation, Candidate, Raw, SwivelFrame, WamGoal};
 use crate::error::{check_finite, Error, Result};
 use crate::model::Transform;
 
@@ -34,55 +35,6 @@ pub const WAM_SWIVEL_SAMPLES: usize = 72;
 /// Resolution of the optimal swivel angle \[rad\]. Every solution is exact
 /// whatever its `phi`; only the cost is optimal to within `O(tol²)`.
 const SWIVEL_TOLERANCE: f64 = 1e-4;
-
-/// The frame `(u, r1, r2)` of the swivel angle for a wrist centre.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct SwivelFrame {
-    u: Vector3<f64>,
-    r1: Vector3<f64>,
-    r2: Vector3<f64>,
-}
-
-impl SwivelFrame {
-    /// `None` when the wrist centre is at the shoulder.
-    pub(crate) fn new(pw: &Vector3<f64>) -> Option<SwivelFrame> {
-        let norm = pw.norm();
-        if norm.is_nan() || norm <= 1e-12 {
-            return None;
-        }
-        let u = pw / norm;
-        let up = if u.x.hypot(u.y) > 1e-9 {
-            Vector3::z()
-        } else {
-            Vector3::x()
-        };
-        let r1 = (up - u * u.dot(&up)).normalize();
-        Some(SwivelFrame {
-            u,
-            r1,
-            r2: u.cross(&r1),
-        })
-    }
-
-    /// `R_S(phi)` for the arm vector `v = (v_x, 0, v_z)`.
-    pub(crate) fn shoulder(&self, vx: f64, vz: f64, phi: f64) -> Matrix3<f64> {
-        let norm = vx.hypot(vz);
-        let vh = Vector3::new(vx / norm, 0.0, vz / norm);
-        let w = Vector3::new(-vh.z, 0.0, vh.x);
-        let n = Vector3::new(0.0, -1.0, 0.0);
-        let (s, c) = phi.sin_cos();
-        let p = self.r1 * c + self.r2 * s;
-        let up = self.r2 * c - self.r1 * s;
-        self.u * vh.transpose() + p * w.transpose() + up * n.transpose()
-    }
-
-    /// The swivel angle of a shoulder rotation `rs` for the arm vector `v`.
-    pub(crate) fn angle_of(&self, rs: &Matrix3<f64>, vx: f64, vz: f64) -> f64 {
-        let norm = vx.hypot(vz);
-        let p = rs * Vector3::new(-vz / norm, 0.0, vx / norm);
-        p.dot(&self.r2).atan2(p.dot(&self.r1))
-    }
-}
 
 impl Wam<'_> {
     /// The swivel angle `phi` \[rad\] of a configuration `q` (the module's

@@ -1,17 +1,14 @@
 //! A path of goals solved waypoint by waypoint, each seeded by the previous
 //! solution, keeping the joint path continuous where a continuous solution
-//! exists. On the WAM, a waypoint that the local solves cannot reach
-//! continuously is decided by the analytic continuity check
-//! ([`crate::analytic::wam_continuity`]).
+//! exists. On a model with a closed form (the WAM), a waypoint that the
+//! local solves cannot reach continuously is decided by the family's
+//! analytic continuity check ([`ClosedForm::continuity`]).
 
 use super::options::Options;
 use super::result::IkResult;
 use super::solver::Solver;
 use super::workspace::SolverWorkspace;
-use crate::analytic::wam_continuity::{
-    Continuity, WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES,
-};
-use crate::analytic::Wam;
+use crate::analytic::{closed_form_for, ClosedForm, Continuity};
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
@@ -45,16 +42,17 @@ pub struct TrajectoryResult {
     pub iterations: Vec<usize>,
     /// Waypoints where no continuous path was followed: the jump exceeds the
     /// bound and no continuous path was found (`auto`: tracking [`SUBSTEPS`]
-    /// interpolated sub-goals from the previous solution failed and, on the
-    /// WAM, so did the analytic continuation), or the WAM's check proved
-    /// that none exists, whatever the jump: an assembly-mode switch or a
-    /// jump that the budget could not avoid. A large jump along a continuous
-    /// path (fast joint motion near a singularity) is in `jumps` but not
-    /// here. On the WAM with pose goals, a jump above [`CHECKED_FRACTION`]
-    /// of the bound that looked continuous is checked too
-    /// ([`Wam::continuous_between`]) and listed when it changes band (the
-    /// thesis's WAM trajectory, waypoint 24: 0.33 rad); smaller jumps, and
-    /// jumps within the bound on other robots, are not examined.
+    /// interpolated sub-goals from the previous solution failed and, on a
+    /// model with a closed form (the WAM), so did the analytic
+    /// continuation), or the family's check proved that none exists,
+    /// whatever the jump: an assembly-mode switch or a jump that the budget
+    /// could not avoid. A large jump along a continuous path (fast joint
+    /// motion near a singularity) is in `jumps` but not here. With a closed
+    /// form and goals it solves (the WAM: pose goals), a jump above
+    /// [`CHECKED_FRACTION`] of the bound that looked continuous is checked
+    /// too ([`ClosedForm::continuous_between`]) and listed when it changes
+    /// band (the thesis's WAM trajectory, waypoint 24: 0.33 rad); smaller
+    /// jumps, and jumps within the bound on other robots, are not examined.
     pub switches: Vec<usize>,
     /// Per entry of `switches`: why it is there.
     pub switch_reasons: Vec<SwitchReason>,
@@ -65,8 +63,8 @@ pub struct TrajectoryResult {
 /// Why a waypoint is in [`TrajectoryResult::switches`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SwitchReason {
-    /// Unavoidable: the WAM's analytic check ([`Wam::continuity`], at its
-    /// default resolution) found that the within-limits solutions joined to
+    /// Unavoidable: the family's analytic check ([`ClosedForm::continuity`],
+    /// at its default resolution) found that the within-limits solutions joined to
     /// the previous configuration vanish at `fraction` (0 to 1) of the
     /// segment from its pose to the waypoint.
     NoContinuousPath {
@@ -76,8 +74,8 @@ pub enum SwitchReason {
     /// Avoidable: the check found a continuous path within limits, which
     /// this method (not `auto`) does not follow.
     Avoidable,
-    /// Not checked: not a WAM, not a full-pose goal, or the previous
-    /// configuration outside the limits.
+    /// Not checked: no closed form (not a WAM), a goal it does not solve
+    /// (not a full pose), or the previous configuration outside the limits.
     Unchecked,
 }
 
@@ -97,13 +95,14 @@ impl SwitchReason {
 /// first). When the answer jumps by more than `max_jump` (default
 /// [`DEFAULT_MAX_JUMP`]) or is not reached and the method is `auto`, the
 /// waypoint is tracked from the previous solution through interpolated
-/// sub-goals ([`SUBSTEPS`]); on the WAM with a pose goal, then by the
-/// analytic continuation ([`Wam::continuity`]: the end of the continuous
-/// path within limits, exact); when no continuous path is found, it is
+/// sub-goals ([`SUBSTEPS`]); with a closed form and a goal it solves (the
+/// WAM, a pose goal), then by the analytic continuation
+/// ([`ClosedForm::continuity`]: the end of the continuous path within
+/// limits, exact); when no continuous path is found, it is
 /// solved again in mode `distance` (the valid solution closest to the
 /// previous one within the budget), the better answer kept, and the
 /// waypoint listed in [`TrajectoryResult::switches`] (see there) with its
-/// [`SwitchReason`] (for every method, the WAM's check classifies each
+/// [`SwitchReason`] (for every method, the family's check classifies each
 /// switch). With `auto`, `centring` defaults to
 /// [`TRAJECTORY_CENTRING`] here.
 ///
@@ -131,7 +130,7 @@ pub fn solve_trajectory(
     let closest = closest_solver(method, &params)?;
     let local = local_solver(method, &params)?;
     let mut ws = SolverWorkspace::new(model);
-    let wam = Wam::new(model).ok();
+    let family = closed_form_for(model);
     let mut out = TrajectoryResult {
         q: Vec::with_capacity(poses.len()),
         converged: Vec::with_capacity(poses.len()),
@@ -158,7 +157,7 @@ pub fn solve_trajectory(
         }
         let mut reason = SwitchReason::Unchecked;
         if !continuous && (local.is_some() || jump > bound) {
-            let check = wam_continuity(wam.as_ref(), model, goal, &prev)?;
+            let check = analytic_continuity(family.as_deref(), goal, &prev)?;
             match check {
                 Some(Continuity::Path(path)) if local.is_some() => {
                     let end = path.last().expect("a path ends on the waypoint");
@@ -186,7 +185,7 @@ pub fn solve_trajectory(
         let proven = matches!(reason, SwitchReason::NoContinuousPath { .. });
         let mut switched = !continuous && (jump > bound || proven);
         if continuous && jump > CHECKED_FRACTION * bound {
-            if let Some(check) = check_joined(wam.as_ref(), model, goal, &prev, &res.q)? {
+            if let Some(check) = check_joined(family.as_deref(), model, goal, &prev, &res.q)? {
                 match check {
                     Continuity::Path(path) if local.is_some() => {
                         let end = path.last().expect("a path ends on the waypoint");
@@ -212,50 +211,45 @@ pub fn solve_trajectory(
     Ok(out)
 }
 
-/// The WAM's continuity check from `prev` to a pose goal at the default
-/// resolution; `None` when it does not apply (not a WAM, not a pose goal,
-/// `prev` outside the limits).
-fn wam_continuity(
-    wam: Option<&Wam<'_>>,
-    model: &Model,
+/// The family's continuity check from `prev` to `goal` at its default
+/// resolution; `None` when it does not apply (no closed form, a goal it
+/// does not solve, `prev` outside the limits).
+fn analytic_continuity(
+    family: Option<&dyn ClosedForm>,
     goal: &Goal,
     prev: &[f64],
 ) -> Result<Option<Continuity>> {
-    let (Some(wam), Goal::Pose(end)) = (wam, goal) else {
+    let Some(f) = family else {
         return Ok(None);
     };
-    if !model.within_limits(prev, super::LIMIT_TOLERANCE) {
-        return Ok(None);
-    }
-    wam.continuity(prev, end, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)
-        .map(Some)
+    f.continuity(prev, goal, f.default_resolution())
 }
 
-/// On the WAM, a step whose jump exceeds this fraction of the bound (but not
+/// With a closed form (the WAM), a step whose jump exceeds this fraction of the bound (but not
 /// the bound) is checked analytically too: a change of band can be smaller
 /// than the bound (thesis trajectory, waypoint 24: 0.33 rad).
 pub const CHECKED_FRACTION: f64 = 0.5;
 
 /// For a step from `prev` to `q` that looked continuous: `None` when the
-/// WAM's check does not apply or joins the two configurations; else the
+/// family's check does not apply or joins the two configurations; else the
 /// continuity check from `prev` to the goal (a path the step did not
 /// follow, or where the band holding `prev` vanishes).
 fn check_joined(
-    wam: Option<&Wam<'_>>,
+    family: Option<&dyn ClosedForm>,
     model: &Model,
     goal: &Goal,
     prev: &[f64],
     q: &[f64],
 ) -> Result<Option<Continuity>> {
-    let (Some(w), Goal::Pose(_)) = (wam, goal) else {
+    let Some(f) = family.filter(|f| f.solves(goal)) else {
         return Ok(None);
     };
     if !model.within_limits(prev, super::LIMIT_TOLERANCE)
-        || w.continuous_between(prev, q, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)?
+        || f.continuous_between(prev, q, f.default_resolution())?
     {
         return Ok(None);
     }
-    wam_continuity(wam, model, goal, prev)
+    analytic_continuity(family, goal, prev)
 }
 
 /// `fallback` with its configuration replaced by the analytic `q`, its

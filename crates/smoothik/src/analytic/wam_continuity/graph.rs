@@ -7,8 +7,8 @@ use std::f64::consts::PI;
 use super::interpolate;
 use super::newton::newton;
 use crate::analytic::solution::Cost;
-use crate::analytic::wam::{Wam, WamGoal};
-use crate::analytic::wam_swivel::SwivelFrame;
+use crate::analytic::wam::Wam;
+use crate::analytic::wam_geometry::{SwivelFrame, WamGoal};
 use crate::error::Result;
 use crate::model::Transform;
 

@@ -51,8 +51,9 @@ use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::model::{Transform, LIMIT_TOLERANCE};
 
-use super::wam::{shoulder_rotation, Wam};
-use super::wam_swivel::{check_samples, SwivelFrame};
+use super::wam::Wam;
+use super::wam_geometry::{shoulder_rotation, SwivelFrame};
+use super::wam_swivel::check_samples;
 
 /// Default number of steps the segment is cut into.
 pub const WAM_CONTINUITY_SUB_POSES: usize = 100;
@@ -60,33 +61,9 @@ pub const WAM_CONTINUITY_SUB_POSES: usize = 100;
 /// Default number of swivel samples per turn for each sub-pose.
 pub const WAM_CONTINUITY_SAMPLES: usize = 1440;
 
-/// The answer of [`Wam::continuity`].
-#[derive(Debug, Clone, PartialEq)]
-pub enum Continuity {
-    /// A continuous path within limits: `q[i]` (7 values, rad) reaches
-    /// sub-pose `i` exactly, `q[0]` the start pose and the last the end
-    /// pose; of the reachable configurations of the end pose, the last is
-    /// the one with the smallest largest joint change from the start.
-    /// Between consecutive entries the path may also move along the
-    /// self-motion of a sub-pose.
-    Path(Vec<Vec<f64>>),
-    /// The within-limits solutions joined to the start do not reach sub-pose
-    /// `vanished` (`1..=sub_poses`), at the fraction `fraction` of the
-    /// segment: no continuous path at this resolution.
-    Vanishes {
-        /// The first sub-pose that no joined node reaches.
-        vanished: usize,
-        /// `vanished / sub_poses`.
-        fraction: f64,
-    },
-}
-
-impl Continuity {
-    /// Whether a continuous path was found.
-    pub fn is_path(&self) -> bool {
-        matches!(self, Continuity::Path(_))
-    }
-}
+/// The answer of [`Wam::continuity`] (defined with the generic
+/// [`ClosedForm`](super::ClosedForm) trait, re-exported here).
+pub use super::closed_form::Continuity;
 
 /// The poses of the segment from `from` to `to` in `steps` equal steps
 /// (`steps + 1` poses, both ends included): translation linear, rotation by
@@ -237,10 +214,7 @@ impl<'m> Wam<'m> {
                 reason: "cut the segment into between 1 and 10000 steps".into(),
             });
         }
-        if !self
-            .model
-            .within_limits(start, LIMIT_TOLERANCE)
-        {
+        if !self.model.within_limits(start, LIMIT_TOLERANCE) {
             return Err(Error::ParameterOutOfRange {
                 name: "start".into(),
                 value: f64::NAN,

@@ -22,13 +22,13 @@ pub mod seeds;
 mod task_terms;
 
 use std::cell::RefCell;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
-use crate::analytic::wam::WamParts;
-use crate::analytic::Wam;
+use crate::analytic::{closed_form_for, ClosedForm};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
@@ -92,11 +92,11 @@ impl Settings {
 
 /// Per-thread state kept between solves: the identity of the model last
 /// solved ([`Model::identity`]: a clone of it matches, nothing else does),
-/// its WAM solver if it is a WAM (recognising one costs microseconds and
-/// allocates) and the local solver's scratch.
+/// its analytic family's closed form if it has one ([`closed_form_for`])
+/// and the local solver's scratch.
 struct Cache {
     model: u64,
-    wam: Option<WamParts>,
+    family: Option<Arc<dyn ClosedForm>>,
     local: Local,
 }
 
@@ -136,20 +136,19 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
         if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
             *slot = Some(Cache {
                 model: model.identity(),
-                wam: Wam::new(model).ok().map(|w| w.parts()),
+                family: closed_form_for(model),
                 local: Local::new(model),
             });
         }
         let cache = slot.as_mut().expect("filled above");
-        let mut seeds = Seeds::new(settings.seed, cache.wam.clone());
-        let wam = &cache.wam;
+        let mut seeds = Seeds::new(settings.seed, cache.family.clone());
+        let family = &cache.family;
         let mut proves_unreachable = |cheap: bool| {
-            wam.as_ref().is_some_and(|w| {
-                let w = w.clone().with_model(model);
+            family.as_ref().is_some_and(|f| {
                 if cheap {
-                    seeds::wam_wrist_out_of_reach(&w, goal)
+                    f.out_of_reach(goal)
                 } else {
-                    seeds::wam_proves_unreachable(&w, goal, q0)
+                    f.proves_unreachable(goal, q0)
                 }
             })
         };
@@ -190,8 +189,8 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
 }
 
 /// The restart loop; returns the best state, the iterations taken and
-/// whether `proves_unreachable` (the WAM's closed form) showed the goal out
-/// of reach: its cheap form (`true`: the wrist centre out of reach) is asked
+/// whether `proves_unreachable` (the family's closed form) showed the goal out
+/// of reach: its cheap form (`true`: [`ClosedForm::out_of_reach`]) is asked
 /// after the first local solve fails and ends the search at once, the full
 /// one when the search ends without a valid state.
 fn search(

@@ -1,12 +1,11 @@
-//! Seeds of `auto`'s restarts: the start, the analytic solutions of the WAM,
-//! the middle of the ranges, then uniform random configurations from a
+//! Seeds of `auto`'s restarts: the start, the analytic solutions of the
+//! model's family ([`ClosedForm::seeds`]), the middle of the ranges, then uniform random configurations from a
 //! deterministic SplitMix64 generator.
 
 use std::f64::consts::PI;
+use std::sync::Arc;
 
-use crate::analytic::wam::WamParts;
-use crate::analytic::wam_fixed::Candidates;
-use crate::analytic::{Cost, FixedJoint, Wam, WAM_SEARCH_STEP, WAM_WEIGHTS};
+use crate::analytic::{ClosedForm, SeedSet};
 use crate::kinematics::Goal;
 use crate::model::Model;
 
@@ -52,27 +51,28 @@ impl SplitMix64 {
 }
 
 /// The seed sequence of one solve: index 0 the start, then the analytic
-/// solutions (WAM full-pose goals only, computed on first use), the middle of
-/// the ranges, then random configurations. Allocation-free: the analytic
-/// solutions are held in a fixed-capacity buffer.
+/// solutions (for a model with a closed form, goals it solves only, computed
+/// on first use), the middle of the ranges, then random configurations.
+/// Allocation-free: the analytic solutions are held in a fixed-capacity
+/// buffer.
 #[derive(Debug)]
 pub(crate) struct Seeds {
     rng: SplitMix64,
-    /// The WAM's solver until its seeds are computed (on first use).
-    wam: Option<WamParts>,
-    analytic: Candidates,
+    /// The family's closed form until its seeds are computed (on first use).
+    family: Option<Arc<dyn ClosedForm>>,
+    analytic: SeedSet,
     next_analytic: usize,
     middle_done: bool,
 }
 
 impl Seeds {
     /// A sequence whose random part starts at `seed`; analytic seeds only
-    /// when the model is a WAM (`wam`: its solver's parts).
-    pub fn new(seed: u64, wam: Option<WamParts>) -> Seeds {
+    /// when the model has a closed form (`family`).
+    pub fn new(seed: u64, family: Option<Arc<dyn ClosedForm>>) -> Seeds {
         Seeds {
             rng: SplitMix64::new(seed),
-            wam,
-            analytic: Candidates::default(),
+            family,
+            analytic: SeedSet::default(),
             next_analytic: 0,
             middle_done: false,
         }
@@ -80,12 +80,12 @@ impl Seeds {
 
     /// Writes the next seed after the start into `out`.
     pub fn next(&mut self, model: &Model, goal: &Goal, q0: &[f64], out: &mut [f64]) {
-        if let Some(parts) = self.wam.take() {
-            analytic_seeds(&parts.with_model(model), goal, q0, &mut self.analytic);
+        if let Some(family) = self.family.take() {
+            family.seeds(goal, q0, &mut self.analytic);
         }
         if let Some(s) = self.analytic.as_slice().get(self.next_analytic) {
             self.next_analytic += 1;
-            out.copy_from_slice(&s.q);
+            out.copy_from_slice(&s[..out.len()]);
             return;
         }
         if !self.middle_done {
@@ -99,47 +99,4 @@ impl Seeds {
         }
         self.rng.configuration(model, out);
     }
-}
-
-/// The WAM's closed-form solutions with `theta1` at `q0`'s value into `out`
-/// (each one an exact solution, possibly outside the limits, ranked within
-/// limits first and then by the weighted distance to `q0`); empty for goals
-/// other than full poses.
-fn analytic_seeds(wam: &Wam, goal: &Goal, q0: &[f64], out: &mut Candidates) {
-    out.clear();
-    let Goal::Pose(pose) = goal else {
-        return;
-    };
-    let cost = Cost::Weighted {
-        reference: q0,
-        weights: &WAM_WEIGHTS,
-    };
-    // An error (a non-finite goal, caught earlier) leaves `out` empty.
-    let _ = wam.fixed_into(pose, FixedJoint::Theta1, q0[0], &cost, out);
-}
-
-/// Whether the WAM's closed form proves the full-pose `goal` out of reach
-/// (false for other goals): the outward search of method `wam_analytic`
-/// ([`crate::analytic::wam_analytic`]) finds no solution at any `theta1`.
-pub(crate) fn wam_proves_unreachable(wam: &Wam, goal: &Goal, q0: &[f64]) -> bool {
-    let Goal::Pose(pose) = goal else {
-        return false;
-    };
-    let cost = Cost::Weighted {
-        reference: q0,
-        weights: &WAM_WEIGHTS,
-    };
-    wam.search(pose, FixedJoint::Theta1, q0, &cost, WAM_SEARCH_STEP)
-        .is_ok_and(|found| found.is_empty())
-}
-
-/// Whether the WAM's wrist centre for the full-pose `goal` lies outside the
-/// arm's reach (the elbow's distance equation has no root): the cheap part
-/// of [`wam_proves_unreachable`], false for other goals.
-pub(crate) fn wam_wrist_out_of_reach(wam: &Wam, goal: &Goal) -> bool {
-    let Goal::Pose(pose) = goal else {
-        return false;
-    };
-    wam.prepare(pose)
-        .is_ok_and(|g| g.elbows.as_slice().is_empty())
 }

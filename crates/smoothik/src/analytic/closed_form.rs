@@ -1,0 +1,203 @@
+//! What an analytic family knows, told to generic code: the [`ClosedForm`]
+//! trait. `solve` (the seeds and the unreachability proof of `auto`, the
+//! switch decisions of trajectories), path mode (candidate sets and
+//! verified edges) and the controller reach a closed form only through this
+//! trait, obtained once per model by [`closed_form_for`](super::closed_form_for); they never name a
+//! robot. To add a family, implement the trait in the family's own file and
+//! add its recogniser to `analytic/families.rs` (see ARCHITECTURE.md).
+//!
+//! Conventions (as everywhere in the crate): configurations are the model's
+//! variables `q` (`dof` values, rad or m); goals are [`Goal`]s in the world
+//! frame (the frame the base transform is given in), lengths in metres,
+//! angles in radians. A family answers only the goals it
+//! [`solves`](ClosedForm::solves) (the WAM: full 6-D poses, [`Goal::Pose`])
+//! and is neutral on the others (no seeds, no candidates, no proof, no
+//! check), so callers need not test the goal's kind themselves.
+//!
+//! ```
+//! use smoothik::analytic::{closed_form_for, Continuity, Resolution, CANDIDATE_SAMPLES};
+//! use smoothik::kinematics::{fk::tool_pose, Goal};
+//! use smoothik::model::robots;
+//!
+//! let wam = robots::wam();
+//! let family = closed_form_for(&wam).expect("the WAM has a closed form");
+//! assert_eq!(family.family(), "wam");
+//! let q = [0.1, 0.5, 0.2, 1.8, 0.1, 0.4, 0.0];
+//! let goal = Goal::Pose(tool_pose(&wam, &q));
+//!
+//! // Path mode: the candidate set of a pose, every entry within limits.
+//! let mut set = Vec::new();
+//! family.candidates(&goal, &q, CANDIDATE_SAMPLES, &mut set).unwrap();
+//! assert!(!set.is_empty() && set.iter().all(|s| s.within_limits));
+//!
+//! // A verified edge: is there a continuous path within limits from `q` to
+//! // the (nearby) pose of the goal? Coarse resolution for the example.
+//! let mut next = tool_pose(&wam, &q);
+//! next.translation.vector.z += 0.01;
+//! let coarse = Resolution { sub_poses: 4, samples: 72 };
+//! let check = family.continuity(&q, &Goal::Pose(next), coarse).unwrap();
+//! assert!(matches!(check, Some(Continuity::Path(_))));
+//!
+//! // Not a WAM: no closed form, generic code falls back to numerics.
+//! assert!(closed_form_for(&robots::panda()).is_none());
+//! ```
+
+use std::fmt::Debug;
+
+use super::solution::Solution;
+use super::subproblems::Few;
+use crate::error::Result;
+use crate::kinematics::Goal;
+use crate::linalg::MAX_DOF;
+use crate::model::Model;
+
+/// Most seeds a family gives for one goal (a general 6R arm has 16 solutions).
+pub const MAX_SEEDS: usize = 16;
+
+/// Seeds of one goal, allocation-free: each entry holds the `dof` values of
+/// one configuration (rad or m) followed by zeros up to [`MAX_DOF`].
+pub type SeedSet = Few<[f64; MAX_DOF], MAX_SEEDS>;
+
+/// A resolution of path mode's candidate sets that suits most uses: 72
+/// samples per turn of each redundant parameter (5 degrees of the WAM's
+/// swivel angle).
+pub const CANDIDATE_SAMPLES: usize = 72;
+
+/// The resolution of a continuity check along a segment of poses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Resolution {
+    /// Steps the segment is cut into (`[1, 10000]`).
+    pub sub_poses: usize,
+    /// Samples per turn of each redundant parameter at every sub-pose (the
+    /// WAM: swivel angles, `[4, 100000]`).
+    pub samples: usize,
+}
+
+/// The answer of a continuity check ([`ClosedForm::continuity`]) along the
+/// segment of poses from the pose of a start configuration to a goal pose
+/// (translation interpolated linearly, rotation by slerp, world frame, cut
+/// into [`Resolution::sub_poses`] steps).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Continuity {
+    /// A continuous path within limits: `q[i]` (`dof` values, rad or m)
+    /// reaches sub-pose `i` exactly, `q[0]` the start pose and the last the
+    /// end pose; of the reachable configurations of the end pose, the last
+    /// is the one with the smallest largest joint change from the start.
+    /// Between consecutive entries the path may also move along the
+    /// self-motion of a sub-pose.
+    Path(Vec<Vec<f64>>),
+    /// The within-limits solutions joined to the start do not reach sub-pose
+    /// `vanished` (`1..=sub_poses`), at the fraction `fraction` of the
+    /// segment: no continuous path at this resolution.
+    Vanishes {
+        /// The first sub-pose that no joined node reaches.
+        vanished: usize,
+        /// `vanished / sub_poses`.
+        fraction: f64,
+    },
+}
+
+impl Continuity {
+    /// Whether a continuous path was found.
+    pub fn is_path(&self) -> bool {
+        matches!(self, Continuity::Path(_))
+    }
+}
+
+/// What an analytic (closed-form) family knows about a model it recognised,
+/// for generic code. Object-safe, `Send + Sync`: one `Arc<dyn ClosedForm>`
+/// per model ([`closed_form_for`](super::closed_form_for)) is shared by every thread. Every method
+/// is deterministic: the same inputs give bit-identical answers.
+///
+/// The family holds its own copy of the model ([`ClosedForm::model`]);
+/// configurations passed in and returned are that model's variables.
+pub trait ClosedForm: Send + Sync + Debug {
+    /// The family's name, e.g. `"wam"` (for messages and tests only:
+    /// generic code must not branch on it).
+    fn family(&self) -> &'static str;
+
+    /// The model recognised (a clone: same [`Model::identity`]).
+    fn model(&self) -> &Model;
+
+    /// Whether the closed form solves goals of this kind (the WAM: full-pose
+    /// goals). On other goals every method below is neutral: no seeds, no
+    /// candidates, no proof (`false`), no check (`None`).
+    fn solves(&self, goal: &Goal) -> bool;
+
+    /// Seeds for `auto`'s restarts: exact solutions of `goal` near `q0`
+    /// (`dof` values), best first, into `out` (cleared first). A family
+    /// with finitely many solutions gives all of them; a redundant one
+    /// (the WAM) the solutions of one slice through `q0` (the WAM: `theta1`
+    /// fixed at `q0[0]`, up to eight, ranked within limits first, then by
+    /// the weighted distance to `q0`). Entries may lie outside the limits.
+    /// Allocation-free.
+    fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet);
+
+    /// A cheap proof that `goal` is out of reach whatever the configuration
+    /// (the WAM: its wrist centre lies beyond the arm's reach); `false` when
+    /// it does not prove it.
+    fn out_of_reach(&self, goal: &Goal) -> bool;
+
+    /// The full proof that `goal` is out of reach within the joint limits
+    /// (the WAM: the outward search over `theta1` from `q0[0]` finds no
+    /// solution); `false` when it does not prove it. Costs up to
+    /// milliseconds: ask once a numeric search has failed.
+    fn proves_unreachable(&self, goal: &Goal, q0: &[f64]) -> bool;
+
+    /// The candidate set of `goal` for path mode, into `out` (cleared
+    /// first): within-limits exact solutions that cover the solution set at
+    /// `samples` samples per turn of each redundant parameter (the WAM: the
+    /// self-motion at swivel angles `2 pi k / samples`, `k = 0..samples`,
+    /// every branch; each [`Solution`] carries its `swivel` and `branch`,
+    /// in order of `k`, then elbow, shoulder, wrist). Revolute joints with a
+    /// range over a full turn are fitted nearest `q_hint` (`dof` values),
+    /// and `cost` is the weighted distance to it. Empty when unreachable or
+    /// not [`solved`](ClosedForm::solves).
+    ///
+    /// Errors: [`crate::Error::WrongLength`] / [`crate::Error::NonFinite`]
+    /// for `q_hint` or the goal, [`crate::Error::ParameterOutOfRange`] for
+    /// `samples` outside the family's range (the WAM: `[4, 100000]`).
+    fn candidates(
+        &self,
+        goal: &Goal,
+        q_hint: &[f64],
+        samples: usize,
+        out: &mut Vec<Solution>,
+    ) -> Result<()>;
+
+    /// The resolution of the family's continuity checks used by generic code
+    /// (the WAM: 100 sub-poses, 1440 swivel samples per turn).
+    fn default_resolution(&self) -> Resolution;
+
+    /// Whether the segment of poses from the pose of `start` (`dof` values)
+    /// to `goal` can be followed continuously within the joint limits: the
+    /// path, or where the solutions joined to `start` vanish (both
+    /// statements about the sampled solution sets at `resolution`). `None`
+    /// when the check does not apply: a goal not
+    /// [`solved`](ClosedForm::solves), or `start` outside the limits.
+    ///
+    /// Errors: [`crate::Error::WrongLength`] / [`crate::Error::NonFinite`]
+    /// for `start` or the goal, [`crate::Error::ParameterOutOfRange`] for a
+    /// resolution out of range.
+    fn continuity(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+    ) -> Result<Option<Continuity>>;
+
+    /// Whether configuration `end` is joined to `start` (both `dof` values,
+    /// `start` within limits) by a continuous path within limits as the pose
+    /// moves from that of `start` to that of `end`, on the sampled graph of
+    /// [`ClosedForm::continuity`] at `resolution`; `false` also when `end`
+    /// is outside the limits. Path mode's edge check.
+    ///
+    /// Errors: as [`ClosedForm::continuity`], and
+    /// [`crate::Error::ParameterOutOfRange`] for `start` outside the limits.
+    fn continuous_between(
+        &self,
+        start: &[f64],
+        end: &[f64],
+        resolution: Resolution,
+    ) -> Result<bool>;
+}

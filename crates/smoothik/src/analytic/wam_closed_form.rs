@@ -1,0 +1,156 @@
+//! The WAM's [`ClosedForm`]: what generic code (`auto`, trajectories, path
+//! mode) learns from the WAM's closed form (thesis section 4.4.3), built on
+//! `Wam::fixed_into` (seeds), [`Wam::search`] and the wrist-centre
+//! equation (unreachability), [`Wam::self_motion`] (candidates) and
+//! [`Wam::continuity`] / [`Wam::continuous_between`] (continuity).
+
+use std::sync::Arc;
+
+use super::closed_form::{ClosedForm, Continuity, Resolution, SeedSet};
+use super::solution::{Cost, Solution, WAM_WEIGHTS};
+use super::wam::{Wam, WamParts, WAM_SEARCH_STEP};
+use super::wam_continuity::{WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
+use super::wam_fixed::Candidates;
+use super::wam_geometry::FixedJoint;
+use crate::error::Result;
+use crate::kinematics::Goal;
+use crate::model::{Model, LIMIT_TOLERANCE};
+
+/// A model recognised as a WAM, with its solver's parts (no borrow, so it
+/// can be shared as an `Arc<dyn ClosedForm>`).
+#[derive(Debug, Clone)]
+pub(crate) struct WamClosedForm {
+    model: Model,
+    parts: WamParts,
+}
+
+impl WamClosedForm {
+    /// The WAM's closed form of `model`, `None` when it is not a WAM.
+    pub(crate) fn recognise(model: &Model) -> Option<Arc<dyn ClosedForm>> {
+        let parts = Wam::new(model).ok()?.parts();
+        Some(Arc::new(WamClosedForm {
+            model: model.clone(),
+            parts,
+        }))
+    }
+
+    /// The solver (rebuilt from its parts without allocating).
+    fn wam(&self) -> Wam<'_> {
+        self.parts.clone().with_model(&self.model)
+    }
+
+    /// The default cost: the weighted norm around `reference`.
+    fn cost(reference: &[f64]) -> Cost<'_> {
+        Cost::Weighted {
+            reference,
+            weights: &WAM_WEIGHTS,
+        }
+    }
+}
+
+impl ClosedForm for WamClosedForm {
+    fn family(&self) -> &'static str {
+        "wam"
+    }
+
+    fn model(&self) -> &Model {
+        &self.model
+    }
+
+    fn solves(&self, goal: &Goal) -> bool {
+        matches!(goal, Goal::Pose(_))
+    }
+
+    fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet) {
+        out.clear();
+        let Goal::Pose(pose) = goal else {
+            return;
+        };
+        let mut found = Candidates::default();
+        // An error (a non-finite goal, caught earlier) leaves `out` empty.
+        let _ = self
+            .wam()
+            .fixed_into(pose, FixedJoint::Theta1, q0[0], &Self::cost(q0), &mut found);
+        for c in found.as_slice() {
+            let mut q = [0.0; crate::linalg::MAX_DOF];
+            q[..7].copy_from_slice(&c.q);
+            out.push(q);
+        }
+    }
+
+    fn out_of_reach(&self, goal: &Goal) -> bool {
+        let Goal::Pose(pose) = goal else {
+            return false;
+        };
+        self.wam()
+            .prepare(pose)
+            .is_ok_and(|g| g.elbows.as_slice().is_empty())
+    }
+
+    fn proves_unreachable(&self, goal: &Goal, q0: &[f64]) -> bool {
+        let Goal::Pose(pose) = goal else {
+            return false;
+        };
+        self.wam()
+            .search(
+                pose,
+                FixedJoint::Theta1,
+                q0,
+                &Self::cost(q0),
+                WAM_SEARCH_STEP,
+            )
+            .is_ok_and(|found| found.is_empty())
+    }
+
+    fn candidates(
+        &self,
+        goal: &Goal,
+        q_hint: &[f64],
+        samples: usize,
+        out: &mut Vec<Solution>,
+    ) -> Result<()> {
+        out.clear();
+        let Goal::Pose(pose) = goal else {
+            return Ok(());
+        };
+        self.model.check_q(q_hint)?;
+        let all = self.wam().self_motion(pose, samples, &Self::cost(q_hint))?;
+        out.extend(all.into_iter().filter(|s| s.within_limits));
+        Ok(())
+    }
+
+    fn default_resolution(&self) -> Resolution {
+        Resolution {
+            sub_poses: WAM_CONTINUITY_SUB_POSES,
+            samples: WAM_CONTINUITY_SAMPLES,
+        }
+    }
+
+    fn continuity(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+    ) -> Result<Option<Continuity>> {
+        let Goal::Pose(end) = goal else {
+            return Ok(None);
+        };
+        self.model.check_q(start)?;
+        if !self.model.within_limits(start, LIMIT_TOLERANCE) {
+            return Ok(None);
+        }
+        self.wam()
+            .continuity(start, end, resolution.sub_poses, resolution.samples)
+            .map(Some)
+    }
+
+    fn continuous_between(
+        &self,
+        start: &[f64],
+        end: &[f64],
+        resolution: Resolution,
+    ) -> Result<bool> {
+        self.wam()
+            .continuous_between(start, end, resolution.sub_poses, resolution.samples)
+    }
+}

@@ -1,0 +1,486 @@
+//! The layering of ARCHITECTURE.md, kept by reading the source: every
+//! `crate::...` path (and every `super::` path that leaves its top module)
+//! in the code of each module's files must point down the layers, generic
+//! code must never name an analytic family's module or type, and the files
+//! of one analytic family must import each other one way (no cycle).
+//! Comments and doc comments are not read (a doc link is not a dependency).
+//!
+//! The checker is tested on synthetic bad sources too, so that a checker
+//! that finds nothing cannot pass.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fs;
+use std::path::Path;
+
+/// The top modules a module may reference (besides itself and `error`).
+fn allowed(top: &str) -> Option<&'static [&'static str]> {
+    Some(match top {
+        "error" => &[],
+        "linalg" => &[],
+        "model" => &[],
+        "kinematics" => &["model", "linalg"],
+        "methods" => &["model", "linalg", "kinematics"],
+        "analytic" => &["model", "linalg", "kinematics"],
+        "solve" => &["model", "linalg", "kinematics", "methods", "analytic"],
+        "path" => &[
+            "model",
+            "linalg",
+            "kinematics",
+            "methods",
+            "analytic",
+            "solve",
+        ],
+        "control" => &[
+            "model",
+            "linalg",
+            "kinematics",
+            "methods",
+            "analytic",
+            "solve",
+        ],
+        _ => return None,
+    })
+}
+
+/// Files of `analytic/` that are generic (every other file or folder there
+/// belongs to a family); `families` (the recognisers) and `mod` (the public
+/// entry points) name the families by design.
+const ANALYTIC_GENERIC: &[&str] = &[
+    "closed_form",
+    "family",
+    "optimise",
+    "solution",
+    "subproblems",
+];
+const ANALYTIC_HUBS: &[&str] = &["families", "mod"];
+
+/// Solver adapters in `solve/` that wrap a family's public entry points
+/// (`analytic::wam_analytic`, ...) for the registry: they may name the
+/// family's functions, never its modules or types.
+const SOLVE_ADAPTERS: &[&str] = &["solve/direct/", "solve/registry.rs"];
+
+/// A source file: its path below `src/` (with `/`) and its text.
+struct Source {
+    path: String,
+    text: String,
+}
+
+/// The module path of a file: `solve/auto/seeds.rs` is `[solve, auto,
+/// seeds]`, `solve/auto/mod.rs` is `[solve, auto]`, `lib.rs` is `[]`.
+fn module_path(path: &str) -> Vec<String> {
+    let stem = path.trim_end_matches(".rs");
+    let mut parts: Vec<String> = stem.split('/').map(String::from).collect();
+    if parts.last().is_some_and(|p| p == "mod" || p == "lib") {
+        parts.pop();
+    }
+    parts
+}
+
+/// The code of a file without comments (line, doc and block comments) and
+/// without the contents of string literals.
+fn code_only(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let b: Vec<char> = text.chars().collect();
+    let (mut i, mut depth) = (0, 0usize);
+    while i < b.len() {
+        if depth > 0 {
+            if b[i] == '*' && b.get(i + 1) == Some(&'/') {
+                depth -= 1;
+                i += 2;
+            } else if b[i] == '/' && b.get(i + 1) == Some(&'*') {
+                depth += 1;
+                i += 2;
+            } else {
+                i += 1;
+            }
+            continue;
+        }
+        match (b[i], b.get(i + 1)) {
+            ('/', Some('/')) => {
+                while i < b.len() && b[i] != '\n' {
+                    i += 1;
+                }
+            }
+            ('/', Some('*')) => {
+                depth = 1;
+                i += 2;
+            }
+            ('"', _) => {
+                out.push('"');
+                i += 1;
+                while i < b.len() && b[i] != '"' {
+                    i += if b[i] == '\\' { 2 } else { 1 };
+                }
+                out.push('"');
+                i += 1;
+            }
+            (c, _) => {
+                out.push(c);
+                i += 1;
+            }
+        }
+    }
+    out
+}
+
+/// Every path the code references, resolved to absolute module paths
+/// (`crate::a::b::C` gives `[a, b, C]`); `use crate::{a::b, c}` gives both.
+fn references(source: &Source) -> Vec<Vec<String>> {
+    let code = code_only(&source.text);
+    let here = module_path(&source.path);
+    let chars: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let starts_word = i == 0 || !(chars[i - 1].is_alphanumeric() || chars[i - 1] == '_');
+        let rest: String = chars[i..chars.len().min(i + 7)].iter().collect();
+        let (base, skip) = if starts_word && rest.starts_with("crate::") {
+            (Vec::new(), 7)
+        } else if starts_word && rest.starts_with("super::") {
+            let mut base = here.clone();
+            let mut j = i;
+            while chars[j..].iter().collect::<String>().starts_with("super::") {
+                base.pop();
+                j += 7;
+            }
+            (base, j - i)
+        } else {
+            i += 1;
+            continue;
+        };
+        i += skip;
+        for tail in path_tails(&chars, &mut i) {
+            let mut full = base.clone();
+            full.extend(tail);
+            out.push(full);
+        }
+    }
+    out
+}
+
+/// Reads `a::b::C`, `a::{b, c::D}` or `{a, b}` at `i`; the paths it names.
+fn path_tails(chars: &[char], i: &mut usize) -> Vec<Vec<String>> {
+    let mut prefix = Vec::new();
+    loop {
+        if chars.get(*i) == Some(&'{') {
+            *i += 1;
+            let mut all = Vec::new();
+            loop {
+                while chars
+                    .get(*i)
+                    .is_some_and(|c| c.is_whitespace() || *c == ',')
+                {
+                    *i += 1;
+                }
+                match chars.get(*i) {
+                    None => return all,
+                    Some('}') => {
+                        *i += 1;
+                        return all;
+                    }
+                    _ => {}
+                }
+                let before = *i;
+                for tail in path_tails(chars, i) {
+                    let mut full = prefix.clone();
+                    full.extend(tail);
+                    all.push(full);
+                }
+                // Skip anything else up to the next item (`as x`, `self`).
+                while chars.get(*i).is_some_and(|c| *c != ',' && *c != '}') {
+                    *i += 1;
+                }
+                if *i == before {
+                    *i += 1;
+                }
+            }
+        }
+        let start = *i;
+        while chars
+            .get(*i)
+            .is_some_and(|c| c.is_alphanumeric() || *c == '_')
+        {
+            *i += 1;
+        }
+        if *i == start {
+            return vec![prefix];
+        }
+        prefix.push(chars[start..*i].iter().collect());
+        if chars.get(*i) == Some(&':') && chars.get(*i + 1) == Some(&':') {
+            *i += 2;
+        } else {
+            return vec![prefix];
+        }
+    }
+}
+
+/// The analytic families' module names and the names of their items
+/// re-exported by `analytic/mod.rs` (`pub use wam::{Wam, ...}`).
+fn family_names(sources: &[Source]) -> (BTreeSet<String>, BTreeSet<String>) {
+    let mut modules = BTreeSet::new();
+    for s in sources {
+        let m = module_path(&s.path);
+        if m.len() >= 2 && m[0] == "analytic" {
+            let name = &m[1];
+            if !ANALYTIC_GENERIC.contains(&name.as_str()) && !ANALYTIC_HUBS.contains(&name.as_str())
+            {
+                modules.insert(name.clone());
+            }
+        }
+    }
+    let mut items = BTreeSet::new();
+    if let Some(root) = sources.iter().find(|s| s.path == "analytic/mod.rs") {
+        let code = code_only(&root.text);
+        let chars: Vec<char> = code.chars().collect();
+        let mut k = 0;
+        while let Some(pos) = code[k..].find("pub use ") {
+            let mut i = code[..k + pos + 8].chars().count();
+            for tail in path_tails(&chars, &mut i) {
+                if tail.first().is_some_and(|m| modules.contains(m)) && tail.len() >= 2 {
+                    items.insert(tail.last().expect("non-empty").clone());
+                }
+            }
+            k += pos + 8;
+        }
+    }
+    (modules, items)
+}
+
+/// Every violation in `sources`, one line each.
+fn violations(sources: &[Source]) -> Vec<String> {
+    let (family_modules, family_items) = family_names(sources);
+    let mut found = Vec::new();
+    let mut analytic_graph: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for s in sources {
+        let here = module_path(&s.path);
+        let Some(top) = here.first() else {
+            continue; // lib.rs may reference everything.
+        };
+        let Some(ok) = allowed(top) else {
+            found.push(format!(
+                "{}: unknown top module `{top}` (add it to the layers)",
+                s.path
+            ));
+            continue;
+        };
+        let generic_analytic = top == "analytic"
+            && here
+                .get(1)
+                .is_some_and(|m| ANALYTIC_GENERIC.contains(&m.as_str()));
+        let adapter = SOLVE_ADAPTERS.iter().any(|a| s.path.starts_with(a));
+        for r in references(s) {
+            let Some(target) = r.first() else { continue };
+            let is_module_name = allowed(target).is_some();
+            if !is_module_name {
+                continue; // An item of the crate root (`crate::Error`) or a local path.
+            }
+            if target != top && target != "error" && !ok.contains(&target.as_str()) {
+                found.push(format!(
+                    "{}: `{}` points up or across",
+                    s.path,
+                    r.join("::")
+                ));
+                continue;
+            }
+            if target == "analytic" {
+                let family_module = r.get(1).is_some_and(|m| family_modules.contains(m));
+                let family_item = r[1..].iter().any(|n| family_items.contains(n));
+                let generic_code = top != "analytic" || generic_analytic;
+                if generic_code && (family_module || (family_item && !adapter)) {
+                    found.push(format!(
+                        "{}: generic code names a family: `{}`",
+                        s.path,
+                        r.join("::")
+                    ));
+                }
+                if generic_analytic
+                    && r.get(1)
+                        .is_some_and(|m| ANALYTIC_HUBS.contains(&m.as_str()))
+                {
+                    found.push(format!(
+                        "{}: generic file names a family through the hub: `{}`",
+                        s.path,
+                        r.join("::")
+                    ));
+                }
+                if generic_code && adapter && family_item {
+                    found.push(format!(
+                        "{}: adapter names a family's type: `{}`",
+                        s.path,
+                        r.join("::")
+                    ));
+                }
+                if top == "analytic" && here.len() >= 2 && r.len() >= 2 && here[1] != r[1] {
+                    analytic_graph
+                        .entry(here[1].clone())
+                        .or_default()
+                        .insert(r[1].clone());
+                }
+            }
+        }
+    }
+    for cycle in cycles(&analytic_graph, &family_modules) {
+        found.push(format!("analytic: import cycle {}", cycle.join(" -> ")));
+    }
+    found
+}
+
+/// The cycles among the family files of `analytic/` (file-level imports).
+fn cycles(
+    graph: &BTreeMap<String, BTreeSet<String>>,
+    nodes: &BTreeSet<String>,
+) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    for start in nodes {
+        // Depth-first search for a path back to `start` through family files.
+        let mut stack = vec![(start.clone(), vec![start.clone()])];
+        let mut seen = BTreeSet::new();
+        while let Some((node, path)) = stack.pop() {
+            for next in graph.get(&node).into_iter().flatten() {
+                if next == start {
+                    let mut cycle = path.clone();
+                    cycle.push(start.clone());
+                    if path.iter().min() == Some(start) {
+                        out.push(cycle);
+                    }
+                } else if nodes.contains(next) && seen.insert(next.clone()) {
+                    let mut p = path.clone();
+                    p.push(next.clone());
+                    stack.push((next.clone(), p));
+                }
+            }
+        }
+    }
+    out
+}
+
+fn read_sources(dir: &Path, root: &Path, out: &mut Vec<Source>) {
+    let mut entries: Vec<_> = fs::read_dir(dir).expect("readable src").flatten().collect();
+    entries.sort_by_key(|e| e.path());
+    for e in entries {
+        let p = e.path();
+        if p.is_dir() {
+            read_sources(&p, root, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            let rel = p
+                .strip_prefix(root)
+                .expect("below src")
+                .to_string_lossy()
+                .replace('\\', "/");
+            out.push(Source {
+                path: rel,
+                text: fs::read_to_string(&p).expect("utf-8 source"),
+            });
+        }
+    }
+}
+
+fn synthetic(files: &[(&str, &str)]) -> Vec<Source> {
+    let mut s: Vec<Source> = files
+        .iter()
+        .map(|(p, t)| Source {
+            path: p.to_string(),
+            text: t.to_string(),
+        })
+        .collect();
+    s.push(Source {
+        path: "analytic/mod.rs".into(),
+        text: "pub mod wam;\npub use wam::{Wam, WamDims};\npub use solution::{Cost, Solution};"
+            .into(),
+    });
+    s.push(Source {
+        path: "analytic/wam.rs".into(),
+        text: String::new(),
+    });
+    s
+}
+
+#[test]
+fn the_crate_keeps_its_layers() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut sources = Vec::new();
+    read_sources(&root, &root, &mut sources);
+    assert!(sources.len() > 50, "read the crate's sources");
+    let found = violations(&sources);
+    assert!(
+        found.is_empty(),
+        "layering violations (see ARCHITECTURE.md):\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn the_checker_finds_imports_that_point_up_or_across() {
+    let bad = [
+        ("methods/foo.rs", "use crate::solve::Options;"),
+        (
+            "kinematics/fk.rs",
+            "use crate::{model::Model, methods::Params};",
+        ),
+        ("linalg/svd.rs", "fn f() { crate::kinematics::fk::fk(); }"),
+        (
+            "methods/a/b.rs",
+            "use super::super::super::solve::IkResult;",
+        ),
+        ("analytic/wam.rs", "use crate::solve::LIMIT_TOLERANCE;"),
+        ("path/mod.rs", "use crate::control::Controller;"),
+        ("model/dh.rs", "use crate::analytic::Cost;"),
+    ];
+    for (path, text) in bad {
+        let found = violations(&synthetic(&[(path, text)]));
+        assert_eq!(found.len(), 1, "{path}: {text} gives {found:?}");
+        assert!(found[0].contains("points up or across"), "{found:?}");
+    }
+}
+
+#[test]
+fn the_checker_finds_generic_code_that_names_a_family() {
+    let bad = [
+        ("solve/trajectory.rs", "use crate::analytic::wam::WamParts;"),
+        ("solve/auto/seeds.rs", "use crate::analytic::{Cost, Wam};"),
+        (
+            "solve/direct/x.rs",
+            "fn f() { crate::analytic::Wam::new(m); }",
+        ),
+        ("path/mod.rs", "use crate::analytic::{self, wam::{Wam}};"),
+        ("analytic/closed_form.rs", "use super::wam::Wam;"),
+        (
+            "analytic/solution.rs",
+            "pub use super::families::closed_form_for;",
+        ),
+    ];
+    for (path, text) in bad {
+        let found = violations(&synthetic(&[(path, text)]));
+        assert!(!found.is_empty(), "{path}: {text} passed");
+        assert!(found.iter().all(|f| f.contains("family")), "{found:?}");
+    }
+}
+
+#[test]
+fn the_checker_finds_a_cycle_between_family_files() {
+    let found = violations(&synthetic(&[
+        ("analytic/wam_swivel.rs", "use super::wam::Wam;"),
+        (
+            "analytic/wam_geometry.rs",
+            "use super::wam_swivel::SwivelFrame;",
+        ),
+        ("analytic/wam.rs", "use super::wam_geometry::Raw;"),
+    ]));
+    assert!(found.iter().any(|f| f.contains("cycle")), "{found:?}");
+}
+
+#[test]
+fn the_checker_accepts_what_the_layers_allow() {
+    let good = [
+        ("solve/trajectory.rs", "use crate::analytic::{closed_form_for, ClosedForm};\nuse super::options::Options;"),
+        ("solve/direct/wam_analytic.rs", "fn f() { analytic::wam_analytic(m, g, q); crate::analytic::wam_analytic(m, g, q); }"),
+        ("methods/dls.rs", "// use crate::solve::Options;\n/// [`crate::solve`]\nuse crate::{kinematics::Workspace, linalg::mat};\nlet s = \"crate::solve\";"),
+        ("analytic/wam_fixed.rs", "use super::wam::Wam;\nuse crate::model::Transform;"),
+        ("path/mod.rs", "use crate::solve::Solver;\nuse crate::analytic::Solution;"),
+        ("kinematics/fk.rs", "use crate::Error;\nuse crate::error::Result;"),
+    ];
+    for (path, text) in good {
+        let found = violations(&synthetic(&[(path, text)]));
+        assert!(found.is_empty(), "{path}: {found:?}");
+    }
+}
