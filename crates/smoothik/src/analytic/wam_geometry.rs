@@ -2,8 +2,8 @@
 //! prepared for it (wrist centre, elbow roots, swivel frame), raw solutions
 //! and candidates, the fixed joint, and the shoulder and elbow rotations.
 //! Split out of `wam.rs` and `wam_swivel.rs` (issue 13) so that the WAM's
-//! files import one way: [`super::wam`] (the solver and its recognition)
-//! and the files that extend it ([`super::wam_fixed`], [`super::wam_swivel`],
+//! files import one way: [`wam`](mod@super::wam) (the solver and its recognition)
+//! and the files that extend it ([`wam_fixed`](mod@super::wam_fixed), [`super::wam_swivel`],
 //! [`super::wam_bands`], [`super::wam_continuity`]) all import this file,
 //! which imports none of them.
 
