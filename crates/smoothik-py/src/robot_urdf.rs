@@ -1,7 +1,12 @@
 //! `Robot.from_urdf` and `Robot.to_urdf`: URDF import and export.
 
+use std::ffi::CString;
+use std::path::PathBuf;
+
+use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
-use smoothik::model::urdf::{self, UrdfOptions};
+use pyo3::types::PyString;
+use smoothik::model::urdf::{self, MimicMode, UrdfImport, UrdfOptions};
 use smoothik::Transform;
 
 use crate::convert::{self, ArrayLike};
@@ -12,20 +17,38 @@ use crate::robot::Robot;
 impl Robot {
     /// Imports the chain from base_link to tip_link of a URDF document.
     ///
-    /// path_or_xml: a file path, or the XML itself (text starting with '<').
-    /// base_link defaults to the root above the tip, tip_link to the single
-    /// leaf below the base (several leaves raise, listing them). Fixed joints
-    /// fold into the transforms; continuous joints are unbounded (angles are
-    /// not wrapped); mimic joints follow their leader, and the robot's dof
-    /// counts independent joints only. tool: an optional (4, 4) transform
+    /// path_or_xml: a file path (str or os.PathLike), or the XML itself (a
+    /// str starting with '<'). Only regular files of at most 64 MiB are read;
+    /// a .xacro file must go through xacro first. Only kinematic elements
+    /// are read: visuals, collisions, inertials, materials, transmissions,
+    /// gazebo and unknown tags never make an import fail. base_link defaults
+    /// to the root above the tip, tip_link to the single leaf below the base
+    /// (several leaves raise, listing them). Fixed joints fold into the
+    /// transforms, and so do joints with lower == upper (a <limit> without
+    /// lower and upper reads as 0 and 0, as in urdfdom); continuous joints are
+    /// unbounded (angles are not wrapped). tool: an optional (4, 4) transform
     /// after the tip link (a TCP).
+    ///
+    /// mimic: "follow" (default): a mimic joint follows its leader when the
+    /// leader is on the chain, and the robot's dof counts independent joints
+    /// only; the leader's limits are narrowed so that each follower stays
+    /// within its own <limit>; a mimic joint whose leader is off the chain
+    /// becomes an independent joint with its own limits. "independent":
+    /// every mimic joint is independent. "lock": as "follow", but a mimic
+    /// joint whose leader is off the chain is held at its offset.
+    ///
+    /// What was accepted with a caveat (a second <axis>, a locked joint, a
+    /// mimic leader off the chain, narrowed limits) is reported with
+    /// warnings.warn (UserWarning), one warning each.
     #[staticmethod]
-    #[pyo3(signature = (path_or_xml, base_link=None, tip_link=None, tool=None))]
+    #[pyo3(signature = (path_or_xml, base_link=None, tip_link=None, tool=None, mimic="follow"))]
     fn from_urdf(
-        path_or_xml: &str,
+        py: Python<'_>,
+        path_or_xml: &Bound<'_, PyAny>,
         base_link: Option<String>,
         tip_link: Option<String>,
         tool: Option<ArrayLike<'_>>,
+        mimic: &str,
     ) -> PyResult<Robot> {
         let tool = tool
             .map(|t| convert::transform("tool", &t))
@@ -35,8 +58,33 @@ impl Robot {
             base_link,
             tip_link,
             tool,
+            mimic: MimicMode::from_name(mimic).py()?,
         };
-        urdf::from_urdf(path_or_xml, &options).map(Robot::new).py()
+        let imported: UrdfImport = match path_or_xml.cast::<PyString>() {
+            Ok(text) => {
+                let text = text.to_str()?.to_owned();
+                py.detach(|| urdf::import_urdf(&text, &options)).py()?
+            }
+            Err(_) => {
+                let path: PathBuf = path_or_xml.extract().map_err(|_| {
+                    pyo3::exceptions::PyTypeError::new_err(format!(
+                        "path_or_xml must be a str or an os.PathLike, got {}",
+                        path_or_xml
+                            .get_type()
+                            .name()
+                            .map_or_else(|_| "?".into(), |n| n.to_string())
+                    ))
+                })?;
+                py.detach(|| urdf::import_urdf_file(&path, &options)).py()?
+            }
+        };
+        let category = py.get_type::<PyUserWarning>();
+        for warning in &imported.warnings {
+            let message =
+                CString::new(format!("URDF: {warning}").replace('\0', " ")).unwrap_or_default();
+            PyErr::warn(py, category.as_any(), &message, 1)?;
+        }
+        Ok(Robot::new(imported.model))
     }
 
     /// The robot as a URDF document (a chain world, base_link, link1..N,

@@ -94,7 +94,7 @@ pub enum Error {
         got: String,
     },
     /// A built-in robot name that does not exist.
-    #[error("unknown robot {name:?}; valid robots: {}", valid.join(", "))]
+    #[error("unknown robot {name:?}; valid robots: {}", list_names(valid.iter()))]
     UnknownRobot {
         /// What was asked for.
         name: String,
@@ -102,7 +102,7 @@ pub enum Error {
         valid: Vec<String>,
     },
     /// A task-space name that does not exist.
-    #[error("unknown task {name:?}; valid tasks: {}", valid.join(", "))]
+    #[error("unknown task {name:?}; valid tasks: {}", list_names(valid.iter()))]
     UnknownTask {
         /// What was asked for.
         name: String,
@@ -116,7 +116,7 @@ pub enum Error {
         reason: String,
     },
     /// An IK method name that does not exist.
-    #[error("unknown method {name:?}; valid methods: {}", valid.join(", "))]
+    #[error("unknown method {name:?}; valid methods: {}", list_names(valid.iter()))]
     UnknownMethod {
         /// What was asked for.
         name: String,
@@ -124,7 +124,7 @@ pub enum Error {
         valid: Vec<String>,
     },
     /// A method parameter that the method does not have.
-    #[error("method {method:?} has no parameter {name:?}; valid parameters: {}", valid.join(", "))]
+    #[error("method {method:?} has no parameter {name:?}; valid parameters: {}", list_names(valid.iter()))]
     UnknownParameter {
         /// Method id.
         method: String,
@@ -150,7 +150,7 @@ pub enum Error {
         reason: String,
     },
     /// A link name that does not exist in a URDF document.
-    #[error("URDF: unknown link {name:?}; available links: {}", available.join(", "))]
+    #[error("URDF: unknown link {name:?}; available links: {}", list_names(available.iter()))]
     UnknownLink {
         /// The link asked for.
         name: String,
@@ -216,4 +216,29 @@ pub fn check_length(what: &str, values: &[f64], expected: usize) -> Result<()> {
             got: values.len(),
         })
     }
+}
+
+/// Most names an error message lists; the rest are counted (`... and N more`).
+pub const MAX_LISTED_NAMES: usize = 30;
+
+/// `a, b, c`: the names an error message lists, at most
+/// [`MAX_LISTED_NAMES`] of them, then `... and N more`, so that a message
+/// about a document with millions of links stays short.
+pub fn list_names<I>(names: I) -> String
+where
+    I: IntoIterator,
+    I::IntoIter: ExactSizeIterator,
+    I::Item: std::fmt::Display,
+{
+    let names = names.into_iter();
+    let total = names.len();
+    let mut text = names
+        .take(MAX_LISTED_NAMES)
+        .map(|n| n.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    if total > MAX_LISTED_NAMES {
+        text.push_str(&format!(", ... and {} more", total - MAX_LISTED_NAMES));
+    }
+    text
 }

@@ -14,7 +14,7 @@ use model_urdf_common::{
 use proptest::prelude::*;
 use smoothik::kinematics::{fk, jacobian};
 use smoothik::model::transform::{rot_z, translation};
-use smoothik::model::urdf::{self, UrdfOptions};
+use smoothik::model::urdf::{self, MimicMode, UrdfOptions};
 use smoothik::model::{robots, JointKind, Model};
 use smoothik::{Error, Transform};
 
@@ -227,17 +227,42 @@ fn panda_finger_chain_adds_a_prismatic_variable() {
 }
 
 /// The right finger mimics the left one, which is not on the chain to the
-/// right finger: a clear error, not a silent extra variable.
+/// right finger. By default (`mimic = follow`) the right finger becomes an
+/// independent variable with its own limits, and a warning names both
+/// joints; `lock` holds it at its offset (dof 7, FK of the arm unchanged).
 #[test]
-fn panda_right_finger_mimic_leader_off_the_chain_is_an_error() {
-    let err = urdf::from_urdf_file(data_path(PANDA), None, Some("panda_rightfinger")).unwrap_err();
-    let text = err.to_string();
-    assert!(matches!(err, Error::Urdf { .. }), "{err:?}");
+fn panda_right_finger_with_its_leader_off_the_chain_imports_with_a_warning() {
+    let tip = Some("panda_rightfinger".to_string());
+    let options = |mimic| UrdfOptions {
+        tip_link: tip.clone(),
+        mimic,
+        ..UrdfOptions::default()
+    };
+    let follow = urdf::import_urdf_file(data_path(PANDA), &options(MimicMode::Follow)).unwrap();
+    assert_eq!(follow.model.dof(), 8);
+    let finger = &follow.model.variables()[7];
+    assert_eq!(finger.name, "panda_finger_joint2");
+    assert_eq!((finger.lower, finger.upper), (0.0, 0.04));
+    let text = follow.warnings.join("\n");
     assert!(
-        text.contains("panda_finger_joint2") && text.contains("panda_finger_joint1"),
+        text.contains("panda_finger_joint2")
+            && text.contains("panda_finger_joint1")
+            && text.contains("not on the chain"),
         "{text}"
     );
-    assert!(text.contains("not on the chain"), "{text}");
+    let lock = urdf::import_urdf_file(data_path(PANDA), &options(MimicMode::Lock)).unwrap();
+    assert_eq!(lock.model.dof(), 7);
+    assert!(
+        lock.warnings.iter().any(|w| w.contains("locked at 0")),
+        "{:?}",
+        lock.warnings
+    );
+    let q = [0.1, -0.2, 0.3, -1.5, 0.2, 1.2, 0.4];
+    let with_finger: Vec<f64> = q.iter().copied().chain([0.0]).collect();
+    let pose_error =
+        fk(&follow.model, &with_finger).unwrap().inverse() * fk(&lock.model, &q).unwrap();
+    assert!(pose_error.translation.vector.norm() < 1e-12);
+    assert!((pose_error.rotation.matrix() - nalgebra::Matrix3::identity()).norm() < 1e-12);
 }
 
 /// A chain may start in the middle of the arm: links 3 to 8 of the Panda

@@ -234,14 +234,13 @@ fn zero_axes_and_inverted_limits_are_errors() {
         import_error(&xml, Some("a"), Some("b")),
         Error::InvalidAxis { joint: "j".into() }
     );
-    for (lo, hi) in [("1", "-1"), ("0.5", "0.5")] {
-        let limit = format!(r#"<limit lower="{lo}" upper="{hi}" effort="1" velocity="1"/>"#);
-        let xml = doc(&joint("j", "prismatic", "a", "b", &limit));
-        assert!(matches!(
-            import_error(&xml, Some("a"), Some("b")),
-            Error::JointLimitsInverted { .. }
-        ));
-    }
+    // pybullet's "no limit" convention (lower > upper) is refused with a way out.
+    let limit = r#"<limit lower="1" upper="-1" effort="1" velocity="1"/>"#;
+    let xml = doc(&joint("j", "prismatic", "a", "b", limit));
+    urdf_reason(
+        import_error(&xml, Some("a"), Some("b")),
+        &["\"j\"", "line 1", "lower > upper", "pybullet", "continuous"],
+    );
 }
 
 #[test]
@@ -294,10 +293,8 @@ fn mimic_leaders_that_cannot_lead_are_errors() {
         revolute("side", "a", "d"),
     ]
     .concat();
-    urdf_reason(
-        import_error(&doc(&off_chain), Some("a"), Some("c")),
-        &["\"side\"", "not on the chain"],
-    );
+    // A leader off the chain is no error (see model_urdf_limits.rs).
+    assert!(from_urdf_str(&doc(&off_chain), Some("a"), Some("c")).is_ok());
     let missing = [revolute("j1", "a", "b"), follower("ghost")].concat();
     urdf_reason(
         import_error(&doc(&missing), Some("a"), Some("c")),

@@ -1,68 +1,99 @@
 //! Chain extraction: the joints from the base link to the tip link become
-//! [`JointSpec`]s, with fixed joints folded into the next moving joint's
-//! origin (or into the flange after the last moving joint).
+//! [`JointSpec`]s, with fixed (and locked) joints folded into the next
+//! moving joint's origin (or into the flange after the last moving joint).
 
-use std::collections::HashMap;
+use nalgebra::{Rotation3, Translation3, Unit, Vector3};
 
-use nalgebra::{Translation3, Vector3};
-use urdf_rs::{Joint as UrdfJoint, JointLimit, JointType, Robot};
-
+use super::mimic::{self, Role};
+use super::parse::{JointDecl, JointType, UrdfDoc};
 use super::tree::LinkTree;
-use crate::error::{check_finite, Error, Result};
+use super::MimicMode;
+use crate::error::{check_finite, list_names, Error, Result};
 use crate::model::transform::rpy;
 use crate::model::{JointKind, JointSpec, Mimic, Model, Transform};
 
-/// Everything the chain needs from the caller: which links, and the tool.
+/// Everything the chain needs from the caller: which links, the tool, and
+/// what to do with mimic joints.
 pub(super) struct ChainRequest<'a> {
     pub base_link: Option<&'a str>,
     pub tip_link: Option<&'a str>,
     pub tool: Transform,
+    pub mimic: MimicMode,
 }
 
-/// A mimic relation as written in the document, before the leader is resolved.
-struct PendingMimic {
-    follower: usize,
-    leader: String,
-    multiplier: f64,
-    offset: f64,
-}
-
-fn urdf_error(reason: String) -> Error {
+pub(super) fn urdf_error(reason: String) -> Error {
     Error::Urdf { reason }
 }
 
-/// Builds the model of the chain from the requested base to the requested tip.
-pub(super) fn chain_model(robot: &Robot, request: &ChainRequest<'_>) -> Result<Model> {
-    let tree = LinkTree::new(robot)?;
+/// Builds the model of the chain from the requested base to the requested
+/// tip; what was accepted with a caveat is appended to `warnings`.
+pub(super) fn chain_model(
+    doc: &UrdfDoc,
+    request: &ChainRequest<'_>,
+    warnings: &mut Vec<String>,
+) -> Result<Model> {
+    let tree = LinkTree::new(doc)?;
     let (base, tip) = select_links(&tree, request)?;
-    let path = tree.path(base, tip)?;
+    let path: Vec<&JointDecl> = tree
+        .path(base, tip)?
+        .iter()
+        .map(|&i| &doc.joints[i])
+        .collect();
+    let own = path
+        .iter()
+        .map(|j| own_role(j, doc.v1_2, warnings))
+        .collect::<Result<Vec<_>>>()?;
+    let roles = mimic::resolve(doc, &path, own, request.mimic, warnings)?;
+    let mut spec_of = vec![usize::MAX; path.len()];
     let mut specs = Vec::new();
-    let mut mimics = Vec::new();
     let mut pending = Transform::identity();
-    for &index in &path {
-        let joint = &robot.joints[index];
+    for (i, (joint, role)) in path.iter().zip(&roles).enumerate() {
         let origin = pending * joint_origin(joint)?;
-        match moving_kind(joint)? {
-            None => pending = origin,
-            Some(kind) => {
-                if let Some(m) = pending_mimic(joint, specs.len())? {
-                    mimics.push(m);
-                }
-                specs.push(joint_spec(joint, kind, origin)?);
-                pending = Transform::identity();
+        pending = Transform::identity();
+        match *role {
+            Role::Fixed => pending = origin,
+            Role::Locked(value) => pending = origin * motion(joint, value)?,
+            Role::Own { kind, limits } | Role::Follower { kind, limits, .. } => {
+                spec_of[i] = specs.len();
+                specs.push(JointSpec {
+                    name: joint.name.clone(),
+                    kind,
+                    origin,
+                    axis: axis(joint)?,
+                    offset: 0.0,
+                    limits,
+                    mimic: None,
+                });
             }
         }
     }
     if specs.is_empty() {
         return Err(urdf_error(format!(
-            "the chain from {base:?} to {tip:?} has no revolute, continuous or prismatic joint"
+            "the chain from {base:?} to {tip:?} has no revolute, continuous or prismatic joint \
+             that can move"
         )));
     }
-    resolve_mimics(robot, &mut specs, &mimics, base, tip)?;
-    let name = if robot.name.is_empty() {
+    for (i, role) in roles.iter().enumerate() {
+        if let Role::Follower {
+            leader,
+            multiplier,
+            offset,
+            ..
+        } = *role
+        {
+            specs[spec_of[i]].mimic = Some(Mimic {
+                leader: spec_of[leader],
+                multiplier,
+                offset,
+            });
+            specs[spec_of[i]].limits = None;
+        }
+    }
+    mimic::narrow_leader_limits(&path, &roles, &spec_of, &mut specs, warnings)?;
+    let name = if doc.name.is_empty() {
         "urdf"
     } else {
-        &robot.name
+        &doc.name
     };
     Model::new(name, Transform::identity(), specs, pending, request.tool)
 }
@@ -108,18 +139,14 @@ fn single_leaf<'a>(tree: &LinkTree<'a>, base: &'a str) -> Result<&'a str> {
     }
 }
 
-/// `"a", "b", "c"`: names as the messages quote them.
+/// `"a", "b", "c"`: names as the messages quote them (at most a few dozen).
 fn quoted(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| format!("{n:?}"))
-        .collect::<Vec<_>>()
-        .join(", ")
+    list_names(names.iter().map(|n| format!("{n:?}")).collect::<Vec<_>>())
 }
 
 /// The joint's `<origin>` as a transform; rejects non-finite numbers.
-fn joint_origin(joint: &UrdfJoint) -> Result<Transform> {
-    let (xyz, angles) = (&joint.origin.xyz.0, &joint.origin.rpy.0);
+fn joint_origin(joint: &JointDecl) -> Result<Transform> {
+    let (xyz, angles) = (&joint.xyz, &joint.rpy);
     check_finite(&format!("joint {} origin xyz", joint.name), xyz)?;
     check_finite(&format!("joint {} origin rpy", joint.name), angles)?;
     Ok(Transform::from_parts(
@@ -128,52 +155,92 @@ fn joint_origin(joint: &UrdfJoint) -> Result<Transform> {
     ))
 }
 
-/// `None` for a fixed joint, the motion for a moving one; an error for the
-/// joint types a serial chain cannot hold.
-fn moving_kind(joint: &UrdfJoint) -> Result<Option<JointKind>> {
-    match joint.joint_type {
-        JointType::Fixed => Ok(None),
-        JointType::Revolute | JointType::Continuous => Ok(Some(JointKind::Revolute)),
-        JointType::Prismatic => Ok(Some(JointKind::Prismatic)),
-        JointType::Floating | JointType::Planar | JointType::Spherical => Err(urdf_error(format!(
-            "joint {:?} is of type {:?}, which a serial chain cannot hold \
-             (use revolute, continuous, prismatic or fixed)",
-            joint.name, joint.joint_type
-        ))),
-    }
+fn axis(joint: &JointDecl) -> Result<Vector3<f64>> {
+    check_finite(&format!("joint {} axis", joint.name), &joint.axis)?;
+    Ok(Vector3::from(joint.axis))
 }
 
-fn joint_spec(joint: &UrdfJoint, kind: JointKind, origin: Transform) -> Result<JointSpec> {
-    let axis = &joint.axis.xyz.0;
-    check_finite(&format!("joint {} axis", joint.name), axis)?;
-    let limits = if joint.joint_type == JointType::Continuous || joint.mimic.is_some() {
-        None
-    } else {
-        position_limits(joint)?
-    };
-    Ok(JointSpec {
-        name: joint.name.clone(),
-        kind,
-        origin,
-        axis: Vector3::new(axis[0], axis[1], axis[2]),
-        offset: 0.0,
-        limits,
-        mimic: None,
+/// The joint's motion at a fixed value (for a locked joint).
+fn motion(joint: &JointDecl, value: f64) -> Result<Transform> {
+    let v = axis(joint)?;
+    let norm = v.norm();
+    if !(norm.is_finite() && norm >= 1e-12) {
+        return Err(Error::InvalidAxis {
+            joint: joint.name.clone(),
+        });
+    }
+    let unit = Unit::new_normalize(v);
+    Ok(match joint.joint_type {
+        JointType::Prismatic => Transform::from_parts(
+            Translation3::from(unit.into_inner() * value),
+            Rotation3::identity(),
+        ),
+        _ => Transform::from_parts(
+            Translation3::identity(),
+            Rotation3::from_axis_angle(&unit, value),
+        ),
     })
 }
 
-/// Limits of a revolute or prismatic joint: required (an absent `<limit>`
-/// reads as all zeros); both infinite (URDF 1.2 `<limit/>`) means unbounded.
-fn position_limits(joint: &UrdfJoint) -> Result<Option<(f64, f64)>> {
-    let limit = &joint.limit;
-    if *limit == JointLimit::default() {
-        return Err(urdf_error(format!(
-            "joint {:?} is {:?} but has no <limit lower upper> (revolute and prismatic \
-             joints need one; use type=\"continuous\" for an unbounded revolute joint)",
-            joint.name, joint.joint_type
-        )));
+/// The joint's role from its own element alone (mimic relations are
+/// resolved later): fixed, locked (equal limits), or moving with its limits.
+fn own_role(joint: &JointDecl, v1_2: bool, warnings: &mut Vec<String>) -> Result<Role> {
+    let kind = match joint.joint_type {
+        JointType::Fixed => return Ok(Role::Fixed),
+        JointType::Revolute | JointType::Continuous => JointKind::Revolute,
+        JointType::Prismatic => JointKind::Prismatic,
+        JointType::Floating | JointType::Planar | JointType::Spherical => {
+            return Err(urdf_error(format!(
+                "joint {:?} (line {}) is of type {:?}, which a serial chain cannot hold \
+                 (use revolute, continuous, prismatic or fixed)",
+                joint.name, joint.line, joint.joint_type
+            )))
+        }
+    };
+    if joint.joint_type == JointType::Continuous {
+        return Ok(Role::Own { kind, limits: None });
     }
-    let (lower, upper) = (limit.lower, limit.upper);
+    match position_limits(joint, v1_2)? {
+        Some((lower, upper)) if lower == upper => {
+            warnings.push(locked_warning(joint, lower));
+            Ok(Role::Locked(lower))
+        }
+        limits => Ok(Role::Own { kind, limits }),
+    }
+}
+
+fn locked_warning(joint: &JointDecl, value: f64) -> String {
+    let why = match joint.limit {
+        Some(l) if l.lower.is_none() && l.upper.is_none() => {
+            "has a <limit> without lower and upper, which URDF 1.0 (and urdfdom) reads as 0 and 0"
+        }
+        _ => "has lower == upper",
+    };
+    format!(
+        "joint {:?} (line {}) {why}: it cannot move and is imported as fixed at {value} \
+         (give it lower < upper, or type=\"continuous\", to make it a degree of freedom)",
+        joint.name, joint.line
+    )
+}
+
+/// Limits of a revolute or prismatic joint: `<limit>` is required; an
+/// omitted bound is 0 (URDF 1.0, as urdfdom) or infinite (URDF 1.2); both
+/// infinite means unbounded; `lower > upper` is refused with a way out.
+fn position_limits(joint: &JointDecl, v1_2: bool) -> Result<Option<(f64, f64)>> {
+    let Some(limit) = joint.limit else {
+        return Err(urdf_error(format!(
+            "joint {:?} (line {}) is {:?} but has no <limit lower upper> (revolute and \
+             prismatic joints need one; use type=\"continuous\" for an unbounded revolute joint)",
+            joint.name, joint.line, joint.joint_type
+        )));
+    };
+    let omitted = if v1_2 {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    } else {
+        (0.0, 0.0)
+    };
+    let lower = limit.lower.unwrap_or(omitted.0);
+    let upper = limit.upper.unwrap_or(omitted.1);
     for (what, value) in [("lower", lower), ("upper", upper)] {
         if value.is_nan() {
             return Err(Error::NonFinite {
@@ -192,107 +259,14 @@ fn position_limits(joint: &UrdfJoint) -> Result<Option<(f64, f64)>> {
             upper,
         });
     }
+    if lower > upper {
+        return Err(urdf_error(format!(
+            "joint {:?} (line {}): <limit lower=\"{lower}\" upper=\"{upper}\"> has lower > upper. \
+             pybullet reads this as \"no limit\", URDF and urdfdom do not: for an unbounded \
+             joint use type=\"continuous\" (revolute) or <robot version=\"1.2\"> with a <limit> \
+             that omits lower and upper; otherwise swap the bounds",
+            joint.name, joint.line
+        )));
+    }
     Ok(Some((lower, upper)))
-}
-
-fn pending_mimic(joint: &UrdfJoint, follower: usize) -> Result<Option<PendingMimic>> {
-    let Some(m) = &joint.mimic else {
-        return Ok(None);
-    };
-    let multiplier = m.multiplier.unwrap_or(1.0);
-    let offset = m.offset.unwrap_or(0.0);
-    check_finite(
-        &format!("joint {} mimic multiplier, offset", joint.name),
-        &[multiplier, offset],
-    )?;
-    Ok(Some(PendingMimic {
-        follower,
-        leader: m.joint.clone(),
-        multiplier,
-        offset,
-    }))
-}
-
-/// Points every mimic joint at its leader's index in the chain, composing
-/// mimic-of-mimic relations so that each leader is an independent joint.
-fn resolve_mimics(
-    robot: &Robot,
-    specs: &mut [JointSpec],
-    mimics: &[PendingMimic],
-    base: &str,
-    tip: &str,
-) -> Result<()> {
-    let index_of: HashMap<&str, usize> = specs
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.name.as_str(), i))
-        .collect();
-    let relation_of: HashMap<usize, &PendingMimic> =
-        mimics.iter().map(|m| (m.follower, m)).collect();
-    let mut resolved = Vec::with_capacity(mimics.len());
-    for m in mimics {
-        let (mut multiplier, mut offset) = (m.multiplier, m.offset);
-        let mut followed = vec![specs[m.follower].name.clone()];
-        let mut leader_name = m.leader.as_str();
-        // Each step follows one more mimic relation; more steps than joints is a loop.
-        loop {
-            let leader = leader_index(robot, &index_of, leader_name, &followed, base, tip)?;
-            followed.push(leader_name.to_string());
-            match relation_of.get(&leader) {
-                None => {
-                    resolved.push((m.follower, leader, multiplier, offset));
-                    break;
-                }
-                Some(next) if followed.len() <= specs.len() => {
-                    offset += multiplier * next.offset;
-                    multiplier *= next.multiplier;
-                    leader_name = next.leader.as_str();
-                }
-                Some(_) => {
-                    return Err(urdf_error(format!(
-                        "mimic joints form a loop: {}",
-                        followed.join(" -> ")
-                    )))
-                }
-            }
-        }
-    }
-    for (follower, leader, multiplier, offset) in resolved {
-        check_finite(
-            &format!("joint {} mimic (composed)", specs[follower].name),
-            &[multiplier, offset],
-        )?;
-        specs[follower].mimic = Some(Mimic {
-            leader,
-            multiplier,
-            offset,
-        });
-    }
-    Ok(())
-}
-
-/// Index in the chain of the moving joint `name`, or why it cannot lead.
-fn leader_index(
-    robot: &Robot,
-    index_of: &HashMap<&str, usize>,
-    name: &str,
-    followed: &[String],
-    base: &str,
-    tip: &str,
-) -> Result<usize> {
-    if let Some(&i) = index_of.get(name) {
-        return Ok(i);
-    }
-    let chain = followed.join(" -> ");
-    let why = match robot.joints.iter().find(|j| j.name == name) {
-        None => "is not a joint of the document".to_string(),
-        Some(j) if j.joint_type == JointType::Fixed => "is a fixed joint".to_string(),
-        Some(_) => format!(
-            "is not on the chain from {base:?} to {tip:?} (choose base_link and tip_link \
-             so that the chain holds it)"
-        ),
-    };
-    Err(urdf_error(format!(
-        "mimic joint {chain} follows joint {name:?}, which {why}"
-    )))
 }

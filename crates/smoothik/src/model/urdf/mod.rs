@@ -52,14 +52,55 @@
 mod depth;
 mod export;
 mod import;
+mod mimic;
+mod parse;
 mod tree;
 
+use std::io::Read;
 use std::path::Path;
 
 pub use export::to_urdf;
 
 use crate::error::{Error, Result};
 use crate::model::{Model, Transform};
+
+/// The largest URDF document read, from a file or as text: 64 MiB (the
+/// largest URDF files in the wild are a few MiB).
+pub const MAX_DOCUMENT_BYTES: u64 = 64 << 20;
+
+/// What to do with a mimic joint (see the [module documentation](self)).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum MimicMode {
+    /// A mimic joint follows its leader when the leader is on the chain; a
+    /// mimic joint whose leader is off the chain becomes an independent
+    /// joint with its own limits (a warning says so). The default.
+    #[default]
+    Follow,
+    /// Every mimic joint is an independent joint with its own limits
+    /// (`<mimic>` is ignored).
+    Independent,
+    /// As `Follow`, except that a mimic joint whose leader is off the chain
+    /// is held fixed at its offset (its value with the leader at 0), clamped
+    /// into its own limits (a warning says so).
+    Lock,
+}
+
+impl MimicMode {
+    /// The mode named `name`: `"follow"`, `"independent"` or `"lock"`.
+    pub fn from_name(name: &str) -> Result<MimicMode> {
+        match name {
+            "follow" => Ok(MimicMode::Follow),
+            "independent" => Ok(MimicMode::Independent),
+            "lock" => Ok(MimicMode::Lock),
+            _ => Err(Error::Urdf {
+                reason: format!(
+                    "mimic={name:?} is not a mimic mode: use \"follow\" (the default), \
+                     \"independent\" or \"lock\""
+                ),
+            }),
+        }
+    }
+}
 
 /// Options of [`from_urdf`] and [`from_urdf_str_with`].
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -70,17 +111,30 @@ pub struct UrdfOptions {
     pub tip_link: Option<String>,
     /// Tool (TCP) frame in the tip link's frame (identity by default).
     pub tool: Transform,
+    /// What to do with mimic joints ([`MimicMode::Follow`] by default).
+    pub mimic: MimicMode,
 }
 
 impl UrdfOptions {
-    /// Options with the given links and the identity tool.
+    /// Options with the given links, the identity tool and the default mimic mode.
     pub fn links(base_link: Option<&str>, tip_link: Option<&str>) -> UrdfOptions {
         UrdfOptions {
             base_link: base_link.map(String::from),
             tip_link: tip_link.map(String::from),
-            tool: Transform::identity(),
+            ..UrdfOptions::default()
         }
     }
+}
+
+/// The result of an import: the model, and what was accepted with a caveat
+/// (a duplicate `<axis>`, a locked joint, a mimic leader off the chain, a
+/// leader's limits narrowed by its followers'), one sentence each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrdfImport {
+    /// The chain's model.
+    pub model: Model,
+    /// Warnings, in document order of the elements they name.
+    pub warnings: Vec<String>,
 }
 
 /// Imports the chain from `base_link` to `tip_link` of a URDF document given
@@ -89,40 +143,64 @@ pub fn from_urdf_str(xml: &str, base_link: Option<&str>, tip_link: Option<&str>)
     from_urdf_str_with(xml, &UrdfOptions::links(base_link, tip_link))
 }
 
-/// Imports the chain of the URDF document in file `path`; an unreadable file
-/// is an [`Error::Urdf`] naming it.
+/// Imports the chain of the URDF document in file `path` (see
+/// [`import_urdf_file`] for what files are read).
 pub fn from_urdf_file(
     path: impl AsRef<Path>,
     base_link: Option<&str>,
     tip_link: Option<&str>,
 ) -> Result<Model> {
-    let xml = read_document(path.as_ref())?;
-    from_urdf_str(&xml, base_link, tip_link)
+    import_urdf_file(path, &UrdfOptions::links(base_link, tip_link)).map(|i| i.model)
 }
 
 /// Imports a URDF document given as text, with all options.
 pub fn from_urdf_str_with(xml: &str, options: &UrdfOptions) -> Result<Model> {
+    import_urdf_str(xml, options).map(|i| i.model)
+}
+
+/// Imports a URDF document given as text, with all options, and returns the
+/// warnings with the model.
+pub fn import_urdf_str(xml: &str, options: &UrdfOptions) -> Result<UrdfImport> {
+    if xml.len() as u64 > MAX_DOCUMENT_BYTES {
+        return Err(too_large("the URDF text", xml.len() as u64));
+    }
     let xml = xml.trim_start_matches('\u{feff}');
     depth::check_depth(xml)?;
-    let robot = urdf_rs::read_from_string(xml).map_err(|e| Error::Urdf {
-        reason: format!("malformed document: {e}"),
-    })?;
+    let doc = parse::parse(xml)?;
     let request = import::ChainRequest {
         base_link: options.base_link.as_deref(),
         tip_link: options.tip_link.as_deref(),
         tool: options.tool,
+        mimic: options.mimic,
     };
-    import::chain_model(&robot, &request)
+    let mut warnings = doc.warnings.clone();
+    let model = import::chain_model(&doc, &request, &mut warnings)?;
+    Ok(UrdfImport { model, warnings })
+}
+
+/// Imports the URDF document in file `path`, with all options and the
+/// warnings. Only regular files (or links to them) of at most
+/// [`MAX_DOCUMENT_BYTES`] are read; anything else, an unreadable file and a
+/// `.xacro` file that is not plain URDF are an [`Error::Urdf`] naming it.
+pub fn import_urdf_file(path: impl AsRef<Path>, options: &UrdfOptions) -> Result<UrdfImport> {
+    let path = path.as_ref();
+    let xml = read_document(path)?;
+    import_urdf_str(&xml, options).map_err(|e| xacro_hint(path, e))
 }
 
 /// Imports a URDF document given either as text (anything whose first
 /// non-blank character is `<`) or as a file path: the entry point of the
 /// bindings' `Robot.from_urdf(path_or_xml, ...)`.
 pub fn from_urdf(path_or_xml: &str, options: &UrdfOptions) -> Result<Model> {
+    import_urdf(path_or_xml, options).map(|i| i.model)
+}
+
+/// [`from_urdf`] with the warnings.
+pub fn import_urdf(path_or_xml: &str, options: &UrdfOptions) -> Result<UrdfImport> {
     if looks_like_xml(path_or_xml) {
-        from_urdf_str_with(path_or_xml, options)
+        import_urdf_str(path_or_xml, options)
     } else {
-        from_urdf_str_with(&read_document(Path::new(path_or_xml))?, options)
+        import_urdf_file(Path::new(path_or_xml), options)
     }
 }
 
@@ -132,8 +210,61 @@ fn looks_like_xml(text: &str) -> bool {
         .starts_with('<')
 }
 
+fn too_large(what: &str, size: u64) -> Error {
+    Error::Urdf {
+        reason: format!(
+            "{what} is {size} bytes, more than the {} MiB (MAX_DOCUMENT_BYTES) a URDF \
+             document may have",
+            MAX_DOCUMENT_BYTES >> 20
+        ),
+    }
+}
+
+/// A `.xacro` file that failed to import: say that xacro must run first.
+fn xacro_hint(path: &Path, err: Error) -> Error {
+    let is_xacro = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xacro"));
+    match err {
+        Error::Urdf { reason } if is_xacro && !reason.contains("run xacro first") => Error::Urdf {
+            reason: format!(
+                "{}: {reason} (this is a .xacro file: run xacro first, `xacro {} > robot.urdf`, \
+                 and import its output)",
+                path.display(),
+                path.display()
+            ),
+        },
+        other => other,
+    }
+}
+
 fn read_document(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|e| Error::Urdf {
-        reason: format!("cannot read URDF file {}: {e}", path.display()),
-    })
+    let cannot = |why: String| Error::Urdf {
+        reason: format!("cannot read URDF file {}: {why}", path.display()),
+    };
+    let meta = std::fs::metadata(path).map_err(|e| cannot(e.to_string()))?;
+    if !meta.is_file() {
+        return Err(cannot(
+            "not a regular file (only regular files are read)".into(),
+        ));
+    }
+    if meta.len() > MAX_DOCUMENT_BYTES {
+        return Err(too_large(
+            &format!("URDF file {}", path.display()),
+            meta.len(),
+        ));
+    }
+    let file = std::fs::File::open(path).map_err(|e| cannot(e.to_string()))?;
+    let mut bytes = Vec::new();
+    // The file may grow after the check: read one byte past the cap at most.
+    file.take(MAX_DOCUMENT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| cannot(e.to_string()))?;
+    if bytes.len() as u64 > MAX_DOCUMENT_BYTES {
+        return Err(too_large(
+            &format!("URDF file {}", path.display()),
+            bytes.len() as u64,
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| cannot(format!("not UTF-8 text ({e})")))
 }

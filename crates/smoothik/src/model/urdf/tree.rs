@@ -4,9 +4,8 @@
 
 use std::collections::{HashMap, HashSet};
 
-use urdf_rs::Robot;
-
-use crate::error::{Error, Result};
+use super::parse::UrdfDoc;
+use crate::error::{Error, Result, MAX_LISTED_NAMES};
 
 /// The checked link tree of a parsed URDF document.
 ///
@@ -14,7 +13,7 @@ use crate::error::{Error, Result};
 /// undeclared links, links with two parents and cycles; every walk over the
 /// tree is therefore bounded by the number of links.
 pub(super) struct LinkTree<'a> {
-    robot: &'a Robot,
+    robot: &'a UrdfDoc,
     /// Link names in document order.
     links: Vec<&'a str>,
     /// For each child link, the index of its parent joint in `robot.joints`.
@@ -29,14 +28,14 @@ fn urdf_error(reason: String) -> Error {
 
 impl<'a> LinkTree<'a> {
     /// Checks the document's links and joints and indexes them.
-    pub(super) fn new(robot: &'a Robot) -> Result<LinkTree<'a>> {
+    pub(super) fn new(robot: &'a UrdfDoc) -> Result<LinkTree<'a>> {
         let links = unique_link_names(robot)?;
         check_unique_joint_names(robot)?;
         let declared: HashSet<&str> = links.iter().copied().collect();
         let mut parent_joint: HashMap<&str, usize> = HashMap::new();
         let mut child_joints: HashMap<&str, Vec<usize>> = HashMap::new();
         for (index, joint) in robot.joints.iter().enumerate() {
-            let (parent, child) = (joint.parent.link.as_str(), joint.child.link.as_str());
+            let (parent, child) = (joint.parent.as_str(), joint.child.as_str());
             for (role, link) in [("parent", parent), ("child", child)] {
                 if !declared.contains(link) {
                     return Err(urdf_error(format!(
@@ -49,7 +48,7 @@ impl<'a> LinkTree<'a> {
                 return Err(urdf_error(format!(
                     "link {child:?} has two parents: joint {:?} (from {:?}) and joint {:?} (from {:?})",
                     robot.joints[first].name,
-                    robot.joints[first].parent.link,
+                    robot.joints[first].parent,
                     joint.name,
                     parent
                 )));
@@ -94,7 +93,7 @@ impl<'a> LinkTree<'a> {
         // The tree is acyclic, so at most `links.len()` steps are taken.
         for _ in 0..=self.links.len() {
             match self.parent_joint.get(current) {
-                Some(&j) => current = self.robot.joints[j].parent.link.as_str(),
+                Some(&j) => current = self.robot.joints[j].parent.as_str(),
                 None => break,
             }
         }
@@ -112,7 +111,7 @@ impl<'a> LinkTree<'a> {
                     children
                         .iter()
                         .rev()
-                        .map(|&j| self.robot.joints[j].child.link.as_str()),
+                        .map(|&j| self.robot.joints[j].child.as_str()),
                 ),
             }
         }
@@ -131,7 +130,7 @@ impl<'a> LinkTree<'a> {
             match self.parent_joint.get(current) {
                 Some(&j) => {
                     joints.push(j);
-                    current = self.robot.joints[j].parent.link.as_str();
+                    current = self.robot.joints[j].parent.as_str();
                     above.push(current);
                 }
                 None => {
@@ -139,7 +138,7 @@ impl<'a> LinkTree<'a> {
                     return Err(urdf_error(format!(
                         "base link {base:?} is not an ancestor of tip link {tip:?}; \
                          the links from the root to the tip are: {}",
-                        above.join(" -> ")
+                        arrows(&above)
                     )));
                 }
             }
@@ -166,13 +165,13 @@ impl<'a> LinkTree<'a> {
                     cycle.reverse();
                     return Err(urdf_error(format!(
                         "the joints form a cycle through links {}",
-                        cycle.join(" -> ")
+                        arrows(&cycle)
                     )));
                 }
                 position.insert(current, walked.len());
                 walked.push(current);
                 match self.parent_joint.get(current) {
-                    Some(&j) => current = self.robot.joints[j].parent.link.as_str(),
+                    Some(&j) => current = self.robot.joints[j].parent.as_str(),
                     None => break,
                 }
             }
@@ -183,23 +182,20 @@ impl<'a> LinkTree<'a> {
 }
 
 /// Link names in document order; rejects an empty document and duplicates.
-fn unique_link_names(robot: &Robot) -> Result<Vec<&str>> {
+fn unique_link_names(robot: &UrdfDoc) -> Result<Vec<&str>> {
     if robot.links.is_empty() {
         return Err(urdf_error("the document has no <link>".into()));
     }
     let mut seen = HashSet::new();
     for link in &robot.links {
-        if !seen.insert(link.name.as_str()) {
-            return Err(urdf_error(format!(
-                "link name {:?} is used twice",
-                link.name
-            )));
+        if !seen.insert(link.as_str()) {
+            return Err(urdf_error(format!("link name {:?} is used twice", link)));
         }
     }
-    Ok(robot.links.iter().map(|l| l.name.as_str()).collect())
+    Ok(robot.links.iter().map(String::as_str).collect())
 }
 
-fn check_unique_joint_names(robot: &Robot) -> Result<()> {
+fn check_unique_joint_names(robot: &UrdfDoc) -> Result<()> {
     let mut seen = HashSet::new();
     for joint in &robot.joints {
         if !seen.insert(joint.name.as_str()) {
@@ -210,4 +206,25 @@ fn check_unique_joint_names(robot: &Robot) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `a -> b -> c`: a walk through links, at most [`MAX_LISTED_NAMES`] of them
+/// named (the first half and the last half), the others counted.
+pub(super) fn arrows<S: AsRef<str>>(names: &[S]) -> String {
+    let join = |part: &[S]| {
+        part.iter()
+            .map(AsRef::as_ref)
+            .collect::<Vec<_>>()
+            .join(" -> ")
+    };
+    if names.len() <= MAX_LISTED_NAMES {
+        return join(names);
+    }
+    let half = MAX_LISTED_NAMES / 2;
+    format!(
+        "{} -> ... ({} more) ... -> {}",
+        join(&names[..half]),
+        names.len() - 2 * half,
+        join(&names[names.len() - half..])
+    )
 }
