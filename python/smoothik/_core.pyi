@@ -1,5 +1,6 @@
 """Type stubs of the compiled extension ``smoothik._core`` (checked by tests/test_stubs.py)."""
 
+import os
 from collections.abc import Callable
 from typing import Any, TypeAlias, final
 
@@ -32,10 +33,11 @@ class Robot:
     def builtin(name: str) -> Robot: ...
     @staticmethod
     def from_urdf(
-        path_or_xml: str,
+        path_or_xml: str | os.PathLike[str],
         base_link: str | None = None,
         tip_link: str | None = None,
         tool: _ArrayLike | None = None,
+        mimic: str = "follow",
     ) -> Robot: ...
     def to_urdf(self) -> str: ...
     def ik(

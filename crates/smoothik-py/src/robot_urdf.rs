@@ -62,7 +62,7 @@ impl Robot {
         };
         let imported: UrdfImport = match path_or_xml.cast::<PyString>() {
             Ok(text) => {
-                let text = text.to_str()?.to_owned();
+                let text: String = text.extract()?;
                 py.detach(|| urdf::import_urdf(&text, &options)).py()?
             }
             Err(_) => {

@@ -276,3 +276,25 @@ fn messages_list_a_few_dozen_names_then_count_the_rest() {
         .to_string();
     assert!(text.len() < 1000 && text.contains("more"), "{text}");
 }
+
+/// TinyXML (behind urdfdom and pybullet) accepts trailing NUL bytes (as
+/// pybullet_data's humanoid.urdf) and a late XML declaration (as
+/// biped2d_pybullet.urdf); so does the import, with a warning for the latter.
+#[test]
+fn tinyxml_quirks_of_shipped_files_are_tolerated() {
+    let chain = read_data("small/two_axes.urdf");
+    let late = format!("\n\n  {chain}\0\0\r\n\0");
+    let imported = urdf::import_urdf_str(&late, &UrdfOptions::default()).unwrap();
+    assert_eq!(imported.model.dof(), 3);
+    assert!(
+        imported.warnings[0].contains("XML declaration") && imported.warnings[0].contains("line 3")
+    );
+    // Lines are still counted in the original document.
+    assert!(
+        imported.warnings[1].contains("line 23"),
+        "{:?}",
+        imported.warnings
+    );
+    let inner_nul = chain.replace("<link name=\"b\"/>", "<link name=\"b\"/>\0");
+    assert!(urdf::from_urdf_str(&inner_nul, None, None).is_err());
+}

@@ -190,7 +190,9 @@ impl Context<'_> {
             }
             Some(_) => "is a fixed joint".to_string(),
             None => match self.doc.joints.iter().find(|d| d.name == m.joint) {
-                None => "is not a joint of the document".to_string(),
+                None => "is not a joint of the document (pass mimic=\"independent\" to \
+                         import every mimic joint as an independent joint)"
+                    .to_string(),
                 Some(d) if d.joint_type == JointType::Fixed => "is a fixed joint".to_string(),
                 Some(_) => return Ok(Step::Done(self.off_chain(i, limits, warnings))),
             },

@@ -3,46 +3,71 @@
 //!
 //! # Import
 //!
-//! The document is parsed with `urdf-rs`; the chain is the path of joints
-//! from a base link down to a tip link:
+//! The document is parsed with `roxmltree` and only its kinematic elements
+//! are read (see `parse.rs`): `<robot name version>`, `<link name>`, and each
+//! `<joint>`'s `<origin>`, `<parent>`, `<child>`, `<axis>`, `<limit lower
+//! upper>` and `<mimic>`. Visuals, collisions, inertials, materials and
+//! textures, transmissions, gazebo tags and unknown elements are skipped
+//! unread and never make an import fail. As urdfdom, a joint's first
+//! `<origin>`, `<axis>`, `<limit>` or `<mimic>` is used; a second one is a
+//! warning ([`UrdfImport::warnings`]). The chain is the path of joints from a
+//! base link down to a tip link:
 //!
 //! - **Defaults**: the base is the root of the tip (or the document's single
 //!   root link when no tip is given); the tip is the single leaf link below
 //!   the base. Several roots or several leaves are an [`Error::Urdf`] that
-//!   lists them, so that the caller can pick one.
+//!   lists them (a few dozen at most, then the count), so that the caller
+//!   can pick one.
 //! - **Fixed joints** are folded into the origin of the next moving joint,
 //!   and those after the last moving joint into [`Model::flange`]. The base
 //!   transform is the identity: the world frame is the base link's frame.
-//! - **Revolute and prismatic joints** need position limits (`<limit lower
-//!   upper>`), which become the variable's limits. A `<limit>` that gives
-//!   neither bound in a URDF 1.2 document (where omitted bounds mean
-//!   infinity) makes the joint unbounded.
+//! - **Revolute and prismatic joints** need a `<limit>`, whose bounds become
+//!   the variable's limits. An omitted bound is 0 in URDF 1.0 and 1.1 (as
+//!   urdfdom reads it) and infinite in URDF 1.2 (`<robot version="1.2">`),
+//!   where a `<limit>` that gives neither bound makes the joint unbounded.
+//!   A joint whose bounds are equal (so also a URDF 1.0 `<limit>` without
+//!   lower and upper, as the wheels of centauro.urdf) cannot move: it is
+//!   folded in as a fixed joint at that value, with a warning. `lower >
+//!   upper` (pybullet's "no limit") is an [`Error::Urdf`] that says how to
+//!   write an unbounded joint.
 //! - **Continuous joints** are revolute joints without limits: their
 //!   variables have limits `(-inf, inf)`. The crate never wraps them:
 //!   solvers leave them unbounded and return whatever real angle they reach,
 //!   so a reported angle may lie outside `(-pi, pi]`; a caller who wants that
 //!   range wraps it with [`crate::kinematics::task::wrap_angle`].
-//! - **Mimic joints** (`<mimic joint multiplier offset>`) have no variable of
-//!   their own: their value is `multiplier * leader + offset` (defaults 1 and
-//!   0), and FK and Jacobians account for them. The leader may be anywhere on
-//!   the chain, before or after the follower; a mimic of a mimic is composed
-//!   into a relation to the independent joint. A leader that is not a moving
-//!   joint of the chain (not on it, fixed, missing, or a loop of mimics) is
-//!   an [`Error::Urdf`]: the chain's solver could not move it. Limits of
-//!   mimic joints are not read (they follow from the leader's).
+//! - **Mimic joints** (`<mimic joint multiplier offset>`), with
+//!   [`MimicMode::Follow`] (the default), have no variable of their own when
+//!   their leader is a moving joint of the chain: their value is
+//!   `multiplier * leader + offset` (defaults 1 and 0), and FK and Jacobians
+//!   account for them. The leader may be before or after the follower; a
+//!   mimic of a mimic is composed into a relation to the independent joint.
+//!   A follower's own limits are enforced through its leader: the leader's
+//!   limits are narrowed to the values that keep every follower within its
+//!   `<limit>` (a warning says so), so that solvers respect them and
+//!   [`Model::within_limits`] checks them; limits that leave the leader no
+//!   range are an [`Error::Urdf`]. A follower whose leader is a moving joint
+//!   off the chain (a gripper's second finger) becomes an independent joint
+//!   with its own limits ([`MimicMode::Lock`] holds it at its offset
+//!   instead), with a warning; [`MimicMode::Independent`] ignores `<mimic>`.
+//!   A leader that is missing, fixed, or in a loop of mimics is an
+//!   [`Error::Urdf`].
 //! - **Tool**: [`UrdfOptions::tool`] is an extra fixed transform after the
 //!   tip link (the TCP in the tip frame), stored as [`Model::tool`].
 //!
 //! Errors, never panics: malformed XML ([`Error::Urdf`] with the parser's
-//! message; elements nested more than 100 levels deep are refused before
-//! parsing, as the parser would overflow the stack), unknown link names ([`Error::UnknownLink`], listing every link),
-//! a base that is not an ancestor of the tip, a link with two parents, a
-//! cycle, duplicate names, joints between undeclared links, floating, planar
-//! or spherical joints on the chain, revolute or prismatic joints without
-//! limits, a chain without moving joints (all [`Error::Urdf`]), non-finite
-//! numbers ([`Error::NonFinite`], [`Error::JointLimitsNonFinite`]), a zero
-//! axis ([`Error::InvalidAxis`]) and inverted limits
-//! ([`Error::JointLimitsInverted`]).
+//! message; a document type definition, and with it any entity declaration
+//! or external entity, is refused; elements nested more than 100 levels deep
+//! are refused before parsing), numbers that do not parse ([`Error::Urdf`]
+//! naming the element, its `name`, the attribute and the line; a xacro
+//! expression such as `${x}`, or a xacro file, asks for xacro to be run
+//! first), files that are not regular files or are larger than
+//! [`MAX_DOCUMENT_BYTES`], unknown link names ([`Error::UnknownLink`],
+//! listing the links), a base that is not an ancestor of the tip, a link
+//! with two parents, a cycle, duplicate names, joints between undeclared
+//! links, floating, planar or spherical joints on the chain, revolute or
+//! prismatic joints without `<limit>`, a chain without moving joints (all
+//! [`Error::Urdf`]), non-finite numbers ([`Error::NonFinite`],
+//! [`Error::JointLimitsNonFinite`]) and a zero axis ([`Error::InvalidAxis`]).
 //!
 //! # Export
 //!

@@ -83,6 +83,9 @@ fn urdf_error(reason: String) -> Error {
 
 /// Parses `xml` and reads its kinematic elements.
 pub(super) fn parse(xml: &str) -> Result<UrdfDoc> {
+    let mut warnings = Vec::new();
+    let xml = tolerate_quirks(xml, &mut warnings);
+    let xml = xml.as_ref();
     let options = ParsingOptions {
         allow_dtd: false,
         ..ParsingOptions::default()
@@ -135,7 +138,7 @@ pub(super) fn parse(xml: &str) -> Result<UrdfDoc> {
         v1_2: (major, minor) >= (1, 2),
         links: Vec::new(),
         joints: Vec::new(),
-        warnings: Vec::new(),
+        warnings,
     };
     let quaternions = (major, minor) >= (1, 1);
     for child in root.children().filter(Node::is_element) {
@@ -151,6 +154,33 @@ pub(super) fn parse(xml: &str) -> Result<UrdfDoc> {
         }
     }
     Ok(out)
+}
+
+/// What TinyXML (behind urdfdom and pybullet) accepts and XML does not,
+/// found in shipped files: trailing NUL bytes (TinyXML reads C strings; as
+/// pybullet_data's humanoid/humanoid.urdf), and an XML declaration after
+/// blank lines or comments (as biped/biped2d_pybullet.urdf). The first are
+/// cut, the second is blanked out (byte offsets, so lines, are kept), with a
+/// warning.
+fn tolerate_quirks<'a>(xml: &'a str, warnings: &mut Vec<String>) -> std::borrow::Cow<'a, str> {
+    let xml = xml.trim_end_matches(|c: char| c == '\0' || c.is_ascii_whitespace());
+    let declaration = xml
+        .find("<?xml")
+        .filter(|&i| i > 0 && xml[i + 5..].starts_with(|c: char| c.is_ascii_whitespace()));
+    let Some(start) = declaration else {
+        return xml.into();
+    };
+    let end = xml[start..].find("?>").map_or(xml.len(), |e| start + e + 2);
+    let line = xml[..start].matches('\n').count() + 1;
+    warnings.push(format!(
+        "the XML declaration is not at the start of the document (line {line}); it is ignored, \
+         as urdfdom does"
+    ));
+    let blank: String = xml[start..end]
+        .chars()
+        .map(|c| if c == '\n' { '\n' } else { ' ' })
+        .collect();
+    format!("{}{blank}{}", &xml[..start], &xml[end..]).into()
 }
 
 /// Whether any element is in the xacro namespace (or spelled `xacro:...`
