@@ -75,8 +75,8 @@ pub(super) fn resolve(
         mode,
     };
     let mut memo: Vec<Option<Status>> = vec![None; path.len()];
-    for i in 0..path.len() {
-        if !matches!(own[i], Role::Fixed) {
+    for (i, role) in own.iter().enumerate() {
+        if !matches!(role, Role::Fixed) {
             context.status(i, &mut memo, warnings)?;
         }
     }
