@@ -110,8 +110,10 @@ def test_follower_limits_bound_the_leader():
 
 
 def test_locked_joints_and_inverted_limits():
-    with pytest.warns(UserWarning, match="without lower and upper"):
+    with pytest.warns(UserWarning) as record:
         robot = sik.Robot.from_urdf(SMALL / "limits_locked.urdf")
+    messages = " | ".join(str(w.message) for w in record)
+    assert "fixed at 0.3" in messages and "without lower and upper" in messages, messages
     assert robot.dof == 2
     inverted = (
         (SMALL / "limits_locked.urdf")
