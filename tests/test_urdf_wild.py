@@ -181,6 +181,42 @@ def reference_fk(
     return t
 
 
+def pinocchio_fk(doc: Document, root: str, leaf: str, chain, names, q):
+    """The chain's FK by Pinocchio (urdfdom), when it is installed and loads the file.
+
+    Pinocchio is not a test dependency (its wheels weigh hundreds of MB); the
+    numpy reference above is always run. Returns None when not available.
+    """
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return None
+    if not hasattr(doc, "pin_model"):
+        try:
+            doc.pin_model = pin.buildModelFromXML(ET.tostring(doc.root, encoding="unicode"))
+        except (RuntimeError, ValueError):
+            doc.pin_model = None
+    model = doc.pin_model
+    if model is None:
+        return None
+    data = model.createData()
+    values = dict(zip(names, q, strict=True))
+    qp = pin.neutral(model)
+    for joint in chain:
+        if joint.get("type") == "fixed" or not model.existJointName(joint.get("name")):
+            continue
+        value = joint_value(doc, chain, joint, values)
+        jm = model.joints[model.getJointId(joint.get("name"))]
+        if jm.nq == 2:  # continuous joints are (cos, sin) in Pinocchio
+            qp[jm.idx_q : jm.idx_q + 2] = [np.cos(value), np.sin(value)]
+        else:
+            qp[jm.idx_q] = value
+    pin.framesForwardKinematics(model, data, qp)
+    return (
+        data.oMf[model.getFrameId(root)].inverse() * data.oMf[model.getFrameId(leaf)]
+    ).homogeneous
+
+
 def cause(message: str) -> str:
     """A short label of the cause an error names."""
     for pattern, label in [
@@ -215,7 +251,7 @@ def test_every_chain_in_the_wild_imports_or_names_its_cause():
     files = sorted(p for r in roots for p in r.rglob("*.urdf"))
     stats: Counter[str] = Counter()
     failures: Counter[str] = Counter()
-    fk_error = 0.0
+    fk_error = pin_error = 0.0
     problems = []
     for path in files:
         stats["files"] += 1
@@ -247,6 +283,10 @@ def test_every_chain_in_the_wild_imports_or_names_its_cause():
                 fk_error = max(
                     fk_error, float(np.abs(robot.fk(q) - reference_fk(doc, chain, names, q)).max())
                 )
+                pin_fk = pinocchio_fk(doc, root, leaf, chain, names, q)
+                if pin_fk is not None:
+                    stats["configurations checked by Pinocchio"] += 1
+                    pin_error = max(pin_error, float(np.abs(robot.fk(q) - pin_fk).max()))
             for _ in range(SOLVES_PER_CHAIN):
                 q = random_q(robot, rng)
                 goal = robot.fk(q)
@@ -259,9 +299,10 @@ def test_every_chain_in_the_wild_imports_or_names_its_cause():
                         problems.append(f"{path}: {root}->{leaf}: converged but FK misses the goal")
     print(
         f"\nURDF sweep: {dict(stats)}; failed by cause: {dict(failures)};"
-        f" FK max error {fk_error:.2e}"
+        f" FK max error {fk_error:.2e} (numpy reference), {pin_error:.2e} (Pinocchio)"
     )
     assert not problems, "\n".join(problems[:20])
     assert stats["imported"] > 0
     assert fk_error < 1e-9
+    assert pin_error < 1e-9
     assert not [c for c in failures if c.startswith("other")], failures
