@@ -186,7 +186,12 @@ fn bench_parts(c: &mut Criterion) {
 fn bench_methods(c: &mut Criterion) {
     for case in cases() {
         let mut ws = SolverWorkspace::new(&case.model);
-        let options = Options::default();
+        // The thesis's tolerances (its experiments; not the library default).
+        let options = Options {
+            tol_position: 1e-4,
+            tol_orientation: 1e-3,
+            ..Options::default()
+        };
         for info in methods::all() {
             let id = info.id;
             if info.iterative {

@@ -145,18 +145,38 @@ fn orientation_weight_changes_the_path_not_the_tolerance() {
     }
 }
 
+/// The tolerance passed is the tolerance used: a looser one is met (and
+/// stops the search earlier: fewer iterations in all), a tighter one too.
 #[test]
-fn looser_options_tolerances_do_not_loosen_autos_defaults() {
+fn the_tolerance_passed_is_the_tolerance_used() {
     let model = robots::ur5();
-    let opts = Options {
+    let loose = Options {
         tol_position: 1e-2,
         tol_orientation: 1e-1,
         ..options(&[])
     };
+    let tight = Options {
+        tol_position: 1e-9,
+        tol_orientation: 1e-8,
+        ..options(&[])
+    };
+    let (mut loose_iter, mut default_iter) = (0, 0);
+    let mut looser_than_default = 0;
     for (goal, q0) in cases(&model, 10, 13) {
-        let r = solve(&model, &goal, "auto", &q0, &opts).unwrap();
-        assert_valid(&model, &goal, &r);
+        let r = solve(&model, &goal, "auto", &q0, &loose).unwrap();
+        let (dp, dr) = goal_distance(&goal, &tool_pose(&model, &r.q));
+        assert!(r.converged && r.within_limits && dp <= 1e-2 && dr <= 1e-1);
+        looser_than_default += usize::from(dp > 1e-5 || dr > 1e-4);
+        loose_iter += r.iterations;
+        default_iter += solve(&model, &goal, "auto", &q0, &options(&[]))
+            .unwrap()
+            .iterations;
+        let r = solve(&model, &goal, "auto", &q0, &tight).unwrap();
+        let (dp, dr) = goal_distance(&goal, &tool_pose(&model, &r.q));
+        assert!(r.converged && dp <= 1e-9 && dr <= 1e-8, "{dp} m, {dr} rad");
     }
+    assert!(looser_than_default > 0, "a loose tolerance was never used");
+    assert!(loose_iter < default_iter, "{loose_iter} vs {default_iter}");
 }
 
 #[test]

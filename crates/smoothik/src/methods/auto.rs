@@ -8,12 +8,12 @@
 //! deterministic random seeds (as TRAC-IK does). Beyond the thesis, which
 //! stops at one local solve from one start ([`crate::solve::auto`]).
 //!
-//! Converged means independent FK confirms both tolerances (the tighter of
-//! [`Options`]' and the parameters `tol_position` / `tol_orientation`,
-//! i.e. 1e-5 m and 1e-4 rad with the defaults) and `q` is within limits. A
-//! goal not reached returns the best state found, `converged = false`, status
-//! [`Status::Unreachable`] when the WAM's closed form proves the pose out of
-//! reach, else [`Status::Budget`].
+//! Converged means independent FK confirms both tolerances of [`Options`]
+//! (`tol_position` \[m\], `tol_orientation` \[rad\]: exactly the values
+//! passed, 1e-5 m and 1e-4 rad by default, as for every method) and `q` is
+//! within limits. A goal not reached returns the best state found,
+//! `converged = false`, status [`Status::Unreachable`] when the WAM's
+//! closed form proves the pose out of reach, else [`Status::Budget`].
 //!
 //! Determinism: the same inputs and `seed` give bit-identical answers, on any
 //! thread, as long as the deterministic budget (`max_restarts`,
@@ -38,23 +38,6 @@ pub const INFO: MethodInfo = MethodInfo {
     iterative: false,
     section: "beyond the thesis (its section 7 outlook); TRAC-IK's restarts",
     params: &[
-        ParamSpec::real(
-            "tol_position",
-            1e-5,
-            0.0,
-            true,
-            1.0,
-            "position tolerance confirmed by FK [m]; the tighter of this and Options.tol_position",
-        ),
-        ParamSpec::real(
-            "tol_orientation",
-            1e-4,
-            0.0,
-            true,
-            std::f64::consts::PI,
-            "orientation tolerance confirmed by FK [rad]; the tighter of this and \
-             Options.tol_orientation",
-        ),
         ParamSpec::choice(
             "mode",
             0,

@@ -23,7 +23,9 @@ pub enum Seeds<'a> {
     Each(&'a [f64]),
 }
 
-/// Solves every goal with `method` (parameters from `options.params`), in
+/// Solves every goal with `method` (`"auto"` recommended, as the Python
+/// API's default; parameters from `options.params`; tolerances as in
+/// [`super::solve`]), in
 /// parallel on `threads` threads (`None`: rayon's global pool, one thread per
 /// core), one [`SolverWorkspace`] per thread; `result[i]` is the answer for
 /// `goals[i]`, equal to `solve(model, &goals[i], method, seed_i, options)`.

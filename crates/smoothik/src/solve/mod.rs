@@ -32,8 +32,9 @@ pub mod trace;
 pub mod trajectory;
 pub mod validate;
 pub mod workspace;
+pub mod wrap;
 
-pub use options::Options;
+pub use options::{Options, DEFAULT_TOL_ORIENTATION, DEFAULT_TOL_POSITION};
 pub use result::{IkResult, Status, Stop, LIMIT_TOLERANCE};
 pub use solver::Solver;
 pub use trace::Trace;
@@ -44,7 +45,11 @@ use crate::kinematics::Goal;
 use crate::model::Model;
 
 /// Solves `goal` for `model` from `q0` with the method `method` (an id of
-/// [`crate::methods::ids`]) and the parameter overrides in `options.params`.
+/// [`crate::methods::ids`]; `"auto"` is the recommended default, the thesis's
+/// methods are there by name) and the parameter overrides in `options.params`.
+/// Converged means FK confirms `options.tol_position` \[m\] and
+/// `options.tol_orientation` \[rad\] (defaults [`DEFAULT_TOL_POSITION`],
+/// [`DEFAULT_TOL_ORIENTATION`]), the same for every method.
 ///
 /// Errors: [`crate::Error::UnknownMethod`] (lists the ids),
 /// [`crate::Error::UnknownParameter`], [`crate::Error::ParameterOutOfRange`],

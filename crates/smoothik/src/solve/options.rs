@@ -5,13 +5,25 @@ use crate::error::{Error, Result};
 use crate::kinematics::TaskWeights;
 use crate::methods::ParamValue;
 
+/// The default position tolerance of every solve \[m\]: the one of
+/// `auto`, the recommended method, also used by the Python API's `ik`,
+/// `ik_batch` and `ik_trajectory`.
+pub const DEFAULT_TOL_POSITION: f64 = 1e-5;
+/// The default orientation tolerance of every solve \[rad\] (see
+/// [`DEFAULT_TOL_POSITION`]).
+pub const DEFAULT_TOL_ORIENTATION: f64 = 1e-4;
+
 /// Options of one solve. Build with `Options::default()` and struct update syntax.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Options {
-    /// Converged when the position error is at most this \[m\] (default 1e-4).
+    /// Converged when the position error by FK is at most this \[m\]
+    /// ([`DEFAULT_TOL_POSITION`], 1e-5). Every method, `auto` included, uses
+    /// exactly this value: a looser one stops earlier, a tighter one later.
+    /// The thesis's experiments use 1e-4 (the benchmark passes it).
     pub tol_position: f64,
-    /// ... and the orientation error at most this \[rad\] (default 1e-3;
-    /// ignored by position-only tasks).
+    /// ... and the orientation error at most this \[rad\]
+    /// ([`DEFAULT_TOL_ORIENTATION`], 1e-4; ignored by position-only tasks;
+    /// the thesis's experiments use 1e-3).
     pub tol_orientation: f64,
     /// Largest number of steps (default 1000, as the thesis's experiments).
     pub max_iter: usize,
@@ -34,8 +46,8 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            tol_position: 1e-4,
-            tol_orientation: 1e-3,
+            tol_position: DEFAULT_TOL_POSITION,
+            tol_orientation: DEFAULT_TOL_ORIENTATION,
             max_iter: 1000,
             trace: false,
             weights: TaskWeights::default(),

@@ -49,8 +49,7 @@ pub enum Mode {
 /// `auto`'s settings, read from its parameters and the options.
 #[derive(Debug, Clone, Copy)]
 pub struct Settings {
-    /// The tolerance FK must confirm: the tighter of the options' and the
-    /// parameters' \[m, rad\].
+    /// The tolerance FK must confirm: the options' \[m, rad\], as passed.
     pub tol_position: f64,
     /// See `tol_position`.
     pub tol_orientation: f64,
@@ -69,7 +68,7 @@ pub struct Settings {
 }
 
 impl Settings {
-    /// From `auto`'s parameters and `options` (tolerances: the tighter).
+    /// From `auto`'s parameters and `options` (tolerances: the options').
     pub fn new(params: &Params, options: &Options) -> Settings {
         let mode = match params.choice("mode") {
             Some("distance") => Mode::Distance,
@@ -77,8 +76,8 @@ impl Settings {
         };
         let get = |name: &str| params.get(name).unwrap_or(0.0);
         Settings {
-            tol_position: get("tol_position").min(options.tol_position),
-            tol_orientation: get("tol_orientation").min(options.tol_orientation),
+            tol_position: options.tol_position,
+            tol_orientation: options.tol_orientation,
             mode,
             time_budget: get("time_budget"),
             max_restarts: get("max_restarts") as usize,
