@@ -87,7 +87,8 @@ pub struct IkResult {
 impl IkResult {
     /// A result for `q`, with the errors measured by independent FK and the
     /// limit flags computed from `model`; used by the loop and by direct
-    /// (e.g. analytic) solvers.
+    /// (e.g. analytic) solvers. Continuous joints are moved by whole turns
+    /// to the value nearest to `q0` ([`super::wrap`]).
     pub fn new(
         model: &Model,
         goal: &Goal,
@@ -98,6 +99,7 @@ impl IkResult {
         trace: Option<Trace>,
     ) -> IkResult {
         let Stop { status, iterations } = stop;
+        let q = super::wrap::continuous_nearest(model, q, q0);
         let (position_error, orientation_error) = goal_distance(goal, &tool_pose(model, &q));
         IkResult {
             within_limits: model.within_limits(&q, LIMIT_TOLERANCE),

@@ -92,9 +92,11 @@ impl SwitchReason {
     }
 }
 
-/// Solves `poses` in order with `method` (parameters from `options.params`),
-/// waypoint `k` seeded by the solution of waypoint `k - 1` (`q0` for the
-/// first). When the answer jumps by more than `max_jump` (default
+/// Solves `poses` in order with `method` (`"auto"` recommended, as the Python
+/// API's default; parameters from `options.params`; tolerances as in
+/// [`super::solve`]), waypoint `k` seeded by the solution of waypoint `k - 1`
+/// (`q0` for the first), so continuous joints come back nearest to the
+/// previous waypoint ([`super::wrap`]). When the answer jumps by more than `max_jump` (default
 /// [`DEFAULT_MAX_JUMP`]) or is not reached and the method is `auto`, the
 /// waypoint is tracked from the previous solution through interpolated
 /// sub-goals ([`SUBSTEPS`]); on the WAM with a pose goal, then by the
