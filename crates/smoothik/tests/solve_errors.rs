@@ -7,7 +7,7 @@ use smoothik::kinematics::{Goal, TaskSpace, TaskWeights};
 use smoothik::methods::{self, ParamValue};
 use smoothik::model::robots;
 use smoothik::solve::{solve, Options, Solver};
-use smoothik::{Error, Transform};
+use smoothik::Error;
 
 fn goal() -> Goal {
     Goal::PlanarPosition(Vector2::new(0.5, 0.5))
@@ -89,19 +89,21 @@ fn out_of_range_parameters() {
     }
 }
 
-/// A goal whose task has more dimensions than the robot has variables.
+/// A goal whose task has more dimensions than the robot has variables is
+/// solved in the least-squares sense (not an error; see
+/// tests/solve_underactuated.rs); coordinates of the wrong length are.
 #[test]
 fn wrong_task_dimension() {
-    let pose = Goal::Pose(Transform::identity());
-    let err = solve(
+    let pose = Goal::Pose(smoothik::model::transform::translation(10.0, 0.0, 0.0));
+    let r = solve(
         &robots::planar4r(),
         &pose,
         "pinv",
         &[0.0; 4],
         &Options::default(),
     )
-    .unwrap_err();
-    assert!(matches!(err, Error::TaskMismatch { .. }), "{err:?}");
+    .unwrap();
+    assert!(!r.converged && r.position_error > 5.0, "out of reach");
     assert_eq!(
         Goal::from_coordinates(TaskSpace::PlanarPosition, &[1.0, 2.0, 3.0])
             .unwrap_err()

@@ -9,26 +9,21 @@ use crate::model::Model;
 
 /// Checks the model size, `q0`, the goal and the options.
 ///
+/// A robot with fewer variables than the task has dimensions (a full pose
+/// on a 5-DOF arm) is accepted: the methods then solve in the (weighted)
+/// least-squares sense, converge where FK meets the tolerances and
+/// otherwise return their best state with `converged = false`.
+///
 /// Errors: [`Error::TaskMismatch`] for a robot with more than [`MAX_DOF`]
-/// variables or fewer variables than the task has dimensions;
+/// variables;
 /// [`Error::WrongLength`] / [`Error::NonFinite`] for `q0`;
 /// [`Error::NonFinite`] for the goal; [`Error::ParameterOutOfRange`] for options.
 pub fn check_inputs(model: &Model, goal: &Goal, q0: &[f64], options: &Options) -> Result<()> {
-    let (n, task) = (model.dof(), goal.task());
+    let n = model.dof();
     if n > MAX_DOF {
         return Err(Error::TaskMismatch {
             reason: format!(
                 "robot {} has {n} variables; the iterative methods support at most {MAX_DOF}",
-                model.name()
-            ),
-        });
-    }
-    if task.dim() > n {
-        return Err(Error::TaskMismatch {
-            reason: format!(
-                "a {} goal has {} dimensions but robot {} has only {n} variables",
-                task.name(),
-                task.dim(),
                 model.name()
             ),
         });
