@@ -108,7 +108,7 @@ def test_bad_input_raises_specific_errors():
     with pytest.raises(sik.ParameterOutOfRangeError):
         robot.ik([0.3, 0.5], method="pinv", params={"alpha": -1.0})
     with pytest.raises(sik.TaskMismatchError):
-        robot.ik(np.eye(4), method="pinv")
+        robot.ik([0.3, 0.5, 0.1, 0.2], method="pinv")  # no task has 4 coordinates
     with pytest.raises(sik.NonFiniteError):
         robot.ik([np.nan, 0.5], method="pinv")
     with pytest.raises(sik.WrongLengthError):

@@ -41,18 +41,24 @@ class Robot:
     def ik(
         self,
         goal: _ArrayLike,
-        method: str = "smooth",
+        method: str = "auto",
         q0: _ArrayLike | None = None,
         task: str | None = None,
-        tol: float = 1e-4,
-        tol_orientation: float = 1e-3,
+        tol: float = 1e-5,
+        tol_orientation: float = 1e-4,
         max_iter: int = 1000,
         stall_window: int = 200,
         trace: bool = False,
         params: dict[str, float | str] | None = None,
         position_weight: float = 1.0,
         orientation_weight: float = 1.0,
-    ) -> IkResult: ...
+    ) -> IkResult:
+        """One goal. ``method``: ``"auto"`` by default (the thesis's methods by
+        name). ``tol`` [m] (default 1e-5) and ``tol_orientation`` [rad] (default
+        1e-4): converged means FK of ``q`` meets both, exactly as passed, for every
+        method. A pose on a chain with fewer than 6 joints is solved in the weighted
+        least-squares sense (converged False when not met). Continuous joints come
+        back in ``(q0 - pi, q0 + pi]``."""
     def ik_batch(
         self,
         goals: _ArrayLike,
@@ -60,14 +66,17 @@ class Robot:
         method: str = "auto",
         threads: int | None = None,
         task: str | None = None,
-        tol: float = 1e-4,
-        tol_orientation: float = 1e-3,
+        tol: float = 1e-5,
+        tol_orientation: float = 1e-4,
         max_iter: int = 1000,
         stall_window: int = 200,
         params: dict[str, float | str] | None = None,
         position_weight: float = 1.0,
         orientation_weight: float = 1.0,
-    ) -> BatchResult: ...
+    ) -> BatchResult:
+        """N goals ((N, 4, 4), a single (4, 4) pose, or (N, m)); ``method``,
+        ``tol`` [m] (default 1e-5) and ``tol_orientation`` [rad] (default 1e-4)
+        as in :meth:`ik`."""
     def ik_trajectory(
         self,
         poses: _ArrayLike,
@@ -75,14 +84,17 @@ class Robot:
         method: str = "auto",
         max_jump: float | None = None,
         task: str | None = None,
-        tol: float = 1e-4,
-        tol_orientation: float = 1e-3,
+        tol: float = 1e-5,
+        tol_orientation: float = 1e-4,
         max_iter: int = 1000,
         stall_window: int = 200,
         params: dict[str, float | str] | None = None,
         position_weight: float = 1.0,
         orientation_weight: float = 1.0,
-    ) -> TrajectoryResult: ...
+    ) -> TrajectoryResult:
+        """K waypoints, each seeded by the previous answer; ``method``, ``tol`` [m]
+        (default 1e-5) and ``tol_orientation`` [rad] (default 1e-4) as in
+        :meth:`ik`. Continuous joints come back nearest to the previous waypoint."""
     @property
     def name(self) -> str: ...
     @property

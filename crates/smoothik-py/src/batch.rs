@@ -149,10 +149,13 @@ impl Robot {
     /// Solves N goals, in parallel on `threads` threads (None: one per core)
     /// with the GIL released; answer i equals robot.ik(goals[i], q0=seed_i, ...).
     ///
-    /// goals: (N, 4, 4) poses or (N, m) coordinates; q0: one start (n,) or one
-    /// per goal (N, n) (default: the middle of the ranges). Other arguments as
+    /// goals: (N, 4, 4) poses (a single (4, 4) pose is a batch of one) or
+    /// (N, m) coordinates; q0: one start (n,) or one per goal (N, n)
+    /// (default: the middle of the ranges). method: default "auto". tol (m,
+    /// default 1e-5) and tol_orientation (rad, default 1e-4): the tolerances
+    /// FK must confirm, exactly as passed, as in Robot.ik. Other arguments as
     /// Robot.ik.
-    #[pyo3(signature = (goals, q0=None, method="auto", threads=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
+    #[pyo3(signature = (goals, q0=None, method="auto", threads=None, task=None, tol=1e-5, tol_orientation=1e-4, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_batch(
         &self,
@@ -170,7 +173,11 @@ impl Robot {
         position_weight: f64,
         orientation_weight: f64,
     ) -> PyResult<PyBatchResult> {
-        let goals = convert::goals(&self.model, &goals, task)?;
+        // A single (4, 4) pose is a batch of one (no task has 4 coordinates).
+        let goals = match goals.shape() {
+            [4, 4] => vec![convert::goal(&self.model, &goals, task)?],
+            _ => convert::goals(&self.model, &goals, task)?,
+        };
         let n = self.model.dof();
         let (seeds, each) = match q0 {
             Some(a) if a.ndim() != 1 => {
@@ -221,8 +228,12 @@ impl Robot {
     /// tracking sub-goals, on the WAM by the analytic continuation, then for
     /// the solution closest to the previous one; jumps that remain are listed
     /// in `switches`, with, on the WAM, smaller band changes the analytic
-    /// check proves. poses: (K, 4, 4) or (K, m) coordinates.
-    #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
+    /// check proves. poses: (K, 4, 4) or (K, m) coordinates. method: default
+    /// "auto". tol (m, default 1e-5) and tol_orientation (rad, default 1e-4):
+    /// each waypoint is reached when FK meets both, exactly as passed, as in
+    /// Robot.ik. Continuous joints come back within half a turn of the
+    /// previous waypoint (of q0 for the first).
+    #[pyo3(signature = (poses, q0=None, method="auto", max_jump=None, task=None, tol=1e-5, tol_orientation=1e-4, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_trajectory(
         &self,

@@ -216,15 +216,23 @@ impl Robot {
     ///
     /// goal: a (4, 4) pose, or coordinates of the task `task` ("pose",
     /// "position", "planar_position", "planar_pose"; inferred from the goal's
-    /// shape when None). q0: the start (default: the middle of the joint
-    /// ranges). tol (m) and tol_orientation (rad): convergence tolerances,
-    /// checked by FK. max_iter: iteration limit. stall_window: stop as
-    /// stalled after this many iterations without progress (0: never; the
-    /// thesis's experiments stop only on tolerance or max_iter). trace: record every
-    /// iteration. params: method parameters by name, e.g. {"gamma_max": 0.5}.
-    /// position_weight / orientation_weight scale the task rows. The GIL is
-    /// released while solving.
-    #[pyo3(signature = (goal, method="smooth", q0=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
+    /// shape when None). A pose on a chain with fewer than 6 joints is solved
+    /// in the weighted least-squares sense: converged where FK meets the
+    /// tolerances, else the best state found with converged False.
+    /// method: default "auto" (restarts, limits at every step); the thesis's
+    /// methods by name ("smooth", "pinv", ...). q0: the start (default: the
+    /// middle of the joint ranges). tol (m, default 1e-5) and tol_orientation
+    /// (rad, default 1e-4): converged means FK of q meets both, exactly the
+    /// values passed, for every method (auto included; the thesis's
+    /// experiments use 1e-4 and 1e-3). max_iter: iteration limit of the
+    /// iterative methods. stall_window: stop as stalled after this many
+    /// iterations without progress (0: never; the thesis's experiments stop
+    /// only on tolerance or max_iter). trace: record every iteration (the
+    /// iterative methods). params: method parameters by name, e.g.
+    /// {"gamma_max": 0.5}. position_weight / orientation_weight scale the task
+    /// rows. Continuous (unbounded revolute) joints come back within half a
+    /// turn of q0, in (q0 - pi, q0 + pi]. The GIL is released while solving.
+    #[pyo3(signature = (goal, method="auto", q0=None, task=None, tol=1e-5, tol_orientation=1e-4, max_iter=1000, stall_window=200, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
         &self,
