@@ -1,9 +1,10 @@
 """Runs the whole benchmark and writes the report folder: report.md,
 results.json, results.csv (one row per solve) and the PNGs.
 
-Everything is written into a hidden sibling folder first and renamed to the
+Everything is written into a hidden sibling folder first and moved to the
 output folder only at the end, so an interrupted run never leaves a report
-that looks complete."""
+that looks complete; what may be replaced there is decided by
+:mod:`smoothik.bench.output` (only what an earlier run's manifest lists)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,6 @@ import os
 import platform
 import shutil
 import subprocess
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +23,7 @@ import numpy as np
 
 import smoothik as sik
 from smoothik import robots
-from smoothik.bench import claims, figures, tables, trajectory
+from smoothik.bench import claims, figures, output, tables, trajectory
 from smoothik.bench.goals import make_problems
 from smoothik.bench.markdown import write_markdown
 from smoothik.bench.run import Settings, run_table
@@ -113,24 +113,18 @@ def environment() -> dict:
 
 
 def _stage(out: Path) -> Path:
-    parent = out.resolve().parent
+    """Checks ``out`` before the run and makes the folder the report goes to first."""
     try:
-        parent.mkdir(parents=True, exist_ok=True)
-        return Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
-    except OSError as err:
-        raise BenchError(f"cannot write the output folder {out}: {err}") from err
+        return output.stage(out)
+    except output.OutputError as err:
+        raise BenchError(str(err)) from err
 
 
 def _publish(stage: Path, out: Path) -> None:
-    if out.exists():
-        if out.is_dir() and not (out / "results.json").exists() and any(out.iterdir()):
-            raise BenchError(f"{out} exists and is not a smoothik report; not replacing it")
-        old = out.with_name(f".{out.name}.old-{os.getpid()}")
-        out.rename(old)
-        stage.rename(out)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        stage.rename(out)
+    try:
+        output.publish(stage, out)
+    except output.OutputError as err:
+        raise BenchError(str(err)) from err
 
 
 def run_tables(opts: Options, methods: list[str]) -> tuple[dict, list]:
