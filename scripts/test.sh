@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every check and test: formatting, clippy, cargo tests, the Python build
-# in a fresh-or-existing .venv, ruff, and pytest (slow tests included).
+# in a fresh-or-existing .venv, ruff, pytest (slow tests included), and the
+# install test (scripts/test-install.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Property tests draw from a fixed seed so that a run is reproducible; override
@@ -22,3 +23,5 @@ ruff check python tests benchmarks
 ruff format --check python tests benchmarks
 echo "== pytest"
 python -m pytest -q
+echo "== install test (wheel into a clean venv)"
+bash scripts/test-install.sh

@@ -4,6 +4,11 @@
 figures of sections 5 and 6.2, the claims) into a report folder; ``smoothik
 demo`` prints FK and the Jacobian of every built-in robot at the middle of its
 joint ranges.
+
+Bad option values are usage errors (exit code 2, one line on stderr), checked
+before any work; so is an ``--out`` that the benchmark may not write
+(:mod:`smoothik.bench.output`). A missing optional package ends the command
+with one line that names the extra to install (:data:`EXTRAS`).
 """
 
 from __future__ import annotations
@@ -16,8 +21,10 @@ from pathlib import Path
 import numpy as np
 
 from smoothik import robots
-from smoothik.bench.report import ROBOTS, BenchError, Options, run_bench
-from smoothik.bench.run import Settings
+
+#: The extra (``pip install 'smoothik[EXTRA]'``) that provides each optional
+#: top-level module the commands import.
+EXTRAS = {"matplotlib": "plots"}
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -43,10 +50,17 @@ def _positive_int(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 0, got {value}")
+    return value
+
+
 def _positive_float(text: str) -> float:
     value = float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"must be positive, got {text}")
+    if not (np.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"must be finite and positive, got {text}")
     return value
 
 
@@ -55,8 +69,11 @@ def _names(text: str) -> list[str]:
 
 
 def _bench(args: argparse.Namespace) -> int:
+    from smoothik.bench.report import ROBOTS, BenchError, Options, run_bench
+    from smoothik.bench.run import Settings
+
     opts = Options(
-        robots=args.robots,
+        robots=list(ROBOTS) if args.robots is None else args.robots,
         methods=args.methods,
         goals=args.goals,
         seed=args.seed,
@@ -79,7 +96,7 @@ def _add_bench(sub) -> None:
     bench.add_argument(
         "--robots",
         type=_names,
-        default=list(ROBOTS),
+        default=None,
         help="comma-separated: planar4r (Tables 1-2), wam (Tables 3-4, trajectory)",
     )
     bench.add_argument(
@@ -89,12 +106,17 @@ def _add_bench(sub) -> None:
         help="comma-separated method ids (default: every registered method)",
     )
     bench.add_argument("--goals", type=_positive_int, default=1000, help="goals per table")
-    bench.add_argument("--seed", type=int, default=2024, help="seed of goals and starts")
+    bench.add_argument("--seed", type=_seed, default=2024, help="seed of goals and starts (>= 0)")
     bench.add_argument("--tol", type=_positive_float, default=1e-4, help="position tolerance m")
     bench.add_argument(
         "--tol-orientation", type=_positive_float, default=1e-3, help="orientation tolerance rad"
     )
-    bench.add_argument("--out", default="report", help="report folder (replaced at the end)")
+    bench.add_argument(
+        "--out",
+        default="report",
+        help="report folder: new, empty, or an earlier report (only the files its manifest "
+        "lists are replaced, at the end)",
+    )
     bench.add_argument("--quick", action="store_true", help="50 goals per table")
     bench.add_argument("--no-progress", action="store_true", help="no progress bar")
     bench.set_defaults(run=_bench)
@@ -114,7 +136,18 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point: parse ``argv`` and run the chosen command; returns the exit code."""
     args = build_parser().parse_args(argv)
-    return int(args.run(args))
+    try:
+        return int(args.run(args))
+    except ModuleNotFoundError as err:
+        top = (err.name or "").split(".")[0]
+        if top not in EXTRAS:
+            raise
+        print(
+            f"smoothik {args.command}: error: this command needs {top}; install it with "
+            f"pip install 'smoothik[{EXTRAS[top]}]'",
+            file=sys.stderr,
+        )
+        return 1
 
 
 if __name__ == "__main__":
