@@ -1,7 +1,7 @@
 //! Continuous joints in the answers: a revolute variable without limits
 //! (URDF `continuous`) has the same pose at `q` and `q + 2πk`, so every
 //! solver's result is moved by whole turns to the value nearest to the start
-//! `q0`, in `(q0 - π, q0 + π]` [rad]. With the default start (the middle of
+//! `q0`, in `(q0 - π, q0 + π]` \[rad\]. With the default start (the middle of
 //! the ranges, 0 for an unbounded joint) that is `(-π, π]`; along a
 //! trajectory, where each waypoint starts from the previous answer, it is
 //! the value nearest to the previous waypoint.
@@ -32,7 +32,7 @@ pub fn is_continuous(model: &Model, v: usize) -> bool {
 }
 
 /// The angle `x + 2πk` nearest to `reference`, in `(reference - π, reference + π]`
-/// [rad]; `x` itself when either is not finite.
+/// \[rad\]; `x` itself when either is not finite.
 pub fn nearest_turn(x: f64, reference: f64) -> f64 {
     if !(x.is_finite() && reference.is_finite()) {
         return x;
