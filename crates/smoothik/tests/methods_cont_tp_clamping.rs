@@ -7,6 +7,7 @@ mod methods_common;
 use methods_common::*;
 use nalgebra::Vector2;
 use smoothik::kinematics::{fk, Goal, TaskSpace};
+use smoothik::methods::base::joint_limit_error;
 use smoothik::model::robots;
 use smoothik::solve::Options;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -88,4 +89,72 @@ fn entering_the_band_is_continuous() {
         tp[0],
         pinv[0]
     );
+}
+
+/// Index of `printed` in the `joint_limit_error` choice.
+const PRINTED: f64 = 1.0;
+
+/// A WAM state with joints 4 and 5 beyond their off-centre limits
+/// (`[-0.9, 3.1]`, middle 1.1; `[-4.8, 1.3]`, middle -1.75; `h = 1`) and the
+/// others mid-range, with a pose goal nearby.
+fn wam_beyond_limits() -> (smoothik::model::Model, Goal, [f64; 7]) {
+    let wam = robots::wam();
+    let q0 = [0.3, 0.2, -0.1, 3.3, 1.4, 0.2, 0.1];
+    let qg = [0.4, 0.1, 0.0, 2.9, 1.0, 0.3, 0.2];
+    let goal = Goal::of_pose(TaskSpace::Pose, &fk(&wam, &qg).unwrap());
+    (wam, goal, q0)
+}
+
+/// `e_1` as the option says, per joint: `-λ_jl (θ - θ_mid)` by default and
+/// `-λ_jl θ` with `joint_limit_error = "printed"` (eq. (34) as printed).
+#[test]
+fn joint_limit_error_forms() {
+    let (wam, _, q) = wam_beyond_limits();
+    let lambda = 0.3;
+    let (mut centred, mut printed) = ([0.0; 7], [0.0; 7]);
+    joint_limit_error(&wam, &q, lambda, false, &mut centred);
+    joint_limit_error(&wam, &q, lambda, true, &mut printed);
+    for (i, v) in wam.variables().iter().enumerate() {
+        let mid = 0.5 * (v.lower + v.upper);
+        assert!(
+            (centred[i] + lambda * (q[i] - mid)).abs() < 1e-15,
+            "centred {i}"
+        );
+        assert!((printed[i] + lambda * q[i]).abs() < 1e-15, "printed {i}");
+    }
+    assert!(
+        (centred[3] - printed[3]).abs() > 0.3,
+        "joint 4 is off-centre"
+    );
+}
+
+/// One step from the state above: a joint beyond its limit moves by exactly
+/// `α e_1,i`, so the option changes the step of joints 4 and 5 from
+/// `-λ_jl (θ - θ_mid)` to the printed `-λ_jl θ`, in both continuous methods.
+#[test]
+fn printed_joint_limit_error_changes_the_limit_step() {
+    let (wam, goal, q0) = wam_beyond_limits();
+    let lambda = 0.3;
+    let mid = [1.1, -1.75];
+    for id in ["cont_tp_clamping", "cont_tp_clamping_sf"] {
+        for (form, target) in [(0.0, mid), (PRINTED, [0.0, 0.0])] {
+            let (dq, r) = one_step(
+                &wam,
+                &goal,
+                id,
+                &q0,
+                &[("lambda_jl", lambda), ("joint_limit_error", form)],
+            );
+            let h = r.trace.unwrap().activation_at(0).to_vec();
+            for (k, i) in [3, 4].into_iter().enumerate() {
+                assert_eq!(h[i], 1.0, "{id}: joint {i} beyond its limit");
+                let want = -lambda * (q0[i] - target[k]);
+                assert!(
+                    (dq[i] - want).abs() < 1e-12,
+                    "{id} form {form}: dq[{i}] = {}, want {want}",
+                    dq[i]
+                );
+            }
+        }
+    }
 }

@@ -6,7 +6,7 @@ mod methods_common;
 
 use methods_common::*;
 use nalgebra::Vector2;
-use smoothik::kinematics::{Goal, TaskSpace};
+use smoothik::kinematics::{fk, Goal, TaskSpace};
 use smoothik::model::robots;
 use smoothik::solve::Options;
 
@@ -68,5 +68,42 @@ fn joint_beyond_limit_moves_back() {
             "joint {k} moves toward the middle: {}",
             dq[k]
         );
+    }
+}
+
+/// Index of `printed` in the `joint_limit_error` choice.
+const PRINTED: f64 = 1.0;
+
+/// `joint_limit_error` changes `e_1` of eq. (35): on the WAM with joints 4
+/// and 5 beyond their off-centre limits (`h = 1`, no goal motion on them,
+/// `γ_max` too large to clamp) each moves by exactly `e_1,i`, i.e.
+/// `-λ_jl (θ - θ_mid)` by default and `-λ_jl θ` as printed.
+#[test]
+fn printed_joint_limit_error_changes_the_limit_step() {
+    let wam = robots::wam();
+    let q0 = [0.3, 0.2, -0.1, 3.3, 1.4, 0.2, 0.1];
+    let qg = [0.4, 0.1, 0.0, 2.9, 1.0, 0.3, 0.2];
+    let goal = Goal::of_pose(TaskSpace::Pose, &fk(&wam, &qg).unwrap());
+    let lambda = 0.3;
+    for (form, target) in [(0.0, [1.1, -1.75]), (PRINTED, [0.0, 0.0])] {
+        let (dq, _) = one_step(
+            &wam,
+            &goal,
+            "smooth",
+            &q0,
+            &[
+                ("gamma_max", 1e6),
+                ("lambda_jl", lambda),
+                ("joint_limit_error", form),
+            ],
+        );
+        for (k, i) in [3, 4].into_iter().enumerate() {
+            let want = -lambda * (q0[i] - target[k]);
+            assert!(
+                (dq[i] - want).abs() < 1e-12,
+                "form {form}: dq[{i}] = {}, want {want}",
+                dq[i]
+            );
+        }
     }
 }

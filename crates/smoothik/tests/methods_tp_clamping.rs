@@ -129,3 +129,32 @@ fn table1_solve_rates_of_both_readings() {
     assert!(pinv >= 85.0, "pinv: {pinv} %");
     assert!(scaled < pinv, "scaled: {scaled} %");
 }
+
+/// Index of `printed` in the `joint_limit_error` choice.
+const PRINTED: f64 = 1.0;
+
+/// `joint_limit_error = "printed"` takes `e_1 = -λ_jl θ` (thesis line 1002):
+/// on the WAM, joint 4 beyond its off-centre limit (`[-0.9, 3.1]`, `h = 1`)
+/// moves by `-λ_jl (θ - 1.1)` by default and by `-λ_jl θ` as printed.
+#[test]
+fn printed_joint_limit_error_changes_the_limit_step() {
+    let wam = robots::wam();
+    let q0 = [0.3, 0.2, -0.1, 3.3, -0.5, 0.2, 0.1];
+    let qg = [0.4, 0.1, 0.0, 2.9, -0.4, 0.3, 0.2];
+    let goal = Goal::of_pose(TaskSpace::Pose, &fk(&wam, &qg).unwrap());
+    for (form, target) in [(0.0, 1.1), (PRINTED, 0.0)] {
+        let (dq, _) = one_step(
+            &wam,
+            &goal,
+            "tp_clamping",
+            &q0,
+            &[("lambda_jl", 0.3), ("joint_limit_error", form)],
+        );
+        let want = -0.3 * (q0[3] - target);
+        assert!(
+            (dq[3] - want).abs() < 1e-12,
+            "form {form}: dq[3] = {}, want {want}",
+            dq[3]
+        );
+    }
+}

@@ -43,7 +43,17 @@ fn unknown_parameter_lists_valid_ones() {
             valid,
         } => {
             assert_eq!((method.as_str(), name.as_str()), ("smooth", "gama_max"));
-            assert_eq!(valid, ["gamma_max", "lambda_jl", "beta", "nu", "sigma0"]);
+            assert_eq!(
+                valid,
+                [
+                    "gamma_max",
+                    "lambda_jl",
+                    "beta",
+                    "nu",
+                    "sigma0",
+                    "joint_limit_error"
+                ]
+            );
         }
         other => panic!("{other:?}"),
     }

@@ -10,7 +10,7 @@ use crate::linalg::{
 };
 use crate::model::Model;
 
-use super::params::ParamSpec;
+use super::params::{ParamSpec, Params};
 
 /// Everything a method may use to compute one step, at the current `q`.
 #[derive(Debug, Clone, Copy)]
@@ -141,6 +141,24 @@ pub const LAMBDA_JL: ParamSpec = ParamSpec::real(
     "gain λ_jl of the push toward mid-range e1 = -λ_jl (θ - θ_mid) (thesis: 0.1 to 0.5)",
 );
 
+/// Which joint-limit task error `e_1` a method uses (sections 5.3.6 and
+/// 5.3.9, eq. (34)): `centred` (default) `e_1 = -λ_jl (θ - θ_mid)`, each joint
+/// pushed toward the middle of its own range; `printed` `e_1 = -λ_jl θ`, as
+/// the thesis writes it (thesis lines 1002, 1274 and eq. (35)), toward `θ = 0`,
+/// which is the middle only of ranges centred on zero (not the WAM's joints 4
+/// and 5).
+pub const JOINT_LIMIT_ERROR: ParamSpec = ParamSpec::choice(
+    "joint_limit_error",
+    0,
+    &["centred", "printed"],
+    "joint-limit task error: centred (e1 = -λ_jl (θ - θ_mid); default) or printed (e1 = -λ_jl θ, as the thesis writes it)",
+);
+
+/// Whether `p` selects the printed `e_1 = -λ_jl θ` ([`JOINT_LIMIT_ERROR`]).
+pub fn printed_limit_error(p: &Params) -> bool {
+    p.choice("joint_limit_error") == Some("printed")
+}
+
 /// Width `β` of the activation band of eq. (28), as a fraction of the range.
 pub const BETA: ParamSpec = ParamSpec::real(
     "beta",
@@ -224,13 +242,16 @@ pub fn activations(model: &Model, q: &[f64], beta: f64, h: &mut [f64]) {
     }
 }
 
-/// The joint-limit task error `e_1 = -λ_jl (θ - θ_mid)` (section 5.3.6): the
-/// thesis writes `-λ_jl θ` for ranges centred on zero; here each joint is
-/// pushed toward the middle of its own range (0 for unbounded variables).
-pub fn joint_limit_error(model: &Model, q: &[f64], lambda_jl: f64, e1: &mut [f64]) {
+/// The joint-limit task error (section 5.3.6, used by eqs. (34)-(35)) into
+/// `e1` (`n` entries, rad or m per variable): `e_1 = -λ_jl (θ - θ_mid)`, each
+/// joint pushed toward the middle of its own range, or with `printed`
+/// `e_1 = -λ_jl θ` as the thesis writes it (the same for ranges centred on
+/// zero). 0 for unbounded variables either way.
+pub fn joint_limit_error(model: &Model, q: &[f64], lambda_jl: f64, printed: bool, e1: &mut [f64]) {
     for ((e, v), &x) in e1.iter_mut().zip(model.variables()).zip(q) {
+        let target = if printed { 0.0 } else { v.middle() };
         *e = if v.is_bounded() {
-            -lambda_jl * (x - v.middle())
+            -lambda_jl * (x - target)
         } else {
             0.0
         };

@@ -11,6 +11,14 @@
 //! continuous in `H`, so joints enter and leave the limit task smoothly.
 //! `α` multiplies the whole step (the thesis runs it with `α = 1`).
 //!
+//! `e_1` at eq. (34): the thesis writes `e_1 = -λ_jl θ` (thesis line 1274),
+//! the middle of a range centred on zero. `joint_limit_error` chooses:
+//! `centred` (default) `e_1 = -λ_jl (θ - θ_mid)`, toward the middle of each
+//! joint's own range; `printed` `e_1 = -λ_jl θ`, toward `θ = 0`
+//! ([`super::base::JOINT_LIMIT_ERROR`]). They differ only on off-centre
+//! ranges (the WAM's joints 4 and 5), where `printed` pushes a joint in its
+//! band toward 0 rather than away from the nearer limit.
+//!
 //! The thesis prints `H` as "the same matrix as defined in (22)", i.e.
 //! `diag(1 - h_i)`; read so, a joint in mid-range would be closed to the goal
 //! (`J^{0⊕} = 0`) and nothing would converge, so `H` is the activation of
@@ -30,7 +38,7 @@
 
 use super::base::{
     activations, decompose_operator, jacobian_sigma_min, joint_limit_error, operator_condition,
-    Scratch, Step, StepInput, ALPHA, BETA, LAMBDA_JL,
+    printed_limit_error, Scratch, Step, StepInput, ALPHA, BETA, JOINT_LIMIT_ERROR, LAMBDA_JL,
 };
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
@@ -45,7 +53,7 @@ pub const INFO: MethodInfo = MethodInfo {
     handles_limits: true,
     iterative: true,
     section: "5.3.9, eqs. (29)-(34)",
-    params: &[ALPHA, LAMBDA_JL, BETA],
+    params: &[ALPHA, LAMBDA_JL, BETA, JOINT_LIMIT_ERROR],
 };
 
 /// Continuous task-priority clamping.
@@ -57,6 +65,9 @@ pub struct ContTpClamping {
     pub lambda_jl: f64,
     /// Activation band `β`.
     pub beta: f64,
+    /// `e_1 = -λ_jl θ` as printed rather than `-λ_jl (θ - θ_mid)`
+    /// (`joint_limit_error`).
+    pub printed_limit_error: bool,
 }
 
 /// Builds `cont_tp_clamping` from its parameters.
@@ -65,6 +76,7 @@ pub fn build(p: &Params) -> Box<dyn Method> {
         alpha: p.value("alpha"),
         lambda_jl: p.value("lambda_jl"),
         beta: p.value("beta"),
+        printed_limit_error: printed_limit_error(p),
     })
 }
 
@@ -99,7 +111,13 @@ impl ContTpClamping {
         let n = input.dof();
         activations(input.model, input.q, self.beta, &mut out.activation[..n]);
         let mut he1 = [0.0; MAX_DOF];
-        limit_motion(input, &out.activation[..n], self.lambda_jl, &mut he1[..n]);
+        limit_motion(
+            input,
+            &out.activation[..n],
+            self.lambda_jl,
+            self.printed_limit_error,
+            &mut he1[..n],
+        );
         let j = match inverted {
             Inverted::Jacobian => input.jacobian,
             Inverted::Filtered => &s.task,
@@ -121,9 +139,17 @@ impl ContTpClamping {
     }
 }
 
-/// `out = H e_1`: the joint-limit task's motion, `h_i (-λ_jl (θ_i - θ_mid))`.
-pub fn limit_motion(input: &StepInput<'_>, h: &[f64], lambda_jl: f64, out: &mut [f64]) {
-    joint_limit_error(input.model, input.q, lambda_jl, out);
+/// `out = H e_1`: the joint-limit task's motion, `h_i (-λ_jl (θ_i - θ_mid))`,
+/// or `h_i (-λ_jl θ_i)` with `printed` (eq. (34) as printed; see
+/// [`joint_limit_error`]). Shared with `cont_tp_clamping_sf` and `smooth`.
+pub fn limit_motion(
+    input: &StepInput<'_>,
+    h: &[f64],
+    lambda_jl: f64,
+    printed: bool,
+    out: &mut [f64],
+) {
+    joint_limit_error(input.model, input.q, lambda_jl, printed, out);
     for (o, &hi) in out.iter_mut().zip(h) {
         *o *= hi;
     }

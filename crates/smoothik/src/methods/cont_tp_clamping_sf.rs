@@ -3,8 +3,13 @@
 //! `Δθ = α [H e_1 + Ĵ^{(I-H)⊕} (e - Ĵ H e_1)]`. The filter keeps every
 //! singular value of `Ĵ` at least `σ0`, so the continuous inverse stays
 //! bounded at singularities (the thesis's Figure 41 and Table 1).
+//! `joint_limit_error` chooses `e_1` as in `cont_tp_clamping` (centred by
+//! default, or `-λ_jl θ` as printed at eq. (34)).
 
-use super::base::{Scratch, Step, StepInput, ALPHA, BETA, LAMBDA_JL, NU, SIGMA0};
+use super::base::{
+    printed_limit_error, Scratch, Step, StepInput, ALPHA, BETA, JOINT_LIMIT_ERROR, LAMBDA_JL, NU,
+    SIGMA0,
+};
 use super::cont_tp_clamping::{ContTpClamping, Inverted};
 use super::{Method, MethodInfo, Params};
 use crate::kinematics::Workspace;
@@ -17,7 +22,7 @@ pub const INFO: MethodInfo = MethodInfo {
     handles_limits: true,
     iterative: true,
     section: "5.4.1 + 5.3.9, eq. (34)",
-    params: &[ALPHA, LAMBDA_JL, BETA, NU, SIGMA0],
+    params: &[ALPHA, LAMBDA_JL, BETA, NU, SIGMA0, JOINT_LIMIT_ERROR],
 };
 
 /// Continuous task-priority clamping on the filtered Jacobian.
@@ -33,6 +38,9 @@ pub struct ContTpClampingSf {
     pub nu: f64,
     /// Filter floor `σ0`.
     pub sigma0: f64,
+    /// `e_1 = -λ_jl θ` as printed rather than `-λ_jl (θ - θ_mid)`
+    /// (`joint_limit_error`).
+    pub printed_limit_error: bool,
 }
 
 /// Builds `cont_tp_clamping_sf` from its parameters.
@@ -43,6 +51,7 @@ pub fn build(p: &Params) -> Box<dyn Method> {
         beta: p.value("beta"),
         nu: p.value("nu"),
         sigma0: p.value("sigma0"),
+        printed_limit_error: printed_limit_error(p),
     })
 }
 
@@ -55,6 +64,7 @@ impl Method for ContTpClampingSf {
             alpha: self.alpha,
             lambda_jl: self.lambda_jl,
             beta: self.beta,
+            printed_limit_error: self.printed_limit_error,
         };
         clamping.step_on(input, Inverted::Filtered, s, out);
     }

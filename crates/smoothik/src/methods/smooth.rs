@@ -21,6 +21,10 @@
 //! and projected, so that `I - K Ĵ` is the projector of eq. (35).
 //! The trace records the `γ_s`.
 //!
+//! `e_1` in eq. (35): printed `-λ_jl θ`; the default here is the centred
+//! `-λ_jl (θ - θ_mid)`, and `joint_limit_error = "printed"` takes the printed
+//! one ([`super::base::JOINT_LIMIT_ERROR`], as in `cont_tp_clamping`).
+//!
 //! On the WAM from q = 0 (Table 3: thesis 62.1 %) this solves about half the
 //! goals, fewer than `cont_tp_clamping` (~78 %). On 500 goals (seed 12345,
 //! 1e-4 m / 1e-3 rad, 1000 iterations, no stall rule) 50.2 % are solved; of
@@ -43,8 +47,8 @@
 //! ours solves 60 to 87 % for `β` from 0.2 to 0.02.
 
 use super::base::{
-    activations, clamp_max_abs, column_norms, decompose_operator, operator_condition, Scratch,
-    Step, StepInput, BETA, LAMBDA_JL, NU, SIGMA0,
+    activations, clamp_max_abs, column_norms, decompose_operator, operator_condition,
+    printed_limit_error, Scratch, Step, StepInput, BETA, JOINT_LIMIT_ERROR, LAMBDA_JL, NU, SIGMA0,
 };
 use super::cont_tp_clamping::limit_motion;
 use super::sdls::selectively_damped_sum;
@@ -78,7 +82,7 @@ pub const INFO: MethodInfo = MethodInfo {
     handles_limits: true,
     iterative: true,
     section: "5.4.2, eqs. (35)-(38)",
-    params: &[GAMMA_MAX, LAMBDA_JL, BETA, NU, SIGMA0],
+    params: &[GAMMA_MAX, LAMBDA_JL, BETA, NU, SIGMA0, JOINT_LIMIT_ERROR],
 };
 
 /// Continuous clamping with smooth filtering and selective damping.
@@ -94,6 +98,9 @@ pub struct Smooth {
     pub nu: f64,
     /// Filter floor `σ0`.
     pub sigma0: f64,
+    /// `e_1 = -λ_jl θ` as printed rather than `-λ_jl (θ - θ_mid)`
+    /// (`joint_limit_error`).
+    pub printed_limit_error: bool,
 }
 
 /// Builds `smooth` from its parameters.
@@ -104,6 +111,7 @@ pub fn build(p: &Params) -> Box<dyn Method> {
         beta: p.value("beta"),
         nu: p.value("nu"),
         sigma0: p.value("sigma0"),
+        printed_limit_error: printed_limit_error(p),
     })
 }
 
@@ -121,7 +129,13 @@ impl Method for Smooth {
         s.continuous.compute(&s.task, &free[..n], &mut s.inverse);
         // Δθ*1 = H e_1 - K (Ĵ H e_1)
         let mut limit = [0.0; MAX_DOF];
-        limit_motion(input, &out.activation[..n], self.lambda_jl, &mut limit[..n]);
+        limit_motion(
+            input,
+            &out.activation[..n],
+            self.lambda_jl,
+            self.printed_limit_error,
+            &mut limit[..n],
+        );
         let mut jhe1 = [0.0; MAX_TASK];
         s.task.mul_vec(&limit[..n], &mut jhe1);
         let mut back = [0.0; MAX_DOF];

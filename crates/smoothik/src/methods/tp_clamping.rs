@@ -4,7 +4,9 @@
 //! Task 1 (joint limits): `J_1 = H_m = diag(h_i)` with `h_i` the activation
 //! of eq. (28) (0 mid-range, 1 at a limit; eq. (22) writes `diag(1 - h_β)`
 //! with the `f_β` printed in eq. (28), which is `1 - h` inside the band, see
-//! [`super::base::band_function`]) and `e_1 = -λ_jl (θ - θ_mid)`. Task 2 (the
+//! [`super::base::band_function`]) and `e_1 = -λ_jl (θ - θ_mid)`
+//! (`joint_limit_error = "printed"`: `-λ_jl θ` as the thesis writes it,
+//! [`super::base::JOINT_LIMIT_ERROR`]). Task 2 (the
 //! goal): `J_2 = J`, `e_2 = e`. The step is eq. (21) for two tasks
 //! (eq. (23) with its evident typos fixed: the pseudoinverse applies to the
 //! product `J_2 P_1`, and the second task's error is `e_2`):
@@ -34,8 +36,8 @@
 //! in its Figure 28 and that `cont_tp_clamping` removes.
 
 use super::base::{
-    activations, jacobian_sigma_min, joint_limit_error, pseudoinverse_condition, Scratch, Step,
-    StepInput, ALPHA, BETA, LAMBDA_JL,
+    activations, jacobian_sigma_min, joint_limit_error, printed_limit_error,
+    pseudoinverse_condition, Scratch, Step, StepInput, ALPHA, BETA, JOINT_LIMIT_ERROR, LAMBDA_JL,
 };
 use super::{Method, MethodInfo, ParamSpec, Params};
 use crate::kinematics::Workspace;
@@ -48,7 +50,7 @@ pub const INFO: MethodInfo = MethodInfo {
     handles_limits: true,
     iterative: true,
     section: "5.3.6, eqs. (21)-(23)",
-    params: &[ALPHA, LAMBDA_JL, BETA, LIMIT_STEP],
+    params: &[ALPHA, LAMBDA_JL, BETA, LIMIT_STEP, JOINT_LIMIT_ERROR],
 };
 
 /// How the joint-limit task's step `Δθ_1` is computed.
@@ -70,6 +72,9 @@ pub struct TpClamping {
     pub beta: f64,
     /// `Δθ_1 = J_1^† e_1` (eq. (21)) rather than `J_1 e_1` (eq. (23)).
     pub pinv_limit_step: bool,
+    /// `e_1 = -λ_jl θ` as printed rather than `-λ_jl (θ - θ_mid)`
+    /// (`joint_limit_error`).
+    pub printed_limit_error: bool,
 }
 
 /// Builds `tp_clamping` from its parameters.
@@ -79,6 +84,7 @@ pub fn build(p: &Params) -> Box<dyn Method> {
         lambda_jl: p.value("lambda_jl"),
         beta: p.value("beta"),
         pinv_limit_step: p.choice("limit_step") != Some("scaled"),
+        printed_limit_error: printed_limit_error(p),
     })
 }
 
@@ -89,7 +95,13 @@ impl Method for TpClamping {
         activations(input.model, input.q, self.beta, &mut out.activation[..n]);
         let h = &out.activation;
         let mut dq1 = [0.0; MAX_DOF];
-        joint_limit_error(input.model, input.q, self.lambda_jl, &mut dq1[..n]);
+        joint_limit_error(
+            input.model,
+            input.q,
+            self.lambda_jl,
+            self.printed_limit_error,
+            &mut dq1[..n],
+        );
         // J_1^† (or J_1) e_1, and J_2 P_1: the columns of joints in the band removed.
         let tol = n as f64 * f64::EPSILON * h[..n].iter().fold(0.0, |a: f64, &b| a.max(b));
         s.task.copy_from(j);
