@@ -76,6 +76,32 @@ def _smooth_best_within(text, source, figure, tables, table, methods) -> Claim:
     )
 
 
+def _smooth_best_within_refit(text, tables: Tables, sens: dict | None, methods) -> Claim:
+    """The same claim at the sensitivity grid's best-fitting shared setting:
+    smooth, cont_tp_clamping and every other method taking beta, lambda_jl or
+    e1 as re-run there (on the grid's goals), the rest at their defaults."""
+    rows = _need(tables, "table3", ("smooth",))
+    if rows is None or sens is None:
+        return Claim(text, "6.2, Table 3", "Table 3, sensitivity", None, "not run")
+    within = {m: rows[m].within for m in methods}
+    refit = [c for c in [*sens["best"], *sens["refit"]] if c.method in within]
+    within.update({c.method: c.within_pct for c in refit})
+    best = max(methods, key=within.get)
+    s = sens["best"][0].params
+    setting = ", ".join(f"{k} = {s[k]}" for k in ("beta", "lambda_jl", "joint_limit_error"))
+    return Claim(
+        text,
+        "6.2, Table 3",
+        "Table 3, sensitivity",
+        best == "smooth",
+        f"setting {setting}, smooth gamma_max = {s['gamma_max']:.4g} (the grid's closest to "
+        f"both thesis numbers); best {best}; re-run there on {sens['goals']} goals: "
+        + ", ".join(f"{c.method} {c.within_pct:.1f}" for c in refit)
+        + "; at the defaults (Table 3): "
+        + ", ".join(f"{m} {within[m]:.1f}" for m in methods if m not in {c.method for c in refit}),
+    )
+
+
 def reversal_fraction(method: str) -> tuple[float, int]:
     """Fraction of successive joint steps that reverse direction (chattering),
     and the iterations, for ``method`` on the vertical singular goal (Fig. 17)."""
@@ -88,8 +114,10 @@ def reversal_fraction(method: str) -> tuple[float, int]:
     return float(np.mean(dots < 0)), int(res.iterations)
 
 
-def table_claims(t: Tables) -> list[Claim]:
-    """Claims about Tables 1-4."""
+def table_claims(t: Tables, sensitivity: dict | None = None) -> list[Claim]:
+    """Claims about Tables 1-4; ``sensitivity`` (the grid of
+    :mod:`smoothik.bench.sensitivity`, or None) adds the Table 3 verdict at
+    its best-fitting setting."""
 
     def pct(rows, m, key="solved"):
         return f"{m} {getattr(rows[m], key):.1f} %"
@@ -234,11 +262,18 @@ def table_claims(t: Tables) -> list[Claim]:
         ),
         _smooth_best_within(
             "WAM from q = 0: smooth has the highest share within limits among the "
-            "control-based methods",
+            "control-based methods (at the defaults)",
             "6.2, Table 3",
             "Table 3",
             t,
             "table3",
+            ctl,
+        ),
+        _smooth_best_within_refit(
+            "WAM from q = 0: smooth has the highest share within limits among the "
+            "control-based methods (at the sensitivity grid's best-fitting setting)",
+            t,
+            sensitivity,
             ctl,
         ),
         _smooth_best_within(

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from smoothik.bench import tables, trajectory
+from smoothik.bench import sensitivity, tables, trajectory
 from smoothik.bench.figures import SCENARIOS
 
 
@@ -157,12 +157,15 @@ NOTES = """## Notes on reading the numbers
 """
 
 
-def write_markdown(path: Path, info, rows, traj, checks, pngs, cond_summary, methods) -> None:
-    """Writes report.md."""
+def write_markdown(
+    path: Path, info, rows, traj, checks, pngs, cond_summary, methods, sens=None
+) -> None:
+    """Writes report.md (``sens``: the sensitivity grid, or None)."""
     lines = (
         _header(info)
         + _claims(checks)
         + _tables(rows, methods)
+        + (sensitivity.markdown(sens) if sens else [])
         + _trajectory(traj, pngs)
         + _figures(pngs, cond_summary)
     )

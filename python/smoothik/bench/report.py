@@ -23,7 +23,7 @@ import numpy as np
 
 import smoothik as sik
 from smoothik import robots
-from smoothik.bench import claims, figures, tables, trajectory
+from smoothik.bench import claims, figures, sensitivity, tables, trajectory
 from smoothik.bench.goals import make_problems
 from smoothik.bench.markdown import write_markdown
 from smoothik.bench.run import Settings, run_table
@@ -156,6 +156,7 @@ def run_bench(opts: Options) -> Path:
     try:
         started = time.perf_counter()
         rows, records = run_tables(opts, methods)
+        sens = sensitivity.for_bench(opts, methods)
         pngs: dict[str, str] = {}
         traj = None
         if "planar4r" in opts.robots:
@@ -167,7 +168,7 @@ def run_bench(opts: Options) -> Path:
         pngs.update(cond)
         for draw in (figures.filter_figure, figures.activation_figure, figures.criteria_figures):
             pngs.update(draw(stage))
-        checks = claims.table_claims(rows)
+        checks = claims.table_claims(rows, sens)
         if "planar4r" in opts.robots and {"transpose", "pinv"} <= set(methods):
             checks.append(claims.chatter_claim())
         if "planar4r" in opts.robots and {"smooth", "cont_tp_clamping_sf"} <= set(methods):
@@ -180,9 +181,9 @@ def run_bench(opts: Options) -> Path:
             "runtime_s": time.perf_counter() - started,
         }
         write_markdown(
-            stage / "report.md", info, rows, traj, checks, pngs, cond_summary, known_methods()
+            stage / "report.md", info, rows, traj, checks, pngs, cond_summary, known_methods(), sens
         )
-        _write_json(stage / "results.json", info, rows, traj, checks, pngs, cond_summary)
+        _write_json(stage / "results.json", info, rows, traj, checks, pngs, cond_summary, sens)
         _write_csv(stage / "results.csv", records)
         _publish(stage, opts.out)
     except BaseException:
@@ -206,7 +207,7 @@ def _options_json(opts: Options, methods: list[str]) -> dict:
     }
 
 
-def _write_json(path, info, rows, traj, checks, pngs, cond_summary) -> None:
+def _write_json(path, info, rows, traj, checks, pngs, cond_summary, sens=None) -> None:
     data = {
         **info,
         "tables": {t: tables.as_json(t, list(r.values())) for t, r in rows.items()},
@@ -214,6 +215,7 @@ def _write_json(path, info, rows, traj, checks, pngs, cond_summary) -> None:
         "claims": [c.as_dict() for c in checks],
         "figures": pngs,
         "condition_numbers": cond_summary,
+        "sensitivity": sensitivity.as_json(sens) if sens else None,
     }
     path.write_text(json.dumps(_clean(data), indent=1, allow_nan=False))
 
