@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from smoothik.bench.figures import SCENARIO_TOL, SCENARIOS, solve_scenario
+from smoothik.bench.sensitivity import value_text
 from smoothik.bench.tables import Row
 
 #: Control-based methods that ignore joint limits (thesis Tables 1 and 3, top).
@@ -87,14 +88,14 @@ def _smooth_best_within_refit(text, tables: Tables, sens: dict | None, methods) 
     refit = [c for c in [*sens["best"], *sens["refit"]] if c.method in within]
     within.update({c.method: c.within_pct for c in refit})
     best = max(methods, key=within.get)
-    s = sens["best"][0].params
+    s = {k: value_text(v) for k, v in sens["best"][0].params.items()}
     setting = ", ".join(f"{k} = {s[k]}" for k in ("beta", "lambda_jl", "joint_limit_error"))
     return Claim(
         text,
         "6.2, Table 3",
         "Table 3, sensitivity",
         best == "smooth",
-        f"setting {setting}, smooth gamma_max = {s['gamma_max']:.4g} (the grid's closest to "
+        f"setting {setting}, smooth gamma_max = {s['gamma_max']} (the grid's closest to "
         f"both thesis numbers); best {best}; re-run there on {sens['goals']} goals: "
         + ", ".join(f"{c.method} {c.within_pct:.1f}" for c in refit)
         + "; at the defaults (Table 3): "

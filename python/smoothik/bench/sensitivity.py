@@ -204,14 +204,15 @@ def run_sensitivity(
     }
 
 
-def _value(x) -> str:
+def value_text(x) -> str:
+    """A parameter value as the report prints it (π/4 by name)."""
     if isinstance(x, str):
         return x
     return "π/4" if abs(x - math.pi / 4) < 1e-12 else f"{x:g}"
 
 
 def _setting(params: dict) -> str:
-    return ", ".join(f"{k} = {_value(v)}" for k, v in params.items())
+    return ", ".join(f"{k} = {value_text(v)}" for k, v in params.items())
 
 
 def _is_default(cell: Cell, defaults: dict) -> bool:
@@ -229,7 +230,7 @@ def _matching_values(cells: list[Cell], grid: dict) -> str:
             continue
         seen = [v for v in values if any(c.params[k] == v for c in cells)]
         if len(seen) < len(values):
-            out.append(f"{k} in {{{', '.join(_value(v) for v in seen)}}}")
+            out.append(f"{k} in {{{', '.join(value_text(v) for v in seen)}}}")
     return "; ".join(out) if out else "at every value of each parameter"
 
 
@@ -268,14 +269,14 @@ def findings(result: dict) -> list[str]:
     if both:
         out.append(
             f"One shared setting fits both thesis numbers: {shared}, smooth gamma_max = "
-            f"{_value(best[0].params['gamma_max'])}, giving {fit}; the thesis's Table 3 is "
+            f"{value_text(best[0].params['gamma_max'])}, giving {fit}; the thesis's Table 3 is "
             "consistent with one setting of these parameters."
         )
     else:
         out.append(
             f"No shared setting of beta, lambda_jl and e1 in the grid fits both thesis numbers "
             f"within {SIGMAS:g} σ; the closest ({shared}, smooth gamma_max = "
-            f"{_value(best[0].params['gamma_max'])}) gives {fit}. So Table 3's two rows cannot "
+            f"{value_text(best[0].params['gamma_max'])}) gives {fit}. So Table 3's two rows cannot "
             "both be reproduced with one setting from this grid: the thesis ran the two methods "
             "with different settings, with values outside the grid, or with something else its "
             "text does not state."
@@ -333,11 +334,11 @@ def markdown(result: dict) -> list[str]:
     for c in result["cells"]:
         ms, mw = matches(c)
         b = "**" if _is_default(c, result["defaults"]) else ""
-        gamma = _value(c.params["gamma_max"]) if "gamma_max" in c.params else "-"
+        v = {k: value_text(x) for k, x in c.params.items()}
         ts, tw = THESIS[c.method]
         out.append(
-            f"| {b}`{c.method}`{b} | {_value(c.params['beta'])} | {_value(c.params['lambda_jl'])} "
-            f"| {gamma} | {c.params['joint_limit_error']} | {c.solved_pct:.1f}{' ✓' if ms else ''} "
+            f"| {b}`{c.method}`{b} | {v['beta']} | {v['lambda_jl']} | {v.get('gamma_max', '-')} "
+            f"| {v['joint_limit_error']} | {c.solved_pct:.1f}{' ✓' if ms else ''} "
             f"| {c.within_pct:.1f}{' ✓' if mw else ''} | {ts} / {tw} "
             f"| {'yes' if ms and mw else 'no'} |"
         )
