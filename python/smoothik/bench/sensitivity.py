@@ -228,10 +228,12 @@ def _matching_values(cells: list[Cell], grid: dict) -> str:
     for k, values in grid.items():
         if k not in cells[0].params:
             continue
-        seen = [v for v in values if any(c.params[k] == v for c in cells)]
-        if len(seen) < len(values):
-            out.append(f"{k} in {{{', '.join(value_text(v) for v in seen)}}}")
-    return "; ".join(out) if out else "at every value of each parameter"
+        seen = [value_text(v) for v in values if any(c.params[k] == v for c in cells)]
+        if len(seen) == 1:
+            out.append(f"{k} = {seen[0]}")
+        elif len(seen) < len(values):
+            out.append(f"{k} in {{{', '.join(seen)}}}")
+    return "all with " + ", ".join(out) if out else "across every value of each parameter"
 
 
 def findings(result: dict) -> list[str]:
@@ -245,7 +247,7 @@ def findings(result: dict) -> list[str]:
         if hit:
             out.append(
                 f"`{method}` comes within {SIGMAS:g} σ of the thesis's {ts} % in {len(hit)} "
-                f"of {len(mine)} cells, all with {_matching_values(hit, grid)}."
+                f"of {len(mine)} cells, {_matching_values(hit, grid)}."
             )
         else:
             near = min(mine, key=lambda c: abs(c.solved_pct - ts))
