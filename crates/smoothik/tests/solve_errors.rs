@@ -7,7 +7,7 @@ use smoothik::kinematics::{Goal, TaskSpace, TaskWeights};
 use smoothik::methods::ParamValue;
 use smoothik::model::robots;
 use smoothik::solve::{registry, solve, Options, Solver};
-use smoothik::{Error, Transform};
+use smoothik::Error;
 
 fn goal() -> Goal {
     Goal::PlanarPosition(Vector2::new(0.5, 0.5))
@@ -43,7 +43,17 @@ fn unknown_parameter_lists_valid_ones() {
             valid,
         } => {
             assert_eq!((method.as_str(), name.as_str()), ("smooth", "gama_max"));
-            assert_eq!(valid, ["gamma_max", "lambda_jl", "beta", "nu", "sigma0"]);
+            assert_eq!(
+                valid,
+                [
+                    "gamma_max",
+                    "lambda_jl",
+                    "beta",
+                    "nu",
+                    "sigma0",
+                    "joint_limit_error"
+                ]
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -89,19 +99,21 @@ fn out_of_range_parameters() {
     }
 }
 
-/// A goal whose task has more dimensions than the robot has variables.
+/// A goal whose task has more dimensions than the robot has variables is
+/// solved in the least-squares sense (not an error; see
+/// tests/solve_underactuated.rs); coordinates of the wrong length are.
 #[test]
 fn wrong_task_dimension() {
-    let pose = Goal::Pose(Transform::identity());
-    let err = solve(
+    let pose = Goal::Pose(smoothik::model::transform::translation(10.0, 0.0, 0.0));
+    let r = solve(
         &robots::planar4r(),
         &pose,
         "pinv",
         &[0.0; 4],
         &Options::default(),
     )
-    .unwrap_err();
-    assert!(matches!(err, Error::TaskMismatch { .. }), "{err:?}");
+    .unwrap();
+    assert!(!r.converged && r.position_error > 5.0, "out of reach");
     assert_eq!(
         Goal::from_coordinates(TaskSpace::PlanarPosition, &[1.0, 2.0, 3.0])
             .unwrap_err()

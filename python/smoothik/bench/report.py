@@ -1,9 +1,10 @@
 """Runs the whole benchmark and writes the report folder: report.md,
 results.json, results.csv (one row per solve) and the PNGs.
 
-Everything is written into a hidden sibling folder first and renamed to the
+Everything is written into a hidden sibling folder first and moved to the
 output folder only at the end, so an interrupted run never leaves a report
-that looks complete."""
+that looks complete; what may be replaced there is decided by
+:mod:`smoothik.bench.output` (only what an earlier run's manifest lists)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,6 @@ import os
 import platform
 import shutil
 import subprocess
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +23,7 @@ import numpy as np
 
 import smoothik as sik
 from smoothik import robots
-from smoothik.bench import claims, figures, tables, trajectory
+from smoothik.bench import claims, figures, output, sensitivity, tables, trajectory
 from smoothik.bench.goals import make_problems
 from smoothik.bench.markdown import write_markdown
 from smoothik.bench.run import Settings, run_table
@@ -113,24 +113,18 @@ def environment() -> dict:
 
 
 def _stage(out: Path) -> Path:
-    parent = out.resolve().parent
+    """Checks ``out`` before the run and makes the folder the report goes to first."""
     try:
-        parent.mkdir(parents=True, exist_ok=True)
-        return Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
-    except OSError as err:
-        raise BenchError(f"cannot write the output folder {out}: {err}") from err
+        return output.stage(out)
+    except output.OutputError as err:
+        raise BenchError(str(err)) from err
 
 
 def _publish(stage: Path, out: Path) -> None:
-    if out.exists():
-        if out.is_dir() and not (out / "results.json").exists() and any(out.iterdir()):
-            raise BenchError(f"{out} exists and is not a smoothik report; not replacing it")
-        old = out.with_name(f".{out.name}.old-{os.getpid()}")
-        out.rename(old)
-        stage.rename(out)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        stage.rename(out)
+    try:
+        output.publish(stage, out)
+    except output.OutputError as err:
+        raise BenchError(str(err)) from err
 
 
 def run_tables(opts: Options, methods: list[str]) -> tuple[dict, list]:
@@ -156,6 +150,7 @@ def run_bench(opts: Options) -> Path:
     try:
         started = time.perf_counter()
         rows, records = run_tables(opts, methods)
+        sens = sensitivity.for_bench(opts, methods)
         pngs: dict[str, str] = {}
         traj = None
         if "planar4r" in opts.robots:
@@ -167,7 +162,7 @@ def run_bench(opts: Options) -> Path:
         pngs.update(cond)
         for draw in (figures.filter_figure, figures.activation_figure, figures.criteria_figures):
             pngs.update(draw(stage))
-        checks = claims.table_claims(rows)
+        checks = claims.table_claims(rows, sens)
         if "planar4r" in opts.robots and {"transpose", "pinv"} <= set(methods):
             checks.append(claims.chatter_claim())
         if "planar4r" in opts.robots and {"smooth", "cont_tp_clamping_sf"} <= set(methods):
@@ -180,9 +175,9 @@ def run_bench(opts: Options) -> Path:
             "runtime_s": time.perf_counter() - started,
         }
         write_markdown(
-            stage / "report.md", info, rows, traj, checks, pngs, cond_summary, known_methods()
+            stage / "report.md", info, rows, traj, checks, pngs, cond_summary, known_methods(), sens
         )
-        _write_json(stage / "results.json", info, rows, traj, checks, pngs, cond_summary)
+        _write_json(stage / "results.json", info, rows, traj, checks, pngs, cond_summary, sens)
         _write_csv(stage / "results.csv", records)
         _publish(stage, opts.out)
     except BaseException:
@@ -206,7 +201,7 @@ def _options_json(opts: Options, methods: list[str]) -> dict:
     }
 
 
-def _write_json(path, info, rows, traj, checks, pngs, cond_summary) -> None:
+def _write_json(path, info, rows, traj, checks, pngs, cond_summary, sens=None) -> None:
     data = {
         **info,
         "tables": {t: tables.as_json(t, list(r.values())) for t, r in rows.items()},
@@ -214,6 +209,7 @@ def _write_json(path, info, rows, traj, checks, pngs, cond_summary) -> None:
         "claims": [c.as_dict() for c in checks],
         "figures": pngs,
         "condition_numbers": cond_summary,
+        "sensitivity": sensitivity.as_json(sens) if sens else None,
     }
     path.write_text(json.dumps(_clean(data), indent=1, allow_nan=False))
 
