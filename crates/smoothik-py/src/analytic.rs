@@ -19,7 +19,7 @@ use crate::robot::Robot;
 /// the branch signs (elbow, shoulder, wrist) and whether it is exact.
 #[pyclass(frozen, module = "smoothik._core", name = "AnalyticSolution")]
 pub struct PySolution {
-    inner: Solution,
+    pub(crate) inner: Solution,
 }
 
 #[pymethods]
@@ -69,6 +69,13 @@ const _: () = assert!(WAM_SWIVEL_SAMPLES == 72);
 const _: () = assert!(WAM_BAND_SAMPLES == 360);
 const _: () = assert!(analytic::REDUNDANT3R_SAMPLES == 100);
 const _: () = assert!(WAM_SEARCH_STEP == 0.01);
+
+/// The valid `samples` of `analytic.redundant3r` (each sample is a closed
+/// form; 100000 take a few tens of milliseconds).
+pub const REDUNDANT3R_SAMPLE_RANGE: std::ops::RangeInclusive<usize> = 1..=100_000;
+
+/// The most `sub_poses * samples` of `analytic.wam_continuous`.
+pub const CONTINUITY_WORK: usize = 10_000_000;
 
 fn wrap(solutions: Vec<Solution>) -> Vec<PySolution> {
     solutions
@@ -149,7 +156,7 @@ pub fn wam(
     reference: Option<ArrayLike<'_>>,
     weights: Option<ArrayLike<'_>>,
     cost: Option<Bound<'_, PyAny>>,
-    samples: usize,
+    #[pyo3(from_py_with = convert::samples)] samples: usize,
 ) -> PyResult<Vec<PySolution>> {
     let m = &robot.model;
     let goal = convert::transform("goal", &goal)?;
@@ -237,7 +244,7 @@ pub fn wam_swivel_angle(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
 pub fn wam_self_motion(
     robot: &Robot,
     goal: ArrayLike<'_>,
-    samples: usize,
+    #[pyo3(from_py_with = convert::samples)] samples: usize,
     reference: Option<ArrayLike<'_>>,
 ) -> PyResult<Vec<PySolution>> {
     let goal = convert::transform("goal", &goal)?;
@@ -254,7 +261,7 @@ pub fn wam_self_motion(
 pub fn wam_feasible_bands(
     robot: &Robot,
     goal: ArrayLike<'_>,
-    samples: usize,
+    #[pyo3(from_py_with = convert::samples)] samples: usize,
 ) -> PyResult<Vec<Vec<(f64, f64)>>> {
     let goal = convert::transform("goal", &goal)?;
     let bands = analytic::wam_feasible_bands(&robot.model, &goal, samples).py()?;
@@ -276,9 +283,20 @@ pub fn wam_continuous(
     robot: &Robot,
     q_start: ArrayLike<'_>,
     q_end: ArrayLike<'_>,
-    sub_poses: usize,
-    samples: usize,
+    #[pyo3(from_py_with = convert::sub_poses)] sub_poses: usize,
+    #[pyo3(from_py_with = convert::samples)] samples: usize,
 ) -> PyResult<bool> {
+    if sub_poses.saturating_mul(samples) > CONTINUITY_WORK {
+        return Err(Error::ParameterOutOfRange {
+            name: "sub_poses * samples".into(),
+            value: sub_poses as f64 * samples as f64,
+            reason: format!(
+                "must be at most {} (about a second of work; the defaults use 144000)",
+                smoothik::error::compact(CONTINUITY_WORK as f64)
+            ),
+        })
+        .py();
+    }
     let dof = robot.model.dof();
     let q_start = convert::config("q_start", &q_start, dof)?;
     let q_end = convert::config("q_end", &q_end, dof)?;
@@ -315,9 +333,21 @@ pub fn redundant3r(
     y: f64,
     reference: Option<ArrayLike<'_>>,
     cost: Option<Bound<'_, PyAny>>,
-    samples: usize,
+    #[pyo3(from_py_with = convert::samples)] samples: usize,
     family: bool,
 ) -> PyResult<Vec<PySolution>> {
+    if !REDUNDANT3R_SAMPLE_RANGE.contains(&samples) {
+        return Err(Error::ParameterOutOfRange {
+            name: "samples".into(),
+            value: samples as f64,
+            reason: format!(
+                "use between {} and {} samples of q1",
+                REDUNDANT3R_SAMPLE_RANGE.start(),
+                REDUNDANT3R_SAMPLE_RANGE.end()
+            ),
+        })
+        .py();
+    }
     let m = &robot.model;
     let reference = optional_config(m, "reference", reference)?;
     let ones = vec![1.0; m.dof()];

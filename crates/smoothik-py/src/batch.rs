@@ -2,6 +2,7 @@
 //! parallel, GIL released) and a path of poses solved in sequence.
 
 use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::PyIndexError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use smoothik::solve::batch::{solve_batch, Seeds};
@@ -11,16 +12,17 @@ use smoothik::Error;
 
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
+use crate::interrupt;
 use crate::robot::Robot;
-use crate::solve::ik_options;
+use crate::solve::{ik_options, PyIkResult};
 
 /// The answers of a batch, as arrays: q (N, n), converged, within_limits,
 /// position_error (m), orientation_error (rad), iterations, each (N,), and
 /// status (list of N names).
 #[pyclass(frozen, module = "smoothik._core", name = "BatchResult")]
 pub struct PyBatchResult {
-    results: Vec<IkResult>,
-    dof: usize,
+    pub(crate) results: Vec<IkResult>,
+    pub(crate) dof: usize,
 }
 
 #[pymethods]
@@ -65,6 +67,19 @@ impl PyBatchResult {
     fn __len__(&self) -> usize {
         self.results.len()
     }
+    /// The answer for goal i as an IkResult (negative i counts from the end).
+    fn __getitem__(&self, i: isize) -> PyResult<PyIkResult> {
+        let n = self.results.len();
+        let k = if i < 0 { i.checked_add_unsigned(n) } else { Some(i) };
+        match k.and_then(|k| usize::try_from(k).ok()).filter(|&k| k < n) {
+            Some(k) => Ok(PyIkResult {
+                inner: self.results[k].clone(),
+            }),
+            None => Err(PyIndexError::new_err(format!(
+                "batch index {i} out of range for {n} results"
+            ))),
+        }
+    }
 }
 
 /// A joint path through a sequence of poses: q (K, n), per-waypoint
@@ -79,8 +94,8 @@ impl PyBatchResult {
 /// unavoidable), and the bound max_jump.
 #[pyclass(frozen, module = "smoothik._core", name = "TrajectoryResult")]
 pub struct PyTrajectoryResult {
-    inner: TrajectoryResult,
-    dof: usize,
+    pub(crate) inner: TrajectoryResult,
+    pub(crate) dof: usize,
 }
 
 #[pymethods]
@@ -160,12 +175,12 @@ impl Robot {
         goals: ArrayLike<'_>,
         q0: Option<ArrayLike<'_>>,
         method: &str,
-        threads: Option<usize>,
+        #[pyo3(from_py_with = convert::threads)] threads: Option<usize>,
         task: Option<&str>,
         tol: f64,
         tol_orientation: f64,
-        max_iter: usize,
-        stall_window: usize,
+        #[pyo3(from_py_with = convert::max_iter)] max_iter: usize,
+        #[pyo3(from_py_with = convert::stall_window)] stall_window: usize,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
         orientation_weight: f64,
@@ -184,12 +199,13 @@ impl Robot {
                     .py();
                 }
                 let flat: Vec<f64> = rows.concat();
-                smoothik::error::check_finite("q0", &flat).py()?;
+                convert::check_rows_finite("q0", &flat, &[n]).py()?;
                 (flat, true)
             }
             one => (self.start(one)?, false),
         };
-        let options = ik_options(
+        let mut options = ik_options(
+            method,
             tol,
             tol_orientation,
             max_iter,
@@ -201,18 +217,16 @@ impl Robot {
         )?;
         let model = self.model.clone();
         let method = method.to_string();
-        let results = py.detach(move || {
+        let results = interrupt::watched(py, move |cancel| {
+            options.cancel = cancel;
             let seeds = if each {
                 Seeds::Each(&seeds)
             } else {
                 Seeds::One(&seeds)
             };
             solve_batch(&model, &goals, seeds, &method, &options, threads)
-        });
-        Ok(PyBatchResult {
-            results: results.py()?,
-            dof: n,
-        })
+        })?;
+        Ok(PyBatchResult { results, dof: n })
     }
 
     /// Solves a sequence of poses, each waypoint seeded by the previous
@@ -234,15 +248,16 @@ impl Robot {
         task: Option<&str>,
         tol: f64,
         tol_orientation: f64,
-        max_iter: usize,
-        stall_window: usize,
+        #[pyo3(from_py_with = convert::max_iter)] max_iter: usize,
+        #[pyo3(from_py_with = convert::stall_window)] stall_window: usize,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
         orientation_weight: f64,
     ) -> PyResult<PyTrajectoryResult> {
         let poses = convert::goals(&self.model, &poses, task)?;
         let q0 = self.start(q0)?;
-        let options = ik_options(
+        let mut options = ik_options(
+            method,
             tol,
             tol_orientation,
             max_iter,
@@ -254,10 +269,12 @@ impl Robot {
         )?;
         let model = self.model.clone();
         let method = method.to_string();
-        let result =
-            py.detach(move || solve_trajectory(&model, &poses, &q0, &method, &options, max_jump));
+        let inner = interrupt::inline(py, move |cancel| {
+            options.cancel = cancel;
+            solve_trajectory(&model, &poses, &q0, &method, &options, max_jump)
+        })?;
         Ok(PyTrajectoryResult {
-            inner: result.py()?,
+            inner,
             dof: self.model.dof(),
         })
     }

@@ -1,17 +1,134 @@
 //! Conversions between numpy arrays and core types, with shape checks that
-//! raise `WrongShapeError` naming the argument.
+//! raise `WrongShapeError` naming the argument, and the count arguments.
+
+use std::ops::Deref;
 
 use nalgebra::Matrix4;
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayLikeDyn, PyUntypedArrayMethods};
+use numpy::{
+    AllowTypeChange, PyArray1, PyArray2, PyArray3, PyArrayDescrMethods, PyArrayLikeDyn,
+    PyUntypedArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyOverflowError, PyTypeError};
 use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyComplex, PyFloat, PyString};
+use smoothik::error::compact;
 use smoothik::kinematics::{Goal, TaskSpace};
 use smoothik::model::transform::transform_from_matrix;
 use smoothik::{Error, Model, Transform};
 
 use crate::errors::IntoPyResult;
 
-/// Any array-like of floats (lists, tuples, int arrays are converted).
-pub type ArrayLike<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+/// Any array-like of real numbers (lists, tuples, int and bool arrays are
+/// converted to float64). Complex values, strings, bytes and dates are
+/// rejected with a `TypeError` (numpy would drop an imaginary part or parse
+/// a string silently).
+pub struct ArrayLike<'py>(PyArrayLikeDyn<'py, f64, AllowTypeChange>);
+
+impl<'py> Deref for ArrayLike<'py> {
+    type Target = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+    fn deref(&self) -> &Self::Target {
+        &self.0
+    }
+}
+
+/// numpy dtype kinds that are not real numbers.
+const NOT_REAL: &[u8] = b"cSUVMm";
+
+impl<'a, 'py> FromPyObject<'a, 'py> for ArrayLike<'py> {
+    type Error = PyErr;
+
+    fn extract(ob: Borrowed<'a, 'py, PyAny>) -> PyResult<Self> {
+        if ob.cast::<numpy::PyArrayDyn<f64>>().is_ok() {
+            return Ok(ArrayLike(ob.extract()?));
+        }
+        let py = ob.py();
+        let array = if ob.cast::<PyUntypedArray>().is_ok() {
+            ob.to_owned()
+        } else {
+            if ob.is_instance_of::<PyComplex>() || ob.is_instance_of::<PyString>() {
+                return Err(not_real(&ob.get_type().name()?.to_string()));
+            }
+            let numpy = py.import("numpy")?;
+            numpy.call_method1("asarray", (ob,))?
+        };
+        if let Ok(untyped) = array.cast::<PyUntypedArray>() {
+            let dtype = untyped.dtype();
+            if NOT_REAL.contains(&dtype.kind()) {
+                return Err(not_real(&format!("an array of dtype {}", dtype.str()?)));
+            }
+        }
+        Ok(ArrayLike(array.extract()?))
+    }
+}
+
+fn not_real(got: &str) -> PyErr {
+    PyTypeError::new_err(format!(
+        "expected real numbers (float or int), got {got}; complex values and strings are not accepted"
+    ))
+}
+
+/// A count argument (`max_iter`, `samples`, `threads`...): a Python int or
+/// numpy integer. Errors: `TypeError` naming the type for anything else
+/// (float, bool, str); `ParameterOutOfRangeError` for a negative count or one
+/// beyond `u64` (never `OverflowError`).
+pub fn count(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    let type_name = || obj.get_type().name().map(|n| n.to_string());
+    if obj.is_instance_of::<PyBool>() || obj.is_instance_of::<PyFloat>() {
+        return Err(PyTypeError::new_err(format!(
+            "{name} must be an integer, got {} {}",
+            type_name()?,
+            obj.repr()?
+        )));
+    }
+    let out_of_range = |value: f64| {
+        Err(Error::ParameterOutOfRange {
+            name: name.into(),
+            value,
+            reason: format!("a count must be an integer in [0, {}]", compact(u64::MAX as f64)),
+        })
+        .py()
+    };
+    match obj.extract::<i128>() {
+        Ok(v) => match usize::try_from(v) {
+            Ok(n) => Ok(n),
+            Err(_) => out_of_range(v as f64),
+        },
+        Err(e) if e.is_instance_of::<PyOverflowError>(obj.py()) => {
+            let value = obj
+                .call_method0("__float__")
+                .and_then(|f| f.extract::<f64>())
+                .unwrap_or(f64::INFINITY);
+            out_of_range(value)
+        }
+        Err(_) => Err(PyTypeError::new_err(format!(
+            "{name} must be an integer, got {}",
+            type_name()?
+        ))),
+    }
+}
+
+/// Declares `from_py_with` extractors of count arguments, one per name.
+macro_rules! counts {
+    ($($fn_name:ident),* $(,)?) => {
+        $(
+            #[doc = concat!("The `", stringify!($fn_name), "` argument, see [`count`].")]
+            pub fn $fn_name(obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+                count(stringify!($fn_name), obj)
+            }
+        )*
+    };
+}
+
+counts!(max_iter, stall_window, samples, sub_poses);
+
+/// The `threads` argument: None, or a count (see [`count`]).
+pub fn threads(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    if obj.is_none() {
+        Ok(None)
+    } else {
+        count("threads", obj).map(Some)
+    }
+}
 
 fn shape_error(what: &str, expected: &str, got: &[usize]) -> Error {
     Error::WrongShape {
@@ -103,17 +220,21 @@ pub fn array1<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v)
 }
 
-/// A dense column-major matrix as a 2-D numpy array.
+/// A dense matrix as a 2-D numpy array of shape `(rows, cols)`, also when
+/// `rows` is 0 (an empty batch has shape `(0, dof)`).
 pub fn array2<'py>(
     py: Python<'py>,
     rows: usize,
     cols: usize,
     get: impl Fn(usize, usize) -> f64,
 ) -> Bound<'py, PyArray2<f64>> {
-    let data: Vec<Vec<f64>> = (0..rows)
-        .map(|r| (0..cols).map(|c| get(r, c)).collect())
+    let data: Vec<f64> = (0..rows)
+        .flat_map(|r| (0..cols).map(move |c| (r, c)))
+        .map(|(r, c)| get(r, c))
         .collect();
-    PyArray2::from_vec2(py, &data).expect("rows are rectangular")
+    numpy::ndarray::Array2::from_shape_vec((rows, cols), data)
+        .map(|a| numpy::IntoPyArray::into_pyarray(a, py))
+        .expect("rows * cols entries")
 }
 
 /// Reads a goal: a (4, 4) pose, or a vector whose task is `task` or, when
@@ -168,17 +289,37 @@ pub fn goal_from_data(
     Goal::from_coordinates(inferred, data).py()
 }
 
-/// Reads a batch of goals: (N, 4, 4) poses or (N, m) coordinates.
+/// Reads a batch of goals: (N, 4, 4) poses or (N, m) coordinates (m >= 1);
+/// N = 0 is an empty batch. A non-finite entry is named by goal and
+/// coordinate, e.g. `goals[50][1, 3]` or `goals[7][2]`.
 pub fn goals(model: &Model, a: &ArrayLike<'_>, task: Option<&str>) -> PyResult<Vec<Goal>> {
     let shape = a.shape();
-    if !(shape.len() == 3 || shape.len() == 2) {
-        return Err(shape_error("goals", "(N, 4, 4) or (N, m)", shape)).py();
+    let inner = &shape[1.min(shape.len())..];
+    if !(shape.len() == 3 || shape.len() == 2) || inner.contains(&0) {
+        return Err(shape_error("goals", "(N, 4, 4) or (N, m) with m >= 1", shape)).py();
     }
     let data: Vec<f64> = a.as_array().iter().copied().collect();
-    let inner = &shape[1..];
+    check_rows_finite("goals", &data, inner).py()?;
     let size: usize = inner.iter().product();
-    data.chunks(size.max(1))
-        .take(shape[0])
+    data.chunks(size)
         .map(|row| goal_from_data(model, inner, row, task))
         .collect()
+}
+
+/// [`Error::NonFinite`] naming the row and the entry of the first non-finite
+/// value of `data`, rows of shape `inner` (`what[i][j]` or `what[i][r, c]`).
+pub fn check_rows_finite(what: &str, data: &[f64], inner: &[usize]) -> Result<(), Error> {
+    let Some(k) = data.iter().position(|v| !v.is_finite()) else {
+        return Ok(());
+    };
+    let size: usize = inner.iter().product::<usize>().max(1);
+    let (row, j) = (k / size, k % size);
+    let entry = match inner {
+        [_, cols] => format!("{}, {}", j / cols, j % cols),
+        _ => j.to_string(),
+    };
+    Err(Error::NonFinite {
+        what: format!("{what}[{row}][{entry}]"),
+        value: data[k],
+    })
 }

@@ -61,6 +61,7 @@ exceptions! {
     ("Urdf", UrdfError, "A URDF document that cannot be used."),
     ("UnknownLink", UnknownLinkError, "A link name that does not exist in the URDF document."),
     ("AnalyticNotApplicable", AnalyticNotApplicableError, "An analytic solver applied to a robot it does not solve."),
+    ("Cancelled", CancelledError, "A solve stopped by its cancellation hook (Python raises KeyboardInterrupt for Ctrl-C instead)."),
 }
 
 /// `Result` alias of the bindings: core errors become their exception class.

@@ -8,7 +8,9 @@ mod analytic;
 mod batch;
 mod convert;
 mod errors;
+mod interrupt;
 mod linalg;
+mod pickle;
 mod robot;
 mod robot_urdf;
 mod solve;
@@ -49,5 +51,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     solve::register(m)?;
     batch::register(m)?;
     linalg::register(m)?;
+    pickle::register(m)?;
     Ok(())
 }

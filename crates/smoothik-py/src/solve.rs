@@ -3,7 +3,8 @@
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyString};
+use pyo3::exceptions::PyTypeError;
+use pyo3::types::{PyBool, PyComplex, PyDict, PyString};
 use smoothik::kinematics::TaskWeights;
 use smoothik::methods::{self, ParamValue};
 use smoothik::solve::{self, IkResult, Options, Trace};
@@ -11,6 +12,7 @@ use smoothik::Error;
 
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
+use crate::interrupt;
 use crate::robot::Robot;
 
 /// Per-iteration record of a solve. State arrays (q, error) have
@@ -18,7 +20,7 @@ use crate::robot::Robot;
 /// (step, sigma_min, condition, activation) have iterations rows.
 #[pyclass(frozen, module = "smoothik._core", name = "Trace")]
 pub struct PyTrace {
-    inner: Trace,
+    pub(crate) inner: Trace,
 }
 
 fn rows<'py>(py: Python<'py>, data: &[f64], width: usize) -> Bound<'py, PyArray2<f64>> {
@@ -69,7 +71,7 @@ impl PyTrace {
 /// means they meet the tolerances.
 #[pyclass(frozen, module = "smoothik._core", name = "IkResult")]
 pub struct PyIkResult {
-    inner: IkResult,
+    pub(crate) inner: IkResult,
 }
 
 #[pymethods]
@@ -146,25 +148,51 @@ impl PyIkResult {
     }
 }
 
-/// Reads `params={"name": value}`: floats, or strings for choice parameters.
-fn read_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, ParamValue)>> {
+/// Reads `params={"name": value}` for `method`: a real number (int or
+/// float; integers only for a count or seed, checked by the core), or the
+/// option name (a string) of a choice parameter.
+///
+/// Errors: `TypeError` naming the type for a value that is neither (a
+/// string for a number, a number for a choice, a bool, a complex);
+/// `UnknownMethodError` / `UnknownParameterError` from the core.
+fn read_params(
+    method: &str,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Vec<(String, ParamValue)>> {
     let Some(params) = params else {
         return Ok(Vec::new());
     };
+    let info = methods::info(method).py()?;
     let mut out = Vec::with_capacity(params.len());
     for (k, v) in params.iter() {
         let name: String = k.extract()?;
-        let value = if v.is_instance_of::<PyString>() {
+        let Some(spec) = info.params.iter().find(|s| s.name == name) else {
+            // The core names the method's parameters.
+            out.push((name, ParamValue::Number(0.0)));
+            continue;
+        };
+        let type_name = v.get_type().name()?.to_string();
+        let value = if spec.is_choice() {
+            if !v.is_instance_of::<PyString>() {
+                let options: Vec<String> = spec.choices.iter().map(|c| format!("{c:?}")).collect();
+                return Err(PyTypeError::new_err(format!(
+                    "params[{name:?}] is a choice: give one of {} as a string, got {type_name} {}",
+                    options.join(", "),
+                    v.repr()?
+                )));
+            }
             ParamValue::Choice(v.extract()?)
-        } else if v.is_instance_of::<PyFloat>() || v.extract::<f64>().is_ok() {
+        } else if !v.is_instance_of::<PyBool>()
+            && !v.is_instance_of::<PyComplex>()
+            && !v.is_instance_of::<PyString>()
+            && v.extract::<f64>().is_ok()
+        {
             ParamValue::Number(v.extract()?)
         } else {
-            return Err(Error::ParameterOutOfRange {
-                name,
-                value: f64::NAN,
-                reason: "a parameter is a number or, for a choice, a string".into(),
-            })
-            .py();
+            return Err(PyTypeError::new_err(format!(
+                "params[{name:?}] must be a real number, got {type_name} {}",
+                v.repr()?
+            )));
         };
         out.push((name, value));
     }
@@ -173,9 +201,12 @@ fn read_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, Para
 
 /// Core options from the arguments `ik`, `ik_batch` and `ik_trajectory`
 /// share (tolerances, iteration limit, stall window, trace, method parameters, task
-/// weights); errors for bad parameters surface when the solve checks them.
+/// weights); errors for bad parameter values surface when the solve checks them.
+/// `trace=True` with a method that records none (`auto`, the analytic ones)
+/// is a `ParameterOutOfRangeError`, not a silent `None`.
 #[allow(clippy::too_many_arguments)]
 pub fn ik_options(
+    method: &str,
     tol: f64,
     tol_orientation: f64,
     max_iter: usize,
@@ -185,6 +216,18 @@ pub fn ik_options(
     position_weight: f64,
     orientation_weight: f64,
 ) -> PyResult<Options> {
+    let info = methods::info(method).py()?;
+    if trace && !info.iterative {
+        return Err(Error::ParameterOutOfRange {
+            name: "trace".into(),
+            value: 1.0,
+            reason: format!(
+                "method {:?} records no trace (only the iterative methods do)",
+                info.id
+            ),
+        })
+        .py();
+    }
     Ok(Options {
         tol_position: tol,
         tol_orientation,
@@ -195,7 +238,7 @@ pub fn ik_options(
             position: position_weight,
             orientation: orientation_weight,
         },
-        params: read_params(params.as_ref())?,
+        params: read_params(method, params.as_ref())?,
         ..Options::default()
     })
 }
@@ -235,8 +278,8 @@ impl Robot {
         task: Option<&str>,
         tol: f64,
         tol_orientation: f64,
-        max_iter: usize,
-        stall_window: usize,
+        #[pyo3(from_py_with = convert::max_iter)] max_iter: usize,
+        #[pyo3(from_py_with = convert::stall_window)] stall_window: usize,
         trace: bool,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
@@ -244,7 +287,8 @@ impl Robot {
     ) -> PyResult<PyIkResult> {
         let goal = convert::goal(&self.model, &goal, task)?;
         let q0 = self.start(q0)?;
-        let options = ik_options(
+        let mut options = ik_options(
+            method,
             tol,
             tol_orientation,
             max_iter,
@@ -256,8 +300,11 @@ impl Robot {
         )?;
         let model = self.model.clone();
         let method = method.to_string();
-        let result = py.detach(move || solve::solve(&model, &goal, &method, &q0, &options));
-        result.map(|inner| PyIkResult { inner }).py()
+        interrupt::inline(py, move |cancel| {
+            options.cancel = cancel;
+            solve::solve(&model, &goal, &method, &q0, &options)
+        })
+        .map(|inner| PyIkResult { inner })
     }
 }
 

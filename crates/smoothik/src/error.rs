@@ -134,7 +134,7 @@ pub enum Error {
         valid: Vec<String>,
     },
     /// A parameter or option outside its valid range.
-    #[error("{name} = {value} is out of range: {reason}")]
+    #[error("{name} = {} is out of range: {reason}", compact(*value))]
     ParameterOutOfRange {
         /// Parameter or option name.
         name: String,
@@ -165,6 +165,20 @@ pub enum Error {
         /// Why it does not apply.
         reason: String,
     },
+    /// A solve stopped because its cancellation hook asked it to
+    /// ([`crate::solve::options::Cancel`]; Ctrl-C in Python).
+    #[error("cancelled")]
+    Cancelled,
+}
+
+/// A number for a message: as Rust prints it up to 1e15 in magnitude, in
+/// scientific notation beyond (`1.8e308`, not 309 digits), NaN as `NaN`.
+pub fn compact(value: f64) -> String {
+    if value.is_finite() && value != 0.0 && !(1e-6..1e15).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        value.to_string()
+    }
 }
 
 impl Error {
@@ -190,6 +204,7 @@ impl Error {
             Error::Urdf { .. } => "Urdf",
             Error::UnknownLink { .. } => "UnknownLink",
             Error::AnalyticNotApplicable { .. } => "AnalyticNotApplicable",
+            Error::Cancelled => "Cancelled",
         }
     }
 }

@@ -105,13 +105,21 @@ impl std::fmt::Debug for Cost<'_> {
 
 impl<'a> Cost<'a> {
     /// Validates the slices of [`Cost::Weighted`] against `dof`:
-    /// [`crate::Error::WrongLength`] or [`crate::Error::NonFinite`].
+    /// [`crate::Error::WrongLength`], [`crate::Error::NonFinite`], or
+    /// [`crate::Error::ParameterOutOfRange`] for a negative weight.
     pub fn check(&self, dof: usize) -> Result<()> {
         if let Cost::Weighted { reference, weights } = self {
             check_length("reference", reference, dof)?;
             check_length("weights", weights, dof)?;
             check_finite("reference", reference)?;
             check_finite("weights", weights)?;
+            if let Some(i) = weights.iter().position(|w| *w < 0.0) {
+                return Err(crate::Error::ParameterOutOfRange {
+                    name: format!("weights[{i}]"),
+                    value: weights[i],
+                    reason: "weights must be >= 0 (a negative one inverts the ranking)".into(),
+                });
+            }
         }
         Ok(())
     }

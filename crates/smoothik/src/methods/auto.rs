@@ -15,10 +15,11 @@
 //! [`Status::Unreachable`] when the WAM's closed form proves the pose out of
 //! reach, else [`Status::Budget`].
 //!
-//! Determinism: the same inputs and `seed` give bit-identical answers, on any
-//! thread, as long as the deterministic budget (`max_restarts`,
-//! `local_iter`) ends the search before the wall-clock cap `time_budget`.
-//! `options.max_iter`, `stall_window`, `min_step` and `trace` are not used.
+//! Determinism: the budget is `max_restarts` and `local_iter` (capped by
+//! `options.max_iter`; 0 returns the start, judged), so the same inputs and
+//! `seed` give bit-identical answers on any machine, load and thread count.
+//! The optional wall-clock cap `time_budget` (default 0: none) depends on
+//! the load. `stall_window`, `min_step` and `trace` are not used (no trace).
 //!
 //! [`Status::Unreachable`]: crate::solve::Status::Unreachable
 //! [`Status::Budget`]: crate::solve::Status::Budget
@@ -64,12 +65,12 @@ pub const INFO: MethodInfo = MethodInfo {
         ),
         ParamSpec::real(
             "time_budget",
-            5e-3,
             0.0,
-            true,
+            0.0,
+            false,
             3600.0,
-            "wall-clock cap [s], checked after each seed; cuts only a search that runs longer \
-             than the deterministic budget (then answers may differ between runs)",
+            "optional wall-clock cap [s] (0: none), checked after each seed; it depends on the \
+             machine's load, and so may the answer (the default budget is deterministic)",
         ),
         ParamSpec::real(
             "max_restarts",
@@ -78,15 +79,17 @@ pub const INFO: MethodInfo = MethodInfo {
             false,
             1e6,
             "seeds tried after q0 (deterministic budget; 0: one local solve from q0)",
-        ),
+        )
+        .integer(),
         ParamSpec::real(
             "local_iter",
             30.0,
             1.0,
             false,
-            1e6,
+            1e4,
             "iterations (Jacobian evaluations) per local solve",
-        ),
+        )
+        .integer(),
         ParamSpec::real(
             "seed",
             0.0,
@@ -94,7 +97,8 @@ pub const INFO: MethodInfo = MethodInfo {
             false,
             9007199254740992.0,
             "seed of the random restarts (an integer; same seed, same answer)",
-        ),
+        )
+        .integer(),
         ParamSpec::real(
             "centring",
             0.0,
@@ -115,5 +119,5 @@ pub fn solve(
     options: &Options,
     params: &Params,
 ) -> Result<IkResult> {
-    Ok(auto::run(model, goal, q0, options, params))
+    auto::run(model, goal, q0, options, params)
 }

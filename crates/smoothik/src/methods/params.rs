@@ -5,7 +5,7 @@
 use std::fmt;
 
 use super::MethodInfo;
-use crate::error::{Error, Result};
+use crate::error::{compact, Error, Result};
 
 /// The most parameters any method has.
 pub const MAX_PARAMS: usize = 8;
@@ -25,6 +25,8 @@ pub struct ParamSpec {
     pub max: f64,
     /// Non-empty for a choice parameter: the option names, set by name.
     pub choices: &'static [&'static str],
+    /// Whether only whole numbers are valid (a count or a seed).
+    pub integer: bool,
     /// One line: meaning, unit, where the default comes from.
     pub doc: &'static str,
 }
@@ -46,7 +48,16 @@ impl ParamSpec {
             min_exclusive,
             max,
             choices: &[],
+            integer: false,
             doc,
+        }
+    }
+
+    /// The same parameter, valid only for whole numbers (a count or a seed).
+    pub const fn integer(self) -> ParamSpec {
+        ParamSpec {
+            integer: true,
+            ..self
         }
     }
 
@@ -64,6 +75,7 @@ impl ParamSpec {
             min_exclusive: false,
             max: (choices.len() - 1) as f64,
             choices,
+            integer: true,
             doc,
         }
     }
@@ -80,16 +92,20 @@ impl ParamSpec {
             return format!("must be one of {}", names.join(", "));
         }
         let open = if self.min_exclusive { "(" } else { "[" };
-        format!("must be finite and in {open}{}, {}]", self.min, self.max)
+        let (min, max) = (compact(self.min), compact(self.max));
+        let kind = if self.integer { "an integer" } else { "finite and" };
+        format!("must be {kind} in {open}{min}, {max}]")
     }
 
-    fn check(&self, value: f64) -> Result<f64> {
+    /// `value` if it lies in the valid range (and is whole for an integer or
+    /// choice parameter), else [`Error::ParameterOutOfRange`] naming the parameter.
+    pub fn check(&self, value: f64) -> Result<f64> {
         let above = if self.min_exclusive {
             value > self.min
         } else {
             value >= self.min
         };
-        let integral = !self.is_choice() || value.fract() == 0.0;
+        let integral = !self.integer || value.fract() == 0.0;
         if value.is_finite() && above && value <= self.max && integral {
             Ok(value)
         } else {

@@ -2,8 +2,16 @@
 //! them one at a time, whatever the number of threads (every solve starts
 //! from its own seed and the random restarts of `auto` restart their
 //! generator per solve).
+//!
+//! Threads: the pools are built once per thread count and kept (never one
+//! per call), and rebuilt in a child process after `fork` (the parent's
+//! worker threads do not exist there). Rayon's global pool is not used.
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock};
 
 use rayon::prelude::*;
+use rayon::ThreadPool;
 
 use super::options::Options;
 use super::result::IkResult;
@@ -23,14 +31,22 @@ pub enum Seeds<'a> {
     Each(&'a [f64]),
 }
 
+/// The largest `threads` a batch accepts; counts above the number of cores
+/// (but at most this) are clamped to the number of cores.
+pub const MAX_THREADS: usize = 1024;
+
 /// Solves every goal with `method` (parameters from `options.params`), in
-/// parallel on `threads` threads (`None`: rayon's global pool, one thread per
-/// core), one [`SolverWorkspace`] per thread; `result[i]` is the answer for
+/// parallel on `threads` threads (`None`: one per core; `Some(t)` with `t`
+/// in `[1, MAX_THREADS]`, clamped to the number of cores, which changes no
+/// answer), one [`SolverWorkspace`] per thread; `result[i]` is the answer for
 /// `goals[i]`, equal to `solve(model, &goals[i], method, seed_i, options)`.
+/// No goals give no results. `options.cancel` is asked before every goal
+/// (and inside every solve).
 ///
 /// Errors: those of [`super::solve`] (the first failing goal's, in goal
 /// order), [`Error::WrongLength`] for seeds of the wrong size,
-/// [`Error::ParameterOutOfRange`] for `threads = Some(0)`.
+/// [`Error::ParameterOutOfRange`] for `threads` outside `[1, MAX_THREADS]`,
+/// [`Error::Cancelled`].
 pub fn solve_batch(
     model: &Model,
     goals: &[Goal],
@@ -57,31 +73,88 @@ pub fn solve_batch(
         Seeds::Each(q) => &q[i * n..(i + 1) * n],
     };
     let solver = Solver::with_params(method, &options.params)?;
+    let pool = pool(threads)?;
+    if goals.is_empty() {
+        return Ok(Vec::new());
+    }
     let run = || {
         goals
             .par_iter()
             .enumerate()
             .map_init(
                 || SolverWorkspace::new(model),
-                |ws, (i, goal)| solver.solve_with(model, goal, seed(i), options, ws),
+                |ws, (i, goal)| {
+                    options.cancel.check()?;
+                    solver.solve_with(model, goal, seed(i), options, ws)
+                },
             )
             .collect::<Result<Vec<IkResult>>>()
     };
+    pool.install(run)
+}
+
+/// The number of cores (at least 1).
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The thread count a batch runs on for `threads` (see [`solve_batch`]).
+///
+/// Errors: [`Error::ParameterOutOfRange`] outside `[1, MAX_THREADS]`.
+pub fn effective_threads(threads: Option<usize>) -> Result<usize> {
     match threads {
-        None => run(),
-        Some(0) => Err(Error::ParameterOutOfRange {
+        None => Ok(cores()),
+        Some(t) if (1..=MAX_THREADS).contains(&t) => Ok(t.min(cores())),
+        Some(t) => Err(Error::ParameterOutOfRange {
             name: "threads".into(),
-            value: 0.0,
-            reason: "must be at least 1 (or None for one per core)".into(),
+            value: t as f64,
+            reason: format!(
+                "must be in [1, {MAX_THREADS}] (None: one per core; above the core count, \
+                 the core count)"
+            ),
         }),
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build()
-            .map_err(|e| Error::ParameterOutOfRange {
-                name: "threads".into(),
-                value: t as f64,
-                reason: format!("no thread pool: {e}"),
-            })?
-            .install(run),
     }
+}
+
+/// The pools built so far, by thread count, and the process they belong to.
+struct Pools {
+    pid: u32,
+    by_threads: HashMap<usize, Arc<ThreadPool>>,
+}
+
+/// The kept pool for `threads` (built on first use; rebuilt after a fork:
+/// a child process has the parent's pools but none of their threads, so it
+/// leaks them and builds its own).
+fn pool(threads: Option<usize>) -> Result<Arc<ThreadPool>> {
+    let t = effective_threads(threads)?;
+    static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
+    let pid = std::process::id();
+    let cell = POOLS.get_or_init(|| {
+        Mutex::new(Pools {
+            pid,
+            by_threads: HashMap::new(),
+        })
+    });
+    let mut pools = cell.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if pools.pid != pid {
+        for (_, stale) in pools.by_threads.drain() {
+            std::mem::forget(stale);
+        }
+        pools.pid = pid;
+    }
+    if let Some(p) = pools.by_threads.get(&t) {
+        return Ok(Arc::clone(p));
+    }
+    let built = rayon::ThreadPoolBuilder::new()
+        .num_threads(t)
+        .thread_name(|i| format!("smoothik-{i}"))
+        .build()
+        .map_err(|e| Error::ParameterOutOfRange {
+            name: "threads".into(),
+            value: t as f64,
+            reason: format!("no thread pool: {e}"),
+        })?;
+    let built = Arc::new(built);
+    pools.by_threads.insert(t, Arc::clone(&built));
+    Ok(built)
 }

@@ -1,13 +1,14 @@
 //! The one iteration loop shared by every iterative method (thesis Figure 13:
 //! error, inverse operator, joint update, forward kinematics).
 
-use super::options::Options;
+use super::options::{Options, CANCEL_INTERVAL};
 use super::result::{Status, Stop};
 use super::stop::StallDetector;
 use super::trace::Trace;
 use super::workspace::SolverWorkspace;
 pub use crate::kinematics::task::fill_task_jacobian;
 use crate::kinematics::task::{goal_distance, task_error};
+use crate::error::{Error, Result};
 use crate::kinematics::{compute_jacobian, update_frames, Goal};
 use crate::linalg::mat::{norm, norm_inf};
 use crate::methods::{Method, StepInput};
@@ -18,7 +19,9 @@ use crate::model::Model;
 /// Per iteration: FK, weighted task error, convergence check (by the
 /// unweighted [`goal_distance`]), stop rules, task Jacobian, the method's
 /// step, update `q += Δθ`. A non-finite step is not applied. Nothing here
-/// allocates (the trace was preallocated for `max_iter` steps).
+/// allocates (the trace grows only past its preallocated room). Every
+/// [`CANCEL_INTERVAL`] iterations (the first included) it asks `options.cancel`: a yes ends the
+/// solve with [`Error::Cancelled`].
 pub(crate) fn iterate(
     model: &Model,
     goal: &Goal,
@@ -26,7 +29,7 @@ pub(crate) fn iterate(
     options: &Options,
     ws: &mut SolverWorkspace,
     mut trace: Option<&mut Trace>,
-) -> Stop {
+) -> Result<Stop> {
     let (n, task) = (model.dof(), goal.task());
     let m = task.dim();
     ws.scratch.reset();
@@ -34,6 +37,9 @@ pub(crate) fn iterate(
     let mut last_step = f64::INFINITY;
     let mut k = 0;
     let status = loop {
+        if k % CANCEL_INTERVAL == 0 && options.cancel.requested() {
+            return Err(Error::Cancelled);
+        }
         update_frames(model, &mut ws.kin, &ws.q[..n]);
         task_error(goal, &ws.kin.tool, &options.weights, &mut ws.error[..m]);
         let error = norm(&ws.error[..m]);
@@ -53,6 +59,7 @@ pub(crate) fn iterate(
         if k >= options.max_iter {
             break Status::IterationLimit;
         }
+
         compute_jacobian(model, &mut ws.kin);
         fill_task_jacobian(task, &options.weights, &ws.kin.jacobian, &mut ws.jacobian);
         let input = StepInput {
@@ -81,8 +88,8 @@ pub(crate) fn iterate(
         }
         k += 1;
     };
-    Stop {
+    Ok(Stop {
         status,
         iterations: k,
-    }
+    })
 }

@@ -1,5 +1,8 @@
-//! Solver options: tolerances, iteration limit, stop rules, trace, weights
-//! and per-call method parameters.
+//! Solver options: tolerances, iteration limit, stop rules, trace, weights,
+//! per-call method parameters and a cancellation hook.
+
+use std::fmt;
+use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::kinematics::TaskWeights;
@@ -13,9 +16,13 @@ pub struct Options {
     /// ... and the orientation error at most this \[rad\] (default 1e-3;
     /// ignored by position-only tasks).
     pub tol_orientation: f64,
-    /// Largest number of steps (default 1000, as the thesis's experiments).
+    /// Largest number of steps (default 1000, as the thesis's experiments):
+    /// any value in `[0, usize::MAX]`; a long solve stops early through
+    /// [`Options::cancel`]. With `trace`, at most [`MAX_TRACE_STEPS`].
     pub max_iter: usize,
-    /// Record a [`super::Trace`] of every iteration (default off).
+    /// Record a [`super::Trace`] of every iteration (default off). Only the
+    /// iterative methods record one; the direct ones (`auto`, the analytic
+    /// methods) return no trace.
     pub trace: bool,
     /// Weights on the position and orientation rows of the error and Jacobian.
     pub weights: TaskWeights,
@@ -29,6 +36,61 @@ pub struct Options {
     /// Method parameter overrides by name, applied by [`super::solve`]. A
     /// prebuilt [`super::Solver`] carries its own parameters and ignores these.
     pub params: Vec<(String, ParamValue)>,
+    /// Asked every [`CANCEL_INTERVAL`] iterations, every restart and every
+    /// goal of a batch: once it answers true the solve ends with
+    /// [`Error::Cancelled`] (default: never). The Python bindings use it for
+    /// Ctrl-C.
+    pub cancel: Cancel,
+}
+
+/// The most steps a traced solve may take (`max_iter` with `trace`): the
+/// trace grows with what is recorded, at most about 33 MB for 16 variables.
+pub const MAX_TRACE_STEPS: usize = 100_000;
+
+/// Iterations between two questions to [`Options::cancel`].
+pub const CANCEL_INTERVAL: usize = 32;
+
+/// A cancellation hook: `None`, or a function asked whether to stop (it must
+/// be cheap: it is called from the solver threads while they work).
+#[derive(Clone, Default)]
+pub struct Cancel(Option<Arc<dyn Fn() -> bool + Send + Sync>>);
+
+impl Cancel {
+    /// A hook that cancels once `f` returns true.
+    pub fn new(f: impl Fn() -> bool + Send + Sync + 'static) -> Cancel {
+        Cancel(Some(Arc::new(f)))
+    }
+
+    /// Whether the hook asks to stop (false without a hook).
+    pub fn requested(&self) -> bool {
+        self.0.as_ref().is_some_and(|f| f())
+    }
+
+    /// [`Error::Cancelled`] if the hook asks to stop.
+    pub fn check(&self) -> Result<()> {
+        if self.requested() {
+            Err(Error::Cancelled)
+        } else {
+            Ok(())
+        }
+    }
+}
+
+impl fmt::Debug for Cancel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(if self.0.is_some() { "Cancel(hook)" } else { "Cancel(none)" })
+    }
+}
+
+/// Two hooks are equal when both are absent or both are the same function.
+impl PartialEq for Cancel {
+    fn eq(&self, other: &Cancel) -> bool {
+        match (&self.0, &other.0) {
+            (None, None) => true,
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 impl Default for Options {
@@ -42,14 +104,23 @@ impl Default for Options {
             stall_window: 200,
             min_step: 1e-12,
             params: Vec::new(),
+            cancel: Cancel::default(),
         }
     }
 }
 
 impl Options {
     /// Checks every number: tolerances finite and `> 0`, `min_step` finite and
-    /// `>= 0`, weights finite and `> 0` ([`Error::ParameterOutOfRange`]).
+    /// `>= 0`, weights finite and `> 0`, `max_iter` at most
+    /// [`MAX_TRACE_STEPS`] with `trace` ([`Error::ParameterOutOfRange`]).
     pub fn check(&self) -> Result<()> {
+        if self.trace && self.max_iter > MAX_TRACE_STEPS {
+            return Err(out_of_range(
+                "max_iter",
+                self.max_iter as f64,
+                &format!("with trace, must be in [0, {MAX_TRACE_STEPS}] (the trace keeps every step)"),
+            ));
+        }
         for (name, value) in [
             ("tol_position", self.tol_position),
             ("tol_orientation", self.tol_orientation),

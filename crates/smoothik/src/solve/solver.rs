@@ -122,7 +122,7 @@ impl Solver {
         let mut trace = options.trace.then(|| {
             Trace::with_capacity(n, method.step_width(goal.task().dim()), options.max_iter)
         });
-        let stop = iterate(model, goal, method, options, ws, trace.as_mut());
+        let stop = iterate(model, goal, method, options, ws, trace.as_mut())?;
         let q = ws.q[..n].to_vec();
         Ok(IkResult::new(model, goal, q, q0, stop, self.params, trace))
     }

@@ -1,6 +1,10 @@
-//! The per-iteration trace of a solve (preallocated before the loop).
+//! The per-iteration trace of a solve (room for [`PREALLOCATED_STEPS`]
+//! reserved before the loop; it grows with what is recorded beyond that).
 
 use crate::methods::Step;
+
+/// Steps a trace reserves room for before the loop.
+pub const PREALLOCATED_STEPS: usize = 1024;
 
 /// What happened at every iteration. State arrays have `len()` =
 /// `iterations + 1` rows (the start, then the state after each step); step
@@ -28,9 +32,11 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// An empty trace with room for `max_iter` steps (no allocation while recording).
+    /// An empty trace with room for `min(max_iter, PREALLOCATED_STEPS)` steps
+    /// (no allocation while recording that many; a longer solve grows it by
+    /// doubling, so memory follows the steps taken, never `max_iter`).
     pub fn with_capacity(dof: usize, step_width: usize, max_iter: usize) -> Trace {
-        let steps = max_iter;
+        let steps = max_iter.min(PREALLOCATED_STEPS);
         let states = max_iter.saturating_add(1);
         Trace {
             dof,

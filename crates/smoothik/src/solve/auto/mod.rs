@@ -11,9 +11,13 @@
 //! (a previous solution, tracking) is used as given.
 //!
 //! Budgets: `max_restarts` seeds after the start and `local_iter`
-//! iterations per seed are the deterministic budget; `time_budget` is a
-//! wall-clock cap checked after every seed, which only cuts a search that
-//! runs longer (then the answer may differ between runs).
+//! iterations per seed (at most `options.max_iter`) are the budget, and the
+//! only one by default: the same inputs give bit-identical answers on any
+//! machine, load and thread count. `time_budget` (default 0: none) adds a
+//! wall-clock cap checked after every seed, which cuts a search that runs
+//! longer; it depends on the machine and its load, and so may the answer.
+//! `options.max_iter = 0` takes no step: the start is judged and returned.
+//! `options.cancel` is asked before every seed ([`crate::Error::Cancelled`]).
 
 pub mod cholesky;
 pub mod local;
@@ -27,6 +31,7 @@ use local::{Local, Tolerance};
 use seeds::Seeds;
 
 use crate::analytic::wam::WamParts;
+use crate::error::{Error, Result};
 use crate::analytic::Wam;
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
@@ -56,11 +61,11 @@ pub struct Settings {
     pub tol_orientation: f64,
     /// Speed or distance.
     pub mode: Mode,
-    /// Wall-clock cap \[s\].
+    /// Wall-clock cap \[s\] (0: none).
     pub time_budget: f64,
     /// Seeds tried after the start.
     pub max_restarts: usize,
-    /// Iterations per local solve.
+    /// Iterations per local solve (`local_iter`, at most `options.max_iter`).
     pub local_iter: usize,
     /// Seed of the random restarts.
     pub seed: u64,
@@ -82,7 +87,7 @@ impl Settings {
             mode,
             time_budget: get("time_budget"),
             max_restarts: get("max_restarts") as usize,
-            local_iter: get("local_iter") as usize,
+            local_iter: (get("local_iter") as usize).min(options.max_iter),
             seed: get("seed") as u64,
             centring: get("centring"),
         }
@@ -128,8 +133,19 @@ impl Best {
 
 /// Runs the search (inputs already checked) and wraps the best state in an
 /// [`IkResult`] whose errors are measured by independent FK.
-pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &Params) -> IkResult {
+///
+/// Errors: [`Error::Cancelled`] when `options.cancel` asks to stop.
+pub fn run(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    params: &Params,
+) -> Result<IkResult> {
     let settings = Settings::new(params, options);
+    if options.max_iter == 0 {
+        return Ok(judge(model, goal, q0.to_vec(), q0, 0, false, &settings, params));
+    }
     let (best, iterations, unreachable) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
@@ -161,20 +177,29 @@ pub fn run(model: &Model, goal: &Goal, q0: &[f64], options: &Options, params: &P
             (&mut cache.local, &mut seeds),
             &mut proves_unreachable,
         )
-    });
-    let n = model.dof();
-    let mut result = IkResult::new(
-        model,
-        goal,
-        best.q[..n].to_vec(),
-        q0,
-        Stop {
-            status: Status::Budget,
-            iterations,
-        },
-        *params,
-        None,
-    );
+    })?;
+    let q = best.q[..model.dof()].to_vec();
+    Ok(judge(model, goal, q, q0, iterations, unreachable, &settings, params))
+}
+
+/// The result for `q`, its status by independent FK: converged when it meets
+/// the tolerances within limits, else unreachable (when proven) or budget.
+#[allow(clippy::too_many_arguments)]
+fn judge(
+    model: &Model,
+    goal: &Goal,
+    q: Vec<f64>,
+    q0: &[f64],
+    iterations: usize,
+    unreachable: bool,
+    settings: &Settings,
+    params: &Params,
+) -> IkResult {
+    let stop = Stop {
+        status: Status::Budget,
+        iterations,
+    };
+    let mut result = IkResult::new(model, goal, q, q0, stop, *params, None);
     let meets = result.position_error <= settings.tol_position
         && result.orientation_error <= settings.tol_orientation;
     result.status = if meets && result.within_limits {
@@ -201,10 +226,14 @@ fn search(
     s: &Settings,
     (local, seeds): (&mut Local, &mut Seeds),
     proves_unreachable: &mut dyn FnMut(bool) -> bool,
-) -> (Best, usize, bool) {
+) -> Result<(Best, usize, bool)> {
     let n = model.dof();
-    let start = Instant::now();
-    let cap = Duration::try_from_secs_f64(s.time_budget).unwrap_or(Duration::MAX);
+    // The wall-clock cap, only when asked for: the default budget never
+    // reads the clock, so the answer cannot depend on the load.
+    let deadline = (s.time_budget > 0.0).then(|| {
+        let cap = Duration::try_from_secs_f64(s.time_budget).unwrap_or(Duration::MAX);
+        (Instant::now(), cap)
+    });
     let tol = Tolerance {
         position: s.tol_position,
         orientation: s.tol_orientation,
@@ -220,6 +249,9 @@ fn search(
     local.centring = s.centring;
     let pulled = pull_far_start(model, goal, &mut seed[..n]);
     for restart in 0..=s.max_restarts {
+        if options.cancel.requested() {
+            return Err(Error::Cancelled);
+        }
         if restart == 1 && pulled && s.mode == Mode::Distance {
             seed[..n].copy_from_slice(q0);
         } else if restart > 0 {
@@ -237,15 +269,15 @@ fn search(
         } else {
             best.offer(q, false, out.error);
             if restart == 0 && !best.valid && proves_unreachable(true) {
-                return (best, iterations, true);
+                return Ok((best, iterations, true));
             }
         }
-        if start.elapsed() > cap {
+        if deadline.is_some_and(|(start, cap)| start.elapsed() > cap) {
             break;
         }
     }
     let unreachable = !best.valid && proves_unreachable(false);
-    (best, iterations, unreachable)
+    Ok((best, iterations, unreachable))
 }
 
 /// A start whose tool is farther than this from the goal (m) is pulled
