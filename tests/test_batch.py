@@ -103,3 +103,46 @@ def test_recorded_hard_goals_are_reached():
         assert res.converged and res.within_limits, (case["robot"], res)
         pos, rot = robot.goal_distance(goal, res.q)
         assert pos <= 1e-5 and rot <= 1e-4
+
+
+def test_empty_batches_and_trajectories_have_shape_zero_by_dof():
+    """No goals give no answers, shaped (0, dof); goals with no coordinates are errors."""
+    wam = sik.robots.wam()
+    for goals in [np.zeros((0, 4, 4)), np.zeros((0, 3))]:
+        res = wam.ik_batch(goals)
+        assert len(res) == 0 and res.q.shape == (0, 7) and res.converged.shape == (0,)
+    assert wam.ik_trajectory(np.zeros((0, 4, 4))).q.shape == (0, 7)
+    for shape in [(5, 0), (5, 4, 0)]:
+        with pytest.raises(sik.WrongShapeError, match=r"\(N, 4, 4\)"):
+            wam.ik_batch(np.zeros(shape))
+
+
+def test_batch_items_are_ik_results_and_results_pickle(rng):
+    """batch[i] is the IkResult of goal i; every result class survives pickling."""
+    import pickle
+
+    panda = sik.robots.panda()
+    goals = goals_of(panda, rng, 3)
+    batch = panda.ik_batch(goals, method="auto")
+    for i in range(-3, 3):
+        item = batch[i]
+        assert isinstance(item, sik.IkResult)
+        np.testing.assert_array_equal(item.q, batch.q[i])
+        assert item.status == batch.status[i]
+    with pytest.raises(IndexError):
+        batch[3]
+    again = pickle.loads(pickle.dumps(batch))
+    np.testing.assert_array_equal(again.q, batch.q)
+    assert again.status == batch.status
+    path = pickle.loads(pickle.dumps(panda.ik_trajectory(goals, method="auto")))
+    assert path.q.shape == (3, 7)
+
+
+def test_threads_are_checked_and_clamped():
+    """threads beyond 1024 or below 1 are errors; above the core count they run on the cores."""
+    wam = sik.robots.wam()
+    goals = np.array([wam.fk(wam.middle())] * 2)
+    for bad in [0, -1, 1025, 10**6]:
+        with pytest.raises(sik.ParameterOutOfRangeError, match="threads"):
+            wam.ik_batch(goals, threads=bad)
+    np.testing.assert_array_equal(wam.ik_batch(goals, threads=1024).q, wam.ik_batch(goals).q)

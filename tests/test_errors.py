@@ -84,3 +84,41 @@ def test_unknown_task_lists_valid_ones():
         sik.robots.wam().task_jacobian(np.zeros(7), "orientation")
     for name in sik.task_names():
         assert name in str(info.value)
+
+
+@pytest.mark.parametrize("arg", ["max_iter", "stall_window"])
+def test_counts_are_checked_as_values_and_typed(arg):
+    """A negative count is a ParameterOutOfRangeError (a ValueError), never an
+    OverflowError; a float or a string is a TypeError naming the type."""
+    wam = sik.robots.wam()
+    goal = wam.fk(wam.middle())
+    with pytest.raises(sik.ParameterOutOfRangeError, match=arg):
+        wam.ik(goal, **{arg: -1})
+    for bad, kind in [(2.5, "float"), ("10", "str")]:
+        with pytest.raises(TypeError, match=kind):
+            wam.ik(goal, **{arg: bad})
+
+
+def test_batch_nan_names_the_goal_and_the_coordinate():
+    """goals[50][1, 3], not goal[1]; q0 rows likewise."""
+    wam = sik.robots.wam()
+    goals = np.array([wam.fk(wam.middle())] * 60)
+    goals[50][1, 3] = np.nan
+    with pytest.raises(sik.NonFiniteError, match=r"goals\[50\]\[1, 3\]"):
+        wam.ik_batch(goals)
+    q0 = np.zeros((60, 7))
+    q0[3, 2] = np.inf
+    with pytest.raises(sik.NonFiniteError, match=r"q0\[3\]\[2\]"):
+        wam.ik_batch(goals[:1].repeat(60, axis=0), q0=q0)
+
+
+def test_complex_and_choice_mistakes_are_type_errors():
+    """Complex values are rejected, not truncated; a choice takes its option's name."""
+    wam = sik.robots.wam()
+    goal = wam.fk(wam.middle())
+    with pytest.raises(TypeError, match="complex"):
+        wam.ik(goal.astype(complex))
+    with pytest.raises(TypeError, match="choice"):
+        wam.ik(goal, method="auto", params={"mode": 1})
+    with pytest.raises(sik.ParameterOutOfRangeError, match="integer"):
+        wam.ik(goal, method="auto", params={"max_restarts": 2.5})

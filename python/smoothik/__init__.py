@@ -17,6 +17,7 @@ from smoothik import analytic, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
+    CancelledError,
     EmptyChainError,
     IkResult,
     InvalidAxisError,
@@ -48,6 +49,7 @@ from smoothik._core import method_list as methods
 __all__ = [
     "AnalyticNotApplicableError",
     "BatchResult",
+    "CancelledError",
     "EmptyChainError",
     "IkResult",
     "InvalidAxisError",

@@ -70,7 +70,11 @@ impl PyBatchResult {
     /// The answer for goal i as an IkResult (negative i counts from the end).
     fn __getitem__(&self, i: isize) -> PyResult<PyIkResult> {
         let n = self.results.len();
-        let k = if i < 0 { i.checked_add_unsigned(n) } else { Some(i) };
+        let k = if i < 0 {
+            i.checked_add_unsigned(n)
+        } else {
+            Some(i)
+        };
         match k.and_then(|k| usize::try_from(k).ok()).filter(|&k| k < n) {
             Some(k) => Ok(PyIkResult {
                 inner: self.results[k].clone(),

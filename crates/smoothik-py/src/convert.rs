@@ -84,7 +84,10 @@ pub fn count(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<usize> {
         Err(Error::ParameterOutOfRange {
             name: name.into(),
             value,
-            reason: format!("a count must be an integer in [0, {}]", compact(u64::MAX as f64)),
+            reason: format!(
+                "a count must be an integer in [0, {}]",
+                compact(u64::MAX as f64)
+            ),
         })
         .py()
     };
@@ -296,7 +299,12 @@ pub fn goals(model: &Model, a: &ArrayLike<'_>, task: Option<&str>) -> PyResult<V
     let shape = a.shape();
     let inner = &shape[1.min(shape.len())..];
     if !(shape.len() == 3 || shape.len() == 2) || inner.contains(&0) {
-        return Err(shape_error("goals", "(N, 4, 4) or (N, m) with m >= 1", shape)).py();
+        return Err(shape_error(
+            "goals",
+            "(N, 4, 4) or (N, m) with m >= 1",
+            shape,
+        ))
+        .py();
     }
     let data: Vec<f64> = a.as_array().iter().copied().collect();
     check_rows_finite("goals", &data, inner).py()?;

@@ -82,11 +82,7 @@ impl Watch {
 
     /// The result of the work: the signal's exception if one was raised.
     fn finish<T>(&self, result: Result<T, Error>) -> PyResult<T> {
-        let pending = self
-            .error
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .take();
+        let pending = self.error.lock().unwrap_or_else(|p| p.into_inner()).take();
         match (pending, result) {
             (Some(err), _) => Err(err),
             (None, r) => r.map_err(to_py),

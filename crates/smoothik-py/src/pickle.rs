@@ -159,15 +159,25 @@ fn trajectory_state(t: &TrajectoryResult, dof: usize) -> TrajectoryState {
 }
 
 fn trajectory_from(state: TrajectoryState) -> PyResult<PyTrajectoryResult> {
-    let (q, converged, [position_errors, orientation_errors, jumps], iterations, switches, reasons, max_jump, dof) =
-        state;
+    let (
+        q,
+        converged,
+        [position_errors, orientation_errors, jumps],
+        iterations,
+        switches,
+        reasons,
+        max_jump,
+        dof,
+    ) = state;
     let switch_reasons = reasons
         .into_iter()
         .map(|(name, fraction)| match name.as_str() {
             "no_continuous_path" => Ok(SwitchReason::NoContinuousPath { fraction }),
             "avoidable" => Ok(SwitchReason::Avoidable),
             "unchecked" => Ok(SwitchReason::Unchecked),
-            other => Err(PyValueError::new_err(format!("unknown switch reason {other:?}"))),
+            other => Err(PyValueError::new_err(format!(
+                "unknown switch reason {other:?}"
+            ))),
         })
         .collect::<PyResult<Vec<_>>>()?;
     Ok(PyTrajectoryResult {
@@ -191,11 +201,26 @@ fn trajectory_from(state: TrajectoryState) -> PyResult<PyTrajectoryResult> {
 #[pyo3(name = "_restore")]
 fn restore(py: Python<'_>, kind: &str, state: Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
     let object = match kind {
-        "IkResult" => Bound::new(py, PyIkResult { inner: result_from(state.extract()?)? })?.into_any(),
-        "Trace" => Bound::new(py, PyTrace { inner: trace_from(state.extract()?) })?.into_any(),
+        "IkResult" => Bound::new(
+            py,
+            PyIkResult {
+                inner: result_from(state.extract()?)?,
+            },
+        )?
+        .into_any(),
+        "Trace" => Bound::new(
+            py,
+            PyTrace {
+                inner: trace_from(state.extract()?),
+            },
+        )?
+        .into_any(),
         "BatchResult" => {
             let (states, dof): (Vec<ResultState>, usize) = state.extract()?;
-            let results = states.into_iter().map(result_from).collect::<PyResult<_>>()?;
+            let results = states
+                .into_iter()
+                .map(result_from)
+                .collect::<PyResult<_>>()?;
             Bound::new(py, PyBatchResult { results, dof })?.into_any()
         }
         "TrajectoryResult" => Bound::new(py, trajectory_from(state.extract()?)?)?.into_any(),
@@ -229,7 +254,13 @@ fn reduce<'py>(
 ) -> PyResult<Bound<'py, PyTuple>> {
     let restore = py.import("smoothik._core")?.getattr("_restore")?;
     let state = state.into_bound_py_any(py)?;
-    PyTuple::new(py, [restore, PyTuple::new(py, [kind.into_bound_py_any(py)?, state])?.into_any()])
+    PyTuple::new(
+        py,
+        [
+            restore,
+            PyTuple::new(py, [kind.into_bound_py_any(py)?, state])?.into_any(),
+        ],
+    )
 }
 
 #[pymethods]
@@ -257,7 +288,11 @@ impl PyBatchResult {
 #[pymethods]
 impl PyTrajectoryResult {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        reduce(py, "TrajectoryResult", trajectory_state(&self.inner, self.dof))
+        reduce(
+            py,
+            "TrajectoryResult",
+            trajectory_state(&self.inner, self.dof),
+        )
     }
 }
 

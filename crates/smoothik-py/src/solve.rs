@@ -2,8 +2,8 @@
 //! section 5 (and every registered method) from Python.
 
 use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::{PyRuntimeWarning, PyTypeError};
 use pyo3::prelude::*;
-use pyo3::exceptions::PyTypeError;
 use pyo3::types::{PyBool, PyComplex, PyDict, PyString};
 use smoothik::kinematics::TaskWeights;
 use smoothik::methods::{self, ParamValue};
@@ -199,11 +199,25 @@ fn read_params(
     Ok(out)
 }
 
+/// `trace=True` with a method that records no trace (`auto`, the analytic
+/// ones) warns (`RuntimeWarning`) that `result.trace` will be None.
+fn warn_if_no_trace(py: Python<'_>, method: &str, trace: bool) -> PyResult<()> {
+    let info = methods::info(method).py()?;
+    if trace && !info.iterative {
+        let message = format!(
+            "method {:?} records no trace (only the iterative methods do): result.trace is None",
+            info.id
+        );
+        let message = std::ffi::CString::new(message).expect("no NUL in a method id");
+        let category = py.get_type::<PyRuntimeWarning>();
+        PyErr::warn(py, &category, &message, 1)?;
+    }
+    Ok(())
+}
+
 /// Core options from the arguments `ik`, `ik_batch` and `ik_trajectory`
 /// share (tolerances, iteration limit, stall window, trace, method parameters, task
 /// weights); errors for bad parameter values surface when the solve checks them.
-/// `trace=True` with a method that records none (`auto`, the analytic ones)
-/// is a `ParameterOutOfRangeError`, not a silent `None`.
 #[allow(clippy::too_many_arguments)]
 pub fn ik_options(
     method: &str,
@@ -216,18 +230,6 @@ pub fn ik_options(
     position_weight: f64,
     orientation_weight: f64,
 ) -> PyResult<Options> {
-    let info = methods::info(method).py()?;
-    if trace && !info.iterative {
-        return Err(Error::ParameterOutOfRange {
-            name: "trace".into(),
-            value: 1.0,
-            reason: format!(
-                "method {:?} records no trace (only the iterative methods do)",
-                info.id
-            ),
-        })
-        .py();
-    }
     Ok(Options {
         tol_position: tol,
         tol_orientation,
@@ -264,7 +266,8 @@ impl Robot {
     /// checked by FK. max_iter: iteration limit. stall_window: stop as
     /// stalled after this many iterations without progress (0: never; the
     /// thesis's experiments stop only on tolerance or max_iter). trace: record every
-    /// iteration. params: method parameters by name, e.g. {"gamma_max": 0.5}.
+    /// iteration (iterative methods only, with max_iter <= 100000; auto and the
+    /// analytic methods record none and warn). params: method parameters by name, e.g. {"gamma_max": 0.5}.
     /// position_weight / orientation_weight scale the task rows. The GIL is
     /// released while solving.
     #[pyo3(signature = (goal, method="smooth", q0=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
@@ -287,6 +290,7 @@ impl Robot {
     ) -> PyResult<PyIkResult> {
         let goal = convert::goal(&self.model, &goal, task)?;
         let q0 = self.start(q0)?;
+        warn_if_no_trace(py, method, trace)?;
         let mut options = ik_options(
             method,
             tol,

@@ -199,7 +199,11 @@ fn unreachable_goals_end_within_the_restart_budget_with_an_honest_status() {
 fn zero_budgets_are_errors_or_one_local_solve() {
     let model = robots::panda();
     let (goal, q0) = cases(&model, 1, 19).remove(0);
-    for (name, value) in [("time_budget", 0.0), ("local_iter", 0.0)] {
+    for (name, value) in [
+        ("time_budget", -1.0),
+        ("local_iter", 0.0),
+        ("max_restarts", 2.5),
+    ] {
         let err = solve(
             &model,
             &goal,
@@ -243,12 +247,15 @@ fn non_finite_inputs_are_errors() {
 }
 
 #[test]
-fn the_default_time_budget_caps_a_long_search() {
-    // A million restarts on an unreachable goal: the 5 ms default cap ends it.
+fn an_explicit_time_budget_caps_a_long_search() {
+    // A million restarts on an unreachable goal: a 5 ms cap, when asked for, ends it.
     let model = robots::ur5();
     let far = Goal::Pose(translation(3.0, 0.0, 0.5));
     let opts = Options {
-        params: vec![("max_restarts".into(), 1e6.into())],
+        params: vec![
+            ("max_restarts".into(), 1e6.into()),
+            ("time_budget".into(), 5e-3.into()),
+        ],
         ..Options::default()
     };
     let r = solve(&model, &far, "auto", &model.middle(), &opts).unwrap();

@@ -93,7 +93,11 @@ impl ParamSpec {
         }
         let open = if self.min_exclusive { "(" } else { "[" };
         let (min, max) = (compact(self.min), compact(self.max));
-        let kind = if self.integer { "an integer" } else { "finite and" };
+        let kind = if self.integer {
+            "an integer"
+        } else {
+            "finite and"
+        };
         format!("must be {kind} in {open}{min}, {max}]")
     }
 

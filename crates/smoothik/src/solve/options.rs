@@ -78,7 +78,11 @@ impl Cancel {
 
 impl fmt::Debug for Cancel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(if self.0.is_some() { "Cancel(hook)" } else { "Cancel(none)" })
+        f.write_str(if self.0.is_some() {
+            "Cancel(hook)"
+        } else {
+            "Cancel(none)"
+        })
     }
 }
 
@@ -118,7 +122,9 @@ impl Options {
             return Err(out_of_range(
                 "max_iter",
                 self.max_iter as f64,
-                &format!("with trace, must be in [0, {MAX_TRACE_STEPS}] (the trace keeps every step)"),
+                &format!(
+                    "with trace, must be in [0, {MAX_TRACE_STEPS}] (the trace keeps every step)"
+                ),
             ));
         }
         for (name, value) in [

@@ -37,7 +37,7 @@ impl Trace {
     /// doubling, so memory follows the steps taken, never `max_iter`).
     pub fn with_capacity(dof: usize, step_width: usize, max_iter: usize) -> Trace {
         let steps = max_iter.min(PREALLOCATED_STEPS);
-        let states = max_iter.saturating_add(1);
+        let states = steps + 1;
         Trace {
             dof,
             step_width,

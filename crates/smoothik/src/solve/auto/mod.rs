@@ -31,8 +31,8 @@ use local::{Local, Tolerance};
 use seeds::Seeds;
 
 use crate::analytic::wam::WamParts;
-use crate::error::{Error, Result};
 use crate::analytic::Wam;
+use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
@@ -144,7 +144,16 @@ pub fn run(
 ) -> Result<IkResult> {
     let settings = Settings::new(params, options);
     if options.max_iter == 0 {
-        return Ok(judge(model, goal, q0.to_vec(), q0, 0, false, &settings, params));
+        return Ok(judge(
+            model,
+            goal,
+            q0.to_vec(),
+            q0,
+            0,
+            false,
+            &settings,
+            params,
+        ));
     }
     let (best, iterations, unreachable) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
@@ -179,7 +188,16 @@ pub fn run(
         )
     })?;
     let q = best.q[..model.dof()].to_vec();
-    Ok(judge(model, goal, q, q0, iterations, unreachable, &settings, params))
+    Ok(judge(
+        model,
+        goal,
+        q,
+        q0,
+        iterations,
+        unreachable,
+        &settings,
+        params,
+    ))
 }
 
 /// The result for `q`, its status by independent FK: converged when it meets
