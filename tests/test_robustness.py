@@ -28,7 +28,8 @@ import pytest
 
 import smoothik as sik
 
-PROBES = json.loads((Path(__file__).parent / "data" / "robustness_probes.json").read_text())["probes"]
+PROBE_FILE = Path(__file__).parent / "data" / "robustness_probes.json"
+PROBES = json.loads(PROBE_FILE.read_text())["probes"]
 
 RUNNER = textwrap.dedent(
     """

@@ -8,7 +8,6 @@ use pyo3::types::{PyBool, PyComplex, PyDict, PyString};
 use smoothik::kinematics::TaskWeights;
 use smoothik::methods::{self, ParamValue};
 use smoothik::solve::{self, IkResult, Options, Trace};
-use smoothik::Error;
 
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
