@@ -275,7 +275,8 @@ pub fn wam_feasible_bands(
 /// continuous path within the joint limits as the pose moves along the
 /// segment from q_start's to q_end's (sampled with sub_poses steps and
 /// samples swivel angles per turn: a proof by sampling, see the Rust
-/// `Wam::continuity`); False when q_end is outside the limits.
+/// `Wam::continuity`); False when q_end is outside the limits. sub_poses: 1
+/// to 10000, samples: 4 to 100000, sub_poses * samples at most 1e7.
 #[pyfunction(name = "analytic_wam_continuous")]
 #[pyo3(signature = (robot, q_start, q_end, sub_poses=100, samples=1440))]
 pub fn wam_continuous(
@@ -322,7 +323,7 @@ pub fn redundant3r_interval(robot: &Robot, x: f64, y: f64) -> PyResult<Vec<(f64,
 
 /// Redundant 3R, position (x, y): the optimum over q1 of cost (default:
 /// distance to reference, or joint centring when reference is None), or with
-/// family=True the whole sampled family.
+/// family=True the whole sampled family. samples: 1 to 100000.
 #[pyfunction(name = "analytic_redundant3r")]
 #[pyo3(signature = (robot, x, y, reference=None, cost=None, samples=100, family=false))]
 #[allow(clippy::too_many_arguments)]

@@ -168,9 +168,12 @@ impl Robot {
     /// Solves N goals, in parallel on `threads` threads (None: one per core)
     /// with the GIL released; answer i equals robot.ik(goals[i], q0=seed_i, ...).
     ///
-    /// goals: (N, 4, 4) poses or (N, m) coordinates; q0: one start (n,) or one
-    /// per goal (N, n) (default: the middle of the ranges). Other arguments as
-    /// Robot.ik.
+    /// goals: (N, 4, 4) poses or (N, m) coordinates (N = 0: an empty result,
+    /// q of shape (0, n)); q0: one start (n,) or one per goal (N, n) (default:
+    /// the middle of the ranges). threads: 1 to 1024, above the core count the
+    /// core count (the answers do not depend on it); the pools are kept
+    /// between calls. Ctrl-C stops the batch (KeyboardInterrupt). Other
+    /// arguments as Robot.ik.
     #[pyo3(signature = (goals, q0=None, method="auto", threads=None, task=None, tol=1e-4, tol_orientation=1e-3, max_iter=1000, stall_window=200, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_batch(
