@@ -2,15 +2,16 @@
 //! section 5 (and every registered method) from Python.
 
 use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::{PyRuntimeWarning, PyTypeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyString};
+use pyo3::types::{PyBool, PyComplex, PyDict, PyString};
 use smoothik::kinematics::TaskWeights;
 use smoothik::methods::ParamValue;
 use smoothik::solve::{self, registry, IkResult, Options, Trace};
-use smoothik::Error;
 
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
+use crate::interrupt;
 use crate::robot::Robot;
 
 /// Per-iteration record of a solve. State arrays (q, error) have
@@ -18,7 +19,7 @@ use crate::robot::Robot;
 /// (step, sigma_min, condition, activation) have iterations rows.
 #[pyclass(frozen, module = "smoothik._core", name = "Trace")]
 pub struct PyTrace {
-    inner: Trace,
+    pub(crate) inner: Trace,
 }
 
 fn rows<'py>(py: Python<'py>, data: &[f64], width: usize) -> Bound<'py, PyArray2<f64>> {
@@ -69,7 +70,7 @@ impl PyTrace {
 /// means they meet the tolerances.
 #[pyclass(frozen, module = "smoothik._core", name = "IkResult")]
 pub struct PyIkResult {
-    inner: IkResult,
+    pub(crate) inner: IkResult,
 }
 
 #[pymethods]
@@ -146,36 +147,79 @@ impl PyIkResult {
     }
 }
 
-/// Reads `params={"name": value}`: floats, or strings for choice parameters.
-fn read_params(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, ParamValue)>> {
+/// Reads `params={"name": value}` for `method`: a real number (int or
+/// float; integers only for a count or seed, checked by the core), or the
+/// option name (a string) of a choice parameter.
+///
+/// Errors: `TypeError` naming the type for a value that is neither (a
+/// string for a number, a number for a choice, a bool, a complex);
+/// `UnknownMethodError` / `UnknownParameterError` from the core.
+fn read_params(
+    method: &str,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Vec<(String, ParamValue)>> {
     let Some(params) = params else {
         return Ok(Vec::new());
     };
+    let info = registry::info(method).py()?;
     let mut out = Vec::with_capacity(params.len());
     for (k, v) in params.iter() {
         let name: String = k.extract()?;
-        let value = if v.is_instance_of::<PyString>() {
+        let Some(spec) = info.params.iter().find(|s| s.name == name) else {
+            // The core names the method's parameters.
+            out.push((name, ParamValue::Number(0.0)));
+            continue;
+        };
+        let type_name = v.get_type().name()?.to_string();
+        let value = if spec.is_choice() {
+            if !v.is_instance_of::<PyString>() {
+                let options: Vec<String> = spec.choices.iter().map(|c| format!("{c:?}")).collect();
+                return Err(PyTypeError::new_err(format!(
+                    "params[{name:?}] is a choice: give one of {} as a string, got {type_name} {}",
+                    options.join(", "),
+                    v.repr()?
+                )));
+            }
             ParamValue::Choice(v.extract()?)
-        } else if v.is_instance_of::<PyFloat>() || v.extract::<f64>().is_ok() {
+        } else if !v.is_instance_of::<PyBool>()
+            && !v.is_instance_of::<PyComplex>()
+            && !v.is_instance_of::<PyString>()
+            && v.extract::<f64>().is_ok()
+        {
             ParamValue::Number(v.extract()?)
         } else {
-            return Err(Error::ParameterOutOfRange {
-                name,
-                value: f64::NAN,
-                reason: "a parameter is a number or, for a choice, a string".into(),
-            })
-            .py();
+            return Err(PyTypeError::new_err(format!(
+                "params[{name:?}] must be a real number, got {type_name} {}",
+                v.repr()?
+            )));
         };
         out.push((name, value));
     }
     Ok(out)
 }
 
+/// `trace=True` with a method that records no trace (`auto`, the analytic
+/// ones) warns (`RuntimeWarning`) that `result.trace` will be None.
+fn warn_if_no_trace(py: Python<'_>, method: &str, trace: bool) -> PyResult<()> {
+    let info = registry::info(method).py()?;
+    if trace && !info.iterative {
+        let message = format!(
+            "method {:?} records no trace (only the iterative methods do): result.trace is None",
+            info.id
+        );
+        let message = std::ffi::CString::new(message).expect("no NUL in a method id");
+        let category = py.get_type::<PyRuntimeWarning>();
+        PyErr::warn(py, &category, &message, 1)?;
+    }
+    Ok(())
+}
+
 /// Core options from the arguments `ik`, `ik_batch` and `ik_trajectory`
 /// share (tolerances, iteration limit, stall window, trace, method parameters, task
-/// weights); errors for bad parameters surface when the solve checks them.
+/// weights); errors for bad parameter values surface when the solve checks them.
 #[allow(clippy::too_many_arguments)]
 pub fn ik_options(
+    method: &str,
     tol: f64,
     tol_orientation: f64,
     max_iter: usize,
@@ -195,7 +239,7 @@ pub fn ik_options(
             position: position_weight,
             orientation: orientation_weight,
         },
-        params: read_params(params.as_ref())?,
+        params: read_params(method, params.as_ref())?,
         ..Options::default()
     })
 }
@@ -228,7 +272,8 @@ impl Robot {
     /// iterative methods. stall_window: stop as stalled after this many
     /// iterations without progress (0: never; the thesis's experiments stop
     /// only on tolerance or max_iter). trace: record every iteration (the
-    /// iterative methods). params: method parameters by name, e.g.
+    /// iterative methods, with max_iter <= 100000; auto and the analytic
+    /// methods record none and warn). params: method parameters by name, e.g.
     /// {"gamma_max": 0.5}. position_weight / orientation_weight scale the task
     /// rows. Continuous (unbounded revolute) joints come back within half a
     /// turn of q0, in (q0 - pi, q0 + pi]. The GIL is released while solving.
@@ -243,8 +288,8 @@ impl Robot {
         task: Option<&str>,
         tol: f64,
         tol_orientation: f64,
-        max_iter: usize,
-        stall_window: usize,
+        #[pyo3(from_py_with = convert::max_iter)] max_iter: usize,
+        #[pyo3(from_py_with = convert::stall_window)] stall_window: usize,
         trace: bool,
         params: Option<Bound<'_, PyDict>>,
         position_weight: f64,
@@ -252,7 +297,9 @@ impl Robot {
     ) -> PyResult<PyIkResult> {
         let goal = convert::goal(&self.model, &goal, task)?;
         let q0 = self.start(q0)?;
-        let options = ik_options(
+        warn_if_no_trace(py, method, trace)?;
+        let mut options = ik_options(
+            method,
             tol,
             tol_orientation,
             max_iter,
@@ -264,8 +311,11 @@ impl Robot {
         )?;
         let model = self.model.clone();
         let method = method.to_string();
-        let result = py.detach(move || solve::solve(&model, &goal, &method, &q0, &options));
-        result.map(|inner| PyIkResult { inner }).py()
+        interrupt::inline(py, move |cancel| {
+            options.cancel = cancel;
+            solve::solve(&model, &goal, &method, &q0, &options)
+        })
+        .map(|inner| PyIkResult { inner })
     }
 }
 
