@@ -8,6 +8,7 @@ use std::cell::RefCell;
 use std::sync::Arc;
 
 use super::closed_form::ClosedForm;
+use super::six_r_closed_form::SixRClosedForm;
 use super::wam_closed_form::WamClosedForm;
 use crate::model::Model;
 
@@ -16,7 +17,7 @@ use crate::model::Model;
 type Recognise = fn(&Model) -> Option<Arc<dyn ClosedForm>>;
 
 /// Every family with a [`ClosedForm`], tried in order.
-const FAMILIES: &[Recognise] = &[WamClosedForm::recognise];
+const FAMILIES: &[Recognise] = &[WamClosedForm::recognise, SixRClosedForm::recognise];
 
 /// Models remembered per thread by [`closed_form_for`].
 const CACHED_MODELS: usize = 4;

@@ -39,6 +39,10 @@ pub mod wam_continuity;
 pub mod wam_fixed;
 pub mod wam_geometry;
 pub mod wam_swivel;
+pub mod paden_kahan;
+pub mod six_r;
+pub mod six_r_closed_form;
+pub mod six_r_solve;
 
 use nalgebra::Vector3;
 
@@ -51,6 +55,8 @@ pub use wam::{FixedJoint, Wam, WamDims, WAM_SEARCH_STEP};
 pub use wam_bands::{Band, WAM_BAND_SAMPLES};
 pub use wam_continuity::{WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
 pub use wam_swivel::WAM_SWIVEL_SAMPLES;
+pub use six_r::{family_of, FamilyName};
+pub use six_r_closed_form::{SixR, SixRSolutions};
 
 use crate::error::Result;
 use crate::model::{Model, Transform};
@@ -267,4 +273,18 @@ pub fn laparoscopic_theta5(
     trocar: &Vector3<f64>,
 ) -> Result<Vec<Solution>> {
     Laparoscopic::new(model)?.theta5_for_theta7(q, trocar)
+}
+
+/// Every solution of the world pose `goal` of a 6R arm of a recognised
+/// family ([`six_r`]), free angles and whole-turn fitting from `hint`
+/// ([`SixR::solve`]); [`crate::Error::AnalyticNotApplicable`] with the
+/// reason for an arm in no family.
+pub fn six_r(model: &Model, goal: &Transform, hint: Option<&[f64]>) -> Result<SixRSolutions> {
+    SixR::new(model)?.solve(goal, hint)
+}
+
+/// The best solution of [`six_r`] with free angles and ranking from `q0`
+/// (within limits first, then nearest `q0`), `None` when unreachable.
+pub fn six_r_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    Ok(six_r(model, goal, Some(q0))?.solutions.into_iter().next())
 }

@@ -1,0 +1,308 @@
+//! The 6R families' solver ([`SixR`]: every solution of a pose) and their
+//! [`ClosedForm`] for generic code: `auto`'s seeds (every solution, nearest
+//! `q0` first), the unreachability proof (no solution within limits, for a
+//! non-singular pose), path mode's candidates (the within-limits solutions)
+//! and a continuity check that follows the nearest solution along a
+//! segment.
+
+use std::sync::Arc;
+
+use super::closed_form::{ClosedForm, Continuity, Resolution, SeedSet};
+use super::family::not_applicable;
+use super::six_r::{recognise, Axes};
+use super::six_r_solve::{solve_raw, RawSet};
+use super::solution::{fit_angle, make_solution, rank, Cost, Solution};
+use crate::error::{check_finite, Result};
+use crate::kinematics::fk::tool_pose;
+use crate::kinematics::Goal;
+use crate::linalg::MAX_DOF;
+use crate::model::{Model, Transform, LIMIT_TOLERANCE};
+
+/// Unit weights: the cost of a solution is its squared distance to the hint.
+const UNIT_WEIGHTS: [f64; 6] = [1.0; 6];
+
+/// Largest joint change between consecutive sub-poses \[rad\] accepted by
+/// [`ClosedForm::continuity`] as the same branch.
+pub const SIX_R_STEP: f64 = 0.25;
+
+/// Every solution of one pose: ranked best first (within limits, then by
+/// the squared distance to the hint), and whether a singular (free) angle
+/// was met (then the solutions represent a continuum; the free angle is the
+/// hint's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SixRSolutions {
+    /// The FK-confirmed solutions (`q` in the model's variables, rad,
+    /// revolute values moved by whole turns into the limits nearest the
+    /// hint where they fit), up to 8.
+    pub solutions: Vec<Solution>,
+    /// Whether the pose is singular for the family (UR: `q5` with axis 6
+    /// along axes 2-4; spherical wrist: axes 4 and 6 aligned, or the wrist
+    /// centre on axis 1).
+    pub singular: bool,
+}
+
+/// A 6R arm recognised in a family of [`six_r`](super::six_r).
+#[derive(Debug, Clone)]
+pub struct SixR {
+    model: Model,
+    axes: Axes,
+}
+
+impl SixR {
+    /// The solver of `model`; [`crate::Error::AnalyticNotApplicable`] with
+    /// the reason when it is in no 6R family.
+    pub fn new(model: &Model) -> Result<SixR> {
+        let axes = recognise(model).map_err(|r| not_applicable("analytic", r))?;
+        Ok(SixR {
+            model: model.clone(),
+            axes,
+        })
+    }
+
+    /// The family's name: `"ur"` or `"spherical_wrist"`.
+    pub fn family_name(&self) -> &'static str {
+        self.axes.family.as_str()
+    }
+
+    /// The recognised axes (world frame at `q = 0`).
+    pub fn axes(&self) -> &Axes {
+        &self.axes
+    }
+
+    /// Every solution of the world pose `goal` of the tool, free angles and
+    /// whole-turn fitting from `hint` (6 values, rad; the middle of the
+    /// limits when `None`). An unreachable pose gives no solutions.
+    ///
+    /// Errors: [`crate::Error::WrongLength`] / [`crate::Error::NonFinite`]
+    /// for `hint` or a non-finite goal.
+    pub fn solve(&self, goal: &Transform, hint: Option<&[f64]>) -> Result<SixRSolutions> {
+        check_goal(goal)?;
+        let middle = self.model.middle();
+        let hint = hint.unwrap_or(&middle);
+        self.model.check_q(hint)?;
+        let raw = solve_raw(&self.axes, &self.model, goal, hint);
+        let cost = Cost::Weighted {
+            reference: hint,
+            weights: &UNIT_WEIGHTS,
+        };
+        let all = raw
+            .items
+            .as_slice()
+            .iter()
+            .map(|r| make_solution(&self.model, r.q.to_vec(), hint, &cost, r.branch))
+            .collect();
+        Ok(SixRSolutions {
+            solutions: rank(all),
+            singular: raw.singular,
+        })
+    }
+
+    /// The raw solutions fitted into the limits nearest `near`, without allocating.
+    fn fitted(&self, goal: &Transform, near: &[f64]) -> (RawSet, [bool; 8]) {
+        let mut raw = solve_raw(&self.axes, &self.model, goal, near);
+        let mut within = [false; 8];
+        for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
+            for (i, v) in self.model.variables().iter().enumerate() {
+                r.q[i] = fit_angle(r.q[i], v.lower, v.upper, near[i]);
+            }
+            within[k] = self.model.within_limits(&r.q, 0.0);
+        }
+        (raw, within)
+    }
+}
+
+/// [`crate::Error::NonFinite`] for a goal with a non-finite entry.
+fn check_goal(goal: &Transform) -> Result<()> {
+    check_finite("goal translation", goal.translation.vector.as_slice())?;
+    check_finite("goal rotation", goal.rotation.matrix().as_slice())
+}
+
+/// Largest absolute joint difference.
+fn max_change(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+}
+
+/// `SixR` as a [`ClosedForm`] (one per recognised model).
+#[derive(Debug, Clone)]
+pub(crate) struct SixRClosedForm(SixR);
+
+impl SixRClosedForm {
+    /// The closed form of `model`, `None` when it is in no 6R family.
+    pub(crate) fn recognise(model: &Model) -> Option<Arc<dyn ClosedForm>> {
+        SixR::new(model).ok().map(|s| Arc::new(SixRClosedForm(s)) as _)
+    }
+
+    /// The pose of a pose goal with finite entries.
+    fn pose(goal: &Goal) -> Option<&Transform> {
+        match goal {
+            Goal::Pose(p) if check_goal(p).is_ok() => Some(p),
+            _ => None,
+        }
+    }
+}
+
+impl ClosedForm for SixRClosedForm {
+    fn family(&self) -> &'static str {
+        self.0.family_name()
+    }
+
+    fn model(&self) -> &Model {
+        &self.0.model
+    }
+
+    fn solves(&self, goal: &Goal) -> bool {
+        matches!(goal, Goal::Pose(_))
+    }
+
+    fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet) {
+        out.clear();
+        let Some(pose) = Self::pose(goal) else { return };
+        let (mut raw, within) = self.0.fitted(pose, q0);
+        let n = raw.items.len();
+        let mut order = [0usize, 1, 2, 3, 4, 5, 6, 7];
+        let key = |k: usize| (!within[k], max_change(&raw.items.as_slice()[k].q, q0));
+        order[..n].sort_by(|&a, &b| {
+            let (ka, kb) = (key(a), key(b));
+            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+        });
+        let items = raw.items.as_mut_slice();
+        for &k in &order[..n] {
+            let mut q = [0.0; MAX_DOF];
+            q[..6].copy_from_slice(&items[k].q);
+            out.push(q);
+        }
+    }
+
+    fn out_of_reach(&self, goal: &Goal) -> bool {
+        let Some(pose) = Self::pose(goal) else {
+            return false;
+        };
+        let raw = solve_raw(&self.0.axes, &self.0.model, pose, &[0.0; 6]);
+        raw.items.is_empty() && !raw.singular
+    }
+
+    fn proves_unreachable(&self, goal: &Goal, q0: &[f64]) -> bool {
+        let Some(pose) = Self::pose(goal) else {
+            return false;
+        };
+        if q0.len() != 6 {
+            return false;
+        }
+        let (raw, within) = self.0.fitted(pose, q0);
+        !raw.singular && !within.iter().any(|w| *w)
+    }
+
+    fn candidates(
+        &self,
+        goal: &Goal,
+        q_hint: &[f64],
+        _samples: usize,
+        out: &mut Vec<Solution>,
+    ) -> Result<()> {
+        out.clear();
+        let Goal::Pose(pose) = goal else {
+            return Ok(());
+        };
+        let all = self.0.solve(pose, Some(q_hint))?;
+        out.extend(all.solutions.into_iter().filter(|s| s.within_limits));
+        Ok(())
+    }
+
+    fn default_resolution(&self) -> Resolution {
+        Resolution {
+            sub_poses: 100,
+            samples: 4,
+        }
+    }
+
+    fn continuity(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+    ) -> Result<Option<Continuity>> {
+        let Goal::Pose(end) = goal else {
+            return Ok(None);
+        };
+        check_goal(end)?;
+        self.0.model.check_q(start)?;
+        check_resolution(resolution)?;
+        if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
+            return Ok(None);
+        }
+        Ok(Some(self.follow(start, end, resolution.sub_poses)))
+    }
+
+    fn continuous_between(
+        &self,
+        start: &[f64],
+        end: &[f64],
+        resolution: Resolution,
+    ) -> Result<bool> {
+        self.0.model.check_q(start)?;
+        self.0.model.check_q(end)?;
+        check_resolution(resolution)?;
+        if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
+            return Err(crate::Error::ParameterOutOfRange {
+                name: "start".into(),
+                value: f64::NAN,
+                reason: "start must lie within the joint limits".into(),
+            });
+        }
+        if !self.0.model.within_limits(end, LIMIT_TOLERANCE) {
+            return Ok(false);
+        }
+        let goal = tool_pose(&self.0.model, end);
+        Ok(match self.follow(start, &goal, resolution.sub_poses) {
+            Continuity::Path(p) => p.last().is_some_and(|q| max_change(q, end) <= 1e-6),
+            Continuity::Vanishes { .. } => false,
+        })
+    }
+}
+
+/// [`crate::Error::ParameterOutOfRange`] for `sub_poses` outside `[1, 10000]`.
+fn check_resolution(r: Resolution) -> Result<()> {
+    if (1..=10_000).contains(&r.sub_poses) {
+        return Ok(());
+    }
+    Err(crate::Error::ParameterOutOfRange {
+        name: "sub_poses".into(),
+        value: r.sub_poses as f64,
+        reason: "must be in [1, 10000]".into(),
+    })
+}
+
+impl SixRClosedForm {
+    /// Follows the within-limits solution nearest the previous one along the
+    /// segment (linear translation, slerp rotation), each step changing no
+    /// joint by more than [`SIX_R_STEP`].
+    fn follow(&self, start: &[f64], end: &Transform, sub_poses: usize) -> Continuity {
+        let from = tool_pose(&self.0.model, start);
+        let mut path = vec![start.to_vec()];
+        for i in 1..=sub_poses {
+            let t = i as f64 / sub_poses as f64;
+            let pose = from.lerp_slerp(end, t);
+            let prev = path[i - 1].clone();
+            let (raw, within) = self.0.fitted(&pose, &prev);
+            let next = raw
+                .items
+                .as_slice()
+                .iter()
+                .zip(within)
+                .filter(|(_, w)| *w)
+                .map(|(r, _)| (max_change(&r.q, &prev), r.q))
+                .filter(|(d, _)| *d <= SIX_R_STEP)
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            match next {
+                Some((_, q)) => path.push(q.to_vec()),
+                None => {
+                    return Continuity::Vanishes {
+                        vanished: i,
+                        fraction: t,
+                    }
+                }
+            }
+        }
+        Continuity::Path(path)
+    }
+}

@@ -1,0 +1,202 @@
+//! Closed forms of the 6R families recognised in [`six_r`](super::six_r),
+//! in the product-of-exponentials form `T(q) = E_1 ... E_6 T(0)`, with the
+//! Paden-Kahan subproblems of [`paden_kahan`](super::paden_kahan). The goal
+//! `g` (world frame) gives the motion `E = g T(0)^-1` (rotation `R_g`).
+//!
+//! **UR family** (axes 2-4 parallel along `h`, axes 5 and 6 meeting at `P`):
+//! `h . R_1^T (E P - o_1) = h . (P - o_1)` gives `q1` (subproblem 4, two
+//! roots: *shoulder*); `h . R_5 h_6 = h . R_1^T R_g h_6` gives `q5`
+//! (subproblem 4: *wrist*); `R_6^T R_5^T h = R_g^T R_1 h` gives `q6`
+//! (subproblem 1; free when `R_5^T h` lies along `h_6`, the wrist
+//! singularity: `q6` is taken from the hint and the answer flagged);
+//! `R_234 = R_1^T R_g R_6^T R_5^T`; the planar arm
+//! `R_2 ((o_3 - o_2) + R_3 (o_4 - o_3)) = R_1^T (E P - o_1) - (o_2 - o_1) - R_234 (P - o_4)`
+//! gives `q3` (subproblem 3: *elbow*) then `q2` (subproblem 1), and `q4`
+//! from `R_4 = R_3^T R_2^T R_234`.
+//!
+//! **Spherical wrist** (shoulder point `S` on axes 1, 2; wrist centre `W`):
+//! `|(o_3 - S) + R_3 (W - o_3)| = |E W - S|` gives `q3` (subproblem 3:
+//! *elbow*); `R_1 R_2 v = E W - S` gives `q2` (subproblem 4: *shoulder*)
+//! and `q1` (subproblem 1; free when the wrist centre is on axis 1); the
+//! wrist `R_4 R_5 R_6 = (R_1 R_2 R_3)^T R_g` gives `q5` (subproblem 4:
+//! *wrist*), `q4` (subproblem 1; free when axes 4 and 6 align, the wrist
+//! singularity) and `q6`.
+//!
+//! Branch labels are `+1` for the first root of each equation and `-1` for
+//! the second. Every solution is confirmed by FK (position within
+//! [`CONFIRM_TOLERANCE`] times the arm's scale, orientation within it in
+//! rad) and dropped otherwise; up to 8 solutions, never NaN.
+
+use nalgebra::{Rotation3, Vector3};
+
+use super::paden_kahan::{angle_about, rot, sp1, sp3, sp4};
+use super::six_r::{Axes, FamilyName};
+use super::solution::Branch;
+use super::subproblems::{Few, TrigRoots};
+use crate::kinematics::fk::tool_pose;
+use crate::kinematics::task::wrap_angle;
+use crate::model::{Model, Transform};
+
+/// Largest FK error of a kept solution (m per metre of scale, and rad).
+pub const CONFIRM_TOLERANCE: f64 = 1e-9;
+
+/// One raw solution: joint values (rad, wrapped to `(-pi, pi]`) and branch.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Raw {
+    /// Joint values \[rad\].
+    pub q: [f64; 6],
+    /// Branch labels.
+    pub branch: Branch,
+}
+
+/// Up to eight raw solutions and whether a free angle was taken from the hint.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RawSet {
+    /// The FK-confirmed solutions.
+    pub items: Few<Raw, 8>,
+    /// Whether a singular (free) angle was met: the solutions are then
+    /// representatives of a continuum.
+    pub singular: bool,
+}
+
+/// The roots of `roots` with their labels `+1`, `-1`; the hint once (label
+/// `0`) when every angle solves it, which sets `singular`.
+fn labelled(roots: TrigRoots, hint: f64, singular: &mut bool) -> Few<(f64, i8), 2> {
+    let mut out = Few::default();
+    if roots.every_angle() {
+        *singular = true;
+        out.push((hint, 0));
+    }
+    for (i, r) in roots.as_slice().iter().enumerate() {
+        out.push((*r, if i == 0 { 1 } else { -1 }));
+    }
+    out
+}
+
+/// Subproblem 1, or the hint (setting `singular`) when the angle is free.
+fn sp1_or(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>, hint: f64, s: &mut bool) -> f64 {
+    sp1(k, p, q).unwrap_or_else(|| {
+        *s = true;
+        hint
+    })
+}
+
+/// Every solution of world pose `goal` for the arm of `axes` (model
+/// `model`), free angles from `hint` (6 values).
+pub fn solve_raw(axes: &Axes, model: &Model, goal: &Transform, hint: &[f64]) -> RawSet {
+    let e = goal * axes.home.inverse();
+    let mut set = RawSet::default();
+    let mut found = Few::<Raw, 8>::default();
+    match axes.family {
+        FamilyName::ThreeParallel => ur(axes, &e, hint, &mut found, &mut set.singular),
+        FamilyName::SphericalWrist => spherical(axes, &e, hint, &mut found, &mut set.singular),
+    }
+    for raw in found.as_slice() {
+        let mut raw = *raw;
+        for x in raw.q.iter_mut() {
+            *x = wrap_angle(*x);
+        }
+        if confirms(axes, model, goal, &raw.q) {
+            set.items.push(raw);
+        }
+    }
+    set
+}
+
+/// Whether FK of `q` reaches `goal` within [`CONFIRM_TOLERANCE`].
+pub fn confirms(axes: &Axes, model: &Model, goal: &Transform, q: &[f64; 6]) -> bool {
+    if q.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    let at = tool_pose(model, q);
+    let dp = (at.translation.vector - goal.translation.vector).norm();
+    let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
+    dp <= CONFIRM_TOLERANCE * axes.scale && dr <= CONFIRM_TOLERANCE
+}
+
+/// The UR family's closed form (module docs).
+fn ur(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw, 8>, s: &mut bool) {
+    let (h, o) = (&a.h, &a.o);
+    let hp = h[1];
+    let rg = e.rotation;
+    let x = e.transform_point(&a.p_a.into()).coords - o[0];
+    let q1s = labelled(sp4(&x, &h[0], &hp, hp.dot(&(a.p_a - o[0]))), hint[0], s);
+    for &(q1, shoulder) in q1s.as_slice() {
+        let r1 = rot(&h[0], q1);
+        let d5 = hp.dot(&(r1.inverse() * rg * h[5]));
+        for &(q5, wrist) in labelled(sp4(&hp, &h[4], &h[5], d5), hint[4], s).as_slice() {
+            let r5 = rot(&h[4], q5);
+            let u = r5.inverse() * hp;
+            let v = rg.inverse() * (r1 * hp);
+            let q6 = sp1_or(&h[5], &v, &u, hint[5], s);
+            let r234 = r1.inverse() * rg * rot(&h[5], q6).inverse() * r5.inverse();
+            let w = r1.inverse() * x - (o[1] - o[0]) - r234 * (a.p_a - o[3]);
+            ur_planar(a, &r234, &w, [q1, q5, q6], (shoulder, wrist), hint, out, s);
+        }
+    }
+}
+
+/// The UR family's planar part: `q2, q3, q4` from `w` and `R_234`.
+#[allow(clippy::too_many_arguments)]
+fn ur_planar(
+    a: &Axes,
+    r234: &Rotation3<f64>,
+    w: &Vector3<f64>,
+    [q1, q5, q6]: [f64; 3],
+    (shoulder, wrist): (i8, i8),
+    hint: &[f64],
+    out: &mut Few<Raw, 8>,
+    s: &mut bool,
+) {
+    let (h, o) = (&a.h, &a.o);
+    let q3s = sp3(&h[2], &(o[3] - o[2]), &(o[1] - o[2]), w.norm());
+    for &(q3, elbow) in labelled(q3s, hint[2], s).as_slice() {
+        let r3 = rot(&h[2], q3);
+        let v = (o[2] - o[1]) + r3 * (o[3] - o[2]);
+        let q2 = sp1_or(&h[1], &v, w, hint[1], s);
+        let r4 = r3.inverse() * rot(&h[1], q2).inverse() * r234;
+        let q4 = angle_about(&h[3], &r4);
+        out.push(Raw {
+            q: [q1, q2, q3, q4, q5, q6],
+            branch: Branch {
+                elbow,
+                shoulder,
+                wrist,
+            },
+        });
+    }
+}
+
+/// The spherical wrist's closed form (module docs).
+fn spherical(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw, 8>, s: &mut bool) {
+    let (h, o) = (&a.h, &a.o);
+    let (sh, wc) = (a.p_a, a.p_b);
+    let rg = e.rotation;
+    let z = e.transform_point(&wc.into()).coords - sh;
+    let q3s = sp3(&h[2], &(wc - o[2]), &(sh - o[2]), z.norm());
+    for &(q3, elbow) in labelled(q3s, hint[2], s).as_slice() {
+        let r3 = rot(&h[2], q3);
+        let v = (o[2] - sh) + r3 * (wc - o[2]);
+        for &(q2, shoulder) in labelled(sp4(&h[0], &h[1], &v, h[0].dot(&z)), hint[1], s).as_slice()
+        {
+            let r2 = rot(&h[1], q2);
+            let q1 = sp1_or(&h[0], &(r2 * v), &z, hint[0], s);
+            let rw = (rot(&h[0], q1) * r2 * r3).inverse() * rg;
+            let d5 = h[3].dot(&(rw * h[5]));
+            for &(q5, wrist) in labelled(sp4(&h[3], &h[4], &h[5], d5), hint[4], s).as_slice() {
+                let r5 = rot(&h[4], q5);
+                let q4 = sp1_or(&h[3], &(r5 * h[5]), &(rw * h[5]), hint[3], s);
+                let r6 = r5.inverse() * rot(&h[3], q4).inverse() * rw;
+                let q6 = angle_about(&h[5], &r6);
+                out.push(Raw {
+                    q: [q1, q2, q3, q4, q5, q6],
+                    branch: Branch {
+                        elbow,
+                        shoulder,
+                        wrist,
+                    },
+                });
+            }
+        }
+    }
+}
