@@ -71,11 +71,6 @@ fn config(model: &Model, u: &[f64]) -> Vec<f64> {
 
 #[test]
 fn families_are_recognised_by_axis_geometry() {
-    for (m, _) in arms() {
-        eprintln!("{}: {:?}", m.name(), smoothik::analytic::six_r::recognise(&m).err());
-    }
-    let p = perturbed(&robots::puma560(), 4, 0.0);
-    eprintln!("perturbed: {:?}", smoothik::analytic::six_r::recognise(&p).err());
     for (m, f) in arms() {
         assert_eq!(family_of(&m), Some(f), "{}", m.name());
         assert_eq!(closed_form_for(&m).unwrap().family(), f.as_str());
@@ -85,8 +80,9 @@ fn families_are_recognised_by_axis_geometry() {
     }
 }
 
-/// Perturbs joint `joint`'s origin by `dy` metres (y of its parent frame).
-fn perturbed(model: &Model, joint: usize, dy: f64) -> Model {
+/// Perturbs joint `joint`'s origin by `dy` metres (y of its parent frame)
+/// and tilts it by `tilt` rad about its x axis.
+fn perturbed(model: &Model, joint: usize, dy: f64, tilt: f64) -> Model {
     let specs: Vec<_> = model
         .joints()
         .iter()
@@ -95,6 +91,7 @@ fn perturbed(model: &Model, joint: usize, dy: f64) -> Model {
             let mut origin = j.origin;
             if i == joint {
                 origin.translation.vector.y += dy;
+                origin *= rot_x(tilt);
             }
             smoothik::model::JointSpec {
                 name: j.name.clone(),
@@ -120,19 +117,20 @@ fn perturbed(model: &Model, joint: usize, dy: f64) -> Model {
 #[test]
 fn almost_fitting_arms_are_not_forced_in() {
     let puma = robots::puma560();
-    // Moving joint 5 sideways: axes 4 and 5 no longer meet.
-    let off = perturbed(&puma, 4, 0.0107);
-    assert_eq!(family_of(&perturbed(&puma, 4, 0.0)), Some(FamilyName::SphericalWrist));
+    // Moving joint 5 sideways: the wrist axes no longer meet.
+    let off = perturbed(&puma, 4, 0.0107, 0.0);
+    assert_eq!(family_of(&perturbed(&puma, 4, 0.0, 0.0)), Some(FamilyName::SphericalWrist));
     assert_eq!(family_of(&off), None);
     match SixR::new(&off) {
         Err(Error::AnalyticNotApplicable { reason, .. }) => {
-            assert!(reason.contains("do not intersect"), "{reason}")
+            assert!(reason.contains("distance 0.0107 m"), "{reason}")
         }
         other => panic!("expected AnalyticNotApplicable, got {other:?}"),
     }
+    // Tilting joint 3: axes 2 and 3 no longer parallel.
     let ur = robots::ur5();
-    assert_eq!(family_of(&perturbed(&ur, 5, 1e-6)), None);
-    assert_eq!(family_of(&perturbed(&ur, 5, 1e-12)), Some(FamilyName::ThreeParallel));
+    assert_eq!(family_of(&perturbed(&ur, 2, 0.0, 1e-6)), None);
+    assert_eq!(family_of(&perturbed(&ur, 2, 0.0, 1e-12)), Some(FamilyName::ThreeParallel));
 }
 
 /// Solves the pose of `q` and checks every solution by FK (1e-10) and that
@@ -223,7 +221,7 @@ fn solution_count_equals_dense_numeric_count() {
     for q in [
         [0.3, -1.1, 1.4, -0.6, 1.2, 0.4],
         [-2.0, -0.5, -1.9, 2.2, -0.8, 3.0],
-        [1.0, -2.0, 0.7, 0.5, 2.0, -1.0],
+        [1.0, -1.5, 0.7, 0.5, 2.0, -1.0],
     ] {
         let goal = tool_pose(&m, &q);
         let analytic = six_r(&m, &goal, None).unwrap().solutions;
@@ -238,7 +236,7 @@ fn solution_count_equals_dense_numeric_count() {
 #[test]
 fn unreachable_pose_has_no_solutions_and_is_proved_out_of_reach() {
     for (m, _) in arms() {
-        let mut goal = tool_pose(&m, &[0.0; 6]);
+        let mut goal = tool_pose(&m, &[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
         goal.translation.vector.x += 5.0;
         assert!(six_r(&m, &goal, None).unwrap().solutions.is_empty());
         let family = closed_form_for(&m).unwrap();

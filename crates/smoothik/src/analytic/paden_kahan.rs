@@ -10,7 +10,7 @@ use super::subproblems::{trig_equation, TrigRoots};
 
 /// Below this length a projection onto the plane normal to an axis is taken
 /// as zero (the vector lies on the axis: the angle is free).
-pub const DEGENERATE: f64 = 1e-9;
+pub const DEGENERATE: f64 = 1e-12;
 
 /// `R(k, theta)`.
 pub fn rot(k: &Vector3<f64>, theta: f64) -> Rotation3<f64> {

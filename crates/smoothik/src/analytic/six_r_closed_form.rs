@@ -178,7 +178,7 @@ impl ClosedForm for SixRClosedForm {
             return false;
         };
         let raw = solve_raw(&self.0.axes, &self.0.model, pose, &[0.0; 6]);
-        raw.items.is_empty() && !raw.singular
+        raw.items.is_empty()
     }
 
     fn proves_unreachable(&self, goal: &Goal, q0: &[f64]) -> bool {

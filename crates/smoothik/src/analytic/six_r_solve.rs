@@ -27,14 +27,14 @@
 //! [`CONFIRM_TOLERANCE`] times the arm's scale, orientation within it in
 //! rad) and dropped otherwise; up to 8 solutions, never NaN.
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::{Matrix6, Rotation3, Vector3, Vector6};
 
 use super::paden_kahan::{angle_about, rot, sp1, sp3, sp4};
 use super::six_r::{Axes, FamilyName};
 use super::solution::Branch;
 use super::subproblems::{Few, TrigRoots};
 use crate::kinematics::fk::tool_pose;
-use crate::kinematics::task::wrap_angle;
+use crate::kinematics::task::{orientation_error, wrap_angle};
 use crate::model::{Model, Transform};
 
 /// Largest FK error of a kept solution (m per metre of scale, and rad).
@@ -73,8 +73,17 @@ fn labelled(roots: TrigRoots, hint: f64, singular: &mut bool) -> Few<(f64, i8), 
     out
 }
 
-/// Subproblem 1, or the hint (setting `singular`) when the angle is free.
+/// Below this length of the part of a unit vector normal to an axis, the
+/// angle about the axis is flagged singular (the solutions represent a
+/// continuum).
+pub const SINGULAR_FLAG: f64 = 1e-7;
+
+/// Subproblem 1, or the hint when the angle is free; sets `singular` near
+/// the free case (within [`SINGULAR_FLAG`]).
 fn sp1_or(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>, hint: f64, s: &mut bool) -> f64 {
+    if (p - k * k.dot(p)).norm() < SINGULAR_FLAG * p.norm() {
+        *s = true;
+    }
     sp1(k, p, q).unwrap_or_else(|| {
         *s = true;
         hint
@@ -96,11 +105,49 @@ pub fn solve_raw(axes: &Axes, model: &Model, goal: &Transform, hint: &[f64]) -> 
         for x in raw.q.iter_mut() {
             *x = wrap_angle(*x);
         }
+        polish(axes, model, goal, &mut raw.q);
         if confirms(axes, model, goal, &raw.q) {
             set.items.push(raw);
         }
     }
     set
+}
+
+/// FK error below which a solution is not polished (m per metre of scale, rad).
+const POLISHED: f64 = 1e-13;
+
+/// Up to three Newton steps (SVD pseudo-inverse of the 6x6 world-frame
+/// Jacobian of the product of exponentials) on `q` when rounding near a
+/// singularity leaves the closed form's FK error above [`POLISHED`].
+/// Allocation-free.
+fn polish(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) {
+    for _ in 0..3 {
+        let at = tool_pose(model, q);
+        let ep = goal.translation.vector - at.translation.vector;
+        let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
+        if !(ep.norm() > POLISHED * axes.scale || eo.norm() > POLISHED) {
+            return;
+        }
+        let mut jac = Matrix6::zeros();
+        let mut e = Transform::identity();
+        for i in 0..6 {
+            let (h, o) = (e.rotation * axes.h[i], e.transform_point(&axes.o[i].into()).coords);
+            let lin = h.cross(&(at.translation.vector - o));
+            jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
+            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
+            let r = rot(&axes.h[i], q[i]);
+            e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
+        }
+        let mut err = Vector6::zeros();
+        err.fixed_rows_mut::<3>(0).copy_from(&ep);
+        err.fixed_rows_mut::<3>(3).copy_from(&eo);
+        let Ok(dq) = jac.svd(true, true).solve(&err, 1e-9) else {
+            return;
+        };
+        for (x, d) in q.iter_mut().zip(dq.iter()) {
+            *x += d;
+        }
+    }
 }
 
 /// Whether FK of `q` reaches `goal` within [`CONFIRM_TOLERANCE`].
