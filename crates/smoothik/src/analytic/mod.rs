@@ -283,8 +283,50 @@ pub fn six_r(model: &Model, goal: &Transform, hint: Option<&[f64]>) -> Result<Si
     SixR::new(model)?.solve(goal, hint)
 }
 
-/// The best solution of [`six_r`] with free angles and ranking from `q0`
-/// (within limits first, then nearest `q0`), `None` when unreachable.
+/// The within-limits solution of [`six_r`] nearest `q0` (free angles from
+/// `q0`), `None` when there is none.
 pub fn six_r_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
-    Ok(six_r(model, goal, Some(q0))?.solutions.into_iter().next())
+    let all = six_r(model, goal, Some(q0))?.solutions;
+    Ok(all.into_iter().find(|s| s.within_limits))
+}
+
+/// [`six_r_nearest`] for an arm of the UR family only
+/// ([`FamilyName::ThreeParallel`]), else [`crate::Error::AnalyticNotApplicable`].
+pub fn ur_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    nearest_in(model, goal, q0, FamilyName::ThreeParallel)
+}
+
+/// [`six_r_nearest`] for a spherical-wrist arm only
+/// ([`FamilyName::SphericalWrist`]), else [`crate::Error::AnalyticNotApplicable`].
+pub fn spherical_wrist_nearest(
+    model: &Model,
+    goal: &Transform,
+    q0: &[f64],
+) -> Result<Option<Solution>> {
+    nearest_in(model, goal, q0, FamilyName::SphericalWrist)
+}
+
+/// [`six_r_nearest`] when `model` is in `family`.
+fn nearest_in(
+    model: &Model,
+    goal: &Transform,
+    q0: &[f64],
+    family: FamilyName,
+) -> Result<Option<Solution>> {
+    let solver = SixR::new(model)?;
+    if solver.axes().family != family {
+        return Err(crate::Error::AnalyticNotApplicable {
+            solver: family.as_str().into(),
+            reason: format!(
+                "the arm is in the {} family, not {}",
+                solver.family_name(),
+                family.as_str()
+            ),
+        });
+    }
+    Ok(solver
+        .solve(goal, Some(q0))?
+        .solutions
+        .into_iter()
+        .find(|s| s.within_limits))
 }

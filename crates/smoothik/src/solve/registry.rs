@@ -27,12 +27,15 @@
 //! | `smooth` | continuous clamping, smooth filter, selective damping | 5.4.2, eqs. (35)-(38) |
 //! | `wam_analytic` | WAM closed form, `theta1` fixed and searched | 4.4.3 |
 //! | `wam_analytic_theta3` | WAM closed form, `theta3` fixed and searched | 4.4.3 |
+//! | `analytic` | closed form of a recognised 6R family, nearest solution | 4, 7 |
+//! | `ur_analytic` | UR family closed form (axes 2-4 parallel) | 4, 7 |
+//! | `spherical_wrist_analytic` | spherical-wrist closed form (intersecting shoulder) | 4.2, 7 |
 //! | `auto` | DLS by Cholesky, limits, restarts in a budget (the solver to pick first) | beyond the thesis |
 //!
 //! (Moved here from `crate::methods` by issue 13; see CHANGELOG.md.)
 
 use super::auto::entry as auto;
-use super::direct::{wam_analytic, wam_analytic_theta3};
+use super::direct::{six_r_analytic, wam_analytic, wam_analytic_theta3};
 use super::{IkResult, Options};
 use crate::error::{Error, Result};
 use crate::kinematics::Goal;
@@ -92,6 +95,18 @@ const REGISTRY: &[Entry] = &[
     Entry {
         info: &wam_analytic_theta3::INFO,
         builder: Builder::Direct(wam_analytic_theta3::solve),
+    },
+    Entry {
+        info: &six_r_analytic::INFO,
+        builder: Builder::Direct(six_r_analytic::solve),
+    },
+    Entry {
+        info: &six_r_analytic::UR_INFO,
+        builder: Builder::Direct(six_r_analytic::solve_ur),
+    },
+    Entry {
+        info: &six_r_analytic::SPHERICAL_INFO,
+        builder: Builder::Direct(six_r_analytic::solve_spherical),
     },
     Entry {
         info: &auto::INFO,
