@@ -100,6 +100,8 @@ class Robot:
     @property
     def name(self) -> str: ...
     @property
+    def analytic_family(self) -> str | None: ...
+    @property
     def dof(self) -> int: ...
     @property
     def limits(self) -> _F64: ...
@@ -258,6 +260,17 @@ def analytic_wam(
     cost: str | Callable[[_F64], float] | None = None,
     samples: int = 72,
 ) -> list[AnalyticSolution]: ...
+def analytic_solve(
+    robot: Robot,
+    goal: _ArrayLike,
+    free: float | None = None,
+    hint: _ArrayLike | None = None,
+) -> list[AnalyticSolution]: ...
+def analytic_solve_singular(
+    robot: Robot,
+    goal: _ArrayLike,
+    hint: _ArrayLike | None = None,
+) -> tuple[list[AnalyticSolution], bool]: ...
 def analytic_wam_fixed(
     robot: Robot,
     goal: _ArrayLike,

@@ -13,6 +13,18 @@ empty list, not an error. A robot of another family raises
 >>> best = sik.analytic.wam(robot, goal)[0]
 >>> bool(np.allclose(robot.fk(best.q), goal, atol=1e-9))
 True
+
+The 6R families are recognised from the joint axes (``robot.analytic_family``:
+``"ur"`` for axes 2-4 parallel, ``"spherical_wrist"`` for a spherical wrist with
+intersecting shoulder axes, else None) and :func:`solve` gives every solution:
+
+>>> ur5 = sik.robots.ur5()
+>>> ur5.analytic_family
+'ur'
+>>> pose = ur5.fk([0.3, -1.1, 1.4, -0.6, 1.2, 0.4])
+>>> solutions = sik.analytic.solve(ur5, pose)
+>>> len(solutions), all(np.allclose(ur5.fk(s.q), pose, atol=1e-9) for s in solutions)
+(8, True)
 """
 
 from smoothik._core import AnalyticSolution
@@ -20,6 +32,8 @@ from smoothik._core import analytic_laparoscopic as laparoscopic
 from smoothik._core import analytic_planar3r as planar3r
 from smoothik._core import analytic_redundant3r as redundant3r
 from smoothik._core import analytic_redundant3r_interval as redundant3r_interval
+from smoothik._core import analytic_solve as solve
+from smoothik._core import analytic_solve_singular as solve_singular
 from smoothik._core import analytic_wam as wam
 from smoothik._core import analytic_wam_at_swivel as wam_at_swivel
 from smoothik._core import analytic_wam_continuous as wam_continuous
@@ -35,6 +49,8 @@ __all__ = [
     "planar3r",
     "redundant3r",
     "redundant3r_interval",
+    "solve",
+    "solve_singular",
     "wam",
     "wam_at_swivel",
     "wam_continuous",

@@ -63,6 +63,68 @@ impl PySolution {
     }
 }
 
+#[pymethods]
+impl Robot {
+    /// The analytic 6R family recognised from the joint axes: "ur" (axes 2-4
+    /// parallel, axes 5 and 6 meeting), "spherical_wrist" (axes 4-6 meeting,
+    /// axes 1 and 2 meeting), or None.
+    #[getter]
+    fn analytic_family(&self) -> Option<&'static str> {
+        analytic::family_of(&self.model).map(|f| f.as_str())
+    }
+}
+
+/// The solutions of a 6R family and the singular flag (`free` must be None).
+fn six_r(
+    robot: &Robot,
+    goal: &ArrayLike<'_>,
+    free: Option<f64>,
+    hint: Option<ArrayLike<'_>>,
+) -> PyResult<analytic::SixRSolutions> {
+    if let Some(v) = free {
+        return Err(Error::ParameterOutOfRange {
+            name: "free".into(),
+            value: v,
+            reason: "the 6R families have no free parameter: pass None".into(),
+        })
+        .py();
+    }
+    let goal = convert::transform("goal", goal)?;
+    let hint = optional_config(&robot.model, "hint", hint)?;
+    analytic::six_r(&robot.model, &goal, hint.as_deref()).py()
+}
+
+/// Every solution of the 4x4 world pose `goal` of a 6R arm in an analytic
+/// family (robot.analytic_family), each confirmed by FK, best first (within
+/// limits, then nearest `hint`, shape (6,), rad; the middle of the limits by
+/// default), joint angles moved by whole turns into the limits nearest the
+/// hint; up to 8; empty when unreachable. Raises AnalyticNotApplicableError
+/// with the reason for a robot in no family.
+#[pyfunction(name = "analytic_solve")]
+#[pyo3(signature = (robot, goal, free=None, hint=None))]
+pub fn solve(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    free: Option<f64>,
+    hint: Option<ArrayLike<'_>>,
+) -> PyResult<Vec<PySolution>> {
+    Ok(wrap(six_r(robot, &goal, free, hint)?.solutions))
+}
+
+/// As analytic_solve, with whether the pose is singular for the family (a
+/// continuum of solutions, of which representatives are returned, the free
+/// angle taken from the hint).
+#[pyfunction(name = "analytic_solve_singular")]
+#[pyo3(signature = (robot, goal, hint=None))]
+pub fn solve_singular(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    hint: Option<ArrayLike<'_>>,
+) -> PyResult<(Vec<PySolution>, bool)> {
+    let found = six_r(robot, &goal, None, hint)?;
+    Ok((wrap(found.solutions), found.singular))
+}
+
 // The signatures above spell the defaults as literals (so Python shows them);
 // these checks keep them equal to the core's constants.
 const _: () = assert!(WAM_SWIVEL_SAMPLES == 72);
@@ -398,6 +460,8 @@ pub fn laparoscopic(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySolution>()?;
     for f in [
+        wrap_pyfunction!(solve, m)?,
+        wrap_pyfunction!(solve_singular, m)?,
         wrap_pyfunction!(wam, m)?,
         wrap_pyfunction!(wam_fixed, m)?,
         wrap_pyfunction!(wam_search, m)?,

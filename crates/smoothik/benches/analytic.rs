@@ -1,11 +1,13 @@
 //! Criterion benchmarks of the analytic solvers: one WAM solve at fixed
 //! theta1 (up to 8 solutions), the optimised solve over the swivel angle,
-//! the feasible bands, and the planar and laparoscopic solvers.
+//! the feasible bands, the planar and laparoscopic solvers, and every
+//! solution of the 6R families (UR5, PUMA 560).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
+use smoothik::analytic::six_r_solve::solve_raw;
 use smoothik::analytic::{
-    self, Cost, FixedJoint, Laparoscopic, Planar3r, Wam, REDUNDANT3R_SAMPLES, WAM_BAND_SAMPLES,
+    self, Cost, SixR, FixedJoint, Laparoscopic, Planar3r, Wam, REDUNDANT3R_SAMPLES, WAM_BAND_SAMPLES,
     WAM_SWIVEL_SAMPLES, WAM_WEIGHTS,
 };
 use smoothik::kinematics::fk;
@@ -81,5 +83,26 @@ fn bench_others(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_wam, bench_others);
+/// Every solution of one pose of the 6R families (UR5: 8 solutions; PUMA
+/// 560), the allocation-free raw solve and the full `SixR::solve` with
+/// ranking and `Solution`s.
+fn bench_six_r(c: &mut Criterion) {
+    for (name, model, q) in [
+        ("ur5", robots::ur5(), [0.3, -1.1, 1.4, -0.6, 1.2, 0.4]),
+        ("puma560", robots::puma560(), [0.3, 0.5, -0.4, 0.6, 0.7, 0.2]),
+    ] {
+        let goal = fk(&model, &q).unwrap();
+        let solver = SixR::new(&model).unwrap();
+        let n = solver.solve(&goal, Some(&q)).unwrap().solutions.len();
+        println!("{name}: {n} solutions per solve");
+        c.bench_function(&format!("analytic/six_r_raw_{name}"), |b| {
+            b.iter(|| black_box(solve_raw(solver.axes(), &model, black_box(&goal), &q)))
+        });
+        c.bench_function(&format!("analytic/six_r_all_{name}"), |b| {
+            b.iter(|| black_box(solver.solve(black_box(&goal), Some(&q))))
+        });
+    }
+}
+
+criterion_group!(benches, bench_wam, bench_others, bench_six_r);
 criterion_main!(benches);

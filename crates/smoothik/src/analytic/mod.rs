@@ -9,7 +9,12 @@
 //!    [`crate::Error::AnalyticNotApplicable`]; base, flange and tool are
 //!    honoured): [`Planar3r`] (sections 4.1.1 and 4.4.1), [`Wam`] (4.4.3,
 //!    with [`wam_fixed`](mod@wam_fixed), [`wam_swivel`], [`wam_bands`] and
-//!    [`wam_continuity`]) and [`Laparoscopic`] (4.4.2).
+//!    [`wam_continuity`]) and [`Laparoscopic`] (4.4.2); and the 6R
+//!    families recognised from the joint axes ([`six_r`], solved in
+//!    [`six_r_solve`] by the [`paden_kahan`] subproblems, every solution:
+//!    [`SixR`], [`family_of`]). Built-ins and real URDFs: `ur5` and the UR5
+//!    URDF of `tests/data/urdf/ur5` are `"ur"`, `puma560` is
+//!    `"spherical_wrist"`; the WAM, Panda and iiwa are 7R (no 6R family).
 //! 3. The free functions below: thin entry points taking `(model, goal, ...)`.
 //!
 //! Generic code (`solve`, path mode, the controller) reaches a family only

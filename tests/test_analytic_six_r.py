@@ -1,0 +1,48 @@
+"""The 6R analytic families from Python: robot.analytic_family, analytic.solve
+(every solution FK-confirmed, the original configuration among them), the
+unreachable pose, AnalyticNotApplicableError with its reason."""
+
+import numpy as np
+import pytest
+
+import smoothik as sik
+
+
+@pytest.mark.parametrize(
+    ("name", "family"),
+    [("ur5", "ur"), ("puma560", "spherical_wrist"), ("panda", None), ("wam", None)],
+)
+def test_analytic_family_of_built_ins(name, family):
+    assert sik.robots.load(name).analytic_family == family
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560"])
+def test_every_solution_matches_fk_and_contains_the_original(name):
+    robot = sik.robots.load(name)
+    rng = np.random.default_rng(3)
+    lo, hi = np.maximum(robot.limits[:, 0], -np.pi), np.minimum(robot.limits[:, 1], np.pi)
+    for _ in range(20):
+        q = rng.uniform(lo, hi)
+        pose = robot.fk(q)
+        solutions = sik.analytic.solve(robot, pose, hint=q)
+        assert 1 <= len(solutions) <= 8
+        for s in solutions:
+            assert np.allclose(robot.fk(s.q), pose, atol=1e-10)
+        wrapped = [np.angle(np.exp(1j * (s.q - q))) for s in solutions]
+        assert any(np.abs(w).max() < 1e-6 for w in wrapped)
+
+
+def test_unreachable_pose_has_no_solutions_and_singular_flag():
+    robot = sik.robots.ur5()
+    pose = robot.fk([0.1, -1.0, 1.0, 0.2, 0.0, 0.3])
+    solutions, singular = sik.analytic.solve_singular(robot, pose)
+    assert singular and solutions
+    far = pose.copy()
+    far[0, 3] += 5.0
+    assert sik.analytic.solve(robot, far) == []
+
+
+def test_not_in_a_family_raises_with_the_reason():
+    with pytest.raises(sik.AnalyticNotApplicableError, match="do not intersect|parallel|6R"):
+        sik.analytic.solve(sik.robots.panda(), np.eye(4))
+    assert issubclass(sik.AnalyticNotApplicableError, ValueError)
