@@ -7,8 +7,8 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use smoothik::analytic::six_r_solve::solve_raw;
 use smoothik::analytic::{
-    self, Cost, SixR, FixedJoint, Laparoscopic, Planar3r, Wam, REDUNDANT3R_SAMPLES, WAM_BAND_SAMPLES,
-    WAM_SWIVEL_SAMPLES, WAM_WEIGHTS,
+    self, Cost, FixedJoint, Laparoscopic, Planar3r, SixR, Wam, REDUNDANT3R_SAMPLES,
+    WAM_BAND_SAMPLES, WAM_SWIVEL_SAMPLES, WAM_WEIGHTS,
 };
 use smoothik::kinematics::fk;
 use smoothik::model::robots;
@@ -89,7 +89,11 @@ fn bench_others(c: &mut Criterion) {
 fn bench_six_r(c: &mut Criterion) {
     for (name, model, q) in [
         ("ur5", robots::ur5(), [0.3, -1.1, 1.4, -0.6, 1.2, 0.4]),
-        ("puma560", robots::puma560(), [0.3, 0.5, -0.4, 0.6, 0.7, 0.2]),
+        (
+            "puma560",
+            robots::puma560(),
+            [0.3, 0.5, -0.4, 0.6, 0.7, 0.2],
+        ),
     ] {
         let goal = fk(&model, &q).unwrap();
         let solver = SixR::new(&model).unwrap();

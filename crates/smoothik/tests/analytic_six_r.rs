@@ -19,7 +19,10 @@ use smoothik::solve::{solve, Options};
 use smoothik::Error;
 
 fn data(file: &str) -> String {
-    format!("{}/../../tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/../../tests/data/urdf/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 fn ur5_urdf() -> Model {
@@ -119,7 +122,10 @@ fn almost_fitting_arms_are_not_forced_in() {
     let puma = robots::puma560();
     // Moving joint 5 sideways: the wrist axes no longer meet.
     let off = perturbed(&puma, 4, 0.0107, 0.0);
-    assert_eq!(family_of(&perturbed(&puma, 4, 0.0, 0.0)), Some(FamilyName::SphericalWrist));
+    assert_eq!(
+        family_of(&perturbed(&puma, 4, 0.0, 0.0)),
+        Some(FamilyName::SphericalWrist)
+    );
     assert_eq!(family_of(&off), None);
     match SixR::new(&off) {
         Err(Error::AnalyticNotApplicable { reason, .. }) => {
@@ -130,7 +136,10 @@ fn almost_fitting_arms_are_not_forced_in() {
     // Tilting joint 3: axes 2 and 3 no longer parallel.
     let ur = robots::ur5();
     assert_eq!(family_of(&perturbed(&ur, 2, 0.0, 1e-6)), None);
-    assert_eq!(family_of(&perturbed(&ur, 2, 0.0, 1e-12)), Some(FamilyName::ThreeParallel));
+    assert_eq!(
+        family_of(&perturbed(&ur, 2, 0.0, 1e-12)),
+        Some(FamilyName::ThreeParallel)
+    );
 }
 
 /// Solves the pose of `q` and checks every solution by FK (1e-10) and that
@@ -138,11 +147,19 @@ fn almost_fitting_arms_are_not_forced_in() {
 fn check_pose(model: &Model, q: &[f64]) {
     let goal = tool_pose(model, q);
     let found = six_r(model, &goal, Some(q)).unwrap();
-    assert!(!found.solutions.is_empty(), "{}: none at {q:?}", model.name());
+    assert!(
+        !found.solutions.is_empty(),
+        "{}: none at {q:?}",
+        model.name()
+    );
     assert!(found.solutions.len() <= 8);
     for s in &found.solutions {
         let (dp, dr) = error(model, &s.q, &goal);
-        assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", model.name());
+        assert!(
+            dp <= 1e-10 && dr <= 1e-10,
+            "{}: {dp:e} {dr:e}",
+            model.name()
+        );
         assert!(s.q.iter().all(|x| x.is_finite()));
         assert_eq!(s.within_limits, model.within_limits(&s.q, 0.0));
     }
@@ -193,7 +210,9 @@ fn numeric_solutions(model: &Model, goal: &Transform, seeds: usize) -> Vec<Vec<f
     let mut found: Vec<Vec<f64>> = Vec::new();
     let mut state = 12345u64;
     let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     let options = Options {
@@ -254,7 +273,11 @@ fn seeds_are_exact_and_nearest_first_and_auto_answers() {
         let mut seeds = SeedSet::default();
         family.seeds(&goal, &q, &mut seeds);
         let first = &seeds.as_slice()[0][..6];
-        assert!(first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8), "{}", m.name());
+        assert!(
+            first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8),
+            "{}",
+            m.name()
+        );
         let mut set = Vec::new();
         family.candidates(&goal, &q, 72, &mut set).unwrap();
         assert!(set.iter().all(|s| s.within_limits));

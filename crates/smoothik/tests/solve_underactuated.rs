@@ -114,8 +114,11 @@ fn every_method_answers_a_5r_pose_goal_honestly() {
         for (pose, _) in &cases {
             let goal = Goal::Pose(*pose);
             let Ok(r) = solve(&model, &goal, id, &model.middle(), &opts) else {
-                // Only a method tied to one robot (the WAM's closed forms) may refuse.
-                assert!(id.starts_with("wam"), "{id} refused a 5R pose goal");
+                // Only a method tied to one robot or family (the closed forms) may refuse.
+                assert!(
+                    id.starts_with("wam") || id.ends_with("analytic"),
+                    "{id} refused a 5R pose goal"
+                );
                 continue;
             };
             assert_eq!(r.q.len(), 5);

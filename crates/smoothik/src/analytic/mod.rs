@@ -33,8 +33,12 @@ mod families;
 mod family;
 pub mod laparoscopic;
 mod optimise;
+pub mod paden_kahan;
 pub mod planar3r;
 pub mod redundant3r;
+pub mod six_r;
+pub mod six_r_closed_form;
+pub mod six_r_solve;
 pub mod solution;
 pub mod subproblems;
 pub mod wam;
@@ -44,10 +48,6 @@ pub mod wam_continuity;
 pub mod wam_fixed;
 pub mod wam_geometry;
 pub mod wam_swivel;
-pub mod paden_kahan;
-pub mod six_r;
-pub mod six_r_closed_form;
-pub mod six_r_solve;
 
 use nalgebra::Vector3;
 
@@ -55,13 +55,13 @@ pub use closed_form::{ClosedForm, Continuity, Resolution, SeedSet, CANDIDATE_SAM
 pub use families::closed_form_for;
 pub use laparoscopic::Laparoscopic;
 pub use planar3r::Planar3r;
+pub use six_r::{family_of, FamilyName};
+pub use six_r_closed_form::{SixR, SixRSolutions};
 pub use solution::{Branch, Cost, Interval, Solution, WAM_WEIGHTS};
 pub use wam::{FixedJoint, Wam, WamDims, WAM_SEARCH_STEP};
 pub use wam_bands::{Band, WAM_BAND_SAMPLES};
 pub use wam_continuity::{WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
 pub use wam_swivel::WAM_SWIVEL_SAMPLES;
-pub use six_r::{family_of, FamilyName};
-pub use six_r_closed_form::{SixR, SixRSolutions};
 
 use crate::error::Result;
 use crate::model::{Model, Transform};

@@ -200,11 +200,9 @@ fn spherical(
     }
     let shoulder = match meet(&o[0], &h[0], &o[1], &h[1]) {
         None => return Err("axes 1 and 2 are parallel".into()),
-        Some((d, _)) if d > tol => {
-            return Err(format!(
-                "axes 1 and 2 do not intersect: distance {d:.4} m (general Pieper arms are not solved)"
-            ))
-        }
+        Some((d, _)) if d > tol => return Err(format!(
+            "axes 1 and 2 do not intersect: distance {d:.4} m (general Pieper arms are not solved)"
+        )),
         Some((_, p)) => p,
     };
     if line_distance(&wrist, &o[2], &h[2]) < tol {
@@ -217,4 +215,3 @@ fn spherical(
 pub fn family_of(model: &Model) -> Option<FamilyName> {
     recognise(model).ok().map(|a| a.family)
 }
-

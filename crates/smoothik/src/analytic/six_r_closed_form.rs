@@ -119,7 +119,10 @@ fn check_goal(goal: &Transform) -> Result<()> {
 
 /// Largest absolute joint difference.
 fn max_change(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }
 
 /// `SixR` as a [`ClosedForm`] (one per recognised model).
@@ -129,7 +132,9 @@ pub(crate) struct SixRClosedForm(SixR);
 impl SixRClosedForm {
     /// The closed form of `model`, `None` when it is in no 6R family.
     pub(crate) fn recognise(model: &Model) -> Option<Arc<dyn ClosedForm>> {
-        SixR::new(model).ok().map(|s| Arc::new(SixRClosedForm(s)) as _)
+        SixR::new(model)
+            .ok()
+            .map(|s| Arc::new(SixRClosedForm(s)) as _)
     }
 
     /// The pose of a pose goal with finite entries.

@@ -131,7 +131,10 @@ fn polish(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) {
         let mut jac = Matrix6::zeros();
         let mut e = Transform::identity();
         for i in 0..6 {
-            let (h, o) = (e.rotation * axes.h[i], e.transform_point(&axes.o[i].into()).coords);
+            let (h, o) = (
+                e.rotation * axes.h[i],
+                e.transform_point(&axes.o[i].into()).coords,
+            );
             let lin = h.cross(&(at.translation.vector - o));
             jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
             jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
