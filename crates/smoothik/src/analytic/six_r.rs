@@ -98,9 +98,12 @@ fn parallel(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
     a.cross(b).norm() < AXIS_TOLERANCE
 }
 
+/// Six vectors, one per joint (axis directions or points, world frame).
+type Lines = [Vector3<f64>; 6];
+
 /// The axes of `model` at `q = 0`, or why it is not a 6R arm whose joint
 /// `i` turns by `±q_i`.
-fn read_axes(model: &Model) -> Result<([Vector3<f64>; 6], [Vector3<f64>; 6]), String> {
+fn read_axes(model: &Model) -> Result<(Lines, Lines), String> {
     if model.dof() != 6 || model.n_joints() != 6 {
         return Err(format!(
             "not a 6R arm: {} joints, {} variables",
@@ -200,9 +203,11 @@ fn spherical(
     }
     let shoulder = match meet(&o[0], &h[0], &o[1], &h[1]) {
         None => return Err("axes 1 and 2 are parallel".into()),
-        Some((d, _)) if d > tol => return Err(format!(
+        Some((d, _)) if d > tol => {
+            return Err(format!(
             "axes 1 and 2 do not intersect: distance {d:.4} m (general Pieper arms are not solved)"
-        )),
+        ))
+        }
         Some((_, p)) => p,
     };
     if line_distance(&wrist, &o[2], &h[2]) < tol {

@@ -130,7 +130,7 @@ fn polish(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) {
         }
         let mut jac = Matrix6::zeros();
         let mut e = Transform::identity();
-        for i in 0..6 {
+        for (i, qi) in q.iter().enumerate() {
             let (h, o) = (
                 e.rotation * axes.h[i],
                 e.transform_point(&axes.o[i].into()).coords,
@@ -138,7 +138,7 @@ fn polish(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) {
             let lin = h.cross(&(at.translation.vector - o));
             jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
             jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
-            let r = rot(&axes.h[i], q[i]);
+            let r = rot(&axes.h[i], *qi);
             e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
         }
         let mut err = Vector6::zeros();
