@@ -10,7 +10,7 @@
 //!    honoured): [`Planar3r`] (sections 4.1.1 and 4.4.1), [`Wam`] (4.4.3,
 //!    with [`wam_fixed`](mod@wam_fixed), [`wam_swivel`], [`wam_bands`] and
 //!    [`wam_continuity`]) and [`Laparoscopic`] (4.4.2); and the 6R
-//!    families recognised from the joint axes ([`six_r`], solved in
+//!    families recognised from the joint axes ([`six_r`](mod@six_r), solved in
 //!    [`six_r_solve`] by the [`paden_kahan`] subproblems, every solution:
 //!    [`SixR`], [`family_of`]). Built-ins and real URDFs: `ur5` and the UR5
 //!    URDF of `tests/data/urdf/ur5` are `"ur"`, `puma560` is
@@ -281,14 +281,14 @@ pub fn laparoscopic_theta5(
 }
 
 /// Every solution of the world pose `goal` of a 6R arm of a recognised
-/// family ([`six_r`]), free angles and whole-turn fitting from `hint`
+/// family ([`six_r`](mod@six_r)), free angles and whole-turn fitting from `hint`
 /// ([`SixR::solve`]); [`crate::Error::AnalyticNotApplicable`] with the
 /// reason for an arm in no family.
 pub fn six_r(model: &Model, goal: &Transform, hint: Option<&[f64]>) -> Result<SixRSolutions> {
     SixR::new(model)?.solve(goal, hint)
 }
 
-/// The within-limits solution of [`six_r`] nearest `q0` (free angles from
+/// The within-limits solution of [`six_r()`] nearest `q0` (free angles from
 /// `q0`), `None` when there is none.
 pub fn six_r_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
     let all = six_r(model, goal, Some(q0))?.solutions;

@@ -41,7 +41,7 @@ pub struct SixRSolutions {
     pub singular: bool,
 }
 
-/// A 6R arm recognised in a family of [`six_r`](super::six_r).
+/// A 6R arm recognised in a family of [`six_r`](mod@super::six_r).
 #[derive(Debug, Clone)]
 pub struct SixR {
     model: Model,

@@ -1,4 +1,4 @@
-//! Closed forms of the 6R families recognised in [`six_r`](super::six_r),
+//! Closed forms of the 6R families recognised in [`six_r`](mod@super::six_r),
 //! in the product-of-exponentials form `T(q) = E_1 ... E_6 T(0)`, with the
 //! Paden-Kahan subproblems of [`paden_kahan`](super::paden_kahan). The goal
 //! `g` (world frame) gives the motion `E = g T(0)^-1` (rotation `R_g`).

@@ -1,5 +1,5 @@
 //! `analytic`, `ur_analytic`, `spherical_wrist_analytic`: the closed forms
-//! of the 6R families ([`crate::analytic::six_r`]) as direct methods: every
+//! of the 6R families ([`crate::analytic::six_r()`]) as direct methods: every
 //! solution of the pose, the within-limits one nearest the start returned
 //! (free angles at a singular pose from the start), its errors measured by
 //! independent FK; unreachable within limits otherwise. `analytic` takes
