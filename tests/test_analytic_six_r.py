@@ -43,6 +43,6 @@ def test_unreachable_pose_has_no_solutions_and_singular_flag():
 
 
 def test_not_in_a_family_raises_with_the_reason():
-    with pytest.raises(sik.AnalyticNotApplicableError, match="do not intersect|parallel|6R"):
+    with pytest.raises(sik.AnalyticNotApplicableError, match="not a 6R arm"):
         sik.analytic.solve(sik.robots.panda(), np.eye(4))
     assert issubclass(sik.AnalyticNotApplicableError, ValueError)
