@@ -82,9 +82,26 @@ def validate(opts: Options) -> list[str]:
     return methods
 
 
+#: The 6R closed forms (issue 15) and the families each applies to.
+SIX_R_METHODS = {
+    "analytic": ("ur", "spherical_wrist"),
+    "ur_analytic": ("ur",),
+    "spherical_wrist_analytic": ("spherical_wrist",),
+}
+
+
 def methods_for(robot_name: str, methods: list[str]) -> list[str]:
-    """The methods that apply to a robot (the analytic ones only to the WAM)."""
-    return [m for m in methods if robot_name == "wam" or not m.startswith("wam_")]
+    """The methods that apply to a robot (the WAM's analytic ones only to the
+    WAM, the 6R closed forms only to a robot of their family)."""
+    family = (
+        sik.robots.load(robot_name).analytic_family if robot_name in sik.robots.names() else None
+    )
+    return [
+        m
+        for m in methods
+        if (robot_name == "wam" or not m.startswith("wam_"))
+        and (m not in SIX_R_METHODS or family in SIX_R_METHODS[m])
+    ]
 
 
 def environment() -> dict:
@@ -156,7 +173,9 @@ def run_bench(opts: Options) -> Path:
         if "planar4r" in opts.robots:
             pngs.update(figures.scenario_figures(stage, methods_for("planar4r", methods)))
         if "wam" in opts.robots:
-            traj = trajectory.run_trajectory(robots.wam(), methods, opts.settings, opts.progress)
+            traj = trajectory.run_trajectory(
+                robots.wam(), methods_for("wam", methods), opts.settings, opts.progress
+            )
             pngs.update(figures.trajectory_figures(stage, traj, list(JOINT_FIGURE_METHODS)))
         cond, cond_summary = figures.condition_figures(stage)
         pngs.update(cond)
