@@ -70,10 +70,6 @@ const _: () = assert!(WAM_BAND_SAMPLES == 360);
 const _: () = assert!(analytic::REDUNDANT3R_SAMPLES == 100);
 const _: () = assert!(WAM_SEARCH_STEP == 0.01);
 
-/// The valid `samples` of `analytic.redundant3r` (each sample is a closed
-/// form; 100000 take a few tens of milliseconds).
-pub const REDUNDANT3R_SAMPLE_RANGE: std::ops::RangeInclusive<usize> = 1..=100_000;
-
 /// The most `sub_poses * samples` of `analytic.wam_continuous`.
 pub const CONTINUITY_WORK: usize = 10_000_000;
 
@@ -337,18 +333,6 @@ pub fn redundant3r(
     #[pyo3(from_py_with = convert::samples)] samples: usize,
     family: bool,
 ) -> PyResult<Vec<PySolution>> {
-    if !REDUNDANT3R_SAMPLE_RANGE.contains(&samples) {
-        return Err(Error::ParameterOutOfRange {
-            name: "samples".into(),
-            value: samples as f64,
-            reason: format!(
-                "use between {} and {} samples of q1",
-                REDUNDANT3R_SAMPLE_RANGE.start(),
-                REDUNDANT3R_SAMPLE_RANGE.end()
-            ),
-        })
-        .py();
-    }
     let m = &robot.model;
     let reference = optional_config(m, "reference", reference)?;
     let ones = vec![1.0; m.dof()];

@@ -154,3 +154,29 @@ fn unreachable_stretched_and_near_base_goals() {
     let flat = model.with_flange(smoothik::Transform::identity());
     assert!(analytic::redundant3r_interval(&flat, 0.3, 0.0).is_err());
 }
+
+/// Sample counts outside `REDUNDANT3R_SAMPLE_RANGE` are refused by the core
+/// itself (0 would sample nothing, 10^9 would run for minutes), for both the
+/// optimiser and the family, before any work.
+#[test]
+fn sample_counts_outside_the_range_are_refused() {
+    use smoothik::analytic::redundant3r::REDUNDANT3R_SAMPLE_RANGE;
+    let model = robots::planar3r();
+    let over = REDUNDANT3R_SAMPLE_RANGE.end() + 1;
+    for samples in [0, over, 1_000_000_000] {
+        let err =
+            analytic::redundant3r(&model, 0.5, 0.2, &Cost::JointCentring, samples).unwrap_err();
+        assert_eq!(err.kind(), "ParameterOutOfRange", "{err}");
+        let err = analytic::redundant3r_family(&model, 0.5, 0.2, &Cost::JointCentring, samples)
+            .unwrap_err();
+        assert_eq!(err.kind(), "ParameterOutOfRange", "{err}");
+    }
+    let ends = [*REDUNDANT3R_SAMPLE_RANGE.start(), 3];
+    for samples in ends {
+        assert!(
+            !analytic::redundant3r(&model, 0.5, 0.2, &Cost::JointCentring, samples)
+                .unwrap()
+                .is_empty()
+        );
+    }
+}

@@ -15,7 +15,7 @@ use super::optimise::minimise_interval;
 use super::planar3r::{rotate, Planar3r};
 use super::solution::{arcs_in_range, make_solution, rank, Branch, Cost, Interval, Solution};
 use super::subproblems::{two_link_planar, EDGE_TOLERANCE};
-use crate::error::{check_finite, Result};
+use crate::error::{check_finite, Error, Result};
 
 impl Planar3r<'_> {
     /// Length of the last link (joint 3 to the tool point) \[m\] and its angle
@@ -118,7 +118,11 @@ impl Planar3r<'_> {
     /// intervals by length, at least 3 each) then golden-section refinement,
     /// preferring configurations within limits. Returns each (interval,
     /// elbow) optimum, ranked best first; empty when unreachable.
+    ///
+    /// Errors: [`Error::ParameterOutOfRange`] for `samples` outside
+    /// [`REDUNDANT3R_SAMPLE_RANGE`].
     pub fn position(&self, x: f64, y: f64, cost: &Cost, samples: usize) -> Result<Vec<Solution>> {
+        check_samples(samples)?;
         cost.check(self.model.dof())?;
         let hint = cost.hint(self.model);
         let intervals = self.feasible_theta1(x, y)?;
@@ -169,6 +173,7 @@ impl Planar3r<'_> {
         cost: &Cost,
         samples: usize,
     ) -> Result<Vec<Solution>> {
+        check_samples(samples)?;
         cost.check(self.model.dof())?;
         let hint = cost.hint(self.model);
         let intervals = self.feasible_theta1(x, y)?;
@@ -187,6 +192,27 @@ impl Planar3r<'_> {
         }
         Ok(out)
     }
+}
+
+/// The valid `samples` of [`Planar3r::position`] and
+/// [`Planar3r::position_family`] (each sample is a closed form; 100,000
+/// take a few tens of milliseconds).
+pub const REDUNDANT3R_SAMPLE_RANGE: std::ops::RangeInclusive<usize> = 1..=100_000;
+
+/// [`Error::ParameterOutOfRange`] unless `samples` lies in [`REDUNDANT3R_SAMPLE_RANGE`].
+fn check_samples(samples: usize) -> Result<()> {
+    if REDUNDANT3R_SAMPLE_RANGE.contains(&samples) {
+        return Ok(());
+    }
+    Err(Error::ParameterOutOfRange {
+        name: "samples".into(),
+        value: samples as f64,
+        reason: format!(
+            "use between {} and {} samples of q1",
+            REDUNDANT3R_SAMPLE_RANGE.start(),
+            REDUNDANT3R_SAMPLE_RANGE.end()
+        ),
+    })
 }
 
 /// Samples given to an interval of `length` out of `total` (at least 3).

@@ -166,7 +166,8 @@ impl Wam<'_> {
     /// returns every solution at that value, ranked by `cost`. When no value
     /// gives a solution within limits, the solutions at the value nearest the
     /// reference that has any (flagged); empty when the pose is unreachable.
-    /// Errors: [`Error::ParameterOutOfRange`] for `step` outside `[1e-6, pi]`.
+    /// Errors: [`Error::ParameterOutOfRange`] for `step` outside `[1e-4, pi]`
+    /// (at most about 31,000 closed-form solves, a few milliseconds).
     pub fn search(
         &self,
         goal: &Transform,
@@ -177,11 +178,11 @@ impl Wam<'_> {
     ) -> Result<Vec<Solution>> {
         self.model.check_q(reference)?;
         cost.check(7)?;
-        if !(1e-6..=std::f64::consts::PI).contains(&step) {
+        if !(1e-4..=std::f64::consts::PI).contains(&step) {
             return Err(Error::ParameterOutOfRange {
                 name: "step".into(),
                 value: step,
-                reason: "the search step must lie in [1e-6, pi] rad".into(),
+                reason: "the search step must lie in [1e-4, pi] rad".into(),
             });
         }
         let g = self.prepare(goal)?;
