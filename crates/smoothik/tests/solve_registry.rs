@@ -110,7 +110,8 @@ fn results_record_parameters() {
             ("lambda_jl", 0.5),
             ("beta", 0.2),
             ("nu", 10.0),
-            ("sigma0", 0.005)
+            ("sigma0", 0.005),
+            ("joint_limit_error", 0.0)
         ]
     );
     assert_eq!(r.params.method().id, "smooth");
