@@ -165,6 +165,23 @@ pub enum Error {
         /// Why it does not apply.
         reason: String,
     },
+    /// A path of goals that path mode cannot take: fewer than two goals, or
+    /// goals of different tasks.
+    #[error("invalid path: {reason}")]
+    InvalidPath {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A path whose ladder would need more memory than allowed.
+    #[error("a path of {waypoints} waypoints may need {needed} bytes, more than the limit of {limit}")]
+    PathTooLarge {
+        /// Number of waypoints.
+        waypoints: usize,
+        /// Bytes the ladder may need.
+        needed: usize,
+        /// The limit [bytes].
+        limit: usize,
+    },
 }
 
 impl Error {
@@ -190,6 +207,8 @@ impl Error {
             Error::Urdf { .. } => "Urdf",
             Error::UnknownLink { .. } => "UnknownLink",
             Error::AnalyticNotApplicable { .. } => "AnalyticNotApplicable",
+            Error::InvalidPath { .. } => "InvalidPath",
+            Error::PathTooLarge { .. } => "PathTooLarge",
         }
     }
 }

@@ -40,6 +40,7 @@ pub mod kinematics;
 pub mod linalg;
 pub mod methods;
 pub mod model;
+pub mod path;
 pub mod solve;
 
 pub use error::{Error, Result};

@@ -1,0 +1,234 @@
+//! The dynamic programme over the ladder: fewest reconfigurations first,
+//! then the joint cost; and the result assembled from the chosen nodes.
+
+use super::interpolate::goal_between;
+use super::ladder::{Ladder, Link};
+use super::result::{Established, PathResult, Reconfiguration, Step};
+use super::PathOptions;
+use crate::kinematics::fk::tool_pose;
+use crate::kinematics::task::goal_distance;
+use crate::kinematics::Goal;
+use crate::model::Model;
+use crate::solve::{Options, LIMIT_TOLERANCE};
+
+/// The best way into one node: reconfigurations, cost, and where from
+/// (previous node, and the link index when continuous).
+#[derive(Debug, Clone, Copy)]
+struct Score {
+    breaks: usize,
+    cost: f64,
+    from: usize,
+    link: Option<usize>,
+}
+
+impl Score {
+    fn better(&self, other: &Score) -> bool {
+        (self.breaks, self.cost) < (other.breaks, other.cost)
+    }
+}
+
+/// The chosen node per layer and, per layer, the link used into it (None: a jump).
+pub struct Choice {
+    /// Node index per layer.
+    pub nodes: Vec<usize>,
+    /// Link index into each layer, `None` for a jump (or no start).
+    pub links: Vec<Option<usize>>,
+}
+
+/// Runs the programme; `start` is whether a `q0` is given.
+pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Choice {
+    let n = ladder.layers.len();
+    let mut scores: Vec<Vec<Score>> = Vec::with_capacity(n);
+    for k in 0..n {
+        let layer = &ladder.layers[k];
+        let mut row: Vec<Score> = Vec::with_capacity(layer.len());
+        for (to, node) in layer.iter().enumerate() {
+            let mut best = Score {
+                breaks: usize::MAX,
+                cost: f64::INFINITY,
+                from: 0,
+                link: None,
+            };
+            let prev: Vec<(&[f64], bool, Score)> = if k == 0 {
+                match start {
+                    Some(q0) => vec![(q0, true, zero())],
+                    None => {
+                        row.push(zero());
+                        continue;
+                    }
+                }
+            } else {
+                ladder.layers[k - 1]
+                    .iter()
+                    .zip(&scores[k - 1])
+                    .map(|(p, s)| (p.q.as_slice(), p.reached, *s))
+                    .collect()
+            };
+            for (from, (qa, reached, s)) in prev.iter().enumerate() {
+                let gap = !(*reached && node.reached);
+                let jump = Score {
+                    breaks: s.breaks + usize::from(!gap),
+                    cost: opts.combine(s.cost, opts.step_cost(qa, &node.q)),
+                    from,
+                    link: None,
+                };
+                if jump.better(&best) {
+                    best = jump;
+                }
+            }
+            for (li, link) in ladder.links[k].iter().enumerate().filter(|(_, l)| l.to == to) {
+                let s = prev[link.from].2;
+                let via = Score {
+                    breaks: s.breaks,
+                    cost: opts.combine(s.cost, link.edge.cost),
+                    from: link.from,
+                    link: Some(li),
+                };
+                if via.better(&best) {
+                    best = via;
+                }
+            }
+            row.push(best);
+        }
+        scores.push(row);
+    }
+    let last = &scores[n - 1];
+    let mut at = (0..last.len())
+        .fold(0, |b, i| if last[i].better(&last[b]) { i } else { b });
+    let mut nodes = vec![0; n];
+    let mut links = vec![None; n];
+    for k in (0..n).rev() {
+        nodes[k] = at;
+        links[k] = scores[k][at].link;
+        at = scores[k][at].from;
+    }
+    Choice { nodes, links }
+}
+
+fn zero() -> Score {
+    Score {
+        breaks: 0,
+        cost: 0.0,
+        from: 0,
+        link: None,
+    }
+}
+
+/// What the result is assembled from.
+pub struct Assembly<'a> {
+    /// The robot.
+    pub model: &'a Model,
+    /// The goals.
+    pub goals: &'a [Goal],
+    /// The start and its goal.
+    pub start: Option<(&'a [f64], Goal)>,
+    /// Tolerances for `reached`.
+    pub options: &'a Options,
+}
+
+/// The result of the chosen nodes; reconfigurations established as
+/// [`Established::Exhaustive`] (the caller upgrades those an analytic check proves).
+pub fn assemble(a: &Assembly<'_>, ladder: &Ladder, choice: &Choice) -> PathResult {
+    let n = a.goals.len();
+    let mut out = PathResult {
+        q: Vec::with_capacity(n),
+        source: Vec::with_capacity(n),
+        rows: Vec::with_capacity(n),
+        reached: Vec::with_capacity(n),
+        position_errors: Vec::with_capacity(n),
+        orientation_errors: Vec::with_capacity(n),
+        steps: Vec::with_capacity(n),
+        reconfigurations: Vec::new(),
+        unreachable: Vec::new(),
+        path_length: 0.0,
+        complete: !ladder.incomplete,
+        candidates: ladder.layers.iter().map(Vec::len).collect(),
+    };
+    let mut prev: Option<(Vec<f64>, Goal, bool)> = a.start.map(|(q, g)| (q.to_vec(), g, true));
+    for k in 0..n {
+        let node = &ladder.layers[k][choice.nodes[k]];
+        let goal = a.goals[k];
+        let link: Option<&Link> = choice.links[k].map(|i| &ladder.links[k][i]);
+        if let (Some(link), Some((_, ga, _))) = (link, prev.clone()) {
+            for (t, q) in &link.edge.inserted {
+                let g = goal_between(&ga, &goal, *t);
+                push_row(a, &mut out, &mut prev, q, g, k as f64 - 1.0 + t, true);
+            }
+        }
+        let continuous = link.is_some() || prev.is_none();
+        if !continuous && node.reached && prev.as_ref().is_some_and(|p| p.2) {
+            let reason = ladder_reason(ladder, k, choice);
+            out.reconfigurations.push(Reconfiguration {
+                row: out.q.len(),
+                waypoint: k,
+                reason,
+                established: Established::Exhaustive,
+            });
+        }
+        out.rows.push(out.q.len());
+        push_row(a, &mut out, &mut prev, &node.q, goal, k as f64, continuous);
+        if let Some(p) = prev.as_mut() {
+            p.2 = node.reached;
+        }
+        let (dp, dr) = goal_distance(&goal, &tool_pose(a.model, &node.q));
+        let reached = dp <= a.options.tol_position
+            && dr <= a.options.tol_orientation
+            && a.model.within_limits(&node.q, LIMIT_TOLERANCE);
+        out.reached.push(reached);
+        out.position_errors.push(dp);
+        out.orientation_errors.push(dr);
+        if !reached {
+            out.unreachable.push(k);
+        }
+    }
+    out
+}
+
+fn ladder_reason(ladder: &Ladder, k: usize, choice: &Choice) -> super::result::BreakReason {
+    if k == 0 {
+        return super::result::BreakReason::TrackingLost;
+    }
+    ladder.layers[k - 1][choice.nodes[k - 1]]
+        .fail
+        .unwrap_or(super::result::BreakReason::Deviation)
+}
+
+fn push_row(
+    a: &Assembly<'_>,
+    out: &mut PathResult,
+    prev: &mut Option<(Vec<f64>, Goal, bool)>,
+    q: &[f64],
+    goal: Goal,
+    source: f64,
+    continuous: bool,
+) {
+    let step = match prev.as_ref() {
+        None => Step {
+            continuous: true,
+            largest_step: 0.0,
+            position_deviation: 0.0,
+            orientation_deviation: 0.0,
+        },
+        Some((qp, gp, _)) => {
+            let mid: Vec<f64> = qp.iter().zip(q).map(|(x, y)| 0.5 * (x + y)).collect();
+            let (dp, dr) = goal_distance(&goal_between(gp, &goal, 0.5), &tool_pose(a.model, &mid));
+            out.path_length += qp
+                .iter()
+                .zip(q)
+                .map(|(x, y)| (x - y).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            Step {
+                continuous,
+                largest_step: super::edges::largest_change(qp, q),
+                position_deviation: dp,
+                orientation_deviation: dr,
+            }
+        }
+    };
+    out.q.push(q.to_vec());
+    out.source.push(source);
+    out.steps.push(step);
+    let reached = prev.as_ref().is_none_or(|p| p.2);
+    *prev = Some((q.to_vec(), goal, reached));
+}

@@ -1,0 +1,100 @@
+//! Path mode on the test bed (circles, squares, lines, a rotation about the
+//! tool axis, a figure eight) on the Panda, iiwa and UR5 from mid-range
+//! starts: continuity re-verified densely, never more breaks than the greedy
+//! trajectory or a seeded loop of `auto`.
+
+mod path_common;
+
+use path_common::{dense_continuous, reachable_start, TRACES};
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::Goal;
+use smoothik::model::{robots, Model};
+use smoothik::path::edges::Tracker;
+use smoothik::path::{solve_path, PathOptions, PathResult};
+use smoothik::solve::trajectory::solve_trajectory;
+use smoothik::solve::{solve, Options};
+
+const WAYPOINTS: usize = 40;
+
+/// Steps of a joint path (from `q0`) that path mode's own verifier does not confirm.
+fn unverified(model: &Model, q0: &[f64], q: &[Vec<f64>], goals: &[Goal]) -> usize {
+    let (options, path) = (Options::default(), PathOptions::default());
+    let mut tracker = Tracker::for_path(model, &options, &path).unwrap();
+    let mut prev = (q0.to_vec(), Goal::Pose(tool_pose(model, q0)));
+    let mut count = 0;
+    for (qk, gk) in q.iter().zip(goals) {
+        let ok = tracker.verify(&prev.0, qk, &prev.1, gk, path.max_depth).unwrap().is_ok();
+        count += usize::from(!ok);
+        prev = (qk.clone(), *gk);
+    }
+    count
+}
+
+fn seeded_loop(model: &Model, q0: &[f64], goals: &[Goal]) -> Vec<Vec<f64>> {
+    let mut prev = q0.to_vec();
+    goals
+        .iter()
+        .map(|g| {
+            prev = solve(model, g, "auto", &prev, &Options::default()).unwrap().q;
+            prev.clone()
+        })
+        .collect()
+}
+
+fn check_continuous_steps(model: &Model, q0: &[f64], r: &PathResult) {
+    for (i, step) in r.steps.iter().enumerate() {
+        if !step.continuous {
+            continue;
+        }
+        let qa = if i == 0 { q0 } else { &r.q[i - 1] };
+        let goal = Goal::Pose(tool_pose(model, &r.q[i]));
+        assert!(
+            dense_continuous(model, qa, &r.q[i], &goal, 16, 0.05),
+            "row {i} reported continuous but dense re-solving does not confirm it"
+        );
+        assert!(step.largest_step <= PathOptions::default().max_step + 1e-12);
+    }
+}
+
+fn run_robot(model: &Model) {
+    for kind in TRACES {
+        let (q0, goals) = reachable_start(model, kind, WAYPOINTS, 0);
+        let r = solve_path(model, &goals, Some(&q0), &Options::default(), &PathOptions::default()).unwrap();
+        assert_eq!(r.rows.len(), goals.len());
+        assert!(r.reached.iter().all(|&x| x), "{kind}: a reachable waypoint was not reached");
+        for (k, &row) in r.rows.iter().enumerate() {
+            assert_eq!(r.source[row], k as f64);
+            let (dp, dr) = smoothik::kinematics::task::goal_distance(&goals[k], &tool_pose(model, &r.q[row]));
+            assert!(dp <= 1e-4 && dr <= 1e-3);
+            assert!(model.within_limits(&r.q[row], 1e-9));
+        }
+        assert!(r.source.windows(2).all(|w| w[0] < w[1]));
+        check_continuous_steps(model, &q0, &r);
+        let breaks = r.steps.iter().filter(|s| !s.continuous).count();
+        assert_eq!(breaks, r.reconfigurations.len());
+        let greedy = solve_trajectory(model, &goals, &q0, "auto", &Options::default(), None).unwrap();
+        let greedy_breaks = unverified(model, &q0, &greedy.q, &goals);
+        let loop_breaks = unverified(model, &q0, &seeded_loop(model, &q0, &goals), &goals);
+        assert!(
+            r.reconfigurations.len() <= greedy_breaks.min(loop_breaks),
+            "{} {kind}: {} breaks, greedy {greedy_breaks}, loop {loop_breaks}",
+            model.name(),
+            r.reconfigurations.len()
+        );
+    }
+}
+
+#[test]
+fn panda_test_bed() {
+    run_robot(&robots::panda());
+}
+
+#[test]
+fn iiwa14_test_bed() {
+    run_robot(&robots::iiwa14());
+}
+
+#[test]
+fn ur5_test_bed() {
+    run_robot(&robots::ur5());
+}
