@@ -13,7 +13,7 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import analytic, robots
+from smoothik import analytic, path, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
@@ -26,6 +26,9 @@ from smoothik._core import (
     NonFiniteError,
     NotRigidTransformError,
     ParameterOutOfRangeError,
+    PathResult,
+    InvalidPathError,
+    PathTooLargeError,
     Robot,
     SmoothikError,
     TaskMismatchError,
@@ -73,6 +76,10 @@ __all__ = [
     "WrongShapeError",
     "__version__",
     "analytic",
+    "path",
+    "PathResult",
+    "InvalidPathError",
+    "PathTooLargeError",
     "methods",
     "robots",
     "task_names",

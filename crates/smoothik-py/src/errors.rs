@@ -61,6 +61,8 @@ exceptions! {
     ("Urdf", UrdfError, "A URDF document that cannot be used."),
     ("UnknownLink", UnknownLinkError, "A link name that does not exist in the URDF document."),
     ("AnalyticNotApplicable", AnalyticNotApplicableError, "An analytic solver applied to a robot it does not solve."),
+    ("InvalidPath", InvalidPathError, "A path of goals that path mode cannot take (fewer than two, mixed tasks)."),
+    ("PathTooLarge", PathTooLargeError, "A path whose search would need more memory than allowed."),
 }
 
 /// `Result` alias of the bindings: core errors become their exception class.

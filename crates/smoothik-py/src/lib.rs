@@ -9,6 +9,7 @@ mod batch;
 mod convert;
 mod errors;
 mod linalg;
+mod path;
 mod robot;
 mod robot_urdf;
 mod solve;
@@ -49,5 +50,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     solve::register(m)?;
     batch::register(m)?;
     linalg::register(m)?;
+    path::register(m)?;
     Ok(())
 }

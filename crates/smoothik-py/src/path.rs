@@ -1,0 +1,222 @@
+//! `Robot.ik_path`: a whole path of goals solved globally (path mode).
+
+use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use smoothik::path::{solve_path, CostKind, PathOptions, PathResult};
+use smoothik::Error;
+
+use crate::convert::{self, ArrayLike};
+use crate::errors::IntoPyResult;
+use crate::robot::Robot;
+use crate::solve::ik_options;
+
+/// A joint path through a sequence of goals: q (M, n) with M >= N rows (the
+/// waypoints and the midpoints inserted between them), source (M,) (k for
+/// waypoint k, k + t for a point inserted between k and k + 1), rows (N,),
+/// per waypoint reached / position_errors (m) / orientation_errors (rad),
+/// per row the step into it (continuous, largest_step, position_deviation
+/// (m), orientation_deviation (rad)), reconfigurations, unreachable,
+/// path_length, complete and candidates.
+#[pyclass(frozen, module = "smoothik._core", name = "PathResult")]
+pub struct PyPathResult {
+    inner: PathResult,
+    dof: usize,
+}
+
+#[pymethods]
+impl PyPathResult {
+    /// Configurations, shape (M, n).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        convert::array2(py, self.inner.q.len(), self.dof, |r, c| self.inner.q[r][c])
+    }
+    /// Per row, its place along the input (k: waypoint k; k + t: inserted), shape (M,).
+    #[getter]
+    fn source<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.source)
+    }
+    /// Per input waypoint, its row in q.
+    #[getter]
+    fn rows(&self) -> Vec<usize> {
+        self.inner.rows.clone()
+    }
+    /// Per waypoint: reached within tolerance (FK) and within limits, shape (N,).
+    #[getter]
+    fn reached<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_slice(py, &self.inner.reached)
+    }
+    /// Per waypoint: position error by FK (m), shape (N,).
+    #[getter]
+    fn position_errors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.position_errors)
+    }
+    /// Per waypoint: orientation error by FK (rad), shape (N,).
+    #[getter]
+    fn orientation_errors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.inner.orientation_errors)
+    }
+    /// Per row: whether the step into it is verified continuous, shape (M,).
+    #[getter]
+    fn continuous<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.inner.steps.iter().map(|s| s.continuous))
+    }
+    /// Per row: the largest joint change of the step into it, shape (M,).
+    #[getter]
+    fn largest_step<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.inner.steps.iter().map(|s| s.largest_step))
+    }
+    /// Per row: position deviation of the step's joint midpoint from the Cartesian segment (m).
+    #[getter]
+    fn position_deviation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.inner.steps.iter().map(|s| s.position_deviation))
+    }
+    /// Per row: orientation deviation, as position_deviation (rad).
+    #[getter]
+    fn orientation_deviation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.inner.steps.iter().map(|s| s.orientation_deviation))
+    }
+    /// The breaks of continuity: one dict per break with row, waypoint,
+    /// reason ("joint_limit", "tracking_lost", "deviation") and established
+    /// ("exhaustive" over the sampled candidates, or "analytic").
+    #[getter]
+    fn reconfigurations<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.inner
+            .reconfigurations
+            .iter()
+            .map(|r| {
+                let d = PyDict::new(py);
+                d.set_item("row", r.row)?;
+                d.set_item("waypoint", r.waypoint)?;
+                d.set_item("reason", r.reason.name())?;
+                d.set_item("established", r.established.name())?;
+                Ok(d)
+            })
+            .collect()
+    }
+    /// Waypoints not reached (the path holds the best attempt and resumes after).
+    #[getter]
+    fn unreachable(&self) -> Vec<usize> {
+        self.inner.unreachable.clone()
+    }
+    /// Sum of the Euclidean joint changes of the steps (rad or m).
+    #[getter]
+    fn path_length(&self) -> f64 {
+        self.inner.path_length
+    }
+    /// False when a time or candidate budget ran out.
+    #[getter]
+    fn complete(&self) -> bool {
+        self.inner.complete
+    }
+    /// Candidates per waypoint in the search.
+    #[getter]
+    fn candidates(&self) -> Vec<usize> {
+        self.inner.candidates.clone()
+    }
+    fn __len__(&self) -> usize {
+        self.inner.q.len()
+    }
+}
+
+#[pymethods]
+impl Robot {
+    /// Solves a whole path of goals globally: candidates per waypoint, edges
+    /// verified to follow the Cartesian segment within the precision
+    /// (midpoints inserted where needed), then the fewest reconfigurations
+    /// and the least joint cost. poses: (N, 4, 4) or (N, m); q0: the start
+    /// (the first step must be continuous from it; None: a free start).
+    /// cost: "path_length" or "largest_step"; weights: per joint.
+    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-4, tol_orientation=1e-3, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik_path(
+        &self,
+        py: Python<'_>,
+        poses: ArrayLike<'_>,
+        q0: Option<ArrayLike<'_>>,
+        task: Option<&str>,
+        tol: f64,
+        tol_orientation: f64,
+        params: Option<Bound<'_, PyDict>>,
+        precision: f64,
+        precision_orientation: f64,
+        max_step: f64,
+        cost: &str,
+        weights: Option<Vec<f64>>,
+        max_candidates: usize,
+        time_budget: Option<f64>,
+        candidate_budget: Option<usize>,
+        memory_limit: Option<usize>,
+        seed: u64,
+    ) -> PyResult<PyPathResult> {
+        let goals = indexed_goals(py, self, &poses, task)?;
+        let q0 = match q0 {
+            Some(a) => Some(self.start(Some(a))?),
+            None => None,
+        };
+        let options = ik_options(tol, tol_orientation, 1000, 200, false, params, 1.0, 1.0)?;
+        let defaults = PathOptions::default();
+        let path = PathOptions {
+            precision_position: precision,
+            precision_orientation,
+            max_step,
+            cost: match cost {
+                "path_length" => CostKind::PathLength,
+                "largest_step" => CostKind::LargestStep,
+                other => {
+                    return Err(Error::ParameterOutOfRange {
+                        name: format!("cost {other:?} (expected \"path_length\" or \"largest_step\")"),
+                        value: f64::NAN,
+                        reason: "unknown cost".into(),
+                    })
+                    .py()
+                }
+            },
+            weights,
+            max_candidates,
+            time_budget: time_budget.unwrap_or(defaults.time_budget),
+            candidate_budget: candidate_budget.unwrap_or(defaults.candidate_budget),
+            memory_limit: memory_limit.unwrap_or(defaults.memory_limit),
+            seed,
+            ..defaults
+        };
+        let model = self.model.clone();
+        let result =
+            py.detach(move || solve_path(&model, &goals, q0.as_deref(), &options, &path));
+        Ok(PyPathResult {
+            inner: result.py()?,
+            dof: self.model.dof(),
+        })
+    }
+}
+
+/// The goals of `poses`, an error naming the waypoint index.
+fn indexed_goals(
+    py: Python<'_>,
+    robot: &Robot,
+    poses: &ArrayLike<'_>,
+    task: Option<&str>,
+) -> PyResult<Vec<smoothik::kinematics::Goal>> {
+    let shape = poses.shape();
+    if !(shape.len() == 3 || shape.len() == 2) {
+        return convert::goals(&robot.model, poses, task);
+    }
+    let data: Vec<f64> = poses.as_array().iter().copied().collect();
+    let inner = &shape[1..];
+    let size: usize = inner.iter().product::<usize>().max(1);
+    data.chunks(size)
+        .take(shape[0])
+        .enumerate()
+        .map(|(k, row)| {
+            convert::goal_from_data(&robot.model, inner, row, task).map_err(|e| {
+                PyErr::from_type(e.get_type(py), format!("poses[{k}]: {}", e.value(py)))
+            })
+        })
+        .collect()
+}
+
+/// Adds the path result class to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyPathResult>()?;
+    Ok(())
+}
