@@ -1,0 +1,45 @@
+//! Property: a path made by FK of a smooth joint curve within limits comes
+//! back with no reconfiguration, every waypoint reached.
+
+use proptest::prelude::*;
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::Goal;
+use smoothik::model::{robots, Model};
+use smoothik::path::{solve_path, PathOptions};
+use smoothik::solve::Options;
+
+/// A smooth curve `c_i + a_i sin(w s + p_i)` inside the inner half of each range.
+fn curve(model: &Model, phase: &[f64], amp: f64, n: usize) -> Vec<Vec<f64>> {
+    let (lo, hi): (Vec<f64>, Vec<f64>) = (model.lower().collect(), model.upper().collect());
+    (0..n)
+        .map(|k| {
+            let s = k as f64 / (n - 1) as f64;
+            (0..model.dof())
+                .map(|i| {
+                    let (l, h) = if lo[i].is_finite() { (lo[i], hi[i]) } else { (-3.0, 3.0) };
+                    let c = 0.5 * (l + h) + 0.25 * (h - l) * phase[i].sin();
+                    c + amp * 0.2 * (h - l) * ((2.0 * s + phase[i]).sin() - phase[i].sin())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, .. ProptestConfig::default() })]
+    #[test]
+    fn smooth_joint_curves_need_no_reconfiguration(
+        phase in proptest::collection::vec(-3.0f64..3.0, 7),
+        amp in 0.05f64..0.5,
+        which in 0usize..2,
+    ) {
+        let model = [robots::panda(), robots::iiwa14()][which].clone();
+        let qs = curve(&model, &phase, amp, 25);
+        prop_assume!(qs.iter().all(|q| model.within_limits(q, 0.0)));
+        let goals: Vec<Goal> = qs.iter().map(|q| Goal::Pose(tool_pose(&model, q))).collect();
+        let r = solve_path(&model, &goals, Some(&qs[0]), &Options::default(), &PathOptions::default()).unwrap();
+        prop_assert!(r.reached.iter().all(|&x| x));
+        prop_assert_eq!(r.reconfigurations.len(), 0, "{:?}", r.reconfigurations);
+        prop_assert!(r.steps.iter().all(|s| s.continuous));
+    }
+}

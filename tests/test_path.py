@@ -1,0 +1,137 @@
+"""Path mode from Python: Robot.ik_path, PathResult and smoothik.path."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import smoothik as sik
+from smoothik.path import arc, circle, interpolate, line, slerp
+
+
+def _start(robot):
+    q = robot.middle().copy()
+    if robot.name.lower().startswith(("iiwa", "ur5")):
+        q[1] += 0.6
+        q[3 if robot.dof == 7 else 2] += 0.9
+    return q
+
+
+def _circle(robot, q0, n=30, radius=0.04):
+    p0 = robot.fk(q0)
+    out = []
+    for i in range(n):
+        a = 2 * np.pi * i / (n - 1)
+        p = p0.copy()
+        p[:3, 3] += [radius * (np.cos(a) - 1), radius * np.sin(a), 0.0]
+        out.append(p)
+    return np.asarray(out)
+
+
+@pytest.mark.parametrize("name", ["panda", "iiwa14", "ur5"])
+def test_circle_is_reached_and_never_worse_than_greedy(name):
+    robot = getattr(sik.robots, name)()
+    q0 = _start(robot)
+    poses = _circle(robot, q0)
+    r = robot.ik_path(poses, q0=q0)
+    assert r.q.shape[1] == robot.dof and len(r.rows) == len(poses)
+    assert r.reached.all() and r.unreachable == []
+    for k, row in enumerate(r.rows):
+        assert r.source[row] == k
+        assert np.allclose(robot.fk(r.q[row])[:3, 3], poses[k][:3, 3], atol=1e-4)
+        assert robot.within_limits(r.q[row], 1e-9)
+    assert np.all(np.diff(r.source) > 0)
+    assert len(r.continuous) == len(r.q)
+    assert int((~r.continuous).sum()) == len(r.reconfigurations)
+    # Continuous steps are short and follow the segment within the precision.
+    ok = r.continuous
+    assert np.all(r.largest_step[ok] <= 0.25 + 1e-12)
+    assert np.all(r.position_deviation[ok] <= 1e-3 + 1e-9)
+    g = robot.ik_trajectory(poses, q0=q0)
+    big = int((np.abs(np.diff(np.vstack([q0, r.q]), axis=0)).max(axis=1) > 0.25).sum())
+    greedy_big = int((np.abs(np.diff(np.vstack([q0, g.q]), axis=0)).max(axis=1) > 0.25).sum())
+    assert big <= greedy_big or len(r.reconfigurations) == 0
+
+
+def test_bad_inputs_name_the_problem():
+    robot = sik.robots.panda()
+    q = robot.middle()
+    pose = robot.fk(q)
+    with pytest.raises(sik.InvalidPathError):
+        robot.ik_path(np.zeros((0, 4, 4)))
+    with pytest.raises(sik.InvalidPathError):
+        robot.ik_path(pose[None])
+    bad = np.array([pose, pose, pose])
+    bad[2, 0, 3] = np.nan
+    with pytest.raises(sik.NonFiniteError, match=r"poses\[2\]"):
+        robot.ik_path(bad)
+    skew = np.array([pose, pose])
+    skew[1, 0, 0] = 2.0
+    with pytest.raises(sik.NotRigidTransformError, match=r"poses\[1\]"):
+        robot.ik_path(skew)
+    with pytest.raises(sik.WrongLengthError):
+        robot.ik_path(np.array([pose, pose]), q0=[0.0, 0.0])
+    with pytest.raises(sik.PathTooLargeError):
+        robot.ik_path(np.array([pose, pose]), memory_limit=10)
+    with pytest.raises(sik.ParameterOutOfRangeError):
+        robot.ik_path(np.array([pose, pose]), cost="fastest")
+
+
+def test_unreachable_waypoint_is_reported_and_the_path_resumes():
+    robot = sik.robots.panda()
+    q0 = robot.middle()
+    poses = _circle(robot, q0, n=12)
+    poses[6] = poses[6].copy()
+    poses[6][:3, 3] = [5.0, 0.0, 0.0]
+    r = robot.ik_path(poses, q0=q0)
+    assert r.unreachable == [6]
+    assert not r.reached[6] and r.reached[7:].all() and r.reached[:6].all()
+
+
+def test_budget_returns_a_flagged_path():
+    robot = sik.robots.panda()
+    q0 = robot.middle()
+    poses = _circle(robot, q0, n=20)
+    r = robot.ik_path(poses, q0=q0, candidate_budget=1)
+    assert not r.complete and len(r.rows) == 20 and r.reached.all()
+
+
+def test_interpolate_keeps_waypoints_and_bounds_steps():
+    a = np.eye(4)
+    b = np.eye(4)
+    b[:3, 3] = [0.1, 0.0, 0.05]
+    c = slerp(a, b, 1.0)
+    assert np.allclose(c, b)
+    w = interpolate([a, b], max_step=0.01, max_angle=0.02)
+    assert np.allclose(w[0], a) and np.allclose(w[-1], b)
+    steps = np.linalg.norm(np.diff(w[:, :3, 3], axis=0), axis=1)
+    assert steps.max() <= 0.01 + 1e-12
+    assert line(a, b).shape[0] >= 2
+    ring = circle(b, [0.0, 0.0, 0.05], [0, 0, 1], max_step=0.01)
+    assert np.allclose(ring[0], ring[-1])
+    assert np.allclose(np.linalg.norm(ring[:, :2, 3], axis=1), 0.1)
+    half = arc(b, [0.0, 0.0, 0.05], [0, 0, 1], np.pi)
+    assert np.allclose(half[-1][:3, 3], [-0.1, 0.0, 0.05])
+    with pytest.raises(ValueError):
+        interpolate(np.zeros((2, 3, 3)))
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.lists(st.floats(-np.pi, np.pi), min_size=3, max_size=3),
+    st.floats(0.05, 3.0),
+    st.floats(0.01, 0.2),
+)
+def test_interpolate_rotation_steps_are_bounded(axis_angle, angle, max_angle):
+    axis = np.asarray(axis_angle)
+    if np.linalg.norm(axis) < 1e-3:
+        return
+    u = axis / np.linalg.norm(axis)
+    k = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    b = np.eye(4)
+    b[:3, :3] = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+    w = interpolate([np.eye(4), b], max_step=1.0, max_angle=max_angle)
+    for p, q in zip(w[:-1], w[1:]):
+        c = (np.trace(p[:3, :3].T @ q[:3, :3]) - 1) / 2
+        assert np.arccos(np.clip(c, -1, 1)) <= max_angle + 1e-6  # arccos near 1: ~1e-7
+    assert np.allclose(w[-1], b, atol=1e-9)
