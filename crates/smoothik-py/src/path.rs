@@ -165,7 +165,9 @@ impl Robot {
                 "largest_step" => CostKind::LargestStep,
                 other => {
                     return Err(Error::ParameterOutOfRange {
-                        name: format!("cost {other:?} (expected \"path_length\" or \"largest_step\")"),
+                        name: format!(
+                            "cost {other:?} (expected \"path_length\" or \"largest_step\")"
+                        ),
                         value: f64::NAN,
                         reason: "unknown cost".into(),
                     })
@@ -181,8 +183,7 @@ impl Robot {
             ..defaults
         };
         let model = self.model.clone();
-        let result =
-            py.detach(move || solve_path(&model, &goals, q0.as_deref(), &options, &path));
+        let result = py.detach(move || solve_path(&model, &goals, q0.as_deref(), &options, &path));
         Ok(PyPathResult {
             inner: result.py()?,
             dof: self.model.dof(),

@@ -173,7 +173,9 @@ pub enum Error {
         reason: String,
     },
     /// A path whose ladder would need more memory than allowed.
-    #[error("a path of {waypoints} waypoints may need {needed} bytes, more than the limit of {limit}")]
+    #[error(
+        "a path of {waypoints} waypoints may need {needed} bytes, more than the limit of {limit}"
+    )]
     PathTooLarge {
         /// Number of waypoints.
         waypoints: usize,

@@ -35,7 +35,10 @@ fn too_few_goals_mixed_tasks_and_nan_are_rejected_with_the_index() {
     g[2] = Goal::Position(nalgebra::Vector3::new(f64::NAN, 0.0, 0.0));
     let pos: Vec<Goal> = (0..5).map(|_| g[2]).collect();
     let e = solve_path(&arm, &pos, None, &o, &p).unwrap_err();
-    assert!(matches!(&e, Error::NonFinite { what, .. } if what.starts_with("goals[0]")), "{e}");
+    assert!(
+        matches!(&e, Error::NonFinite { what, .. } if what.starts_with("goals[0]")),
+        "{e}"
+    );
     let e = solve_path(&arm, &goals(3).2, Some(&[0.0; 3]), &o, &p).unwrap_err();
     assert!(matches!(e, Error::WrongLength { .. }));
 }
@@ -44,32 +47,62 @@ fn too_few_goals_mixed_tasks_and_nan_are_rejected_with_the_index() {
 fn memory_and_settings_are_checked_before_work() {
     let (arm, q0, g) = goals(3);
     let o = Options::default();
-    let small = PathOptions { memory_limit: 100, ..PathOptions::default() };
-    assert!(matches!(solve_path(&arm, &g, Some(&q0), &o, &small), Err(Error::PathTooLarge { .. })));
+    let small = PathOptions {
+        memory_limit: 100,
+        ..PathOptions::default()
+    };
+    assert!(matches!(
+        solve_path(&arm, &g, Some(&q0), &o, &small),
+        Err(Error::PathTooLarge { .. })
+    ));
     let huge: Vec<Goal> = vec![g[0]; 3];
     let p = PathOptions::default();
     assert!(p.memory_needed(usize::MAX / 2, 7) == usize::MAX);
     assert!(solve_path(&arm, &huge, Some(&q0), &o, &p).is_ok());
     for bad in [
-        PathOptions { precision_position: 0.0, ..PathOptions::default() },
-        PathOptions { max_step: f64::NAN, ..PathOptions::default() },
-        PathOptions { max_candidates: 0, ..PathOptions::default() },
-        PathOptions { weights: Some(vec![1.0; 3]), ..PathOptions::default() },
-        PathOptions { time_budget: -1.0, ..PathOptions::default() },
+        PathOptions {
+            precision_position: 0.0,
+            ..PathOptions::default()
+        },
+        PathOptions {
+            max_step: f64::NAN,
+            ..PathOptions::default()
+        },
+        PathOptions {
+            max_candidates: 0,
+            ..PathOptions::default()
+        },
+        PathOptions {
+            weights: Some(vec![1.0; 3]),
+            ..PathOptions::default()
+        },
+        PathOptions {
+            time_budget: -1.0,
+            ..PathOptions::default()
+        },
     ] {
-        assert!(solve_path(&arm, &g, Some(&q0), &o, &bad).is_err(), "{bad:?}");
+        assert!(
+            solve_path(&arm, &g, Some(&q0), &o, &bad).is_err(),
+            "{bad:?}"
+        );
     }
 }
 
 #[test]
 fn a_budget_that_runs_out_returns_a_flagged_complete_length_path() {
     let (arm, q0, g) = goals(15);
-    let p = PathOptions { candidate_budget: 1, ..PathOptions::default() };
+    let p = PathOptions {
+        candidate_budget: 1,
+        ..PathOptions::default()
+    };
     let r = solve_path(&arm, &g, Some(&q0), &Options::default(), &p).unwrap();
     assert!(!r.complete);
     assert_eq!(r.rows.len(), 15);
     assert!(r.reached.iter().all(|&x| x));
-    let p = PathOptions { time_budget: 1e-9, ..PathOptions::default() };
+    let p = PathOptions {
+        time_budget: 1e-9,
+        ..PathOptions::default()
+    };
     let r = solve_path(&arm, &g, Some(&q0), &Options::default(), &p).unwrap();
     assert!(!r.complete && r.reached.iter().all(|&x| x));
 }
@@ -85,7 +118,14 @@ fn an_unreachable_waypoint_is_reported_and_the_path_resumes() {
             other => *other,
         })
         .collect();
-    let r = solve_path(&arm, &g, Some(&q0), &Options::default(), &PathOptions::default()).unwrap();
+    let r = solve_path(
+        &arm,
+        &g,
+        Some(&q0),
+        &Options::default(),
+        &PathOptions::default(),
+    )
+    .unwrap();
     assert_eq!(r.unreachable, vec![4]);
     assert!(!r.reached[4]);
     assert!(r.reached.iter().enumerate().all(|(k, &x)| x || k == 4));

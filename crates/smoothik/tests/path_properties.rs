@@ -16,7 +16,11 @@ fn curve(model: &Model, phase: &[f64], amp: f64, n: usize) -> Vec<Vec<f64>> {
             let s = k as f64 / (n - 1) as f64;
             (0..model.dof())
                 .map(|i| {
-                    let (l, h) = if lo[i].is_finite() { (lo[i], hi[i]) } else { (-3.0, 3.0) };
+                    let (l, h) = if lo[i].is_finite() {
+                        (lo[i], hi[i])
+                    } else {
+                        (-3.0, 3.0)
+                    };
                     let c = 0.5 * (l + h) + 0.25 * (h - l) * phase[i].sin();
                     c + amp * 0.2 * (h - l) * ((2.0 * s + phase[i]).sin() - phase[i].sin())
                 })

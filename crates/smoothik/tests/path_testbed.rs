@@ -23,7 +23,10 @@ fn unverified(model: &Model, q0: &[f64], q: &[Vec<f64>], goals: &[Goal]) -> usiz
     let mut prev = (q0.to_vec(), Goal::Pose(tool_pose(model, q0)));
     let mut count = 0;
     for (qk, gk) in q.iter().zip(goals) {
-        let ok = tracker.verify(&prev.0, qk, &prev.1, gk, path.max_depth).unwrap().is_ok();
+        let ok = tracker
+            .verify(&prev.0, qk, &prev.1, gk, path.max_depth)
+            .unwrap()
+            .is_ok();
         count += usize::from(!ok);
         prev = (qk.clone(), *gk);
     }
@@ -35,7 +38,9 @@ fn seeded_loop(model: &Model, q0: &[f64], goals: &[Goal]) -> Vec<Vec<f64>> {
     goals
         .iter()
         .map(|g| {
-            prev = solve(model, g, "auto", &prev, &Options::default()).unwrap().q;
+            prev = solve(model, g, "auto", &prev, &Options::default())
+                .unwrap()
+                .q;
             prev.clone()
         })
         .collect()
@@ -59,12 +64,23 @@ fn check_continuous_steps(model: &Model, q0: &[f64], r: &PathResult) {
 fn run_robot(model: &Model) {
     for kind in TRACES {
         let (q0, goals) = reachable_start(model, kind, WAYPOINTS, 0);
-        let r = solve_path(model, &goals, Some(&q0), &Options::default(), &PathOptions::default()).unwrap();
+        let r = solve_path(
+            model,
+            &goals,
+            Some(&q0),
+            &Options::default(),
+            &PathOptions::default(),
+        )
+        .unwrap();
         assert_eq!(r.rows.len(), goals.len());
-        assert!(r.reached.iter().all(|&x| x), "{kind}: a reachable waypoint was not reached");
+        assert!(
+            r.reached.iter().all(|&x| x),
+            "{kind}: a reachable waypoint was not reached"
+        );
         for (k, &row) in r.rows.iter().enumerate() {
             assert_eq!(r.source[row], k as f64);
-            let (dp, dr) = smoothik::kinematics::task::goal_distance(&goals[k], &tool_pose(model, &r.q[row]));
+            let (dp, dr) =
+                smoothik::kinematics::task::goal_distance(&goals[k], &tool_pose(model, &r.q[row]));
             assert!(dp <= 1e-4 && dr <= 1e-3);
             assert!(model.within_limits(&r.q[row], 1e-9));
         }
@@ -72,7 +88,8 @@ fn run_robot(model: &Model) {
         check_continuous_steps(model, &q0, &r);
         let breaks = r.steps.iter().filter(|s| !s.continuous).count();
         assert_eq!(breaks, r.reconfigurations.len());
-        let greedy = solve_trajectory(model, &goals, &q0, "auto", &Options::default(), None).unwrap();
+        let greedy =
+            solve_trajectory(model, &goals, &q0, "auto", &Options::default(), None).unwrap();
         let greedy_breaks = unverified(model, &q0, &greedy.q, &goals);
         let loop_breaks = unverified(model, &q0, &seeded_loop(model, &q0, &goals), &goals);
         assert!(

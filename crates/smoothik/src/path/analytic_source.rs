@@ -66,9 +66,9 @@ impl CandidateSource for WamSource<'_> {
         if !self.model.within_limits(from, LIMIT_TOLERANCE) {
             return Ok(None);
         }
-        let c = self
-            .wam
-            .continuity(from, pose, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)?;
+        let c =
+            self.wam
+                .continuity(from, pose, WAM_CONTINUITY_SUB_POSES, WAM_CONTINUITY_SAMPLES)?;
         Ok(Some(matches!(c, Continuity::Vanishes { .. })))
     }
 }

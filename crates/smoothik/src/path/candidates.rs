@@ -43,7 +43,12 @@ impl<'a> NumericSource<'a> {
     /// `options.params`), a few restarts per start, and random starts
     /// drawn from `seed`; solutions closer than `min_separation` (largest
     /// joint change) to one kept are dropped.
-    pub fn new(model: &'a Model, options: &'a Options, seed: u64, min_separation: f64) -> Result<Self> {
+    pub fn new(
+        model: &'a Model,
+        options: &'a Options,
+        seed: u64,
+        min_separation: f64,
+    ) -> Result<Self> {
         let mut params = options.params.clone();
         params.push(("max_restarts".into(), ParamValue::Number(3.0)));
         params.push(("mode".into(), ParamValue::from("speed")));

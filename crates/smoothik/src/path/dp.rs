@@ -76,7 +76,11 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
                     best = jump;
                 }
             }
-            for (li, link) in ladder.links[k].iter().enumerate().filter(|(_, l)| l.to == to) {
+            for (li, link) in ladder.links[k]
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.to == to)
+            {
                 let s = prev[link.from].2;
                 let via = Score {
                     breaks: s.breaks,
@@ -93,8 +97,7 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
         scores.push(row);
     }
     let last = &scores[n - 1];
-    let mut at = (0..last.len())
-        .fold(0, |b, i| if last[i].better(&last[b]) { i } else { b });
+    let mut at = (0..last.len()).fold(0, |b, i| if last[i].better(&last[b]) { i } else { b });
     let mut nodes = vec![0; n];
     let mut links = vec![None; n];
     for k in (0..n).rev() {
@@ -229,6 +232,6 @@ fn push_row(
     out.q.push(q.to_vec());
     out.source.push(source);
     out.steps.push(step);
-    let reached = prev.as_ref().is_none_or(|p| p.2);
+    let reached = prev.as_ref().map_or(true, |p| p.2);
     *prev = Some((q.to_vec(), goal, reached));
 }

@@ -92,11 +92,21 @@ impl<'a> Tracker<'a> {
             "local_iter".into(),
             ParamValue::Number(super::TRACK_ITERATIONS),
         ));
-        Ok(Tracker::new(model, Solver::with_params("auto", &params)?, options, path))
+        Ok(Tracker::new(
+            model,
+            Solver::with_params("auto", &params)?,
+            options,
+            path,
+        ))
     }
 
     /// A tracker with `local`, a solver that makes one local solve from its seed.
-    pub fn new(model: &'a Model, local: Solver, options: &'a Options, path: &'a PathOptions) -> Self {
+    pub fn new(
+        model: &'a Model,
+        local: Solver,
+        options: &'a Options,
+        path: &'a PathOptions,
+    ) -> Self {
         Tracker {
             model,
             local,
@@ -274,5 +284,8 @@ impl Segment<'_> {
 
 /// The largest absolute joint change between two configurations.
 pub fn largest_change(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
 }

@@ -52,8 +52,6 @@ pub struct Ladder {
     pub links: Vec<Vec<Link>>,
     /// A budget ran out before the ladder was complete.
     pub incomplete: bool,
-    /// Time spent asking the source for candidates.
-    pub source_time: std::time::Duration,
 }
 
 /// What the ladder is built from.
@@ -95,7 +93,6 @@ pub fn build(
             layers: vec![Vec::new(); n],
             links: vec![Vec::new(); n],
             incomplete: false,
-            source_time: std::time::Duration::ZERO,
         },
         began: Instant::now(),
         total: 0,
@@ -173,7 +170,10 @@ impl Builder<'_, '_> {
             return Ok(());
         }
         let qb = self.ladder.layers[k][to].q.clone();
-        if let Ok(edge) = self.tracker.verify(&prev[from], &qb, &ga, &inputs.goals[k], depth)? {
+        if let Ok(edge) = self
+            .tracker
+            .verify(&prev[from], &qb, &ga, &inputs.goals[k], depth)?
+        {
             self.ladder.links[k].push(Link { from, to, edge });
         }
         Ok(())
@@ -217,11 +217,12 @@ impl Builder<'_, '_> {
         }
         let fresh = k == 0 || !tracked || k % self.opts.reseed_every.max(1) == 0;
         if fresh && !self.out_of_budget() {
-            let count = if k == 0 { self.opts.seeds } else { self.opts.reseeds };
-            let t = Instant::now();
-            let fresh = self.source.candidates(&goal, count)?;
-            self.ladder.source_time += t.elapsed();
-            for q in fresh {
+            let count = if k == 0 {
+                self.opts.seeds
+            } else {
+                self.opts.reseeds
+            };
+            for q in self.source.candidates(&goal, count)? {
                 let before = self.ladder.layers[k].len();
                 if let Some(i) = self.add(k, q) {
                     if i == before {
@@ -274,11 +275,10 @@ impl Builder<'_, '_> {
                 self.try_link(inputs, k, from, to, self.opts.max_depth)?;
             }
         }
-        for from in 0..prev.len() {
+        for (from, qa) in prev.iter().enumerate() {
             for to in 0..self.ladder.layers[k].len() {
-                if !prev[from].is_empty()
-                    && largest_change(&prev[from], &self.ladder.layers[k][to].q)
-                        <= self.opts.pair_radius
+                if !qa.is_empty()
+                    && largest_change(qa, &self.ladder.layers[k][to].q) <= self.opts.pair_radius
                 {
                     self.try_link(inputs, k, from, to, PAIR_DEPTH)?;
                 }

@@ -149,7 +149,11 @@ impl PathOptions {
     /// The weighted cost of one step from `a` to `b`.
     pub fn step_cost(&self, a: &[f64], b: &[f64]) -> f64 {
         let w = |i: usize| self.weights.as_ref().map_or(1.0, |w| w[i]);
-        let d = a.iter().zip(b).enumerate().map(|(i, (x, y))| (w(i), (x - y).abs()));
+        let d = a
+            .iter()
+            .zip(b)
+            .enumerate()
+            .map(|(i, (x, y))| (w(i), (x - y).abs()));
         match self.cost {
             CostKind::PathLength => d.map(|(w, d)| w * d * d).sum::<f64>().sqrt(),
             CostKind::LargestStep => d.map(|(w, d)| w * d).fold(0.0, f64::max),
@@ -190,7 +194,11 @@ impl PathOptions {
             }
         }
         if self.max_depth > 20 {
-            return Err(out_of_range("max_depth", self.max_depth as f64, "must be <= 20"));
+            return Err(out_of_range(
+                "max_depth",
+                self.max_depth as f64,
+                "must be <= 20",
+            ));
         }
         if let Some(w) = &self.weights {
             crate::error::check_length("weights", w, dof)?;
@@ -207,7 +215,10 @@ impl PathOptions {
         let node = dof * 8 + 64;
         let link = 64;
         let c = self.max_candidates;
-        n.saturating_mul(c.saturating_mul(node).saturating_add(c.saturating_mul(c).saturating_mul(link)))
+        n.saturating_mul(
+            c.saturating_mul(node)
+                .saturating_add(c.saturating_mul(c).saturating_mul(link)),
+        )
     }
 }
 
@@ -238,35 +249,30 @@ pub fn solve_path(
 ) -> Result<PathResult> {
     check_inputs(model, goals, q0, options, path)?;
     let start = q0.map_or_else(|| model.middle(), <[f64]>::to_vec);
-    let t0 = std::time::Instant::now();
     let greedy = solve_trajectory(model, goals, &start, "auto", options, None)?;
     let mut tracker = edges::Tracker::for_path(model, options, path)?;
     let mut source: Box<dyn CandidateSource> =
         match analytic_source::analytic_source(model, options, path.seed, path.min_separation)? {
             Some(s) => s,
-            None => Box::new(NumericSource::new(model, options, path.seed, path.min_separation)?),
+            None => Box::new(NumericSource::new(
+                model,
+                options,
+                path.seed,
+                path.min_separation,
+            )?),
         };
     let task = goals[0].task();
     let start_goal = q0.map(|q| (q, Goal::of_pose(task, &tool_pose(model, q))));
-    let chains = [(greedy.q, greedy.converged), seeded_loop(model, goals, &start, options)?];
+    let chains = [
+        (greedy.q, greedy.converged),
+        seeded_loop(model, goals, &start, options)?,
+    ];
     let inputs = ladder::Inputs {
         goals,
         start: start_goal,
         chains: &chains,
     };
-    let t1 = std::time::Instant::now();
     let ladder = ladder::build(&inputs, &mut tracker, source.as_mut(), path)?;
-    if std::env::var("SMOOTHIK_PATH_DEBUG").is_ok() {
-        let links: usize = ladder.links.iter().map(Vec::len).sum();
-        let nodes: usize = ladder.layers.iter().map(Vec::len).sum();
-        eprintln!(
-            "solves {} nodes {nodes} links {links} greedy {:?} ladder {:?} source {:?}",
-            tracker.solves,
-            t1 - t0,
-            t1.elapsed(),
-            ladder.source_time
-        );
-    }
     let choice = dp::choose(&ladder, q0, path);
     let assembly = dp::Assembly {
         model,
@@ -276,7 +282,11 @@ pub fn solve_path(
     };
     let mut out = dp::assemble(&assembly, &ladder, &choice);
     for r in &mut out.reconfigurations {
-        let from = if r.row == 0 { q0 } else { Some(out.q[r.row - 1].as_slice()) };
+        let from = if r.row == 0 {
+            q0
+        } else {
+            Some(out.q[r.row - 1].as_slice())
+        };
         if let Some(from) = from {
             if source.proves_break(from, &goals[r.waypoint])? == Some(true) {
                 r.established = Established::Analytic;
@@ -298,7 +308,10 @@ fn seeded_loop(
     let solver = Solver::with_params("auto", &options.params)?;
     let mut ws = SolverWorkspace::new(model);
     let mut prev = start.to_vec();
-    let mut out = (Vec::with_capacity(goals.len()), Vec::with_capacity(goals.len()));
+    let mut out = (
+        Vec::with_capacity(goals.len()),
+        Vec::with_capacity(goals.len()),
+    );
     for g in goals {
         let r = solver.solve_with(model, g, &prev, options, &mut ws)?;
         out.1.push(r.converged && r.within_limits);

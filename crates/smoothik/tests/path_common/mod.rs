@@ -17,12 +17,16 @@ pub const TRACES: [&str; 5] = ["circle", "square", "line", "rotation", "eight"];
 /// A start in the middle of the ranges, moved by up to `spread` of each
 /// half-range by a deterministic draw from `seed`.
 pub fn mid_range_start(model: &Model, seed: u64, spread: f64) -> Vec<f64> {
-    let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut s = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
     model
         .lower()
         .zip(model.upper())
         .map(|(lo, hi)| {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let u = ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
             let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (-PI, PI) };
             0.5 * (lo + hi) + u * spread * 0.5 * (hi - lo)
@@ -44,22 +48,38 @@ pub fn trace(model: &Model, q: &[f64], kind: &str, n: usize) -> Vec<Goal> {
                 }
                 "square" => {
                     let side = 0.08;
-                    let (e, f) = ((4.0 * s).floor().min(3.0), (4.0 * s) - (4.0 * s).floor().min(3.0));
-                    let corners = [(0.0, 0.0), (side, 0.0), (side, side), (0.0, side), (0.0, 0.0)];
+                    let (e, f) = (
+                        (4.0 * s).floor().min(3.0),
+                        (4.0 * s) - (4.0 * s).floor().min(3.0),
+                    );
+                    let corners = [
+                        (0.0, 0.0),
+                        (side, 0.0),
+                        (side, side),
+                        (0.0, side),
+                        (0.0, 0.0),
+                    ];
                     let (a, b) = (corners[e as usize], corners[e as usize + 1]);
-                    shifted(&p0, Vector3::new(a.0 + f * (b.0 - a.0), 0.0, a.1 + f * (b.1 - a.1)))
+                    shifted(
+                        &p0,
+                        Vector3::new(a.0 + f * (b.0 - a.0), 0.0, a.1 + f * (b.1 - a.1)),
+                    )
                 }
                 "line" => shifted(&p0, Vector3::new(0.0, 0.15 * s, -0.06 * s)),
                 "rotation" => {
-                    let spin = Rotation3::from_axis_angle(&Vector3::z_axis(), 150f64.to_radians() * s);
+                    let spin =
+                        Rotation3::from_axis_angle(&Vector3::z_axis(), 150f64.to_radians() * s);
                     Transform::from_parts(p0.translation, p0.rotation * spin)
                 }
                 _ => {
                     let a = 2.0 * PI * s;
-                    shifted(&p0, Vector3::new(0.0, r * a.sin(), 0.5 * r * (2.0 * a).sin()))
+                    shifted(
+                        &p0,
+                        Vector3::new(0.0, r * a.sin(), 0.5 * r * (2.0 * a).sin()),
+                    )
                 }
             };
-            
+
             Goal::Pose(pose)
         })
         .collect()
@@ -77,22 +97,53 @@ fn shifted(p0: &Transform, d: Vector3<f64>) -> Transform {
 /// must differ by at most twice the interpolation's own change per
 /// sub-step plus `close / sub`: a continuous curve of solutions that
 /// follows the step.
-pub fn dense_continuous(model: &Model, qa: &[f64], qb: &[f64], goal_b: &Goal, sub: usize, close: f64) -> bool {
-    let Goal::Pose(end) = goal_b else { return false };
+pub fn dense_continuous(
+    model: &Model,
+    qa: &[f64],
+    qb: &[f64],
+    goal_b: &Goal,
+    sub: usize,
+    close: f64,
+) -> bool {
+    let Goal::Pose(end) = goal_b else {
+        return false;
+    };
     let start = tool_pose(model, qa);
     let solver = Solver::with_params("auto", &[("max_restarts".into(), 0.0.into())]).unwrap();
-    let opts = Options { tol_position: 1e-6, tol_orientation: 1e-5, ..Options::default() };
+    let opts = Options {
+        tol_position: 1e-6,
+        tol_orientation: 1e-5,
+        ..Options::default()
+    };
     let mut ws = SolverWorkspace::new(model);
-    let span = qa.iter().zip(qb).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    let span = qa
+        .iter()
+        .zip(qb)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
     let mut prev = qa.to_vec();
     for s in 1..=sub {
         let t = s as f64 / sub as f64;
         let seed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
         let pose = pose_between(&start, end, t);
-        let r = solver.solve_with(model, &Goal::Pose(pose), &seed, &opts, &mut ws).unwrap();
-        let off = r.q.iter().zip(&seed).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let step = r.q.iter().zip(&prev).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        if !r.converged || !model.within_limits(&r.q, LIMIT_TOLERANCE) || off > close || step > 2.0 * span / sub as f64 + close / sub as f64 {
+        let r = solver
+            .solve_with(model, &Goal::Pose(pose), &seed, &opts, &mut ws)
+            .unwrap();
+        let off =
+            r.q.iter()
+                .zip(&seed)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+        let step =
+            r.q.iter()
+                .zip(&prev)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+        if !r.converged
+            || !model.within_limits(&r.q, LIMIT_TOLERANCE)
+            || off > close
+            || step > 2.0 * span / sub as f64 + close / sub as f64
+        {
             return false;
         }
         prev = r.q;
@@ -103,7 +154,12 @@ pub fn dense_continuous(model: &Model, qa: &[f64], qb: &[f64], goal_b: &Goal, su
 /// The largest joint change of each step of a joint path.
 pub fn jumps(q: &[Vec<f64>]) -> Vec<f64> {
     q.windows(2)
-        .map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max))
+        .map(|w| {
+            w[0].iter()
+                .zip(&w[1])
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        })
         .collect()
 }
 
@@ -116,7 +172,15 @@ pub fn reachable_start(model: &Model, kind: &str, n: usize, index: u64) -> (Vec<
     for s in 0..200 {
         let q0 = mid_range_start(model, 1000 * index + s, 0.5);
         let goals = trace(model, &q0, kind, n);
-        let g = smoothik::solve::trajectory::solve_trajectory(model, &goals, &q0, "auto", &Options::default(), None).unwrap();
+        let g = smoothik::solve::trajectory::solve_trajectory(
+            model,
+            &goals,
+            &q0,
+            "auto",
+            &Options::default(),
+            None,
+        )
+        .unwrap();
         if g.converged.iter().all(|&c| c) {
             return (q0, goals);
         }
