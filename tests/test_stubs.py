@@ -29,7 +29,7 @@ def test_package_exports_match_all():
     public = {
         n for n, v in vars(smoothik).items() if not n.startswith("_") and not inspect.ismodule(v)
     }
-    assert set(smoothik.__all__) == public | {"__version__", "analytic", "robots"}
+    assert set(smoothik.__all__) == public | {"__version__", "analytic", "robots", "path"}
 
 
 def test_py_typed_ships():

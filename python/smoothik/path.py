@@ -84,7 +84,11 @@ def _angle(a: _F64, b: _F64) -> float:
     return float(np.arccos(np.clip(c, -1.0, 1.0)))
 
 
-def interpolate(waypoints: Sequence[npt.ArrayLike] | npt.ArrayLike, max_step: float = 0.005, max_angle: float = 0.02) -> _F64:
+def interpolate(
+    waypoints: Sequence[npt.ArrayLike] | npt.ArrayLike,
+    max_step: float = 0.005,
+    max_angle: float = 0.02,
+) -> _F64:
     """Poses through `waypoints` (K, 4, 4): every segment cut into equal
     steps of at most `max_step` m of translation and `max_angle` rad of
     rotation (linear / slerp); the waypoints are kept. Returns (M, 4, 4).
@@ -105,12 +109,20 @@ def interpolate(waypoints: Sequence[npt.ArrayLike] | npt.ArrayLike, max_step: fl
     return np.asarray(out)
 
 
-def line(start: npt.ArrayLike, end: npt.ArrayLike, max_step: float = 0.005, max_angle: float = 0.02) -> _F64:
+def line(
+    start: npt.ArrayLike, end: npt.ArrayLike, max_step: float = 0.005, max_angle: float = 0.02
+) -> _F64:
     """The straight segment from pose `start` to pose `end`, interpolated."""
     return interpolate([start, end], max_step, max_angle)
 
 
-def arc(start: npt.ArrayLike, center: npt.ArrayLike, axis: npt.ArrayLike, angle: float, max_step: float = 0.005) -> _F64:
+def arc(
+    start: npt.ArrayLike,
+    center: npt.ArrayLike,
+    axis: npt.ArrayLike,
+    angle: float,
+    max_step: float = 0.005,
+) -> _F64:
     """Poses moving the position of `start` by `angle` rad about the line
     through `center` along `axis` (right hand), orientation kept; steps of
     at most `max_step` m of arc length. Returns (M, 4, 4), `start` first.
@@ -132,6 +144,8 @@ def arc(start: npt.ArrayLike, center: npt.ArrayLike, axis: npt.ArrayLike, angle:
     return np.asarray(out)
 
 
-def circle(start: npt.ArrayLike, center: npt.ArrayLike, axis: npt.ArrayLike, max_step: float = 0.005) -> _F64:
+def circle(
+    start: npt.ArrayLike, center: npt.ArrayLike, axis: npt.ArrayLike, max_step: float = 0.005
+) -> _F64:
     """A full circle from `start` about `center` along `axis` (see `arc`)."""
     return arc(start, center, axis, 2 * np.pi, max_step)

@@ -181,7 +181,7 @@ pub enum Error {
         waypoints: usize,
         /// Bytes the ladder may need.
         needed: usize,
-        /// The limit [bytes].
+        /// The limit \[bytes\].
         limit: usize,
     },
 }
