@@ -115,3 +115,12 @@ fn iiwa14_test_bed() {
 fn ur5_test_bed() {
     run_robot(&robots::ur5());
 }
+
+/// Passes, but takes about 4 minutes (the greedy trajectory's analytic
+/// checks while choosing reachable starts, and path mode's WAM source):
+/// too slow for CI until profiled; run with `--ignored`.
+#[test]
+#[ignore = "about 4 minutes on the WAM; see the doc comment"]
+fn wam_test_bed() {
+    run_robot(&robots::wam());
+}
