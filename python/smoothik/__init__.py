@@ -13,7 +13,7 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import analytic, robots
+from smoothik import analytic, path, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
@@ -22,11 +22,14 @@ from smoothik._core import (
     IkResult,
     InvalidAxisError,
     InvalidJointTypeError,
+    InvalidPathError,
     JointLimitsInvertedError,
     JointLimitsNonFiniteError,
     NonFiniteError,
     NotRigidTransformError,
     ParameterOutOfRangeError,
+    PathResult,
+    PathTooLargeError,
     Robot,
     SmoothikError,
     TaskMismatchError,
@@ -54,11 +57,14 @@ __all__ = [
     "IkResult",
     "InvalidAxisError",
     "InvalidJointTypeError",
+    "InvalidPathError",
     "JointLimitsInvertedError",
     "JointLimitsNonFiniteError",
     "NonFiniteError",
     "NotRigidTransformError",
     "ParameterOutOfRangeError",
+    "PathResult",
+    "PathTooLargeError",
     "Robot",
     "SmoothikError",
     "TaskMismatchError",
@@ -76,6 +82,7 @@ __all__ = [
     "__version__",
     "analytic",
     "methods",
+    "path",
     "robots",
     "task_names",
 ]

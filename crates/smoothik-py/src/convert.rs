@@ -122,7 +122,32 @@ macro_rules! counts {
     };
 }
 
-counts!(max_iter, stall_window, samples, sub_poses);
+counts!(
+    max_iter,
+    stall_window,
+    samples,
+    sub_poses,
+    max_candidates,
+    seed
+);
+
+/// Declares `from_py_with` extractors of optional count arguments (None or a
+/// count, see [`count`]), one per name.
+macro_rules! optional_counts {
+    ($($fn_name:ident),* $(,)?) => {
+        $(
+            #[doc = concat!("The `", stringify!($fn_name), "` argument: None or a count, see [`count`].")]
+            pub fn $fn_name(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+                if obj.is_none() {
+                    return Ok(None);
+                }
+                count(stringify!($fn_name), obj).map(Some)
+            }
+        )*
+    };
+}
+
+optional_counts!(candidate_budget, memory_limit);
 
 /// The `threads` argument: None, or a count (see [`count`]).
 pub fn threads(obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {

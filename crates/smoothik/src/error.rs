@@ -169,6 +169,25 @@ pub enum Error {
     /// ([`crate::solve::options::Cancel`]; Ctrl-C in Python).
     #[error("cancelled")]
     Cancelled,
+    /// A path of goals that path mode cannot take: fewer than two goals, or
+    /// goals of different tasks.
+    #[error("invalid path: {reason}")]
+    InvalidPath {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A path whose ladder would need more memory than allowed.
+    #[error(
+        "a path of {waypoints} waypoints may need {needed} bytes, more than the limit of {limit}"
+    )]
+    PathTooLarge {
+        /// Number of waypoints.
+        waypoints: usize,
+        /// Bytes the ladder may need.
+        needed: usize,
+        /// The limit \[bytes\].
+        limit: usize,
+    },
 }
 
 /// A number for a message: as Rust prints it up to 1e15 in magnitude, in
@@ -205,6 +224,8 @@ impl Error {
             Error::UnknownLink { .. } => "UnknownLink",
             Error::AnalyticNotApplicable { .. } => "AnalyticNotApplicable",
             Error::Cancelled => "Cancelled",
+            Error::InvalidPath { .. } => "InvalidPath",
+            Error::PathTooLarge { .. } => "PathTooLarge",
         }
     }
 }
