@@ -22,6 +22,21 @@ pub const DEFAULT_MAX_JUMP: f64 = 0.5;
 /// The gain of `auto`'s joint-centring step used along a trajectory unless
 /// the caller sets `centring`: it keeps the joints away from their limits,
 /// so that the tracked assembly mode does not run into one.
+///
+/// It is also why `solve_trajectory` jumps more than a plain loop of
+/// [`super::solve`] seeded by the previous answer (issue 14): the centring
+/// step pulls the arm along its self-motion towards the middle of the
+/// ranges, by more than 0.25 rad in one waypoint when the start is far from
+/// it. Over 20 Panda paths of 200 waypoints, 13 jumps above 0.25 rad with
+/// 0.1 against the loop's 5, and 5 with `centring = 0`; on the thesis's WAM
+/// trajectory the switches stay at waypoints 24, 37 and 47 either way and
+/// the largest jump is 1.13 rad with 0.1 against 0.83 with 0
+/// (`benchmarks/trajectory_centring_check.py`). Pass `centring = 0` for the
+/// loop's behaviour; path mode ([`crate::path`]) avoids such jumps globally.
+/// The default stays 0.1 because path mode's edge verifier, which tracks
+/// with it and includes the greedy path among its candidates, was verified
+/// with it (with 0 its UR5 test bed reports a step that dense re-solving
+/// does not confirm: the verifier checks sub-step midpoints only).
 pub const TRAJECTORY_CENTRING: f64 = 0.1;
 
 /// The joint path of a trajectory and how well each waypoint was met.
