@@ -11,6 +11,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from smoothik import methods as method_list
 from smoothik import plots, robots
 from smoothik._core import activation, operator_gains, smooth_filter
 from smoothik.bench.trajectory import STEPS
@@ -26,6 +27,10 @@ SCENARIOS = {
 SCENARIO_TOL = 1e-2
 LAMBDA = 2e-4
 SIGMA0S = (0.001, 0.0025, 0.005, 0.01, 0.02)
+
+
+#: Whether each registered method is iterative (records a trace).
+ITERATIVE = {m["id"]: bool(m["iterative"]) for m in method_list()}
 
 
 def solve_scenario(q0, goal, method: str, trace: bool = False):
@@ -54,10 +59,10 @@ def scenario_figures(out: Path, methods: list[str]) -> dict[str, str]:
     saved = {}
     for scenario, (q0, goal, where) in SCENARIOS.items():
         for method in methods:
+            if not ITERATIVE.get(method, False):
+                continue  # a direct solver (e.g. auto) records no iterations
             res = solve_scenario(q0, goal, method, trace=True)
             tr = res.trace
-            if tr is None:  # a direct solver (e.g. auto) records no iterations
-                continue
             steps = tr.step if tr.step.size else np.zeros((max(len(tr.error) - 1, 1), 1))
             title = (
                 f"{scenario} ({where}): {method}, {res.status} in {res.iterations} "
