@@ -10,6 +10,7 @@ mod convert;
 mod errors;
 mod interrupt;
 mod linalg;
+mod path;
 mod pickle;
 mod robot;
 mod robot_urdf;
@@ -52,5 +53,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     batch::register(m)?;
     linalg::register(m)?;
     pickle::register(m)?;
+    path::register(m)?;
     Ok(())
 }
