@@ -17,21 +17,16 @@ const COARSE: Resolution = Resolution {
 };
 
 #[test]
-fn a_model_gets_its_family_once_and_only_the_wam_and_6r_families_have_one() {
+fn a_model_gets_its_family_once_and_only_the_wam_has_one() {
     let wam = robots::wam();
     let a = closed_form_for(&wam).expect("the WAM has a closed form");
     let b = closed_form_for(&wam.clone()).expect("a clone too");
     assert!(Arc::ptr_eq(&a, &b), "cached by Model::identity");
     assert_eq!(a.family(), "wam");
     assert_eq!(a.model().identity(), wam.identity());
-    for name in ["panda", "iiwa14", "planar3r"] {
+    for name in ["panda", "iiwa14", "ur5", "planar3r"] {
         let m = robots::load(name).unwrap();
         assert!(closed_form_for(&m).is_none(), "{name}");
-    }
-    // The 6R families (issue 15): tested in analytic_six_r.rs.
-    for (name, family) in [("ur5", "ur"), ("puma560", "spherical_wrist")] {
-        let m = robots::load(name).unwrap();
-        assert_eq!(closed_form_for(&m).unwrap().family(), family, "{name}");
     }
 }
 

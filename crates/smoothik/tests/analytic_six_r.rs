@@ -8,7 +8,8 @@
 use std::f64::consts::PI;
 
 use proptest::prelude::*;
-use smoothik::analytic::{closed_form_for, family_of, six_r, FamilyName, SeedSet, SixR};
+use smoothik::analytic::six_r_closed_form::six_r_closed_form;
+use smoothik::analytic::{family_of, six_r, FamilyName, SeedSet, SixR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::task::wrap_angle;
 use smoothik::kinematics::Goal;
@@ -76,7 +77,7 @@ fn config(model: &Model, u: &[f64]) -> Vec<f64> {
 fn families_are_recognised_by_axis_geometry() {
     for (m, f) in arms() {
         assert_eq!(family_of(&m), Some(f), "{}", m.name());
-        assert_eq!(closed_form_for(&m).unwrap().family(), f.as_str());
+        assert_eq!(six_r_closed_form(&m).unwrap().family(), f.as_str());
     }
     for m in [robots::wam(), robots::panda(), robots::iiwa14()] {
         assert_eq!(family_of(&m), None, "{}", m.name());
@@ -258,7 +259,7 @@ fn unreachable_pose_has_no_solutions_and_is_proved_out_of_reach() {
         let mut goal = tool_pose(&m, &[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
         goal.translation.vector.x += 5.0;
         assert!(six_r(&m, &goal, None).unwrap().solutions.is_empty());
-        let family = closed_form_for(&m).unwrap();
+        let family = six_r_closed_form(&m).unwrap();
         assert!(family.out_of_reach(&Goal::Pose(goal)));
         assert!(family.proves_unreachable(&Goal::Pose(goal), &[0.0; 6]));
     }
@@ -269,7 +270,7 @@ fn seeds_are_exact_and_nearest_first_and_auto_answers() {
     for (m, _) in arms() {
         let q = config(&m, &[0.3, 0.6, 0.4, 0.7, 0.2, 0.55]);
         let goal = Goal::Pose(tool_pose(&m, &q));
-        let family = closed_form_for(&m).unwrap();
+        let family = six_r_closed_form(&m).unwrap();
         let mut seeds = SeedSet::default();
         family.seeds(&goal, &q, &mut seeds);
         let first = &seeds.as_slice()[0][..6];

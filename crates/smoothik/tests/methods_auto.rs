@@ -197,8 +197,7 @@ fn unreachable_goals_end_within_the_restart_budget_with_an_honest_status() {
         let model = robots::load(name).unwrap();
         let r = solve(&model, &far, "auto", &model.middle(), &opts).unwrap();
         assert!(!r.converged);
-        // The closed forms (WAM; the 6R families of issue 15) prove it.
-        let want = if matches!(name, "wam" | "ur5" | "puma560") {
+        let want = if name == "wam" {
             Status::Unreachable
         } else {
             Status::Budget
@@ -269,9 +268,8 @@ fn non_finite_inputs_are_errors() {
 
 #[test]
 fn an_explicit_time_budget_caps_a_long_search() {
-    // A million restarts on an unreachable goal: a 5 ms cap, when asked for,
-    // ends it (the iiwa: no closed form proves the goal unreachable first).
-    let model = robots::iiwa14();
+    // A million restarts on an unreachable goal: a 5 ms cap, when asked for, ends it.
+    let model = robots::ur5();
     let far = Goal::Pose(translation(3.0, 0.0, 0.5));
     let opts = Options {
         params: vec![

@@ -311,3 +311,11 @@ impl SixRClosedForm {
         Continuity::Path(path)
     }
 }
+
+/// The 6R families' [`ClosedForm`] for `model` (`None` when it is in no
+/// family). Not yet registered in [`super::closed_form_for`], so `auto` and
+/// path mode do not use it yet (see `analytic/families.rs`); tests and
+/// callers reach it here.
+pub fn six_r_closed_form(model: &Model) -> Option<Arc<dyn ClosedForm>> {
+    SixRClosedForm::recognise(model)
+}
