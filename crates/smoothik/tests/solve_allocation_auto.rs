@@ -21,6 +21,15 @@ fn allocations_of(f: impl FnOnce()) -> usize {
     change.allocations + change.reallocations
 }
 
+/// The fewest allocations over three runs of `f`. The counter is global to
+/// the process, so another thread (the test harness's own) can add to one
+/// measurement: once, on a loaded machine, a WAM solve counted 5. The solves
+/// measured are deterministic, so one that allocates does so on every run and
+/// the minimum still catches it.
+fn fewest_allocations_of(mut f: impl FnMut()) -> usize {
+    (0..3).map(|_| allocations_of(&mut f)).min().unwrap()
+}
+
 /// Allocations of each warm solve (the first, cold one fills `auto`'s
 /// per-thread cache and is not counted) of `goals` from `starts`, and the
 /// results.
@@ -38,7 +47,7 @@ fn warm_allocations(
         .zip(starts)
         .map(|(goal, q0)| {
             let mut result = None;
-            let n = allocations_of(|| {
+            let n = fewest_allocations_of(|| {
                 result = Some(solver.solve_with(model, goal, q0, &options, &mut ws));
             });
             (n, result.unwrap().unwrap())
@@ -81,7 +90,7 @@ fn warm_auto_solve_allocates_only_its_result() {
             let solver = Solver::with_params("auto", &options.params).unwrap();
             let solved = warm_allocations(&model, &solver, &goals, &starts);
             let (goal, q0) = (&goals[1], &starts[1]);
-            let n = allocations_of(|| {
+            let n = fewest_allocations_of(|| {
                 solve::solve(&model, goal, "auto", q0, &options).unwrap();
             });
             assert_eq!(
