@@ -3,7 +3,8 @@
 ``smoothik bench`` reproduces the thesis's experiments (Tables 1-4, the
 figures of sections 5 and 6.2, the claims) into a report folder; ``smoothik
 demo`` prints FK and the Jacobian of every built-in robot at the middle of its
-joint ranges.
+joint ranges; ``smoothik reach`` builds a reachability map
+(:mod:`smoothik.reach`).
 
 Bad option values are usage errors (exit code 2, one line on stderr), checked
 before any work; so is an ``--out`` that the benchmark may not write
@@ -21,10 +22,11 @@ from pathlib import Path
 import numpy as np
 
 from smoothik import robots
+from smoothik.reach.command import add_reach
 
 #: The extra (``pip install 'smoothik[EXTRA]'``) that provides each optional
 #: top-level module the commands import.
-EXTRAS = {"matplotlib": "plots"}
+EXTRAS = {"matplotlib": "plots", "pyarrow": "reach", "ray": "reach"}
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -130,6 +132,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--no-jacobian", dest="jacobian", action="store_false")
     demo.set_defaults(run=_demo)
     _add_bench(sub)
+    add_reach(sub)
     return parser
 
 

@@ -1,0 +1,222 @@
+"""Building a map: checks before any work, the engine run, the merge and the summary.
+
+:func:`build_map` refuses before any work (:class:`ReachError`): bad
+parameters, a grid whose memory estimate exceeds ``max_memory`` (the
+estimate is in the message), an ``out`` that is a file or a link, whose
+parent does not exist, that holds other files, or that holds a map with
+other parameters (unless ``force``: then only the map's own files are
+removed). An ``out`` holding the same map resumes it: finished shards (checked
+by digest and checksum) are kept, the others are computed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+import smoothik
+from smoothik.reach import engines, store
+from smoothik.reach.compute import make_plan
+from smoothik.reach.params import MapParams, ReachError, memory_estimate, physical_memory
+from smoothik.reach.progress import RateProgress
+
+
+def _check_out(out: Path, digest: str, force: bool) -> None:
+    """Apply the output-folder rules of the module doc (creates ``out`` if new)."""
+    if out.is_symlink() or (out.exists() and not out.is_dir()):
+        raise ReachError(f"--out {out} is not a folder")
+    if not out.exists():
+        if not out.parent.is_dir():
+            raise ReachError(f"--out {out}: parent folder {out.parent} does not exist")
+        out.mkdir()
+        return
+    entries = {p.name for p in out.iterdir()}
+    if not entries:
+        return
+    foreign = entries - set(store.MAP_FILES) - set(store.MAP_DIRS)
+    old = _read_digest(out / "params.json")
+    if old is None or foreign:
+        what = "no map" if old is None else f"other files ({', '.join(sorted(foreign))})"
+        raise ReachError(f"--out {out} is not empty and holds {what}; choose a new folder")
+    if old != digest:
+        if not force:
+            raise ReachError(
+                f"--out {out} holds a map with other parameters; use --force to replace it "
+                "or choose a new folder"
+            )
+        _remove_map(out)
+
+
+def _read_digest(path: Path) -> str | None:
+    try:
+        return json.loads(path.read_text(encoding="utf-8")).get("digest")
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
+def _remove_map(out: Path) -> None:
+    """Remove the files a map run writes in ``out`` (and only those)."""
+    for name in store.MAP_FILES:
+        (out / name).unlink(missing_ok=True)
+    for sub in store.MAP_DIRS:
+        folder = out / sub
+        if folder.is_dir() and not folder.is_symlink():
+            for p in folder.iterdir():
+                if p.is_file() and (p.name.startswith("shard-") or p.suffix == ".png"):
+                    p.unlink()
+            if not any(folder.iterdir()):
+                folder.rmdir()
+
+
+def estimate(params: MapParams, robot=None) -> dict:
+    """Voxels, samples and peak bytes of ``params`` without probing anything."""
+    plan = make_plan(params, robot, grid_only=True)
+    voxels = plan.grid.probed_count()
+    K = params.per_voxel
+    mem = memory_estimate(voxels, K, plan.shard_voxels * K, plan.dof, params.keep_samples)
+    return {"voxels": voxels, "samples": voxels * K, "bytes": mem, "plan": plan}
+
+
+def build_map(
+    params: MapParams,
+    out: Path,
+    engine: str = "embedded",
+    threads: int | None = None,
+    ray_address: str | None = None,
+    ray_cpus: int | None = None,
+    force: bool = False,
+    progress: bool = True,
+    figures: bool = True,
+    max_memory: int | None = None,
+    fail_marker: Path | None = None,
+) -> dict:
+    """Build (or resume) the map of ``params`` in ``out``; returns the summary.
+
+    ``engine``: ``"embedded"`` (``threads`` rayon threads, None: one per core) or
+    ``"ray"`` (``ray_address`` None: a local Ray with ``ray_cpus`` CPUs; else an
+    existing cluster). ``max_memory`` [bytes] (None: half of this machine's RAM).
+    ``fail_marker``: tests only (see :func:`smoothik.reach.engines.run_ray`).
+    """
+    params.validate()
+    if engine not in ("embedded", "ray"):
+        raise ReachError(f"engine must be embedded or ray, got {engine!r}")
+    robot = params.load_robot()
+    est = estimate(params, robot)
+    limit = physical_memory() // 2 if max_memory is None else max_memory
+    if est["bytes"] > limit:
+        raise ReachError(
+            f"resolution {params.resolution} m needs about {est['bytes'] / 2**30:.1f} GiB "
+            f"({est['voxels']} voxels, {est['samples']} samples), over the limit of "
+            f"{limit / 2**30:.1f} GiB; use a coarser --resolution or raise --max-memory"
+        )
+    out = Path(out)
+    digest = params.digest()
+    _check_out(out, digest, force)
+    t0 = time.perf_counter()
+    plan = make_plan(params, robot)
+    shards_dir = out / "shards"
+    shards_dir.mkdir(exist_ok=True)
+    remove_stale_tmp(out)
+    g = plan.grid
+    grid = {
+        "centre": list(g.centre),
+        "resolution": g.resolution,
+        "half": g.half,
+        "planar": g.planar,
+        "radius": g.radius,
+        "task": plan.task,
+        "shards": plan.shards,
+        "shard_voxels": plan.shard_voxels,
+    }
+    store.write_json(out / "params.json", {"params": params.to_json(), "digest": digest, "grid": grid})
+    K = params.per_voxel
+    keep = params.keep_samples
+    pending = [s for s in range(plan.shards) if not store.shard_done(shards_dir, s, digest, keep)]
+    reused = plan.shards - len(pending)
+    initial = sum(len(plan.shard_ids(s)) * K for s in range(plan.shards) if s not in set(pending))
+    bar = RateProgress(plan.samples, "reach", initial=initial, enabled=progress)
+
+    def on_done(shard: int, arrays: dict) -> None:
+        ids = arrays["voxel"]
+        vox = store.voxel_table(arrays, g.centres(ids), g.indices(ids))
+        samp = store.sample_table(arrays) if keep else None
+        store.write_shard(shards_dir, shard, digest, vox, samp)
+        bar.step(len(ids) * K)
+
+    t_solve = time.perf_counter()
+    cpus = os.cpu_count() if engine == "embedded" else None
+    try:
+        if engine == "embedded":
+            engines.run_embedded(plan, robot, pending, on_done, threads=threads)
+        else:
+            cpus = engines.run_ray(plan, pending, on_done, ray_address, ray_cpus, fail_marker)
+    finally:
+        bar.close()
+    solve_s = time.perf_counter() - t_solve
+    store.merge(shards_dir, out, plan.shards, keep)
+    summary = _summary(params, digest, robot, plan, out, grid)
+    summary["timings"] = {
+        "engine": engine,
+        "threads": threads,
+        "cpus": cpus,
+        "shards_computed": len(pending),
+        "shards_reused": reused,
+        "solve_s": solve_s,
+        "samples_per_s": (plan.samples - initial) / solve_s if solve_s > 0 else None,
+    }
+    if figures:
+        from smoothik.reach.figures import draw_figures
+
+        summary["figures"] = draw_figures(out)
+    summary["timings"]["total_s"] = time.perf_counter() - t0
+    store.write_json(out / "summary.json", summary)
+    return summary
+
+
+def _summary(params, digest, robot, plan, out: Path, grid: dict) -> dict:
+    """Parameters, robot, version, totals (timings are added by the caller)."""
+    import pyarrow.parquet as pq
+
+    vox = pq.read_table(out / "voxels.parquet", columns=["solved", "index", "w_mean"])
+    solved = np.asarray(vox["solved"])
+    index = np.asarray(vox["index"])
+    return {
+        "tool": "smoothik reach",
+        "smoothik": smoothik.__version__,
+        "digest": digest,
+        "params": params.to_json(),
+        "grid": grid,
+        "robot": {
+            "name": robot.name,
+            "dof": robot.dof,
+            "joint_names": list(robot.joint_names),
+            "limits": np.asarray(robot.limits).tolist(),
+            "base": np.asarray(robot.base).tolist(),
+        },
+        "totals": {
+            "voxels": int(len(index)),
+            "voxels_reachable": int((solved > 0).sum()),
+            "samples": int(plan.samples),
+            "samples_solved": int(solved.sum()),
+            "mean_index": float(index.mean()) if len(index) else 0.0,
+        },
+        "platform": {
+            "python": platform.python_version(),
+            "machine": platform.machine(),
+            "cores": os.cpu_count(),
+        },
+    }
+
+
+def remove_stale_tmp(out: Path) -> None:
+    """Remove ``*.tmp`` leftovers of a killed run inside ``out/shards``."""
+    folder = out / "shards"
+    if folder.is_dir():
+        for p in folder.glob("*.tmp"):
+            p.unlink()
+

@@ -1,0 +1,150 @@
+"""The parameters of a reachability map: what defines its content.
+
+Two runs with equal :class:`MapParams` write identical map files on the same
+build of smoothik, whatever the engine, the thread count or the number of
+restarts of an interrupted run. :meth:`MapParams.digest` (SHA-256 of the
+canonical JSON, with the smoothik version) names that content: every shard
+records it, and a shard with another digest is never reused.
+
+Units: metres and radians; ``tol`` [m], ``tol_orientation`` [rad].
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+import smoothik
+from smoothik._core import Robot
+
+#: Orientation schemes: uniform SO(3) (super-Fibonacci) or Zacharias' approach directions.
+SAMPLINGS = ("so3", "approach")
+#: Task of the probes: the full pose (planar arms: planar_pose) or the position only.
+TASKS = ("pose", "position")
+#: Bytes per voxel row held in memory while merging (ids, centre, counts, statistics).
+VOXEL_BYTES = 96
+#: Bytes per sample held while a shard is solved (goal, start, answer, flags).
+SAMPLE_BYTES = 256
+
+
+class ReachError(Exception):
+    """A map that cannot be built or read as asked (a usage error: bad parameters,
+    an output folder holding another map, an unreachable Ray address)."""
+
+
+@dataclass(frozen=True)
+class MapParams:
+    """Everything that defines a map's content.
+
+    ``robot``: a built-in name, or None with ``urdf`` (a path; its text is
+    hashed) and optional ``base``/``tip`` links. ``resolution`` [m]: voxel
+    edge. ``orientations``: rotations per voxel (``approach``: directions,
+    each with ``rolls`` rolls). ``radius`` [m]: the probed sphere's radius
+    (None: from the model, :func:`smoothik.reach.grid.reach_sphere`).
+    ``shard_voxels``: voxels per shard (None: about 8192 samples a shard).
+    ``max_restarts``/``local_iter``: ``auto``'s budget per sample.
+    """
+
+    robot: str | None = "panda"
+    urdf: str | None = None
+    base: str | None = None
+    tip: str | None = None
+    resolution: float = 0.05
+    orientations: int = 64
+    sampling: str = "so3"
+    rolls: int = 1
+    task: str = "pose"
+    seed: int = 0
+    radius: float | None = None
+    shard_voxels: int | None = None
+    keep_samples: bool = False
+    tol: float = 1e-5
+    tol_orientation: float = 1e-4
+    max_restarts: int = 10
+    local_iter: int = 30
+
+    def validate(self) -> None:
+        """Raise :class:`ReachError` naming the first bad field."""
+        if (self.robot is None) == (self.urdf is None):
+            raise ReachError("give exactly one of --robot NAME or --urdf FILE")
+        if self.robot is not None and self.robot not in smoothik.robots.names():
+            names = ", ".join(smoothik.robots.names())
+            raise ReachError(f"unknown robot {self.robot!r}; built-in robots: {names}")
+        for name in ("resolution", "tol", "tol_orientation"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ReachError(f"{name} must be finite and > 0, got {v}")
+        if self.radius is not None and not (np.isfinite(self.radius) and self.radius > 0):
+            raise ReachError(f"radius must be finite and > 0, got {self.radius}")
+        for name in ("orientations", "rolls", "local_iter"):
+            if int(getattr(self, name)) < 1:
+                raise ReachError(f"{name} must be >= 1, got {getattr(self, name)}")
+        if self.shard_voxels is not None and self.shard_voxels < 1:
+            raise ReachError(f"shard_voxels must be >= 1, got {self.shard_voxels}")
+        if self.max_restarts < 0 or self.seed < 0:
+            raise ReachError("max_restarts and seed must be >= 0")
+        if self.sampling not in SAMPLINGS:
+            raise ReachError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
+        if self.task not in TASKS:
+            raise ReachError(f"task must be one of {TASKS}, got {self.task!r}")
+
+    @property
+    def per_voxel(self) -> int:
+        """Samples per voxel (1 for a position map)."""
+        if self.task == "position":
+            return 1
+        return self.orientations * (self.rolls if self.sampling == "approach" else 1)
+
+    def load_robot(self) -> Robot:
+        """The robot, built-in or from the URDF (:class:`ReachError` if it cannot be read)."""
+        if self.robot is not None:
+            return smoothik.robots.load(self.robot)
+        # A Ray worker gets the URDF's text (the driver's path may not exist there).
+        source = self.urdf if self.urdf.lstrip().startswith("<") else Path(self.urdf)
+        try:
+            return Robot.from_urdf(source, base_link=self.base, tip_link=self.tip)
+        except (OSError, ValueError) as err:
+            raise ReachError(f"cannot load --urdf {self.urdf}: {err}") from err
+
+    def to_json(self) -> dict:
+        """The fields as a JSON-ready dict."""
+        return dataclasses.asdict(self)
+
+    @staticmethod
+    def from_json(data: dict) -> MapParams:
+        """The inverse of :meth:`to_json` (unknown keys ignored)."""
+        names = {f.name for f in dataclasses.fields(MapParams)}
+        return MapParams(**{k: v for k, v in data.items() if k in names})
+
+    def digest(self) -> str:
+        """SHA-256 hex of the canonical parameters, the URDF's text, and the version."""
+        data = self.to_json()
+        if self.urdf is not None:
+            data["urdf_sha256"] = hashlib.sha256(Path(self.urdf).read_bytes()).hexdigest()
+            data["urdf"] = os.path.basename(self.urdf)
+        data["smoothik"] = smoothik.__version__
+        text = json.dumps(data, sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def memory_estimate(voxels: int, per_voxel: int, shard_samples: int, dof: int, keep: bool) -> int:
+    """Bytes a run holds at its peak: the merged voxel table, the kept samples,
+    and one shard in flight per core (:data:`VOXEL_BYTES`, :data:`SAMPLE_BYTES`)."""
+    total = voxels * (VOXEL_BYTES + (per_voxel + 7) // 8)
+    if keep:
+        total += voxels * per_voxel * (8 * (dof + 2) + 16)
+    return total + shard_samples * SAMPLE_BYTES * (os.cpu_count() or 1)
+
+
+def physical_memory() -> int:
+    """Bytes of RAM of this machine (8 GiB when it cannot be read)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (OSError, ValueError, AttributeError):
+        return 8 << 30

@@ -1,0 +1,159 @@
+"""Runs of ``smoothik reach``: a killed run resumes to the same files, a corrupt
+shard is recomputed, the CLI's outputs, and its refusals of bad input (exit 2,
+one line, nothing written outside --out)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from smoothik.cli import main
+from smoothik.reach import MapParams, build_map, store
+
+pytest.importorskip("pyarrow")
+
+#: A planar map of about 20,000 samples in 90 shards (a few seconds).
+ARGS = ["--robot", "planar3r", "--resolution", "0.035", "--orientations", "8"]
+ARGS += ["--shard-voxels", "24", "--no-figures", "--no-progress"]
+
+
+def _params() -> MapParams:
+    return MapParams(robot="planar3r", resolution=0.035, orientations=8, shard_voxels=24)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ref") / "map"
+    build_map(_params(), out, progress=False, figures=False)
+    return out
+
+
+def _sidecars(out: Path) -> int:
+    folder = out / "shards"
+    return len(list(folder.glob("shard-*.json"))) if folder.is_dir() else 0
+
+
+def test_reach_killed_run_resumes_to_same_files(reference, tmp_path):
+    out = tmp_path / "map"
+    cmd = [sys.executable, "-m", "smoothik", "reach", *ARGS, "--threads", "1", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while _sidecars(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    done = _sidecars(out)
+    total = json.loads((out / "params.json").read_text())["grid"]["shards"]
+    assert 3 <= done < total, "the run was not killed part-way"
+    assert not (out / "voxels.parquet").exists()
+    assert main(["reach", *ARGS, "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["timings"]["shards_reused"] >= done
+    assert (out / "voxels.parquet").read_bytes() == (reference / "voxels.parquet").read_bytes()
+
+
+def test_reach_corrupt_shard_recomputed(reference, tmp_path):
+    out = tmp_path / "map"
+    assert main(["reach", *ARGS, "--out", str(out)]) == 0
+    first, _, _ = store.shard_paths(out / "shards", 5)
+    data = bytearray(first.read_bytes())
+    data[len(data) // 2] ^= 0xFF
+    first.write_bytes(bytes(data))
+    assert main(["reach", *ARGS, "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["timings"]["shards_computed"] == 1
+    assert (out / "voxels.parquet").read_bytes() == (reference / "voxels.parquet").read_bytes()
+
+
+def test_reach_cli_outputs(tmp_path, capsys):
+    out = tmp_path / "map"
+    args = ["reach", "--robot", "planar3r", "--resolution", "0.1", "--orientations", "4"]
+    assert main([*args, "--out", str(out), "--no-progress"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map"]
+    names = {p.name for p in out.iterdir()}
+    assert {"params.json", "voxels.parquet", "summary.json", "figures", "shards"} == names
+    assert (out / "figures" / "index_xy.png").stat().st_size > 1000
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["robot"]["name"] == "planar3r" and summary["totals"]["samples"] > 0
+    assert summary["timings"]["samples_per_s"] > 0
+    assert "map written to" in capsys.readouterr().out
+
+
+def _usage_error(argv, capsys) -> str:
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "Traceback" not in err
+    return err
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        ["--resolution", "0"],
+        ["--resolution", "-0.1"],
+        ["--resolution", "nan"],
+        ["--resolution", "abc"],
+        ["--orientations", "0"],
+        ["--orientations", "2.5"],
+        ["--seed", "-1"],
+    ],
+)
+def test_reach_bad_numbers_are_usage_errors(bad, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["reach", "--robot", "planar3r", *bad, "--out", str(tmp_path / "m")])
+    assert exc.value.code == 2
+    assert not (tmp_path / "m").exists()
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_reach_refusals(tmp_path, capsys):
+    base = ["reach", "--robot", "planar3r", "--resolution", "0.1", "--orientations", "4"]
+    base += ["--no-figures", "--no-progress"]
+    err = _usage_error(["reach", "--robot", "nosuch", "--out", str(tmp_path / "a")], capsys)
+    assert "unknown robot" in err
+    err = _usage_error(["reach", "--robot", "panda", "--resolution", "0.0004", "--out",
+                        str(tmp_path / "b")], capsys)  # fmt: skip
+    assert "GiB" in err and "voxels" in err
+    afile = tmp_path / "file"
+    afile.write_text("x")
+    assert "not a folder" in _usage_error([*base, "--out", str(afile)], capsys)
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    assert "not empty" in _usage_error([*base, "--out", str(other)], capsys)
+    assert (other / "notes.txt").read_text() == "mine"
+    err = _usage_error([*base, "--out", str(tmp_path / "no" / "such")], capsys)
+    assert "does not exist" in err
+    err = _usage_error([*base, "--urdf", str(tmp_path / "none.urdf"), "--out",
+                        str(tmp_path / "c")], capsys)  # fmt: skip
+    assert "exactly one" in err or "no such file" in err
+    t0 = time.monotonic()
+    err = _usage_error([*base, "--ray-address", "127.0.0.1:1", "--out", str(tmp_path / "d")],
+                       capsys)  # fmt: skip
+    assert time.monotonic() - t0 < 30
+    assert "Ray" in err
+
+
+def test_reach_other_map_refused_unless_force(tmp_path, capsys):
+    base = ["reach", "--robot", "planar3r", "--resolution", "0.1", "--no-figures", "--no-progress"]
+    out = tmp_path / "map"
+    assert main([*base, "--orientations", "4", "--out", str(out)]) == 0
+    err = _usage_error([*base, "--orientations", "6", "--out", str(out)], capsys)
+    assert "--force" in err
+    assert main([*base, "--orientations", "6", "--out", str(out), "--force"]) == 0
+    params = json.loads((out / "params.json").read_text())["params"]
+    assert params["orientations"] == 6
+    names = {p.name for p in (out / "shards").iterdir()}
+    digest = json.loads((out / "params.json").read_text())["digest"]
+    for name in names:
+        if name.endswith(".json"):
+            assert json.loads((out / "shards" / name).read_text())["digest"] == digest
+    assert os.path.isfile(out / "voxels.parquet")
