@@ -13,4 +13,7 @@ python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7" 
     "pytest>=8" "hypothesis>=6.100" "mypy>=1.10" "ruff>=0.6"
 # The URDF files of the sweep in tests/test_urdf_wild.py (binary wheels only).
 python -m pip install --quiet --only-binary=:all: "pybullet>=3.2" "example-robot-data>=4"
+# smoothik reach: Parquet output and the Ray engine (tests/test_reach*.py; in CI a
+# missing ray fails the Ray tests).
+python -m pip install --quiet "pyarrow>=14" "ray>=2.9"
 maturin develop --release --quiet

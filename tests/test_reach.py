@@ -12,7 +12,7 @@ from smoothik.reach import MapParams, build_map, load, samplers, store
 from smoothik.reach.compute import make_plan, shard_goals
 
 pytest.importorskip("pyarrow")
-import pyarrow.parquet as pq  # noqa: E402
+import pyarrow.parquet as pq
 
 #: planar3r: links 0.4, 0.3, 0.2 m, full turns; wrist annulus [0.1, 0.7] m.
 L1, L2, L3 = 0.4, 0.3, 0.2
@@ -171,7 +171,7 @@ def test_reach_rank_bases(planar):
     poses[:, 0, 3] = 1.5
     poses[:, 1, 3] = np.linspace(-0.1, 0.1, 5)
     ranked = mp.rank_bases(poses, xs=[0.0, 1.0, 2.0], ys=[0.0])
-    assert [r["x"] for r in ranked][0] == 1.0
+    assert ranked[0]["x"] == 1.0
     assert ranked[0]["share"] > 0.5
     assert {r["x"]: r["share"] for r in ranked}[0.0] == 0.0
 

@@ -119,8 +119,8 @@ def test_reach_refusals(tmp_path, capsys):
     base += ["--no-figures", "--no-progress"]
     err = _usage_error(["reach", "--robot", "nosuch", "--out", str(tmp_path / "a")], capsys)
     assert "unknown robot" in err
-    err = _usage_error(["reach", "--robot", "panda", "--resolution", "0.0004", "--out",
-                        str(tmp_path / "b")], capsys)  # fmt: skip
+    fine = ["reach", "--robot", "panda", "--resolution", "0.0004"]
+    err = _usage_error([*fine, "--out", str(tmp_path / "b")], capsys)
     assert "GiB" in err and "voxels" in err
     afile = tmp_path / "file"
     afile.write_text("x")
@@ -132,14 +132,17 @@ def test_reach_refusals(tmp_path, capsys):
     assert (other / "notes.txt").read_text() == "mine"
     err = _usage_error([*base, "--out", str(tmp_path / "no" / "such")], capsys)
     assert "does not exist" in err
-    err = _usage_error([*base, "--urdf", str(tmp_path / "none.urdf"), "--out",
-                        str(tmp_path / "c")], capsys)  # fmt: skip
-    assert "exactly one" in err or "no such file" in err
+    assert "exactly one" in _usage_error(
+        [*base, "--urdf", "x.urdf", "--out", str(tmp_path / "c")], capsys
+    )
+    missing = ["reach", "--urdf", str(tmp_path / "none.urdf")]
+    assert "no such file" in _usage_error([*missing, "--out", str(tmp_path / "c")], capsys)
     t0 = time.monotonic()
-    err = _usage_error([*base, "--ray-address", "127.0.0.1:1", "--out", str(tmp_path / "d")],
-                       capsys)  # fmt: skip
+    bad_ray = [*base, "--ray-address", "127.0.0.1:1"]
+    err = _usage_error([*bad_ray, "--out", str(tmp_path / "d")], capsys)
     assert time.monotonic() - t0 < 30
     assert "Ray" in err
+    assert not (tmp_path / "d").exists()
 
 
 def test_reach_other_map_refused_unless_force(tmp_path, capsys):

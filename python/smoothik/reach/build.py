@@ -114,6 +114,10 @@ def build_map(
             f"({est['voxels']} voxels, {est['samples']} samples), over the limit of "
             f"{limit / 2**30:.1f} GiB; use a coarser --resolution or raise --max-memory"
         )
+    if engine == "ray":
+        engines.import_ray()
+        if ray_address is not None:
+            engines.check_ray_address(ray_address)
     out = Path(out)
     digest = params.digest()
     _check_out(out, digest, force)
@@ -133,7 +137,8 @@ def build_map(
         "shards": plan.shards,
         "shard_voxels": plan.shard_voxels,
     }
-    store.write_json(out / "params.json", {"params": params.to_json(), "digest": digest, "grid": grid})
+    meta = {"params": params.to_json(), "digest": digest, "grid": grid}
+    store.write_json(out / "params.json", meta)
     K = params.per_voxel
     keep = params.keep_samples
     pending = [s for s in range(plan.shards) if not store.shard_done(shards_dir, s, digest, keep)]
@@ -199,7 +204,7 @@ def _summary(params, digest, robot, plan, out: Path, grid: dict) -> dict:
             "base": np.asarray(robot.base).tolist(),
         },
         "totals": {
-            "voxels": int(len(index)),
+            "voxels": len(index),
             "voxels_reachable": int((solved > 0).sum()),
             "samples": int(plan.samples),
             "samples_solved": int(solved.sum()),
@@ -219,4 +224,3 @@ def remove_stale_tmp(out: Path) -> None:
     if folder.is_dir():
         for p in folder.glob("*.tmp"):
             p.unlink()
-

@@ -69,14 +69,20 @@ def check_ray_address(address: str) -> None:
         raise ReachError(f"cannot reach the Ray cluster at {address}: {err}") from err
 
 
-def _init_ray(address: str | None, num_cpus: int | None):
-    """Import and start (or join) Ray; returns (ray, whether we started it)."""
+def import_ray():
+    """The ``ray`` module, or :class:`ReachError` naming the extra to install."""
     try:
         import ray
     except ModuleNotFoundError as err:
         raise ReachError(
             "the Ray engine needs ray; install it with pip install 'smoothik[reach]'"
         ) from err
+    return ray
+
+
+def _init_ray(address: str | None, num_cpus: int | None):
+    """Import and start (or join) Ray; returns (ray, whether we started it)."""
+    ray = import_ray()
     if ray.is_initialized():
         return ray, False
     if address is not None:

@@ -73,7 +73,7 @@ class Grid:
     @staticmethod
     def around(centre: np.ndarray, radius: float, resolution: float, planar: bool) -> Grid:
         """The grid covering the sphere ``(centre, radius)`` at ``resolution``."""
-        half = int(math.ceil(radius / resolution - 1e-9))
+        half = math.ceil(radius / resolution - 1e-9)
         c = tuple(float(v) for v in centre)
         return Grid(centre=c, resolution=float(resolution), half=half, planar=planar, radius=radius)
 
@@ -119,7 +119,6 @@ class Grid:
 
     def probed(self) -> np.ndarray:
         """Sorted ids ``(M,)`` of the voxels whose centre is inside the sphere."""
-        nx, ny, nz = self.shape
         ids = np.arange(self.total, dtype=np.int64)
         d = np.linalg.norm(self.centres(ids) - np.asarray(self.centre), axis=1)
         return ids[d <= self.radius + 1e-12]

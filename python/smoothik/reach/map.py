@@ -40,7 +40,9 @@ class ReachMap:
         self.grid = Grid(
             tuple(gm["centre"]), gm["resolution"], gm["half"], gm["planar"], gm["radius"]
         )
-        self.voxels = {name: table[name].to_numpy(zero_copy_only=False) for name in table.column_names}
+        self.voxels = {
+            name: table[name].to_numpy(zero_copy_only=False) for name in table.column_names
+        }
         self._row = np.full(self.grid.total, -1, dtype=np.int64)
         self._row[self.voxels["voxel"]] = np.arange(len(self.voxels["voxel"]))
         K = self.params.per_voxel

@@ -29,8 +29,9 @@ SAMPLINGS = ("so3", "approach")
 TASKS = ("pose", "position")
 #: Bytes per voxel row held in memory while merging (ids, centre, counts, statistics).
 VOXEL_BYTES = 96
-#: Bytes per sample held while a shard is solved (goal, start, answer, flags).
-SAMPLE_BYTES = 256
+#: Bytes per sample held while a shard is solved (goal, start, answer, flags; measured
+#: about 4 MB for an 8192-sample Panda shard, numpy and Rust together).
+SAMPLE_BYTES = 512
 
 
 class ReachError(Exception):
