@@ -72,6 +72,31 @@ def test_reach_samples_fk_confirmed(panda):
         assert np.all(q[i] >= lim[:, 0]) and np.all(q[i] <= lim[:, 1])
         assert s["w"][i] == pytest.approx(robot.manipulability(q[i], "pose"), rel=1e-12)
     assert summary["totals"]["samples_solved"] == int(solved.sum())
+    assert np.array_equal(mp.reachable_many(goals), solved)
+
+
+def test_reach_approach_map_fk_confirmed(tmp_path_factory):
+    out, _ = _build(
+        tmp_path_factory,
+        "ur5",
+        robot="ur5",
+        resolution=0.4,
+        orientations=6,
+        sampling="approach",
+        rolls=2,
+        keep_samples=True,
+    )
+    robot = sik.robots.ur5()
+    mp = load(out)
+    plan = make_plan(mp.params, robot)
+    goals = shard_goals(plan, plan.probed)
+    s = _samples(out)
+    q = np.column_stack([s[f"q{j}"] for j in range(robot.dof)])
+    solved = np.flatnonzero(s["solved"])
+    assert len(solved) > 10 and len(goals) == len(s["solved"]) == 12 * len(plan.probed)
+    for i in solved:
+        d_pos, d_rot = robot.goal_distance(goals[i], q[i])
+        assert d_pos <= 1e-5 and d_rot <= 1e-4 + 1e-9
 
 
 def test_reach_voxel_stats_match_samples(panda):

@@ -4,6 +4,7 @@ one line, nothing written outside --out)."""
 
 from __future__ import annotations
 
+import io
 import json
 import os
 import signal
@@ -16,6 +17,7 @@ import pytest
 
 from smoothik.cli import main
 from smoothik.reach import MapParams, build_map, store
+from smoothik.reach.progress import RateProgress
 
 pytest.importorskip("pyarrow")
 
@@ -84,6 +86,17 @@ def test_reach_cli_outputs(tmp_path, capsys):
     assert summary["robot"]["name"] == "planar3r" and summary["totals"]["samples"] > 0
     assert summary["timings"]["samples_per_s"] > 0
     assert "map written to" in capsys.readouterr().out
+
+
+def test_reach_progress_shows_samples_rate_and_time_left():
+    stream = io.StringIO()
+    bar = RateProgress(1000, "reach", initial=200, stream=stream)
+    time.sleep(0.01)
+    bar.step(300)
+    bar.close()
+    text = stream.getvalue()
+    assert "500/1000 samples" in text and "/s" in text and "s left" in text
+    assert bar.rate > 0
 
 
 def _usage_error(argv, capsys) -> str:
