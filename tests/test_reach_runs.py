@@ -145,9 +145,13 @@ def test_reach_refusals(tmp_path, capsys):
     assert (other / "notes.txt").read_text() == "mine"
     err = _usage_error([*base, "--out", str(tmp_path / "no" / "such")], capsys)
     assert "does not exist" in err
-    assert "exactly one" in _usage_error(
-        [*base, "--urdf", "x.urdf", "--out", str(tmp_path / "c")], capsys
-    )
+    urdf = tmp_path / "x.urdf"
+    urdf.write_text("<robot name='x'/>")
+    both = [*base, "--urdf", str(urdf), "--out", str(tmp_path / "c")]
+    assert "exactly one" in _usage_error(both, capsys)
+    broken = ["reach", "--urdf", str(urdf), "--out", str(tmp_path / "c")]
+    assert "cannot load" in _usage_error(broken, capsys)
+    assert not (tmp_path / "c").exists()
     missing = ["reach", "--urdf", str(tmp_path / "none.urdf")]
     assert "no such file" in _usage_error([*missing, "--out", str(tmp_path / "c")], capsys)
     t0 = time.monotonic()
