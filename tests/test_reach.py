@@ -9,7 +9,7 @@ import pytest
 
 import smoothik as sik
 from smoothik.reach import MapParams, build_map, load, samplers, store
-from smoothik.reach.compute import make_plan, shard_goals
+from smoothik.reach.compute import compute_shard, make_plan, shard_goals
 
 pytest.importorskip("pyarrow")
 import pyarrow.parquet as pq
@@ -227,3 +227,17 @@ def test_reach_shard_digest_checked(planar):
     assert store.shard_done(folder, 0, digest, samples=True)
     assert not store.shard_done(folder, 0, "0" * 64, samples=True)
     assert MapParams(robot="planar3r", seed=1).digest() != MapParams(robot="planar3r").digest()
+
+
+def test_reach_position_precheck_loses_no_solved_sample(panda):
+    out, _ = panda
+    mp = load(out)
+    params = MapParams(**{**mp.params.to_json(), "precheck": False, "keep_samples": True})
+    assert params.digest() != mp.params.digest()
+    robot = sik.robots.panda()
+    plan = make_plan(params, robot)
+    full = np.concatenate([compute_shard(plan, s, robot)["s_solved"] for s in range(plan.shards)])
+    with_precheck = np.asarray(_samples(out)["solved"])
+    assert not np.any(with_precheck & ~full)
+    assert with_precheck.sum() >= 0.995 * full.sum()
+    assert (np.asarray(mp.voxels["solved"]) == 0).sum() > 20

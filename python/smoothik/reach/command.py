@@ -67,6 +67,11 @@ def add_reach(sub) -> None:
     p.add_argument("--shard-voxels", type=_positive_int, default=None, help="voxels per shard")
     p.add_argument("--max-restarts", type=_count, default=10, help="auto's restarts per sample")
     p.add_argument("--local-iter", type=_positive_int, default=30, help="auto's iterations/seed")
+    p.add_argument(
+        "--no-precheck",
+        action="store_true",
+        help="probe every voxel's orientations, also where its position is not reached",
+    )
     p.add_argument("--keep-samples", action="store_true", help="also write samples.parquet")
     p.add_argument("--out", required=True, help="map folder: new, empty, or the same map")
     p.add_argument("--force", action="store_true", help="replace a map with other parameters")
@@ -111,6 +116,7 @@ def run_reach(args: argparse.Namespace) -> int:
         keep_samples=args.keep_samples,
         max_restarts=args.max_restarts,
         local_iter=args.local_iter,
+        precheck=not args.no_precheck,
     )
     engine = "ray" if (args.ray or args.ray_address) else "embedded"
     try:

@@ -9,6 +9,10 @@ independent FK errors meet both tolerances and ``q`` is within limits.
 Batches give the same answers whatever the thread count, so a shard computed
 by any engine, on any number of threads, is the same arrays.
 
+With ``precheck`` (the default), each voxel's centre is first solved for
+its position alone (:func:`_positions_solved`); a voxel whose position is not
+reached has all its samples unsolved without probing them (``q`` NaN).
+
 Per voxel: ``samples``, ``solved``, ``index = solved / samples`` (the
 reachability index of Zacharias et al.), the Yoshikawa manipulability
 ``w = sqrt(det(J J^T))`` of the task Jacobian at each solution (thesis section
@@ -29,6 +33,8 @@ from smoothik.reach.params import MapParams
 
 #: Samples a shard aims at when ``shard_voxels`` is not given.
 SHARD_SAMPLES = 8192
+#: The position pre-check's restart budget, in multiples of the samples' budget.
+PRECHECK_RESTARTS = 5
 
 
 @dataclass
@@ -129,31 +135,60 @@ def compute_shard(plan: Plan, shard: int, robot, threads: int | None = None) -> 
     limits = np.asarray(robot.limits, dtype=float)
     rng = np.random.default_rng([p.seed, shard])
     q0 = limits[:, 0] + (limits[:, 1] - limits[:, 0]) * rng.random((N, robot.dof))
+    probe = np.ones(N, dtype=bool)
+    if p.precheck and plan.task in ("pose", "planar_pose"):
+        probe = np.repeat(_positions_solved(plan, ids, robot, shard, threads), K)
+    q = np.full((N, robot.dof), np.nan)
+    solved = np.zeros(N, dtype=bool)
+    if probe.any():
+        q[probe], solved[probe] = _solve(plan, goals[probe], q0[probe], robot, shard, threads)
+    w = np.full(N, np.nan)
+    for i in np.flatnonzero(solved):
+        w[i] = robot.manipulability(q[i], plan.task)
+    return _aggregate(ids, K, solved, w, q, p.keep_samples)
+
+
+def _solve(plan: Plan, goals, q0, robot, shard: int, threads, task=None, restarts=None):
+    """``auto`` within limits on ``goals`` from ``q0``; returns ``(q (N, dof), solved (N,))``
+    with solved = converged, within limits and both independent FK errors within tolerance."""
+    p = plan.params
     res = robot.ik_batch(
         goals,
         q0=q0,
         method="auto",
         threads=threads,
-        task=plan.task,
+        task=task or plan.task,
         tol=p.tol,
         tol_orientation=p.tol_orientation,
         params={
-            "max_restarts": float(p.max_restarts),
+            "max_restarts": float(p.max_restarts if restarts is None else restarts),
             "local_iter": float(p.local_iter),
             "seed": float(shard_seed(p.seed, shard)),
         },
     )
-    q = np.asarray(res.q)
     solved = (
         np.asarray(res.converged)
         & np.asarray(res.within_limits)
         & (np.asarray(res.position_error) <= p.tol)
         & (np.asarray(res.orientation_error) <= p.tol_orientation)
     )
-    w = np.full(N, np.nan)
-    for i in np.flatnonzero(solved):
-        w[i] = robot.manipulability(q[i], plan.task)
-    return _aggregate(ids, K, solved, w, q, p.keep_samples)
+    return np.asarray(res.q), solved
+
+
+def _positions_solved(plan: Plan, ids, robot, shard: int, threads) -> np.ndarray:
+    """The position pre-check: ``(V,)`` whether ``auto`` reaches each voxel's centre
+    (task ``position``/``planar_position``, :data:`PRECHECK_RESTARTS` times the
+    sample budget). No pose at a position that no configuration reaches is reachable,
+    so the orientations of the other voxels are not probed."""
+    p = plan.params
+    c = plan.grid.centres(ids)
+    planar = plan.task == "planar_pose"
+    goals, task = (c[:, :2].copy(), "planar_position") if planar else (c, "position")
+    limits = np.asarray(robot.limits, dtype=float)
+    rng = np.random.default_rng([p.seed, shard, 1])
+    q0 = limits[:, 0] + (limits[:, 1] - limits[:, 0]) * rng.random((len(ids), robot.dof))
+    restarts = PRECHECK_RESTARTS * max(p.max_restarts, 1)
+    return _solve(plan, goals, q0, robot, shard, threads, task=task, restarts=restarts)[1]
 
 
 def _aggregate(ids, K, solved, w, q, keep) -> dict:

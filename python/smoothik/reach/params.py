@@ -49,7 +49,9 @@ class MapParams:
     each with ``rolls`` rolls). ``radius`` [m]: the probed sphere's radius
     (None: from the model, :func:`smoothik.reach.grid.reach_sphere`).
     ``shard_voxels``: voxels per shard (None: about 8192 samples a shard).
-    ``max_restarts``/``local_iter``: ``auto``'s budget per sample.
+    ``max_restarts``/``local_iter``: ``auto``'s budget per sample. ``precheck``:
+    probe a voxel's orientations only when its centre's position is reached
+    (:func:`smoothik.reach.compute.compute_shard`).
     """
 
     robot: str | None = "panda"
@@ -69,6 +71,7 @@ class MapParams:
     tol_orientation: float = 1e-4
     max_restarts: int = 10
     local_iter: int = 30
+    precheck: bool = True
 
     def validate(self) -> None:
         """Raise :class:`ReachError` naming the first bad field."""
