@@ -61,6 +61,23 @@ def test_reach_killed_run_resumes_to_same_files(reference, tmp_path):
     assert (out / "voxels.parquet").read_bytes() == (reference / "voxels.parquet").read_bytes()
 
 
+def test_reach_ctrl_c_keeps_shards_and_resumes(reference, tmp_path):
+    out = tmp_path / "map"
+    cmd = [sys.executable, "-m", "smoothik", "reach", *ARGS, "--threads", "1", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while _sidecars(out) < 2 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "resume" in err and "Traceback" not in err
+    (out / "voxels.parquet.tmp").write_bytes(b"partial")  # as a kill during the merge leaves
+    assert main(["reach", *ARGS, "--out", str(out)]) == 0
+    assert not (out / "voxels.parquet.tmp").exists()
+    assert (out / "voxels.parquet").read_bytes() == (reference / "voxels.parquet").read_bytes()
+
+
 def test_reach_corrupt_shard_recomputed(reference, tmp_path):
     out = tmp_path / "map"
     assert main(["reach", *ARGS, "--out", str(out)]) == 0
@@ -143,6 +160,8 @@ def test_reach_refusals(tmp_path, capsys):
     (other / "notes.txt").write_text("mine")
     assert "not empty" in _usage_error([*base, "--out", str(other)], capsys)
     assert (other / "notes.txt").read_text() == "mine"
+    planar_approach = [*base, "--sampling", "approach", "--out", str(tmp_path / "e")]
+    assert "--sampling so3" in _usage_error(planar_approach, capsys)
     err = _usage_error([*base, "--out", str(tmp_path / "no" / "such")], capsys)
     assert "does not exist" in err
     urdf = tmp_path / "x.urdf"

@@ -38,7 +38,8 @@ def _check_out(out: Path, digest: str, force: bool) -> None:
     entries = {p.name for p in out.iterdir()}
     if not entries:
         return
-    foreign = entries - set(store.MAP_FILES) - set(store.MAP_DIRS)
+    ours = set(store.MAP_FILES) | {f + ".tmp" for f in store.MAP_FILES} | set(store.MAP_DIRS)
+    foreign = entries - ours
     old = _read_digest(out / "params.json")
     if old is None or foreign:
         what = "no map" if old is None else f"other files ({', '.join(sorted(foreign))})"
@@ -61,6 +62,7 @@ def _read_digest(path: Path) -> str | None:
 
 def _remove_map(out: Path) -> None:
     """Remove the files a map run writes in ``out`` (and only those)."""
+    remove_stale_tmp(out)
     for name in store.MAP_FILES:
         (out / name).unlink(missing_ok=True)
     for sub in store.MAP_DIRS:
@@ -219,8 +221,10 @@ def _summary(params, digest, robot, plan, out: Path, grid: dict) -> dict:
 
 
 def remove_stale_tmp(out: Path) -> None:
-    """Remove ``*.tmp`` leftovers of a killed run inside ``out/shards``."""
+    """Remove the ``.tmp`` leftovers of a killed run (map files and shards only)."""
+    for name in store.MAP_FILES:
+        (out / (name + ".tmp")).unlink(missing_ok=True)
     folder = out / "shards"
     if folder.is_dir():
-        for p in folder.glob("*.tmp"):
+        for p in folder.glob("shard-*.tmp"):
             p.unlink()

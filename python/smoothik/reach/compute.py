@@ -29,7 +29,7 @@ import numpy as np
 
 from smoothik.reach import samplers
 from smoothik.reach.grid import Grid, reach_sphere
-from smoothik.reach.params import MapParams
+from smoothik.reach.params import MapParams, ReachError
 
 #: Samples a shard aims at when ``shard_voxels`` is not given.
 SHARD_SAMPLES = 8192
@@ -75,6 +75,10 @@ def make_plan(params: MapParams, robot=None, grid_only: bool = False) -> Plan:
     if params.radius is not None:
         radius = float(params.radius)
     planar = bool(robot.is_planar)
+    if planar and params.sampling != "so3" and params.task == "pose":
+        raise ReachError(
+            "a planar arm is probed at evenly spaced angles about z: use --sampling so3"
+        )
     grid = Grid.around(centre, radius, params.resolution, planar)
     probed = np.zeros(0, dtype=np.int64) if grid_only else grid.probed()
     K = params.per_voxel
