@@ -63,7 +63,8 @@ def engines_rate(resolution: float) -> None:
             n = s["totals"]["samples"]
             print(
                 f"panda {engine:>8} engine: {n} samples, solve {s['timings']['solve_s']:6.2f} s "
-                f"({s['timings']['samples_per_s']:8.0f}/s), whole run {dt:6.2f} s"
+                f"({s['timings']['samples_per_s']:8.0f}/s), engine start "
+                f"{s['timings']['engine_start_s']:5.2f} s, whole run {dt:6.2f} s"
             )
         same = (Path(tmp) / "embedded" / "voxels.parquet").read_bytes() == (
             Path(tmp) / "ray" / "voxels.parquet"

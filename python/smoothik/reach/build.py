@@ -156,21 +156,22 @@ def build_map(
         bar.step(len(ids) * K)
 
     t_solve = time.perf_counter()
-    cpus = os.cpu_count() if engine == "embedded" else None
+    info = {"cpus": os.cpu_count(), "start_s": 0.0}
     try:
         if engine == "embedded":
             engines.run_embedded(plan, robot, pending, on_done, threads=threads)
         else:
-            cpus = engines.run_ray(plan, pending, on_done, ray_address, ray_cpus, fail_marker)
+            info = engines.run_ray(plan, pending, on_done, ray_address, ray_cpus, fail_marker)
     finally:
         bar.close()
-    solve_s = time.perf_counter() - t_solve
+    solve_s = time.perf_counter() - t_solve - info["start_s"]
     store.merge(shards_dir, out, plan.shards, keep)
     summary = _summary(params, digest, robot, plan, out, grid)
     summary["timings"] = {
         "engine": engine,
         "threads": threads,
-        "cpus": cpus,
+        "cpus": info["cpus"],
+        "engine_start_s": info["start_s"],
         "shards_computed": len(pending),
         "shards_reused": reused,
         "solve_s": solve_s,

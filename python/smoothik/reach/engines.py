@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import socket
+import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -107,13 +108,15 @@ def run_ray(
     address: str | None = None,
     num_cpus: int | None = None,
     fail_marker: Path | None = None,
-) -> int:
+) -> dict:
     """Solve ``pending`` shards as Ray tasks (one CPU each, at most twice the
     cluster's CPUs in flight), calling ``on_done`` as each finishes, in any order.
     Uses the running Ray session if there is one, else starts a local one
     (``address`` None; ``num_cpus``) or joins ``address``. Returns the cluster's
-    CPU count."""
+    CPU count ``cpus`` and the seconds spent starting or joining Ray, ``start_s``."""
+    t0 = time.perf_counter()
     ray, started = _init_ray(address, num_cpus)
+    start_s = time.perf_counter() - t0
     try:
         cpus = int(ray.cluster_resources().get("CPU", 1))
         task = ray.remote(num_cpus=1, max_retries=RAY_MAX_RETRIES)(_worker_shard)
@@ -131,7 +134,7 @@ def run_ray(
             for ref in ready:
                 shard = running.pop(ref)
                 on_done(shard, ray.get(ref))
-        return cpus
+        return {"cpus": cpus, "start_s": start_s}
     finally:
         if started:
             ray.shutdown()
