@@ -5,14 +5,12 @@ inverse reachability, and the orientation sets."""
 from __future__ import annotations
 
 import numpy as np
+import pyarrow.parquet as pq  # the reach extra: installed by setup-venv.sh, never skipped
 import pytest
 
 import smoothik as sik
 from smoothik.reach import MapParams, build_map, load, samplers, store
 from smoothik.reach.compute import compute_shard, make_plan, shard_goals
-
-pytest.importorskip("pyarrow")
-import pyarrow.parquet as pq
 
 #: planar3r: links 0.4, 0.3, 0.2 m, full turns; wrist annulus [0.1, 0.7] m.
 L1, L2, L3 = 0.4, 0.3, 0.2

@@ -13,8 +13,6 @@ import pytest
 
 from smoothik.reach import MapParams, build_map
 
-pytest.importorskip("pyarrow")
-
 try:
     import ray
 except ModuleNotFoundError:  # pragma: no cover - depends on the environment

@@ -19,8 +19,6 @@ from smoothik.cli import main
 from smoothik.reach import MapParams, build_map, store
 from smoothik.reach.progress import RateProgress
 
-pytest.importorskip("pyarrow")
-
 #: A planar map of about 20,000 samples in 90 shards (a few seconds).
 ARGS = ["--robot", "planar3r", "--resolution", "0.035", "--orientations", "8"]
 ARGS += ["--shard-voxels", "24", "--no-figures", "--no-progress"]
