@@ -118,10 +118,16 @@ class Grid:
         return np.where(ok, ids, -1)
 
     def probed(self) -> np.ndarray:
-        """Sorted ids ``(M,)`` of the voxels whose centre is inside the sphere."""
-        ids = np.arange(self.total, dtype=np.int64)
-        d = np.linalg.norm(self.centres(ids) - np.asarray(self.centre), axis=1)
-        return ids[d <= self.radius + 1e-12]
+        """Sorted ids ``(M,)`` of the voxels whose centre is inside the sphere
+        (built one z layer at a time: memory of one layer, not of the box)."""
+        nx, ny, nz = self.shape
+        layer = np.arange(nx * ny, dtype=np.int64)
+        out = []
+        for iz in range(nz):
+            ids = layer + iz * nx * ny
+            d = np.linalg.norm(self.centres(ids) - np.asarray(self.centre), axis=1)
+            out.append(ids[d <= self.radius + 1e-12])
+        return np.concatenate(out)
 
     def probed_count(self) -> int:
         """How many voxels :meth:`probed` returns, without building the list (an estimate

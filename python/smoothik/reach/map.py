@@ -43,8 +43,6 @@ class ReachMap:
         self.voxels = {
             name: table[name].to_numpy(zero_copy_only=False) for name in table.column_names
         }
-        self._row = np.full(self.grid.total, -1, dtype=np.int64)
-        self._row[self.voxels["voxel"]] = np.arange(len(self.voxels["voxel"]))
         K = self.params.per_voxel
         self._bits = np.unpackbits(
             np.frombuffer(b"".join(self.voxels["bits"]), dtype=np.uint8).reshape(-1, (K + 7) // 8),
@@ -64,7 +62,12 @@ class ReachMap:
     def _rows(self, positions) -> np.ndarray:
         """Table rows ``(N,)`` of the voxels nearest ``positions`` ``(N, 3)``; -1 if none."""
         ids = self.grid.locate(np.atleast_2d(np.asarray(positions, dtype=float)))
-        return np.where(ids >= 0, self._row[np.maximum(ids, 0)], -1)
+        table = self.voxels["voxel"]  # sorted
+        if len(table) == 0:
+            return np.full(len(ids), -1, dtype=np.int64)
+        rows = np.minimum(np.searchsorted(table, ids), len(table) - 1)
+        found = (ids >= 0) & (table[rows] == ids)
+        return np.where(found, rows, -1)
 
     def index(self, position):
         """Reachability index in [0, 1] at ``position`` (3,) [m] (or ``(N, 3)`` -> ``(N,)``):
