@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
 import pytest
 
+import smoothik as sik
 from smoothik.reach import MapParams, build_map
 
 try:
@@ -59,4 +61,18 @@ def test_reach_ray_killed_worker_retried(ray_session, tmp_path):
     local, remote, summary = _maps(tmp_path, params, fail_marker=marker)
     assert marker.exists(), "no worker was killed"
     assert summary["timings"]["shards_computed"] == summary["grid"]["shards"]
+    assert (local / "voxels.parquet").read_bytes() == (remote / "voxels.parquet").read_bytes()
+
+
+def test_reach_ray_urdf_robot_travels_as_text(ray_session, tmp_path):
+    arm = sik.Robot.from_dh(
+        [[0.5, 0, 0, 0], [0.3, 0, 0, 0]], limits=[[-np.pi, np.pi]] * 2, name="arm2r"
+    )
+    urdf = tmp_path / "arm2r.urdf"
+    urdf.write_text(arm.to_urdf(), encoding="utf-8")
+    params = MapParams(
+        robot=None, urdf=str(urdf), resolution=0.05, task="position", shard_voxels=200
+    )
+    local, remote, summary = _maps(tmp_path, params)
+    assert summary["timings"]["shards_computed"] > 1
     assert (local / "voxels.parquet").read_bytes() == (remote / "voxels.parquet").read_bytes()
