@@ -145,7 +145,8 @@ def build_map(
     keep = params.keep_samples
     pending = [s for s in range(plan.shards) if not store.shard_done(shards_dir, s, digest, keep)]
     reused = plan.shards - len(pending)
-    initial = sum(len(plan.shard_ids(s)) * K for s in range(plan.shards) if s not in set(pending))
+    todo = set(pending)
+    initial = sum(len(plan.shard_ids(s)) * K for s in range(plan.shards) if s not in todo)
     bar = RateProgress(plan.samples, "reach", initial=initial, enabled=progress)
 
     def on_done(shard: int, arrays: dict) -> None:
