@@ -11,6 +11,7 @@ import pytest
 import smoothik as sik
 from smoothik.reach import MapParams, build_map, load, samplers, store
 from smoothik.reach.compute import compute_shard, make_plan, shard_goals
+from smoothik.reach.grid import reach_sphere
 
 #: planar3r: links 0.4, 0.3, 0.2 m, full turns; wrist annulus [0.1, 0.7] m.
 L1, L2, L3 = 0.4, 0.3, 0.2
@@ -239,3 +240,16 @@ def test_reach_position_precheck_loses_no_solved_sample(panda):
     assert not np.any(with_precheck & ~full)
     assert with_precheck.sum() >= 0.995 * full.sum()
     assert (np.asarray(mp.voxels["solved"]) == 0).sum() > 20
+
+
+def test_reach_model_sphere_bounds_the_panda(tmp_path_factory):
+    robot = sik.robots.panda()
+    centre, radius = reach_sphere(robot)
+    out, _ = _build(
+        tmp_path_factory, "pandapos", robot="panda", resolution=0.15, task="position", radius=1.3
+    )
+    v = load(out).voxels
+    d = np.linalg.norm(np.column_stack([v["x"], v["y"], v["z"]]) - centre, axis=1)
+    assert (d > radius).sum() > 500
+    assert np.all(v["solved"][d > radius] == 0)
+    assert v["solved"][d < 0.6].mean() > 0.5
