@@ -1,5 +1,6 @@
 """Figures of a map (matplotlib, Agg): slices of the reachability index through
-the sphere's centre and a 3-D view of the reachable voxels.
+the sphere's centre and a 3-D view of the reachable voxels (cut away at the
+centre's y, so the inside shows).
 
 Axes are world-frame metres; colour is the index in [0, 1]. Written into
 ``out/figures/`` as ``index_xy.png``, ``index_xz.png``, ``index_yz.png`` and
@@ -58,17 +59,17 @@ def draw_figures(out: Path) -> list[str]:
         written.append(f"figures/{name}")
     if not mp.grid.planar:
         v = mp.voxels
-        keep = v["index"] > 0
+        keep = (v["index"] > 0) & (v["y"] <= mp.grid.centre[1] + 1e-9)  # cutaway: y <= centre
         fig = plt.figure(figsize=(5.5, 4.5))
         ax = fig.add_subplot(projection="3d")
         sc = ax.scatter(
             v["x"][keep], v["y"][keep], v["z"][keep], c=v["index"][keep], s=4, vmin=0, vmax=1
         )
-        fig.colorbar(sc, ax=ax, label="reachability index", shrink=0.7)
+        fig.colorbar(sc, ax=ax, label="reachability index", shrink=0.7, pad=0.12)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_zlabel("z [m]")
-        ax.set_title("reachable voxels")
+        ax.set_title("reachable voxels, cut at the centre's y")
         fig.savefig(folder / "view3d.png", dpi=110, metadata={"Software": None})
         plt.close(fig)
         written.append("figures/view3d.png")
