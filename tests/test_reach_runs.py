@@ -171,6 +171,9 @@ def test_reach_refusals(tmp_path, capsys):
     assert not (tmp_path / "c").exists()
     missing = ["reach", "--urdf", str(tmp_path / "none.urdf")]
     assert "no such file" in _usage_error([*missing, "--out", str(tmp_path / "c")], capsys)
+    assert "threads" in _usage_error(
+        [*base, "--threads", "5000", "--out", str(tmp_path / "f")], capsys
+    )
     t0 = time.monotonic()
     bad_ray = [*base, "--ray-address", "127.0.0.1:1"]
     err = _usage_error([*bad_ray, "--out", str(tmp_path / "d")], capsys)

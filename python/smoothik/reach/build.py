@@ -25,6 +25,9 @@ from smoothik.reach.compute import make_plan
 from smoothik.reach.params import MapParams, ReachError, memory_estimate, physical_memory
 from smoothik.reach.progress import RateProgress
 
+#: The most threads a batch accepts (``smoothik::solve::batch::MAX_THREADS``).
+MAX_THREADS = 1024
+
 
 def _check_out(out: Path, digest: str, force: bool) -> None:
     """Apply the output-folder rules of the module doc (creates ``out`` if new)."""
@@ -107,6 +110,8 @@ def build_map(
     params.validate()
     if engine not in ("embedded", "ray"):
         raise ReachError(f"engine must be embedded or ray, got {engine!r}")
+    if threads is not None and not 1 <= threads <= MAX_THREADS:
+        raise ReachError(f"threads must be in [1, {MAX_THREADS}], got {threads}")
     robot = params.load_robot()
     est = estimate(params, robot)
     limit = physical_memory() // 2 if max_memory is None else max_memory
