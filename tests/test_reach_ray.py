@@ -8,6 +8,8 @@ In CI (``CI=true``) a missing ray is a failure, never a skip.
 from __future__ import annotations
 
 import os
+import socket
+import time
 
 import numpy as np
 import pytest
@@ -76,3 +78,25 @@ def test_reach_ray_urdf_robot_travels_as_text(ray_session, tmp_path):
     local, remote, summary = _maps(tmp_path, params)
     assert summary["timings"]["shards_computed"] > 1
     assert (local / "voxels.parquet").read_bytes() == (remote / "voxels.parquet").read_bytes()
+
+
+def test_reach_ray_address_that_is_no_cluster_refused_in_bounded_time(
+    tmp_path, capsys, monkeypatch
+):
+    from smoothik.cli import main
+    from smoothik.reach import engines
+
+    monkeypatch.setattr(engines, "RAY_JOIN_TIMEOUT", 8.0)
+    with socket.socket() as listener:  # accepts TCP connections, speaks no Ray
+        listener.bind(("127.0.0.1", 0))
+        listener.listen(8)
+        port = listener.getsockname()[1]
+        t0 = time.monotonic()
+        argv = ["reach", "--robot", "planar3r", "--resolution", "0.2", "--no-progress"]
+        code = main([*argv, "--ray-address", f"127.0.0.1:{port}", "--out", str(tmp_path / "m")])
+        elapsed = time.monotonic() - t0
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert "Ray cluster" in err and "Traceback" not in err
+    assert elapsed < 60
+    assert not (tmp_path / "m").exists()

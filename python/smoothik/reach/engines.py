@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import os
 import socket
+import subprocess
+import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -23,6 +25,15 @@ from smoothik.reach.params import MapParams, ReachError
 RAY_MAX_RETRIES = 3
 #: Seconds to wait for a TCP connection to a Ray address before giving up.
 CONNECT_TIMEOUT = 5.0
+#: Seconds a trial ``ray.init(address)`` (in a child process) may take: Ray itself
+#: retries a listening port that is not a Ray cluster for minutes.
+RAY_JOIN_TIMEOUT = 30.0
+
+_JOIN_PROBE = (
+    "import sys, ray\n"
+    "ray.init(address=sys.argv[1], include_dashboard=False, log_to_driver=False)\n"
+    "ray.shutdown()\n"
+)
 
 OnDone = Callable[[int, dict], None]
 
@@ -68,6 +79,23 @@ def check_ray_address(address: str) -> None:
         socket.create_connection((host, int(port)), timeout=CONNECT_TIMEOUT).close()
     except OSError as err:
         raise ReachError(f"cannot reach the Ray cluster at {address}: {err}") from err
+    _probe_join(address)
+
+
+def _probe_join(address: str) -> None:
+    """Join ``address`` once in a child process, killed after :data:`RAY_JOIN_TIMEOUT` s:
+    a port that answers but is no Ray cluster is refused instead of hanging."""
+    cmd = [sys.executable, "-c", _JOIN_PROBE, address]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=RAY_JOIN_TIMEOUT)
+    except subprocess.TimeoutExpired:
+        raise ReachError(
+            f"no Ray cluster answered at {address} within {RAY_JOIN_TIMEOUT:.0f} s"
+        ) from None
+    if proc.returncode != 0:
+        lines = [ln for ln in proc.stderr.strip().splitlines() if ln.strip()]
+        last = lines[-1] if lines else f"exit code {proc.returncode}"
+        raise ReachError(f"cannot join the Ray cluster at {address}: {last}")
 
 
 def import_ray():
