@@ -13,7 +13,7 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import analytic, path, robots
+from smoothik import analytic, path, robots, viewer
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
@@ -85,4 +85,5 @@ __all__ = [
     "path",
     "robots",
     "task_names",
+    "viewer",
 ]

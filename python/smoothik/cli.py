@@ -24,7 +24,7 @@ from smoothik import robots
 
 #: The extra (``pip install 'smoothik[EXTRA]'``) that provides each optional
 #: top-level module the commands import.
-EXTRAS = {"matplotlib": "plots"}
+EXTRAS = {"matplotlib": "plots", "viser": "viewer", "yourdfpy": "viewer", "trimesh": "viewer"}
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -122,6 +122,20 @@ def _add_bench(sub) -> None:
     bench.set_defaults(run=_bench)
 
 
+def _view(args: argparse.Namespace) -> int:
+    from smoothik.viewer.cli import run_view
+
+    return run_view(args)
+
+
+def _add_view(sub) -> None:
+    from smoothik.viewer.cli import add_view_arguments
+
+    view = sub.add_parser("view", help="interactive 3-D viewer in the browser (live IK)")
+    add_view_arguments(view)
+    view.set_defaults(run=_view)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``smoothik`` command."""
     parser = argparse.ArgumentParser(prog="smoothik", description=__doc__.splitlines()[0])
@@ -130,6 +144,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--no-jacobian", dest="jacobian", action="store_false")
     demo.set_defaults(run=_demo)
     _add_bench(sub)
+    _add_view(sub)
     return parser
 
 

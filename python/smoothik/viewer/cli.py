@@ -1,0 +1,90 @@
+"""``smoothik view``: the viewer from the command line.
+
+``smoothik view --robot panda`` or ``smoothik view --urdf PATH [--base L
+--tip L] [--package-dir D ...]`` starts the viewer on ``--host`` (default
+127.0.0.1) and ``--port`` (default 8080, or the next free one), prints its URL
+and serves until Ctrl-C. ``--export scene.html`` writes the scene as a
+self-contained HTML file and exits instead. Bad input (an unknown robot, an
+unreadable URDF) ends with one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _port(text: str) -> int:
+    value = int(text)
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"must be a port number 0-65535, got {value}")
+    return value
+
+
+def add_view_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``smoothik view``."""
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--robot", help="a built-in robot (smoothik.robots.names())")
+    source.add_argument("--urdf", help="a URDF file; its visual meshes are drawn when found")
+    parser.add_argument("--base", default=None, help="URDF base link of the chain")
+    parser.add_argument("--tip", default=None, help="URDF tip link of the chain")
+    parser.add_argument(
+        "--package-dir",
+        action="append",
+        default=[],
+        help="folder to resolve package:// mesh paths in (repeatable)",
+    )
+    parser.add_argument(
+        "--host", default="127.0.0.1", help="address to listen on (default: localhost only)"
+    )
+    parser.add_argument(
+        "--port", type=_port, default=None, help="port (default 8080 or the next free; 0: any)"
+    )
+    parser.add_argument("--method", default="auto", help="initial IK method id (default auto)")
+    parser.add_argument("--export", default=None, help="write the scene to this HTML file and exit")
+    parser.add_argument(
+        "--seconds", type=float, default=None, help=argparse.SUPPRESS
+    )  # bounded serving, for tests
+
+
+def _load_robot(args: argparse.Namespace):
+    import smoothik as sik
+
+    if args.robot is not None:
+        return sik.robots.load(args.robot), None
+    return sik.Robot.from_urdf(args.urdf, base_link=args.base, tip_link=args.tip), args.urdf
+
+
+def run_view(args: argparse.Namespace) -> int:
+    """Run ``smoothik view`` with parsed ``args``; returns the exit code."""
+    import smoothik as sik
+
+    try:
+        robot, urdf = _load_robot(args)
+        if args.method not in sik.viewer.method_ids():
+            raise sik.UnknownMethodError(
+                f"unknown method {args.method!r}; choose one of {sik.viewer.method_ids()}"
+            )
+    except (sik.SmoothikError, OSError) as err:
+        print(f"smoothik view: error: {err}", file=sys.stderr)
+        return 2
+    from smoothik.viewer.server import Viewer
+
+    port = 0 if args.export is not None and args.port is None else args.port
+    viewer = Viewer(
+        robot,
+        port=port,
+        host=args.host,
+        urdf=urdf,
+        package_dirs=[Path(d) for d in args.package_dir],
+        method=args.method,
+    )
+    if args.export is not None:
+        with viewer:
+            out = viewer.export_html(args.export)
+        print(f"scene written to {out}")
+        return 0
+    print(f"smoothik viewer: {viewer.url} (Ctrl-C to stop)", flush=True)
+    viewer.wait(args.seconds)
+    return 0
