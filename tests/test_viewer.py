@@ -11,7 +11,13 @@ import pytest
 
 import smoothik as sik
 from conftest import random_config
-from smoothik.viewer.geometry import joint_axes, kinematic_geometry, world_points
+from smoothik.viewer.geometry import (
+    capsule_mesh,
+    cylinder_mesh,
+    joint_axes,
+    kinematic_geometry,
+    world_points,
+)
 from smoothik.viewer.meshes import has_visuals, mesh_refs, missing_meshes, resolve_mesh_path
 from smoothik.viewer.playback import SCENARIOS, Playback, scenario_playback, swivel_family
 from smoothik.viewer.session import (
@@ -78,6 +84,30 @@ def test_link_capsules_form_one_chain_from_base_to_tool(robot, rng):
     np.testing.assert_allclose(points[1:, 0], points[:-1, 1], atol=1e-9)
     lengths = np.linalg.norm(points[:, 1] - points[:, 0], axis=1)
     assert np.isclose(max(lengths.sum(), 0.1), geometry.scale)
+
+
+def _segment_distance(points, a, b):
+    t = np.clip((points - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+    return np.linalg.norm(points - (a + t[:, None] * (b - a)), axis=1), t
+
+
+def test_meshes_cover_their_capsules_and_cylinders(robot):
+    """Each capsule mesh lies within its radius of its segment and reaches
+    both ends; each cylinder mesh is centred on its joint, along its axis."""
+    pytest.importorskip("trimesh")
+    geometry = kinematic_geometry(robot)
+    for capsule in geometry.capsules:
+        vertices, faces = capsule_mesh(capsule)
+        assert faces.max() < len(vertices)
+        distance, t = _segment_distance(vertices, capsule.start, capsule.end)
+        assert distance.max() <= capsule.radius * (1 + 1e-9)
+        assert t.min() == 0.0 and t.max() == 1.0
+        assert np.isclose(distance.max(), capsule.radius, rtol=1e-6)
+    for cylinder in geometry.cylinders:
+        vertices, _ = cylinder_mesh(cylinder)
+        np.testing.assert_allclose(vertices.mean(axis=0), cylinder.centre, atol=1e-9)
+        along = (vertices - cylinder.centre) @ cylinder.axis
+        assert np.isclose(np.abs(along).max(), cylinder.length / 2)
 
 
 def test_planar4r_links_have_the_thesis_lengths():

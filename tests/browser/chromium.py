@@ -19,7 +19,11 @@ from pathlib import Path
 import numpy as np
 
 #: Browser window size in pixels (width, height).
-WINDOW = (800, 600)
+WINDOW = (1280, 720)
+#: Width [px] of viser's control panel (top right) and of its "software
+#: WebGL" notice (top left), both kept out of :func:`scene_region`.
+PANEL_WIDTH = 360
+NOTICE_WIDTH = 330
 
 
 def artifact_dir() -> Path:
@@ -101,15 +105,20 @@ class Chromium:
         """Screenshots until ``ready(image)`` holds on two in a row that are
         equal (rendering finished); the last one. Bounded by ``timeout`` [s]
         (then the last screenshot is returned as it is)."""
-        end = time.monotonic() + timeout
+        start = time.monotonic()
+        end = start + timeout
         previous = None
         image = self.screenshot()
+        shots = 1
         while time.monotonic() < end:
             if ready(image) and previous is not None and np.array_equal(image, previous):
+                print(f"settled after {shots} screenshots, {time.monotonic() - start:.1f} s")
                 return image
             previous = image
             time.sleep(interval)
             image = self.screenshot()
+            shots += 1
+        print(f"not settled after {shots} screenshots, {time.monotonic() - start:.1f} s")
         return image
 
 
@@ -134,6 +143,12 @@ def coloured(image: np.ndarray, rgb, tol: float = 70.0) -> np.ndarray:
     scale = np.linalg.norm(chroma, axis=2) / max(np.linalg.norm(ref_chroma), 1e-9)
     close = np.linalg.norm(chroma - ref_chroma * scale[..., None], axis=2) < tol
     return saturated & close
+
+
+def scene_region(image: np.ndarray) -> np.ndarray:
+    """The part of a screenshot where the 3-D scene's middle shows: between
+    the notice on the left and the control panel on the right, full height."""
+    return image[:, NOTICE_WIDTH : image.shape[1] - PANEL_WIDTH]
 
 
 def central(mask: np.ndarray, fraction: float = 0.6) -> np.ndarray:

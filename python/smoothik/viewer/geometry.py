@@ -190,7 +190,8 @@ def capsule_mesh(capsule: Capsule, sections: int = 12) -> tuple[np.ndarray, np.n
     mesh = trimesh.creation.capsule(
         height=length, radius=capsule.radius, count=[sections, sections]
     )
-    # trimesh's capsule runs along +z from z = 0 to z = height.
+    # trimesh centres the capsule (and the cylinder) at the origin along z.
+    mesh.apply_translation([0.0, 0.0, 0.5 * length])
     mesh.apply_transform(_align_z(capsule.start, capsule.end - capsule.start))
     return np.asarray(mesh.vertices), np.asarray(mesh.faces, dtype=np.int32)
 

@@ -2,12 +2,14 @@
 
 Every callback goes back to the :class:`~smoothik.viewer.server.Viewer`, which
 holds the state; GUI values set from Python (``handle.value = ...`` calls the
-callbacks at once in viser) are told apart by ``viewer._syncing``.
+callbacks at once in viser) are told apart by ``viewer._syncing``. The panels
+hold the viewer weakly, so dropping the viewer stops its server.
 """
 
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -28,7 +30,10 @@ class Panels:
     """Builds the GUI of ``viewer`` and keeps its handles."""
 
     def __init__(self, viewer):
-        self.viewer = viewer
+        # Weak: viser's handles keep these callbacks alive for as long as its
+        # threads run, and they must not keep the Viewer alive (its __del__
+        # stops the server).
+        self.viewer = viewer = weakref.proxy(viewer)
         gui = viewer.server.gui
         robot = viewer.robot
         with gui.add_folder("IK"):

@@ -16,6 +16,7 @@ from __future__ import annotations
 import threading
 import time
 import warnings
+import weakref
 from pathlib import Path
 
 import numpy as np
@@ -151,7 +152,7 @@ class Viewer:
             wxyz=wxyz_from_matrix(T[:3, :3]),
             position=T[:3, 3],
         )
-        self.gizmo.on_update(lambda _: self.apply_gizmo(self.gizmo.wxyz, self.gizmo.position))
+        self.gizmo.on_update(_weak_gizmo_callback(self))
         centre = 0.5 * (T[:3, 3] + self.robot.base[:3, 3])
         self.server.initial_camera.look_at = tuple(centre)
         self.server.initial_camera.position = tuple(
@@ -287,7 +288,13 @@ class Viewer:
         scene = self.server.scene
         if len(points) > 1:
             segments = np.stack([points[:-1], points[1:]], axis=1)
-            scene.add_line_segments("/playback/path", segments, colors=(40, 40, 40), line_width=2.0)
+            scene.add_line_segments(
+                "/playback/path",
+                segments,
+                colors=(40, 40, 40),
+                thickness=2.0,
+                thickness_units="screen",
+            )
         for k in playback.markers:
             scene.add_icosphere(
                 f"/playback/marker{k}",
@@ -340,6 +347,18 @@ class Viewer:
         html = self.server.get_scene_serializer().as_html()
         path.write_text(html, encoding="utf-8")
         return path
+
+
+def _weak_gizmo_callback(viewer: Viewer):
+    """The gizmo's update callback, holding the viewer weakly (see panels)."""
+    ref = weakref.ref(viewer)
+
+    def on_update(event) -> None:
+        live = ref()
+        if live is not None:
+            live.apply_gizmo(event.target.wxyz, event.target.position)
+
+    return on_update
 
 
 def show(

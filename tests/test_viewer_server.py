@@ -1,0 +1,178 @@
+"""The viewer's server without a browser: lifecycle (close, drop, port in
+use), live IK through viser's message dispatch (good and glitchy gizmo poses),
+GUI callbacks, URDF meshes vs the kinematic fallback, and the HTML export."""
+
+from __future__ import annotations
+
+import gc
+import re
+import socket
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import smoothik as sik
+
+pytest.importorskip("viser")
+
+from browser.client import http_ok, send_gizmo, wait_for
+from smoothik.viewer.drawing import KinematicDrawing, UrdfDrawing
+from smoothik.viewer.server import Viewer
+
+PANDA_URDF = Path(__file__).parent / "data" / "urdf" / "panda" / "panda.urdf"
+
+
+@pytest.fixture
+def wam_viewer():
+    with Viewer(sik.robots.wam(), port=0) as viewer:
+        yield viewer
+
+
+def test_serves_on_loopback_and_stops_on_close():
+    viewer = Viewer(sik.robots.planar4r(), port=0)
+    assert viewer.url == f"http://127.0.0.1:{viewer.port}"
+    assert http_ok(viewer.url)
+    viewer.close()
+    viewer.close()  # idempotent
+    assert wait_for(lambda: not http_ok(viewer.url, timeout=1.0), timeout=10)
+
+
+def test_dropping_the_viewer_stops_the_server():
+    viewer = Viewer(sik.robots.planar4r(), port=0)
+    url = viewer.url
+    assert http_ok(url)
+    del viewer
+    gc.collect()
+    assert wait_for(lambda: not http_ok(url, timeout=1.0), timeout=10)
+
+
+def test_a_port_in_use_gives_the_next_free_one_with_a_warning():
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        with pytest.warns(UserWarning, match=f"port {port} is in use"):
+            viewer = Viewer(sik.robots.planar4r(), port=port)
+        with viewer:
+            assert viewer.port != port and http_ok(viewer.url)
+
+
+def test_gizmo_messages_solve_ik_and_glitchy_ones_are_rejected(wam_viewer):
+    robot = wam_viewer.robot
+    start = wam_viewer.q
+    for wxyz, position in [((np.nan, 0, 0, 0), (0.3, 0, 0.6)), ((0, 0, 0, 0), (0.3, 0, 0.6))]:
+        send_gizmo(wam_viewer, wxyz, position)
+        assert wait_for(lambda: "rejected" in wam_viewer.panels.status.content)
+        np.testing.assert_array_equal(wam_viewer.q, start)
+        wam_viewer.panels.status.content = ""
+    goal = robot.fk(robot.middle() + 0.2)
+    from smoothik.viewer.session import wxyz_from_matrix
+
+    send_gizmo(wam_viewer, wxyz_from_matrix(goal[:3, :3]), goal[:3, 3])
+    assert wait_for(lambda: "**converged**" in wam_viewer.panels.status.content)
+    assert robot.goal_distance(goal, wam_viewer.q)[0] <= 1e-5
+    assert http_ok(wam_viewer.url)  # the server survived the glitches
+
+
+def test_sliders_method_and_task_drive_the_session(wam_viewer):
+    robot = wam_viewer.robot
+    wam_viewer.panels.sliders[1].value = 0.7
+    assert wam_viewer.q[1] == pytest.approx(0.7)
+    np.testing.assert_allclose(wam_viewer.gizmo.position, robot.fk(wam_viewer.q)[:3, 3])
+    wam_viewer.panels.method.value = "dls"
+    wam_viewer.panels.task.value = "position"
+    assert (wam_viewer.session.method, wam_viewer.session.task) == ("dls", "position")
+    goal = robot.fk(robot.middle() + 0.1)
+    status = wam_viewer.set_target(goal)
+    assert status.accepted and status.method == "dls"
+    assert robot.goal_distance(goal, wam_viewer.q)[0] <= 1e-5
+    assert not wam_viewer.set_target(np.full((4, 4), np.nan)).accepted
+
+
+def test_limit_meters_turn_red_at_a_limit(wam_viewer):
+    lo = wam_viewer.robot.limits[0, 0]
+    wam_viewer.set_q(np.r_[lo, wam_viewer.q[1:]])
+    assert wam_viewer.panels.meters[0].color == (220, 40, 40)
+    assert wam_viewer.panels.meters[1].color == (120, 120, 120)
+
+
+def test_swivel_ghosts_follow_the_checkbox(wam_viewer):
+    wam_viewer.panels.swivel_samples.value = 8
+    wam_viewer.panels.swivel.value = True
+    assert len(wam_viewer.ghosts) == 8
+    assert "within limits" in wam_viewer.panels.swivel_note.content
+    wam_viewer.panels.swivel.value = False
+    assert wam_viewer.ghosts == []
+
+
+def test_scenario_playback_through_the_gui():
+    with Viewer(sik.robots.planar4r(), port=0) as viewer:
+        playback = viewer.play_scenario("joint_limit_forcing", "smooth")
+        assert playback is not None and len(playback) > 2
+        assert viewer.panels.frame.max == len(playback) - 1
+        viewer.panels.frame.value = 2
+        np.testing.assert_allclose(viewer.q, playback.q[2])
+        assert "frame 2" in viewer.panels.playback_note.content
+        assert viewer.play_scenario("joint_limit_forcing", "nope") is None
+        assert "scenario failed" in viewer.panels.status.content
+
+
+def test_trajectory_playback_from_show():
+    robot = sik.robots.wam()
+    poses = np.array([robot.fk(robot.middle() + 0.03 * k) for k in range(6)])
+    result = robot.ik_trajectory(poses, q0=robot.middle())
+    with sik.viewer.show(robot, path=result, port=0) as viewer:
+        assert len(viewer.playback) == 6
+        viewer.show_frame(4)
+        np.testing.assert_allclose(viewer.q, result.q[4])
+
+
+def _box_urdf(tmp_path: Path) -> Path:
+    import trimesh
+
+    meshes = tmp_path / "share" / "box_description" / "meshes"
+    meshes.mkdir(parents=True)
+    trimesh.creation.box((0.1, 0.1, 0.3)).export(meshes / "box.stl")
+    urdf = tmp_path / "box.urdf"
+    urdf.write_text(
+        """<robot name="box">
+  <link name="base"/>
+  <link name="arm"><visual><origin xyz="0 0 0.15"/>
+    <geometry><mesh filename="package://box_description/meshes/box.stl"/></geometry></visual></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="arm"/>
+    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>""",
+        encoding="utf-8",
+    )
+    return urdf
+
+
+def test_urdf_meshes_are_drawn_when_found_else_the_kinematic_model(tmp_path):
+    urdf = _box_urdf(tmp_path)
+    robot = sik.Robot.from_urdf(urdf)
+    with Viewer(robot, port=0, urdf=urdf, package_dirs=[tmp_path / "share"]) as viewer:
+        assert isinstance(viewer.drawing, UrdfDrawing)
+        viewer.set_q([0.5])
+    with pytest.warns(UserWarning, match="box_description/meshes/box.stl"):
+        viewer = Viewer(robot, port=0, urdf=urdf)
+    with viewer:
+        assert isinstance(viewer.drawing, KinematicDrawing)
+    panda = sik.Robot.from_urdf(PANDA_URDF, tip_link="panda_hand_tcp")
+    with pytest.warns(UserWarning, match="link0.dae"):
+        viewer = Viewer(panda, port=0, urdf=PANDA_URDF)
+    with viewer:
+        assert isinstance(viewer.drawing, KinematicDrawing)
+
+
+def test_export_is_one_self_contained_html_file(tmp_path):
+    with Viewer(sik.robots.planar4r(), port=0) as viewer:
+        out = viewer.export_html(tmp_path / "scene.html")
+    text = out.read_text(encoding="utf-8")
+    assert "__VISER_EMBED_DATA__" in text
+    assert not re.search(r"<script[^>]*\ssrc=", text)
+    assert not re.search(r"<link[^>]*href=[\"']https?:", text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert len(text) > 10_000
