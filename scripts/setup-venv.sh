@@ -13,4 +13,7 @@ python -m pip install --quiet "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7" 
     "pytest>=8" "hypothesis>=6.100" "mypy>=1.10" "ruff>=0.6"
 # The URDF files of the sweep in tests/test_urdf_wild.py (binary wheels only).
 python -m pip install --quiet --only-binary=:all: "pybullet>=3.2" "example-robot-data>=4"
+# The viewer (smoothik view, python/smoothik/viewer) and its browser tests
+# (selenium drives the system chromium; .ci/run installs it).
+python -m pip install --quiet "viser>=1.1,<2" "yourdfpy>=0.0.53" "trimesh>=3.21" "selenium>=4.10"
 maturin develop --release --quiet

@@ -3,7 +3,8 @@
 ``smoothik bench`` reproduces the thesis's experiments (Tables 1-4, the
 figures of sections 5 and 6.2, the claims) into a report folder; ``smoothik
 demo`` prints FK and the Jacobian of every built-in robot at the middle of its
-joint ranges.
+joint ranges; ``smoothik view`` starts the interactive 3-D viewer
+(:mod:`smoothik.viewer.cli`).
 
 Bad option values are usage errors (exit code 2, one line on stderr), checked
 before any work; so is an ``--out`` that the benchmark may not write

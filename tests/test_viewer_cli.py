@@ -1,0 +1,92 @@
+"""``smoothik view``: export, bad input, serving until Ctrl-C, missing extra."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+from pathlib import Path
+
+import pytest
+
+from smoothik.cli import main
+
+pytest.importorskip("viser")
+
+from browser.client import http_ok, wait_for
+
+PANDA_URDF = Path(__file__).parent / "data" / "urdf" / "panda" / "panda.urdf"
+
+
+def test_export_writes_a_self_contained_scene(tmp_path, capsys):
+    out = tmp_path / "scene.html"
+    assert main(["view", "--robot", "planar4r", "--export", str(out)]) == 0
+    assert "__VISER_EMBED_DATA__" in out.read_text(encoding="utf-8")
+    assert f"scene written to {out}" in capsys.readouterr().out
+
+
+def test_urdf_with_missing_meshes_is_drawn_with_a_warning(tmp_path):
+    out = tmp_path / "panda.html"
+    argv = ["view", "--urdf", str(PANDA_URDF), "--tip", "panda_hand_tcp", "--export", str(out)]
+    with pytest.warns(UserWarning, match=r"meshes not found.*link0\.dae"):
+        assert main(argv) == 0
+    assert out.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["view", "--robot", "nope"],
+        ["view", "--robot", "wam", "--method", "nope"],
+        ["view", "--urdf", "missing.urdf"],
+        ["view", "--urdf", str(PANDA_URDF)],  # several leaves: --tip needed
+    ],
+)
+def test_bad_input_is_one_line_and_exit_code_2(argv, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("smoothik view: error:")
+
+
+def test_bad_port_and_no_robot_are_usage_errors():
+    for argv in (["view", "--robot", "wam", "--port", "70000"], ["view"]):
+        with pytest.raises(SystemExit) as exit_info:
+            main(argv)
+        assert exit_info.value.code == 2
+
+
+def test_missing_viewer_extra_names_it(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "viser", None)
+    assert main(["view", "--robot", "wam", "--export", "never.html"]) == 1
+    assert "smoothik[viewer]" in capsys.readouterr().err
+    assert not Path("never.html").exists()
+
+
+def test_serves_on_localhost_until_ctrl_c():
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "smoothik", "view", "--robot", "planar4r", "--port", "0"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        env=env,
+    )
+    lines: list[str] = []
+    reader = threading.Thread(target=lambda: lines.extend(proc.stdout), daemon=True)
+    reader.start()
+    try:
+        assert wait_for(lambda: any("smoothik viewer: http://" in x for x in lines), timeout=60)
+        url = next(x for x in lines if "smoothik viewer:" in x).split()[2]
+        assert url.startswith("http://127.0.0.1:")
+        assert http_ok(url)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=30) == 0
+        assert wait_for(lambda: not http_ok(url, timeout=1.0), timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=10)
+    reader.join(timeout=5)
+    assert not any("Traceback" in x for x in lines), "".join(lines)
