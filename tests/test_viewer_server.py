@@ -176,3 +176,47 @@ def test_export_is_one_self_contained_html_file(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert len(text) > 10_000
+
+
+@pytest.mark.parametrize("name", sik.robots.names())
+def test_every_builtin_robot_is_drawn_and_follows_the_gizmo(name):
+    """DH robots (WAM, 4R, the laparoscopic arm's prismatic joint...) are drawn
+    from the kinematic model: one scene frame per body, posed by fk_frames."""
+    robot = sik.robots.load(name)
+    with Viewer(robot, port=0) as viewer:
+        assert isinstance(viewer.drawing, KinematicDrawing)
+        assert len(viewer.drawing.frames) == robot.dof + 1
+        q = robot.middle() + 0.1 * (robot.limits[:, 1] - robot.limits[:, 0]) / 4
+        status = viewer.set_target(robot.fk(q))
+        assert status.accepted, status
+        frames = robot.fk_frames(viewer.q)
+        for frame, T in zip(viewer.drawing.frames, frames):
+            np.testing.assert_allclose(frame.position, T[:3, 3], atol=1e-9)
+
+
+def test_path_playback_marks_reconfigurations_in_the_scene():
+    robot = sik.robots.planar3r()
+    q0 = np.array([0.3, 0.4, 0.2])
+    poses = np.array([robot.fk(q0 + np.array([0.05 * k, 0.0, 0.0])) for k in range(4)])
+    result = robot.ik_path(poses, q0=q0)
+    with Viewer(robot, port=0, path=result) as viewer:
+        assert len(viewer.playback) == len(result.q)
+        assert len(viewer._path_nodes) == 1 + len(viewer.playback.markers)
+        viewer.play(np.array([q0, q0 + 0.1]))  # a new playback replaces the old path
+        assert len(viewer._path_nodes) == 1 and len(viewer.playback) == 2
+
+
+def test_ghosts_are_moved_not_rebuilt_while_their_colours_stay(wam_viewer):
+    wam_viewer.panels.swivel_samples.value = 6
+    wam_viewer.panels.swivel.value = True
+    first = list(wam_viewer.ghosts)
+    q = wam_viewer.q
+    wam_viewer.set_q(q + 1e-4)
+    if [g.feasible for g in sik.viewer.swivel_family(wam_viewer.robot, wam_viewer.q, 6)] == [
+        g.feasible for g in sik.viewer.swivel_family(wam_viewer.robot, q, 6)
+    ]:
+        assert wam_viewer.ghosts == first
+    family = sik.viewer.swivel_family(wam_viewer.robot, wam_viewer.q, 6)
+    for drawing, ghost in zip(wam_viewer.ghosts, family):
+        T = wam_viewer.robot.fk_frames(ghost.q)[-1]
+        np.testing.assert_allclose(drawing.frames[-1].position, T[:3, 3], atol=1e-9)

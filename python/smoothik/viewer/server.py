@@ -64,6 +64,8 @@ class Viewer:
         self._stop_play = threading.Event()
         self.playback: Playback | None = None
         self.ghosts: list[KinematicDrawing] = []
+        self._ghost_feasible: list[bool] = []
+        self._path_nodes: list = []
         requested = DEFAULT_PORT if port is None else int(port)
         self.server = viser.ViserServer(host=host, port=requested, verbose=verbose)
         self.host = host
@@ -143,8 +145,8 @@ class Viewer:
     def _add_scene(self) -> None:
         scene = self.server.scene
         scene.set_up_direction("+z")
-        size = float(np.ceil(2.0 * self.scale))
-        scene.add_grid("/grid", width=size, height=size, cell_size=0.1 * size / 2)
+        size = float(np.ceil(4.0 * self.scale) / 2.0)  # 2 x the robot's size, to 0.5 m
+        scene.add_grid("/grid", width=size, height=size, cell_size=0.1)
         T = self.session.tool_pose()
         self.gizmo = scene.add_transform_controls(
             "/target",
@@ -284,60 +286,77 @@ class Viewer:
         threading.Thread(target=run, daemon=True).start()
 
     def _draw_tool_path(self, playback: Playback) -> None:
+        for node in self._path_nodes:
+            node.remove()
         points = np.array([self.robot.fk(q)[:3, 3] for q in playback.q])
         scene = self.server.scene
+        nodes = []
         if len(points) > 1:
             segments = np.stack([points[:-1], points[1:]], axis=1)
-            scene.add_line_segments(
-                "/playback/path",
-                segments,
-                colors=(40, 40, 40),
-                thickness=2.0,
-                thickness_units="screen",
+            nodes.append(
+                scene.add_line_segments(
+                    "/playback/path",
+                    segments,
+                    colors=(40, 40, 40),
+                    thickness=2.0,
+                    thickness_units="screen",
+                )
             )
         for k in playback.markers:
-            scene.add_icosphere(
-                f"/playback/marker{k}",
-                radius=0.02 * self.scale,
-                color=(220, 30, 30),
-                position=tuple(points[k]),
+            nodes.append(
+                scene.add_icosphere(
+                    f"/playback/marker{k}",
+                    radius=0.02 * self.scale,
+                    color=(220, 30, 30),
+                    position=tuple(points[k]),
+                )
             )
+        self._path_nodes = nodes
 
     # -- WAM swivel family ---------------------------------------------------
     def refresh_ghosts(self) -> None:
         """Redraw the swivel family of the current tool pose (WAM only) as ghost
-        arms: green within limits, red outside; hidden when unticked."""
+        arms: green within limits, red outside; removed when unticked. Arms
+        are moved, not rebuilt, while their number and colours stay."""
         with self._lock:
-            for ghost in self.ghosts:
-                ghost.remove()
-            self.ghosts = []
             box = self.panels.swivel
-            if box is None or not box.value:
-                return
-            try:
-                family = swivel_family(self.robot, self.q, int(self.panels.swivel_samples.value))
-            except Exception as err:
-                self.panels.swivel_note.content = f"{type(err).__name__}: {err}"
-                return
-            geometry = getattr(self.drawing, "geometry", None)
-            for j, ghost in enumerate(family):
-                colour = FEASIBLE if ghost.feasible else INFEASIBLE
-                self.ghosts.append(
-                    KinematicDrawing(
-                        self.server.scene,
-                        self.robot,
-                        f"/ghosts/g{j}",
-                        ghost.q,
-                        colour,
-                        0.25,
-                        geometry,
+            family = []
+            if box is not None and box.value:
+                try:
+                    family = swivel_family(
+                        self.robot, self.q, int(self.panels.swivel_samples.value)
                     )
+                except Exception as err:
+                    self.panels.swivel_note.content = f"{type(err).__name__}: {err}"
+            feasible = [g.feasible for g in family]
+            if feasible == self._ghost_feasible:
+                for drawing, ghost in zip(self.ghosts, family):
+                    drawing.update(ghost.q)
+            else:
+                self._rebuild_ghosts(family)
+            if family:
+                self.panels.swivel_note.content = (
+                    f"{len(family)} arms, {sum(feasible)} within limits (green), "
+                    f"{len(family) - sum(feasible)} outside (red)"
                 )
-            feasible = sum(g.feasible for g in family)
-            self.panels.swivel_note.content = (
-                f"{len(family)} arms, {feasible} within limits (green), "
-                f"{len(family) - feasible} outside (red)"
+
+    def _rebuild_ghosts(self, family) -> None:
+        for drawing in self.ghosts:
+            drawing.remove()
+        geometry = getattr(self.drawing, "geometry", None)
+        self.ghosts = [
+            KinematicDrawing(
+                self.server.scene,
+                self.robot,
+                f"/ghosts/g{j}",
+                ghost.q,
+                FEASIBLE if ghost.feasible else INFEASIBLE,
+                0.25,
+                geometry,
             )
+            for j, ghost in enumerate(family)
+        ]
+        self._ghost_feasible = [g.feasible for g in family]
 
     # -- export --------------------------------------------------------------
     def export_html(self, path) -> Path:
