@@ -85,5 +85,4 @@ __all__ = [
     "path",
     "robots",
     "task_names",
-    "viewer",
 ]
