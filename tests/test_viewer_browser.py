@@ -3,7 +3,8 @@
 One browser and one WAM viewer serve the module (page loads are the slow
 part). Checked: the robot is drawn (its colours appear in the middle of the
 picture and go when it is hidden); a gizmo move delivered through viser's
-message dispatch changes the joint state and the picture; the exported HTML
+message dispatch changes the joint state and the picture; the WAM's swivel
+family appears as green (feasible) ghost arms; the exported HTML
 renders the same robot from ``file://`` with no server. Screenshots go to
 ``test-artifacts/viewer/`` (printed; CI keeps the folder). Skipped locally
 without chromium/chromedriver/selenium; under CI=true that is a failure.
@@ -26,6 +27,7 @@ from browser.chromium import (
 )
 from browser.client import send_gizmo, wait_for
 from smoothik.viewer.drawing import JOINT_COLOUR, LINK_COLOUR
+from smoothik.viewer.server import FEASIBLE
 from smoothik.viewer.session import wxyz_from_matrix
 
 #: The WAM's start and the gizmo goal's configuration [rad].
@@ -33,6 +35,8 @@ Q_START = np.array([0.0, 0.6, 0.0, 1.6, 0.0, 0.5, 0.0])
 Q_GOAL = np.array([1.2, -0.3, 0.4, 0.9, -0.8, 0.3, 0.2])
 #: Fewest robot-coloured pixels that count as "the robot is drawn".
 MIN_PIXELS = 300
+#: Fewest green pixels of the (translucent, so paler) feasible ghost arms.
+GHOST_PIXELS = 100
 
 
 def robot_mask(image: np.ndarray) -> np.ndarray:
@@ -54,7 +58,8 @@ def browser():
 def viewer():
     from smoothik.viewer.server import Viewer
 
-    with Viewer(sik.robots.wam(), q=Q_START, port=0) as live:
+    # software_gl: no environment map or shadows (4x faster under SwiftShader).
+    with Viewer(sik.robots.wam(), q=Q_START, port=0, software_gl=True) as live:
         live.gizmo.visible = False  # its blue and orange handles would count as robot
         yield live
 
@@ -93,13 +98,27 @@ def test_gizmo_move_changes_joints_and_picture(browser, viewer):
     assert (robot_mask(after) ^ robot_mask(before)).sum() > MIN_PIXELS
 
 
+def test_swivel_ghost_arms_are_drawn_by_feasibility(browser, viewer):
+    """Ticking the WAM's swivel family draws ghost arms, green within limits."""
+    before = browser.settled(drawn)
+    viewer.panels.swivel_samples.value = 12
+    viewer.panels.swivel.value = True
+    feasible = sum(viewer._ghost_feasible)
+    ghosts = browser.settled(lambda im: coloured(scene_region(im), FEASIBLE).sum() > GHOST_PIXELS)
+    save(ghosts, "04-wam-swivel-family")
+    viewer.panels.swivel.value = False
+    assert len(viewer.ghosts) == 0 and feasible > 0
+    green = coloured(scene_region(ghosts), FEASIBLE).sum()
+    assert green > GHOST_PIXELS > 10 * coloured(scene_region(before), FEASIBLE).sum()
+
+
 def test_export_renders_the_same_scene_from_file(browser, viewer):
     live = browser.settled(drawn)
     out = viewer.export_html(artifact_dir() / "wam-scene.html")
     print(f"exported: {out}")
     browser.open(out.resolve().as_uri())
     exported = browser.settled(drawn)
-    save(exported, "04-wam-exported")
+    save(exported, "05-wam-exported")
     a, b = robot_mask(live), robot_mask(exported)
     assert b.sum() >= MIN_PIXELS
     # The same arm in the same pose from the same camera: the robot's pixels overlap.

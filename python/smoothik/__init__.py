@@ -13,7 +13,7 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import analytic, path, robots, viewer
+from smoothik import analytic, path, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
@@ -86,3 +86,6 @@ __all__ = [
     "robots",
     "task_names",
 ]
+
+# Last: the viewer's modules use the names above. A module, so not in __all__.
+from smoothik import viewer  # noqa: F401

@@ -132,17 +132,17 @@ def save(image: np.ndarray, name: str) -> Path:
     return path
 
 
-def coloured(image: np.ndarray, rgb, tol: float = 70.0) -> np.ndarray:
-    """Mask (H, W) of pixels whose hue is near ``rgb`` (any brightness):
-    normalised colour within ``tol`` of the normalised ``rgb``, and saturated."""
+def coloured(image: np.ndarray, rgb, cosine: float = 0.95) -> np.ndarray:
+    """Mask (H, W) of pixels of the hue of ``rgb`` at any brightness: saturated
+    (channel spread over 40) with a chroma (colour minus its grey) pointing
+    the way of ``rgb``'s (cosine above ``cosine``)."""
     img = image.astype(float)
     ref = np.asarray(rgb, dtype=float)
     chroma = img - img.mean(axis=2, keepdims=True)
-    ref_chroma = ref - ref.mean()
+    ref_chroma = (ref - ref.mean()) / np.linalg.norm(ref - ref.mean())
     saturated = (img.max(axis=2) - img.min(axis=2)) > 40
-    scale = np.linalg.norm(chroma, axis=2) / max(np.linalg.norm(ref_chroma), 1e-9)
-    close = np.linalg.norm(chroma - ref_chroma * scale[..., None], axis=2) < tol
-    return saturated & close
+    norm = np.maximum(np.linalg.norm(chroma, axis=2), 1e-9)
+    return saturated & ((chroma @ ref_chroma) / norm > cosine)
 
 
 def scene_region(image: np.ndarray) -> np.ndarray:

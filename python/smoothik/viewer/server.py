@@ -39,7 +39,9 @@ class Viewer:
     a trace, TrajectoryResult, PathResult or (K, dof) array). ``urdf`` (path or
     XML of the file the robot came from) draws its visual meshes, with
     ``package_dirs`` for ``package://``. ``port`` None: :data:`DEFAULT_PORT` or
-    the next free; 0: any free port. ``host`` is loopback unless given."""
+    the next free; 0: any free port. ``host`` is loopback unless given.
+    ``software_gl``: lighting that software WebGL renders fast (no environment
+    map, no shadows), for headless browsers."""
 
     def __init__(
         self,
@@ -53,6 +55,7 @@ class Viewer:
         package_dirs=(),
         method: str = "auto",
         verbose: bool = False,
+        software_gl: bool = False,
     ):
         import viser
 
@@ -77,6 +80,9 @@ class Viewer:
         self.drawing = self._draw_robot(urdf, package_dirs)
         self.scale = self._scale()
         self._add_scene()
+        if software_gl:
+            self.server.scene.configure_environment_map(None)
+            self.server.scene.configure_default_lights(True, cast_shadow=False)
         self.panels = Panels(self)
         if path is not None:
             self.play(path)
