@@ -220,3 +220,15 @@ def test_ghosts_are_moved_not_rebuilt_while_their_colours_stay(wam_viewer):
     for drawing, ghost in zip(wam_viewer.ghosts, family):
         T = wam_viewer.robot.fk_frames(ghost.q)[-1]
         np.testing.assert_allclose(drawing.frames[-1].position, T[:3, 3], atol=1e-9)
+
+
+def test_a_burst_of_gizmo_updates_ends_at_the_last_pose(wam_viewer):
+    """A drag's many updates may be coalesced, but the last pose is solved."""
+    from smoothik.viewer.session import wxyz_from_matrix
+
+    robot = wam_viewer.robot
+    goals = [robot.fk(robot.middle() + 0.02 * k) for k in range(20)]
+    for goal in goals:
+        send_gizmo(wam_viewer, wxyz_from_matrix(goal[:3, :3]), goal[:3, 3])
+    assert wait_for(lambda: robot.goal_distance(goals[-1], wam_viewer.q)[0] <= 1e-5)
+    assert wait_for(lambda: not wam_viewer._solving)

@@ -62,6 +62,9 @@ class Viewer:
         self.robot = robot
         self.session = Session(robot, q, method)
         self._lock = threading.RLock()
+        self._pending_lock = threading.Lock()
+        self._pending = None
+        self._solving = False
         self._syncing = False
         self._closed = False
         self._stop_play = threading.Event()
@@ -187,6 +190,22 @@ class Viewer:
                 status = SolveStatus(accepted=False, message=f"{type(err).__name__}: {err}")
             self.panels.status.content = status.markdown()
             return status
+
+    def _queue_gizmo(self, wxyz, position) -> None:
+        """Coalesce a burst of gizmo updates (a drag sends many; viser runs each
+        callback on its thread pool): solve the latest pose, skip the stale ones."""
+        with self._pending_lock:
+            self._pending = (wxyz, position)
+            if self._solving:
+                return
+            self._solving = True
+        while True:
+            with self._pending_lock:
+                pose, self._pending = self._pending, None
+                if pose is None:
+                    self._solving = False
+                    return
+            self.apply_gizmo(*pose)
 
     def set_target(self, pose) -> SolveStatus:
         """Move the gizmo to the (4, 4) world ``pose`` and solve to it."""
@@ -381,7 +400,7 @@ def _weak_gizmo_callback(viewer: Viewer):
     def on_update(event) -> None:
         live = ref()
         if live is not None:
-            live.apply_gizmo(event.target.wxyz, event.target.position)
+            live._queue_gizmo(event.target.wxyz, event.target.position)
 
     return on_update
 
