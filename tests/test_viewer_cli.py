@@ -42,6 +42,8 @@ def test_urdf_with_missing_meshes_is_drawn_with_a_warning(tmp_path):
         ["view", "--robot", "wam", "--method", "nope"],
         ["view", "--urdf", "missing.urdf"],
         ["view", "--urdf", str(PANDA_URDF)],  # several leaves: --tip needed
+        ["view", "--robot", "wam", "--host", "203.0.113.7", "--export", "x.html"],  # not ours
+        ["view", "--robot", "wam", "--host", "no such host.invalid"],
     ],
 )
 def test_bad_input_is_one_line_and_exit_code_2(argv, capsys):

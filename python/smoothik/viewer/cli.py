@@ -72,14 +72,18 @@ def run_view(args: argparse.Namespace) -> int:
     from smoothik.viewer.server import Viewer
 
     port = 0 if args.export is not None and args.port is None else args.port
-    viewer = Viewer(
-        robot,
-        port=port,
-        host=args.host,
-        urdf=urdf,
-        package_dirs=[Path(d) for d in args.package_dir],
-        method=args.method,
-    )
+    try:
+        viewer = Viewer(
+            robot,
+            port=port,
+            host=args.host,
+            urdf=urdf,
+            package_dirs=[Path(d) for d in args.package_dir],
+            method=args.method,
+        )
+    except ValueError as err:  # a host we cannot listen on, joints not in the URDF
+        print(f"smoothik view: error: {err}", file=sys.stderr)
+        return 2
     if args.export is not None:
         with viewer:
             out = viewer.export_html(args.export)

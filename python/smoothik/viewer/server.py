@@ -13,6 +13,7 @@ the object is garbage collected, and on Ctrl-C in :meth:`Viewer.wait`.
 
 from __future__ import annotations
 
+import socket
 import threading
 import time
 import warnings
@@ -31,6 +32,17 @@ DEFAULT_PORT = 8080
 #: Ghost-arm colours (RGB): within limits, outside.
 FEASIBLE = (60, 180, 90)
 INFEASIBLE = (210, 60, 60)
+
+
+def check_host(host: str) -> None:
+    """Raise ValueError when this machine cannot listen on ``host`` (viser
+    would retry port after port on it)."""
+    try:
+        infos = socket.getaddrinfo(host, 0, type=socket.SOCK_STREAM)
+        with socket.socket(infos[0][0], socket.SOCK_STREAM) as probe:
+            probe.bind(infos[0][4])
+    except OSError as err:
+        raise ValueError(f"cannot listen on host {host!r}: {err}") from None
 
 
 class Viewer:
@@ -73,6 +85,7 @@ class Viewer:
         self._ghost_feasible: list[bool] = []
         self._path_nodes: list = []
         requested = DEFAULT_PORT if port is None else int(port)
+        check_host(host)
         self.server = viser.ViserServer(host=host, port=requested, verbose=verbose)
         self.host = host
         self.port = self.server.get_port()
@@ -80,15 +93,19 @@ class Viewer:
             warnings.warn(
                 f"port {requested} is in use; the viewer serves on port {self.port}", stacklevel=2
             )
-        self.drawing = self._draw_robot(urdf, package_dirs)
-        self.scale = self._scale()
-        self._add_scene()
-        if software_gl:
-            self.server.scene.configure_environment_map(None)
-            self.server.scene.configure_default_lights(True, cast_shadow=False)
-        self.panels = Panels(self)
-        if path is not None:
-            self.play(path)
+        try:
+            self.drawing = self._draw_robot(urdf, package_dirs)
+            self.scale = self._scale()
+            self._add_scene()
+            if software_gl:
+                self.server.scene.configure_environment_map(None)
+                self.server.scene.configure_default_lights(True, cast_shadow=False)
+            self.panels = Panels(self)
+            if path is not None:
+                self.play(path)
+        except BaseException:
+            self.close()  # no server left running behind a failed constructor
+            raise
 
     # -- lifecycle ---------------------------------------------------------
     @property
