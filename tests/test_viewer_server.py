@@ -232,3 +232,22 @@ def test_a_burst_of_gizmo_updates_ends_at_the_last_pose(wam_viewer):
         send_gizmo(wam_viewer, wxyz_from_matrix(goal[:3, :3]), goal[:3, 3])
     assert wait_for(lambda: robot.goal_distance(goals[-1], wam_viewer.q)[0] <= 1e-5)
     assert wait_for(lambda: not wam_viewer._solving)
+
+
+def test_the_last_solve_plays_back_iteration_by_iteration(wam_viewer):
+    robot = wam_viewer.robot
+    assert wam_viewer.play_last_trace() is None
+    assert "nothing solved yet" in wam_viewer.panels.status.content
+    start = wam_viewer.q
+    goal = robot.fk(robot.middle() + 0.3)
+    wam_viewer.set_method("dls")
+    assert wam_viewer.set_target(goal).converged
+    playback = wam_viewer.play_last_trace()
+    assert playback is not None and len(playback) > 2
+    np.testing.assert_allclose(playback.q[0], start)
+    assert robot.goal_distance(goal, playback.q[-1])[0] <= 1e-5
+    assert "converged" in playback.markers[len(playback) - 1]
+    wam_viewer.set_method("wam_analytic")
+    assert wam_viewer.set_target(robot.fk(robot.middle())).accepted
+    assert wam_viewer.play_last_trace() is None
+    assert "no trace" in wam_viewer.panels.status.content

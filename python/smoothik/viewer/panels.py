@@ -60,8 +60,10 @@ class Panels:
             self.playback_note = gui.add_markdown("no playback")
             self.frame = gui.add_slider("frame", 0, 1, 1, 0, disabled=True)
             self.play = gui.add_button("play", disabled=True)
+            self.trace = gui.add_button("trace the last solve")
         self.frame.on_update(lambda _: viewer._on_frame(int(self.frame.value)))
         self.play.on_click(lambda _: viewer.play_through())
+        self.trace.on_click(lambda _: viewer.play_last_trace())
         self.scenario = None
         if robot.name == "planar4r":
             self._add_scenarios()

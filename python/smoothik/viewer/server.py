@@ -293,6 +293,22 @@ class Viewer:
             self.panels.status.content = f"**scenario failed**: {type(err).__name__}: {err}"
             return None
 
+    def play_last_trace(self) -> Playback | None:
+        """Play the iterations of the latest gizmo solve (its method, from its
+        start, ``trace=True``); a direct solver or no solve yet is reported in
+        the status panel."""
+        try:
+            result = self.session.trace_last()
+            q0 = self.session.last_request[0]
+            playback = Playback.from_trace(result.trace, f"trace of {result.method}")
+            if not np.allclose(playback.q[0], q0):
+                playback = Playback(np.vstack([q0, playback.q]), playback.label)
+            playback.markers[len(playback) - 1] = result.status
+            return self.play(playback)
+        except Exception as err:
+            self.panels.status.content = f"**no trace**: {type(err).__name__}: {err}"
+            return None
+
     def show_frame(self, index: int) -> None:
         """Show frame ``index`` of the current playback."""
         if self.playback is None:

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,6 +146,8 @@ class Session:
         self.method = method
         self.task = task
         self.last: SolveStatus | None = None
+        #: (q0, goal) of the latest solve, for :meth:`trace_last`.
+        self.last_request: tuple[np.ndarray, np.ndarray] | None = None
 
     @property
     def q(self) -> np.ndarray:
@@ -176,6 +179,7 @@ class Session:
         the answer. Errors of the library come back as a rejected status."""
         task = None if self.task == DEFAULT_TASK else self.task
         q0 = self.q
+        self.last_request = (q0, np.array(goal, dtype=float))
         start = time.perf_counter()
         try:
             result = self.robot.ik(goal, method=self.method, q0=q0, task=task, max_iter=500)
@@ -198,6 +202,23 @@ class Session:
         )
         self.last = status
         return status
+
+    def trace_last(self):
+        """Re-solve the latest request with ``trace=True`` (same method, task,
+        start and goal) and return the IkResult; raises ValueError when there
+        was none or the method gives no trace (a direct solver)."""
+        if self.last_request is None:
+            raise ValueError("nothing solved yet: move the gizmo first")
+        q0, goal = self.last_request
+        task = None if self.task == DEFAULT_TASK else self.task
+        with warnings.catch_warnings():  # "records no trace": reported below instead
+            warnings.simplefilter("ignore", RuntimeWarning)
+            result = self.robot.ik(
+                goal, method=self.method, q0=q0, task=task, max_iter=500, trace=True
+            )
+        if result.trace is None or len(result.trace) == 0:
+            raise ValueError(f"method {result.method} gives no trace (a direct solver)")
+        return result
 
     def solve_gizmo(self, wxyz, position) -> SolveStatus:
         """Validate a gizmo reading (:func:`pose_from_gizmo`) and solve to it."""
