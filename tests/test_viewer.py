@@ -351,3 +351,16 @@ def test_swivel_family_keeps_the_tool_pose():
     assert any(g.feasible for g in family)
     with pytest.raises(sik.AnalyticNotApplicableError):
         swivel_family(sik.robots.panda(), sik.robots.panda().middle())
+
+
+def test_figure_45_playback_shows_the_thesis_outcomes():
+    """Section 6.1, Figure 45: smooth stalls at a limit far from the goal; the
+    continuous clamping with smooth filtering (alpha = 1) converges (the
+    expectations of tests/data/thesis_scenarios.json)."""
+    robot = sik.robots.planar4r()
+    goal = np.array(SCENARIOS["figure_45"].goal)
+    stuck = scenario_playback(robot, "figure_45", "smooth").q[-1]
+    assert np.linalg.norm(robot.fk(stuck)[:2, 3] - goal) >= 0.5
+    assert robot.within_limits(stuck)
+    done = scenario_playback(robot, "figure_45", "cont_tp_clamping_sf", {"alpha": 1.0})
+    assert np.linalg.norm(robot.fk(done.q[-1])[:2, 3] - goal) <= 0.01

@@ -36,6 +36,7 @@ class Scenario:
 SCENARIOS: dict[str, Scenario] = {
     "vertical_singular_goal": Scenario((0.0, 0.0, 0.0, 0.0), (0.0, 1.0), "5.3.1 Fig. 14"),
     "joint_limit_forcing": Scenario((0.0, 0.0, 0.0, 0.0), (0.0, 0.1), "5.3.1 Fig. 15"),
+    # The regression data also has a second goal (0.7, 0) for this start.
     "horizontal_from_singular_start": Scenario((0.0, 0.0, 0.0, 0.0), (0.5, 0.0), "5.3.1 Fig. 16"),
     "figure_45": Scenario((1.1211, 1.0413, -0.4748, 1.481), (0.243, -0.8709), "6.1 Fig. 45"),
 }
@@ -126,10 +127,13 @@ class Playback:
         return cls(np.asarray(source, dtype=float), label or "configurations")
 
 
-def scenario_playback(robot: sik.Robot, name: str, method: str = "smooth") -> Playback:
-    """Solve the 4R scenario ``name`` (:data:`SCENARIOS`) with ``method`` and
-    ``trace=True`` and play its iterations; the last frame notes whether it
-    converged (position tolerance 0.01 m, as the regression data)."""
+def scenario_playback(
+    robot: sik.Robot, name: str, method: str = "smooth", params: dict | None = None
+) -> Playback:
+    """Solve the 4R scenario ``name`` (:data:`SCENARIOS`) with ``method`` (and
+    its ``params``) and ``trace=True`` and play its iterations; the last frame
+    notes whether it converged (position tolerance 0.01 m, as the regression
+    data ``tests/data/thesis_scenarios.json``)."""
     scenario = SCENARIOS[name]
     result = robot.ik(
         np.array(scenario.goal),
@@ -139,6 +143,7 @@ def scenario_playback(robot: sik.Robot, name: str, method: str = "smooth") -> Pl
         tol=0.01,
         max_iter=1000,
         trace=True,
+        params=params,
     )
     if result.trace is None:
         raise ValueError(f"method {method} gives no trace (a direct solver)")
