@@ -183,9 +183,9 @@ class Viewer:
         self.gizmo.on_update(_weak_gizmo_callback(self))
         centre = 0.5 * (T[:3, 3] + self.robot.base[:3, 3])
         self.server.initial_camera.look_at = tuple(centre)
-        self.server.initial_camera.position = tuple(
-            centre + np.array([0.9, -1.3, 0.6]) * self.scale
-        )
+        # Planar arms move in the world xy plane: look from above.
+        offset = [0.2, -0.6, 1.2] if self.robot.is_planar else [0.9, -1.3, 0.6]
+        self.server.initial_camera.position = tuple(centre + np.array(offset) * self.scale)
 
     # -- live IK -----------------------------------------------------------
     @property
@@ -442,7 +442,8 @@ def show(
     robot, q=None, path=None, port: int | None = None, host: str = "127.0.0.1", **kwargs
 ) -> Viewer:
     """Start a :class:`Viewer` of ``robot`` and print its URL; returns it (a
-    context manager: ``with show(robot) as v: ...``). Other keywords go to
+    context manager: ``with show(robot) as v: ...``; in a script,
+    ``show(robot).wait()`` serves until Ctrl-C). Other keywords go to
     :class:`Viewer` (``urdf``, ``package_dirs``, ``method``, ``verbose``)."""
     viewer = Viewer(robot, q, path, port=port, host=host, **kwargs)
     print(f"smoothik viewer: {viewer.url}")
