@@ -64,12 +64,18 @@ def viewer():
         yield live
 
 
+def on_live_page(browser, viewer) -> None:
+    """Load the viewer's page unless the browser shows it (tests run alone too)."""
+    if not browser.driver.current_url.startswith(viewer.url):
+        browser.open(viewer.url)
+
+
 def drawn(image: np.ndarray) -> bool:
     return int(robot_mask(image).sum()) >= MIN_PIXELS
 
 
 def test_robot_is_drawn(browser, viewer):
-    browser.open(viewer.url)
+    on_live_page(browser, viewer)
     shown = browser.settled(drawn)
     save(shown, "01-wam-live")
     viewer.drawing.set_visible(False)
@@ -84,6 +90,7 @@ def test_robot_is_drawn(browser, viewer):
 
 def test_gizmo_move_changes_joints_and_picture(browser, viewer):
     robot = viewer.robot
+    on_live_page(browser, viewer)
     before = browser.settled(drawn)
     q_before = viewer.q
     goal = robot.fk(Q_GOAL)
@@ -100,6 +107,7 @@ def test_gizmo_move_changes_joints_and_picture(browser, viewer):
 
 def test_swivel_ghost_arms_are_drawn_by_feasibility(browser, viewer):
     """Ticking the WAM's swivel family draws ghost arms, green within limits."""
+    on_live_page(browser, viewer)
     before = browser.settled(drawn)
     viewer.panels.swivel_samples.value = 12
     viewer.panels.swivel.value = True
@@ -113,6 +121,7 @@ def test_swivel_ghost_arms_are_drawn_by_feasibility(browser, viewer):
 
 
 def test_export_renders_the_same_scene_from_file(browser, viewer):
+    on_live_page(browser, viewer)
     live = browser.settled(drawn)
     out = viewer.export_html(artifact_dir() / "wam-scene.html")
     print(f"exported: {out}")
