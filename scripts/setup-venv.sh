@@ -16,4 +16,7 @@ python -m pip install --quiet --only-binary=:all: "pybullet>=3.2" "example-robot
 # smoothik reach: Parquet output and the Ray engine (tests/test_reach*.py; in CI a
 # missing ray fails the Ray tests).
 python -m pip install --quiet "pyarrow>=14" "ray>=2.9"
+# The viewer (smoothik view, python/smoothik/viewer) and its browser tests
+# (selenium drives the system chromium; .ci/run installs it).
+python -m pip install --quiet "viser>=1.1,<2" "yourdfpy>=0.0.53" "trimesh>=3.21" "selenium>=4.10"
 maturin develop --release --quiet

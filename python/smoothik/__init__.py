@@ -86,3 +86,6 @@ __all__ = [
     "robots",
     "task_names",
 ]
+
+# Last: the viewer's modules use the names above. A module, so not in __all__.
+from smoothik import viewer  # noqa: F401

@@ -4,7 +4,8 @@
 figures of sections 5 and 6.2, the claims) into a report folder; ``smoothik
 demo`` prints FK and the Jacobian of every built-in robot at the middle of its
 joint ranges; ``smoothik reach`` builds a reachability map
-(:mod:`smoothik.reach`).
+(:mod:`smoothik.reach`); ``smoothik view`` starts the interactive 3-D viewer
+(:mod:`smoothik.viewer.cli`).
 
 Bad option values are usage errors (exit code 2, one line on stderr), checked
 before any work; so is an ``--out`` that the benchmark may not write
@@ -26,7 +27,14 @@ from smoothik.reach.command import add_reach
 
 #: The extra (``pip install 'smoothik[EXTRA]'``) that provides each optional
 #: top-level module the commands import.
-EXTRAS = {"matplotlib": "plots", "pyarrow": "reach", "ray": "reach"}
+EXTRAS = {
+    "matplotlib": "plots",
+    "pyarrow": "reach",
+    "ray": "reach",
+    "viser": "viewer",
+    "yourdfpy": "viewer",
+    "trimesh": "viewer",
+}
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -124,6 +132,20 @@ def _add_bench(sub) -> None:
     bench.set_defaults(run=_bench)
 
 
+def _view(args: argparse.Namespace) -> int:
+    from smoothik.viewer.cli import run_view
+
+    return run_view(args)
+
+
+def _add_view(sub) -> None:
+    from smoothik.viewer.cli import add_view_arguments
+
+    view = sub.add_parser("view", help="interactive 3-D viewer in the browser (live IK)")
+    add_view_arguments(view)
+    view.set_defaults(run=_view)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``smoothik`` command."""
     parser = argparse.ArgumentParser(prog="smoothik", description=__doc__.splitlines()[0])
@@ -133,6 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.set_defaults(run=_demo)
     _add_bench(sub)
     add_reach(sub)
+    _add_view(sub)
     return parser
 
 
