@@ -8,6 +8,7 @@ use std::cell::RefCell;
 use std::sync::Arc;
 
 use super::closed_form::ClosedForm;
+use super::seven_r_closed_form::SevenRClosedForm;
 use super::wam_closed_form::WamClosedForm;
 use crate::model::Model;
 
@@ -21,7 +22,10 @@ type Recognise = fn(&Model) -> Option<Arc<dyn ClosedForm>>;
 /// reports a step continuous that dense re-solving does not confirm
 /// (issues 14 and 15), so `auto` and path mode do not use it until path
 /// mode's edge verifier is strengthened.
-const FAMILIES: &[Recognise] = &[WamClosedForm::recognise];
+const FAMILIES: &[Recognise] = &[
+    WamClosedForm::recognise,
+    SevenRClosedForm::recognise,
+];
 
 /// Models remembered per thread by [`closed_form_for`].
 const CACHED_MODELS: usize = 4;

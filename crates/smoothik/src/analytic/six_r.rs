@@ -69,7 +69,7 @@ pub struct Axes {
 
 /// Distance between two lines and the midpoint of their common normal;
 /// `None` when parallel (within [`AXIS_TOLERANCE`]).
-fn meet(
+pub(crate) fn meet(
     o1: &Vector3<f64>,
     h1: &Vector3<f64>,
     o2: &Vector3<f64>,
@@ -88,13 +88,13 @@ fn meet(
 }
 
 /// Distance from point `p` to the line through `o` along unit `h`.
-fn line_distance(p: &Vector3<f64>, o: &Vector3<f64>, h: &Vector3<f64>) -> f64 {
+pub(crate) fn line_distance(p: &Vector3<f64>, o: &Vector3<f64>, h: &Vector3<f64>) -> f64 {
     let w = p - o;
     (w - h * h.dot(&w)).norm()
 }
 
 /// Whether unit `a`, `b` are parallel (either sense).
-fn parallel(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
+pub(crate) fn parallel(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
     a.cross(b).norm() < AXIS_TOLERANCE
 }
 

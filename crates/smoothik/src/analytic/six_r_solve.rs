@@ -61,7 +61,7 @@ pub struct RawSet {
 
 /// The roots of `roots` with their labels `+1`, `-1`; the hint once (label
 /// `0`) when every angle solves it, which sets `singular`.
-fn labelled(roots: TrigRoots, hint: f64, singular: &mut bool) -> Few<(f64, i8), 2> {
+pub(crate) fn labelled(roots: TrigRoots, hint: f64, singular: &mut bool) -> Few<(f64, i8), 2> {
     let mut out = Few::default();
     if roots.every_angle() {
         *singular = true;
@@ -80,7 +80,7 @@ pub const SINGULAR_FLAG: f64 = 1e-7;
 
 /// Subproblem 1, or the hint when the angle is free; sets `singular` near
 /// the free case (within [`SINGULAR_FLAG`]).
-fn sp1_or(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>, hint: f64, s: &mut bool) -> f64 {
+pub(crate) fn sp1_or(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>, hint: f64, s: &mut bool) -> f64 {
     if (p - k * k.dot(p)).norm() < SINGULAR_FLAG * p.norm() {
         *s = true;
     }
@@ -218,7 +218,7 @@ fn ur_planar(
 }
 
 /// The spherical wrist's closed form (module docs).
-fn spherical(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw, 8>, s: &mut bool) {
+pub(crate) fn spherical(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw, 8>, s: &mut bool) {
     let (h, o) = (&a.h, &a.o);
     let (sh, wc) = (a.p_a, a.p_b);
     let rg = e.rotation;

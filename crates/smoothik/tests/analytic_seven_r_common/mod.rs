@@ -1,0 +1,183 @@
+//! Helpers shared by `analytic_srs` and `analytic_panda`: arms in other
+//! frames, random configurations, the FK check of every solution, a dense
+//! numeric solve at a fixed free value and an axis perturbation.
+
+#![allow(dead_code)]
+
+use std::f64::consts::PI;
+
+use smoothik::analytic::SevenR;
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::task::wrap_angle;
+use smoothik::kinematics::Goal;
+use smoothik::model::transform::{rot_x, rot_y, rot_z, translation};
+use smoothik::model::{urdf, JointSpec, Model, Transform};
+use smoothik::solve::{solve, Options};
+
+/// A file of `tests/data/urdf`.
+pub fn data(file: &str) -> String {
+    format!("{}/../../tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A real URDF, imported between `base` and `tip`.
+pub fn import(file: &str, base: Option<&str>, tip: Option<&str>) -> Model {
+    urdf::from_urdf_file(data(file), base, tip).expect("real URDF imports")
+}
+
+/// `model` and copies in other frames: a rotated, shifted base, a tool
+/// offset, both.
+pub fn in_other_frames(model: Model) -> Vec<Model> {
+    let frame = translation(0.3, -0.2, 0.5) * rot_x(0.7) * rot_z(-1.2);
+    let tool = translation(0.01, 0.02, 0.15) * rot_y(0.3);
+    vec![
+        model.clone().with_base(frame),
+        model.clone().with_tool(tool),
+        model.clone().with_base(frame).with_tool(tool),
+        model,
+    ]
+}
+
+/// Position and orientation error of `q` against `goal` (m, Frobenius).
+pub fn error(model: &Model, q: &[f64], goal: &Transform) -> (f64, f64) {
+    let at = tool_pose(model, q);
+    (
+        (at.translation.vector - goal.translation.vector).norm(),
+        (at.rotation.matrix() - goal.rotation.matrix()).norm(),
+    )
+}
+
+/// Whether `a` and `b` are the same angles up to whole turns.
+pub fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.iter().zip(b).all(|(x, y)| wrap_angle(x - y).abs() <= tol)
+}
+
+/// `u in [0, 1]^n` mapped onto the limits (clipped to `[-pi, pi]`).
+pub fn config(model: &Model, u: &[f64]) -> Vec<f64> {
+    model
+        .variables()
+        .iter()
+        .zip(u)
+        .map(|(v, u)| {
+            let (lo, hi) = (v.lower.max(-PI), v.upper.min(PI));
+            lo + u * (hi - lo)
+        })
+        .collect()
+}
+
+/// Solves the pose of `q` at `q`'s own free value: every solution within
+/// 1e-10 by FK, finite, its limit flag right, `q` among them (unless singular).
+pub fn check_pose(solver: &SevenR, q: &[f64]) {
+    let model = solver.model();
+    let goal = tool_pose(model, q);
+    let found = solver.solve(&goal, None, Some(q)).unwrap();
+    assert!(!found.solutions.is_empty(), "{}: none at {q:?}", model.name());
+    assert!(found.solutions.len() <= 8);
+    assert!((wrap_angle(found.free - solver.free_of(q))).abs() < 1e-12);
+    for s in &found.solutions {
+        let (dp, dr) = error(model, &s.q, &goal);
+        assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", model.name());
+        assert!(s.q.iter().all(|x| x.is_finite()));
+        assert_eq!(s.within_limits, model.within_limits(&s.q, 0.0));
+    }
+    if !found.singular {
+        assert!(
+            found.solutions.iter().any(|s| same_angles(&s.q, q, 1e-6)),
+            "{}: {q:?} not among {:?}",
+            model.name(),
+            found.solutions
+        );
+    }
+}
+
+/// Distinct numeric solutions of `goal` with joint 7 at `q7`: dls from
+/// `seeds` random starts on the 6R chain with joint 7 locked, deduplicated
+/// (1e-4 rad, whole turns), each with `q7` appended.
+pub fn numeric_with_q7(model: &Model, goal: &Transform, q7: f64, seeds: usize) -> Vec<Vec<f64>> {
+    let locked = lock_last(model, q7);
+    numeric(&locked, goal, seeds)
+        .into_iter()
+        .map(|mut q| {
+            q.push(q7);
+            q
+        })
+        .collect()
+}
+
+/// Distinct numeric solutions of `goal` (dls from `seeds` random starts in
+/// `[-pi, pi]^dof`, FK within 1e-8, deduplicated at 1e-4 rad up to turns).
+pub fn numeric(model: &Model, goal: &Transform, seeds: usize) -> Vec<Vec<f64>> {
+    let n = model.dof();
+    let mut found: Vec<Vec<f64>> = Vec::new();
+    let mut state = 12345u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let options = Options {
+        max_iter: 500,
+        ..Options::default()
+    };
+    for _ in 0..seeds {
+        let q0: Vec<f64> = (0..n).map(|_| -PI + 2.0 * PI * next()).collect();
+        let r = solve(model, &Goal::Pose(*goal), "dls", &q0, &options).unwrap();
+        let (dp, dr) = error(model, &r.q, goal);
+        if dp > 1e-8 || dr > 1e-8 {
+            continue;
+        }
+        let q: Vec<f64> = r.q.iter().map(|x| wrap_angle(*x)).collect();
+        if !found.iter().any(|f| same_angles(f, &q, 1e-4)) {
+            found.push(q);
+        }
+    }
+    found
+}
+
+/// The 6R arm of `model`'s joints 1-6 with joint 7 locked at `q7` (its
+/// motion folded into the flange), limits removed.
+pub fn lock_last(model: &Model, q7: f64) -> Model {
+    let joints = model.joints();
+    let specs: Vec<JointSpec> = joints[..6]
+        .iter()
+        .map(|j| JointSpec {
+            name: j.name.clone(),
+            kind: j.kind,
+            origin: j.origin,
+            axis: j.axis.into_inner(),
+            offset: j.offset,
+            limits: Some((-4.0 * PI, 4.0 * PI)),
+            mimic: None,
+        })
+        .collect();
+    let j7 = &joints[6];
+    let last = j7.child_pose(&Transform::identity(), j7.value(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, q7]));
+    Model::new("locked", *model.base(), specs, last * *model.flange(), *model.tool()).unwrap()
+}
+
+/// `model` with joint `joint`'s origin moved by `dy` metres (y of its
+/// parent frame) and tilted by `tilt` rad about its x axis.
+pub fn perturbed(model: &Model, joint: usize, dy: f64, tilt: f64) -> Model {
+    let specs: Vec<_> = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let mut origin = j.origin;
+            if i == joint {
+                origin.translation.vector.y += dy;
+                origin *= rot_x(tilt);
+            }
+            JointSpec {
+                name: j.name.clone(),
+                kind: j.kind,
+                origin,
+                axis: j.axis.into_inner(),
+                offset: j.offset,
+                limits: Some((model.variables()[i].lower, model.variables()[i].upper)),
+                mimic: None,
+            }
+        })
+        .collect();
+    Model::new("perturbed", *model.base(), specs, *model.flange(), *model.tool()).unwrap()
+}
