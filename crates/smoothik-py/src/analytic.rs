@@ -65,22 +65,36 @@ impl PySolution {
 
 #[pymethods]
 impl Robot {
-    /// The analytic 6R family recognised from the joint axes: "ur" (axes 2-4
-    /// parallel, axes 5 and 6 meeting), "spherical_wrist" (axes 4-6 meeting,
-    /// axes 1 and 2 meeting), or None.
+    /// The analytic family recognised from the joint axes: "wam" (the
+    /// Barrett WAM's DH family), "ur" (axes 2-4 parallel, axes 5 and 6
+    /// meeting), "spherical_wrist" (axes 4-6 meeting, axes 1 and 2 meeting),
+    /// "srs" (7R: axes 1-3 and 5-7 meeting, elbow axis 4 meeting 3 and 5;
+    /// the iiwa), "panda" (7R: axes 1-3 meeting, axes 5 and 6 meeting, the
+    /// shoulder off axis 4), or None.
     #[getter]
     fn analytic_family(&self) -> Option<&'static str> {
-        analytic::family_of(&self.model).map(|f| f.as_str())
+        analytic::family_name(&self.model)
     }
 }
 
-/// The solutions of a 6R family and the singular flag (`free` must be None).
-fn six_r(
+/// Every solution of one pose: the solutions, the singular flag, the free
+/// value used (None for 6R) and why there are none (None when some).
+type Found = (Vec<Solution>, bool, Option<f64>, Option<String>);
+
+/// The solutions of a 6R family (`free` must be None) or of a 7R family at
+/// `free` (the hint's free value when None).
+fn solve_any(
     robot: &Robot,
     goal: &ArrayLike<'_>,
     free: Option<f64>,
     hint: Option<ArrayLike<'_>>,
-) -> PyResult<analytic::SixRSolutions> {
+) -> PyResult<Found> {
+    let goal = convert::transform("goal", goal)?;
+    let hint = optional_config(&robot.model, "hint", hint)?;
+    if robot.model.dof() == 7 {
+        let found = analytic::seven_r(&robot.model, &goal, free, hint.as_deref()).py()?;
+        return Ok((found.solutions, found.singular, Some(found.free), found.reason));
+    }
     if let Some(v) = free {
         return Err(Error::ParameterOutOfRange {
             name: "free".into(),
@@ -89,17 +103,23 @@ fn six_r(
         })
         .py();
     }
-    let goal = convert::transform("goal", goal)?;
-    let hint = optional_config(&robot.model, "hint", hint)?;
-    analytic::six_r(&robot.model, &goal, hint.as_deref()).py()
+    let found = analytic::six_r(&robot.model, &goal, hint.as_deref()).py()?;
+    let reason = found
+        .solutions
+        .is_empty()
+        .then(|| "out of reach: no solution of the closed form".to_string());
+    Ok((found.solutions, found.singular, None, reason))
 }
 
-/// Every solution of the 4x4 world pose `goal` of a 6R arm in an analytic
+/// Every solution of the 4x4 world pose `goal` of an arm in an analytic
 /// family (robot.analytic_family), each confirmed by FK, best first (within
-/// limits, then nearest `hint`, shape (6,), rad; the middle of the limits by
+/// limits, then nearest `hint`, shape (n,), rad; the middle of the limits by
 /// default), joint angles moved by whole turns into the limits nearest the
-/// hint; up to 8; empty when unreachable. Raises AnalyticNotApplicableError
-/// with the reason for a robot in no family.
+/// hint; up to 8; empty when unreachable. For the 7R families `free` is the
+/// free parameter (rad): the swivel angle ("srs") or q7 ("panda", and the
+/// WAM, whose axes have the Panda's geometry); None takes the hint's. The
+/// 6R families have none (free must be None). Raises
+/// AnalyticNotApplicableError with the reason for a robot in no family.
 #[pyfunction(name = "analytic_solve")]
 #[pyo3(signature = (robot, goal, free=None, hint=None))]
 pub fn solve(
@@ -108,27 +128,75 @@ pub fn solve(
     free: Option<f64>,
     hint: Option<ArrayLike<'_>>,
 ) -> PyResult<Vec<PySolution>> {
-    Ok(wrap(six_r(robot, &goal, free, hint)?.solutions))
+    Ok(wrap(solve_any(robot, &goal, free, hint)?.0))
 }
 
 /// As analytic_solve, with whether the pose is singular for the family (a
 /// continuum of solutions, of which representatives are returned, the free
 /// angle taken from the hint).
 #[pyfunction(name = "analytic_solve_singular")]
-#[pyo3(signature = (robot, goal, hint=None))]
+#[pyo3(signature = (robot, goal, hint=None, free=None))]
 pub fn solve_singular(
     robot: &Robot,
     goal: ArrayLike<'_>,
     hint: Option<ArrayLike<'_>>,
+    free: Option<f64>,
 ) -> PyResult<(Vec<PySolution>, bool)> {
-    let found = six_r(robot, &goal, None, hint)?;
-    Ok((wrap(found.solutions), found.singular))
+    let found = solve_any(robot, &goal, free, hint)?;
+    Ok((wrap(found.0), found.1))
+}
+
+/// As analytic_solve, as a tuple (solutions, singular, free, reason): the
+/// free value used (None for 6R) and why there is no solution (None when
+/// there are some: "out of reach: ..." when the wrist point is unreachable
+/// for every free value).
+#[pyfunction(name = "analytic_solve_all")]
+#[pyo3(signature = (robot, goal, free=None, hint=None))]
+pub fn solve_all(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    free: Option<f64>,
+    hint: Option<ArrayLike<'_>>,
+) -> PyResult<(Vec<PySolution>, bool, Option<f64>, Option<String>)> {
+    let (s, singular, free, reason) = solve_any(robot, &goal, free, hint)?;
+    Ok((wrap(s), singular, free, reason))
+}
+
+/// The free value (rad) of configuration `q` (shape (7,)) of a 7R family's
+/// arm: its swivel angle ("srs") or q7 ("panda").
+#[pyfunction(name = "analytic_free_value")]
+pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
+    let solver = analytic::SevenR::new(&robot.model).py()?;
+    let q = convert::config("q", &q, 7)?;
+    Ok(solver.free_of(&q))
+}
+
+/// The feasible bands of the free parameter of a 7R family's arm for the
+/// 4x4 world pose `goal`: a list of (branch, lo, hi), branch the (elbow,
+/// shoulder, wrist) signs, [lo, hi] (rad) the free values with a solution of
+/// that branch within the joint limits; `samples` (4 to 100000) samples over
+/// the free domain, edges refined by bisection.
+#[pyfunction(name = "analytic_free_bands")]
+#[pyo3(signature = (robot, goal, samples=360))]
+pub fn free_bands(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    samples: usize,
+) -> PyResult<Vec<((i8, i8, i8), f64, f64)>> {
+    let goal = convert::transform("goal", &goal)?;
+    let solver = analytic::SevenR::new(&robot.model).py()?;
+    let bands = solver.feasible_bands(&goal, samples).py()?;
+    Ok(bands
+        .into_iter()
+        .map(|b| ((b.branch.elbow, b.branch.shoulder, b.branch.wrist), b.lo, b.hi))
+        .collect())
 }
 
 // The signatures above spell the defaults as literals (so Python shows them);
 // these checks keep them equal to the core's constants.
 const _: () = assert!(WAM_SWIVEL_SAMPLES == 72);
 const _: () = assert!(WAM_BAND_SAMPLES == 360);
+const _: () = assert!(analytic::SEVEN_R_BAND_SAMPLES == 360);
 const _: () = assert!(analytic::REDUNDANT3R_SAMPLES == 100);
 const _: () = assert!(WAM_SEARCH_STEP == 0.01);
 
@@ -446,6 +514,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     for f in [
         wrap_pyfunction!(solve, m)?,
         wrap_pyfunction!(solve_singular, m)?,
+        wrap_pyfunction!(solve_all, m)?,
+        wrap_pyfunction!(free_value, m)?,
+        wrap_pyfunction!(free_bands, m)?,
         wrap_pyfunction!(wam, m)?,
         wrap_pyfunction!(wam_fixed, m)?,
         wrap_pyfunction!(wam_search, m)?,

@@ -55,8 +55,8 @@ fn almost_fitting_iiwa_is_not_forced_in() {
     // shoulder stays spherical, so the arm is Panda-like (S off axis 4).
     let off = perturbed(&iiwa, 3, 0.0107, 0.0);
     assert_eq!(family7_of(&off), Some(Family7::Panda));
-    // Joint 6 moved: the wrist is not spherical and axes 5, 6 miss; no family.
-    let off = perturbed(&iiwa, 5, 0.0107, 0.0);
+    // Joint 2 moved 1.07 cm: the shoulder is not spherical; no family.
+    let off = perturbed(&iiwa, 1, 0.0107, 0.0);
     assert_eq!(family7_of(&off), None);
     match SevenR::new(&off) {
         Err(Error::AnalyticNotApplicable { reason, .. }) => {
@@ -64,9 +64,9 @@ fn almost_fitting_iiwa_is_not_forced_in() {
         }
         other => panic!("expected AnalyticNotApplicable, got {other:?}"),
     }
-    // Joint 2 tilted: axes 1 and 2 no longer meet.
-    assert_eq!(family7_of(&perturbed(&iiwa, 1, 0.0, 1e-6).with_base(smoothik::model::transform::translation(0.0, 0.0, 0.0))), family7_of(&perturbed(&iiwa, 1, 0.0, 1e-6)));
-    assert_eq!(family7_of(&perturbed(&iiwa, 1, 1e-6, 0.0)), None);
+    // Joint 6 moved: the wrist is not spherical, so not S-R-S; the
+    // shoulder and axes 5, 6 still fit the Panda's geometry.
+    assert_eq!(family7_of(&perturbed(&iiwa, 5, 0.0107, 0.0)), Some(Family7::Panda));
 }
 
 proptest! {

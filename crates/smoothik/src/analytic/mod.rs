@@ -342,3 +342,83 @@ fn nearest_in(
         .into_iter()
         .find(|s| s.within_limits))
 }
+
+/// Every solution of the world pose `goal` of a 7R arm of a recognised
+/// family ([`seven_r`](mod@seven_r)) at free value `free` (SRS: the swivel
+/// angle, Panda: `q7`, rad; `None`: the hint's), singular angles and
+/// whole-turn fitting from `hint` ([`SevenR::solve`]);
+/// [`crate::Error::AnalyticNotApplicable`] with the reason for an arm in no family.
+pub fn seven_r(
+    model: &Model,
+    goal: &Transform,
+    free: Option<f64>,
+    hint: Option<&[f64]>,
+) -> Result<SevenRSolutions> {
+    SevenR::new(model)?.solve(goal, free, hint)
+}
+
+/// The within-limits solution of a 7R family's arm nearest `q0`, the free
+/// value searched outward from `q0`'s ([`SevenR::nearest`]).
+pub fn seven_r_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    SevenR::new(model)?.nearest(goal, q0)
+}
+
+/// [`seven_r_nearest`] for an arm of `family` only, else
+/// [`crate::Error::AnalyticNotApplicable`].
+fn nearest_in7(
+    model: &Model,
+    goal: &Transform,
+    q0: &[f64],
+    family: Family7,
+) -> Result<Option<Solution>> {
+    let solver = SevenR::new(model).map_err(|e| match e {
+        crate::Error::AnalyticNotApplicable { reason, .. } => crate::Error::AnalyticNotApplicable {
+            solver: family.solver_id().into(),
+            reason,
+        },
+        other => other,
+    })?;
+    if solver.family() != family {
+        return Err(crate::Error::AnalyticNotApplicable {
+            solver: family.solver_id().into(),
+            reason: format!(
+                "the arm is in the {} family, not {}",
+                solver.family().as_str(),
+                family.as_str()
+            ),
+        });
+    }
+    solver.nearest(goal, q0)
+}
+
+/// [`seven_r_nearest`] for an SRS arm only ([`Family7::Srs`]).
+pub fn srs_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    nearest_in7(model, goal, q0, Family7::Srs)
+}
+
+/// [`seven_r_nearest`] for a Panda-like arm only ([`Family7::Panda`]).
+pub fn panda_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    nearest_in7(model, goal, q0, Family7::Panda)
+}
+
+/// The within-limits solution nearest `q0` of any recognised 6R or 7R
+/// family ([`six_r_nearest`] for 6 variables, [`seven_r_nearest`] for 7),
+/// else [`crate::Error::AnalyticNotApplicable`] with the reason.
+pub fn analytic_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    if model.dof() == 7 {
+        seven_r_nearest(model, goal, q0)
+    } else {
+        six_r_nearest(model, goal, q0)
+    }
+}
+
+/// The name of `model`'s analytic family: `"wam"`, `"ur"`,
+/// `"spherical_wrist"`, `"srs"`, `"panda"`, or `None`.
+pub fn family_name(model: &Model) -> Option<&'static str> {
+    if Wam::new(model).is_ok() {
+        return Some("wam");
+    }
+    family_of(model)
+        .map(FamilyName::as_str)
+        .or_else(|| family7_of(model).map(Family7::as_str))
+}

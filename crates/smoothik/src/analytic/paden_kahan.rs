@@ -12,6 +12,23 @@ use super::subproblems::{trig_equation, TrigRoots};
 /// as zero (the vector lies on the axis: the angle is free).
 pub const DEGENERATE: f64 = 1e-12;
 
+/// Relative overshoot `|c| / r - 1` of the one-angle equation accepted by
+/// [`sp3`] and [`sp4`] as the double root (the boundary of the reachable
+/// range): axes read off a URDF whose right angles are rounded (to ~1e-11
+/// rad) move that boundary by ~1e-12 relative, more than
+/// [`EDGE_TOLERANCE`](super::subproblems::EDGE_TOLERANCE). A root found
+/// this way is still confirmed (and polished) by FK by its caller.
+pub const EDGE_SLACK: f64 = 1e-9;
+
+/// [`trig_equation`] with `|c|` up to `(1 + EDGE_SLACK) r` clamped to `r`.
+fn trig_slack(a: f64, b: f64, c: f64) -> TrigRoots {
+    let r = a.hypot(b);
+    if r > 0.0 && c.abs() > r && c.abs() <= r * (1.0 + EDGE_SLACK) {
+        return trig_equation(a, b, r.copysign(c));
+    }
+    trig_equation(a, b, c)
+}
+
 /// `R(k, theta)`.
 pub fn rot(k: &Vector3<f64>, theta: f64) -> Rotation3<f64> {
     Rotation3::from_axis_angle(&Unit::new_unchecked(*k), theta)
@@ -34,19 +51,20 @@ pub fn sp1(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> Option<f64> 
 }
 
 /// Subproblem 3: the `theta` with `|R(k, theta) p - q| = d`: the roots of
-/// `a cos + b sin = c` with `a = q . p_perp`, `b = q . (k x p)`,
+/// `a cos + b sin = c` (an overshoot up to
+/// [`EDGE_SLACK`] taken as the double root) with `a = q . p_perp`, `b = q . (k x p)`,
 /// `c = (|p|^2 + |q|^2 - d^2) / 2 - (q . k)(k . p)`.
 pub fn sp3(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>, d: f64) -> TrigRoots {
     let pp = normal_part(k, p);
     let c = 0.5 * (p.norm_squared() + q.norm_squared() - d * d) - q.dot(k) * k.dot(p);
-    trig_equation(q.dot(&pp), q.dot(&k.cross(p)), c)
+    trig_slack(q.dot(&pp), q.dot(&k.cross(p)), c)
 }
 
 /// Subproblem 4: the `theta` with `h . R(k, theta) p = d`:
 /// `a = h . p_perp`, `b = h . (k x p)`, `c = d - (h . k)(k . p)`.
 pub fn sp4(h: &Vector3<f64>, k: &Vector3<f64>, p: &Vector3<f64>, d: f64) -> TrigRoots {
     let pp = normal_part(k, p);
-    trig_equation(h.dot(&pp), h.dot(&k.cross(p)), d - h.dot(k) * k.dot(p))
+    trig_slack(h.dot(&pp), h.dot(&k.cross(p)), d - h.dot(k) * k.dot(p))
 }
 
 /// The angle of a rotation `r` known to be about unit `k`: `sp1` on a unit

@@ -140,6 +140,10 @@ fn frame(x: &Vector3<f64>, z: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::from_columns(&[*x, z.cross(x), *z])
 }
 
+/// Below this sine of the angle between upper and lower arm, the elbow is
+/// flagged straight (singular).
+pub const ELBOW_FLAG: f64 = 1e-6;
+
 /// The SRS closed form at swivel `psi` (module docs).
 fn srs(a: &Axes7, goal: &Transform, psi: f64, hint: &[f64], out: &mut Few<Raw7, 8>, s: &mut bool) {
     let (h, sh) = (&a.h, a.s);
@@ -163,7 +167,9 @@ fn srs(a: &Axes7, goal: &Transform, psi: f64, hint: &[f64], out: &mut Few<Raw7, 
     for &(q4, elbow) in labelled(q4s, hint[3], s).as_slice() {
         let r4 = rot(&h[3], q4);
         let a2 = a1 + r4 * (a.w - a.e);
-        if a1.cross(&a2).norm() < 1e-7 * l1 * d {
+        // The straight elbow is a double root of the distance equation,
+        // found only to about sqrt(eps): flag within 1e-6.
+        if a1.cross(&a2).norm() < ELBOW_FLAG * l1 * d {
             *s = true;
         }
         let fa = frame(&(a1 / l1), &orthonormal_z(&a1, &a2, &h[3]));

@@ -30,12 +30,14 @@
 //! | `analytic` | closed form of a recognised 6R family, nearest solution | 4, 7 |
 //! | `ur_analytic` | UR family closed form (axes 2-4 parallel) | 4, 7 |
 //! | `spherical_wrist_analytic` | spherical-wrist closed form (intersecting shoulder) | 4.2, 7 |
+//! | `srs_analytic` | S-R-S 7R closed form (iiwa), swivel searched | 4.4.3, 7 |
+//! | `panda_analytic` | Panda-like 7R closed form, `q7` searched | 4, 7 |
 //! | `auto` | DLS by Cholesky, limits, restarts in a budget (the solver to pick first) | beyond the thesis |
 //!
 //! (Moved here from `crate::methods` by issue 13; see CHANGELOG.md.)
 
 use super::auto::entry as auto;
-use super::direct::{six_r_analytic, wam_analytic, wam_analytic_theta3};
+use super::direct::{seven_r_analytic, six_r_analytic, wam_analytic, wam_analytic_theta3};
 use super::{IkResult, Options};
 use crate::error::{Error, Result};
 use crate::kinematics::Goal;
@@ -107,6 +109,14 @@ const REGISTRY: &[Entry] = &[
     Entry {
         info: &six_r_analytic::SPHERICAL_INFO,
         builder: Builder::Direct(six_r_analytic::solve_spherical),
+    },
+    Entry {
+        info: &seven_r_analytic::SRS_INFO,
+        builder: Builder::Direct(seven_r_analytic::solve_srs),
+    },
+    Entry {
+        info: &seven_r_analytic::PANDA_INFO,
+        builder: Builder::Direct(seven_r_analytic::solve_panda),
     },
     Entry {
         info: &auto::INFO,

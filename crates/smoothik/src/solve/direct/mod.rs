@@ -9,6 +9,7 @@
 //! of `solve` reaches analytic families only through
 //! [`crate::analytic::ClosedForm`] (see ARCHITECTURE.md).
 
+pub mod seven_r_analytic;
 pub mod six_r_analytic;
 pub mod wam_analytic;
 pub mod wam_analytic_theta3;

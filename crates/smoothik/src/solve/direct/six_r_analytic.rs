@@ -16,7 +16,7 @@ use crate::solve::{IkResult, Options};
 /// Registry description of `analytic`.
 pub const INFO: MethodInfo = MethodInfo {
     id: "analytic",
-    description: "closed form of a recognised 6R family (UR, spherical wrist): nearest solution",
+    description: "closed form of a recognised 6R or 7R family (UR, spherical wrist, SRS, Panda): nearest",
     handles_limits: true,
     iterative: false,
     section: "4 (closed forms), section 7",
@@ -45,7 +45,7 @@ pub const SPHERICAL_INFO: MethodInfo = MethodInfo {
 
 /// The direct solver of `analytic`.
 pub fn solve(m: &Model, g: &Goal, q0: &[f64], o: &Options, p: &Params) -> Result<IkResult> {
-    solve_with(m, g, q0, o, p, analytic::six_r_nearest)
+    solve_with(m, g, q0, o, p, analytic::analytic_nearest)
 }
 
 /// The direct solver of `ur_analytic`.
