@@ -117,6 +117,8 @@ pub fn numeric(model: &Model, goal: &Transform, seeds: usize) -> Vec<Vec<f64>> {
     };
     let options = Options {
         max_iter: 500,
+        tol_position: 1e-12,
+        tol_orientation: 1e-12,
         ..Options::default()
     };
     for _ in 0..seeds {
@@ -158,6 +160,12 @@ pub fn lock_last(model: &Model, q7: f64) -> Model {
 /// `model` with joint `joint`'s origin moved by `dy` metres (y of its
 /// parent frame) and tilted by `tilt` rad about its x axis.
 pub fn perturbed(model: &Model, joint: usize, dy: f64, tilt: f64) -> Model {
+    shifted(model, joint, [0.0, dy, 0.0], tilt)
+}
+
+/// `model` with joint `joint`'s origin moved by `shift` metres (its parent
+/// frame) and tilted by `tilt` rad about its x axis.
+pub fn shifted(model: &Model, joint: usize, shift: [f64; 3], tilt: f64) -> Model {
     let specs: Vec<_> = model
         .joints()
         .iter()
@@ -165,7 +173,7 @@ pub fn perturbed(model: &Model, joint: usize, dy: f64, tilt: f64) -> Model {
         .map(|(i, j)| {
             let mut origin = j.origin;
             if i == joint {
-                origin.translation.vector.y += dy;
+                origin.translation.vector += nalgebra::Vector3::from(shift);
                 origin *= rot_x(tilt);
             }
             JointSpec {
