@@ -10,7 +10,14 @@ import smoothik as sik
 
 @pytest.mark.parametrize(
     ("name", "family"),
-    [("ur5", "ur"), ("puma560", "spherical_wrist"), ("panda", None), ("wam", None)],
+    [
+        ("ur5", "ur"),
+        ("puma560", "spherical_wrist"),
+        ("panda", "panda"),
+        ("iiwa14", "srs"),
+        ("wam", "wam"),
+        ("planar3r", None),
+    ],
 )
 def test_analytic_family_of_built_ins(name, family):
     assert sik.robots.load(name).analytic_family == family
@@ -44,5 +51,5 @@ def test_unreachable_pose_has_no_solutions_and_singular_flag():
 
 def test_not_in_a_family_raises_with_the_reason():
     with pytest.raises(sik.AnalyticNotApplicableError, match="not a 6R arm"):
-        sik.analytic.solve(sik.robots.panda(), np.eye(4))
+        sik.analytic.solve(sik.robots.planar3r(), np.eye(4))
     assert issubclass(sik.AnalyticNotApplicableError, ValueError)

@@ -323,7 +323,18 @@ def analytic_solve_singular(
     robot: Robot,
     goal: _ArrayLike,
     hint: _ArrayLike | None = None,
+    free: float | None = None,
 ) -> tuple[list[AnalyticSolution], bool]: ...
+def analytic_solve_all(
+    robot: Robot,
+    goal: _ArrayLike,
+    free: float | None = None,
+    hint: _ArrayLike | None = None,
+) -> tuple[list[AnalyticSolution], bool, float | None, str | None]: ...
+def analytic_free_value(robot: Robot, q: _ArrayLike) -> float: ...
+def analytic_free_bands(
+    robot: Robot, goal: _ArrayLike, samples: int = 360
+) -> list[tuple[tuple[int, int, int], float, float]]: ...
 def analytic_wam_fixed(
     robot: Robot,
     goal: _ArrayLike,

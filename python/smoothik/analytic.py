@@ -25,14 +25,36 @@ intersecting shoulder axes, else None) and :func:`solve` gives every solution:
 >>> solutions = sik.analytic.solve(ur5, pose)
 >>> len(solutions), all(np.allclose(ur5.fk(s.q), pose, atol=1e-9) for s in solutions)
 (8, True)
+
+The 7R families have one free parameter: ``"srs"`` (the KUKA iiwa: spherical
+shoulder and wrist, elbow axis meeting axes 3 and 5) the swivel angle, and
+``"panda"`` (spherical shoulder, axes 5 and 6 meeting) ``q7``. :func:`solve`
+gives every solution at ``free`` (the hint's own free value when None),
+:func:`free_bands` the values of ``free`` with a solution within limits, per
+branch:
+
+>>> iiwa = sik.robots.iiwa14()
+>>> iiwa.analytic_family
+'srs'
+>>> q = np.array([0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.1])
+>>> pose = iiwa.fk(q)
+>>> psi = sik.analytic.free_value(iiwa, q)
+>>> solutions = sik.analytic.solve(iiwa, pose, free=psi)
+>>> len(solutions), all(np.allclose(iiwa.fk(s.q), pose, atol=1e-9) for s in solutions)
+(8, True)
+>>> any(lo <= psi <= hi for _, lo, hi in sik.analytic.free_bands(iiwa, pose, samples=72))
+True
 """
 
 from smoothik._core import AnalyticSolution
+from smoothik._core import analytic_free_bands as free_bands
+from smoothik._core import analytic_free_value as free_value
 from smoothik._core import analytic_laparoscopic as laparoscopic
 from smoothik._core import analytic_planar3r as planar3r
 from smoothik._core import analytic_redundant3r as redundant3r
 from smoothik._core import analytic_redundant3r_interval as redundant3r_interval
 from smoothik._core import analytic_solve as solve
+from smoothik._core import analytic_solve_all as solve_all
 from smoothik._core import analytic_solve_singular as solve_singular
 from smoothik._core import analytic_wam as wam
 from smoothik._core import analytic_wam_at_swivel as wam_at_swivel
@@ -45,11 +67,14 @@ from smoothik._core import analytic_wam_swivel_angle as wam_swivel_angle
 
 __all__ = [
     "AnalyticSolution",
+    "free_bands",
+    "free_value",
     "laparoscopic",
     "planar3r",
     "redundant3r",
     "redundant3r_interval",
     "solve",
+    "solve_all",
     "solve_singular",
     "wam",
     "wam_at_swivel",

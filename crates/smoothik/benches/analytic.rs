@@ -5,7 +5,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
+use smoothik::analytic::seven_r_solve::solve7;
 use smoothik::analytic::six_r_solve::solve_raw;
+use smoothik::analytic::SevenR;
 use smoothik::analytic::{
     self, Cost, FixedJoint, Laparoscopic, Planar3r, SixR, Wam, REDUNDANT3R_SAMPLES,
     WAM_BAND_SAMPLES, WAM_SWIVEL_SAMPLES, WAM_WEIGHTS,
@@ -108,5 +110,25 @@ fn bench_six_r(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_wam, bench_others, bench_six_r);
+/// Every solution of one pose of the 7R families at one free value (iiwa:
+/// the swivel angle; Panda: `q7`), the allocation-free raw solve and the
+/// full `SevenR::solve`.
+fn bench_seven_r(c: &mut Criterion) {
+    for (name, model) in [("iiwa14", robots::iiwa14()), ("panda", robots::panda())] {
+        let q = [0.3, 0.6, -0.4, -1.6, 0.5, 1.8, 0.1];
+        let goal = fk(&model, &q).unwrap();
+        let solver = SevenR::new(&model).unwrap();
+        let free = solver.free_of(&q);
+        let n = solver.solve(&goal, Some(free), Some(&q)).unwrap().solutions.len();
+        println!("{name}: {n} solutions per solve");
+        c.bench_function(&format!("analytic/seven_r_raw_{name}"), |b| {
+            b.iter(|| black_box(solve7(solver.axes(), &model, black_box(&goal), free, &q)))
+        });
+        c.bench_function(&format!("analytic/seven_r_all_{name}"), |b| {
+            b.iter(|| black_box(solver.solve(black_box(&goal), Some(free), Some(&q))))
+        });
+    }
+}
+
+criterion_group!(benches, bench_wam, bench_others, bench_six_r, bench_seven_r);
 criterion_main!(benches);

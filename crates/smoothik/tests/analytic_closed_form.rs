@@ -1,5 +1,5 @@
 //! `analytic::ClosedForm` as generic code sees it: the WAM's family found
-//! once per model, its seeds and candidates exact by independent FK, its
+//! once per model (the iiwa's and the Panda's recognised too), its seeds and candidates exact by independent FK, its
 //! proofs and checks neutral on goals it does not solve.
 
 use std::sync::Arc;
@@ -17,14 +17,18 @@ const COARSE: Resolution = Resolution {
 };
 
 #[test]
-fn a_model_gets_its_family_once_and_only_the_wam_has_one() {
+fn a_model_gets_its_family_once_and_the_right_one() {
     let wam = robots::wam();
     let a = closed_form_for(&wam).expect("the WAM has a closed form");
     let b = closed_form_for(&wam.clone()).expect("a clone too");
     assert!(Arc::ptr_eq(&a, &b), "cached by Model::identity");
     assert_eq!(a.family(), "wam");
     assert_eq!(a.model().identity(), wam.identity());
-    for name in ["panda", "iiwa14", "ur5", "planar3r"] {
+    for (name, family) in [("panda", "panda"), ("iiwa14", "srs")] {
+        let m = robots::load(name).unwrap();
+        assert_eq!(closed_form_for(&m).map(|f| f.family()), Some(family), "{name}");
+    }
+    for name in ["planar3r", "laparoscopic"] {
         let m = robots::load(name).unwrap();
         assert!(closed_form_for(&m).is_none(), "{name}");
     }

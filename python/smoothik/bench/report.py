@@ -84,9 +84,11 @@ def validate(opts: Options) -> list[str]:
 
 #: The 6R closed forms (issue 15) and the families each applies to.
 SIX_R_METHODS = {
-    "analytic": ("ur", "spherical_wrist"),
+    "analytic": ("ur", "spherical_wrist", "srs", "panda"),
     "ur_analytic": ("ur",),
     "spherical_wrist_analytic": ("spherical_wrist",),
+    "srs_analytic": ("srs",),
+    "panda_analytic": ("panda",),
 }
 
 

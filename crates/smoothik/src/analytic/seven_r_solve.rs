@@ -83,8 +83,7 @@ pub fn solve7(axes: &Axes7, model: &Model, goal: &Transform, free: f64, hint: &[
         for x in raw.q.iter_mut() {
             *x = wrap_angle(*x);
         }
-        polish(axes, model, goal, &mut raw.q, fixed);
-        if confirms(axes, model, goal, &raw.q) {
+        if polish_confirm(axes, model, goal, &mut raw.q, fixed) {
             set.items.push(raw);
         }
     }
@@ -241,48 +240,73 @@ fn panda(a: &Axes7, goal: &Transform, q7: f64, hint: &[f64], out: &mut Few<Raw7,
 /// FK error below which a solution is not polished (m per metre of scale, rad).
 const POLISHED: f64 = 1e-13;
 
-/// Up to three damped least-squares Newton steps
+/// Confirms `q` by FK and, when the closed form's FK error exceeds
+/// [`POLISHED`] (rounding near a singularity), polishes it first by up to
+/// three damped least-squares Newton steps
 /// `dq = J^T (J J^T + 1e-18 I)^-1 e` (the world-frame Jacobian of the
-/// product of exponentials, the `fixed` joint's column zeroed) when the
-/// closed form's FK error exceeds [`POLISHED`]. Allocation-free.
-fn polish(axes: &Axes7, model: &Model, goal: &Transform, q: &mut [f64; 7], fixed: Option<usize>) {
-    for _ in 0..3 {
+/// product of exponentials, the `fixed` joint's column zeroed). Whether the
+/// final `q` is finite and within the confirmation tolerance. One FK on the
+/// common path; allocation-free.
+fn polish_confirm(
+    axes: &Axes7,
+    model: &Model,
+    goal: &Transform,
+    q: &mut [f64; 7],
+    fixed: Option<usize>,
+) -> bool {
+    if q.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    let ok = |dp: f64, dr: f64| dp <= CONFIRM_TOLERANCE * axes.scale && dr <= CONFIRM_TOLERANCE;
+    for step in 0..=3 {
         let at = tool_pose(model, q);
-        let ep = goal.translation.vector - at.translation.vector;
-        let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
-        if !(ep.norm() > POLISHED * axes.scale || eo.norm() > POLISHED) {
-            return;
+        let dp = (at.translation.vector - goal.translation.vector).norm();
+        let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
+        if (dp <= POLISHED * axes.scale && dr <= POLISHED) || step == 3 {
+            return ok(dp, dr) && q.iter().all(|x| x.is_finite());
         }
-        let mut jac = SMatrix::<f64, 6, 7>::zeros();
-        let mut e = Transform::identity();
-        for (i, qi) in q.iter().enumerate() {
-            let (h, o) = (
-                e.rotation * axes.h[i],
-                e.transform_point(&axes.o[i].into()).coords,
-            );
-            if fixed != Some(i) {
-                jac.fixed_view_mut::<3, 1>(0, i)
-                    .copy_from(&h.cross(&(at.translation.vector - o)));
-                jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
-            }
-            let r = rot(&axes.h[i], *qi);
-            e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
-        }
-        let mut err = Vector6::zeros();
-        err.fixed_rows_mut::<3>(0).copy_from(&ep);
-        err.fixed_rows_mut::<3>(3).copy_from(&eo);
-        let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * 1e-18;
-        let Some(y) = jjt.lu().solve(&err) else {
-            return;
-        };
-        let dq = jac.transpose() * y;
-        if dq.iter().any(|x| !x.is_finite()) {
-            return;
-        }
-        for (x, d) in q.iter_mut().zip(dq.iter()) {
-            *x += d;
+        if !newton_step(axes, goal, &at, q, fixed) {
+            return ok(dp, dr);
         }
     }
+    false
+}
+
+/// One damped least-squares step on `q` from its tool pose `at`; `false`
+/// when it fails (then `q` is unchanged).
+fn newton_step(axes: &Axes7, goal: &Transform, at: &Transform, q: &mut [f64; 7], fixed: Option<usize>) -> bool {
+    let ep = goal.translation.vector - at.translation.vector;
+    let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
+    let mut jac = SMatrix::<f64, 6, 7>::zeros();
+    let mut e = Transform::identity();
+    for (i, qi) in q.iter().enumerate() {
+        let (h, o) = (
+            e.rotation * axes.h[i],
+            e.transform_point(&axes.o[i].into()).coords,
+        );
+        if fixed != Some(i) {
+            jac.fixed_view_mut::<3, 1>(0, i)
+                .copy_from(&h.cross(&(at.translation.vector - o)));
+            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
+        }
+        let r = rot(&axes.h[i], *qi);
+        e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
+    }
+    let mut err = Vector6::zeros();
+    err.fixed_rows_mut::<3>(0).copy_from(&ep);
+    err.fixed_rows_mut::<3>(3).copy_from(&eo);
+    let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * 1e-18;
+    let Some(y) = jjt.lu().solve(&err) else {
+        return false;
+    };
+    let dq = jac.transpose() * y;
+    if dq.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    for (x, d) in q.iter_mut().zip(dq.iter()) {
+        *x += d;
+    }
+    true
 }
 
 /// Whether FK of `q` reaches `goal` within the confirmation tolerance.

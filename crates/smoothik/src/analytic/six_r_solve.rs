@@ -105,8 +105,7 @@ pub fn solve_raw(axes: &Axes, model: &Model, goal: &Transform, hint: &[f64]) -> 
         for x in raw.q.iter_mut() {
             *x = wrap_angle(*x);
         }
-        polish(axes, model, goal, &mut raw.q);
-        if confirms(axes, model, goal, &raw.q) {
+        if polish_confirm(axes, model, goal, &mut raw.q) {
             set.items.push(raw);
         }
     }
@@ -116,41 +115,68 @@ pub fn solve_raw(axes: &Axes, model: &Model, goal: &Transform, hint: &[f64]) -> 
 /// FK error below which a solution is not polished (m per metre of scale, rad).
 const POLISHED: f64 = 1e-13;
 
-/// Up to three Newton steps (SVD pseudo-inverse of the 6x6 world-frame
-/// Jacobian of the product of exponentials) on `q` when rounding near a
-/// singularity leaves the closed form's FK error above [`POLISHED`].
-/// Allocation-free.
-fn polish(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) {
-    for _ in 0..3 {
-        let at = tool_pose(model, q);
-        let ep = goal.translation.vector - at.translation.vector;
-        let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
-        if !(ep.norm() > POLISHED * axes.scale || eo.norm() > POLISHED) {
-            return;
+/// FK of `q` against `goal`: position error (m) and the Frobenius norm of
+/// the rotation difference.
+fn fk_error(model: &Model, goal: &Transform, q: &[f64]) -> (Transform, f64, f64) {
+    let at = tool_pose(model, q);
+    let dp = (at.translation.vector - goal.translation.vector).norm();
+    let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
+    (at, dp, dr)
+}
+
+/// Confirms `q` by FK and, when rounding near a singularity leaves the
+/// closed form's FK error above [`POLISHED`], polishes it first by up to
+/// three Newton steps (SVD pseudo-inverse of the 6x6 world-frame Jacobian
+/// of the product of exponentials). Whether the final `q` is finite and
+/// within [`CONFIRM_TOLERANCE`]. One FK on the common path;
+/// allocation-free.
+fn polish_confirm(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) -> bool {
+    if q.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    for step in 0..=3 {
+        let (at, dp, dr) = fk_error(model, goal, q);
+        let polished = dp <= POLISHED * axes.scale && dr <= POLISHED;
+        if polished || step == 3 {
+            return dp <= CONFIRM_TOLERANCE * axes.scale
+                && dr <= CONFIRM_TOLERANCE
+                && q.iter().all(|x| x.is_finite());
         }
-        let mut jac = Matrix6::zeros();
-        let mut e = Transform::identity();
-        for (i, qi) in q.iter().enumerate() {
-            let (h, o) = (
-                e.rotation * axes.h[i],
-                e.transform_point(&axes.o[i].into()).coords,
-            );
-            let lin = h.cross(&(at.translation.vector - o));
-            jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
-            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
-            let r = rot(&axes.h[i], *qi);
-            e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
-        }
-        let mut err = Vector6::zeros();
-        err.fixed_rows_mut::<3>(0).copy_from(&ep);
-        err.fixed_rows_mut::<3>(3).copy_from(&eo);
-        let Ok(dq) = jac.svd(true, true).solve(&err, 1e-9) else {
-            return;
-        };
-        for (x, d) in q.iter_mut().zip(dq.iter()) {
-            *x += d;
+        if !newton_step(axes, goal, &at, q) {
+            return dp <= CONFIRM_TOLERANCE * axes.scale && dr <= CONFIRM_TOLERANCE;
         }
     }
+    false
+}
+
+/// One Newton step on `q` from its tool pose `at`; `false` when the SVD
+/// fails (then `q` is unchanged).
+fn newton_step(axes: &Axes, goal: &Transform, at: &Transform, q: &mut [f64; 6]) -> bool {
+    let ep = goal.translation.vector - at.translation.vector;
+    let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
+    let mut jac = Matrix6::zeros();
+    let mut e = Transform::identity();
+    for (i, qi) in q.iter().enumerate() {
+        let (h, o) = (
+            e.rotation * axes.h[i],
+            e.transform_point(&axes.o[i].into()).coords,
+        );
+        let lin = h.cross(&(at.translation.vector - o));
+        jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
+        jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
+        let r = rot(&axes.h[i], *qi);
+        e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
+    }
+    let mut err = Vector6::zeros();
+    err.fixed_rows_mut::<3>(0).copy_from(&ep);
+    err.fixed_rows_mut::<3>(3).copy_from(&eo);
+    let Ok(dq) = jac.svd(true, true).solve(&err, 1e-9) else {
+        return false;
+    };
+    for (x, d) in q.iter_mut().zip(dq.iter()) {
+        *x += d;
+    }
+    true
 }
 
 /// Whether FK of `q` reaches `goal` within [`CONFIRM_TOLERANCE`].

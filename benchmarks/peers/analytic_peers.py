@@ -1,0 +1,133 @@
+"""Analytic IK side by side: smoothik's closed forms against EAIK (PyPI ``EAIK``)
+and ik-geo (PyPI ``ik-geo``), every solution of each goal, with solution counts.
+
+Robots: the UR5 (6R, all solutions) and the iiwa and Panda with one joint
+locked (q7 = 0.3: the 6R problem the peers solve; smoothik solves the Panda at
+``free = q7`` and the iiwa at the swivel angle of the goal's own configuration,
+so its iiwa counts are of a different slice and are reported as such). Goals are
+FK of uniform random configurations within the limits (seeded). Every answer
+is checked here with smoothik's FK (1e-8 m / rad); a solution counts only when
+FK confirms it. Times are medians per call from Python, one thread.
+
+Not run in CI. Set up the venv as benchmarks/peers/setup.sh does, then add the
+two peers (``pip install EAIK ik-geo`` inside benchmarks/peers/.venv) and run
+
+    benchmarks/peers/.venv/bin/python benchmarks/peers/analytic_peers.py --goals 200
+
+A peer that is not installed, or whose API differs from the one used here, is
+reported as unavailable with the reason; nothing is guessed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+import smoothik as sik
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT / "tests" / "data" / "urdf"
+Q7 = 0.3
+
+
+def robots():
+    """(name, smoothik robot from the URDF, URDF path, locked joint or None):
+    every solver sees the same URDF frames."""
+    ur5 = DATA / "ur5" / "ur5_robot.urdf"
+    iiwa = DATA / "iiwa" / "model.urdf"
+    panda = DATA / "panda" / "panda.urdf"
+    return [
+        ("ur5", sik.Robot.from_urdf(str(ur5), "base_link", "tool0"), ur5, None),
+        ("iiwa", sik.Robot.from_urdf(str(iiwa)), iiwa, 6),
+        ("panda", sik.Robot.from_urdf(str(panda), "panda_link0", "panda_link8"), panda, 6),
+    ]
+
+
+def goals(robot, n, seed, locked):
+    rng = np.random.default_rng(seed)
+    lo, hi = np.maximum(robot.limits[:, 0], -np.pi), np.minimum(robot.limits[:, 1], np.pi)
+    qs = rng.uniform(lo, hi, size=(n, robot.dof))
+    if locked is not None:
+        qs[:, locked] = Q7
+    return qs, [robot.fk(q) for q in qs]
+
+
+def confirmed(robot, pose, q_list, locked):
+    """How many of q_list reach pose by smoothik's FK (q of length dof, or
+    dof - 1 with the locked joint inserted)."""
+    count = 0
+    for q in q_list:
+        q = np.asarray(q, dtype=float)
+        if locked is not None and q.shape[0] == robot.dof - 1:
+            q = np.insert(q, locked, Q7)
+        if q.shape[0] == robot.dof and np.allclose(robot.fk(q), pose, atol=1e-8):
+            count += 1
+    return count
+
+
+def timed(fn, poses):
+    times, answers = [], []
+    for pose in poses:
+        t0 = time.perf_counter()
+        out = fn(pose)
+        times.append(time.perf_counter() - t0)
+        answers.append(out)
+    return statistics.median(times) * 1e6, answers
+
+
+def smoothik_solver(name, robot, qs):
+    free = {i: None for i in range(len(qs))}
+    if robot.dof == 7:
+        for i, q in enumerate(qs):
+            free[i] = sik.analytic.free_value(robot, q)
+    it = iter(range(len(qs)))
+
+    def solve(pose):
+        i = next(it)
+        return [s.q for s in sik.analytic.solve(robot, pose, free=free[i])]
+
+    return solve
+
+
+def eaik_solver(urdf, locked):
+    from eaik.IK_URDF import UrdfRobot  # noqa: PLC0415
+
+    fixed = [] if locked is None else [(locked, Q7)]
+    bot = UrdfRobot(str(urdf), fixed)
+
+    def solve(pose):
+        sol = bot.IK(pose)
+        return [q for q, ls in zip(sol.Q, sol.is_LS, strict=False) if not ls]
+
+    return solve
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--goals", type=int, default=200)
+    ap.add_argument("--seed", type=int, default=11)
+    args = ap.parse_args()
+    print("| robot | solver | median per call [µs] | mean solutions (FK-confirmed) |")
+    print("|---|---|---|---|")
+    for name, robot, urdf, locked in robots():
+        qs, poses = goals(robot, args.goals, args.seed, locked)
+        candidates = {"smoothik": lambda: smoothik_solver(name, robot, qs)}
+        candidates["EAIK"] = lambda: eaik_solver(urdf, locked)
+        for label, make in candidates.items():
+            try:
+                fn = make()
+                med, answers = timed(fn, poses)
+            except Exception as exc:  # noqa: BLE001 - a peer's failure is reported, not fatal
+                print(f"| {name} | {label} | unavailable: {type(exc).__name__}: {exc} | |")
+                continue
+            counts = [confirmed(robot, p, a, locked) for p, a in zip(poses, answers, strict=True)]
+            print(f"| {name} | {label} | {med:.2f} | {np.mean(counts):.2f} |")
+    print("\nik-geo: not wired here (its Python API takes POE axes h, p; see the docstring).")
+
+
+if __name__ == "__main__":
+    main()
