@@ -84,7 +84,9 @@ def test_not_in_a_family_raises_with_the_reason():
         sik.robots.ur5().ik(np.eye(4), method="srs_analytic")
 
 
-@pytest.mark.parametrize(("name", "method"), [("iiwa14", "srs_analytic"), ("panda", "panda_analytic")])
+@pytest.mark.parametrize(
+    ("name", "method"), [("iiwa14", "srs_analytic"), ("panda", "panda_analytic")]
+)
 def test_direct_methods_and_auto_answer(name, method):
     robot = sik.robots.load(name)
     q = np.array([0.3, 0.6, -0.4, -1.6, 0.5, 1.8, 0.1])

@@ -94,7 +94,7 @@ def smoothik_solver(name, robot, qs):
 
 
 def eaik_solver(urdf, locked):
-    from eaik.IK_URDF import UrdfRobot  # noqa: PLC0415
+    from eaik.IK_URDF import UrdfRobot
 
     fixed = [] if locked is None else [(locked, Q7)]
     bot = UrdfRobot(str(urdf), fixed)
@@ -115,13 +115,14 @@ def main() -> None:
     print("|---|---|---|---|")
     for name, robot, urdf, locked in robots():
         qs, poses = goals(robot, args.goals, args.seed, locked)
-        candidates = {"smoothik": lambda: smoothik_solver(name, robot, qs)}
-        candidates["EAIK"] = lambda: eaik_solver(urdf, locked)
-        for label, make in candidates.items():
+        for label in ("smoothik", "EAIK"):
             try:
-                fn = make()
+                if label == "smoothik":
+                    fn = smoothik_solver(name, robot, qs)
+                else:
+                    fn = eaik_solver(urdf, locked)
                 med, answers = timed(fn, poses)
-            except Exception as exc:  # noqa: BLE001 - a peer's failure is reported, not fatal
+            except Exception as exc:  # a peer's failure is reported, not fatal
                 print(f"| {name} | {label} | unavailable: {type(exc).__name__}: {exc} | |")
                 continue
             counts = [confirmed(robot, p, a, locked) for p, a in zip(poses, answers, strict=True)]

@@ -93,7 +93,12 @@ fn solve_any(
     let hint = optional_config(&robot.model, "hint", hint)?;
     if robot.model.dof() == 7 {
         let found = analytic::seven_r(&robot.model, &goal, free, hint.as_deref()).py()?;
-        return Ok((found.solutions, found.singular, Some(found.free), found.reason));
+        return Ok((
+            found.solutions,
+            found.singular,
+            Some(found.free),
+            found.reason,
+        ));
     }
     if let Some(v) = free {
         return Err(Error::ParameterOutOfRange {
@@ -188,7 +193,13 @@ pub fn free_bands(
     let bands = solver.feasible_bands(&goal, samples).py()?;
     Ok(bands
         .into_iter()
-        .map(|b| ((b.branch.elbow, b.branch.shoulder, b.branch.wrist), b.lo, b.hi))
+        .map(|b| {
+            (
+                (b.branch.elbow, b.branch.shoulder, b.branch.wrist),
+                b.lo,
+                b.hi,
+            )
+        })
         .collect())
 }
 

@@ -119,7 +119,11 @@ fn bench_seven_r(c: &mut Criterion) {
         let goal = fk(&model, &q).unwrap();
         let solver = SevenR::new(&model).unwrap();
         let free = solver.free_of(&q);
-        let n = solver.solve(&goal, Some(free), Some(&q)).unwrap().solutions.len();
+        let n = solver
+            .solve(&goal, Some(free), Some(&q))
+            .unwrap()
+            .solutions
+            .len();
         println!("{name}: {n} solutions per solve");
         c.bench_function(&format!("analytic/seven_r_raw_{name}"), |b| {
             b.iter(|| black_box(solve7(solver.axes(), &model, black_box(&goal), free, &q)))

@@ -26,7 +26,11 @@ fn a_model_gets_its_family_once_and_the_right_one() {
     assert_eq!(a.model().identity(), wam.identity());
     for (name, family) in [("panda", "panda"), ("iiwa14", "srs")] {
         let m = robots::load(name).unwrap();
-        assert_eq!(closed_form_for(&m).map(|f| f.family()), Some(family), "{name}");
+        assert_eq!(
+            closed_form_for(&m).map(|f| f.family()),
+            Some(family),
+            "{name}"
+        );
     }
     for name in ["planar3r", "laparoscopic"] {
         let m = robots::load(name).unwrap();

@@ -21,8 +21,16 @@ use smoothik::Error;
 /// TCP, each in other frames.
 fn arms() -> Vec<Model> {
     let mut out = in_other_frames(robots::panda());
-    out.extend(in_other_frames(import("panda/panda.urdf", None, Some("panda_link8"))));
-    out.extend(in_other_frames(import("panda/panda.urdf", None, Some("panda_hand_tcp"))));
+    out.extend(in_other_frames(import(
+        "panda/panda.urdf",
+        None,
+        Some("panda_link8"),
+    )));
+    out.extend(in_other_frames(import(
+        "panda/panda.urdf",
+        None,
+        Some("panda_hand_tcp"),
+    )));
     out
 }
 
@@ -37,7 +45,10 @@ fn panda_is_recognised_by_axis_geometry() {
 #[test]
 fn almost_fitting_panda_is_not_forced_in() {
     let panda = robots::panda();
-    assert_eq!(family7_of(&perturbed(&panda, 4, 0.0, 1e-12)), Some(Family7::Panda));
+    assert_eq!(
+        family7_of(&perturbed(&panda, 4, 0.0, 1e-12)),
+        Some(Family7::Panda)
+    );
     // Joint 6 moved 1.07 cm along x of its parent: axes 5 and 6 miss.
     let off = shifted(&panda, 5, [0.0107, 0.0, 0.0], 0.0);
     assert_eq!(family7_of(&off), None);
@@ -137,7 +148,14 @@ fn unreachable_pose_has_no_solutions_a_reason_and_a_proof() {
         let family = closed_form_for(&m).unwrap();
         assert!(family.out_of_reach(&Goal::Pose(goal)));
         assert!(solver.nearest(&goal, &m.middle()).unwrap().is_none());
-        let r = solve(&m, &Goal::Pose(goal), "auto", &m.middle(), &Options::default()).unwrap();
+        let r = solve(
+            &m,
+            &Goal::Pose(goal),
+            "auto",
+            &m.middle(),
+            &Options::default(),
+        )
+        .unwrap();
         assert!(!r.converged);
     }
 }
@@ -154,7 +172,10 @@ fn bands_over_q7_hold_within_limits_solutions() {
         for t in [0.1, 0.5, 0.9] {
             let f = b.lo + t * (b.hi - b.lo);
             let found = solver.solve(&goal, Some(f), None).unwrap();
-            assert!(found.solutions.iter().any(|s| s.branch == b.branch && s.within_limits));
+            assert!(found
+                .solutions
+                .iter()
+                .any(|s| s.branch == b.branch && s.within_limits));
         }
     }
 }
@@ -168,10 +189,21 @@ fn seeds_are_exact_nearest_first_and_auto_answers() {
         let mut seeds = SeedSet::default();
         family.seeds(&goal, &q, &mut seeds);
         let first = &seeds.as_slice()[0][..7];
-        assert!(first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8), "{}", m.name());
+        assert!(
+            first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8),
+            "{}",
+            m.name()
+        );
         let r = solve(&m, &goal, "auto", &m.middle(), &Options::default()).unwrap();
         assert!(r.converged, "{}", m.name());
-        let r = solve(&m, &goal, "panda_analytic", &m.middle(), &Options::default()).unwrap();
+        let r = solve(
+            &m,
+            &goal,
+            "panda_analytic",
+            &m.middle(),
+            &Options::default(),
+        )
+        .unwrap();
         assert!(r.converged && r.within_limits, "{}", m.name());
         assert!(matches!(
             solve(&m, &goal, "srs_analytic", &m.middle(), &Options::default()),

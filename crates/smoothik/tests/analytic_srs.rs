@@ -42,15 +42,24 @@ fn srs_is_recognised_by_axis_geometry() {
     assert_eq!(closed_form_for(&robots::wam()).unwrap().family(), "wam");
     assert_eq!(family7_of(&robots::panda()), Some(Family7::Panda));
     for m in [robots::ur5(), robots::puma560()] {
-        assert!(matches!(SevenR::new(&m), Err(Error::AnalyticNotApplicable { .. })));
+        assert!(matches!(
+            SevenR::new(&m),
+            Err(Error::AnalyticNotApplicable { .. })
+        ));
     }
 }
 
 #[test]
 fn almost_fitting_iiwa_is_not_forced_in() {
     let iiwa = robots::iiwa14();
-    assert_eq!(family7_of(&perturbed(&iiwa, 3, 0.0, 0.0)), Some(Family7::Srs));
-    assert_eq!(family7_of(&perturbed(&iiwa, 3, 0.0, 1e-12)), Some(Family7::Srs));
+    assert_eq!(
+        family7_of(&perturbed(&iiwa, 3, 0.0, 0.0)),
+        Some(Family7::Srs)
+    );
+    assert_eq!(
+        family7_of(&perturbed(&iiwa, 3, 0.0, 1e-12)),
+        Some(Family7::Srs)
+    );
     // Joint 4 moved 1.07 cm sideways: axes 3 and 4 no longer meet; the
     // shoulder stays spherical, so the arm is Panda-like (S off axis 4).
     let off = perturbed(&iiwa, 3, 0.0107, 0.0);
@@ -66,7 +75,10 @@ fn almost_fitting_iiwa_is_not_forced_in() {
     }
     // Joint 6 moved: the wrist is not spherical, so not S-R-S; the
     // shoulder and axes 5, 6 still fit the Panda's geometry.
-    assert_eq!(family7_of(&perturbed(&iiwa, 5, 0.0107, 0.0)), Some(Family7::Panda));
+    assert_eq!(
+        family7_of(&perturbed(&iiwa, 5, 0.0107, 0.0)),
+        Some(Family7::Panda)
+    );
 }
 
 proptest! {
@@ -143,7 +155,9 @@ fn every_numeric_solution_is_found_at_its_own_swivel() {
         let numeric = numeric(&m, &goal, 60);
         assert!(numeric.len() >= 4, "{q:?}: {}", numeric.len());
         for n in &numeric {
-            let found = solver.solve(&goal, Some(solver.free_of(n)), Some(n)).unwrap();
+            let found = solver
+                .solve(&goal, Some(solver.free_of(n)), Some(n))
+                .unwrap();
             assert!(
                 found.solutions.iter().any(|s| same_angles(&s.q, n, 1e-6)),
                 "{n:?} missed"
@@ -182,7 +196,12 @@ fn bands_hold_within_limits_solutions_and_contain_the_original_swivel() {
     let bands = solver.feasible_bands(&goal, 120).unwrap();
     let psi = solver.free_of(&q);
     let own = solver.solve(&goal, Some(psi), Some(&q)).unwrap();
-    let branch = own.solutions.iter().find(|s| same_angles(&s.q, &q, 1e-6)).unwrap().branch;
+    let branch = own
+        .solutions
+        .iter()
+        .find(|s| same_angles(&s.q, &q, 1e-6))
+        .unwrap()
+        .branch;
     assert!(bands.iter().any(|b| b.branch == branch
         && (b.lo <= psi && psi <= b.hi || b.lo <= psi + 2.0 * PI && psi + 2.0 * PI <= b.hi)));
     for b in &bands {
@@ -190,12 +209,18 @@ fn bands_hold_within_limits_solutions_and_contain_the_original_swivel() {
             let f = b.lo + t * (b.hi - b.lo);
             let found = solver.solve(&goal, Some(f), None).unwrap();
             assert!(
-                found.solutions.iter().any(|s| s.branch == b.branch && s.within_limits),
+                found
+                    .solutions
+                    .iter()
+                    .any(|s| s.branch == b.branch && s.within_limits),
                 "{b:?} at {f}"
             );
         }
     }
-    assert!(matches!(solver.feasible_bands(&goal, 2), Err(Error::ParameterOutOfRange { .. })));
+    assert!(matches!(
+        solver.feasible_bands(&goal, 2),
+        Err(Error::ParameterOutOfRange { .. })
+    ));
 }
 
 #[test]
@@ -207,7 +232,11 @@ fn seeds_are_exact_nearest_first_and_auto_answers() {
         let mut seeds = SeedSet::default();
         family.seeds(&goal, &q, &mut seeds);
         let first = &seeds.as_slice()[0][..7];
-        assert!(first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8), "{}", m.name());
+        assert!(
+            first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8),
+            "{}",
+            m.name()
+        );
         let mut set = Vec::new();
         family.candidates(&goal, &q, 36, &mut set).unwrap();
         assert!(!set.is_empty() && set.iter().all(|s| s.within_limits));
@@ -226,5 +255,7 @@ fn continuity_follows_a_short_segment() {
     let family = closed_form_for(&m).unwrap();
     let a = [0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.1];
     let b = [0.35, 0.62, -0.38, -1.15, 0.52, 0.78, 0.12];
-    assert!(family.continuous_between(&a, &b, family.default_resolution()).unwrap());
+    assert!(family
+        .continuous_between(&a, &b, family.default_resolution())
+        .unwrap());
 }

@@ -197,7 +197,8 @@ fn unreachable_goals_end_within_the_restart_budget_with_an_honest_status() {
         let model = robots::load(name).unwrap();
         let r = solve(&model, &far, "auto", &model.middle(), &opts).unwrap();
         assert!(!r.converged);
-        let want = if name == "wam" {
+        // The closed forms of the WAM, the iiwa and the Panda prove it.
+        let want = if matches!(name, "wam" | "iiwa14" | "panda") {
             Status::Unreachable
         } else {
             Status::Budget

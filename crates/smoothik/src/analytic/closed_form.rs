@@ -38,8 +38,10 @@
 //! let check = family.continuity(&q, &Goal::Pose(next), coarse).unwrap();
 //! assert!(matches!(check, Some(Continuity::Path(_))));
 //!
-//! // Not a WAM: no closed form, generic code falls back to numerics.
-//! assert!(closed_form_for(&robots::panda()).is_none());
+//! // The Panda's family is recognised from its axes; a planar arm has none
+//! // here (generic code falls back to numerics).
+//! assert_eq!(closed_form_for(&robots::panda()).unwrap().family(), "panda");
+//! assert!(closed_form_for(&robots::planar3r()).is_none());
 //! ```
 
 use std::fmt::Debug;

@@ -22,10 +22,7 @@ type Recognise = fn(&Model) -> Option<Arc<dyn ClosedForm>>;
 /// reports a step continuous that dense re-solving does not confirm
 /// (issues 14 and 15), so `auto` and path mode do not use it until path
 /// mode's edge verifier is strengthened.
-const FAMILIES: &[Recognise] = &[
-    WamClosedForm::recognise,
-    SevenRClosedForm::recognise,
-];
+const FAMILIES: &[Recognise] = &[WamClosedForm::recognise, SevenRClosedForm::recognise];
 
 /// Models remembered per thread by [`closed_form_for`].
 const CACHED_MODELS: usize = 4;

@@ -59,10 +59,12 @@ pub use closed_form::{ClosedForm, Continuity, Resolution, SeedSet, CANDIDATE_SAM
 pub use families::closed_form_for;
 pub use laparoscopic::Laparoscopic;
 pub use planar3r::Planar3r;
-pub use six_r::{family_of, FamilyName};
 pub use seven_r::{family7_of, Family7};
 pub use seven_r_closed_form::seven_r_closed_form;
-pub use seven_r_solver::{FreeBand, SevenR, SevenRSolutions, SEVEN_R_BAND_SAMPLES, SEVEN_R_SEARCH_STEP};
+pub use seven_r_solver::{
+    FreeBand, SevenR, SevenRSolutions, SEVEN_R_BAND_SAMPLES, SEVEN_R_SEARCH_STEP,
+};
+pub use six_r::{family_of, FamilyName};
 pub use six_r_closed_form::{SixR, SixRSolutions};
 pub use solution::{Branch, Cost, Interval, Solution, WAM_WEIGHTS};
 pub use wam::{FixedJoint, Wam, WamDims, WAM_SEARCH_STEP};

@@ -121,10 +121,20 @@ fn meeting(h: &Lines7, o: &Lines7, a: usize, b: usize, tol: f64) -> Result<Vecto
 }
 
 /// `Err` unless axis `k` (0-based) passes through `p` (named `what`).
-fn through(h: &Lines7, o: &Lines7, k: usize, p: &Vector3<f64>, what: &str, tol: f64) -> Result<(), String> {
+fn through(
+    h: &Lines7,
+    o: &Lines7,
+    k: usize,
+    p: &Vector3<f64>,
+    what: &str,
+    tol: f64,
+) -> Result<(), String> {
     let d = line_distance(p, &o[k], &h[k]);
     if d > tol {
-        return Err(format!("axis {} misses the {what}: distance {d:.4} m", k + 1));
+        return Err(format!(
+            "axis {} misses the {what}: distance {d:.4} m",
+            k + 1
+        ));
     }
     Ok(())
 }
@@ -174,7 +184,12 @@ pub fn recognise7(model: &Model) -> Result<Axes7, String> {
 }
 
 /// The SRS family's checks past the shoulder; the elbow point and wrist centre.
-fn srs(h: &Lines7, o: &Lines7, s: &Vector3<f64>, tol: f64) -> Result<(Vector3<f64>, Vector3<f64>), String> {
+fn srs(
+    h: &Lines7,
+    o: &Lines7,
+    s: &Vector3<f64>,
+    tol: f64,
+) -> Result<(Vector3<f64>, Vector3<f64>), String> {
     let w = meeting(h, o, 4, 5, tol)?;
     if parallel(&h[5], &h[6]) {
         return Err("axes 6 and 7 are parallel".into());

@@ -3,8 +3,9 @@
 //! the out-of-reach proof (the wrist point beyond the elbow's reach for
 //! every free value), path mode's candidates (the within-limits solutions
 //! over sampled free values) and a continuity check that follows the
-//! nearest solution, at the free value of the previous configuration,
-//! along a segment.
+//! nearest solution along a segment (a path when found; no statement,
+//! `None`, when the follower finds none, since the self-motion may still
+//! join the segment).
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -164,7 +165,12 @@ impl ClosedForm for SevenRClosedForm {
         if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
             return Ok(None);
         }
-        Ok(Some(self.follow(start, end, None, resolution.sub_poses)))
+        // A failed follow is no proof (the self-motion may still join the
+        // segment): no statement then.
+        Ok(match self.follow(start, end, None, resolution.sub_poses) {
+            path @ Continuity::Path(_) => Some(path),
+            Continuity::Vanishes { .. } => None,
+        })
     }
 
     fn continuous_between(
@@ -187,10 +193,17 @@ impl ClosedForm for SevenRClosedForm {
             return Ok(false);
         }
         let goal = tool_pose(&self.0.model, end);
-        Ok(match self.follow(start, &goal, Some(self.0.free_of(end)), resolution.sub_poses) {
-            Continuity::Path(p) => p.last().is_some_and(|q| max_change(q, end) <= 1e-6),
-            Continuity::Vanishes { .. } => false,
-        })
+        Ok(
+            match self.follow(
+                start,
+                &goal,
+                Some(self.0.free_of(end)),
+                resolution.sub_poses,
+            ) {
+                Continuity::Path(p) => p.last().is_some_and(|q| max_change(q, end) <= 1e-6),
+                Continuity::Vanishes { .. } => false,
+            },
+        )
     }
 }
 
@@ -207,10 +220,12 @@ fn check_resolution(r: Resolution) -> Result<()> {
 }
 
 impl SevenRClosedForm {
-    /// Follows the within-limits solution nearest the previous one, the
+    /// Follows the within-limits solution nearest the previous one, at the
     /// free value moving linearly from `start`'s to `free_end` (the shorter
-    /// way round for the swivel; `start`'s own when `None`), each step
-    /// changing no joint by more than [`SEVEN_R_STEP`].
+    /// way round for the swivel; `start`'s own when `None`) or at the
+    /// previous configuration's own, each step changing no joint by more
+    /// than [`SEVEN_R_STEP`]. `Vanishes` says only that this follower found
+    /// no step, not that no continuous path exists.
     fn follow(
         &self,
         start: &[f64],
@@ -229,17 +244,16 @@ impl SevenRClosedForm {
             let t = i as f64 / sub_poses as f64;
             let pose = from.lerp_slerp(end, t);
             let prev = path[i - 1].clone();
-            let f = f0 + t * df;
-            let (raw, within) = self.0.fitted(&pose, f, &prev);
-            let next = raw
-                .items
-                .as_slice()
-                .iter()
-                .zip(within)
-                .filter(|(_, w)| *w)
-                .map(|(r, _)| (max_change(&r.q, &prev), r.q))
-                .filter(|(d, _)| *d <= SEVEN_R_STEP)
-                .min_by(|a, b| a.0.total_cmp(&b.0));
+            let mut next: Option<(f64, [f64; 7])> = None;
+            for f in [f0 + t * df, self.0.free_of(&prev)] {
+                let (raw, within) = self.0.fitted(&pose, f, &prev);
+                for (r, w) in raw.items.as_slice().iter().zip(within) {
+                    let d = max_change(&r.q, &prev);
+                    if w && d <= SEVEN_R_STEP && next.is_none_or(|(b, _)| d < b) {
+                        next = Some((d, r.q));
+                    }
+                }
+            }
             match next {
                 Some((_, q)) => path.push(q.to_vec()),
                 None => {

@@ -41,7 +41,7 @@ use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 use super::paden_kahan::{angle_about, rot, sp3, sp4};
 use super::seven_r::{Axes7, Family7};
 use super::six_r::{Axes, FamilyName};
-use super::six_r_solve::{labelled, spherical, sp1_or, Raw, CONFIRM_TOLERANCE};
+use super::six_r_solve::{labelled, sp1_or, spherical, Raw, CONFIRM_TOLERANCE};
 use super::solution::Branch;
 use super::subproblems::Few;
 use crate::kinematics::fk::tool_pose;
@@ -274,7 +274,13 @@ fn polish_confirm(
 
 /// One damped least-squares step on `q` from its tool pose `at`; `false`
 /// when it fails (then `q` is unchanged).
-fn newton_step(axes: &Axes7, goal: &Transform, at: &Transform, q: &mut [f64; 7], fixed: Option<usize>) -> bool {
+fn newton_step(
+    axes: &Axes7,
+    goal: &Transform,
+    at: &Transform,
+    q: &mut [f64; 7],
+    fixed: Option<usize>,
+) -> bool {
     let ep = goal.translation.vector - at.translation.vector;
     let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
     let mut jac = SMatrix::<f64, 6, 7>::zeros();
@@ -326,10 +332,7 @@ pub fn distance_range(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>) -> (
     let (pa, qa) = (k.dot(p), k.dot(q));
     let (pr, qr) = ((p - k * pa).norm(), (q - k * qa).norm());
     let along = pa - qa;
-    (
-        (pr - qr).hypot(along),
-        (pr + qr).hypot(along),
-    )
+    ((pr - qr).hypot(along), (pr + qr).hypot(along))
 }
 
 /// Whether `goal` is out of reach for every free value: the distance of

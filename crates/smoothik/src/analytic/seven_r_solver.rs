@@ -198,7 +198,12 @@ impl SevenR {
 
     /// The within-limits solution nearest `q0` (largest joint change) at
     /// free value `free`, with that change.
-    fn nearest_at(&self, goal: &Transform, free: f64, q0: &[f64]) -> Option<([f64; 7], Branch, f64)> {
+    fn nearest_at(
+        &self,
+        goal: &Transform,
+        free: f64,
+        q0: &[f64],
+    ) -> Option<([f64; 7], Branch, f64)> {
         let (raw, within) = self.fitted(goal, free, q0);
         raw.items
             .as_slice()
@@ -282,7 +287,9 @@ impl SevenR {
         let periodic = self.axes.family == Family7::Srs;
         let n = if periodic { samples } else { samples - 1 };
         let at = |k: usize| lo + (hi - lo) * k as f64 / n as f64;
-        let grid: Vec<[bool; 8]> = (0..=n).map(|k| self.feasible_at(goal, at(k), &near)).collect();
+        let grid: Vec<[bool; 8]> = (0..=n)
+            .map(|k| self.feasible_at(goal, at(k), &near))
+            .collect();
         let mut bands = Vec::new();
         for b in 0..8 {
             let mut runs: Vec<(f64, f64)> = Vec::new();
@@ -296,8 +303,16 @@ impl SevenR {
                 while k < n && grid[k + 1][b] {
                     k += 1;
                 }
-                let a = if start == 0 { lo } else { self.edge(goal, b, at(start - 1), at(start), &near) };
-                let z = if k == n { hi } else { self.edge(goal, b, at(k + 1), at(k), &near) };
+                let a = if start == 0 {
+                    lo
+                } else {
+                    self.edge(goal, b, at(start - 1), at(start), &near)
+                };
+                let z = if k == n {
+                    hi
+                } else {
+                    self.edge(goal, b, at(k + 1), at(k), &near)
+                };
                 runs.push((a, z));
                 k += 1;
             }

@@ -80,7 +80,13 @@ pub const SINGULAR_FLAG: f64 = 1e-7;
 
 /// Subproblem 1, or the hint when the angle is free; sets `singular` near
 /// the free case (within [`SINGULAR_FLAG`]).
-pub(crate) fn sp1_or(k: &Vector3<f64>, p: &Vector3<f64>, q: &Vector3<f64>, hint: f64, s: &mut bool) -> f64 {
+pub(crate) fn sp1_or(
+    k: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    hint: f64,
+    s: &mut bool,
+) -> f64 {
     if (p - k * k.dot(p)).norm() < SINGULAR_FLAG * p.norm() {
         *s = true;
     }
@@ -244,7 +250,13 @@ fn ur_planar(
 }
 
 /// The spherical wrist's closed form (module docs).
-pub(crate) fn spherical(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw, 8>, s: &mut bool) {
+pub(crate) fn spherical(
+    a: &Axes,
+    e: &Transform,
+    hint: &[f64],
+    out: &mut Few<Raw, 8>,
+    s: &mut bool,
+) {
     let (h, o) = (&a.h, &a.o);
     let (sh, wc) = (a.p_a, a.p_b);
     let rg = e.rotation;

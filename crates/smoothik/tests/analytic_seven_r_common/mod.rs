@@ -16,7 +16,10 @@ use smoothik::solve::{solve, Options};
 
 /// A file of `tests/data/urdf`.
 pub fn data(file: &str) -> String {
-    format!("{}/../../tests/data/urdf/{file}", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/../../tests/data/urdf/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 /// A real URDF, imported between `base` and `tip`.
@@ -70,12 +73,20 @@ pub fn check_pose(solver: &SevenR, q: &[f64]) {
     let model = solver.model();
     let goal = tool_pose(model, q);
     let found = solver.solve(&goal, None, Some(q)).unwrap();
-    assert!(!found.solutions.is_empty(), "{}: none at {q:?}", model.name());
+    assert!(
+        !found.solutions.is_empty(),
+        "{}: none at {q:?}",
+        model.name()
+    );
     assert!(found.solutions.len() <= 8);
     assert!((wrap_angle(found.free - solver.free_of(q))).abs() < 1e-12);
     for s in &found.solutions {
         let (dp, dr) = error(model, &s.q, &goal);
-        assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", model.name());
+        assert!(
+            dp <= 1e-10 && dr <= 1e-10,
+            "{}: {dp:e} {dr:e}",
+            model.name()
+        );
         assert!(s.q.iter().all(|x| x.is_finite()));
         assert_eq!(s.within_limits, model.within_limits(&s.q, 0.0));
     }
@@ -153,8 +164,18 @@ pub fn lock_last(model: &Model, q7: f64) -> Model {
         })
         .collect();
     let j7 = &joints[6];
-    let last = j7.child_pose(&Transform::identity(), j7.value(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, q7]));
-    Model::new("locked", *model.base(), specs, last * *model.flange(), *model.tool()).unwrap()
+    let last = j7.child_pose(
+        &Transform::identity(),
+        j7.value(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, q7]),
+    );
+    Model::new(
+        "locked",
+        *model.base(),
+        specs,
+        last * *model.flange(),
+        *model.tool(),
+    )
+    .unwrap()
 }
 
 /// `model` with joint `joint`'s origin moved by `dy` metres (y of its
@@ -187,5 +208,12 @@ pub fn shifted(model: &Model, joint: usize, shift: [f64; 3], tilt: f64) -> Model
             }
         })
         .collect();
-    Model::new("perturbed", *model.base(), specs, *model.flange(), *model.tool()).unwrap()
+    Model::new(
+        "perturbed",
+        *model.base(),
+        specs,
+        *model.flange(),
+        *model.tool(),
+    )
+    .unwrap()
 }

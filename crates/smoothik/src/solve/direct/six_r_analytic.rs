@@ -16,7 +16,8 @@ use crate::solve::{IkResult, Options};
 /// Registry description of `analytic`.
 pub const INFO: MethodInfo = MethodInfo {
     id: "analytic",
-    description: "closed form of a recognised 6R or 7R family (UR, spherical wrist, SRS, Panda): nearest",
+    description:
+        "closed form of a recognised 6R or 7R family (UR, spherical wrist, SRS, Panda): nearest",
     handles_limits: true,
     iterative: false,
     section: "4 (closed forms), section 7",
