@@ -151,6 +151,8 @@ def test_probe(probe, probe_results):
 PRELUDE = (
     "import numpy as np, smoothik as sik\n"
     "wam, panda = sik.robots.wam(), sik.robots.panda()\n"
+    # No closed form proves a far goal out of reach for this arm (the Panda's does).
+    "lap = sik.robots.laparoscopic()\n"
     "far = np.eye(4)\n"
     "far[0, 3] = 5.0\n"
 )
@@ -160,9 +162,9 @@ LONG_CALLS = {
     "stall_window=0)",
     "batch_of_unreachable_goals": "wam.ik_batch(np.tile([5.0, 5, 5], (10**6, 1)), method='dls', "
     "max_iter=10**6, stall_window=0)",
-    "batch_auto_restarts": "panda.ik_batch(np.array([far] * 10**4), method='auto', "
+    "batch_auto_restarts": "lap.ik_batch(np.array([far] * 10**4), method='auto', "
     "params={'max_restarts': 10**6})",
-    "auto_restarts": "panda.ik(far, method='auto', params={'max_restarts': 10**6})",
+    "auto_restarts": "lap.ik(far, method='auto', params={'max_restarts': 10**6})",
     "trajectory_of_unreachable_goals": "wam.ik_trajectory(np.tile([5.0, 5, 5], (10**5, 1)), "
     "method='dls', max_iter=10**6, stall_window=0)",
 }

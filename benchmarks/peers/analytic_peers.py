@@ -106,6 +106,55 @@ def eaik_solver(urdf, locked):
     return solve
 
 
+def poe(robot, q_home):
+    """Product-of-exponentials data of `robot` at `q_home` from FK and the
+    Jacobian: unit axes h (n, 3), points o on them (n, 3), the tool pose."""
+    tool = robot.fk(q_home)
+    jac = robot.jacobian(q_home)
+    h = jac[3:].T.copy()
+    v = jac[:3].T
+    o = np.array([tool[:3, 3] + np.cross(hi, vi) for hi, vi in zip(h, v, strict=True)])
+    return h, o, tool
+
+
+def ikgeo_solver(robot, locked):
+    """ik-geo on the 6R problem: the UR5 directly (three parallel, two
+    intersecting); a 7R arm with q7 locked reversed (its axes 5, 6 meet and
+    1-3 meet: a spherical wrist with intersecting first two axes)."""
+    from ik_geo import Robot as IkGeo
+
+    q_home = np.zeros(robot.dof)
+    if locked is not None:
+        q_home[locked] = Q7
+    h, o, tool = poe(robot, q_home)
+    if locked is None:
+        p = np.vstack([o[0], np.diff(o, axis=0), tool[:3, 3] - o[-1]])
+        bot = IkGeo.three_parallel_two_intersecting(h.tolist(), p.tolist())
+
+        def solve(pose):
+            r = pose[:3, :3] @ tool[:3, :3].T
+            return [q for q, _, ls in bot.get_ik_sorted(r, pose[:3, 3]) if not ls]
+
+        return solve
+    # Reversed chain: T^-1 = E'(q6) ... E'(q1) A with A = T(q_home)^-1.
+    a = np.linalg.inv(tool)
+    hr = np.array([-(a[:3, :3] @ h[5 - k]) for k in range(6)])
+    orr = np.array([a[:3, :3] @ o[5 - k] + a[:3, 3] for k in range(6)])
+    p = np.vstack([orr[0], np.diff(orr, axis=0), a[:3, 3] - orr[-1]])
+    bot = IkGeo.spherical_two_intersecting(hr.tolist(), p.tolist())
+
+    def solve(pose):
+        inv = np.linalg.inv(pose)
+        r = inv[:3, :3] @ a[:3, :3].T
+        out = []
+        for q, _, ls in bot.get_ik_sorted(r, inv[:3, 3]):
+            if not ls:
+                out.append(list(q)[::-1])
+        return out
+
+    return solve
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--goals", type=int, default=200)
@@ -115,19 +164,20 @@ def main() -> None:
     print("|---|---|---|---|")
     for name, robot, urdf, locked in robots():
         qs, poses = goals(robot, args.goals, args.seed, locked)
-        for label in ("smoothik", "EAIK"):
+        for label in ("smoothik", "EAIK", "ik-geo"):
             try:
                 if label == "smoothik":
                     fn = smoothik_solver(name, robot, qs)
-                else:
+                elif label == "EAIK":
                     fn = eaik_solver(urdf, locked)
+                else:
+                    fn = ikgeo_solver(robot, locked)
                 med, answers = timed(fn, poses)
             except Exception as exc:  # a peer's failure is reported, not fatal
                 print(f"| {name} | {label} | unavailable: {type(exc).__name__}: {exc} | |")
                 continue
             counts = [confirmed(robot, p, a, locked) for p, a in zip(poses, answers, strict=True)]
             print(f"| {name} | {label} | {med:.2f} | {np.mean(counts):.2f} |")
-    print("\nik-geo: not wired here (its Python API takes POE axes h, p; see the docstring).")
 
 
 if __name__ == "__main__":
