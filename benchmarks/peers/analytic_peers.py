@@ -41,7 +41,8 @@ def robots():
     iiwa = DATA / "iiwa" / "model.urdf"
     panda = DATA / "panda" / "panda.urdf"
     return [
-        ("ur5", sik.Robot.from_urdf(str(ur5), "base_link", "tool0"), ur5, None),
+        # EAIK ends the UR5 at wrist_3_link (tool0 is a fixed joint past it).
+        ("ur5", sik.Robot.from_urdf(str(ur5), "base_link", "wrist_3_link"), ur5, None),
         ("iiwa", sik.Robot.from_urdf(str(iiwa)), iiwa, 6),
         ("panda", sik.Robot.from_urdf(str(panda), "panda_link0", "panda_link8"), panda, 6),
     ]
@@ -93,14 +94,28 @@ def smoothik_solver(name, robot, qs):
     return solve
 
 
-def eaik_solver(urdf, locked):
+def eaik_solver(robot, urdf, locked):
     from eaik.IK_URDF import UrdfRobot
 
     fixed = [] if locked is None else [(locked, Q7)]
+    if "panda" in str(urdf):
+        fixed += [(7, 0.0), (8, 0.0)]  # the two finger joints
     bot = UrdfRobot(str(urdf), fixed)
+    # EAIK's end frame may differ from the URDF tip's by a constant offset
+    # (the UR5: x and z turned over); measured at q = 0.
+    q_home = np.zeros(robot.dof)
+    if locked is not None:
+        q_home[locked] = Q7
+        q6 = np.delete(q_home, locked)
+    else:
+        q6 = q_home
+    try:
+        offset = np.linalg.inv(robot.fk(q_home)) @ np.asarray(bot.fwdKin(q6))
+    except RuntimeError:  # EAIK's FK refuses a model with locked joints
+        offset = np.eye(4)
 
     def solve(pose):
-        sol = bot.IK(pose)
+        sol = bot.IK(pose @ offset)
         return [q for q, ls in zip(sol.Q, sol.is_LS, strict=False) if not ls]
 
     return solve
@@ -115,6 +130,13 @@ def poe(robot, q_home):
     v = jac[:3].T
     o = np.array([tool[:3, 3] + np.cross(hi, vi) for hi, vi in zip(h, v, strict=True)])
     return h, o, tool
+
+
+def meet(o1, h1, o2, h2):
+    """The midpoint of the common normal of two lines (intersecting axes)."""
+    a = np.array([h1, -h2]).T
+    t = np.linalg.lstsq(a, o2 - o1, rcond=None)[0]
+    return 0.5 * (o1 + t[0] * h1 + o2 + t[1] * h2)
 
 
 def ikgeo_solver(robot, locked):
@@ -132,11 +154,17 @@ def ikgeo_solver(robot, locked):
         bot = IkGeo.three_parallel_two_intersecting(h.tolist(), p.tolist())
 
         def solve(pose):
-            r = pose[:3, :3] @ tool[:3, :3].T
+            # ik-geo reads the rotation transposed (row-major as given).
+            r = (pose[:3, :3] @ tool[:3, :3].T).T
             return [q for q, _, ls in bot.get_ik_sorted(r, pose[:3, 3]) if not ls]
 
         return solve
     # Reversed chain: T^-1 = E'(q6) ... E'(q1) A with A = T(q_home)^-1.
+    # ik-geo wants the points of intersecting axes at their intersection.
+    s_pt, p_pt = meet(o[0], h[0], o[1], h[1]), meet(o[4], h[4], o[5], h[5])
+    o = o.copy()
+    o[0:3] = s_pt
+    o[4:6] = p_pt
     a = np.linalg.inv(tool)
     hr = np.array([-(a[:3, :3] @ h[5 - k]) for k in range(6)])
     orr = np.array([a[:3, :3] @ o[5 - k] + a[:3, 3] for k in range(6)])
@@ -145,7 +173,7 @@ def ikgeo_solver(robot, locked):
 
     def solve(pose):
         inv = np.linalg.inv(pose)
-        r = inv[:3, :3] @ a[:3, :3].T
+        r = (inv[:3, :3] @ a[:3, :3].T).T
         out = []
         for q, _, ls in bot.get_ik_sorted(r, inv[:3, 3]):
             if not ls:
@@ -169,7 +197,7 @@ def main() -> None:
                 if label == "smoothik":
                     fn = smoothik_solver(name, robot, qs)
                 elif label == "EAIK":
-                    fn = eaik_solver(urdf, locked)
+                    fn = eaik_solver(robot, urdf, locked)
                 else:
                     fn = ikgeo_solver(robot, locked)
                 med, answers = timed(fn, poses)
