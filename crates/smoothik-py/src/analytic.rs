@@ -81,6 +81,12 @@ impl Robot {
 /// value used (None for 6R) and why there are none (None when some).
 type Found = (Vec<Solution>, bool, Option<f64>, Option<String>);
 
+/// [`Found`] as Python sees it.
+type PyFound = (Vec<PySolution>, bool, Option<f64>, Option<String>);
+
+/// One free band for Python: (elbow, shoulder, wrist) signs, lo, hi (rad).
+type PyBand = ((i8, i8, i8), f64, f64);
+
 /// The solutions of a 6R family (`free` must be None) or of a 7R family at
 /// `free` (the hint's free value when None).
 fn solve_any(
@@ -162,7 +168,7 @@ pub fn solve_all(
     goal: ArrayLike<'_>,
     free: Option<f64>,
     hint: Option<ArrayLike<'_>>,
-) -> PyResult<(Vec<PySolution>, bool, Option<f64>, Option<String>)> {
+) -> PyResult<PyFound> {
     let (s, singular, free, reason) = solve_any(robot, &goal, free, hint)?;
     Ok((wrap(s), singular, free, reason))
 }
@@ -183,11 +189,7 @@ pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
 /// the free domain, edges refined by bisection.
 #[pyfunction(name = "analytic_free_bands")]
 #[pyo3(signature = (robot, goal, samples=360))]
-pub fn free_bands(
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    samples: usize,
-) -> PyResult<Vec<((i8, i8, i8), f64, f64)>> {
+pub fn free_bands(robot: &Robot, goal: ArrayLike<'_>, samples: usize) -> PyResult<Vec<PyBand>> {
     let goal = convert::transform("goal", &goal)?;
     let solver = analytic::SevenR::new(&robot.model).py()?;
     let bands = solver.feasible_bands(&goal, samples).py()?;

@@ -249,7 +249,7 @@ impl SevenRClosedForm {
                 let (raw, within) = self.0.fitted(&pose, f, &prev);
                 for (r, w) in raw.items.as_slice().iter().zip(within) {
                     let d = max_change(&r.q, &prev);
-                    if w && d <= SEVEN_R_STEP && next.is_none_or(|(b, _)| d < b) {
+                    if w && d <= SEVEN_R_STEP && !matches!(next, Some((b, _)) if b <= d) {
                         next = Some((d, r.q));
                     }
                 }

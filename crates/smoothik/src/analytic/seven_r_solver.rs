@@ -291,6 +291,8 @@ impl SevenR {
             .map(|k| self.feasible_at(goal, at(k), &near))
             .collect();
         let mut bands = Vec::new();
+        // `b` is the branch index: grid[k][b] its feasibility at sample k.
+        #[allow(clippy::needless_range_loop)]
         for b in 0..8 {
             let mut runs: Vec<(f64, f64)> = Vec::new();
             let mut k = 0;
