@@ -33,7 +33,7 @@
 //! Up to 8 solutions per free value, each polished by at most three Newton
 //! steps when rounding leaves an FK error above `1e-13` (the free joint of
 //! the Panda held), and confirmed by FK (within
-//! [`CONFIRM_TOLERANCE`](super::six_r_solve::CONFIRM_TOLERANCE) times the
+//! [`CONFIRM_TOLERANCE`] times the
 //! scale); never NaN. Allocation-free.
 
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
