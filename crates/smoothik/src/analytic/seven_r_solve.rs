@@ -32,7 +32,7 @@
 //!
 //! Up to 8 solutions per free value, each polished by at most three Newton
 //! steps when rounding leaves an FK error above `1e-13` (the free joint of
-//! the Panda held), and confirmed by FK (within
+//! the Panda held, damped near singular Jacobians), and confirmed by FK (within
 //! [`CONFIRM_TOLERANCE`] times the
 //! scale); never NaN. Allocation-free.
 
@@ -240,13 +240,18 @@ fn panda(a: &Axes7, goal: &Transform, q7: f64, hint: &[f64], out: &mut Few<Raw7,
 /// FK error below which a solution is not polished (m per metre of scale, rad).
 const POLISHED: f64 = 1e-13;
 
+/// Damping `lambda^2` of the polishing steps: singular values of the
+/// Jacobian far below `1e-6` (a shoulder or wrist nearly aligned) take no
+/// step, instead of a huge one.
+const POLISH_DAMPING: f64 = 1e-12;
+
 /// Confirms `q` by FK and, when the closed form's FK error exceeds
 /// [`POLISHED`] (rounding near a singularity), polishes it first by up to
 /// three damped least-squares Newton steps
-/// `dq = J^T (J J^T + 1e-18 I)^-1 e` (the world-frame Jacobian of the
-/// product of exponentials, the `fixed` joint's column zeroed). Whether the
-/// final `q` is finite and within the confirmation tolerance. One FK on the
-/// common path; allocation-free.
+/// `dq = J^T (J J^T + POLISH_DAMPING I)^-1 e` (the world-frame Jacobian of
+/// the product of exponentials, the `fixed` joint's column zeroed), keeping
+/// the best configuration met. Whether it is finite and within the
+/// confirmation tolerance. One FK on the common path; allocation-free.
 fn polish_confirm(
     axes: &Axes7,
     model: &Model,
@@ -257,19 +262,23 @@ fn polish_confirm(
     if q.iter().any(|x| !x.is_finite()) {
         return false;
     }
-    let ok = |dp: f64, dr: f64| dp <= CONFIRM_TOLERANCE * axes.scale && dr <= CONFIRM_TOLERANCE;
+    let (mut best, mut best_err) = (*q, (f64::INFINITY, f64::INFINITY));
     for step in 0..=3 {
         let at = tool_pose(model, q);
         let dp = (at.translation.vector - goal.translation.vector).norm();
         let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
-        if (dp <= POLISHED * axes.scale && dr <= POLISHED) || step == 3 {
-            return ok(dp, dr) && q.iter().all(|x| x.is_finite());
+        if q.iter().all(|x| x.is_finite())
+            && dp / axes.scale + dr < best_err.0 / axes.scale + best_err.1
+        {
+            (best, best_err) = (*q, (dp, dr));
         }
-        if !newton_step(axes, goal, &at, q, fixed) {
-            return ok(dp, dr);
+        let polished = dp <= POLISHED * axes.scale && dr <= POLISHED;
+        if polished || step == 3 || !newton_step(axes, goal, &at, q, fixed) {
+            break;
         }
     }
-    false
+    *q = best;
+    best_err.0 <= CONFIRM_TOLERANCE * axes.scale && best_err.1 <= CONFIRM_TOLERANCE
 }
 
 /// One damped least-squares step on `q` from its tool pose `at`; `false`
@@ -301,7 +310,7 @@ fn newton_step(
     let mut err = Vector6::zeros();
     err.fixed_rows_mut::<3>(0).copy_from(&ep);
     err.fixed_rows_mut::<3>(3).copy_from(&eo);
-    let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * 1e-18;
+    let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * POLISH_DAMPING;
     let Some(y) = jjt.lu().solve(&err) else {
         return false;
     };
