@@ -14,12 +14,18 @@
 //!    [`six_r_solve`] by the [`paden_kahan`] subproblems, every solution:
 //!    [`SixR`], [`family_of`]). Built-ins and real URDFs: `ur5` and the UR5
 //!    URDF of `tests/data/urdf/ur5` are `"ur"`, `puma560` is
-//!    `"spherical_wrist"`; the WAM, Panda and iiwa are 7R (no 6R family).
+//!    `"spherical_wrist"`; and the 7R families recognised from the joint
+//!    axes ([`seven_r`](mod@seven_r), solved at a fixed free parameter in
+//!    [`seven_r_solve`], [`SevenR`] with its bands): `iiwa14` and the iiwa
+//!    URDF are `"srs"` (free: the swivel angle), `panda` and the Panda URDF
+//!    `"panda"` (free: `q7`). [`family_name`] names any model's family
+//!    (docs/analytic.md lists them).
 //! 3. The free functions below: thin entry points taking `(model, goal, ...)`.
 //!
 //! Generic code (`solve`, path mode, the controller) reaches a family only
 //! through the [`ClosedForm`] trait ([`closed_form`]), got once per model
-//! from [`closed_form_for`]; the WAM implements it in [`wam_closed_form`].
+//! from [`closed_form_for`]; the WAM implements it in [`wam_closed_form`],
+//! the 7R families in [`seven_r_closed_form`](mod@seven_r_closed_form).
 //!
 //! Every solver returns [`Solution`]s (`q`, `within_limits`, `cost`,
 //! `swivel`, `branch`, `exact`), ranked best first (within limits first,
