@@ -14,12 +14,18 @@
 //!    [`six_r_solve`] by the [`paden_kahan`] subproblems, every solution:
 //!    [`SixR`], [`family_of`]). Built-ins and real URDFs: `ur5` and the UR5
 //!    URDF of `tests/data/urdf/ur5` are `"ur"`, `puma560` is
-//!    `"spherical_wrist"`; the WAM, Panda and iiwa are 7R (no 6R family).
+//!    `"spherical_wrist"`; and the 7R families recognised from the joint
+//!    axes ([`seven_r`](mod@seven_r), solved at a fixed free parameter in
+//!    [`seven_r_solve`], [`SevenR`] with its bands): `iiwa14` and the iiwa
+//!    URDF are `"srs"` (free: the swivel angle), `panda` and the Panda URDF
+//!    `"panda"` (free: `q7`). [`family_name`] names any model's family
+//!    (docs/analytic.md lists them).
 //! 3. The free functions below: thin entry points taking `(model, goal, ...)`.
 //!
 //! Generic code (`solve`, path mode, the controller) reaches a family only
 //! through the [`ClosedForm`] trait ([`closed_form`]), got once per model
-//! from [`closed_form_for`]; the WAM implements it in [`wam_closed_form`].
+//! from [`closed_form_for`]; the WAM implements it in [`wam_closed_form`],
+//! the 7R families in [`seven_r_closed_form`](mod@seven_r_closed_form).
 //!
 //! Every solver returns [`Solution`]s (`q`, `within_limits`, `cost`,
 //! `swivel`, `branch`, `exact`), ranked best first (within limits first,
@@ -36,6 +42,10 @@ mod optimise;
 pub mod paden_kahan;
 pub mod planar3r;
 pub mod redundant3r;
+pub mod seven_r;
+pub mod seven_r_closed_form;
+pub mod seven_r_solve;
+pub mod seven_r_solver;
 pub mod six_r;
 pub mod six_r_closed_form;
 pub mod six_r_solve;
@@ -55,6 +65,11 @@ pub use closed_form::{ClosedForm, Continuity, Resolution, SeedSet, CANDIDATE_SAM
 pub use families::closed_form_for;
 pub use laparoscopic::Laparoscopic;
 pub use planar3r::Planar3r;
+pub use seven_r::{family7_of, Family7};
+pub use seven_r_closed_form::seven_r_closed_form;
+pub use seven_r_solver::{
+    FreeBand, SevenR, SevenRSolutions, SEVEN_R_BAND_SAMPLES, SEVEN_R_SEARCH_STEP,
+};
 pub use six_r::{family_of, FamilyName};
 pub use six_r_closed_form::{SixR, SixRSolutions};
 pub use solution::{Branch, Cost, Interval, Solution, WAM_WEIGHTS};
@@ -334,4 +349,84 @@ fn nearest_in(
         .solutions
         .into_iter()
         .find(|s| s.within_limits))
+}
+
+/// Every solution of the world pose `goal` of a 7R arm of a recognised
+/// family ([`seven_r`](mod@seven_r)) at free value `free` (SRS: the swivel
+/// angle, Panda: `q7`, rad; `None`: the hint's), singular angles and
+/// whole-turn fitting from `hint` ([`SevenR::solve`]);
+/// [`crate::Error::AnalyticNotApplicable`] with the reason for an arm in no family.
+pub fn seven_r(
+    model: &Model,
+    goal: &Transform,
+    free: Option<f64>,
+    hint: Option<&[f64]>,
+) -> Result<SevenRSolutions> {
+    SevenR::new(model)?.solve(goal, free, hint)
+}
+
+/// The within-limits solution of a 7R family's arm nearest `q0`, the free
+/// value searched outward from `q0`'s ([`SevenR::nearest`]).
+pub fn seven_r_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    SevenR::new(model)?.nearest(goal, q0)
+}
+
+/// [`seven_r_nearest`] for an arm of `family` only, else
+/// [`crate::Error::AnalyticNotApplicable`].
+fn nearest_in7(
+    model: &Model,
+    goal: &Transform,
+    q0: &[f64],
+    family: Family7,
+) -> Result<Option<Solution>> {
+    let solver = SevenR::new(model).map_err(|e| match e {
+        crate::Error::AnalyticNotApplicable { reason, .. } => crate::Error::AnalyticNotApplicable {
+            solver: family.solver_id().into(),
+            reason,
+        },
+        other => other,
+    })?;
+    if solver.family() != family {
+        return Err(crate::Error::AnalyticNotApplicable {
+            solver: family.solver_id().into(),
+            reason: format!(
+                "the arm is in the {} family, not {}",
+                solver.family().as_str(),
+                family.as_str()
+            ),
+        });
+    }
+    solver.nearest(goal, q0)
+}
+
+/// [`seven_r_nearest`] for an SRS arm only ([`Family7::Srs`]).
+pub fn srs_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    nearest_in7(model, goal, q0, Family7::Srs)
+}
+
+/// [`seven_r_nearest`] for a Panda-like arm only ([`Family7::Panda`]).
+pub fn panda_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    nearest_in7(model, goal, q0, Family7::Panda)
+}
+
+/// The within-limits solution nearest `q0` of any recognised 6R or 7R
+/// family ([`six_r_nearest`] for 6 variables, [`seven_r_nearest`] for 7),
+/// else [`crate::Error::AnalyticNotApplicable`] with the reason.
+pub fn analytic_nearest(model: &Model, goal: &Transform, q0: &[f64]) -> Result<Option<Solution>> {
+    if model.dof() == 7 {
+        seven_r_nearest(model, goal, q0)
+    } else {
+        six_r_nearest(model, goal, q0)
+    }
+}
+
+/// The name of `model`'s analytic family: `"wam"`, `"ur"`,
+/// `"spherical_wrist"`, `"srs"`, `"panda"`, or `None`.
+pub fn family_name(model: &Model) -> Option<&'static str> {
+    if Wam::new(model).is_ok() {
+        return Some("wam");
+    }
+    family_of(model)
+        .map(FamilyName::as_str)
+        .or_else(|| family7_of(model).map(Family7::as_str))
 }
