@@ -115,6 +115,7 @@ class Robot:
         candidate_budget: int | None = None,
         memory_limit: int | None = None,
         seed: int = 0,
+        threads: int | None = None,
     ) -> PathResult: ...
     @property
     def name(self) -> str: ...

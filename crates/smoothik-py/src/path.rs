@@ -127,8 +127,10 @@ impl Robot {
     /// (midpoints inserted where needed), then the fewest reconfigurations
     /// and the least joint cost. poses: (N, 4, 4) or (N, m); q0: the start
     /// (the first step must be continuous from it; None: a free start).
-    /// cost: "path_length" or "largest_step"; weights: per joint.
-    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0))]
+    /// cost: "path_length" or "largest_step"; weights: per joint. threads:
+    /// of the parallel stages (None: one per core); the path is the same on
+    /// any number.
+    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None))]
     #[allow(clippy::too_many_arguments)]
     fn ik_path(
         &self,
@@ -149,6 +151,7 @@ impl Robot {
         #[pyo3(from_py_with = convert::candidate_budget)] candidate_budget: Option<usize>,
         #[pyo3(from_py_with = convert::memory_limit)] memory_limit: Option<usize>,
         #[pyo3(from_py_with = convert::seed)] seed: usize,
+        #[pyo3(from_py_with = convert::threads)] threads: Option<usize>,
     ) -> PyResult<PyPathResult> {
         let goals = indexed_goals(py, self, &poses, task)?;
         let q0 = match q0 {
@@ -191,6 +194,7 @@ impl Robot {
             candidate_budget: candidate_budget.unwrap_or(defaults.candidate_budget),
             memory_limit: memory_limit.unwrap_or(defaults.memory_limit),
             seed: seed as u64,
+            threads,
             ..defaults
         };
         let model = self.model.clone();

@@ -24,10 +24,12 @@ fn a_model_gets_its_family_once_and_only_the_wam_has_one() {
     assert!(Arc::ptr_eq(&a, &b), "cached by Model::identity");
     assert_eq!(a.family(), "wam");
     assert_eq!(a.model().identity(), wam.identity());
-    for name in ["panda", "iiwa14", "ur5", "planar3r"] {
+    for name in ["panda", "iiwa14", "planar3r"] {
         let m = robots::load(name).unwrap();
         assert!(closed_form_for(&m).is_none(), "{name}");
     }
+    let ur5 = closed_form_for(&robots::ur5()).expect("the UR5 is in the 6R UR family");
+    assert_eq!(ur5.family(), "ur");
 }
 
 #[test]

@@ -8,6 +8,7 @@ use std::cell::RefCell;
 use std::sync::Arc;
 
 use super::closed_form::ClosedForm;
+use super::six_r_closed_form::SixRClosedForm;
 use super::wam_closed_form::WamClosedForm;
 use crate::model::Model;
 
@@ -15,13 +16,11 @@ use crate::model::Model;
 /// model is not of the family.
 type Recognise = fn(&Model) -> Option<Arc<dyn ClosedForm>>;
 
-/// Every family with a [`ClosedForm`], tried in order. The 6R families'
-/// [`super::six_r_closed_form::SixRClosedForm`] is written and tested on its
-/// own but not registered yet: with its candidates, path mode's UR5 test bed
-/// reports a step continuous that dense re-solving does not confirm
-/// (issues 14 and 15), so `auto` and path mode do not use it until path
-/// mode's edge verifier is strengthened.
-const FAMILIES: &[Recognise] = &[WamClosedForm::recognise];
+/// Every family with a [`ClosedForm`], tried in order.
+const FAMILIES: &[Recognise] = &[
+    WamClosedForm::recognise,
+    SixRClosedForm::recognise,
+];
 
 /// Models remembered per thread by [`closed_form_for`].
 const CACHED_MODELS: usize = 4;

@@ -313,9 +313,7 @@ impl SixRClosedForm {
 }
 
 /// The 6R families' [`ClosedForm`] for `model` (`None` when it is in no
-/// family). Not yet registered in [`super::closed_form_for`], so `auto` and
-/// path mode do not use it yet (see `analytic/families.rs`); tests and
-/// callers reach it here.
+/// family); the same one [`super::closed_form_for`] returns for such a model.
 pub fn six_r_closed_form(model: &Model) -> Option<Arc<dyn ClosedForm>> {
     SixRClosedForm::recognise(model)
 }

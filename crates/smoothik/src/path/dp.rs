@@ -33,6 +33,8 @@ pub struct Choice {
     pub nodes: Vec<usize>,
     /// Link index into each layer, `None` for a jump (or no start).
     pub links: Vec<Option<usize>>,
+    /// The reconfigurations of the chosen path.
+    pub breaks: usize,
 }
 
 /// Runs the programme; `start` is whether a `q0` is given.
@@ -98,6 +100,7 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
     }
     let last = &scores[n - 1];
     let mut at = (0..last.len()).fold(0, |b, i| if last[i].better(&last[b]) { i } else { b });
+    let breaks = last[at].breaks;
     let mut nodes = vec![0; n];
     let mut links = vec![None; n];
     for k in (0..n).rev() {
@@ -105,7 +108,11 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
         links[k] = scores[k][at].link;
         at = scores[k][at].from;
     }
-    Choice { nodes, links }
+    Choice {
+        nodes,
+        links,
+        breaks,
+    }
 }
 
 fn zero() -> Score {

@@ -2,22 +2,38 @@
 //! the Cartesian segment between their goals, and tracking a configuration
 //! along a segment.
 //!
-//! A step from `qa` (goal at fraction `ta` of the segment) to `qb` (at `tb`)
-//! is verified when its largest joint change is at most
-//! [`super::PathOptions::max_step`] and the tool at the joint midpoint
-//! `(qa + qb) / 2` lies within the precision of the segment's goal at
-//! `(ta + tb) / 2`. Otherwise the midpoint goal is solved by a local solve
-//! seeded at the joint midpoint and both halves are verified in turn
-//! (adaptive midpoint insertion, up to [`super::PathOptions::max_depth`]
-//! halvings); a midpoint farther from either end than the ends are from each
-//! other is a branch change and fails the edge. Both ends and every inserted
-//! point are solutions within limits, and the joint box is convex, so every
-//! sub-step's joint interpolation stays within limits.
+//! A sub-step from `qa` (goal at fraction `ta` of the segment) to `qb` (at
+//! `tb`), both solutions within limits, is verified when
 //!
-//! Resolution, honestly: the deviation is checked at the midpoint of each
-//! sub-step, not everywhere along it; sub-steps are short (joint change at
-//! most `max_step`), where the deviation of a smooth motion is quadratic in
-//! the step and peaks near the midpoint.
+//! 1. its largest joint change is at most [`super::PathOptions::max_step`];
+//! 2. the deviation of its joint interpolation `q(s) = qa + s (qb - qa)`
+//!    from the Cartesian segment (translation linear, rotation by slerp) is
+//!    within the precision *everywhere* on `[0, 1]`, not only where it is
+//!    sampled: the deviation is measured at `s = 1/2` and bounded between
+//!    the samples by the second derivative of the forward kinematics along
+//!    a joint line (`|d^2 p / ds^2| <= sum_ij |dq_i| |dq_j| L_max(i,j)`,
+//!    `L_j` a bound on the distance from axis `j` to the tool point,
+//!    [`lever_bounds`]; see `second_derivative_bounds`); the Cartesian
+//!    segment itself has none, so the deviation anywhere is at most the
+//!    largest sampled one plus `M / 32` (linear interpolation of a C^2
+//!    function between samples `1/2` apart);
+//! 3. the same branch: the midpoint goal, solved by a local solve seeded
+//!    at the joint midpoint, converges within limits within
+//!    [`BRANCH_DEVIATION`] (largest joint change) of it, so that a
+//!    solution curve follows the chord in joint space, not only in
+//!    Cartesian space (near a singularity a small Cartesian deviation can
+//!    hide a large joint one).
+//!
+//! Otherwise the solved midpoint is inserted (adaptive midpoint insertion,
+//! up to [`super::PathOptions::max_depth`] halvings) and both halves are
+//! verified in turn; a midpoint farther from either end than the ends are
+//! from each other is a branch change and fails the edge. Both ends and
+//! every inserted point are solutions within limits, and the joint box is
+//! convex, so every sub-step's joint interpolation stays within limits.
+//!
+//! Resolution, honestly: items 1 and 2 hold for the whole sub-step by the
+//! bound; item 3 is checked at the midpoint of each sub-step, where the
+//! distance of a smooth solution curve from its chord peaks.
 
 use super::interpolate::goal_between;
 use super::result::BreakReason;
@@ -27,7 +43,7 @@ use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::methods::ParamValue;
-use crate::model::Model;
+use crate::model::{JointKind, Model};
 use crate::solve::trajectory::TRAJECTORY_CENTRING;
 use crate::solve::{Options, Solver, SolverWorkspace, LIMIT_TOLERANCE};
 
@@ -40,6 +56,32 @@ pub const TRACK_DEPTH: usize = 3;
 
 /// Midpoint halvings allowed when verifying a pair of existing candidates.
 pub const PAIR_DEPTH: usize = 3;
+
+/// Largest joint change [rad or m] between a sub-step's joint midpoint and
+/// the solution its local solve converges to, for the sub-step to count as
+/// one branch (item 3 of the module).
+pub const BRANCH_DEVIATION: f64 = 0.02;
+
+/// Per joint (in chain order), a bound \[m\] on the distance from its axis
+/// to the tool point over the whole joint box: the sum of the lengths of
+/// every fixed translation after it (origins, flange, tool) and of the
+/// largest travel of every prismatic joint after it.
+pub fn lever_bounds(model: &Model) -> Vec<f64> {
+    let joints = model.joints();
+    let mut out = vec![0.0; joints.len()];
+    let mut after =
+        model.flange().translation.vector.norm() + model.tool().translation.vector.norm();
+    for (i, j) in joints.iter().enumerate().rev() {
+        out[i] = after;
+        after += j.origin.translation.vector.norm();
+        if j.kind == JointKind::Prismatic {
+            let v = &model.variables()[j.variable];
+            let reach = v.lower.abs().max(v.upper.abs());
+            after += j.offset.abs() + j.multiplier.abs() * if reach.is_finite() { reach } else { 0.0 };
+        }
+    }
+    out
+}
 
 /// A verified edge: its inserted points and its joint cost.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,6 +116,10 @@ pub struct Tracker<'a> {
     path: &'a PathOptions,
     ws: SolverWorkspace,
     mid: Vec<f64>,
+    /// [`lever_bounds`] of the model.
+    lever: Vec<f64>,
+    /// Per joint, its motion along the current chord (scratch).
+    travel: Vec<f64>,
     /// Local solves made (for the budgets).
     pub solves: usize,
 }
@@ -114,6 +160,8 @@ impl<'a> Tracker<'a> {
             path,
             ws: SolverWorkspace::new(model),
             mid: vec![0.0; model.dof()],
+            lever: lever_bounds(model),
+            travel: vec![0.0; model.joints().len()],
             solves: 0,
         }
     }
@@ -217,22 +265,21 @@ impl<'a> Tracker<'a> {
         for ((m, a), b) in self.mid.iter_mut().zip(qa).zip(qb) {
             *m = 0.5 * (a + b);
         }
-        if span <= self.path.max_step {
-            let (dp, dr) = goal_distance(&seg.at(tm), &tool_pose(self.model, &self.mid));
-            if dp <= self.path.precision_position && dr <= self.path.precision_orientation {
-                let len = self.path.step_cost(qa, qb);
-                *cost = self.path.combine(*cost, len);
-                return Ok(Ok(()));
-            }
+        let goal = seg.at(tm);
+        let mid_ok = span <= self.path.max_step && self.chord_within_precision(&goal, qa, qb);
+        let seed = self.mid.clone();
+        let qm = match self.solve_local(&goal, &seed)? {
+            Ok(q) => q,
+            Err(reason) => return Ok(Err(reason)),
+        };
+        if mid_ok && largest_change(&qm, &seed) <= BRANCH_DEVIATION {
+            let len = self.path.step_cost(qa, qb);
+            *cost = self.path.combine(*cost, len);
+            return Ok(Ok(()));
         }
         if depth >= self.path.max_depth {
             return Ok(Err(BreakReason::Deviation));
         }
-        let seed = self.mid.clone();
-        let qm = match self.solve_local(&seg.at(tm), &seed)? {
-            Ok(q) => q,
-            Err(reason) => return Ok(Err(reason)),
-        };
         if largest_change(&qm, qa).max(largest_change(&qm, qb)) > span + 1e-9 {
             return Ok(Err(BreakReason::Deviation));
         }
@@ -241,6 +288,48 @@ impl<'a> Tracker<'a> {
         }
         inserted.push((tm, qm.clone()));
         self.verify_span(seg, &qm, tm, qb, tb, depth + 1, inserted, cost)
+    }
+
+    /// Whether the joint interpolation from `qa` to `qb` stays within the
+    /// precision of the Cartesian segment everywhere (item 2 of the
+    /// module): the deviation of the joint midpoint (in `self.mid`) from
+    /// `goal`, plus the ends' tolerances, plus the second-derivative bound.
+    fn chord_within_precision(&mut self, goal: &Goal, qa: &[f64], qb: &[f64]) -> bool {
+        let (dp, dr) = goal_distance(goal, &tool_pose(self.model, &self.mid));
+        let (mp, mr) = self.second_derivative_bounds(qa, qb);
+        dp + mp / 32.0 + self.options.tol_position <= self.path.precision_position
+            && dr + mr / 32.0 + self.options.tol_orientation <= self.path.precision_orientation
+    }
+
+    /// Bounds on the second derivatives of the tool's position \[m\] and
+    /// orientation \[rad\] along the chord `q(s) = qa + s (qb - qa)`,
+    /// `s` in `[0, 1]`. With `a_i` the motion of joint `i` along the chord:
+    /// `d^2 p / ds^2 = sum_ij a_i a_j d^2 p / dq_i dq_j`, where for two
+    /// revolute joints `i <= j` the term `z_i x (z_j x (p - o_j))` is at most
+    /// the lever of joint `j` ([`lever_bounds`]), a term with a prismatic
+    /// joint at most 1 (zero when the prismatic one comes first); the
+    /// angular velocity `sum_i a_i z_i` changes at most by
+    /// `sum_{i<j} a_i a_j`, bounded by `(sum_i a_i)^2` over revolute joints
+    /// (a factor 2 of margin for the curvature of the rotation's log map).
+    fn second_derivative_bounds(&mut self, qa: &[f64], qb: &[f64]) -> (f64, f64) {
+        let joints = self.model.joints();
+        for (t, j) in self.travel.iter_mut().zip(joints) {
+            *t = (j.multiplier * (qb[j.variable] - qa[j.variable])).abs();
+        }
+        let (mut mp, mut rev) = (0.0, 0.0);
+        for (i, ji) in joints.iter().enumerate() {
+            let ai = self.travel[i];
+            if ji.kind == JointKind::Revolute {
+                rev += ai;
+            }
+            for (j, jj) in joints.iter().enumerate().skip(i) {
+                let both = ji.kind == JointKind::Revolute && jj.kind == JointKind::Revolute;
+                let bound = if both { self.lever[j] } else { 1.0 };
+                let pair = if i == j { 1.0 } else { 2.0 };
+                mp += pair * ai * self.travel[j] * bound;
+            }
+        }
+        (mp, rev * rev)
     }
 
     /// One local solve of `goal` from `seed`: the configuration when

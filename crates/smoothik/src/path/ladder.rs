@@ -316,3 +316,98 @@ impl Builder<'_, '_> {
         Ok(())
     }
 }
+
+/// The ladder of the reference chains alone (the lazy first stage of
+/// [`super::solve_path`]): per waypoint the chains' configurations that
+/// reach it (identical ones merged), and per step each chain's own step
+/// and every step between two chains' nodes closer than `pair_radius`,
+/// verified. Steps are independent, so they are verified in parallel
+/// across waypoints on `pool`, one tracker per worker (`tracker` makes
+/// one); the ladder is the same on any number of threads.
+pub fn chains_only<'t, F>(
+    inputs: &Inputs<'_>,
+    tracker: F,
+    opts: &PathOptions,
+    pool: &rayon::ThreadPool,
+) -> Result<Ladder>
+where
+    F: Fn() -> Result<Tracker<'t>> + Sync,
+{
+    use rayon::prelude::*;
+    let n = inputs.goals.len();
+    let mut layers: Vec<Vec<Node>> = vec![Vec::new(); n];
+    let mut chain_nodes = vec![vec![None; n]; inputs.chains.len()];
+    for k in 0..n {
+        for (c, (qs, reached)) in inputs.chains.iter().enumerate() {
+            if !reached[k] {
+                continue;
+            }
+            let layer = &mut layers[k];
+            let i = layer.iter().position(|x| x.q == qs[k]).unwrap_or_else(|| {
+                layer.push(Node {
+                    q: qs[k].clone(),
+                    reached: true,
+                    fail: None,
+                });
+                layer.len() - 1
+            });
+            chain_nodes[c][k] = Some(i);
+        }
+        if layers[k].is_empty() {
+            layers[k].push(Node {
+                q: inputs.chains[0].0[k].clone(),
+                reached: false,
+                fail: None,
+            });
+        }
+    }
+    let step_links = |t: &mut Tracker<'t>, k: usize| -> Result<Vec<Link>> {
+        let (prev, ga): (Vec<(usize, &[f64])>, Goal) = if k == 0 {
+            match inputs.start {
+                Some((q0, g)) => (vec![(0, q0)], g),
+                None => return Ok(Vec::new()),
+            }
+        } else {
+            let prev = layers[k - 1]
+                .iter()
+                .enumerate()
+                .filter(|(_, x)| x.reached)
+                .map(|(i, x)| (i, x.q.as_slice()))
+                .collect();
+            (prev, inputs.goals[k - 1])
+        };
+        let mut links = Vec::new();
+        for (from, qa) in prev {
+            for (to, node) in layers[k].iter().enumerate().filter(|(_, x)| x.reached) {
+                let same_chain = chain_nodes.iter().any(|nodes| {
+                    nodes[k] == Some(to) && (k == 0 || nodes[k - 1] == Some(from))
+                });
+                let depth = if same_chain {
+                    opts.max_depth
+                } else if largest_change(qa, &node.q) <= opts.pair_radius {
+                    PAIR_DEPTH
+                } else {
+                    continue;
+                };
+                if let Ok(edge) = t.verify(qa, &node.q, &ga, &inputs.goals[k], depth)? {
+                    links.push(Link { from, to, edge });
+                }
+            }
+        }
+        Ok(links)
+    };
+    let links = pool.install(|| {
+        (0..n)
+            .into_par_iter()
+            .map_init(&tracker, |t, k| match t {
+                Ok(t) => step_links(t, k),
+                Err(e) => Err(e.clone()),
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    Ok(Ladder {
+        layers,
+        links,
+        incomplete: false,
+    })
+}

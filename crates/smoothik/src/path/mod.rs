@@ -4,7 +4,10 @@
 //! assembly mode to another, causing dangerous moves"; the bad decision of
 //! Figure 45, section 6.2).
 //!
-//! Four stages:
+//! Four stages, run lazily: first over the reference paths alone (the
+//! greedy trajectory and a seeded loop of `auto`, their steps verified in
+//! parallel across waypoints, [`ladder::chains_only`]); only when their
+//! best path breaks somewhere is the full ladder of candidates built:
 //!
 //! 1. Candidates per waypoint ([`candidates`], [`analytic_source`]): the
 //!    greedy path of [`crate::solve::trajectory::solve_trajectory`] (method
@@ -119,6 +122,10 @@ pub struct PathOptions {
     pub memory_limit: usize,
     /// Seed of the random starts of the numeric source.
     pub seed: u64,
+    /// Threads of the parallel stages (`None`: one per core; `Some(t)`, `t`
+    /// in `[1, 1024]`, clamped to the cores). The result is the same on any
+    /// number.
+    pub threads: Option<usize>,
 }
 
 impl Default for PathOptions {
@@ -141,6 +148,7 @@ impl Default for PathOptions {
             candidate_budget: usize::MAX,
             memory_limit: 1 << 30,
             seed: 0,
+            threads: None,
         }
     }
 }
@@ -200,6 +208,7 @@ impl PathOptions {
                 "must be <= 20",
             ));
         }
+        crate::solve::batch::effective_threads(self.threads)?;
         if let Some(w) = &self.weights {
             crate::error::check_length("weights", w, dof)?;
             if let Some(&bad) = w.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
@@ -250,17 +259,6 @@ pub fn solve_path(
     check_inputs(model, goals, q0, options, path)?;
     let start = q0.map_or_else(|| model.middle(), <[f64]>::to_vec);
     let greedy = solve_trajectory(model, goals, &start, "auto", options, None)?;
-    let mut tracker = edges::Tracker::for_path(model, options, path)?;
-    let mut source: Box<dyn CandidateSource> =
-        match analytic_source::analytic_source(model, options, path.seed, path.min_separation)? {
-            Some(s) => s,
-            None => Box::new(NumericSource::new(
-                model,
-                options,
-                path.seed,
-                path.min_separation,
-            )?),
-        };
     let task = goals[0].task();
     let start_goal = q0.map(|q| (q, Goal::of_pose(task, &tool_pose(model, q))));
     let chains = [
@@ -272,8 +270,17 @@ pub fn solve_path(
         start: start_goal,
         chains: &chains,
     };
-    let ladder = ladder::build(&inputs, &mut tracker, source.as_mut(), path)?;
-    let choice = dp::choose(&ladder, q0, path);
+    let pool = crate::solve::batch::pool(path.threads)?;
+    let make_tracker = || edges::Tracker::for_path(model, options, path);
+    let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool)?;
+    let mut choice = dp::choose(&ladder, q0, path);
+    let mut source: Option<Box<dyn CandidateSource>> = None;
+    if choice.breaks > 0 {
+        let mut tracker = make_tracker()?;
+        let src = source.insert(candidate_source(model, options, path)?);
+        ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;
+        choice = dp::choose(&ladder, q0, path);
+    }
     let assembly = dp::Assembly {
         model,
         goals,
@@ -287,13 +294,32 @@ pub fn solve_path(
         } else {
             Some(out.q[r.row - 1].as_slice())
         };
-        if let Some(from) = from {
-            if source.proves_break(from, &goals[r.waypoint])? == Some(true) {
+        if let (Some(from), Some(src)) = (from, source.as_mut()) {
+            if src.proves_break(from, &goals[r.waypoint])? == Some(true) {
                 r.established = Established::Analytic;
             }
         }
     }
     Ok(out)
+}
+
+/// The analytic source of the model's family, else the numeric one.
+fn candidate_source<'a>(
+    model: &'a Model,
+    options: &'a Options,
+    path: &PathOptions,
+) -> Result<Box<dyn CandidateSource + 'a>> {
+    Ok(
+        match analytic_source::analytic_source(model, options, path.seed, path.min_separation)? {
+            Some(s) => s,
+            None => Box::new(NumericSource::new(
+                model,
+                options,
+                path.seed,
+                path.min_separation,
+            )?),
+        },
+    )
 }
 
 /// Each goal solved by `auto` seeded by the previous answer (`start` for

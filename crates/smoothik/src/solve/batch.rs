@@ -127,7 +127,7 @@ struct Pools {
 /// The kept pool for `threads` (built on first use; rebuilt after a fork:
 /// a child process has the parent's pools but none of their threads, so it
 /// leaks them and builds its own).
-fn pool(threads: Option<usize>) -> Result<Arc<ThreadPool>> {
+pub(crate) fn pool(threads: Option<usize>) -> Result<Arc<ThreadPool>> {
     let t = effective_threads(threads)?;
     static POOLS: OnceLock<Mutex<Pools>> = OnceLock::new();
     let pid = std::process::id();
