@@ -91,9 +91,17 @@ fn memory_and_settings_are_checked_before_work() {
 #[test]
 fn a_budget_that_runs_out_returns_a_flagged_complete_length_path() {
     let (arm, q0, g) = goals(15);
+    // Steps of about 0.005 rad with sub-steps of at most 0.001 rad and one halving:
+    // every reference step breaks, so the full ladder is built and the
+    // budgets run out in it.
+    let breaking = PathOptions {
+        max_step: 0.001,
+        max_depth: 1,
+        ..PathOptions::default()
+    };
     let p = PathOptions {
         candidate_budget: 1,
-        ..PathOptions::default()
+        ..breaking.clone()
     };
     let r = solve_path(&arm, &g, Some(&q0), &Options::default(), &p).unwrap();
     assert!(!r.complete);
@@ -101,10 +109,18 @@ fn a_budget_that_runs_out_returns_a_flagged_complete_length_path() {
     assert!(r.reached.iter().all(|&x| x));
     let p = PathOptions {
         time_budget: 1e-9,
-        ..PathOptions::default()
+        ..breaking
     };
     let r = solve_path(&arm, &g, Some(&q0), &Options::default(), &p).unwrap();
     assert!(!r.complete && r.reached.iter().all(|&x| x));
+    // A path its reference chains already follow continuously needs no
+    // search: complete whatever the budget.
+    let p = PathOptions {
+        time_budget: 1e-9,
+        ..PathOptions::default()
+    };
+    let r = solve_path(&arm, &g, Some(&q0), &Options::default(), &p).unwrap();
+    assert!(r.complete && r.reconfigurations.is_empty());
 }
 
 #[test]

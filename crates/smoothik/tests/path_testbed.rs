@@ -1,7 +1,9 @@
 //! Path mode on the test bed (circles, squares, lines, a rotation about the
-//! tool axis, a figure eight) on the Panda, iiwa and UR5 from mid-range
-//! starts: continuity re-verified densely, never more breaks than the greedy
-//! trajectory or a seeded loop of `auto`.
+//! tool axis, a figure eight) on the Panda, iiwa and UR5 (the UR5 with its
+//! 6R closed form's candidates) from several mid-range starts: every step
+//! reported continuous re-verified by dense re-solving, never more breaks
+//! than the greedy trajectory or a seeded loop of `auto`; also with the
+//! tracker's centring off.
 
 mod path_common;
 
@@ -16,10 +18,19 @@ use smoothik::solve::{solve, Options};
 
 const WAYPOINTS: usize = 40;
 
+/// Random starts per trace.
+const STARTS: u64 = 3;
+
 /// Steps of a joint path (from `q0`) that path mode's own verifier does not confirm.
-fn unverified(model: &Model, q0: &[f64], q: &[Vec<f64>], goals: &[Goal]) -> usize {
-    let (options, path) = (Options::default(), PathOptions::default());
-    let mut tracker = Tracker::for_path(model, &options, &path).unwrap();
+fn unverified(
+    model: &Model,
+    options: &Options,
+    q0: &[f64],
+    q: &[Vec<f64>],
+    goals: &[Goal],
+) -> usize {
+    let path = PathOptions::default();
+    let mut tracker = Tracker::for_path(model, options, &path).unwrap();
     let mut prev = (q0.to_vec(), Goal::Pose(tool_pose(model, q0)));
     let mut count = 0;
     for (qk, gk) in q.iter().zip(goals) {
@@ -33,14 +44,12 @@ fn unverified(model: &Model, q0: &[f64], q: &[Vec<f64>], goals: &[Goal]) -> usiz
     count
 }
 
-fn seeded_loop(model: &Model, q0: &[f64], goals: &[Goal]) -> Vec<Vec<f64>> {
+fn seeded_loop(model: &Model, options: &Options, q0: &[f64], goals: &[Goal]) -> Vec<Vec<f64>> {
     let mut prev = q0.to_vec();
     goals
         .iter()
         .map(|g| {
-            prev = solve(model, g, "auto", &prev, &Options::default())
-                .unwrap()
-                .q;
+            prev = solve(model, g, "auto", &prev, options).unwrap().q;
             prev.clone()
         })
         .collect()
@@ -61,59 +70,76 @@ fn check_continuous_steps(model: &Model, q0: &[f64], r: &PathResult) {
     }
 }
 
-fn run_robot(model: &Model) {
+fn run_robot(model: &Model, options: &Options) {
     for kind in TRACES {
-        let (q0, goals) = reachable_start(model, kind, WAYPOINTS, 0);
-        let r = solve_path(
-            model,
-            &goals,
-            Some(&q0),
-            &Options::default(),
-            &PathOptions::default(),
-        )
-        .unwrap();
-        assert_eq!(r.rows.len(), goals.len());
-        assert!(
-            r.reached.iter().all(|&x| x),
-            "{kind}: a reachable waypoint was not reached"
-        );
-        for (k, &row) in r.rows.iter().enumerate() {
-            assert_eq!(r.source[row], k as f64);
-            let (dp, dr) =
-                smoothik::kinematics::task::goal_distance(&goals[k], &tool_pose(model, &r.q[row]));
-            assert!(dp <= 1e-4 && dr <= 1e-3);
-            assert!(model.within_limits(&r.q[row], 1e-9));
+        for start in 0..STARTS {
+            run_trace(model, options, kind, start);
         }
-        assert!(r.source.windows(2).all(|w| w[0] < w[1]));
-        check_continuous_steps(model, &q0, &r);
-        let breaks = r.steps.iter().filter(|s| !s.continuous).count();
-        assert_eq!(breaks, r.reconfigurations.len());
-        let greedy =
-            solve_trajectory(model, &goals, &q0, "auto", &Options::default(), None).unwrap();
-        let greedy_breaks = unverified(model, &q0, &greedy.q, &goals);
-        let loop_breaks = unverified(model, &q0, &seeded_loop(model, &q0, &goals), &goals);
-        assert!(
-            r.reconfigurations.len() <= greedy_breaks.min(loop_breaks),
-            "{} {kind}: {} breaks, greedy {greedy_breaks}, loop {loop_breaks}",
-            model.name(),
-            r.reconfigurations.len()
-        );
     }
+}
+
+fn run_trace(model: &Model, options: &Options, kind: &str, start: u64) {
+    let (q0, goals) = reachable_start(model, kind, WAYPOINTS, start);
+    let r = solve_path(model, &goals, Some(&q0), options, &PathOptions::default()).unwrap();
+    assert_eq!(r.rows.len(), goals.len());
+    assert!(
+        r.reached.iter().all(|&x| x),
+        "{kind}: a reachable waypoint was not reached"
+    );
+    for (k, &row) in r.rows.iter().enumerate() {
+        assert_eq!(r.source[row], k as f64);
+        let (dp, dr) =
+            smoothik::kinematics::task::goal_distance(&goals[k], &tool_pose(model, &r.q[row]));
+        assert!(dp <= 1e-4 && dr <= 1e-3);
+        assert!(model.within_limits(&r.q[row], 1e-9));
+    }
+    assert!(r.source.windows(2).all(|w| w[0] < w[1]));
+    check_continuous_steps(model, &q0, &r);
+    let breaks = r.steps.iter().filter(|s| !s.continuous).count();
+    assert_eq!(breaks, r.reconfigurations.len());
+    let greedy = solve_trajectory(model, &goals, &q0, "auto", options, None).unwrap();
+    let greedy_breaks = unverified(model, options, &q0, &greedy.q, &goals);
+    let looped = seeded_loop(model, options, &q0, &goals);
+    let loop_breaks = unverified(model, options, &q0, &looped, &goals);
+    assert!(
+        r.reconfigurations.len() <= greedy_breaks.min(loop_breaks),
+        "{} {kind} start {start}: {} breaks, greedy {greedy_breaks}, loop {loop_breaks}",
+        model.name(),
+        r.reconfigurations.len()
+    );
 }
 
 #[test]
 fn panda_test_bed() {
-    run_robot(&robots::panda());
+    run_robot(&robots::panda(), &Options::default());
 }
 
 #[test]
 fn iiwa14_test_bed() {
-    run_robot(&robots::iiwa14());
+    run_robot(&robots::iiwa14(), &Options::default());
 }
 
 #[test]
 fn ur5_test_bed() {
-    run_robot(&robots::ur5());
+    let ur5 = robots::ur5();
+    assert!(
+        smoothik::analytic::closed_form_for(&ur5).is_some(),
+        "the UR5's candidates come from its 6R closed form"
+    );
+    run_robot(&ur5, &Options::default());
+}
+
+/// Without the tracker's centring (the setting under which the midpoint-only
+/// verifier reported steps that dense re-solving did not confirm).
+#[test]
+fn test_bed_without_centring() {
+    let options = Options {
+        params: vec![("centring".into(), 0.0.into())],
+        ..Options::default()
+    };
+    for model in [robots::ur5(), robots::panda()] {
+        run_robot(&model, &options);
+    }
 }
 
 /// Passes, but takes about 4 minutes (the greedy trajectory's analytic
@@ -122,5 +148,5 @@ fn ur5_test_bed() {
 #[test]
 #[ignore = "about 4 minutes on the WAM; see the doc comment"]
 fn wam_test_bed() {
-    run_robot(&robots::wam());
+    run_robot(&robots::wam(), &Options::default());
 }

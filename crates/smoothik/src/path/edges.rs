@@ -112,6 +112,10 @@ impl Edge {
 pub struct Tracker<'a> {
     model: &'a Model,
     local: Solver,
+    /// The solver of the midpoint checks: `local` without centring, so that
+    /// it moves a seed near the solution set onto it by the shortest way
+    /// rather than along the self-motion (`None`: `local`).
+    project: Option<Solver>,
     options: &'a Options,
     path: &'a PathOptions,
     ws: SolverWorkspace,
@@ -127,23 +131,27 @@ pub struct Tracker<'a> {
 impl<'a> Tracker<'a> {
     /// The tracker path mode uses: `auto` with the caller's parameters
     /// (`options.params`), one local solve of [`super::TRACK_ITERATIONS`]
-    /// iterations, and `centring` [`TRAJECTORY_CENTRING`] unless set.
+    /// iterations, and `centring` [`TRAJECTORY_CENTRING`] unless set; its
+    /// midpoint checks with `centring` 0.
     pub fn for_path(model: &'a Model, options: &'a Options, path: &'a PathOptions) -> Result<Self> {
-        let mut params = options.params.clone();
-        if !params.iter().any(|(k, _)| k == "centring") {
-            params.push(("centring".into(), ParamValue::Number(TRAJECTORY_CENTRING)));
-        }
-        params.push(("max_restarts".into(), ParamValue::Number(0.0)));
-        params.push((
-            "local_iter".into(),
-            ParamValue::Number(super::TRACK_ITERATIONS),
-        ));
-        Ok(Tracker::new(
-            model,
-            Solver::with_params("auto", &params)?,
-            options,
-            path,
-        ))
+        let local = |centring: Option<f64>| {
+            let mut params = options.params.clone();
+            if let Some(c) = centring {
+                params.retain(|(k, _)| k != "centring");
+                params.push(("centring".into(), ParamValue::Number(c)));
+            } else if !params.iter().any(|(k, _)| k == "centring") {
+                params.push(("centring".into(), ParamValue::Number(TRAJECTORY_CENTRING)));
+            }
+            params.push(("max_restarts".into(), ParamValue::Number(0.0)));
+            params.push((
+                "local_iter".into(),
+                ParamValue::Number(super::TRACK_ITERATIONS),
+            ));
+            Solver::with_params("auto", &params)
+        };
+        let mut t = Tracker::new(model, local(None)?, options, path);
+        t.project = Some(local(Some(0.0))?);
+        Ok(t)
     }
 
     /// A tracker with `local`, a solver that makes one local solve from its seed.
@@ -156,6 +164,7 @@ impl<'a> Tracker<'a> {
         Tracker {
             model,
             local,
+            project: None,
             options,
             path,
             ws: SolverWorkspace::new(model),
@@ -268,7 +277,7 @@ impl<'a> Tracker<'a> {
         let goal = seg.at(tm);
         let mid_ok = span <= self.path.max_step && self.chord_within_precision(&goal, qa, qb);
         let seed = self.mid.clone();
-        let qm = match self.solve_local(&goal, &seed)? {
+        let qm = match self.solve_projection(&goal, &seed)? {
             Ok(q) => q,
             Err(reason) => return Ok(Err(reason)),
         };
@@ -332,6 +341,16 @@ impl<'a> Tracker<'a> {
         (mp, rev * rev)
     }
 
+    /// One solve of `goal` from `seed` by the projecting solver (see
+    /// `project`): the configuration when converged within limits.
+    fn solve_projection(
+        &mut self,
+        goal: &Goal,
+        seed: &[f64],
+    ) -> Result<std::result::Result<Vec<f64>, BreakReason>> {
+        self.solve(true, goal, seed)
+    }
+
     /// One local solve of `goal` from `seed`: the configuration when
     /// converged within limits.
     fn solve_local(
@@ -339,10 +358,21 @@ impl<'a> Tracker<'a> {
         goal: &Goal,
         seed: &[f64],
     ) -> Result<std::result::Result<Vec<f64>, BreakReason>> {
+        self.solve(false, goal, seed)
+    }
+
+    fn solve(
+        &mut self,
+        project: bool,
+        goal: &Goal,
+        seed: &[f64],
+    ) -> Result<std::result::Result<Vec<f64>, BreakReason>> {
         self.solves += 1;
-        let r = self
-            .local
-            .solve_with(self.model, goal, seed, self.options, &mut self.ws)?;
+        let solver = match (&self.project, project) {
+            (Some(p), true) => p,
+            _ => &self.local,
+        };
+        let r = solver.solve_with(self.model, goal, seed, self.options, &mut self.ws)?;
         Ok(if !r.converged {
             Err(BreakReason::TrackingLost)
         } else if !self.model.within_limits(&r.q, LIMIT_TOLERANCE) {
