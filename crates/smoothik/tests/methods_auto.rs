@@ -197,7 +197,8 @@ fn unreachable_goals_end_within_the_restart_budget_with_an_honest_status() {
         let model = robots::load(name).unwrap();
         let r = solve(&model, &far, "auto", &model.middle(), &opts).unwrap();
         assert!(!r.converged);
-        let want = if name == "wam" {
+        // The WAM and the UR5 (6R family) have closed forms that prove it.
+        let want = if name == "wam" || name == "ur5" {
             Status::Unreachable
         } else {
             Status::Budget
@@ -268,9 +269,11 @@ fn non_finite_inputs_are_errors() {
 
 #[test]
 fn an_explicit_time_budget_caps_a_long_search() {
-    // A million restarts on an unreachable goal: a 5 ms cap, when asked for, ends it.
+    // A million restarts on an unreachable goal: a 5 ms cap, when asked for,
+    // ends it (a position goal: the UR5's 6R closed form proves far poses
+    // unreachable at once, but takes no position goals).
     let model = robots::ur5();
-    let far = Goal::Pose(translation(3.0, 0.0, 0.5));
+    let far = Goal::Position(Vector3::new(3.0, 0.0, 0.5));
     let opts = Options {
         params: vec![
             ("max_restarts".into(), 1e6.into()),
