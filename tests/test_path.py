@@ -92,8 +92,13 @@ def test_budget_returns_a_flagged_path():
     robot = sik.robots.panda()
     q0 = robot.middle()
     poses = _circle(robot, q0, n=20)
-    r = robot.ik_path(poses, q0=q0, candidate_budget=1)
+    # Sub-steps of at most 1e-4 rad (64 of them a step): the reference paths
+    # break, so the full ladder is searched and the budget runs out in it.
+    r = robot.ik_path(poses, q0=q0, candidate_budget=1, max_step=1e-4)
     assert not r.complete and len(r.rows) == 20 and r.reached.all()
+    # Followed continuously by the reference paths: no search, complete.
+    r = robot.ik_path(poses, q0=q0, candidate_budget=1)
+    assert r.complete and not r.reconfigurations
 
 
 def test_interpolate_keeps_waypoints_and_bounds_steps():
@@ -135,3 +140,14 @@ def test_interpolate_rotation_steps_are_bounded(axis_angle, angle, max_angle):
         c = (np.trace(p[:3, :3].T @ q[:3, :3]) - 1) / 2
         assert np.arccos(np.clip(c, -1, 1)) <= max_angle + 1e-6  # arccos near 1: ~1e-7
     assert np.allclose(w[-1], b, atol=1e-9)
+
+
+def test_the_path_is_the_same_on_any_number_of_threads():
+    robot = sik.robots.panda()
+    q0 = robot.middle()
+    poses = _circle(robot, q0, n=40)
+    one = robot.ik_path(poses, q0=q0, threads=1)
+    two = robot.ik_path(poses, q0=q0, threads=2)
+    assert np.array_equal(one.q, two.q) and one.complete and two.complete
+    with pytest.raises(ValueError):
+        robot.ik_path(poses, q0=q0, threads=0)

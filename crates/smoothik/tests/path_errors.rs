@@ -147,3 +147,27 @@ fn an_unreachable_waypoint_is_reported_and_the_path_resumes() {
     assert!(r.reached.iter().enumerate().all(|(k, &x)| x || k == 4));
     assert!(r.reconfigurations.is_empty(), "{:?}", r.reconfigurations);
 }
+
+#[test]
+fn the_path_is_the_same_on_any_number_of_threads() {
+    let (arm, q0, g) = goals(30);
+    let o = Options::default();
+    let run = |threads| {
+        let p = PathOptions {
+            threads: Some(threads),
+            ..PathOptions::default()
+        };
+        solve_path(&arm, &g, Some(&q0), &o, &p).unwrap()
+    };
+    let one = run(1);
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(4));
+    let bad = PathOptions {
+        threads: Some(0),
+        ..PathOptions::default()
+    };
+    assert!(matches!(
+        solve_path(&arm, &g, Some(&q0), &o, &bad),
+        Err(Error::ParameterOutOfRange { .. })
+    ));
+}

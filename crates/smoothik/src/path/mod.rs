@@ -53,6 +53,7 @@ pub mod dp;
 pub mod edges;
 pub mod interpolate;
 pub mod ladder;
+pub mod minimum;
 pub mod result;
 
 pub use candidates::{CandidateSource, NumericSource};
