@@ -27,6 +27,7 @@
 //! goes one way, so a branch of the split that none of them takes is not
 //! followed.
 
+use super::edges::largest_change;
 use crate::analytic::{ClosedForm, Continuity, Resolution, Solution};
 use crate::error::Result;
 use crate::kinematics::Goal;
@@ -43,19 +44,20 @@ pub struct Minimum {
     /// The pieces: `(first, last)` waypoints each continuous motion covers,
     /// the first from the start when one is given.
     pub pieces: Vec<(usize, usize)>,
+    /// Whether the first step, from the start, already breaks (counted in
+    /// `breaks`).
+    pub breaks_at_start: bool,
+    /// A path with these breaks: per waypoint, the configuration one
+    /// followed configuration reached there (an empty vector where no
+    /// configuration exists).
+    pub path: Vec<Vec<f64>>,
 }
 
 impl Minimum {
-    /// Whether a path with its breaks arriving at `waypoints` (sorted) is
-    /// minimal: as many breaks as [`Minimum::breaks`] and the `i`-th of them
-    /// no later than the end of piece `i` plus one (any path's `i`-th break
-    /// arrives at or before it).
+    /// Whether a path with breaks arriving at `waypoints` is minimal: no
+    /// more breaks than [`Minimum::breaks`].
     pub fn proves(&self, waypoints: &[usize]) -> bool {
-        waypoints.len() == self.breaks
-            && waypoints
-                .iter()
-                .zip(&self.pieces)
-                .all(|(w, piece)| *w <= piece.1 + 1)
+        waypoints.len() <= self.breaks
     }
 }
 
@@ -78,45 +80,65 @@ pub fn fewest_reconfigurations(
     }
     let hint = family.model().middle();
     let mut pieces = Vec::new();
+    let mut path = vec![Vec::new(); goals.len()];
     let mut first = 0;
-    let mut set: Vec<Vec<f64>> = match start {
-        Some(q) => {
-            let Some(next) = follow(family, &[q.to_vec()], &goals[0], resolution)? else {
-                return Ok(None);
-            };
-            next
-        }
-        None => all_solutions(family, &goals[0], &hint, samples)?,
+    let mut set: Followed = match start {
+        Some(q) => match follow(family, &[q.to_vec()], &goals[0], resolution)? {
+            Some(next) => next,
+            None => return Ok(None),
+        },
+        None => fresh(all_solutions(family, &goals[0], &hint, samples)?),
     };
+    let breaks_at_start = start.is_some() && set.is_empty();
+    if breaks_at_start {
+        set = fresh(all_solutions(family, &goals[0], &hint, samples)?);
+    }
     loop {
-        let mut last = first;
-        while !set.is_empty() && last + 1 < goals.len() {
-            let Some(next) = follow(family, &set, &goals[last + 1], resolution)? else {
+        // `layers[i]`: the followed configurations at waypoint `first + i`
+        // with the index of the one each came from.
+        let mut layers = vec![set];
+        while !layers.last().is_some_and(Vec::is_empty) && first + layers.len() < goals.len() {
+            let from: Vec<Vec<f64>> = layers[layers.len() - 1].iter().map(|x| x.0.clone()).collect();
+            let goal = &goals[first + layers.len()];
+            let Some(next) = follow(family, &from, goal, resolution)? else {
                 return Ok(None);
             };
             if next.is_empty() {
                 break;
             }
-            set = next;
-            last += 1;
+            layers.push(next);
         }
-        if set.is_empty() {
-            // No configuration at all at `first` (an unreachable waypoint):
-            // it is skipped, no break counted.
-            last = first;
+        let last = first + layers.len() - 1;
+        if layers[0].is_empty() {
+            // No configuration at `first` (an unreachable waypoint): skipped,
+            // no break counted.
         } else {
             pieces.push((first, last));
+            let mut at = 0;
+            for (i, layer) in layers.iter().enumerate().rev() {
+                path[first + i] = layer[at].0.clone();
+                at = layer[at].1;
+            }
         }
         if last + 1 >= goals.len() {
             break;
         }
         first = last + 1;
-        set = all_solutions(family, &goals[first], &hint, samples)?;
+        set = fresh(all_solutions(family, &goals[first], &hint, samples)?);
     }
     Ok(Some(Minimum {
-        breaks: pieces.len().saturating_sub(1),
+        breaks: pieces.len().saturating_sub(1) + usize::from(breaks_at_start),
         pieces,
+        breaks_at_start,
+        path,
     }))
+}
+
+/// Followed configurations with the index of the one each came from.
+type Followed = Vec<(Vec<f64>, usize)>;
+
+fn fresh(set: Vec<Vec<f64>>) -> Followed {
+    set.into_iter().map(|q| (q, 0)).collect()
 }
 
 /// Every within-limits solution of `goal` at `samples` per turn.
@@ -136,22 +158,24 @@ fn all_solutions(
 }
 
 /// Each of `set` followed to `goal` by the continuity check: the ends of the
-/// continuous paths (merged within [`MERGE`]); `None` when the family
-/// cannot decide.
+/// continuous paths (merged within [`MERGE`]) with the index of their start
+/// in `set`; `None` when the family cannot decide.
 fn follow(
     family: &dyn ClosedForm,
     set: &[Vec<f64>],
     goal: &Goal,
     resolution: Resolution,
-) -> Result<Option<Vec<Vec<f64>>>> {
-    let mut next = Vec::new();
-    for q in set {
+) -> Result<Option<Followed>> {
+    let mut next: Followed = Vec::new();
+    for (i, q) in set.iter().enumerate() {
         match family.continuity(q, goal, resolution)? {
             None => return Ok(None),
             Some(Continuity::Vanishes { .. }) => {}
             Some(Continuity::Path(p)) => {
                 if let Some(end) = p.last() {
-                    super::candidates::push_distinct(&mut next, end.clone(), MERGE);
+                    if !next.iter().any(|(x, _)| largest_change(x, end) <= MERGE) {
+                        next.push((end.clone(), i));
+                    }
                 }
             }
         }

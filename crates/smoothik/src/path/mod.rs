@@ -67,6 +67,10 @@ use crate::model::Model;
 use crate::solve::trajectory::solve_trajectory;
 use crate::solve::{Options, Solver, SolverWorkspace};
 
+/// Samples per turn of each redundant parameter where
+/// [`PathOptions::prove_minimum`] starts a continuous piece.
+pub const MINIMUM_SAMPLES: usize = 36;
+
 /// Iterations of one local solve when tracking: the seeds are close, and a
 /// solve that has not converged by then has lost the branch.
 pub const TRACK_ITERATIONS: f64 = 12.0;
@@ -123,6 +127,12 @@ pub struct PathOptions {
     pub memory_limit: usize,
     /// Seed of the random starts of the numeric source.
     pub seed: u64,
+    /// Also establish the fewest reconfigurations any within-limits path
+    /// needs from the model's analytic family, when it has one
+    /// ([`minimum`]; seconds on the WAM): its continuous pieces join the
+    /// reference paths, and reconfigurations no more than that minimum are
+    /// [`Established::Analytic`] (default false).
+    pub prove_minimum: bool,
     /// Threads of the parallel stages (`None`: one per core; `Some(t)`, `t`
     /// in `[1, 1024]`, clamped to the cores). The result is the same on any
     /// number.
@@ -150,6 +160,7 @@ impl Default for PathOptions {
             memory_limit: 1 << 30,
             seed: 0,
             threads: None,
+            prove_minimum: false,
         }
     }
 }
@@ -262,10 +273,30 @@ pub fn solve_path(
     let greedy = solve_trajectory(model, goals, &start, "auto", options, None)?;
     let task = goals[0].task();
     let start_goal = q0.map(|q| (q, Goal::of_pose(task, &tool_pose(model, q))));
-    let chains = [
+    let mut chains = vec![
         (greedy.q, greedy.converged),
         seeded_loop(model, goals, &start, options)?,
     ];
+    let minimum = match (path.prove_minimum, crate::analytic::closed_form_for(model)) {
+        (true, Some(family)) => minimum::fewest_reconfigurations(
+            family.as_ref(),
+            goals,
+            q0,
+            MINIMUM_SAMPLES,
+            minimum_resolution(family.default_resolution()),
+        )?,
+        _ => None,
+    };
+    if let Some(m) = &minimum {
+        let reached = m.path.iter().map(|q| !q.is_empty()).collect();
+        let qs = m
+            .path
+            .iter()
+            .zip(&chains[0].0)
+            .map(|(q, g)| if q.is_empty() { g.clone() } else { q.clone() })
+            .collect();
+        chains.push((qs, reached));
+    }
     let inputs = ladder::Inputs {
         goals,
         start: start_goal,
@@ -276,7 +307,7 @@ pub fn solve_path(
     let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool)?;
     let mut choice = dp::choose(&ladder, q0, path);
     let mut source: Option<Box<dyn CandidateSource>> = None;
-    if choice.breaks > 0 {
+    if choice.breaks > minimum.as_ref().map_or(0, |m| m.breaks) {
         let mut tracker = make_tracker()?;
         let src = source.insert(candidate_source(model, options, path)?);
         ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;
@@ -289,19 +320,33 @@ pub fn solve_path(
         options,
     };
     let mut out = dp::assemble(&assembly, &ladder, &choice);
+    let breaks_at: Vec<usize> = out.reconfigurations.iter().map(|r| r.waypoint).collect();
     for r in &mut out.reconfigurations {
         let from = if r.row == 0 {
             q0
         } else {
             Some(out.q[r.row - 1].as_slice())
         };
-        if let (Some(from), Some(src)) = (from, source.as_mut()) {
+        if minimum.as_ref().is_some_and(|m| m.proves(&breaks_at)) {
+            r.established = Established::Analytic;
+        } else if let (Some(from), Some(src)) = (from, source.as_mut()) {
             if src.proves_break(from, &goals[r.waypoint])? == Some(true) {
                 r.established = Established::Analytic;
             }
         }
     }
     Ok(out)
+}
+
+/// The continuity resolution of [`PathOptions::prove_minimum`]: the
+/// family's default, coarsened to at most 20 sub-poses a step and 360
+/// samples a turn (the WAM's default, 100 and 1440, takes minutes over the
+/// thesis's trajectory).
+fn minimum_resolution(default: crate::analytic::Resolution) -> crate::analytic::Resolution {
+    crate::analytic::Resolution {
+        sub_poses: default.sub_poses.min(20),
+        samples: default.samples.min(360),
+    }
 }
 
 /// The analytic source of the model's family, else the numeric one.
