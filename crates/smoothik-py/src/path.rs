@@ -115,6 +115,12 @@ impl PyPathResult {
     fn candidates(&self) -> Vec<usize> {
         self.inner.candidates.clone()
     }
+    /// With prove_minimum and an analytic family: the fewest
+    /// reconfigurations any within-limits path needs (else None).
+    #[getter]
+    fn minimum_reconfigurations(&self) -> Option<usize> {
+        self.inner.minimum_reconfigurations
+    }
     fn __len__(&self) -> usize {
         self.inner.q.len()
     }
@@ -129,8 +135,9 @@ impl Robot {
     /// (the first step must be continuous from it; None: a free start).
     /// cost: "path_length" or "largest_step"; weights: per joint. threads:
     /// of the parallel stages (None: one per core); the path is the same on
-    /// any number.
-    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None))]
+    /// any number. prove_minimum: also establish the fewest reconfigurations
+    /// from the robot's analytic family (seconds on the WAM).
+    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None, prove_minimum=false))]
     #[allow(clippy::too_many_arguments)]
     fn ik_path(
         &self,
@@ -152,6 +159,7 @@ impl Robot {
         #[pyo3(from_py_with = convert::memory_limit)] memory_limit: Option<usize>,
         #[pyo3(from_py_with = convert::seed)] seed: usize,
         #[pyo3(from_py_with = convert::threads)] threads: Option<usize>,
+        prove_minimum: bool,
     ) -> PyResult<PyPathResult> {
         let goals = indexed_goals(py, self, &poses, task)?;
         let q0 = match q0 {
@@ -195,6 +203,7 @@ impl Robot {
             memory_limit: memory_limit.unwrap_or(defaults.memory_limit),
             seed: seed as u64,
             threads,
+            prove_minimum,
             ..defaults
         };
         let model = self.model.clone();

@@ -204,7 +204,7 @@ def trajectory_figures(out: Path, result: dict, joint_methods: list[str]) -> dic
                     lw=5,
                     solid_capstyle="butt",
                 )
-        for method in joint_methods:
+        for method in dict.fromkeys([*joint_methods, "auto", "ik_path"]):
             if method in result["paths"]:
                 ax.plot(k, result["paths"][method]["q"][:, j], "-o", ms=2, label=method)
         for lim in robot.limits[j]:

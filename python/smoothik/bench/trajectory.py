@@ -21,6 +21,13 @@ applies: a sign change of the shoulder (q2), elbow (q4) or wrist (q6) joint
 :data:`JUMP_BOUND` rad. Both rules apply to every method alike. For ``auto``
 the table also lists the switches that ``Robot.ik_trajectory`` reports and
 how many of them the check proved unavoidable.
+
+Path mode (``Robot.ik_path`` with ``prove_minimum=True``, row ``ik_path``)
+solves the whole path at once and establishes, from the WAM's analytic
+continuity check, the fewest reconfigurations any within-limits path from
+the start needs (:mod:`smoothik` ``path::minimum``: every within-limits
+solution followed as far as it goes, a proof by sampling at 36 swivel samples
+per turn, 20 sub-poses a step and 360 swivel samples in the check).
 """
 
 from __future__ import annotations
@@ -76,6 +83,9 @@ class Summary:
     #: how many of them its analytic check proved unavoidable (else None).
     reported_switches: list[int] | None = None
     proven_switches: int | None = None
+    #: ``ik_path`` only: the fewest reconfigurations any within-limits path
+    #: needs, from the analytic continuity check (else None).
+    minimum: int | None = None
 
 
 def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Settings) -> dict:
@@ -85,6 +95,8 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
     which keeps to one assembly mode where it can); the thesis's methods are
     seeded with their previous solution one waypoint at a time, as in section 6.2.
     """
+    if method == "ik_path":
+        return follow_path_mode(robot, goals, settings)
     if method == "auto":
         path = robot.ik_trajectory(
             np.array(goals),
@@ -122,6 +134,32 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
         pos.append(p)
         ori.append(o)
     return {"q": np.array(qs), "position_error": np.array(pos), "orientation_error": np.array(ori)}
+
+
+def follow_path_mode(robot: Robot, goals: list[np.ndarray], settings: Settings) -> dict:
+    """Path mode's joint values at the waypoints (inserted rows left out),
+    errors, reconfigurations, which of them are established analytically, and
+    the proven minimum."""
+    path = robot.ik_path(
+        np.array(goals),
+        q0=Q_START,
+        tol=settings.tol,
+        tol_orientation=settings.tol_orientation,
+        prove_minimum=True,
+    )
+    rows = np.asarray(path.rows, int)
+    return {
+        "q": np.asarray(path.q, float)[rows],
+        "position_error": np.asarray(path.position_errors, float),
+        "orientation_error": np.asarray(path.orientation_errors, float),
+        "switches": np.array([r.waypoint for r in path.reconfigurations], int),
+        "switches_proven": np.array(
+            [r.established == "analytic" for r in path.reconfigurations], bool
+        ),
+        "minimum": np.array(
+            [-1 if path.minimum_reconfigurations is None else path.minimum_reconfigurations]
+        ),
+    }
 
 
 def mode_switches(qs: np.ndarray, robot: Robot | None = None) -> int:
@@ -162,6 +200,7 @@ def summarise(robot: Robot, method: str, path: dict, settings: Settings) -> Summ
         mode_switches=mode_switches(qs, robot),
         reported_switches=path["switches"].tolist() if "switches" in path else None,
         proven_switches=int(path["switches_proven"].sum()) if "switches" in path else None,
+        minimum=int(path["minimum"][0]) if "minimum" in path and path["minimum"][0] >= 0 else None,
     )
 
 
@@ -169,6 +208,7 @@ def run_trajectory(robot: Robot, methods: list[str], settings: Settings, progres
     """Every method along the path, the feasible bands and the table rows."""
     ts, goals = waypoints(robot)
     paths, rows = {}, []
+    methods = [*methods, "ik_path"] if "ik_path" not in methods else list(methods)
     with Progress(len(methods), "trajectory (6.2)", progress) as bar:
         for method in methods:
             paths[method] = follow(robot, method, goals, settings)
@@ -192,7 +232,28 @@ def markdown(rows: list[Summary]) -> str:
         f"| {r.mode_switches} | {reported(r)} |"
         for r in rows
     )
-    return head + body + "\n"
+    return head + body + "\n" + minimum_sentence(rows)
+
+
+def minimum_sentence(rows: list[Summary]) -> str:
+    """The proven minimum beside the greedy ``auto``'s switches, from the ``ik_path`` row."""
+    path = next((r for r in rows if r.method == "ik_path"), None)
+    if path is None or path.minimum is None:
+        return ""
+    greedy = next((r for r in rows if r.method == "auto"), None)
+    greedy_part = (
+        f"; the greedy `auto` (`ik_trajectory`) reports {len(greedy.reported_switches)} "
+        f"at waypoints {greedy.reported_switches}"
+        if greedy is not None and greedy.reported_switches is not None
+        else ""
+    )
+    return (
+        f"\nThe fewest reconfigurations any within-limits path from the start needs, "
+        f"established from the WAM's analytic continuity check (path mode's "
+        f"`prove_minimum`, a proof by sampling): **{path.minimum}**. `ik_path` makes "
+        f"{len(path.reported_switches or [])}, at waypoints {path.reported_switches} "
+        f"({path.proven_switches} established analytically){greedy_part}.\n"
+    )
 
 
 def reported(row: Summary) -> str:

@@ -320,6 +320,7 @@ pub fn solve_path(
         options,
     };
     let mut out = dp::assemble(&assembly, &ladder, &choice);
+    out.minimum_reconfigurations = minimum.as_ref().map(|m| m.breaks);
     let breaks_at: Vec<usize> = out.reconfigurations.iter().map(|r| r.waypoint).collect();
     for r in &mut out.reconfigurations {
         let from = if r.row == 0 {

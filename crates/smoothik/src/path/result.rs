@@ -35,7 +35,9 @@ pub enum Established {
     Exhaustive,
     /// An analytic continuity check (a recognised family's, [`crate::analytic::ClosedForm::continuity`])
     /// found that the solutions joined to the previous configuration vanish
-    /// along the segment.
+    /// along the segment, or (with [`super::PathOptions::prove_minimum`])
+    /// that no within-limits path has fewer reconfigurations
+    /// ([`super::minimum`]).
     Analytic,
 }
 
@@ -112,4 +114,8 @@ pub struct PathResult {
     pub complete: bool,
     /// Per input waypoint: the number of candidates in the ladder.
     pub candidates: Vec<usize>,
+    /// With [`super::PathOptions::prove_minimum`] and an analytic family:
+    /// the fewest reconfigurations any within-limits path needs, from the
+    /// family's continuity check ([`super::minimum`]); else `None`.
+    pub minimum_reconfigurations: Option<usize>,
 }
