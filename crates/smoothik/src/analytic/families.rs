@@ -17,10 +17,7 @@ use crate::model::Model;
 type Recognise = fn(&Model) -> Option<Arc<dyn ClosedForm>>;
 
 /// Every family with a [`ClosedForm`], tried in order.
-const FAMILIES: &[Recognise] = &[
-    WamClosedForm::recognise,
-    SixRClosedForm::recognise,
-];
+const FAMILIES: &[Recognise] = &[WamClosedForm::recognise, SixRClosedForm::recognise];
 
 /// Models remembered per thread by [`closed_form_for`].
 const CACHED_MODELS: usize = 4;

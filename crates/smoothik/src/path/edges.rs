@@ -77,7 +77,8 @@ pub fn lever_bounds(model: &Model) -> Vec<f64> {
         if j.kind == JointKind::Prismatic {
             let v = &model.variables()[j.variable];
             let reach = v.lower.abs().max(v.upper.abs());
-            after += j.offset.abs() + j.multiplier.abs() * if reach.is_finite() { reach } else { 0.0 };
+            after +=
+                j.offset.abs() + j.multiplier.abs() * if reach.is_finite() { reach } else { 0.0 };
         }
     }
     out

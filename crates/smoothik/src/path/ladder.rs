@@ -379,9 +379,9 @@ where
         let mut links = Vec::new();
         for (from, qa) in prev {
             for (to, node) in layers[k].iter().enumerate().filter(|(_, x)| x.reached) {
-                let same_chain = chain_nodes.iter().any(|nodes| {
-                    nodes[k] == Some(to) && (k == 0 || nodes[k - 1] == Some(from))
-                });
+                let same_chain = chain_nodes
+                    .iter()
+                    .any(|nodes| nodes[k] == Some(to) && (k == 0 || nodes[k - 1] == Some(from)));
                 let depth = if same_chain {
                     opts.max_depth
                 } else if largest_change(qa, &node.q) <= opts.pair_radius {

@@ -98,7 +98,10 @@ pub fn fewest_reconfigurations(
         // with the index of the one each came from.
         let mut layers = vec![set];
         while !layers.last().is_some_and(Vec::is_empty) && first + layers.len() < goals.len() {
-            let from: Vec<Vec<f64>> = layers[layers.len() - 1].iter().map(|x| x.0.clone()).collect();
+            let from: Vec<Vec<f64>> = layers[layers.len() - 1]
+                .iter()
+                .map(|x| x.0.clone())
+                .collect();
             let goal = &goals[first + layers.len()];
             let Some(next) = follow(family, &from, goal, resolution)? else {
                 return Ok(None);
