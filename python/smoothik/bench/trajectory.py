@@ -140,21 +140,20 @@ def follow_path_mode(robot: Robot, goals: list[np.ndarray], settings: Settings) 
     """Path mode's joint values at the waypoints (inserted rows left out),
     errors, reconfigurations, which of them are established analytically, and
     the proven minimum."""
-    path = robot.ik_path(
-        np.array(goals),
-        q0=Q_START,
-        tol=settings.tol,
-        tol_orientation=settings.tol_orientation,
-        prove_minimum=True,
-    )
+    # At ik_path's default tolerances (1e-5 m, 1e-4 rad), stricter than the
+    # table's: at the table's, the inserted points' errors take more of the
+    # 1 mm / 0.01 rad precision and path mode verifies one step fewer (2
+    # reconfigurations, at 24 and 29, instead of 1).
+    del settings
+    path = robot.ik_path(np.array(goals), q0=Q_START, prove_minimum=True)
     rows = np.asarray(path.rows, int)
     return {
         "q": np.asarray(path.q, float)[rows],
         "position_error": np.asarray(path.position_errors, float),
         "orientation_error": np.asarray(path.orientation_errors, float),
-        "switches": np.array([r.waypoint for r in path.reconfigurations], int),
+        "switches": np.array([r["waypoint"] for r in path.reconfigurations], int),
         "switches_proven": np.array(
-            [r.established == "analytic" for r in path.reconfigurations], bool
+            [r["established"] == "analytic" for r in path.reconfigurations], bool
         ),
         "minimum": np.array(
             [-1 if path.minimum_reconfigurations is None else path.minimum_reconfigurations]
