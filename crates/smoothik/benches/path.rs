@@ -1,5 +1,6 @@
 //! Path mode on a 7-DOF arm (Panda): a circle of 200 and 1000 waypoints
-//! from a mid-range start, one thread; the greedy trajectory beside it.
+//! from a mid-range start, on one thread and on the pool (one thread per
+//! core); the greedy trajectory beside it.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use smoothik::kinematics::fk::tool_pose;
@@ -33,9 +34,15 @@ fn bench(c: &mut Criterion) {
     for n in [200, 1000] {
         let (arm, q0, goals) = circle(n);
         let o = Options::default();
-        g.bench_function(format!("ik_path_panda_circle_{n}"), |b| {
-            b.iter(|| solve_path(&arm, &goals, Some(&q0), &o, &PathOptions::default()).unwrap())
-        });
+        for (label, threads) in [("1_thread", Some(1)), ("pool", None)] {
+            let p = PathOptions {
+                threads,
+                ..PathOptions::default()
+            };
+            g.bench_function(format!("ik_path_panda_circle_{n}_{label}"), |b| {
+                b.iter(|| solve_path(&arm, &goals, Some(&q0), &o, &p).unwrap())
+            });
+        }
         g.bench_function(format!("ik_trajectory_panda_circle_{n}"), |b| {
             b.iter(|| solve_trajectory(&arm, &goals, &q0, "auto", &o, None).unwrap())
         });
