@@ -79,7 +79,9 @@ impl PyPathResult {
     }
     /// The breaks of continuity: one dict per break with row, waypoint,
     /// reason ("joint_limit", "tracking_lost", "deviation") and established
-    /// ("exhaustive" over the sampled candidates, or "analytic").
+    /// ("exhaustive" over the sampled candidates, or "analytic": the band
+    /// joined to the previous configuration vanishes, or with prove_minimum
+    /// no within-limits path has fewer breaks).
     #[getter]
     fn reconfigurations<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.inner
