@@ -36,6 +36,8 @@ fn a_model_gets_its_family_once_and_the_right_one() {
         let m = robots::load(name).unwrap();
         assert!(closed_form_for(&m).is_none(), "{name}");
     }
+    let ur5 = closed_form_for(&robots::ur5()).expect("the UR5 is in the 6R UR family");
+    assert_eq!(ur5.family(), "ur");
 }
 
 #[test]

@@ -4,7 +4,10 @@
 //! assembly mode to another, causing dangerous moves"; the bad decision of
 //! Figure 45, section 6.2).
 //!
-//! Four stages:
+//! Four stages, run lazily: first over the reference paths alone (the
+//! greedy trajectory and a seeded loop of `auto`, their steps verified in
+//! parallel across waypoints, [`ladder::chains_only`]); only when their
+//! best path breaks somewhere is the full ladder of candidates built:
 //!
 //! 1. Candidates per waypoint ([`candidates`], [`analytic_source`]): the
 //!    greedy path of [`crate::solve::trajectory::solve_trajectory`] (method
@@ -50,6 +53,7 @@ pub mod dp;
 pub mod edges;
 pub mod interpolate;
 pub mod ladder;
+pub mod minimum;
 pub mod result;
 
 pub use candidates::{CandidateSource, NumericSource};
@@ -62,6 +66,10 @@ use crate::kinematics::Goal;
 use crate::model::Model;
 use crate::solve::trajectory::solve_trajectory;
 use crate::solve::{Options, Solver, SolverWorkspace};
+
+/// Samples per turn of each redundant parameter where
+/// [`PathOptions::prove_minimum`] starts a continuous piece.
+pub const MINIMUM_SAMPLES: usize = 36;
 
 /// Iterations of one local solve when tracking: the seeds are close, and a
 /// solve that has not converged by then has lost the branch.
@@ -119,6 +127,16 @@ pub struct PathOptions {
     pub memory_limit: usize,
     /// Seed of the random starts of the numeric source.
     pub seed: u64,
+    /// Also establish the fewest reconfigurations any within-limits path
+    /// needs from the model's analytic family, when it has one
+    /// ([`minimum`]; seconds on the WAM): its continuous pieces join the
+    /// reference paths, and reconfigurations no more than that minimum are
+    /// [`Established::Analytic`] (default false).
+    pub prove_minimum: bool,
+    /// Threads of the parallel stages (`None`: one per core; `Some(t)`, `t`
+    /// in `[1, 1024]`, clamped to the cores). The result is the same on any
+    /// number.
+    pub threads: Option<usize>,
 }
 
 impl Default for PathOptions {
@@ -141,6 +159,8 @@ impl Default for PathOptions {
             candidate_budget: usize::MAX,
             memory_limit: 1 << 30,
             seed: 0,
+            threads: None,
+            prove_minimum: false,
         }
     }
 }
@@ -200,6 +220,7 @@ impl PathOptions {
                 "must be <= 20",
             ));
         }
+        crate::solve::batch::effective_threads(self.threads)?;
         if let Some(w) = &self.weights {
             crate::error::check_length("weights", w, dof)?;
             if let Some(&bad) = w.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
@@ -250,8 +271,92 @@ pub fn solve_path(
     check_inputs(model, goals, q0, options, path)?;
     let start = q0.map_or_else(|| model.middle(), <[f64]>::to_vec);
     let greedy = solve_trajectory(model, goals, &start, "auto", options, None)?;
-    let mut tracker = edges::Tracker::for_path(model, options, path)?;
-    let mut source: Box<dyn CandidateSource> =
+    let task = goals[0].task();
+    let start_goal = q0.map(|q| (q, Goal::of_pose(task, &tool_pose(model, q))));
+    let mut chains = vec![
+        (greedy.q, greedy.converged),
+        seeded_loop(model, goals, &start, options)?,
+    ];
+    let minimum = match (path.prove_minimum, crate::analytic::closed_form_for(model)) {
+        (true, Some(family)) => minimum::fewest_reconfigurations(
+            family.as_ref(),
+            goals,
+            q0,
+            MINIMUM_SAMPLES,
+            minimum_resolution(family.default_resolution()),
+        )?,
+        _ => None,
+    };
+    if let Some(m) = &minimum {
+        let reached = m.path.iter().map(|q| !q.is_empty()).collect();
+        let qs = m
+            .path
+            .iter()
+            .zip(&chains[0].0)
+            .map(|(q, g)| if q.is_empty() { g.clone() } else { q.clone() })
+            .collect();
+        chains.push((qs, reached));
+    }
+    let inputs = ladder::Inputs {
+        goals,
+        start: start_goal,
+        chains: &chains,
+    };
+    let pool = crate::solve::batch::pool(path.threads)?;
+    let make_tracker = || edges::Tracker::for_path(model, options, path);
+    let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool)?;
+    let mut choice = dp::choose(&ladder, q0, path);
+    let mut source: Option<Box<dyn CandidateSource>> = None;
+    if choice.breaks > minimum.as_ref().map_or(0, |m| m.breaks) {
+        let mut tracker = make_tracker()?;
+        let src = source.insert(candidate_source(model, options, path)?);
+        ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;
+        choice = dp::choose(&ladder, q0, path);
+    }
+    let assembly = dp::Assembly {
+        model,
+        goals,
+        start: start_goal,
+        options,
+    };
+    let mut out = dp::assemble(&assembly, &ladder, &choice);
+    out.minimum_reconfigurations = minimum.as_ref().map(|m| m.breaks);
+    let breaks_at: Vec<usize> = out.reconfigurations.iter().map(|r| r.waypoint).collect();
+    for r in &mut out.reconfigurations {
+        let from = if r.row == 0 {
+            q0
+        } else {
+            Some(out.q[r.row - 1].as_slice())
+        };
+        if minimum.as_ref().is_some_and(|m| m.proves(&breaks_at)) {
+            r.established = Established::Analytic;
+        } else if let (Some(from), Some(src)) = (from, source.as_mut()) {
+            if src.proves_break(from, &goals[r.waypoint])? == Some(true) {
+                r.established = Established::Analytic;
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The continuity resolution of [`PathOptions::prove_minimum`]: the
+/// family's default, coarsened to at most 20 sub-poses a step and 360
+/// samples a turn (the WAM's default, 100 and 1440, takes minutes over the
+/// thesis's trajectory).
+fn minimum_resolution(default: crate::analytic::Resolution) -> crate::analytic::Resolution {
+    crate::analytic::Resolution {
+        sub_poses: default.sub_poses.min(20),
+        samples: default.samples.min(360),
+    }
+}
+
+/// The analytic source of the model's family, else the numeric one.
+fn candidate_source<'a>(
+    model: &'a Model,
+    options: &'a Options,
+    path: &PathOptions,
+) -> Result<Box<dyn CandidateSource + 'a>> {
+    Ok(
         match analytic_source::analytic_source(model, options, path.seed, path.min_separation)? {
             Some(s) => s,
             None => Box::new(NumericSource::new(
@@ -260,40 +365,8 @@ pub fn solve_path(
                 path.seed,
                 path.min_separation,
             )?),
-        };
-    let task = goals[0].task();
-    let start_goal = q0.map(|q| (q, Goal::of_pose(task, &tool_pose(model, q))));
-    let chains = [
-        (greedy.q, greedy.converged),
-        seeded_loop(model, goals, &start, options)?,
-    ];
-    let inputs = ladder::Inputs {
-        goals,
-        start: start_goal,
-        chains: &chains,
-    };
-    let ladder = ladder::build(&inputs, &mut tracker, source.as_mut(), path)?;
-    let choice = dp::choose(&ladder, q0, path);
-    let assembly = dp::Assembly {
-        model,
-        goals,
-        start: start_goal,
-        options,
-    };
-    let mut out = dp::assemble(&assembly, &ladder, &choice);
-    for r in &mut out.reconfigurations {
-        let from = if r.row == 0 {
-            q0
-        } else {
-            Some(out.q[r.row - 1].as_slice())
-        };
-        if let Some(from) = from {
-            if source.proves_break(from, &goals[r.waypoint])? == Some(true) {
-                r.established = Established::Analytic;
-            }
-        }
-    }
-    Ok(out)
+        },
+    )
 }
 
 /// Each goal solved by `auto` seeded by the previous answer (`start` for
