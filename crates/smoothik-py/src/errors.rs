@@ -64,6 +64,9 @@ exceptions! {
     ("Cancelled", CancelledError, "A solve stopped by its cancellation hook (Python raises KeyboardInterrupt for Ctrl-C instead)."),
     ("InvalidPath", InvalidPathError, "A path of goals that path mode cannot take (fewer than two, mixed tasks)."),
     ("PathTooLarge", PathTooLargeError, "A path whose search would need more memory than allowed."),
+    ("UnknownFrame", UnknownFrameError, "A controller task names a frame the robot does not have."),
+    ("ControlParameter", ControlParameterError, "A controller gain, weight, time step or option outside its range."),
+    ("InvalidLimit", InvalidLimitError, "A controller limit that cannot be met (zero, negative or NaN, wrong length)."),
 }
 
 /// `Result` alias of the bindings: core errors become their exception class.

@@ -188,6 +188,37 @@ pub enum Error {
         /// The limit \[bytes\].
         limit: usize,
     },
+    /// A controller task names a frame the robot does not have.
+    #[error("{field}: unknown frame {name:?}; the robot's frames: {}", list_names(valid.iter()))]
+    UnknownFrame {
+        /// The field, e.g. `tasks[0][1].frame`.
+        field: String,
+        /// The frame asked for.
+        name: String,
+        /// Every frame the robot has (`tool` and its joint names).
+        valid: Vec<String>,
+    },
+    /// A controller setting (gain, weight, time step, option) outside its range.
+    #[error("{field} = {}: {reason}", compact(*value))]
+    ControlParameter {
+        /// The field, e.g. `dt` or `tasks[0][0].gain`.
+        field: String,
+        /// The offending value.
+        value: f64,
+        /// What the value must be.
+        reason: String,
+    },
+    /// A controller limit that cannot be met (a zero, negative or NaN
+    /// velocity or acceleration limit, a wrong number of entries).
+    #[error("{field} = {}: {reason}", compact(*value))]
+    InvalidLimit {
+        /// The field, e.g. `velocity[2]`.
+        field: String,
+        /// The offending value.
+        value: f64,
+        /// What the value must be.
+        reason: String,
+    },
 }
 
 /// A number for a message: as Rust prints it up to 1e15 in magnitude, in
@@ -226,6 +257,9 @@ impl Error {
             Error::Cancelled => "Cancelled",
             Error::InvalidPath { .. } => "InvalidPath",
             Error::PathTooLarge { .. } => "PathTooLarge",
+            Error::UnknownFrame { .. } => "UnknownFrame",
+            Error::ControlParameter { .. } => "ControlParameter",
+            Error::InvalidLimit { .. } => "InvalidLimit",
         }
     }
 }

@@ -15,6 +15,7 @@
 //! - [`methods`]: the thirteen control-based IK methods of section 5 and their registry.
 //! - [`solve`]: the one solver loop, its options, results and traces; the
 //!   `auto` search, batches ([`solve::batch`]) and trajectories ([`solve::trajectory`]).
+//! - [`control`]: the differential-IK controller (tasks in priority levels, limits).
 //! - [`analytic`]: closed-form IK of the planar 3R, the WAM and the
 //!   laparoscopic arm (section 4).
 //!
@@ -35,6 +36,7 @@
 //! ```
 
 pub mod analytic;
+pub mod control;
 pub mod error;
 pub mod kinematics;
 pub mod linalg;

@@ -1,0 +1,330 @@
+//! The controller: one joint-velocity command per tick from priority levels
+//! of tasks, with limits that are never crossed.
+
+use rayon::prelude::*;
+
+use crate::error::{check_finite, check_length, Error, Result};
+use crate::kinematics::{compute_jacobian, update_frames};
+use crate::linalg::{MAX_DOF, MAX_TASK};
+use crate::methods::base::activations;
+use crate::model::Model;
+
+use super::frames;
+use super::limit::{Limit, Limits};
+use super::priority::{apply_level, InverseOperator, Level, Targets};
+use super::task::{Target, Task};
+use super::workspace::ControlWorkspace;
+
+/// Settings of a controller besides its tasks and limits.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOptions {
+    /// The inverse operator of every Cartesian level (default: the thesis's smooth one).
+    pub inverse: InverseOperator,
+    /// `γ_max` of the selective damping as a speed [rad/s]; per tick
+    /// `γ = γ_max dt`. `None`: the slowest velocity limit, or 2 rad/s without one.
+    pub gamma_max: Option<f64>,
+}
+
+/// A differential-IK controller over a [`Model`]: `q̇ = step(q, dt)`.
+///
+/// Levels are in priority order (level 0 first); the tasks of one level are
+/// weighted against each other. See [`super::priority`] for the scheme and
+/// [`super::limit`] for the guarantees.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    model: Model,
+    levels: Vec<Level>,
+    limits: Limits,
+    options: ControlOptions,
+    gamma: f64,
+    targeted: usize,
+    ws: ControlWorkspace,
+}
+
+impl Controller {
+    /// Builds a controller. Errors (each naming its field, e.g. `tasks[1][0].gain`):
+    /// [`Error::UnknownFrame`], [`Error::ControlParameter`] (negative or NaN
+    /// gain or weight, operator parameter `<= 0`, a level stacking more than
+    /// 6 rows), [`Error::WrongLength`] / [`Error::NonFinite`] for a posture
+    /// target, [`Error::TaskMismatch`] for a task space that does not fit,
+    /// [`Error::InvalidLimit`] for a limit that cannot be met.
+    pub fn new(
+        model: &Model,
+        tasks: Vec<Vec<Task>>,
+        limits: &[Limit],
+        options: ControlOptions,
+    ) -> Result<Controller> {
+        let n = model.dof();
+        if n > MAX_DOF {
+            return Err(Error::TaskMismatch {
+                reason: format!("the controller handles at most {MAX_DOF} variables, the robot has {n}"),
+            });
+        }
+        let mut levels = Vec::with_capacity(tasks.len());
+        let mut targeted = 0;
+        for (l, level) in tasks.into_iter().enumerate() {
+            let mut frames_of = Vec::with_capacity(level.len());
+            let mut rows = 0;
+            for (t, task) in level.iter().enumerate() {
+                let field = format!("tasks[{l}][{t}]");
+                task.check(n, &field)?;
+                targeted += usize::from(task.has_target());
+                let frame = match task {
+                    Task::Frame(f) => Some((&f.frame, f.space)),
+                    Task::Position(p) => Some((&p.frame, p.space)),
+                    _ => None,
+                };
+                frames_of.push(match frame {
+                    Some((name, space)) => {
+                        rows += space.dim();
+                        Some(frames::resolve(model, name, &format!("{field}.frame"))?)
+                    }
+                    None => None,
+                });
+            }
+            if rows > MAX_TASK {
+                return Err(Error::ControlParameter {
+                    field: format!("tasks[{l}]"),
+                    value: rows as f64,
+                    reason: format!("a level stacks at most {MAX_TASK} task rows"),
+                });
+            }
+            levels.push(Level { tasks: level, frames: frames_of, rows });
+        }
+        for (name, value) in options.inverse.parameters() {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(Error::ControlParameter {
+                    field: format!("inverse.{name}"),
+                    value,
+                    reason: "must be finite and > 0".into(),
+                });
+            }
+        }
+        let limits = Limits::new(model, limits)?;
+        let gamma = match options.gamma_max {
+            Some(g) if !(g.is_finite() && g > 0.0) => {
+                return Err(Error::ControlParameter {
+                    field: "gamma_max".into(),
+                    value: g,
+                    reason: "must be finite and > 0".into(),
+                })
+            }
+            Some(g) => g,
+            None => limits.slowest(n).unwrap_or(2.0),
+        };
+        Ok(Controller {
+            model: model.clone(),
+            levels,
+            limits,
+            options,
+            gamma,
+            targeted,
+            ws: ControlWorkspace::new(model),
+        })
+    }
+
+    /// The robot.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The levels' tasks, in priority order.
+    pub fn tasks(&self) -> impl Iterator<Item = &[Task]> {
+        self.levels.iter().map(|l| l.tasks.as_slice())
+    }
+
+    /// The options given.
+    pub fn options(&self) -> &ControlOptions {
+        &self.options
+    }
+
+    /// The resolved limits.
+    pub fn limits(&self) -> &Limits {
+        &self.limits
+    }
+
+    /// Number of tasks with a target (frame, position, posture): the length
+    /// of a row of targets for [`Controller::step_batch`].
+    pub fn targeted(&self) -> usize {
+        self.targeted
+    }
+
+    /// The controller's own workspace (what the last [`Controller::step`] did).
+    pub fn workspace(&self) -> &ControlWorkspace {
+        &self.ws
+    }
+
+    /// Replaces the target of task `index` of level `level`. Errors:
+    /// [`Error::ControlParameter`] for indices out of range, and those of [`Task::set_target`].
+    pub fn set_target(&mut self, level: usize, index: usize, target: Target) -> Result<()> {
+        let n = self.model.dof();
+        let field = format!("tasks[{level}][{index}]");
+        let task = self
+            .levels
+            .get_mut(level)
+            .and_then(|l| l.tasks.get_mut(index))
+            .ok_or_else(|| Error::ControlParameter {
+                field: field.clone(),
+                value: index as f64,
+                reason: "no such task".into(),
+            })?;
+        task.set_target(target, n, &field)
+    }
+
+    /// One tick: the joint velocity [rad/s or m/s] at `q` for a tick of
+    /// `dt` [s], using the controller's own workspace (which remembers the
+    /// command for the acceleration limit). Allocates the result only.
+    pub fn step(&mut self, q: &[f64], dt: f64) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.model.dof()];
+        let mut ws = std::mem::replace(&mut self.ws, ControlWorkspace::new(&self.model));
+        let r = self.step_into(&mut ws, q, dt, None, &mut out);
+        self.ws = ws;
+        r.map(|_| out)
+    }
+
+    /// One tick into `out` (`dof` entries) with scratch `ws`, without
+    /// allocating. `targets`, when given, replaces the targets of the
+    /// targeted tasks (one per task with a target, in level order).
+    /// Errors: [`Error::WrongLength`] / [`Error::NonFinite`] for `q`, `out`
+    /// or `targets`, [`Error::ControlParameter`] for `dt <= 0` or non-finite.
+    pub fn step_into(
+        &self,
+        ws: &mut ControlWorkspace,
+        q: &[f64],
+        dt: f64,
+        targets: Option<&[Target]>,
+        out: &mut [f64],
+    ) -> Result<()> {
+        let n = self.model.dof();
+        check_length("q", q, n)?;
+        check_finite("q", q)?;
+        check_length("out", out, n)?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(Error::ControlParameter {
+                field: "dt".into(),
+                value: dt,
+                reason: "must be finite and > 0 [s]".into(),
+            });
+        }
+        if let Some(t) = targets {
+            if t.len() != self.targeted {
+                return Err(Error::WrongLength {
+                    what: "targets".into(),
+                    expected: self.targeted,
+                    got: t.len(),
+                });
+            }
+        }
+        self.command(ws, q, dt, targets, out);
+        Ok(())
+    }
+
+    /// The unchecked tick of [`Controller::step_into`].
+    fn command(&self, ws: &mut ControlWorkspace, q: &[f64], dt: f64, targets: Option<&[Target]>, out: &mut [f64]) {
+        let n = self.model.dof();
+        ws.info = Default::default();
+        update_frames(&self.model, &mut ws.kin, q);
+        compute_jacobian(&self.model, &mut ws.kin);
+        ws.dq[..n].fill(0.0);
+        ws.h[..n].fill(0.0);
+        if let Some((beta, gain)) = self.limits.position {
+            activations(&self.model, q, beta, &mut ws.h[..n]);
+            for (i, v) in self.model.variables().iter().enumerate() {
+                if v.is_bounded() {
+                    ws.dq[i] = -gain * (q[i] - v.middle()) * ws.h[i] * dt;
+                }
+            }
+        }
+        ws.p_identity = true;
+        let mut from = Targets { overrides: targets, next: 0 };
+        for level in &self.levels {
+            apply_level(&self.model, ws, level, &self.options.inverse, self.gamma * dt, q, dt, &mut from);
+        }
+        self.enforce(ws, q, dt, out);
+    }
+
+    /// Velocity scaling (direction kept), then the clamp into each joint's
+    /// feasible interval; a non-finite value becomes a zero command.
+    fn enforce(&self, ws: &mut ControlWorkspace, q: &[f64], dt: f64, out: &mut [f64]) {
+        let n = self.model.dof();
+        if !ws.dq[..n].iter().all(|x| x.is_finite()) {
+            ws.dq[..n].fill(0.0);
+            ws.info.fallback = true;
+        }
+        let mut scale: f64 = 1.0;
+        for i in 0..n {
+            let v = ws.dq[i] / dt;
+            out[i] = v;
+            if v.abs() > self.limits.velocity[i] {
+                scale = scale.min(self.limits.velocity[i] / v.abs());
+            }
+        }
+        ws.info.velocity_scale = scale;
+        for i in 0..n {
+            let prev = ws.has_prev.then_some(ws.prev[i]);
+            let (lo, hi) = self.limits.interval(i, q[i], dt, prev);
+            let v = out[i] * scale;
+            out[i] = v.clamp(lo, hi);
+            if out[i] != v {
+                ws.info.clamped += 1;
+            }
+        }
+        ws.prev[..n].copy_from_slice(&out[..n]);
+        ws.has_prev = true;
+    }
+
+    /// Steps many robots at once, in parallel (rayon): `qs` is `rows x dof`
+    /// row-major, `out` the same shape. `targets`, when given, has one row of
+    /// [`Controller::targeted`] targets per robot; `previous` (`rows x dof`)
+    /// the last commands for the acceleration limit. Errors as
+    /// [`Controller::step_into`], for the first bad row.
+    pub fn step_batch(
+        &self,
+        qs: &[f64],
+        dt: f64,
+        targets: Option<&[Vec<Target>]>,
+        previous: Option<&[f64]>,
+        out: &mut [f64],
+    ) -> Result<()> {
+        let n = self.model.dof();
+        if qs.len() % n != 0 || out.len() != qs.len() {
+            return Err(Error::WrongLength {
+                what: "qs".into(),
+                expected: out.len(),
+                got: qs.len(),
+            });
+        }
+        let rows = qs.len() / n;
+        if let Some(t) = targets {
+            if t.len() != rows {
+                return Err(Error::WrongLength { what: "targets".into(), expected: rows, got: t.len() });
+            }
+        }
+        if let Some(p) = previous {
+            check_length("previous", p, qs.len())?;
+        }
+        out.par_chunks_mut(n)
+            .zip(qs.par_chunks(n))
+            .enumerate()
+            .try_for_each_init(
+                || ControlWorkspace::new(&self.model),
+                |ws, (r, (o, q))| {
+                    ws.has_prev = false;
+                    if let Some(p) = previous {
+                        ws.set_previous(&p[r * n..(r + 1) * n]);
+                    }
+                    let t = targets.map(|t| t[r].as_slice());
+                    self.step_into(ws, q, dt, t, o).map_err(|e| row_error(e, r))
+                },
+            )
+    }
+}
+
+/// Prefixes a batch error's field with its row.
+fn row_error(e: Error, row: usize) -> Error {
+    match e {
+        Error::NonFinite { what, value } => Error::NonFinite { what: format!("row {row}: {what}"), value },
+        Error::WrongLength { what, expected, got } => Error::WrongLength { what: format!("row {row}: {what}"), expected, got },
+        other => other,
+    }
+}

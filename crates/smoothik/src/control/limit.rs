@@ -1,0 +1,215 @@
+//! Controller limits, as guarantees rather than costs.
+//!
+//! - [`Limit::Position`]: joint ranges. Inside the priority structure the
+//!   joints near a limit are released from the tasks by the activation `h_i`
+//!   of eq. (28) (band `β` of the range), and pushed back by the joint-limit
+//!   task `e_1 = -λ_jl (q - q_mid)` of eq. (35); after it, the command is
+//!   clamped to the interval that keeps `q + q̇ dt` in `[lower, upper]`.
+//!   A configuration outside its range is not an error: the interval then
+//!   only allows motion back toward the range (at the velocity limit if the
+//!   range is farther than one tick).
+//! - [`Limit::Velocity`]: `|q̇_i| <= v_i` [rad/s or m/s]; the command is first
+//!   scaled uniformly (its direction kept) and then clamped per joint.
+//! - [`Limit::Acceleration`]: `|q̇_i - q̇_i^prev| <= a_i dt` [rad/s²], with
+//!   `q̇^prev` the previous command of the same workspace; where it conflicts
+//!   with the position interval, the position interval wins (the position
+//!   guarantee is never given up).
+//!
+//! Every limit narrows a per-joint interval `[lo_i, hi_i]` of the velocity
+//! ([`Limits::interval`]). A collision limit, a linear inequality
+//! `n^T J_p q̇ <= d / dt` on a pair of points, joins as a new variant whose
+//! rows are projected out of the command before the clamp.
+
+use crate::error::{Error, Result};
+use crate::linalg::MAX_DOF;
+use crate::model::Model;
+
+/// Default activation band `β` of the position limit (fraction of the range).
+pub const DEFAULT_BETA: f64 = 0.1;
+/// Default joint-limit task gain `λ_jl` [1/s].
+pub const DEFAULT_LIMIT_GAIN: f64 = 1.0;
+
+/// One limit of a controller.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Limit {
+    /// Joint ranges of the model, with activation band `beta` (fraction of
+    /// the range, in `(0, 0.5]`) and joint-limit task gain `gain` [1/s].
+    Position {
+        /// Activation band `β` of eq. (28).
+        beta: f64,
+        /// `λ_jl` of `e_1 = -λ_jl (q - q_mid)` [1/s].
+        gain: f64,
+    },
+    /// Largest joint speed per variable, `dof` entries `> 0` (`inf` for none) [rad/s or m/s].
+    Velocity(Vec<f64>),
+    /// Largest joint acceleration per variable, `dof` entries `> 0` [rad/s² or m/s²].
+    Acceleration(Vec<f64>),
+}
+
+impl Limit {
+    /// The position limit with the default band and gain.
+    pub fn position() -> Limit {
+        Limit::Position {
+            beta: DEFAULT_BETA,
+            gain: DEFAULT_LIMIT_GAIN,
+        }
+    }
+}
+
+/// The limits of a controller, resolved to fixed-size arrays.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Limits {
+    /// `(β, λ_jl)` when joint ranges are enforced.
+    pub position: Option<(f64, f64)>,
+    /// Speed limits (`inf` where none).
+    pub velocity: [f64; MAX_DOF],
+    /// Acceleration limits, when given.
+    pub acceleration: Option<[f64; MAX_DOF]>,
+    lower: [f64; MAX_DOF],
+    upper: [f64; MAX_DOF],
+}
+
+impl Limits {
+    /// Checks and resolves `limits` for `model`. Errors: [`Error::InvalidLimit`]
+    /// for a wrong length or a limit that is zero, negative or NaN, or for a
+    /// band outside `(0, 0.5]` or a negative gain, naming the field.
+    pub fn new(model: &Model, limits: &[Limit]) -> Result<Limits> {
+        let n = model.dof();
+        let mut out = Limits {
+            position: None,
+            velocity: [f64::INFINITY; MAX_DOF],
+            acceleration: None,
+            lower: [f64::NEG_INFINITY; MAX_DOF],
+            upper: [f64::INFINITY; MAX_DOF],
+        };
+        for (i, v) in model.variables().iter().enumerate() {
+            out.lower[i] = v.lower;
+            out.upper[i] = v.upper;
+        }
+        for (k, limit) in limits.iter().enumerate() {
+            match limit {
+                Limit::Position { beta, gain } => {
+                    if !(*beta > 0.0 && *beta <= 0.5) {
+                        return Err(invalid(format!("limits[{k}].beta"), *beta, "must be in (0, 0.5]"));
+                    }
+                    if !(gain.is_finite() && *gain >= 0.0) {
+                        return Err(invalid(format!("limits[{k}].gain"), *gain, "must be finite and >= 0"));
+                    }
+                    out.position = Some((*beta, *gain));
+                }
+                Limit::Velocity(v) => {
+                    check_rates(&format!("limits[{k}].velocity"), v, n)?;
+                    out.velocity[..n].copy_from_slice(v);
+                }
+                Limit::Acceleration(a) => {
+                    check_rates(&format!("limits[{k}].acceleration"), a, n)?;
+                    let mut acc = [f64::INFINITY; MAX_DOF];
+                    acc[..n].copy_from_slice(a);
+                    out.acceleration = Some(acc);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The feasible velocity interval `[lo, hi]` of variable `i` at value `q`
+    /// for a tick `dt` [s], given the previous command `prev` (for the
+    /// acceleration limit). Always non-empty.
+    pub fn interval(&self, i: usize, q: f64, dt: f64, prev: Option<f64>) -> (f64, f64) {
+        let v = self.velocity[i];
+        let (mut lo, mut hi) = (-v, v);
+        if self.position.is_some() {
+            let (l, u) = (self.lower[i], self.upper[i]);
+            // Inside the range: q + dq dt stays in it. Outside: only motion back.
+            let (pl, pu) = if q > u {
+                ((l - q) / dt, ((u - q) / dt).max(-v).min(0.0))
+            } else if q < l {
+                ((((l - q) / dt).min(v)).max(0.0), (u - q) / dt)
+            } else {
+                ((l - q) / dt, (u - q) / dt)
+            };
+            lo = lo.max(pl);
+            hi = hi.min(pu);
+            if lo > hi {
+                // Only possible outside the range: move back at full speed.
+                (lo, hi) = if q > u { (-v, -v) } else { (v, v) };
+            }
+        }
+        if let (Some(acc), Some(p)) = (&self.acceleration, prev) {
+            let (al, ah) = (p - acc[i] * dt, p + acc[i] * dt);
+            if ah < lo {
+                hi = lo;
+            } else if al > hi {
+                lo = hi;
+            } else {
+                lo = lo.max(al);
+                hi = hi.min(ah);
+            }
+        }
+        (lo, hi)
+    }
+
+    /// Smallest finite speed limit, if any [rad/s or m/s].
+    pub fn slowest(&self, n: usize) -> Option<f64> {
+        self.velocity[..n]
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .reduce(f64::min)
+    }
+}
+
+fn invalid(field: String, value: f64, reason: &str) -> Error {
+    Error::InvalidLimit {
+        field,
+        value,
+        reason: reason.to_string(),
+    }
+}
+
+fn check_rates(field: &str, values: &[f64], n: usize) -> Result<()> {
+    if values.len() != n {
+        return Err(Error::WrongLength {
+            what: field.to_string(),
+            expected: n,
+            got: values.len(),
+        });
+    }
+    for (i, &v) in values.iter().enumerate() {
+        if v.is_nan() || v <= 0.0 {
+            return Err(invalid(format!("{field}[{i}]"), v, "must be > 0 (inf for none)"));
+        }
+    }
+    Ok(())
+}
+
+/// Speed limits of `model`'s variables read from a URDF document's
+/// `<limit velocity>` [rad/s or m/s], matched by joint name; `inf` where a
+/// joint has none or gives 0 (smoothik's own export writes 0 for unknown).
+/// Errors: [`Error::Urdf`] for a document that is not XML or a velocity that
+/// is not a number.
+pub fn velocity_limits_from_urdf(model: &Model, urdf: &str) -> Result<Vec<f64>> {
+    let doc = roxmltree::Document::parse(urdf).map_err(|e| Error::Urdf {
+        reason: format!("not XML: {e}"),
+    })?;
+    let mut out = vec![f64::INFINITY; model.dof()];
+    for joint in doc.descendants().filter(|n| n.has_tag_name("joint")) {
+        let Some(name) = joint.attribute("name") else {
+            continue;
+        };
+        let Some(i) = model.variables().iter().position(|v| v.name == name) else {
+            continue;
+        };
+        let limit = joint.children().find(|c| c.has_tag_name("limit"));
+        if let Some(text) = limit.and_then(|l| l.attribute("velocity")) {
+            let v: f64 = text.trim().parse().map_err(|_| Error::Urdf {
+                reason: format!("joint {name:?}: velocity {text:?} is not a number"),
+            })?;
+            if v.is_finite() && v > 0.0 {
+                out[i] = v;
+            }
+        }
+    }
+    Ok(out)
+}

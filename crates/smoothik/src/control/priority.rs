@@ -1,0 +1,412 @@
+//! Continuous task priority (thesis sections 5.3.9 and 5.4.2): the levels'
+//! contributions, each in the continuous null space of the levels above.
+//!
+//! Per tick, in displacements (`Δq = q̇ dt` [rad or m]):
+//!
+//! 1. joint limits, level 0: `Δq = H e_1 dt` with `H = diag(h)` the
+//!    activations of eq. (28) and `e_1 = -λ_jl (q - q_mid)` (eq. (35));
+//! 2. each level `k` in order, with `P` the (continuous) null-space projector
+//!    of the Cartesian levels above (`P = I` at first) and `D = I - H`:
+//!    - its joint-space tasks give the prior `Δq += P D (v dt - Δq)`
+//!      (`J = I` and `I^{⊕(I-H)} = I - H`, section 5.4.2), with `v` the
+//!      weighted mean of their desired velocities;
+//!    - its Cartesian tasks, stacked into `J_k` (`m_k <= 6` rows) with the
+//!      error `e_k = min(1, K dt) e`, give eq. (33):
+//!      `Δq += K_k (e_k - J_k Δq)` with `K_k = P · op(J_k P)`. The default
+//!      operator is the thesis's: `op = Ĵ^{(I-H)⊕}` (eq. (31)) of the
+//!      smoothly filtered `Ĵ` (section 5.4.1), with the error part
+//!      `K_k e_k` selectively damped (eqs. (37)-(38), `γ = γ_max dt`);
+//!    - then `P ← P - K_k J_k P` (zero after a level with a joint-space task,
+//!      which uses every remaining degree of freedom).
+//!
+//! Every piece is continuous in `q`, in the targets and in the activations,
+//! so that a task or a limit entering or leaving changes the command
+//! continuously, never by a switch.
+
+use crate::kinematics::task::task_error;
+use crate::kinematics::{Goal, TaskSpace, TaskWeights};
+use crate::linalg::mat::{axpy, dot};
+use crate::linalg::{
+    damped_pseudoinverse, filtered_pseudoinverse, pseudoinverse, smooth_filtered_matrix, MAX_DOF,
+    MAX_TASK,
+};
+use crate::methods::base::{column_norms, decompose_operator};
+use crate::methods::sdls::selectively_damped_sum;
+use crate::model::{Model, Transform};
+
+use super::frames::{self, FrameRef};
+use super::task::Task;
+use super::workspace::ControlWorkspace;
+
+/// The inverse operator `op` of each Cartesian level.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InverseOperator {
+    /// The thesis's proposal (default): the continuous inverse (eq. (31)) of
+    /// the smoothly filtered Jacobian (`ν`, `σ0` of section 5.4.1), the error
+    /// part selectively damped (section 5.4.2).
+    Smooth {
+        /// Filter shape factor `ν`.
+        nu: f64,
+        /// Filter floor `σ0` (smallest singular value kept).
+        sigma0: f64,
+    },
+    /// The continuous inverse of the smoothly filtered Jacobian, no selective damping.
+    SmoothFilter {
+        /// Filter shape factor `ν`.
+        nu: f64,
+        /// Filter floor `σ0`.
+        sigma0: f64,
+    },
+    /// The continuous inverse of eq. (31) on the unfiltered Jacobian.
+    Continuous,
+    /// Moore-Penrose pseudoinverse of `J P D` (columns weighted by `1 - h`), times `D`.
+    Pinv,
+    /// Damped least squares (section 5.3.3) of `J P D`, times `D`.
+    Damped {
+        /// Damping `λ` [m].
+        lambda: f64,
+    },
+    /// Numerical filtering (eq. (18)) of `J P D`, times `D`.
+    Filtered {
+        /// Threshold `ε` on the smallest singular value.
+        epsilon: f64,
+        /// Largest damping `λ_max`.
+        lambda_max: f64,
+    },
+}
+
+impl Default for InverseOperator {
+    fn default() -> Self {
+        InverseOperator::Smooth {
+            nu: 10.0,
+            sigma0: 0.005,
+        }
+    }
+}
+
+impl InverseOperator {
+    /// The operator's name: `smooth`, `smooth_filter`, `continuous`, `pinv`, `dls`, `filtered`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            InverseOperator::Smooth { .. } => "smooth",
+            InverseOperator::SmoothFilter { .. } => "smooth_filter",
+            InverseOperator::Continuous => "continuous",
+            InverseOperator::Pinv => "pinv",
+            InverseOperator::Damped { .. } => "dls",
+            InverseOperator::Filtered { .. } => "filtered",
+        }
+    }
+
+    /// Its real parameters with their names (for validation).
+    pub fn parameters(&self) -> Vec<(&'static str, f64)> {
+        match *self {
+            InverseOperator::Smooth { nu, sigma0 } | InverseOperator::SmoothFilter { nu, sigma0 } => {
+                vec![("nu", nu), ("sigma0", sigma0)]
+            }
+            InverseOperator::Damped { lambda } => vec![("lambda", lambda)],
+            InverseOperator::Filtered {
+                epsilon,
+                lambda_max,
+            } => vec![("epsilon", epsilon), ("lambda_max", lambda_max)],
+            InverseOperator::Continuous | InverseOperator::Pinv => vec![],
+        }
+    }
+}
+
+/// A level's tasks with their resolved frames and the number of rows they stack.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Level {
+    /// The tasks, weighted within the level.
+    pub tasks: Vec<Task>,
+    pub(super) frames: Vec<Option<FrameRef>>,
+    pub(super) rows: usize,
+}
+
+/// Where a task's target comes from in one step: the task itself, or a
+/// per-call override (batches), one per targeted task in order.
+pub(super) struct Targets<'a> {
+    pub overrides: Option<&'a [super::Target]>,
+    pub next: usize,
+}
+
+/// `e` (weighted, stacked at `ws.err[offset..]`) and the weighted rows of
+/// `ws.jac` for a Cartesian task; returns the rows written.
+fn stack_cartesian(
+    model: &Model,
+    ws: &mut ControlWorkspace,
+    task: &Task,
+    frame: FrameRef,
+    target: Option<&super::Target>,
+    dt: f64,
+    offset: usize,
+) -> usize {
+    let pose = frames::pose(&ws.kin, frame);
+    frames::jacobian(model, &ws.kin, frame, &mut ws.j6);
+    let (space, goal, weights, gain) = match task {
+        Task::Frame(t) => {
+            let target = match target {
+                Some(super::Target::Pose(p)) => p,
+                _ => &t.target,
+            };
+            let w = TaskWeights {
+                position: t.position_weight * t.weight,
+                orientation: t.orientation_weight * t.weight,
+            };
+            (t.space, Goal::of_pose(t.space, target), w, t.gain)
+        }
+        Task::Position(t) => {
+            let target = match target {
+                Some(super::Target::Position(p)) => p,
+                _ => &t.target,
+            };
+            let at = Transform::from_parts((*target).into(), Default::default());
+            let w = TaskWeights {
+                position: t.weight,
+                orientation: t.weight,
+            };
+            (t.space, Goal::of_pose(t.space, &at), w, t.gain)
+        }
+        _ => return 0,
+    };
+    let d = space.dim();
+    task_error(&goal, &pose, &weights, &mut ws.err[offset..offset + d]);
+    let g = (gain * dt).min(1.0);
+    ws.err[offset..offset + d].iter_mut().for_each(|e| *e *= g);
+    for (r, &row) in space.rows().iter().enumerate() {
+        let w = if space.is_orientation_row(r) {
+            weights.orientation
+        } else {
+            weights.position
+        };
+        for c in 0..model.dof() {
+            ws.jac[(offset + r, c)] = w * ws.j6[(row, c)];
+        }
+    }
+    d
+}
+
+/// The desired velocity `v` of a joint-space task into `ws.v` [rad/s];
+/// `target` overrides a posture's reference.
+fn joint_space_velocity(model: &Model, ws: &mut ControlWorkspace, task: &Task, q: &[f64], target: Option<&super::Target>) {
+    let n = model.dof();
+    match task {
+        Task::Posture { target: r, gain, .. } => {
+            let r = match target {
+                Some(super::Target::Configuration(c)) => c,
+                _ => r,
+            };
+            for i in 0..n {
+                ws.v[i] = gain * (r[i] - q[i]);
+            }
+        }
+        Task::Manipulability { space, gain, .. } => {
+            manipulability_gradient(model, ws, *space);
+            for i in 0..n {
+                ws.v[i] = gain * ws.grad[i];
+            }
+        }
+        Task::JointCentring { gain, .. } => {
+            crate::kinematics::criteria::joint_limit_potential_gradient(model, q, &mut ws.grad[..n]);
+            for i in 0..n {
+                let g = ws.grad[i];
+                let s = if g.is_infinite() { g.signum() } else { g / (1.0 + g.abs()) };
+                ws.v[i] = -gain * s;
+            }
+        }
+        _ => ws.v[..n].fill(0.0),
+    }
+}
+
+/// `∇w` of the tool's manipulability in `space` into `ws.grad` (from the frames
+/// and Jacobian of this tick).
+fn manipulability_gradient(model: &Model, ws: &mut ControlWorkspace, space: TaskSpace) {
+    let weights = TaskWeights::default();
+    crate::kinematics::task::fill_task_jacobian(space, &weights, &ws.kin.jacobian, &mut ws.projected);
+    ws.svd2.compute(&ws.projected);
+    let n = model.dof();
+    crate::kinematics::criteria::manipulability_gradient_svd(
+        model,
+        &mut ws.kin,
+        space,
+        &weights,
+        &ws.svd2,
+        &mut ws.grad[..n],
+    );
+}
+
+/// Adds level `level`'s contribution to `ws.dq` and updates the projector.
+pub(super) fn apply_level(
+    model: &Model,
+    ws: &mut ControlWorkspace,
+    level: &Level,
+    op: &InverseOperator,
+    gamma: f64,
+    q: &[f64],
+    dt: f64,
+    targets: &mut Targets<'_>,
+) {
+    let n = model.dof();
+    // Joint-space prior: Δq += P D (v dt - Δq).
+    let mut prior = [0.0; MAX_DOF];
+    let mut total = 0.0;
+    for task in level.tasks.iter().filter(|t| !t.is_cartesian()) {
+        let target = next_target(task, targets);
+        joint_space_velocity(model, ws, task, q, target);
+        let w = task.weight();
+        axpy(w * dt, &ws.v[..n], &mut prior[..n]);
+        total += w;
+    }
+    let has_joint_space = level.tasks.iter().any(|t| !t.is_cartesian());
+    if total > 0.0 {
+        let mut delta = [0.0; MAX_DOF];
+        for i in 0..n {
+            delta[i] = (prior[i] / total - ws.dq[i]) * (1.0 - ws.h[i]);
+        }
+        add_projected(ws, &delta[..n], n);
+    }
+    if level.rows > 0 {
+        ws.jac.reset(level.rows, n);
+        let mut offset = 0;
+        for (task, frame) in level.tasks.iter().zip(&level.frames) {
+            if let Some(frame) = frame {
+                let target = next_target(task, targets);
+                offset += stack_cartesian(model, ws, task, *frame, target, dt, offset);
+            }
+        }
+        cartesian_step(ws, op, gamma, n);
+    }
+    if has_joint_space {
+        ws.p.reset(n, n);
+        ws.p_identity = false;
+    }
+}
+
+fn next_target<'a>(task: &Task, targets: &mut Targets<'a>) -> Option<&'a super::Target> {
+    if !task.has_target() {
+        return None;
+    }
+    let i = targets.next;
+    targets.next += 1;
+    targets.overrides.map(|t| &t[i])
+}
+
+/// `ws.dq += P x`.
+fn add_projected(ws: &mut ControlWorkspace, x: &[f64], n: usize) {
+    if ws.p_identity {
+        axpy(1.0, x, &mut ws.dq[..n]);
+    } else {
+        for i in 0..n {
+            ws.dq[i] += dot(&ws.p.row(i)[..n], x);
+        }
+    }
+}
+
+/// Eq. (33) for the stacked `ws.jac`, `ws.err`: `Δq += K (e - J Δq)`, `P ← P - K J P`.
+fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n: usize) {
+    let m = ws.jac.rows();
+    // A = J P
+    if ws.p_identity {
+        ws.projected.copy_from(&ws.jac);
+    } else {
+        ws.projected.reset(m, n);
+        for r in 0..m {
+            for c in 0..n {
+                ws.projected[(r, c)] = (0..n).map(|k| ws.jac[(r, k)] * ws.p[(k, c)]).sum();
+            }
+        }
+    }
+    let mut free = [0.0; MAX_DOF];
+    for i in 0..n {
+        free[i] = 1.0 - ws.h[i];
+    }
+    let (selective, weighted) = match *op {
+        InverseOperator::Smooth { nu, sigma0 } | InverseOperator::SmoothFilter { nu, sigma0 } => {
+            ws.svd.compute(&ws.projected);
+            smooth_filtered_matrix(&ws.svd, nu, sigma0, &mut ws.filtered);
+            ws.continuous.compute(&ws.filtered, &free[..n], &mut ws.inverse);
+            (matches!(op, InverseOperator::Smooth { .. }), false)
+        }
+        InverseOperator::Continuous => {
+            ws.continuous.compute(&ws.projected, &free[..n], &mut ws.inverse);
+            (false, false)
+        }
+        _ => {
+            ws.filtered.copy_from(&ws.projected);
+            for (c, &f) in free[..n].iter().enumerate() {
+                ws.filtered.scale_column(c, f);
+            }
+            ws.svd.compute(&ws.filtered);
+            match *op {
+                InverseOperator::Damped { lambda } => damped_pseudoinverse(&ws.svd, lambda, &mut ws.inverse),
+                InverseOperator::Filtered { epsilon, lambda_max } => {
+                    filtered_pseudoinverse(&ws.svd, epsilon, lambda_max, &mut ws.inverse)
+                }
+                _ => pseudoinverse(&ws.svd, &mut ws.inverse),
+            }
+            (false, true)
+        }
+    };
+    // K = P D^w op, D applied to rows when the operator took weighted columns.
+    ws.k.reset(n, m);
+    for i in 0..n {
+        for j in 0..m {
+            let mut x = if ws.p_identity {
+                ws.inverse[(i, j)]
+            } else {
+                (0..n).map(|k| ws.p[(i, k)] * ws.inverse[(k, j)] * if weighted { free[k] } else { 1.0 }).sum()
+            };
+            if weighted && ws.p_identity {
+                x *= free[i];
+            }
+            ws.k[(i, j)] = x;
+        }
+    }
+    // Δq += K (e - J Δq), with K e selectively damped for the smooth operator.
+    let mut jdq = [0.0; MAX_TASK];
+    ws.jac.mul_vec(&ws.dq[..n], &mut jdq[..m]);
+    let mut back = [0.0; MAX_DOF];
+    if selective {
+        ws.k.mul_vec(&jdq[..m], &mut back[..n]);
+        decompose_operator(&ws.k, &mut ws.transposed, &mut ws.svd2);
+        let tol = ws.svd2.rank_tolerance();
+        let mut kappa = [0.0; MAX_TASK];
+        for (k, &x) in kappa.iter_mut().zip(ws.svd2.singular_values()) {
+            *k = if x > tol { x } else { 0.0 };
+        }
+        let mut rho = [0.0; MAX_DOF];
+        column_norms(&ws.jac, &mut rho);
+        selectively_damped_sum(&ws.svd2, &kappa[..m], &rho[..n], &ws.err[..m], gamma, &mut ws.step);
+        for i in 0..n {
+            ws.dq[i] += ws.step.dq[i] - back[i];
+        }
+    } else {
+        let mut r = [0.0; MAX_TASK];
+        for j in 0..m {
+            r[j] = ws.err[j] - jdq[j];
+        }
+        ws.k.mul_vec(&r[..m], &mut back[..n]);
+        axpy(1.0, &back[..n], &mut ws.dq[..n]);
+    }
+    if ws.info.sigma_min.is_nan() {
+        ws.svd2.compute(&ws.jac);
+        ws.info.sigma_min = ws.svd2.smallest();
+    }
+    update_projector(ws, n, m);
+}
+
+/// `P ← P - K A` with `A = J P` in `ws.projected`.
+fn update_projector(ws: &mut ControlWorkspace, n: usize, m: usize) {
+    if ws.p_identity {
+        ws.p.reset(n, n);
+        for i in 0..n {
+            ws.p[(i, i)] = 1.0;
+        }
+        ws.p_identity = false;
+    }
+    for i in 0..n {
+        for c in 0..n {
+            let ka: f64 = (0..m).map(|j| ws.k[(i, j)] * ws.projected[(j, c)]).sum();
+            ws.p[(i, c)] -= ka;
+        }
+    }
+}

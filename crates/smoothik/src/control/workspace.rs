@@ -1,0 +1,108 @@
+//! Per-thread scratch of a controller step: every buffer a tick needs,
+//! sized once, so that [`super::Controller::step_into`] never allocates.
+
+use nalgebra::Matrix6xX;
+
+use crate::kinematics::Workspace;
+use crate::linalg::{ContinuousInverse, InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF, MAX_TASK};
+use crate::methods::base::Step;
+use crate::model::Model;
+
+/// What the last step did (for reports and tests).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepInfo {
+    /// Uniform factor applied to keep every `|q̇_i| <= v_i` (1: not saturated).
+    pub velocity_scale: f64,
+    /// Joints whose command the final clamp to the feasible interval changed.
+    pub clamped: usize,
+    /// Smallest singular value of the first Cartesian level's Jacobian (NaN without one).
+    pub sigma_min: f64,
+    /// Whether a non-finite intermediate value was replaced by a zero command.
+    pub fallback: bool,
+}
+
+impl Default for StepInfo {
+    fn default() -> Self {
+        StepInfo {
+            velocity_scale: 1.0,
+            clamped: 0,
+            sigma_min: f64::NAN,
+            fallback: false,
+        }
+    }
+}
+
+/// Scratch of one controller: kinematics, stacked level matrices, SVDs,
+/// the continuous inverse, the null-space projector and the previous command.
+#[derive(Debug, Clone)]
+pub struct ControlWorkspace {
+    pub(super) kin: Workspace,
+    pub(super) j6: Matrix6xX<f64>,
+    pub(super) jac: TaskMatrix,
+    pub(super) projected: TaskMatrix,
+    pub(super) filtered: TaskMatrix,
+    pub(super) transposed: TaskMatrix,
+    pub(super) err: [f64; MAX_TASK],
+    pub(super) svd: Svd,
+    pub(super) svd2: Svd,
+    pub(super) continuous: ContinuousInverse,
+    pub(super) inverse: InverseMatrix,
+    pub(super) k: InverseMatrix,
+    pub(super) p: Mat<MAX_DOF, MAX_DOF>,
+    pub(super) p_identity: bool,
+    pub(super) step: Step,
+    pub(super) h: [f64; MAX_DOF],
+    pub(super) dq: [f64; MAX_DOF],
+    pub(super) v: [f64; MAX_DOF],
+    pub(super) grad: [f64; MAX_DOF],
+    pub(super) prev: [f64; MAX_DOF],
+    pub(super) has_prev: bool,
+    /// What the last step did.
+    pub info: StepInfo,
+}
+
+impl ControlWorkspace {
+    /// Scratch sized for `model`.
+    pub fn new(model: &Model) -> ControlWorkspace {
+        ControlWorkspace {
+            kin: Workspace::new(model),
+            j6: Matrix6xX::zeros(model.dof()),
+            jac: TaskMatrix::default(),
+            projected: TaskMatrix::default(),
+            filtered: TaskMatrix::default(),
+            transposed: TaskMatrix::default(),
+            err: [0.0; MAX_TASK],
+            svd: Svd::new(),
+            svd2: Svd::new(),
+            continuous: ContinuousInverse::new(),
+            inverse: InverseMatrix::default(),
+            k: InverseMatrix::default(),
+            p: Mat::default(),
+            p_identity: true,
+            step: Step::default(),
+            h: [0.0; MAX_DOF],
+            dq: [0.0; MAX_DOF],
+            v: [0.0; MAX_DOF],
+            grad: [0.0; MAX_DOF],
+            prev: [0.0; MAX_DOF],
+            has_prev: false,
+            info: StepInfo::default(),
+        }
+    }
+
+    /// Forgets the previous command (the acceleration limit then starts afresh).
+    pub fn reset(&mut self) {
+        self.has_prev = false;
+    }
+
+    /// The previous command, if any [rad/s or m/s].
+    pub fn previous(&self, n: usize) -> Option<&[f64]> {
+        self.has_prev.then(|| &self.prev[..n])
+    }
+
+    /// Sets the previous command (for the acceleration limit).
+    pub fn set_previous(&mut self, dq: &[f64]) {
+        self.prev[..dq.len()].copy_from_slice(dq);
+        self.has_prev = true;
+    }
+}
