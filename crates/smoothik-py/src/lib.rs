@@ -6,6 +6,7 @@
 
 mod analytic;
 mod batch;
+mod control;
 mod convert;
 mod errors;
 mod interrupt;
@@ -54,5 +55,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     linalg::register(m)?;
     pickle::register(m)?;
     path::register(m)?;
+    control::register(m)?;
     Ok(())
 }

@@ -1,0 +1,499 @@
+//! `smoothik.Controller` and its task and limit classes (`smoothik.control`):
+//! the core's differential-IK controller, one joint velocity per tick.
+
+use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::PyClassInitializer;
+use pyo3::types::PyDict;
+use smoothik::control::{
+    velocity_limits_from_urdf, ControlOptions, Controller, FrameTask, InverseOperator, Limit,
+    PositionTask, Target, Task,
+};
+use smoothik::kinematics::TaskSpace;
+use smoothik::{Error, Model};
+
+use crate::convert::{self, ArrayLike};
+use crate::errors::IntoPyResult;
+use crate::robot::Robot;
+
+/// Base class of the controller tasks; `set_target` replaces a task's target.
+#[pyclass(subclass, module = "smoothik._core", name = "Task")]
+pub struct PyTask {
+    inner: Task,
+    /// The task space was left to the robot (planar robots get planar spaces).
+    auto_space: bool,
+    /// Bumped by every `set_target`, so controllers copy only what changed.
+    version: u64,
+}
+
+impl PyTask {
+    fn new(inner: Task, auto_space: bool) -> PyTask {
+        PyTask { inner, auto_space, version: 0 }
+    }
+}
+
+fn space_of(task: Option<&str>) -> PyResult<Option<TaskSpace>> {
+    task.map(TaskSpace::from_name).transpose().py()
+}
+
+#[pymethods]
+impl PyTask {
+    /// Replaces the target: a (4, 4) pose for Frame, a position (3,) or
+    /// planar (2,) for Position, a configuration (dof,) for Posture.
+    fn set_target(&mut self, target: ArrayLike<'_>) -> PyResult<()> {
+        let t = match &self.inner {
+            Task::Frame(_) => Target::Pose(convert::transform("target", &target)?),
+            Task::Position(_) => {
+                let n = target.len();
+                let v = convert::config("target", &target, if n == 2 { 2 } else { 3 })?;
+                Target::Position(nalgebra::Vector3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0)))
+            }
+            Task::Posture { target: r, .. } => {
+                Target::Configuration(convert::config("target", &target, r.len())?)
+            }
+            other => {
+                return Err(Error::TaskMismatch { reason: format!("a {} task has no target", other.name()) }).py()
+            }
+        };
+        let dof = match &self.inner {
+            Task::Posture { target, .. } => target.len(),
+            _ => 0,
+        };
+        self.inner.set_target(t, dof, "task").py()?;
+        self.version += 1;
+        Ok(())
+    }
+
+    /// The target as an array, or None for a task without one.
+    #[getter]
+    fn target<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyAny>> {
+        match &self.inner {
+            Task::Frame(t) => Some(convert::matrix(py, &t.target).into_any()),
+            Task::Position(t) => Some(convert::array1(py, t.target.as_slice()).into_any()),
+            Task::Posture { target, .. } => Some(convert::array1(py, target).into_any()),
+            _ => None,
+        }
+    }
+
+    /// The class name of the task.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.name()
+    }
+
+    fn __repr__(&self) -> String {
+        format!("{}({:?})", self.inner.name(), self.inner)
+    }
+}
+
+/// Pose of a frame (`tool` or a joint name) toward a (4, 4) target.
+#[pyclass(extends = PyTask, module = "smoothik._core")]
+pub struct Frame;
+
+#[pymethods]
+impl Frame {
+    #[new]
+    #[pyo3(signature = (frame, target, *, position_weight=1.0, orientation_weight=1.0, gain=1.0, weight=1.0, task=None))]
+    fn new(
+        frame: String,
+        target: ArrayLike<'_>,
+        position_weight: f64,
+        orientation_weight: f64,
+        gain: f64,
+        weight: f64,
+        task: Option<&str>,
+    ) -> PyResult<PyClassInitializer<Frame>> {
+        let space = space_of(task)?;
+        let inner = Task::Frame(FrameTask {
+            frame,
+            target: convert::transform("target", &target)?,
+            space: space.unwrap_or(TaskSpace::Pose),
+            position_weight,
+            orientation_weight,
+            gain,
+            weight,
+        });
+        Ok(PyClassInitializer::from(PyTask::new(inner, space.is_none())).add_subclass(Frame))
+    }
+}
+
+/// Position of a frame toward a (3,) target ((2,) on planar robots).
+#[pyclass(extends = PyTask, module = "smoothik._core")]
+pub struct Position;
+
+#[pymethods]
+impl Position {
+    #[new]
+    #[pyo3(signature = (frame, target, *, gain=1.0, weight=1.0, task=None))]
+    fn new(frame: String, target: ArrayLike<'_>, gain: f64, weight: f64, task: Option<&str>) -> PyResult<PyClassInitializer<Position>> {
+        let space = space_of(task)?;
+        let n = target.len();
+        let v = convert::config("target", &target, if n == 2 { 2 } else { 3 })?;
+        let inner = Task::Position(PositionTask {
+            frame,
+            target: nalgebra::Vector3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0)),
+            space: space.unwrap_or(TaskSpace::Position),
+            gain,
+            weight,
+        });
+        Ok(PyClassInitializer::from(PyTask::new(inner, space.is_none())).add_subclass(Position))
+    }
+}
+
+/// A reference configuration: asks for `gain (target - q)` [rad/s].
+#[pyclass(extends = PyTask, module = "smoothik._core")]
+pub struct Posture;
+
+#[pymethods]
+impl Posture {
+    #[new]
+    #[pyo3(signature = (target, *, gain=1.0, weight=1.0))]
+    fn new(target: ArrayLike<'_>, gain: f64, weight: f64) -> PyResult<PyClassInitializer<Posture>> {
+        let n = target.len();
+        let target = convert::config("target", &target, n)?;
+        Ok(PyClassInitializer::from(PyTask::new(Task::Posture { target, gain, weight }, false)).add_subclass(Posture))
+    }
+}
+
+/// Gradient ascent on Yoshikawa's manipulability of the tool (section 3.3.1).
+#[pyclass(extends = PyTask, module = "smoothik._core")]
+pub struct Manipulability;
+
+#[pymethods]
+impl Manipulability {
+    #[new]
+    #[pyo3(signature = (*, gain=1.0, weight=1.0, task=None))]
+    fn new(gain: f64, weight: f64, task: Option<&str>) -> PyResult<PyClassInitializer<Manipulability>> {
+        let space = space_of(task)?;
+        let inner = Task::Manipulability { space: space.unwrap_or(TaskSpace::Pose), gain, weight };
+        Ok(PyClassInitializer::from(PyTask::new(inner, space.is_none())).add_subclass(Manipulability))
+    }
+}
+
+/// Descent of the eq. (6) joint-limit potential, saturated at `gain` [rad/s].
+#[pyclass(extends = PyTask, module = "smoothik._core")]
+pub struct JointCentring;
+
+#[pymethods]
+impl JointCentring {
+    #[new]
+    #[pyo3(signature = (*, gain=1.0, weight=1.0))]
+    fn new(gain: f64, weight: f64) -> PyClassInitializer<JointCentring> {
+        PyClassInitializer::from(PyTask::new(Task::JointCentring { gain, weight }, false)).add_subclass(JointCentring)
+    }
+}
+
+/// Zero joint velocity: pulls the remaining motion of its level toward rest.
+#[pyclass(extends = PyTask, module = "smoothik._core")]
+pub struct Damping;
+
+#[pymethods]
+impl Damping {
+    #[new]
+    #[pyo3(signature = (*, weight=1.0))]
+    fn new(weight: f64) -> PyClassInitializer<Damping> {
+        PyClassInitializer::from(PyTask::new(Task::Damping { weight }, false)).add_subclass(Damping)
+    }
+}
+
+/// A controller limit: `PositionLimit`, `VelocityLimit` or `AccelerationLimit`.
+#[pyclass(frozen, module = "smoothik._core", name = "Limit")]
+#[derive(Clone)]
+pub struct PyLimit {
+    kind: &'static str,
+    values: Vec<f64>,
+    beta: f64,
+    gain: f64,
+}
+
+#[pymethods]
+impl PyLimit {
+    /// Which limit: position, velocity or acceleration.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.kind
+    }
+    fn __repr__(&self) -> String {
+        format!("Limit({}, {:?})", self.kind, self.values)
+    }
+}
+
+fn rates(value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(x) = value.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    let a: ArrayLike<'_> = value.extract()?;
+    Ok(a.as_array().iter().copied().collect())
+}
+
+/// Joint ranges kept: `q + dq dt` never leaves them (band `beta`, joint-limit gain `gain` [1/s]).
+#[pyfunction]
+#[pyo3(name = "PositionLimit", signature = (*, beta=0.1, gain=1.0))]
+fn position_limit(beta: f64, gain: f64) -> PyLimit {
+    PyLimit { kind: "position", values: vec![], beta, gain }
+}
+
+/// Joint speeds `|dq_i| <= v_i` [rad/s or m/s]: a number for every joint or one per joint.
+#[pyfunction]
+#[pyo3(name = "VelocityLimit")]
+fn velocity_limit(v: &Bound<'_, PyAny>) -> PyResult<PyLimit> {
+    Ok(PyLimit { kind: "velocity", values: rates(v)?, beta: 0.0, gain: 0.0 })
+}
+
+/// Joint accelerations `|dq_i - dq_i^prev| <= a_i dt` [rad/s²].
+#[pyfunction]
+#[pyo3(name = "AccelerationLimit")]
+fn acceleration_limit(a: &Bound<'_, PyAny>) -> PyResult<PyLimit> {
+    Ok(PyLimit { kind: "acceleration", values: rates(a)?, beta: 0.0, gain: 0.0 })
+}
+
+/// Speed limits of a robot's joints read from URDF `<limit velocity>` (inf where absent or 0).
+#[pyfunction]
+fn velocity_limits_from_urdf_text<'py>(py: Python<'py>, robot: &Robot, xml: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    Ok(convert::array1(py, &velocity_limits_from_urdf(&robot.model, xml).py()?))
+}
+
+fn core_limit(l: &PyLimit, n: usize) -> Limit {
+    let v = if l.values.len() == 1 { vec![l.values[0]; n] } else { l.values.clone() };
+    match l.kind {
+        "position" => Limit::Position { beta: l.beta, gain: l.gain },
+        "velocity" => Limit::Velocity(v),
+        _ => Limit::Acceleration(v),
+    }
+}
+
+fn operator(name: &str, params: Option<&Bound<'_, PyDict>>) -> PyResult<InverseOperator> {
+    let get = |key: &str, default: f64| -> PyResult<f64> {
+        match params.map(|p| p.get_item(key)).transpose()?.flatten() {
+            Some(v) => v.extract(),
+            None => Ok(default),
+        }
+    };
+    Ok(match name {
+        "smooth" => InverseOperator::Smooth { nu: get("nu", 10.0)?, sigma0: get("sigma0", 0.005)? },
+        "smooth_filter" => InverseOperator::SmoothFilter { nu: get("nu", 10.0)?, sigma0: get("sigma0", 0.005)? },
+        "continuous" => InverseOperator::Continuous,
+        "pinv" => InverseOperator::Pinv,
+        "dls" => InverseOperator::Damped { lambda: get("lambda", 0.01)? },
+        "filtered" => InverseOperator::Filtered { epsilon: get("epsilon", 0.01)?, lambda_max: get("lambda_max", 0.05)? },
+        other => {
+            return Err(Error::ControlParameter {
+                field: format!("inverse ({other:?}: one of smooth, smooth_filter, continuous, pinv, dls, filtered)"),
+                value: f64::NAN,
+                reason: "unknown inverse operator".into(),
+            })
+            .py()
+        }
+    })
+}
+
+/// A task with its space resolved for `model` when it was left open.
+fn resolved(task: &PyTask, model: &Model) -> Task {
+    let mut t = task.inner.clone();
+    if task.auto_space {
+        let planar = model.is_planar();
+        match &mut t {
+            Task::Frame(f) if planar => f.space = TaskSpace::PlanarPose,
+            Task::Position(p) if planar => p.space = TaskSpace::PlanarPosition,
+            Task::Manipulability { space, .. } => {
+                *space = if planar {
+                    TaskSpace::PlanarPosition
+                } else if model.dof() < 6 {
+                    TaskSpace::Position
+                } else {
+                    TaskSpace::Pose
+                }
+            }
+            _ => {}
+        }
+    }
+    t
+}
+
+/// A differential-IK controller: `dq = ctl.step(q, dt)` [rad/s] for levels
+/// of tasks in priority order under limits that are never crossed.
+#[pyclass(module = "smoothik._core", name = "Controller")]
+pub struct PyController {
+    ctl: Controller,
+    /// `(level, index, task, version copied)` of every task with a target.
+    tracked: Vec<(usize, usize, Py<PyTask>, u64)>,
+}
+
+impl PyController {
+    /// Copies into the core controller the targets changed since the last step.
+    fn sync(&mut self, py: Python<'_>) -> PyResult<()> {
+        for (l, i, task, seen) in self.tracked.iter_mut() {
+            let t = task.borrow(py);
+            if t.version != *seen {
+                let target = match &t.inner {
+                    Task::Frame(f) => Target::Pose(f.target),
+                    Task::Position(p) => Target::Position(p.target),
+                    Task::Posture { target, .. } => Target::Configuration(target.clone()),
+                    _ => continue,
+                };
+                self.ctl.set_target(*l, *i, target).py()?;
+                *seen = t.version;
+            }
+        }
+        Ok(())
+    }
+}
+
+#[pymethods]
+impl PyController {
+    #[new]
+    #[pyo3(signature = (robot, tasks, limits=None, *, inverse="smooth", params=None, gamma_max=None))]
+    fn new(
+        py: Python<'_>,
+        robot: &Robot,
+        tasks: &Bound<'_, PyAny>,
+        limits: Option<Vec<Bound<'_, PyLimit>>>,
+        inverse: &str,
+        params: Option<&Bound<'_, PyDict>>,
+        gamma_max: Option<f64>,
+    ) -> PyResult<PyController> {
+        let model = &robot.model;
+        let mut levels = Vec::new();
+        let mut tracked = Vec::new();
+        for (l, level) in tasks.try_iter()?.enumerate() {
+            let level = level?;
+            let items: Vec<Bound<'_, PyAny>> = match level.cast::<PyTask>() {
+                Ok(_) => vec![level.clone()],
+                Err(_) => level.try_iter()?.collect::<PyResult<_>>()?,
+            };
+            let mut core = Vec::new();
+            for (i, item) in items.iter().enumerate() {
+                let task: Bound<'_, PyTask> = item.cast::<PyTask>()?.clone();
+                let t = task.borrow();
+                core.push(resolved(&t, model));
+                if t.inner.has_target() {
+                    tracked.push((l, i, task.clone().unbind(), t.version));
+                }
+            }
+            levels.push(core);
+        }
+        let n = model.dof();
+        let limits: Vec<Limit> = match limits {
+            Some(ls) => ls.iter().map(|l| core_limit(l.get(), n)).collect(),
+            None => vec![Limit::position()],
+        };
+        let options = ControlOptions { inverse: operator(inverse, params)?, gamma_max };
+        let _ = py;
+        let ctl = Controller::new(model, levels, &limits, options).py()?;
+        Ok(PyController { ctl, tracked })
+    }
+
+    /// One tick: the joint velocity (dof,) [rad/s or m/s] at `q` for a tick of `dt` [s].
+    fn step<'py>(&mut self, py: Python<'py>, q: ArrayLike<'_>, dt: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.sync(py)?;
+        let q = convert::config("q", &q, self.ctl.model().dof())?;
+        Ok(convert::array1(py, &self.ctl.step(&q, dt).py()?))
+    }
+
+    /// Many robots at once (one per row of `Q`, shape (B, dof)), in parallel
+    /// with the GIL released. `targets`: one array per task with a target
+    /// (level order), each with B rows ((B, 4, 4), (B, 3) or (B, dof));
+    /// `previous` (B, dof): last commands, for the acceleration limit.
+    #[pyo3(signature = (q, dt, targets=None, previous=None))]
+    fn step_batch<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: ArrayLike<'_>,
+        dt: f64,
+        targets: Option<Vec<ArrayLike<'_>>>,
+        previous: Option<ArrayLike<'_>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.sync(py)?;
+        let n = self.ctl.model().dof();
+        let qs: Vec<f64> = convert::table("q", &q, n)?.concat();
+        let rows = qs.len() / n;
+        let targets = targets.map(|t| self.batch_targets(&t, rows)).transpose()?;
+        let previous = previous.map(|p| convert::table("previous", &p, n).map(|t| t.concat())).transpose()?;
+        let mut out = vec![0.0; qs.len()];
+        let ctl = &self.ctl;
+        py.detach(|| ctl.step_batch(&qs, dt, targets.as_deref(), previous.as_deref(), &mut out)).py()?;
+        Ok(convert::array2(py, rows, n, |r, c| out[r * n + c]))
+    }
+
+    /// What the last `step` did: velocity_scale (1: not saturated), clamped
+    /// (joints changed by the final clamp), sigma_min, fallback.
+    #[getter]
+    fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let i = self.ctl.workspace().info;
+        let d = PyDict::new(py);
+        d.set_item("velocity_scale", i.velocity_scale)?;
+        d.set_item("clamped", i.clamped)?;
+        d.set_item("sigma_min", i.sigma_min)?;
+        d.set_item("fallback", i.fallback)?;
+        Ok(d)
+    }
+
+    /// Number of degrees of freedom.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.ctl.model().dof()
+    }
+
+    /// Name of the inverse operator of the Cartesian levels.
+    #[getter]
+    fn inverse(&self) -> &'static str {
+        self.ctl.options().inverse.name()
+    }
+}
+
+impl PyController {
+    fn batch_targets(&self, arrays: &[ArrayLike<'_>], rows: usize) -> PyResult<Vec<Vec<Target>>> {
+        if arrays.len() != self.tracked.len() {
+            return Err(Error::WrongLength { what: "targets".into(), expected: self.tracked.len(), got: arrays.len() }).py();
+        }
+        let n = self.ctl.model().dof();
+        let mut out: Vec<Vec<Target>> = (0..rows).map(|_| Vec::with_capacity(arrays.len())).collect();
+        let tasks: Vec<&Task> = self.ctl.tasks().flat_map(|l| l.iter()).filter(|t| t.has_target()).collect();
+        for (k, (a, task)) in arrays.iter().zip(tasks).enumerate() {
+            let what = format!("targets[{k}]");
+            let shape = a.shape().to_vec();
+            if shape.first() != Some(&rows) {
+                return Err(Error::WrongShape { what, expected: format!("({rows}, ...)"), got: format!("{shape:?}") }).py();
+            }
+            let view = a.as_array();
+            for (r, row) in view.outer_iter().enumerate() {
+                let vals: Vec<f64> = row.iter().copied().collect();
+                let t = match task {
+                    Task::Frame(_) => {
+                        if row.shape() != [4, 4] {
+                            return Err(Error::WrongShape { what, expected: format!("({rows}, 4, 4)"), got: format!("{shape:?}") }).py();
+                        }
+                        let m = nalgebra::Matrix4::from_row_slice(&vals);
+                        Target::Pose(smoothik::model::transform_from_matrix(&format!("{what}[{r}]"), &m).py()?)
+                    }
+                    Task::Position(_) if vals.len() == 3 || vals.len() == 2 => {
+                        smoothik::error::check_finite(&format!("{what}[{r}]"), &vals).py()?;
+                        Target::Position(nalgebra::Vector3::new(vals[0], vals[1], vals.get(2).copied().unwrap_or(0.0)))
+                    }
+                    Task::Posture { .. } if vals.len() == n => Target::Configuration(vals),
+                    _ => return Err(Error::WrongShape { what, expected: "(B, 3) or (B, dof)".into(), got: format!("{shape:?}") }).py(),
+                };
+                out[r].push(t);
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// Adds the controller classes to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyTask>()?;
+    m.add_class::<Frame>()?;
+    m.add_class::<Position>()?;
+    m.add_class::<Posture>()?;
+    m.add_class::<Manipulability>()?;
+    m.add_class::<JointCentring>()?;
+    m.add_class::<Damping>()?;
+    m.add_class::<PyLimit>()?;
+    m.add_class::<PyController>()?;
+    m.add_function(wrap_pyfunction!(position_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(velocity_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(acceleration_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(velocity_limits_from_urdf_text, m)?)?;
+    Ok(())
+}
