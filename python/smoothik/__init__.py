@@ -13,15 +13,18 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import analytic, path, robots
+from smoothik import analytic, control, path, robots
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
     CancelledError,
+    ControlParameterError,
+    Controller,
     EmptyChainError,
     IkResult,
     InvalidAxisError,
     InvalidJointTypeError,
+    InvalidLimitError,
     InvalidPathError,
     JointLimitsInvertedError,
     JointLimitsNonFiniteError,
@@ -36,6 +39,7 @@ from smoothik._core import (
     Trace,
     TrajectoryResult,
     UnknownConventionError,
+    UnknownFrameError,
     UnknownLinkError,
     UnknownMethodError,
     UnknownParameterError,
@@ -53,10 +57,13 @@ __all__ = [
     "AnalyticNotApplicableError",
     "BatchResult",
     "CancelledError",
+    "ControlParameterError",
+    "Controller",
     "EmptyChainError",
     "IkResult",
     "InvalidAxisError",
     "InvalidJointTypeError",
+    "InvalidLimitError",
     "InvalidPathError",
     "JointLimitsInvertedError",
     "JointLimitsNonFiniteError",
@@ -71,6 +78,7 @@ __all__ = [
     "Trace",
     "TrajectoryResult",
     "UnknownConventionError",
+    "UnknownFrameError",
     "UnknownLinkError",
     "UnknownMethodError",
     "UnknownParameterError",

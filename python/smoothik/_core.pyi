@@ -4,6 +4,8 @@ import os
 from collections.abc import Callable
 from typing import Any, TypeAlias, final
 
+from typing_extensions import disjoint_base
+
 import numpy as np
 import numpy.typing as npt
 
@@ -409,3 +411,95 @@ def operator_gains(
 
 class InvalidPathError(SmoothikError): ...
 class PathTooLargeError(SmoothikError): ...
+class UnknownFrameError(SmoothikError): ...
+class ControlParameterError(SmoothikError): ...
+class InvalidLimitError(SmoothikError): ...
+
+@disjoint_base
+class Task:
+    def set_target(self, target: _ArrayLike) -> None: ...
+    @property
+    def target(self) -> Any: ...
+    @property
+    def kind(self) -> str: ...
+
+@final
+class Frame(Task):
+    def __new__(
+        cls,
+        frame: str,
+        target: _ArrayLike,
+        *,
+        position_weight: float = 1.0,
+        orientation_weight: float = 1.0,
+        gain: float = 1.0,
+        weight: float = 1.0,
+        task: str | None = None,
+    ) -> Frame: ...
+
+@final
+class Position(Task):
+    def __new__(
+        cls,
+        frame: str,
+        target: _ArrayLike,
+        *,
+        gain: float = 1.0,
+        weight: float = 1.0,
+        task: str | None = None,
+    ) -> Position: ...
+
+@final
+class Posture(Task):
+    def __new__(cls, target: _ArrayLike, *, gain: float = 1.0, weight: float = 1.0) -> Posture: ...
+
+@final
+class Manipulability(Task):
+    def __new__(
+        cls, *, gain: float = 1.0, weight: float = 1.0, task: str | None = None
+    ) -> Manipulability: ...
+
+@final
+class JointCentring(Task):
+    def __new__(cls, *, gain: float = 1.0, weight: float = 1.0) -> JointCentring: ...
+
+@final
+class Damping(Task):
+    def __new__(cls, *, weight: float = 1.0) -> Damping: ...
+
+@final
+class Limit:
+    @property
+    def kind(self) -> str: ...
+
+def PositionLimit(*, beta: float = 0.1, gain: float = 1.0) -> Limit: ...
+def VelocityLimit(v: Any) -> Limit: ...
+def AccelerationLimit(a: Any) -> Limit: ...
+def velocity_limits_from_urdf_text(robot: Robot, xml: str) -> _F64: ...
+
+@final
+class Controller:
+    def __new__(
+        cls,
+        robot: Robot,
+        tasks: Any,
+        limits: list[Limit] | None = None,
+        *,
+        inverse: str = "smooth",
+        params: dict[str, float] | None = None,
+        gamma_max: float | None = None,
+    ) -> Controller: ...
+    def step(self, q: _ArrayLike, dt: float) -> _F64: ...
+    def step_batch(
+        self,
+        q: _ArrayLike,
+        dt: float,
+        targets: list[_ArrayLike] | None = None,
+        previous: _ArrayLike | None = None,
+    ) -> _F64: ...
+    @property
+    def info(self) -> dict[str, Any]: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def inverse(self) -> str: ...

@@ -362,8 +362,19 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
         }
     }
     // Δq += K (e - J Δq), with K e selectively damped for the smooth operator.
+    // The smooth operators project with the filtered `Ĵ`, whose kernel is
+    // `J`'s (section 5.4.1): `I - K Ĵ` is then the projector of eq. (35), so
+    // the lower levels do not leak into this one along weak directions.
+    let filtered = matches!(op, InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. });
+    if filtered {
+        ws.projected.copy_from(&ws.filtered);
+    }
     let mut jdq = [0.0; MAX_TASK];
-    ws.jac.mul_vec(&ws.dq[..n], &mut jdq[..m]);
+    if filtered && ws.p_identity {
+        ws.filtered.mul_vec(&ws.dq[..n], &mut jdq[..m]);
+    } else {
+        ws.jac.mul_vec(&ws.dq[..n], &mut jdq[..m]);
+    }
     let mut back = [0.0; MAX_DOF];
     if selective {
         ws.k.mul_vec(&jdq[..m], &mut back[..n]);
@@ -394,7 +405,7 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
     update_projector(ws, n, m);
 }
 
-/// `P ← P - K A` with `A = J P` in `ws.projected`.
+/// `P ← P - K A` with `A = J P` (or its filtered `Ĵ`) in `ws.projected`.
 fn update_projector(ws: &mut ControlWorkspace, n: usize, m: usize) {
     if ws.p_identity {
         ws.p.reset(n, n);

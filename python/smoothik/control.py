@@ -1,0 +1,72 @@
+"""Online control: the thesis's smooth method as a differential-IK controller.
+
+``Controller(robot, tasks, limits)`` returns one joint velocity per control
+tick, ``dq = ctl.step(q, dt)`` [rad/s or m/s], from priority levels of tasks
+(a list of lists; tasks within one level are weighted, a bare task is a
+level of its own):
+
+- ``Frame(frame, target)``: pose of ``"tool"`` or of a joint's frame, (4, 4)
+  world target, position/orientation weights, ``gain`` [1/s];
+- ``Position(frame, target)``: position (3,) ((2,) on planar robots);
+- ``Posture(target)``: a reference configuration;
+- ``Manipulability()``: gradient ascent on Yoshikawa's ``w(q)`` (section 3.3.1);
+- ``JointCentring()``: descent of the eq. (6) joint-limit potential;
+- ``Damping()``: zero velocity for what the level leaves free.
+
+Frame and Position tasks have a task Jacobian; the joint-space tasks of a level
+act in its null space. Priorities use the thesis's continuous task priority
+(activation matrices and the continuous inverse, section 5.4.2) on the
+smoothly filtered Jacobian with selective damping (``inverse="smooth"``;
+``"smooth_filter"``, ``"continuous"``, ``"pinv"``, ``"dls"``, ``"filtered"`` by option).
+
+Limits are guarantees: ``PositionLimit()`` (``q + dq * dt`` never leaves the
+range; a start outside moves back, with no error), ``VelocityLimit(v)`` and
+``AccelerationLimit(a)`` (a number for every joint or one per joint).
+Targets change between ticks with ``task.set_target(...)``.
+``ctl.step_batch(Q, dt, targets=[...])`` steps one robot per row of ``Q`` in
+parallel with the GIL released.
+
+>>> import numpy as np
+>>> import smoothik as sik
+>>> from smoothik.control import Controller, Frame, Posture, PositionLimit, VelocityLimit
+>>> wam = sik.robots.wam()
+>>> q = np.full(7, 0.3)
+>>> goal = Frame("tool", wam.fk(np.full(7, 0.4)), gain=5.0)
+>>> ctl = Controller(wam, [[goal], [Posture(q)]], [PositionLimit(), VelocityLimit(2.0)])
+>>> for _ in range(300):
+...     q = q + ctl.step(q, 0.01) * 0.01
+>>> bool(np.linalg.norm(wam.fk(q)[:3, 3] - goal.target[:3, 3]) < 1e-4)
+True
+"""
+
+from smoothik._core import (
+    AccelerationLimit,
+    Controller,
+    Damping,
+    Frame,
+    JointCentring,
+    Limit,
+    Manipulability,
+    Position,
+    PositionLimit,
+    Posture,
+    Task,
+    VelocityLimit,
+)
+from smoothik._core import velocity_limits_from_urdf_text as velocity_limits_from_urdf
+
+__all__ = [
+    "AccelerationLimit",
+    "Controller",
+    "Damping",
+    "Frame",
+    "JointCentring",
+    "Limit",
+    "Manipulability",
+    "Position",
+    "PositionLimit",
+    "Posture",
+    "Task",
+    "VelocityLimit",
+    "velocity_limits_from_urdf",
+]
