@@ -13,13 +13,14 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 0.91
 """
 
-from smoothik import analytic, control, path, robots
+from smoothik import analytic, path, robots
+from smoothik import control as control
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
     CancelledError,
-    ControlParameterError,
     Controller,
+    ControlParameterError,
     EmptyChainError,
     IkResult,
     InvalidAxisError,

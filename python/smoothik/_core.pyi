@@ -4,10 +4,9 @@ import os
 from collections.abc import Callable
 from typing import Any, TypeAlias, final
 
-from typing_extensions import disjoint_base
-
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import disjoint_base
 
 _ArrayLike: TypeAlias = npt.ArrayLike
 _F64: TypeAlias = npt.NDArray[np.float64]
@@ -467,14 +466,23 @@ class JointCentring(Task):
 class Damping(Task):
     def __new__(cls, *, weight: float = 1.0) -> Damping: ...
 
-@final
+@disjoint_base
 class Limit:
     @property
     def kind(self) -> str: ...
 
-def PositionLimit(*, beta: float = 0.1, gain: float = 1.0) -> Limit: ...
-def VelocityLimit(v: Any) -> Limit: ...
-def AccelerationLimit(a: Any) -> Limit: ...
+@final
+class PositionLimit(Limit):
+    def __new__(cls, *, beta: float = 0.1, gain: float = 1.0) -> PositionLimit: ...
+
+@final
+class VelocityLimit(Limit):
+    def __new__(cls, v: Any) -> VelocityLimit: ...
+
+@final
+class AccelerationLimit(Limit):
+    def __new__(cls, a: Any) -> AccelerationLimit: ...
+
 def velocity_limits_from_urdf_text(robot: Robot, xml: str) -> _F64: ...
 
 @final

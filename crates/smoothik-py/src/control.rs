@@ -197,7 +197,7 @@ impl Damping {
 }
 
 /// A controller limit: `PositionLimit`, `VelocityLimit` or `AccelerationLimit`.
-#[pyclass(frozen, module = "smoothik._core", name = "Limit")]
+#[pyclass(frozen, subclass, module = "smoothik._core", name = "Limit")]
 #[derive(Clone)]
 pub struct PyLimit {
     kind: &'static str,
@@ -227,24 +227,42 @@ fn rates(value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
 }
 
 /// Joint ranges kept: `q + dq dt` never leaves them (band `beta`, joint-limit gain `gain` [1/s]).
-#[pyfunction]
-#[pyo3(name = "PositionLimit", signature = (*, beta=0.1, gain=1.0))]
-fn position_limit(beta: f64, gain: f64) -> PyLimit {
-    PyLimit { kind: "position", values: vec![], beta, gain }
+#[pyclass(frozen, extends = PyLimit, module = "smoothik._core")]
+pub struct PositionLimit;
+
+#[pymethods]
+impl PositionLimit {
+    #[new]
+    #[pyo3(signature = (*, beta=0.1, gain=1.0))]
+    fn new(beta: f64, gain: f64) -> PyClassInitializer<PositionLimit> {
+        PyClassInitializer::from(PyLimit { kind: "position", values: vec![], beta, gain }).add_subclass(PositionLimit)
+    }
 }
 
 /// Joint speeds `|dq_i| <= v_i` [rad/s or m/s]: a number for every joint or one per joint.
-#[pyfunction]
-#[pyo3(name = "VelocityLimit")]
-fn velocity_limit(v: &Bound<'_, PyAny>) -> PyResult<PyLimit> {
-    Ok(PyLimit { kind: "velocity", values: rates(v)?, beta: 0.0, gain: 0.0 })
+#[pyclass(frozen, extends = PyLimit, module = "smoothik._core")]
+pub struct VelocityLimit;
+
+#[pymethods]
+impl VelocityLimit {
+    #[new]
+    fn new(v: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<VelocityLimit>> {
+        let l = PyLimit { kind: "velocity", values: rates(v)?, beta: 0.0, gain: 0.0 };
+        Ok(PyClassInitializer::from(l).add_subclass(VelocityLimit))
+    }
 }
 
-/// Joint accelerations `|dq_i - dq_i^prev| <= a_i dt` [rad/s²].
-#[pyfunction]
-#[pyo3(name = "AccelerationLimit")]
-fn acceleration_limit(a: &Bound<'_, PyAny>) -> PyResult<PyLimit> {
-    Ok(PyLimit { kind: "acceleration", values: rates(a)?, beta: 0.0, gain: 0.0 })
+/// Joint accelerations `|dq_i - dq_i^prev| <= a_i dt` [rad/s² or m/s²].
+#[pyclass(frozen, extends = PyLimit, module = "smoothik._core")]
+pub struct AccelerationLimit;
+
+#[pymethods]
+impl AccelerationLimit {
+    #[new]
+    fn new(a: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<AccelerationLimit>> {
+        let l = PyLimit { kind: "acceleration", values: rates(a)?, beta: 0.0, gain: 0.0 };
+        Ok(PyClassInitializer::from(l).add_subclass(AccelerationLimit))
+    }
 }
 
 /// Speed limits of a robot's joints read from URDF `<limit velocity>` (inf where absent or 0).
@@ -491,9 +509,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Damping>()?;
     m.add_class::<PyLimit>()?;
     m.add_class::<PyController>()?;
-    m.add_function(wrap_pyfunction!(position_limit, m)?)?;
-    m.add_function(wrap_pyfunction!(velocity_limit, m)?)?;
-    m.add_function(wrap_pyfunction!(acceleration_limit, m)?)?;
+    m.add_class::<PositionLimit>()?;
+    m.add_class::<VelocityLimit>()?;
+    m.add_class::<AccelerationLimit>()?;
     m.add_function(wrap_pyfunction!(velocity_limits_from_urdf_text, m)?)?;
     Ok(())
 }

@@ -21,6 +21,14 @@
 //! and projected, so that `I - K Ĵ` is the projector of eq. (35).
 //! The trace records the `γ_s`.
 //!
+//! `secondary` (section 7's future work, "other optimization tasks ... such a
+//! manipulability optimization", in the task-priority structure): the
+//! goal-independent motion of eq. (35) becomes `z = H e_1 + μ (I - H) ∇`,
+//! with `∇` the manipulability gradient `∇M` of section 3.3.1
+//! (`manipulability`) or `θ_mid - θ` (`joint_centring`), so that
+//! `Δθ*1 = (I - K Ĵ) z` moves it in the kernel of the filtered Jacobian,
+//! below the goal and the joint limits. `none` (default) is the thesis's method.
+//!
 //! `e_1` in eq. (35): printed `-λ_jl θ`; the default here is the centred
 //! `-λ_jl (θ - θ_mid)`, and `joint_limit_error = "printed"` takes the printed
 //! one ([`super::base::JOINT_LIMIT_ERROR`], as in `cont_tp_clamping`).
@@ -51,8 +59,10 @@ use super::base::{
     printed_limit_error, Scratch, Step, StepInput, BETA, JOINT_LIMIT_ERROR, LAMBDA_JL, NU, SIGMA0,
 };
 use super::cont_tp_clamping::limit_motion;
+use super::gradient_projection::MU;
 use super::sdls::selectively_damped_sum;
 use super::{Method, MethodInfo, ParamSpec, Params};
+use crate::kinematics::criteria::manipulability_gradient_svd;
 use crate::kinematics::Workspace;
 use crate::linalg::mat::{MAX_DOF, MAX_TASK};
 use crate::linalg::smooth_filtered_matrix;
@@ -74,6 +84,14 @@ pub const GAMMA_MAX: ParamSpec = ParamSpec::real(
     "largest joint change per step γ_max (rad) (0.2: reproduces the thesis's Figures 43 and 45; π/4 is faster but overshoots limits)",
 );
 
+/// The secondary task of `smooth` in the kernel of the goal (see the module docs).
+pub const SECONDARY: ParamSpec = ParamSpec::choice(
+    "secondary",
+    0,
+    &["none", "manipulability", "joint_centring"],
+    "secondary task in the kernel, below the goal and the limits: none (the thesis's method; default), manipulability (ascent of M) or joint_centring (toward θ_mid), with gain mu",
+);
+
 /// Registry entry of `smooth`.
 pub const INFO: MethodInfo = MethodInfo {
     id: "smooth",
@@ -82,7 +100,7 @@ pub const INFO: MethodInfo = MethodInfo {
     handles_limits: true,
     iterative: true,
     section: "5.4.2, eqs. (35)-(38)",
-    params: &[GAMMA_MAX, LAMBDA_JL, BETA, NU, SIGMA0, JOINT_LIMIT_ERROR],
+    params: &[GAMMA_MAX, LAMBDA_JL, BETA, NU, SIGMA0, JOINT_LIMIT_ERROR, SECONDARY, MU],
 };
 
 /// Continuous clamping with smooth filtering and selective damping.
@@ -101,6 +119,10 @@ pub struct Smooth {
     /// `e_1 = -λ_jl θ` as printed rather than `-λ_jl (θ - θ_mid)`
     /// (`joint_limit_error`).
     pub printed_limit_error: bool,
+    /// The secondary task (`secondary`): `None` for the thesis's method.
+    pub secondary: Option<super::gradient_projection::Secondary>,
+    /// Gain `μ` of the secondary task.
+    pub mu: f64,
 }
 
 /// Builds `smooth` from its parameters.
@@ -112,11 +134,17 @@ pub fn build(p: &Params) -> Box<dyn Method> {
         nu: p.value("nu"),
         sigma0: p.value("sigma0"),
         printed_limit_error: printed_limit_error(p),
+        secondary: match p.choice("secondary") {
+            Some("manipulability") => Some(super::gradient_projection::Secondary::Manipulability),
+            Some("joint_centring") => Some(super::gradient_projection::Secondary::JointCentring),
+            _ => None,
+        },
+        mu: p.value("mu"),
     })
 }
 
 impl Method for Smooth {
-    fn step(&self, input: &StepInput<'_>, _kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
+    fn step(&self, input: &StepInput<'_>, kin: &mut Workspace, s: &mut Scratch, out: &mut Step) {
         let (n, m) = (input.dof(), input.jacobian.rows());
         s.svd.compute(input.jacobian);
         out.sigma_min = s.svd.smallest();
@@ -136,6 +164,7 @@ impl Method for Smooth {
             self.printed_limit_error,
             &mut limit[..n],
         );
+        self.add_secondary(input, kin, s, &out.activation[..n], &mut limit[..n]);
         let mut jhe1 = [0.0; MAX_TASK];
         s.task.mul_vec(&limit[..n], &mut jhe1);
         let mut back = [0.0; MAX_DOF];
@@ -169,5 +198,40 @@ impl Method for Smooth {
 
     fn step_width(&self, task_dim: usize) -> usize {
         task_dim
+    }
+}
+
+impl Smooth {
+    /// `z += μ (I - H) ∇` for the secondary task, from the SVD of `J` in `s.svd`.
+    fn add_secondary(
+        &self,
+        input: &StepInput<'_>,
+        kin: &mut Workspace,
+        s: &Scratch,
+        h: &[f64],
+        z: &mut [f64],
+    ) {
+        use super::gradient_projection::Secondary;
+        let n = z.len();
+        let mut g = [0.0; MAX_DOF];
+        match self.secondary {
+            None => return,
+            Some(Secondary::Manipulability) => manipulability_gradient_svd(
+                input.model,
+                kin,
+                input.task,
+                &input.weights,
+                &s.svd,
+                &mut g[..n],
+            ),
+            Some(Secondary::JointCentring) => {
+                for ((gi, v), &x) in g.iter_mut().zip(input.model.variables()).zip(input.q) {
+                    *gi = if v.is_bounded() { v.middle() - x } else { 0.0 };
+                }
+            }
+        }
+        for ((zi, &gi), &hi) in z.iter_mut().zip(&g[..n]).zip(h) {
+            *zi += self.mu * (1.0 - hi) * gi;
+        }
     }
 }
