@@ -23,7 +23,7 @@ import numpy as np
 
 import smoothik as sik
 from smoothik import robots
-from smoothik.bench import claims, figures, output, sensitivity, tables, trajectory
+from smoothik.bench import claims, figures, output, sensitivity, tables, teleop, trajectory
 from smoothik.bench.goals import make_problems
 from smoothik.bench.markdown import write_markdown
 from smoothik.bench.run import Settings, run_table
@@ -198,6 +198,8 @@ def run_bench(opts: Options) -> Path:
         )
         _write_json(stage / "results.json", info, rows, traj, checks, pngs, cond_summary, sens)
         _write_csv(stage / "results.csv", records)
+        if "wam" in opts.robots:
+            teleop.attach(stage, teleop.run(stage, opts.quick, opts.seed))
         _publish(stage, opts.out)
     except BaseException:
         shutil.rmtree(stage, ignore_errors=True)

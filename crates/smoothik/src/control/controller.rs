@@ -21,7 +21,11 @@ pub struct ControlOptions {
     /// The inverse operator of every Cartesian level (default: the thesis's smooth one).
     pub inverse: InverseOperator,
     /// `γ_max` of the selective damping as a speed [rad/s]; per tick
-    /// `γ = γ_max dt`. `None`: the slowest velocity limit, or 2 rad/s without one.
+    /// `γ = γ_max dt`. `None`: 4 times the slowest velocity limit (the
+    /// speed limits are enforced after it; a `γ_max` equal to the limit
+    /// makes the damping of eq. (37) slow the tracking of well-conditioned
+    /// directions, 20 % larger tracking errors on the report's teleop
+    /// stream), or 8 rad/s without one.
     pub gamma_max: Option<f64>,
 }
 
@@ -110,7 +114,7 @@ impl Controller {
                 })
             }
             Some(g) => g,
-            None => limits.slowest(n).unwrap_or(2.0),
+            None => limits.slowest(n).map_or(8.0, |v| 4.0 * v),
         };
         Ok(Controller {
             model: model.clone(),
