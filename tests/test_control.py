@@ -112,6 +112,7 @@ def test_step_batch_matches_step_row_by_row():
     ctl = Controller(wam, [[task], [Damping()]], [PositionLimit(), VelocityLimit(2.0)])
     out = ctl.step_batch(Q, DT, targets=[goals])
     assert out.shape == (16, 7)
+    assert np.array_equal(ctl.step_batch(Q, DT, targets=[None]), ctl.step_batch(Q, DT))
     for i in range(16):
         one = Controller(
             wam, [[Frame("tool", goals[i])], [Damping()]], [PositionLimit(), VelocityLimit(2.0)]

@@ -502,7 +502,7 @@ class Controller:
         self,
         q: _ArrayLike,
         dt: float,
-        targets: list[_ArrayLike] | None = None,
+        targets: list[_ArrayLike | None] | None = None,
         previous: _ArrayLike | None = None,
     ) -> _F64: ...
     @property

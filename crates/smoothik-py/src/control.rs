@@ -3,8 +3,8 @@
 
 use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::PyClassInitializer;
 use pyo3::types::PyDict;
+use pyo3::PyClassInitializer;
 use smoothik::control::{
     velocity_limits_from_urdf, ControlOptions, Controller, FrameTask, InverseOperator, Limit,
     PositionTask, Target, Task,
@@ -28,7 +28,11 @@ pub struct PyTask {
 
 impl PyTask {
     fn new(inner: Task, auto_space: bool) -> PyTask {
-        PyTask { inner, auto_space, version: 0 }
+        PyTask {
+            inner,
+            auto_space,
+            version: 0,
+        }
     }
 }
 
@@ -46,13 +50,20 @@ impl PyTask {
             Task::Position(_) => {
                 let n = target.len();
                 let v = convert::config("target", &target, if n == 2 { 2 } else { 3 })?;
-                Target::Position(nalgebra::Vector3::new(v[0], v[1], v.get(2).copied().unwrap_or(0.0)))
+                Target::Position(nalgebra::Vector3::new(
+                    v[0],
+                    v[1],
+                    v.get(2).copied().unwrap_or(0.0),
+                ))
             }
             Task::Posture { target: r, .. } => {
                 Target::Configuration(convert::config("target", &target, r.len())?)
             }
             other => {
-                return Err(Error::TaskMismatch { reason: format!("a {} task has no target", other.name()) }).py()
+                return Err(Error::TaskMismatch {
+                    reason: format!("a {} task has no target", other.name()),
+                })
+                .py()
             }
         };
         let dof = match &self.inner {
@@ -125,7 +136,13 @@ pub struct Position;
 impl Position {
     #[new]
     #[pyo3(signature = (frame, target, *, gain=1.0, weight=1.0, task=None))]
-    fn new(frame: String, target: ArrayLike<'_>, gain: f64, weight: f64, task: Option<&str>) -> PyResult<PyClassInitializer<Position>> {
+    fn new(
+        frame: String,
+        target: ArrayLike<'_>,
+        gain: f64,
+        weight: f64,
+        task: Option<&str>,
+    ) -> PyResult<PyClassInitializer<Position>> {
         let space = space_of(task)?;
         let n = target.len();
         let v = convert::config("target", &target, if n == 2 { 2 } else { 3 })?;
@@ -151,7 +168,15 @@ impl Posture {
     fn new(target: ArrayLike<'_>, gain: f64, weight: f64) -> PyResult<PyClassInitializer<Posture>> {
         let n = target.len();
         let target = convert::config("target", &target, n)?;
-        Ok(PyClassInitializer::from(PyTask::new(Task::Posture { target, gain, weight }, false)).add_subclass(Posture))
+        Ok(PyClassInitializer::from(PyTask::new(
+            Task::Posture {
+                target,
+                gain,
+                weight,
+            },
+            false,
+        ))
+        .add_subclass(Posture))
     }
 }
 
@@ -163,10 +188,21 @@ pub struct Manipulability;
 impl Manipulability {
     #[new]
     #[pyo3(signature = (*, gain=1.0, weight=1.0, task=None))]
-    fn new(gain: f64, weight: f64, task: Option<&str>) -> PyResult<PyClassInitializer<Manipulability>> {
+    fn new(
+        gain: f64,
+        weight: f64,
+        task: Option<&str>,
+    ) -> PyResult<PyClassInitializer<Manipulability>> {
         let space = space_of(task)?;
-        let inner = Task::Manipulability { space: space.unwrap_or(TaskSpace::Pose), gain, weight };
-        Ok(PyClassInitializer::from(PyTask::new(inner, space.is_none())).add_subclass(Manipulability))
+        let inner = Task::Manipulability {
+            space: space.unwrap_or(TaskSpace::Pose),
+            gain,
+            weight,
+        };
+        Ok(
+            PyClassInitializer::from(PyTask::new(inner, space.is_none()))
+                .add_subclass(Manipulability),
+        )
     }
 }
 
@@ -179,7 +215,8 @@ impl JointCentring {
     #[new]
     #[pyo3(signature = (*, gain=1.0, weight=1.0))]
     fn new(gain: f64, weight: f64) -> PyClassInitializer<JointCentring> {
-        PyClassInitializer::from(PyTask::new(Task::JointCentring { gain, weight }, false)).add_subclass(JointCentring)
+        PyClassInitializer::from(PyTask::new(Task::JointCentring { gain, weight }, false))
+            .add_subclass(JointCentring)
     }
 }
 
@@ -235,7 +272,13 @@ impl PositionLimit {
     #[new]
     #[pyo3(signature = (*, beta=0.1, gain=1.0))]
     fn new(beta: f64, gain: f64) -> PyClassInitializer<PositionLimit> {
-        PyClassInitializer::from(PyLimit { kind: "position", values: vec![], beta, gain }).add_subclass(PositionLimit)
+        PyClassInitializer::from(PyLimit {
+            kind: "position",
+            values: vec![],
+            beta,
+            gain,
+        })
+        .add_subclass(PositionLimit)
     }
 }
 
@@ -247,7 +290,12 @@ pub struct VelocityLimit;
 impl VelocityLimit {
     #[new]
     fn new(v: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<VelocityLimit>> {
-        let l = PyLimit { kind: "velocity", values: rates(v)?, beta: 0.0, gain: 0.0 };
+        let l = PyLimit {
+            kind: "velocity",
+            values: rates(v)?,
+            beta: 0.0,
+            gain: 0.0,
+        };
         Ok(PyClassInitializer::from(l).add_subclass(VelocityLimit))
     }
 }
@@ -260,21 +308,40 @@ pub struct AccelerationLimit;
 impl AccelerationLimit {
     #[new]
     fn new(a: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<AccelerationLimit>> {
-        let l = PyLimit { kind: "acceleration", values: rates(a)?, beta: 0.0, gain: 0.0 };
+        let l = PyLimit {
+            kind: "acceleration",
+            values: rates(a)?,
+            beta: 0.0,
+            gain: 0.0,
+        };
         Ok(PyClassInitializer::from(l).add_subclass(AccelerationLimit))
     }
 }
 
 /// Speed limits of a robot's joints read from URDF `<limit velocity>` (inf where absent or 0).
 #[pyfunction]
-fn velocity_limits_from_urdf_text<'py>(py: Python<'py>, robot: &Robot, xml: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    Ok(convert::array1(py, &velocity_limits_from_urdf(&robot.model, xml).py()?))
+fn velocity_limits_from_urdf_text<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    xml: &str,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    Ok(convert::array1(
+        py,
+        &velocity_limits_from_urdf(&robot.model, xml).py()?,
+    ))
 }
 
 fn core_limit(l: &PyLimit, n: usize) -> Limit {
-    let v = if l.values.len() == 1 { vec![l.values[0]; n] } else { l.values.clone() };
+    let v = if l.values.len() == 1 {
+        vec![l.values[0]; n]
+    } else {
+        l.values.clone()
+    };
     match l.kind {
-        "position" => Limit::Position { beta: l.beta, gain: l.gain },
+        "position" => Limit::Position {
+            beta: l.beta,
+            gain: l.gain,
+        },
         "velocity" => Limit::Velocity(v),
         _ => Limit::Acceleration(v),
     }
@@ -395,14 +462,22 @@ impl PyController {
             Some(ls) => ls.iter().map(|l| core_limit(l.get(), n)).collect(),
             None => vec![Limit::position()],
         };
-        let options = ControlOptions { inverse: operator(inverse, params)?, gamma_max };
+        let options = ControlOptions {
+            inverse: operator(inverse, params)?,
+            gamma_max,
+        };
         let _ = py;
         let ctl = Controller::new(model, levels, &limits, options).py()?;
         Ok(PyController { ctl, tracked })
     }
 
     /// One tick: the joint velocity (dof,) [rad/s or m/s] at `q` for a tick of `dt` [s].
-    fn step<'py>(&mut self, py: Python<'py>, q: ArrayLike<'_>, dt: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: ArrayLike<'_>,
+        dt: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.sync(py)?;
         let q = convert::config("q", &q, self.ctl.model().dof())?;
         Ok(convert::array1(py, &self.ctl.step(&q, dt).py()?))
@@ -410,7 +485,8 @@ impl PyController {
 
     /// Many robots at once (one per row of `Q`, shape (B, dof)), in parallel
     /// with the GIL released. `targets`: one array per task with a target
-    /// (level order), each with B rows ((B, 4, 4), (B, 3) or (B, dof));
+    /// (level order), each with B rows ((B, 4, 4), (B, 3) or (B, dof)), or
+    /// None to keep that task's own target for every row;
     /// `previous` (B, dof): last commands, for the acceleration limit.
     #[pyo3(signature = (q, dt, targets=None, previous=None))]
     fn step_batch<'py>(
@@ -418,7 +494,7 @@ impl PyController {
         py: Python<'py>,
         q: ArrayLike<'_>,
         dt: f64,
-        targets: Option<Vec<ArrayLike<'_>>>,
+        targets: Option<Vec<Option<ArrayLike<'_>>>>,
         previous: Option<ArrayLike<'_>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         self.sync(py)?;
@@ -426,10 +502,13 @@ impl PyController {
         let qs: Vec<f64> = convert::table("q", &q, n)?.concat();
         let rows = qs.len() / n;
         let targets = targets.map(|t| self.batch_targets(&t, rows)).transpose()?;
-        let previous = previous.map(|p| convert::table("previous", &p, n).map(|t| t.concat())).transpose()?;
+        let previous = previous
+            .map(|p| convert::table("previous", &p, n).map(|t| t.concat()))
+            .transpose()?;
         let mut out = vec![0.0; qs.len()];
         let ctl = &self.ctl;
-        py.detach(|| ctl.step_batch(&qs, dt, targets.as_deref(), previous.as_deref(), &mut out)).py()?;
+        py.detach(|| ctl.step_batch(&qs, dt, targets.as_deref(), previous.as_deref(), &mut out))
+            .py()?;
         Ok(convert::array2(py, rows, n, |r, c| out[r * n + c]))
     }
 
@@ -460,18 +539,52 @@ impl PyController {
 }
 
 impl PyController {
-    fn batch_targets(&self, arrays: &[ArrayLike<'_>], rows: usize) -> PyResult<Vec<Vec<Target>>> {
+    fn batch_targets(
+        &self,
+        arrays: &[Option<ArrayLike<'_>>],
+        rows: usize,
+    ) -> PyResult<Vec<Vec<Target>>> {
         if arrays.len() != self.tracked.len() {
-            return Err(Error::WrongLength { what: "targets".into(), expected: self.tracked.len(), got: arrays.len() }).py();
+            return Err(Error::WrongLength {
+                what: "targets".into(),
+                expected: self.tracked.len(),
+                got: arrays.len(),
+            })
+            .py();
         }
         let n = self.ctl.model().dof();
-        let mut out: Vec<Vec<Target>> = (0..rows).map(|_| Vec::with_capacity(arrays.len())).collect();
-        let tasks: Vec<&Task> = self.ctl.tasks().flat_map(|l| l.iter()).filter(|t| t.has_target()).collect();
+        let mut out: Vec<Vec<Target>> = (0..rows)
+            .map(|_| Vec::with_capacity(arrays.len()))
+            .collect();
+        let tasks: Vec<&Task> = self
+            .ctl
+            .tasks()
+            .flat_map(|l| l.iter())
+            .filter(|t| t.has_target())
+            .collect();
         for (k, (a, task)) in arrays.iter().zip(tasks).enumerate() {
             let what = format!("targets[{k}]");
+            let Some(a) = a else {
+                let own = match task {
+                    Task::Frame(f) => Target::Pose(f.target),
+                    Task::Position(p) => Target::Position(p.target),
+                    Task::Posture { target, .. } => Target::Configuration(target.clone()),
+                    other => {
+                        let reason = format!("{what}: a {} task has no target", other.name());
+                        return Err(Error::TaskMismatch { reason }).py();
+                    }
+                };
+                out.iter_mut().for_each(|row| row.push(own.clone()));
+                continue;
+            };
             let shape = a.shape().to_vec();
             if shape.first() != Some(&rows) {
-                return Err(Error::WrongShape { what, expected: format!("({rows}, ...)"), got: format!("{shape:?}") }).py();
+                return Err(Error::WrongShape {
+                    what,
+                    expected: format!("({rows}, ...)"),
+                    got: format!("{shape:?}"),
+                })
+                .py();
             }
             let view = a.as_array();
             for (r, row) in view.outer_iter().enumerate() {
@@ -479,17 +592,36 @@ impl PyController {
                 let t = match task {
                     Task::Frame(_) => {
                         if row.shape() != [4, 4] {
-                            return Err(Error::WrongShape { what, expected: format!("({rows}, 4, 4)"), got: format!("{shape:?}") }).py();
+                            return Err(Error::WrongShape {
+                                what,
+                                expected: format!("({rows}, 4, 4)"),
+                                got: format!("{shape:?}"),
+                            })
+                            .py();
                         }
                         let m = nalgebra::Matrix4::from_row_slice(&vals);
-                        Target::Pose(smoothik::model::transform_from_matrix(&format!("{what}[{r}]"), &m).py()?)
+                        Target::Pose(
+                            smoothik::model::transform_from_matrix(&format!("{what}[{r}]"), &m)
+                                .py()?,
+                        )
                     }
                     Task::Position(_) if vals.len() == 3 || vals.len() == 2 => {
                         smoothik::error::check_finite(&format!("{what}[{r}]"), &vals).py()?;
-                        Target::Position(nalgebra::Vector3::new(vals[0], vals[1], vals.get(2).copied().unwrap_or(0.0)))
+                        Target::Position(nalgebra::Vector3::new(
+                            vals[0],
+                            vals[1],
+                            vals.get(2).copied().unwrap_or(0.0),
+                        ))
                     }
                     Task::Posture { .. } if vals.len() == n => Target::Configuration(vals),
-                    _ => return Err(Error::WrongShape { what, expected: "(B, 3) or (B, dof)".into(), got: format!("{shape:?}") }).py(),
+                    _ => {
+                        return Err(Error::WrongShape {
+                            what,
+                            expected: "(B, 3) or (B, dof)".into(),
+                            got: format!("{shape:?}"),
+                        })
+                        .py()
+                    }
                 };
                 out[r].push(t);
             }

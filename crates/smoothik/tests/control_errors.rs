@@ -36,16 +36,31 @@ fn negative_gains_and_weights_name_their_field() {
     if let Task::Frame(f) = &mut t {
         f.gain = -1.0;
     }
-    assert_eq!(field(wam_ctl(vec![vec![t]], &[]).unwrap_err()), "tasks[0][0].gain");
+    assert_eq!(
+        field(wam_ctl(vec![vec![t]], &[]).unwrap_err()),
+        "tasks[0][0].gain"
+    );
     let t = Task::Damping { weight: -0.1 };
-    assert_eq!(field(wam_ctl(vec![vec![], vec![t]], &[]).unwrap_err()), "tasks[1][0].weight");
-    let t = Task::JointCentring { gain: f64::NAN, weight: 1.0 };
-    assert_eq!(field(wam_ctl(vec![vec![t]], &[]).unwrap_err()), "tasks[0][0].gain");
+    assert_eq!(
+        field(wam_ctl(vec![vec![], vec![t]], &[]).unwrap_err()),
+        "tasks[1][0].weight"
+    );
+    let t = Task::JointCentring {
+        gain: f64::NAN,
+        weight: 1.0,
+    };
+    assert_eq!(
+        field(wam_ctl(vec![vec![t]], &[]).unwrap_err()),
+        "tasks[0][0].gain"
+    );
     let mut t = Task::frame("tool", Transform::identity());
     if let Task::Frame(f) = &mut t {
         f.orientation_weight = -2.0;
     }
-    assert_eq!(field(wam_ctl(vec![vec![t]], &[]).unwrap_err()), "tasks[0][0].orientation_weight");
+    assert_eq!(
+        field(wam_ctl(vec![vec![t]], &[]).unwrap_err()),
+        "tasks[0][0].orientation_weight"
+    );
 }
 
 #[test]
@@ -61,7 +76,14 @@ fn zero_negative_or_nan_limits_are_errors() {
     }
     let e = wam_ctl(vec![], &[Limit::Velocity(vec![1.0; 3])]).unwrap_err();
     assert_eq!(e.kind(), "WrongLength");
-    let e = wam_ctl(vec![], &[Limit::Position { beta: 0.0, gain: 1.0 }]).unwrap_err();
+    let e = wam_ctl(
+        vec![],
+        &[Limit::Position {
+            beta: 0.0,
+            gain: 1.0,
+        }],
+    )
+    .unwrap_err();
     assert_eq!(field(e), "limits[0].beta");
 }
 
@@ -83,18 +105,31 @@ fn bad_dt_and_nan_configurations_are_errors() {
 
 #[test]
 fn wrong_targets_are_errors() {
-    let tasks = vec![vec![Task::frame("tool", Transform::identity())], vec![Task::posture(vec![0.0; 7], 1.0)]];
+    let tasks = vec![
+        vec![Task::frame("tool", Transform::identity())],
+        vec![Task::posture(vec![0.0; 7], 1.0)],
+    ];
     let mut ctl = wam_ctl(tasks, &[]).unwrap();
-    let e = ctl.set_target(0, 0, Target::Position(Vector3::zeros())).unwrap_err();
+    let e = ctl
+        .set_target(0, 0, Target::Position(Vector3::zeros()))
+        .unwrap_err();
     assert_eq!(e.kind(), "TaskMismatch");
     assert!(field(e).contains("tasks[0][0]"));
-    let e = ctl.set_target(1, 0, Target::Configuration(vec![0.0; 6])).unwrap_err();
+    let e = ctl
+        .set_target(1, 0, Target::Configuration(vec![0.0; 6]))
+        .unwrap_err();
     assert_eq!(field(e), "tasks[1][0].target");
-    let e = ctl.set_target(1, 0, Target::Configuration(vec![f64::NAN; 7])).unwrap_err();
+    let e = ctl
+        .set_target(1, 0, Target::Configuration(vec![f64::NAN; 7]))
+        .unwrap_err();
     assert_eq!(field(e), "tasks[1][0].target[0]");
-    let e = ctl.set_target(3, 0, Target::Configuration(vec![0.0; 7])).unwrap_err();
+    let e = ctl
+        .set_target(3, 0, Target::Configuration(vec![0.0; 7]))
+        .unwrap_err();
     assert_eq!(field(e), "tasks[3][0]");
-    let e = ctl.step_batch(&[0.0; 14], 0.01, Some(&[vec![]]), None, &mut [0.0; 14]).unwrap_err();
+    let e = ctl
+        .step_batch(&[0.0; 14], 0.01, Some(&[vec![]]), None, &mut [0.0; 14])
+        .unwrap_err();
     assert_eq!(e.kind(), "WrongLength");
 }
 
@@ -106,7 +141,10 @@ fn too_many_rows_in_a_level_and_bad_operators_are_errors() {
     ]];
     let e = wam_ctl(tasks, &[]).unwrap_err();
     assert_eq!(field(e), "tasks[0]");
-    let options = ControlOptions { inverse: InverseOperator::Damped { lambda: -1.0 }, gamma_max: None };
+    let options = ControlOptions {
+        inverse: InverseOperator::Damped { lambda: -1.0 },
+        gamma_max: None,
+    };
     let e = Controller::new(&robots::wam(), vec![], &[], options).unwrap_err();
     assert_eq!(field(e), "inverse.lambda");
 }
@@ -118,7 +156,10 @@ fn a_start_outside_the_limits_moves_back_without_error() {
     let v = &wam.variables()[1];
     q[1] = v.upper + 0.5;
     let limits = [Limit::position(), Limit::Velocity(vec![1.0; 7])];
-    let tasks = vec![vec![Task::frame("tool", smoothik::kinematics::fk(&wam, &wam.middle()).unwrap())]];
+    let tasks = vec![vec![Task::frame(
+        "tool",
+        smoothik::kinematics::fk(&wam, &wam.middle()).unwrap(),
+    )]];
     let mut ctl = wam_ctl(tasks, &limits).unwrap();
     for _ in 0..100 {
         let dq = ctl.step(&q, 0.01).unwrap();
@@ -127,5 +168,10 @@ fn a_start_outside_the_limits_moves_back_without_error() {
             *x += d * 0.01;
         }
     }
-    assert!(q[1] <= v.upper + 1e-12, "q[1] = {} still above {}", q[1], v.upper);
+    assert!(
+        q[1] <= v.upper + 1e-12,
+        "q[1] = {} still above {}",
+        q[1],
+        v.upper
+    );
 }

@@ -31,7 +31,13 @@ fn stream(model: &Model, a: &[f64], b: &[f64], ticks: usize, stretch: f64) -> Ve
             let q: Vec<f64> = a
                 .iter()
                 .zip(b)
-                .map(|(x, y)| if s < 0.5 { x * (1.0 - 2.0 * s) } else { y * (2.0 * s - 1.0) })
+                .map(|(x, y)| {
+                    if s < 0.5 {
+                        x * (1.0 - 2.0 * s)
+                    } else {
+                        y * (2.0 * s - 1.0)
+                    }
+                })
                 .collect();
             let mut pose = kinematics::fk(model, &q).unwrap();
             if (1.0 / 3.0..2.0 / 3.0).contains(&s) {
@@ -56,7 +62,10 @@ fn controller(model: &Model, with_acceleration: bool) -> Controller {
     let mut tasks = vec![vec![task]];
     if n > 3 {
         tasks.push(vec![
-            Task::JointCentring { gain: 0.5, weight: 1.0 },
+            Task::JointCentring {
+                gain: 0.5,
+                weight: 1.0,
+            },
             Task::Damping { weight: 0.5 },
         ]);
     }
@@ -93,7 +102,8 @@ fn lipschitz(ctl: &Controller, q: &[f64], target: &Target, dir: &[f64]) -> (f64,
     let t = [target.clone()];
     ctl.step_into(&mut ws, q, DT, Some(&t), &mut a).unwrap();
     let qd: Vec<f64> = q.iter().zip(dir).map(|(x, d)| x + eps * d).collect();
-    ctl.step_into(&mut ws.clone(), &qd, DT, Some(&t), &mut b).unwrap();
+    ctl.step_into(&mut ws.clone(), &qd, DT, Some(&t), &mut b)
+        .unwrap();
     let dq: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
     let in_q = norm(&dq) / (eps * norm(dir));
     let moved = match target {
@@ -106,12 +116,19 @@ fn lipschitz(ctl: &Controller, q: &[f64], target: &Target, dir: &[f64]) -> (f64,
         Target::Configuration(c) => Target::Configuration(c.clone()),
     };
     ws.reset();
-    ctl.step_into(&mut ws, q, DT, Some(&[moved]), &mut b).unwrap();
+    ctl.step_into(&mut ws, q, DT, Some(&[moved]), &mut b)
+        .unwrap();
     let dq: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
     (in_q, norm(&dq) / eps)
 }
 
-fn check_stream(model: &Model, start: &[f64], targets: &[Transform], accel: bool, dirs: &[f64]) -> Result<(f64, f64), TestCaseError> {
+fn check_stream(
+    model: &Model,
+    start: &[f64],
+    targets: &[Transform],
+    accel: bool,
+    dirs: &[f64],
+) -> Result<(f64, f64), TestCaseError> {
     let ctl_proto = controller(model, accel);
     let mut ctl = ctl_proto.clone();
     let n = model.dof();
@@ -125,10 +142,21 @@ fn check_stream(model: &Model, start: &[f64], targets: &[Transform], accel: bool
         ctl.step_into(&mut ws, &q, DT, None, &mut dq).unwrap();
         for (i, v) in model.variables().iter().enumerate() {
             prop_assert!(dq[i].is_finite(), "{}: NaN at tick {k}", model.name());
-            prop_assert!(dq[i].abs() <= SPEED * (1.0 + 1e-12), "{}: |dq[{i}]| = {}", model.name(), dq[i]);
+            prop_assert!(
+                dq[i].abs() <= SPEED * (1.0 + 1e-12),
+                "{}: |dq[{i}]| = {}",
+                model.name(),
+                dq[i]
+            );
             let before = outside(q[i], v.lower, v.upper);
             let after = outside(q[i] + dq[i] * DT, v.lower, v.upper);
-            prop_assert!(after <= before + 1e-12, "{}: q[{i}] left its range at tick {k}: {} -> {}", model.name(), before, after);
+            prop_assert!(
+                after <= before + 1e-12,
+                "{}: q[{i}] left its range at tick {k}: {} -> {}",
+                model.name(),
+                before,
+                after
+            );
             q[i] += dq[i] * DT;
         }
         if k % 10 == 0 {
@@ -138,11 +166,19 @@ fn check_stream(model: &Model, start: &[f64], targets: &[Transform], accel: bool
             lt = lt.max(b);
         }
     }
-    prop_assert!(lq < LIPSCHITZ_BOUND && lt < LIPSCHITZ_BOUND, "{}: Lipschitz {lq} in q, {lt} in target", model.name());
+    prop_assert!(
+        lq < LIPSCHITZ_BOUND && lt < LIPSCHITZ_BOUND,
+        "{}: Lipschitz {lq} in q, {lt} in target",
+        model.name()
+    );
     Ok((lq, lt))
 }
 
-fn case() -> impl Strategy<Value = (usize, Vec<f64>, Vec<f64>, Vec<f64>, f64, bool, Vec<f64>)> {
+/// Robot index, start and end of the joint path, start configuration, stretch,
+/// acceleration limit on or off, directions of the Lipschitz probes.
+type Case = (usize, Vec<f64>, Vec<f64>, Vec<f64>, f64, bool, Vec<f64>);
+
+fn case() -> impl Strategy<Value = Case> {
     (
         0..robots::names().len(),
         prop::collection::vec(-1.0..1.0f64, 16),
@@ -198,8 +234,13 @@ fn the_command_is_lipschitz_through_the_stretched_singularity_on_every_robot() {
         let a: Vec<f64> = model.middle().iter().map(|m| m + 0.3).collect();
         let b: Vec<f64> = model.middle().iter().map(|m| m - 0.3).collect();
         let targets = stream(&model, &a, &b, 120, 1.0);
-        let dirs: Vec<f64> = (0..64).map(|i| ((i * 7919) % 13) as f64 / 6.0 - 1.0).collect();
+        let dirs: Vec<f64> = (0..64)
+            .map(|i| ((i * 7919) % 13) as f64 / 6.0 - 1.0)
+            .collect();
         let (lq, lt) = check_stream(&model, &a, &targets, false, &dirs).unwrap();
-        println!("{}: Lipschitz {lq:.1} in q, {lt:.1} in target (n = {n})", model.name());
+        println!(
+            "{}: Lipschitz {lq:.1} in q, {lt:.1} in target (n = {n})",
+            model.name()
+        );
     }
 }

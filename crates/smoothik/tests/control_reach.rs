@@ -46,7 +46,13 @@ fn nearby(model: &Model, scale: f64) -> (Vec<f64>, Vec<f64>) {
         .variables()
         .iter()
         .zip(&mid)
-        .map(|(v, m)| if v.is_bounded() { m + 0.1 * (v.upper - v.lower) } else { 0.3 })
+        .map(|(v, m)| {
+            if v.is_bounded() {
+                m + 0.1 * (v.upper - v.lower)
+            } else {
+                0.3
+            }
+        })
         .collect();
     let goal: Vec<f64> = model
         .variables()
@@ -54,7 +60,11 @@ fn nearby(model: &Model, scale: f64) -> (Vec<f64>, Vec<f64>) {
         .zip(&start)
         .enumerate()
         .map(|(i, (v, s))| {
-            let step = if v.is_bounded() { scale * (v.upper - v.lower) } else { scale };
+            let step = if v.is_bounded() {
+                scale * (v.upper - v.lower)
+            } else {
+                scale
+            };
             s + if i % 2 == 0 { step } else { -step }
         })
         .collect();
@@ -74,7 +84,11 @@ fn reachable_constant_target_is_reached_on_every_robot() {
         run(&mut ctl, &mut q, 0.01, 2000);
         let goal = Goal::of_pose(space(&model), &kinematics::fk(&model, &goal_q).unwrap());
         let (dp, dr) = goal_distance(&goal, &kinematics::fk(&model, &q).unwrap());
-        assert!(dp < 1e-4 && dr < 1e-3, "{}: left {dp} m, {dr} rad", model.name());
+        assert!(
+            dp < 1e-4 && dr < 1e-3,
+            "{}: left {dp} m, {dr} rad",
+            model.name()
+        );
         assert!(model.within_limits(&q, 1e-9), "{}", model.name());
     }
 }
@@ -84,21 +98,34 @@ fn every_inverse_operator_reaches_a_wam_target() {
     let model = robots::wam();
     let ops = [
         InverseOperator::default(),
-        InverseOperator::SmoothFilter { nu: 10.0, sigma0: 0.005 },
+        InverseOperator::SmoothFilter {
+            nu: 10.0,
+            sigma0: 0.005,
+        },
         InverseOperator::Continuous,
         InverseOperator::Pinv,
         InverseOperator::Damped { lambda: 0.01 },
-        InverseOperator::Filtered { epsilon: 0.01, lambda_max: 0.05 },
+        InverseOperator::Filtered {
+            epsilon: 0.01,
+            lambda_max: 0.05,
+        },
     ];
     for op in ops {
         let (mut q, goal_q) = nearby(&model, 0.05);
         let task = tracking_task(&model, &goal_q);
-        let options = ControlOptions { inverse: op, gamma_max: None };
+        let options = ControlOptions {
+            inverse: op,
+            gamma_max: None,
+        };
         let limits = [Limit::position(), Limit::Velocity(vec![2.0; 7])];
         let mut ctl = Controller::new(&model, vec![vec![task]], &limits, options).unwrap();
         run(&mut ctl, &mut q, 0.01, 2000);
         let goal = Goal::of_pose(TaskSpace::Pose, &kinematics::fk(&model, &goal_q).unwrap());
         let (dp, dr) = goal_distance(&goal, &kinematics::fk(&model, &q).unwrap());
-        assert!(dp < 1e-4 && dr < 1e-3, "{}: left {dp} m, {dr} rad", op.name());
+        assert!(
+            dp < 1e-4 && dr < 1e-3,
+            "{}: left {dp} m, {dr} rad",
+            op.name()
+        );
     }
 }

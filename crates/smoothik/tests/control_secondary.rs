@@ -32,7 +32,10 @@ fn reached(model: &Model, task: TaskSpace, secondary: Option<(&str, f64)>) -> (f
     let solver = Solver::with_params("smooth", &params).unwrap();
     let n = model.dof();
     let q0 = model.middle();
-    let options = Options { max_iter: 3000, ..Options::default() };
+    let options = Options {
+        max_iter: 3000,
+        ..Options::default()
+    };
     let (mut w, mut c, mut k) = (0.0, 0.0, 0);
     for i in 0..12 {
         let target: Vec<f64> = (0..n)
@@ -57,8 +60,15 @@ fn manipulability_secondary_reaches_higher_manipulability_on_the_4r_and_the_wam(
     ] {
         let (plain, _, k0) = reached(&model, task, None);
         let (better, _, k1) = reached(&model, task, Some(("manipulability", MU)));
-        println!("{}: plain {plain:.4} ({k0} solved), secondary {better:.4} ({k1} solved)", model.name());
-        assert!(k0 >= 8 && k1 >= 8, "{}: {k0} and {k1} of 12 solved", model.name());
+        println!(
+            "{}: plain {plain:.4} ({k0} solved), secondary {better:.4} ({k1} solved)",
+            model.name()
+        );
+        assert!(
+            k0 >= 8 && k1 >= 8,
+            "{}: {k0} and {k1} of 12 solved",
+            model.name()
+        );
         assert!(better > plain, "{}: {better} vs {plain}", model.name());
     }
 }
@@ -67,12 +77,20 @@ fn manipulability_secondary_reaches_higher_manipulability_on_the_4r_and_the_wam(
 fn joint_centring_secondary_ends_nearer_mid_range() {
     let model = robots::planar4r();
     let (_, plain, _) = reached(&model, TaskSpace::PlanarPosition, None);
-    let (_, centred, _) = reached(&model, TaskSpace::PlanarPosition, Some(("joint_centring", 0.2)));
+    let (_, centred, _) = reached(
+        &model,
+        TaskSpace::PlanarPosition,
+        Some(("joint_centring", 0.2)),
+    );
     assert!(centred < plain, "{centred} vs {plain}");
 }
 
 #[test]
 fn an_unknown_secondary_is_rejected_by_the_registry() {
-    let e = Solver::with_params("smooth", &[("secondary".into(), ParamValue::from("comfort"))]).unwrap_err();
+    let e = Solver::with_params(
+        "smooth",
+        &[("secondary".into(), ParamValue::from("comfort"))],
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("manipulability"), "{e}");
 }

@@ -136,7 +136,7 @@ def secondary_rows(goals: int, seed: int) -> list[dict]:
     without the manipulability secondary task, on the 4R and the WAM."""
     rows = []
     for name, task in (("planar4r", "planar_position"), ("wam", "pose")):
-        robot = robots.load(name) if hasattr(robots, "load") else getattr(robots, name)()
+        robot = robots.load(name)
         lim = robot.limits
         rng = np.random.default_rng(seed)
         mid = lim.mean(axis=1)
@@ -216,7 +216,8 @@ def markdown(result: dict) -> list[str]:
     ]
     for r in result["rows"]:
         out.append(
-            f"| `{r['name']}` | {r['error_reachable_mean_m']:.2e} / {r['error_reachable_max_m']:.2e} "
+            f"| `{r['name']}` "
+            f"| {r['error_reachable_mean_m']:.2e} / {r['error_reachable_max_m']:.2e} "
             f"| {r['error_mean_m']:.3f} | {r['max_speed']:.3g} | {r['max_jerk']:.3g} "
             f"| {r['limit_violations']} | {r['stopped']} | {r['saturated']} | {r['step_us']:.0f} |"
         )
@@ -238,7 +239,7 @@ def markdown(result: dict) -> list[str]:
             f"| {r['robot']} | `{r['method']}` | {r['solved']} / {r['goals']} "
             f"| {r['mean_manipulability']:.4g} |"
         )
-    return out + [""]
+    return [*out, ""]
 
 
 def attach(stage: Path, result: dict) -> None:

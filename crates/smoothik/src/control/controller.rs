@@ -11,7 +11,7 @@ use crate::model::Model;
 
 use super::frames;
 use super::limit::{Limit, Limits};
-use super::priority::{apply_level, InverseOperator, Level, Targets};
+use super::priority::{apply_level, InverseOperator, Level, Targets, Tick};
 use super::task::{Target, Task};
 use super::workspace::ControlWorkspace;
 
@@ -61,7 +61,9 @@ impl Controller {
         let n = model.dof();
         if n > MAX_DOF {
             return Err(Error::TaskMismatch {
-                reason: format!("the controller handles at most {MAX_DOF} variables, the robot has {n}"),
+                reason: format!(
+                    "the controller handles at most {MAX_DOF} variables, the robot has {n}"
+                ),
             });
         }
         let mut levels = Vec::with_capacity(tasks.len());
@@ -93,7 +95,11 @@ impl Controller {
                     reason: format!("a level stacks at most {MAX_TASK} task rows"),
                 });
             }
-            levels.push(Level { tasks: level, frames: frames_of, rows });
+            levels.push(Level {
+                tasks: level,
+                frames: frames_of,
+                rows,
+            });
         }
         for (name, value) in options.inverse.parameters() {
             if !(value.is_finite() && value > 0.0) {
@@ -224,7 +230,14 @@ impl Controller {
     }
 
     /// The unchecked tick of [`Controller::step_into`].
-    fn command(&self, ws: &mut ControlWorkspace, q: &[f64], dt: f64, targets: Option<&[Target]>, out: &mut [f64]) {
+    fn command(
+        &self,
+        ws: &mut ControlWorkspace,
+        q: &[f64],
+        dt: f64,
+        targets: Option<&[Target]>,
+        out: &mut [f64],
+    ) {
         let n = self.model.dof();
         ws.info = Default::default();
         update_frames(&self.model, &mut ws.kin, q);
@@ -240,9 +253,18 @@ impl Controller {
             }
         }
         ws.p_identity = true;
-        let mut from = Targets { overrides: targets, next: 0 };
+        let mut from = Targets {
+            overrides: targets,
+            next: 0,
+        };
+        let tick = Tick {
+            q,
+            dt,
+            gamma: self.gamma * dt,
+            op: &self.options.inverse,
+        };
         for level in &self.levels {
-            apply_level(&self.model, ws, level, &self.options.inverse, self.gamma * dt, q, dt, &mut from);
+            apply_level(&self.model, ws, level, &tick, &mut from);
         }
         self.enforce(ws, q, dt, out);
     }
@@ -256,11 +278,10 @@ impl Controller {
             ws.info.fallback = true;
         }
         let mut scale: f64 = 1.0;
-        for i in 0..n {
-            let v = ws.dq[i] / dt;
-            out[i] = v;
-            if v.abs() > self.limits.velocity[i] {
-                scale = scale.min(self.limits.velocity[i] / v.abs());
+        for ((o, &d), &limit) in out.iter_mut().zip(&ws.dq[..n]).zip(&self.limits.velocity) {
+            *o = d / dt;
+            if o.abs() > limit {
+                scale = scale.min(limit / o.abs());
             }
         }
         ws.info.velocity_scale = scale;
@@ -301,7 +322,11 @@ impl Controller {
         let rows = qs.len() / n;
         if let Some(t) = targets {
             if t.len() != rows {
-                return Err(Error::WrongLength { what: "targets".into(), expected: rows, got: t.len() });
+                return Err(Error::WrongLength {
+                    what: "targets".into(),
+                    expected: rows,
+                    got: t.len(),
+                });
             }
         }
         if let Some(p) = previous {
@@ -327,8 +352,19 @@ impl Controller {
 /// Prefixes a batch error's field with its row.
 fn row_error(e: Error, row: usize) -> Error {
     match e {
-        Error::NonFinite { what, value } => Error::NonFinite { what: format!("row {row}: {what}"), value },
-        Error::WrongLength { what, expected, got } => Error::WrongLength { what: format!("row {row}: {what}"), expected, got },
+        Error::NonFinite { what, value } => Error::NonFinite {
+            what: format!("row {row}: {what}"),
+            value,
+        },
+        Error::WrongLength {
+            what,
+            expected,
+            got,
+        } => Error::WrongLength {
+            what: format!("row {row}: {what}"),
+            expected,
+            got,
+        },
         other => other,
     }
 }

@@ -91,10 +91,18 @@ impl Limits {
             match limit {
                 Limit::Position { beta, gain } => {
                     if !(*beta > 0.0 && *beta <= 0.5) {
-                        return Err(invalid(format!("limits[{k}].beta"), *beta, "must be in (0, 0.5]"));
+                        return Err(invalid(
+                            format!("limits[{k}].beta"),
+                            *beta,
+                            "must be in (0, 0.5]",
+                        ));
                     }
                     if !(gain.is_finite() && *gain >= 0.0) {
-                        return Err(invalid(format!("limits[{k}].gain"), *gain, "must be finite and >= 0"));
+                        return Err(invalid(
+                            format!("limits[{k}].gain"),
+                            *gain,
+                            "must be finite and >= 0",
+                        ));
                     }
                     out.position = Some((*beta, *gain));
                 }
@@ -178,7 +186,11 @@ fn check_rates(field: &str, values: &[f64], n: usize) -> Result<()> {
     }
     for (i, &v) in values.iter().enumerate() {
         if v.is_nan() || v <= 0.0 {
-            return Err(invalid(format!("{field}[{i}]"), v, "must be > 0 (inf for none)"));
+            return Err(invalid(
+                format!("{field}[{i}]"),
+                v,
+                "must be > 0 (inf for none)",
+            ));
         }
     }
     Ok(())

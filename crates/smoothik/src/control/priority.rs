@@ -100,7 +100,8 @@ impl InverseOperator {
     /// Its real parameters with their names (for validation).
     pub fn parameters(&self) -> Vec<(&'static str, f64)> {
         match *self {
-            InverseOperator::Smooth { nu, sigma0 } | InverseOperator::SmoothFilter { nu, sigma0 } => {
+            InverseOperator::Smooth { nu, sigma0 }
+            | InverseOperator::SmoothFilter { nu, sigma0 } => {
                 vec![("nu", nu), ("sigma0", sigma0)]
             }
             InverseOperator::Damped { lambda } => vec![("lambda", lambda)],
@@ -187,10 +188,18 @@ fn stack_cartesian(
 
 /// The desired velocity `v` of a joint-space task into `ws.v` [rad/s];
 /// `target` overrides a posture's reference.
-fn joint_space_velocity(model: &Model, ws: &mut ControlWorkspace, task: &Task, q: &[f64], target: Option<&super::Target>) {
+fn joint_space_velocity(
+    model: &Model,
+    ws: &mut ControlWorkspace,
+    task: &Task,
+    q: &[f64],
+    target: Option<&super::Target>,
+) {
     let n = model.dof();
     match task {
-        Task::Posture { target: r, gain, .. } => {
+        Task::Posture {
+            target: r, gain, ..
+        } => {
             let r = match target {
                 Some(super::Target::Configuration(c)) => c,
                 _ => r,
@@ -206,10 +215,18 @@ fn joint_space_velocity(model: &Model, ws: &mut ControlWorkspace, task: &Task, q
             }
         }
         Task::JointCentring { gain, .. } => {
-            crate::kinematics::criteria::joint_limit_potential_gradient(model, q, &mut ws.grad[..n]);
+            crate::kinematics::criteria::joint_limit_potential_gradient(
+                model,
+                q,
+                &mut ws.grad[..n],
+            );
             for i in 0..n {
                 let g = ws.grad[i];
-                let s = if g.is_infinite() { g.signum() } else { g / (1.0 + g.abs()) };
+                let s = if g.is_infinite() {
+                    g.signum()
+                } else {
+                    g / (1.0 + g.abs())
+                };
                 ws.v[i] = -gain * s;
             }
         }
@@ -221,7 +238,12 @@ fn joint_space_velocity(model: &Model, ws: &mut ControlWorkspace, task: &Task, q
 /// and Jacobian of this tick).
 fn manipulability_gradient(model: &Model, ws: &mut ControlWorkspace, space: TaskSpace) {
     let weights = TaskWeights::default();
-    crate::kinematics::task::fill_task_jacobian(space, &weights, &ws.kin.jacobian, &mut ws.projected);
+    crate::kinematics::task::fill_task_jacobian(
+        space,
+        &weights,
+        &ws.kin.jacobian,
+        &mut ws.projected,
+    );
     ws.svd2.compute(&ws.projected);
     let n = model.dof();
     crate::kinematics::criteria::manipulability_gradient_svd(
@@ -234,17 +256,24 @@ fn manipulability_gradient(model: &Model, ws: &mut ControlWorkspace, space: Task
     );
 }
 
+/// What one tick's levels share: the configuration, the tick [s], the
+/// per-tick `γ = γ_max dt` [rad] and the inverse operator.
+pub(super) struct Tick<'a> {
+    pub q: &'a [f64],
+    pub dt: f64,
+    pub gamma: f64,
+    pub op: &'a InverseOperator,
+}
+
 /// Adds level `level`'s contribution to `ws.dq` and updates the projector.
 pub(super) fn apply_level(
     model: &Model,
     ws: &mut ControlWorkspace,
     level: &Level,
-    op: &InverseOperator,
-    gamma: f64,
-    q: &[f64],
-    dt: f64,
+    tick: &Tick<'_>,
     targets: &mut Targets<'_>,
 ) {
+    let (q, dt, gamma, op) = (tick.q, tick.dt, tick.gamma, tick.op);
     let n = model.dof();
     // Joint-space prior: Δq += P D (v dt - Δq).
     let mut prior = [0.0; MAX_DOF];
@@ -316,18 +345,20 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
         }
     }
     let mut free = [0.0; MAX_DOF];
-    for i in 0..n {
-        free[i] = 1.0 - ws.h[i];
+    for (f, &h) in free[..n].iter_mut().zip(&ws.h[..n]) {
+        *f = 1.0 - h;
     }
     let (selective, weighted) = match *op {
         InverseOperator::Smooth { nu, sigma0 } | InverseOperator::SmoothFilter { nu, sigma0 } => {
             ws.svd.compute(&ws.projected);
             smooth_filtered_matrix(&ws.svd, nu, sigma0, &mut ws.filtered);
-            ws.continuous.compute(&ws.filtered, &free[..n], &mut ws.inverse);
+            ws.continuous
+                .compute(&ws.filtered, &free[..n], &mut ws.inverse);
             (matches!(op, InverseOperator::Smooth { .. }), false)
         }
         InverseOperator::Continuous => {
-            ws.continuous.compute(&ws.projected, &free[..n], &mut ws.inverse);
+            ws.continuous
+                .compute(&ws.projected, &free[..n], &mut ws.inverse);
             (false, false)
         }
         _ => {
@@ -337,10 +368,13 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             }
             ws.svd.compute(&ws.filtered);
             match *op {
-                InverseOperator::Damped { lambda } => damped_pseudoinverse(&ws.svd, lambda, &mut ws.inverse),
-                InverseOperator::Filtered { epsilon, lambda_max } => {
-                    filtered_pseudoinverse(&ws.svd, epsilon, lambda_max, &mut ws.inverse)
+                InverseOperator::Damped { lambda } => {
+                    damped_pseudoinverse(&ws.svd, lambda, &mut ws.inverse)
                 }
+                InverseOperator::Filtered {
+                    epsilon,
+                    lambda_max,
+                } => filtered_pseudoinverse(&ws.svd, epsilon, lambda_max, &mut ws.inverse),
                 _ => pseudoinverse(&ws.svd, &mut ws.inverse),
             }
             (false, true)
@@ -353,7 +387,11 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             let mut x = if ws.p_identity {
                 ws.inverse[(i, j)]
             } else {
-                (0..n).map(|k| ws.p[(i, k)] * ws.inverse[(k, j)] * if weighted { free[k] } else { 1.0 }).sum()
+                (0..n)
+                    .map(|k| {
+                        ws.p[(i, k)] * ws.inverse[(k, j)] * if weighted { free[k] } else { 1.0 }
+                    })
+                    .sum()
             };
             if weighted && ws.p_identity {
                 x *= free[i];
@@ -365,7 +403,10 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
     // The smooth operators project with the filtered `Ĵ`, whose kernel is
     // `J`'s (section 5.4.1): `I - K Ĵ` is then the projector of eq. (35), so
     // the lower levels do not leak into this one along weak directions.
-    let filtered = matches!(op, InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. });
+    let filtered = matches!(
+        op,
+        InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. }
+    );
     if filtered {
         ws.projected.copy_from(&ws.filtered);
     }
@@ -386,9 +427,16 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
         }
         let mut rho = [0.0; MAX_DOF];
         column_norms(&ws.jac, &mut rho);
-        selectively_damped_sum(&ws.svd2, &kappa[..m], &rho[..n], &ws.err[..m], gamma, &mut ws.step);
-        for i in 0..n {
-            ws.dq[i] += ws.step.dq[i] - back[i];
+        selectively_damped_sum(
+            &ws.svd2,
+            &kappa[..m],
+            &rho[..n],
+            &ws.err[..m],
+            gamma,
+            &mut ws.step,
+        );
+        for ((d, &sd), &b) in ws.dq[..n].iter_mut().zip(&ws.step.dq[..n]).zip(&back[..n]) {
+            *d += sd - b;
         }
     } else {
         let mut r = [0.0; MAX_TASK];

@@ -170,7 +170,10 @@ impl Task {
 
     /// Whether the task has a target that [`Task::set_target`] replaces.
     pub fn has_target(&self) -> bool {
-        matches!(self, Task::Frame(_) | Task::Position(_) | Task::Posture { .. })
+        matches!(
+            self,
+            Task::Frame(_) | Task::Position(_) | Task::Posture { .. }
+        )
     }
 
     /// Replaces the target. `dof` is the robot's number of variables; `field`
@@ -275,7 +278,10 @@ fn check_space(space: TaskSpace, allowed: &[TaskSpace], field: &str) -> Result<(
         Ok(())
     } else {
         Err(Error::TaskMismatch {
-            reason: format!("{field}: task space {} does not fit this task", space.name()),
+            reason: format!(
+                "{field}: task space {} does not fit this task",
+                space.name()
+            ),
         })
     }
 }

@@ -100,7 +100,16 @@ pub const INFO: MethodInfo = MethodInfo {
     handles_limits: true,
     iterative: true,
     section: "5.4.2, eqs. (35)-(38)",
-    params: &[GAMMA_MAX, LAMBDA_JL, BETA, NU, SIGMA0, JOINT_LIMIT_ERROR, SECONDARY, MU],
+    params: &[
+        GAMMA_MAX,
+        LAMBDA_JL,
+        BETA,
+        NU,
+        SIGMA0,
+        JOINT_LIMIT_ERROR,
+        SECONDARY,
+        MU,
+    ],
 };
 
 /// Continuous clamping with smooth filtering and selective damping.

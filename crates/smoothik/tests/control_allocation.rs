@@ -1,0 +1,51 @@
+//! No allocation in a controller step: with a prebuilt controller and a
+//! warm workspace, `step_into` allocates nothing (frame, posture, manipulability,
+//! joint-centring tasks, limits, joints in their activation band).
+
+use std::alloc::System;
+
+use smoothik::control::{ControlOptions, ControlWorkspace, Controller, Limit, Task};
+use smoothik::kinematics::{fk, TaskSpace};
+use smoothik::model::robots;
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+#[test]
+fn a_step_does_not_allocate() {
+    let wam = robots::wam();
+    let mut q = wam.middle();
+    q[1] = wam.variables()[1].upper - 0.05; // in its activation band
+    let tasks = vec![
+        vec![Task::frame("tool", fk(&wam, &[0.3; 7]).unwrap())],
+        vec![
+            Task::posture(wam.middle(), 1.0),
+            Task::Manipulability {
+                space: TaskSpace::Pose,
+                gain: 1.0,
+                weight: 1.0,
+            },
+            Task::JointCentring {
+                gain: 1.0,
+                weight: 1.0,
+            },
+        ],
+    ];
+    let limits = [
+        Limit::position(),
+        Limit::Velocity(vec![2.0; 7]),
+        Limit::Acceleration(vec![20.0; 7]),
+    ];
+    let ctl = Controller::new(&wam, tasks, &limits, ControlOptions::default()).unwrap();
+    let mut ws = ControlWorkspace::new(&wam);
+    let mut out = vec![0.0; 7];
+    ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
+    let region = Region::new(GLOBAL);
+    for _ in 0..10 {
+        ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
+    }
+    let change = region.change();
+    assert_eq!(change.allocations + change.reallocations, 0);
+    assert!(out.iter().all(|v| v.is_finite()));
+}
