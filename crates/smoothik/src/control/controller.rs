@@ -20,7 +20,7 @@ use super::workspace::ControlWorkspace;
 pub struct ControlOptions {
     /// The inverse operator of every Cartesian level (default: the thesis's smooth one).
     pub inverse: InverseOperator,
-    /// `γ_max` of the selective damping as a speed [rad/s]; per tick
+    /// `γ_max` of the selective damping as a speed \[rad/s\]; per tick
     /// `γ = γ_max dt`. `None`: 4 times the slowest velocity limit (the
     /// speed limits are enforced after it; a `γ_max` equal to the limit
     /// makes the damping of eq. (37) slow the tracking of well-conditioned
@@ -46,7 +46,7 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// Builds a controller. Errors (each naming its field, e.g. `tasks[1][0].gain`):
+    /// Builds a controller. Errors (each naming its field, e.g. `tasks[1]\[0\].gain`):
     /// [`Error::UnknownFrame`], [`Error::ControlParameter`] (negative or NaN
     /// gain or weight, operator parameter `<= 0`, a level stacking more than
     /// 6 rows), [`Error::WrongLength`] / [`Error::NonFinite`] for a posture
@@ -181,8 +181,8 @@ impl Controller {
         task.set_target(target, n, &field)
     }
 
-    /// One tick: the joint velocity [rad/s or m/s] at `q` for a tick of
-    /// `dt` [s], using the controller's own workspace (which remembers the
+    /// One tick: the joint velocity \[rad/s or m/s\] at `q` for a tick of
+    /// `dt` \[s\], using the controller's own workspace (which remembers the
     /// command for the acceleration limit). Allocates the result only.
     pub fn step(&mut self, q: &[f64], dt: f64) -> Result<Vec<f64>> {
         let mut out = vec![0.0; self.model.dof()];

@@ -4,13 +4,13 @@
 //!   joints near a limit are released from the tasks by the activation `h_i`
 //!   of eq. (28) (band `β` of the range), and pushed back by the joint-limit
 //!   task `e_1 = -λ_jl (q - q_mid)` of eq. (35); after it, the command is
-//!   clamped to the interval that keeps `q + q̇ dt` in `[lower, upper]`.
+//!   clamped to the interval that keeps `q + q̇ dt` in `\[lower, upper\]`.
 //!   A configuration outside its range is not an error: the interval then
 //!   only allows motion back toward the range (at the velocity limit if the
 //!   range is farther than one tick).
-//! - [`Limit::Velocity`]: `|q̇_i| <= v_i` [rad/s or m/s]; the command is first
+//! - [`Limit::Velocity`]: `|q̇_i| <= v_i` \[rad/s or m/s\]; the command is first
 //!   scaled uniformly (its direction kept) and then clamped per joint.
-//! - [`Limit::Acceleration`]: `|q̇_i - q̇_i^prev| <= a_i dt` [rad/s²], with
+//! - [`Limit::Acceleration`]: `|q̇_i - q̇_i^prev| <= a_i dt` \[rad/s²\], with
 //!   `q̇^prev` the previous command of the same workspace; where it conflicts
 //!   with the position interval, the position interval wins (the position
 //!   guarantee is never given up).
@@ -26,7 +26,7 @@ use crate::model::Model;
 
 /// Default activation band `β` of the position limit (fraction of the range).
 pub const DEFAULT_BETA: f64 = 0.1;
-/// Default joint-limit task gain `λ_jl` [1/s].
+/// Default joint-limit task gain `λ_jl` \[1/s\].
 pub const DEFAULT_LIMIT_GAIN: f64 = 1.0;
 
 /// One limit of a controller.
@@ -34,16 +34,16 @@ pub const DEFAULT_LIMIT_GAIN: f64 = 1.0;
 #[non_exhaustive]
 pub enum Limit {
     /// Joint ranges of the model, with activation band `beta` (fraction of
-    /// the range, in `(0, 0.5]`) and joint-limit task gain `gain` [1/s].
+    /// the range, in `(0, 0.5]`) and joint-limit task gain `gain` \[1/s\].
     Position {
         /// Activation band `β` of eq. (28).
         beta: f64,
-        /// `λ_jl` of `e_1 = -λ_jl (q - q_mid)` [1/s].
+        /// `λ_jl` of `e_1 = -λ_jl (q - q_mid)` \[1/s\].
         gain: f64,
     },
-    /// Largest joint speed per variable, `dof` entries `> 0` (`inf` for none) [rad/s or m/s].
+    /// Largest joint speed per variable, `dof` entries `> 0` (`inf` for none) \[rad/s or m/s\].
     Velocity(Vec<f64>),
-    /// Largest joint acceleration per variable, `dof` entries `> 0` [rad/s² or m/s²].
+    /// Largest joint acceleration per variable, `dof` entries `> 0` \[rad/s² or m/s²\].
     Acceleration(Vec<f64>),
 }
 
@@ -121,8 +121,8 @@ impl Limits {
         Ok(out)
     }
 
-    /// The feasible velocity interval `[lo, hi]` of variable `i` at value `q`
-    /// for a tick `dt` [s], given the previous command `prev` (for the
+    /// The feasible velocity interval `\[lo, hi\]` of variable `i` at value `q`
+    /// for a tick `dt` \[s\], given the previous command `prev` (for the
     /// acceleration limit). Always non-empty.
     pub fn interval(&self, i: usize, q: f64, dt: f64, prev: Option<f64>) -> (f64, f64) {
         let v = self.velocity[i];
@@ -158,7 +158,7 @@ impl Limits {
         (lo, hi)
     }
 
-    /// Smallest finite speed limit, if any [rad/s or m/s].
+    /// Smallest finite speed limit, if any \[rad/s or m/s\].
     pub fn slowest(&self, n: usize) -> Option<f64> {
         self.velocity[..n]
             .iter()
@@ -197,7 +197,7 @@ fn check_rates(field: &str, values: &[f64], n: usize) -> Result<()> {
 }
 
 /// Speed limits of `model`'s variables read from a URDF document's
-/// `<limit velocity>` [rad/s or m/s], matched by joint name; `inf` where a
+/// `<limit velocity>` \[rad/s or m/s\], matched by joint name; `inf` where a
 /// joint has none or gives 0 (smoothik's own export writes 0 for unknown).
 /// Errors: [`Error::Urdf`] for a document that is not XML or a velocity that
 /// is not a number.

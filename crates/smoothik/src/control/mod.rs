@@ -3,7 +3,7 @@
 //! "other optimization tasks ... through a task priority structure").
 //!
 //! A [`Controller`] over a [`crate::Model`] returns one joint velocity per
-//! tick, `q̇ = step(q, dt)` [rad/s or m/s], from priority levels of
+//! tick, `q̇ = step(q, dt)` \[rad/s or m/s\], from priority levels of
 //! [`Task`]s (frame, position, posture, manipulability, joint centring,
 //! damping) under [`Limit`]s (joint ranges, speeds, accelerations) that are
 //! guarantees: `q + q̇ dt` never leaves the range and `|q̇_i| <= v_i`.
@@ -26,6 +26,7 @@
 //! assert!(dq.iter().all(|v| v.abs() <= 2.0));
 //! ```
 
+pub mod continuous;
 pub mod controller;
 pub mod frames;
 pub mod limit;

@@ -1,7 +1,7 @@
 //! Continuous task priority (thesis sections 5.3.9 and 5.4.2): the levels'
 //! contributions, each in the continuous null space of the levels above.
 //!
-//! Per tick, in displacements (`Δq = q̇ dt` [rad or m]):
+//! Per tick, in displacements (`Δq = q̇ dt` \[rad or m\]):
 //!
 //! 1. joint limits, level 0: `Δq = H e_1 dt` with `H = diag(h)` the
 //!    activations of eq. (28) and `e_1 = -λ_jl (q - q_mid)` (eq. (35));
@@ -27,8 +27,7 @@ use crate::kinematics::task::task_error;
 use crate::kinematics::{Goal, TaskSpace, TaskWeights};
 use crate::linalg::mat::{axpy, dot};
 use crate::linalg::{
-    damped_pseudoinverse, filtered_pseudoinverse, pseudoinverse, smooth_filtered_matrix, MAX_DOF,
-    MAX_TASK,
+    damped_pseudoinverse, filtered_pseudoinverse, pseudoinverse, MAX_DOF, MAX_TASK,
 };
 use crate::methods::base::{column_norms, decompose_operator};
 use crate::methods::sdls::selectively_damped_sum;
@@ -63,7 +62,7 @@ pub enum InverseOperator {
     Pinv,
     /// Damped least squares (section 5.3.3) of `J P D`, times `D`.
     Damped {
-        /// Damping `λ` [m].
+        /// Damping `λ` \[m\].
         lambda: f64,
     },
     /// Numerical filtering (eq. (18)) of `J P D`, times `D`.
@@ -186,7 +185,7 @@ fn stack_cartesian(
     d
 }
 
-/// The desired velocity `v` of a joint-space task into `ws.v` [rad/s];
+/// The desired velocity `v` of a joint-space task into `ws.v` \[rad/s\];
 /// `target` overrides a posture's reference.
 fn joint_space_velocity(
     model: &Model,
@@ -256,8 +255,8 @@ fn manipulability_gradient(model: &Model, ws: &mut ControlWorkspace, space: Task
     );
 }
 
-/// What one tick's levels share: the configuration, the tick [s], the
-/// per-tick `γ = γ_max dt` [rad] and the inverse operator.
+/// What one tick's levels share: the configuration, the tick \[s\], the
+/// per-tick `γ = γ_max dt` \[rad\] and the inverse operator.
 pub(super) struct Tick<'a> {
     pub q: &'a [f64],
     pub dt: f64,
@@ -350,10 +349,14 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
     }
     let (selective, weighted) = match *op {
         InverseOperator::Smooth { nu, sigma0 } | InverseOperator::SmoothFilter { nu, sigma0 } => {
-            ws.svd.compute(&ws.projected);
-            smooth_filtered_matrix(&ws.svd, nu, sigma0, &mut ws.filtered);
-            ws.continuous
-                .compute(&ws.filtered, &free[..n], &mut ws.inverse);
+            ws.filtered_continuous.compute(
+                &ws.projected,
+                &free[..n],
+                nu,
+                sigma0,
+                &mut ws.inverse,
+                &mut ws.r,
+            );
             (matches!(op, InverseOperator::Smooth { .. }), false)
         }
         InverseOperator::Continuous => {
@@ -380,6 +383,10 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             (false, true)
         }
     };
+    let smooth = matches!(
+        op,
+        InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. }
+    );
     // K = P D^w op, D applied to rows when the operator took weighted columns.
     ws.k.reset(n, m);
     for i in 0..n {
@@ -399,26 +406,22 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             ws.k[(i, j)] = x;
         }
     }
-    // Δq += K (e - J Δq), with K e selectively damped for the smooth operator.
-    // The smooth operators project with the filtered `Ĵ`, whose kernel is
-    // `J`'s (section 5.4.1): `I - K Ĵ` is then the projector of eq. (35), so
-    // the lower levels do not leak into this one along weak directions.
-    let filtered = matches!(
-        op,
-        InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. }
-    );
-    if filtered {
-        ws.projected.copy_from(&ws.filtered);
-    }
-    let mut jdq = [0.0; MAX_TASK];
-    if filtered && ws.p_identity {
-        ws.filtered.mul_vec(&ws.dq[..n], &mut jdq[..m]);
-    } else {
-        ws.jac.mul_vec(&ws.dq[..n], &mut jdq[..m]);
-    }
+    // The part of the motion so far that this level takes back: `P R Δq` for
+    // the smooth operators (`I - R` is their continuous projector, exact on
+    // the kernel of every filtered `Ĵ_Q`), `K J Δq` for the others.
     let mut back = [0.0; MAX_DOF];
-    if selective {
+    if smooth {
+        let mut rdq = [0.0; MAX_DOF];
+        for (i, x) in rdq[..n].iter_mut().enumerate() {
+            *x = dot(&ws.r.row(i)[..n], &ws.dq[..n]);
+        }
+        project(ws, &rdq[..n], &mut back[..n]);
+    } else {
+        let mut jdq = [0.0; MAX_TASK];
+        ws.jac.mul_vec(&ws.dq[..n], &mut jdq[..m]);
         ws.k.mul_vec(&jdq[..m], &mut back[..n]);
+    }
+    if selective {
         decompose_operator(&ws.k, &mut ws.transposed, &mut ws.svd2);
         let tol = ws.svd2.rank_tolerance();
         let mut kappa = [0.0; MAX_TASK];
@@ -435,25 +438,56 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             gamma,
             &mut ws.step,
         );
-        for ((d, &sd), &b) in ws.dq[..n].iter_mut().zip(&ws.step.dq[..n]).zip(&back[..n]) {
-            *d += sd - b;
-        }
     } else {
-        let mut r = [0.0; MAX_TASK];
-        for j in 0..m {
-            r[j] = ws.err[j] - jdq[j];
-        }
-        ws.k.mul_vec(&r[..m], &mut back[..n]);
-        axpy(1.0, &back[..n], &mut ws.dq[..n]);
+        ws.k.mul_vec(&ws.err[..m], &mut ws.step.dq[..n]);
+    }
+    for ((d, &sd), &b) in ws.dq[..n].iter_mut().zip(&ws.step.dq[..n]).zip(&back[..n]) {
+        *d += sd - b;
     }
     if ws.info.sigma_min.is_nan() {
         ws.svd2.compute(&ws.jac);
         ws.info.sigma_min = ws.svd2.smallest();
     }
-    update_projector(ws, n, m);
+    if smooth {
+        update_projector_smooth(ws, n);
+    } else {
+        update_projector(ws, n, m);
+    }
 }
 
-/// `P ← P - K A` with `A = J P` (or its filtered `Ĵ`) in `ws.projected`.
+/// `out = P x` (`x` when `P = I`).
+fn project(ws: &ControlWorkspace, x: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = if ws.p_identity {
+            x[i]
+        } else {
+            dot(&ws.p.row(i)[..n], x)
+        };
+    }
+}
+
+/// `P ← P (I - R)` for the smooth operators.
+fn update_projector_smooth(ws: &mut ControlWorkspace, n: usize) {
+    if ws.p_identity {
+        ws.p.reset(n, n);
+        for i in 0..n {
+            ws.p[(i, i)] = 1.0;
+        }
+        ws.p_identity = false;
+    }
+    let mut row = [0.0; MAX_DOF];
+    for i in 0..n {
+        for (c, x) in row[..n].iter_mut().enumerate() {
+            *x = (0..n).map(|k| ws.p[(i, k)] * ws.r[(k, c)]).sum();
+        }
+        for (c, &x) in row[..n].iter().enumerate() {
+            ws.p[(i, c)] -= x;
+        }
+    }
+}
+
+/// `P ← P - K A` with `A = J P` in `ws.projected`.
 fn update_projector(ws: &mut ControlWorkspace, n: usize, m: usize) {
     if ws.p_identity {
         ws.p.reset(n, n);

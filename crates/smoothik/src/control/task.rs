@@ -5,11 +5,11 @@
 //!
 //! - *Cartesian* tasks ([`Task::Frame`], [`Task::Position`]) have a task
 //!   Jacobian `J` (rows of the 6-D geometric Jacobian `[v; w]` of a frame, in
-//!   world axes) and an error `e` (eq. (3) for position [m], eq. (2) for
-//!   orientation [rad]); they ask for `J q̇ = gain · e`.
+//!   world axes) and an error `e` (eq. (3) for position \[m\], eq. (2) for
+//!   orientation \[rad\]); they ask for `J q̇ = gain · e`.
 //! - *Joint-space* tasks ([`Task::Posture`], [`Task::Manipulability`],
 //!   [`Task::JointCentring`], [`Task::Damping`]) have `J = I` and ask for a
-//!   desired joint velocity `v` [rad/s or m/s]: a posture error, the
+//!   desired joint velocity `v` \[rad/s or m/s\]: a posture error, the
 //!   gradient of a criterion of section 3.3 (`h = ±∇H`), or zero.
 
 use nalgebra::Vector3;
@@ -21,12 +21,12 @@ use crate::model::Transform;
 /// A task's target, changed between ticks by [`crate::control::Controller::set_target`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum Target {
-    /// A world pose of the task's frame (for [`Task::Frame`]) [m, rad].
+    /// A world pose of the task's frame (for [`Task::Frame`]) \[m, rad\].
     Pose(Transform),
-    /// A world position of the task's frame (for [`Task::Position`]) [m];
+    /// A world position of the task's frame (for [`Task::Position`]) \[m\];
     /// planar tasks use `x` and `y`.
     Position(Vector3<f64>),
-    /// A reference configuration, `dof` entries (for [`Task::Posture`]) [rad or m].
+    /// A reference configuration, `dof` entries (for [`Task::Posture`]) \[rad or m\].
     Configuration(Vec<f64>),
 }
 
@@ -46,15 +46,15 @@ impl Target {
 pub struct FrameTask {
     /// `tool` or the name of a joint (that joint's frame after its motion).
     pub frame: String,
-    /// World pose to reach [m, rad].
+    /// World pose to reach \[m, rad\].
     pub target: Transform,
     /// Rows used: [`TaskSpace::Pose`] (6) or [`TaskSpace::PlanarPose`] (3).
     pub space: TaskSpace,
     /// Scale on the position rows (dimensionless, `>= 0`).
     pub position_weight: f64,
-    /// Scale on the orientation rows [m/rad, `>= 0`].
+    /// Scale on the orientation rows \[m/rad, `>= 0`\].
     pub orientation_weight: f64,
-    /// Error gain `K` [1/s, `>= 0`]: the task asks for `J q̇ = K e`.
+    /// Error gain `K` \[1/s, `>= 0`\]: the task asks for `J q̇ = K e`.
     pub gain: f64,
     /// Weight of the task among the tasks of its level (row scale, `>= 0`).
     pub weight: f64,
@@ -65,11 +65,11 @@ pub struct FrameTask {
 pub struct PositionTask {
     /// `tool` or the name of a joint.
     pub frame: String,
-    /// World position to reach [m].
+    /// World position to reach \[m\].
     pub target: Vector3<f64>,
     /// [`TaskSpace::Position`] (3 rows) or [`TaskSpace::PlanarPosition`] (2).
     pub space: TaskSpace,
-    /// Error gain [1/s, `>= 0`].
+    /// Error gain \[1/s, `>= 0`\].
     pub gain: f64,
     /// Weight among the tasks of its level (`>= 0`).
     pub weight: f64,
@@ -82,11 +82,11 @@ pub enum Task {
     Frame(FrameTask),
     /// Position of a frame (eq. (3)).
     Position(PositionTask),
-    /// `v = gain (q_ref - q)` [rad/s]: a reference configuration.
+    /// `v = gain (q_ref - q)` \[rad/s\]: a reference configuration.
     Posture {
-        /// Reference configuration, `dof` entries [rad or m].
+        /// Reference configuration, `dof` entries \[rad or m\].
         target: Vec<f64>,
-        /// Gain [1/s, `>= 0`].
+        /// Gain \[1/s, `>= 0`\].
         gain: f64,
         /// Weight among the joint-space tasks of its level (`>= 0`).
         weight: f64,
@@ -96,16 +96,16 @@ pub enum Task {
     Manipulability {
         /// Task space whose Jacobian `J` is measured.
         space: TaskSpace,
-        /// Gain [rad/s per unit of `∇w`, `>= 0`].
+        /// Gain \[rad/s per unit of `∇w`, `>= 0`\].
         gain: f64,
         /// Weight among the joint-space tasks of its level (`>= 0`).
         weight: f64,
     },
     /// `v_i = -gain g_i / (1 + |g_i|)` with `g = ∇w` of the joint-limit
     /// potential of eq. (6): descends toward mid-range, saturated at `gain`
-    /// [rad/s] near the limits (where `g` grows without bound).
+    /// \[rad/s\] near the limits (where `g` grows without bound).
     JointCentring {
-        /// Largest speed it asks for [rad/s, `>= 0`].
+        /// Largest speed it asks for \[rad/s, `>= 0`\].
         gain: f64,
         /// Weight among the joint-space tasks of its level (`>= 0`).
         weight: f64,
@@ -142,7 +142,7 @@ impl Task {
         })
     }
 
-    /// A posture task toward `target` with `gain` [1/s].
+    /// A posture task toward `target` with `gain` \[1/s\].
     pub fn posture(target: Vec<f64>, gain: f64) -> Task {
         Task::Posture {
             target,

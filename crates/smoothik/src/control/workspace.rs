@@ -49,6 +49,8 @@ pub struct ControlWorkspace {
     pub(super) inverse: InverseMatrix,
     pub(super) k: InverseMatrix,
     pub(super) p: Mat<MAX_DOF, MAX_DOF>,
+    pub(super) r: Mat<MAX_DOF, MAX_DOF>,
+    pub(super) filtered_continuous: super::continuous::FilteredContinuous,
     pub(super) p_identity: bool,
     pub(super) step: Step,
     pub(super) h: [f64; MAX_DOF],
@@ -78,6 +80,8 @@ impl ControlWorkspace {
             inverse: InverseMatrix::default(),
             k: InverseMatrix::default(),
             p: Mat::default(),
+            r: Mat::default(),
+            filtered_continuous: Default::default(),
             p_identity: true,
             step: Step::default(),
             h: [0.0; MAX_DOF],
@@ -95,7 +99,7 @@ impl ControlWorkspace {
         self.has_prev = false;
     }
 
-    /// The previous command, if any [rad/s or m/s].
+    /// The previous command, if any \[rad/s or m/s\].
     pub fn previous(&self, n: usize) -> Option<&[f64]> {
         self.has_prev.then(|| &self.prev[..n])
     }

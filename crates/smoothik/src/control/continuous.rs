@@ -1,0 +1,116 @@
+//! The continuous inverse of eq. (31) with the smooth filter of section
+//! 5.4.1 inside every term:
+//!
+//! `K = Σ_Q (Π_{i∈Q} f_i) (Π_{i∉Q} (1 - f_i)) (Ĵ_Q)^†`, `Ĵ_Q` the smoothly
+//! filtered Jacobian of the joints in `Q` only (`f_i = 1 - h_i` the freedom
+//! of joint `i`), and its companion `R = Σ_Q (...) (Ĵ_Q)^† Ĵ_Q` (`n x n`),
+//! so that `I - R` is the continuous null-space projector of the level.
+//!
+//! Filtering each term, rather than filtering `J` and then removing blocked
+//! columns (whose remainder may be singular: three blocked joints of the
+//! laparoscopic arm leave its free part rank-deficient), keeps every term's
+//! gains at most `1/σ0`, so `K` stays continuous in `q` also when joints at
+//! their limits leave the rest of the arm singular. Each term decomposes
+//! only the free columns (`m x |Q|`), so blocked joints never move.
+
+use crate::linalg::{smooth_filter_gains, InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF};
+
+/// Scratch for [`FilteredContinuous::compute`] (no allocation per call).
+#[derive(Debug, Clone, Default)]
+pub struct FilteredContinuous {
+    svd: Svd,
+    compact: TaskMatrix,
+    term: InverseMatrix,
+}
+
+impl FilteredContinuous {
+    /// Writes `K` (`n x m`) into `k` and `R` (`n x n`) into `r` for `J`
+    /// (`m x n`) and the freedoms `free` (`n` values in `[0, 1]`), with the
+    /// filter's shape `nu` and floor `sigma0`.
+    pub fn compute(
+        &mut self,
+        j: &TaskMatrix,
+        free: &[f64],
+        nu: f64,
+        sigma0: f64,
+        k: &mut InverseMatrix,
+        r: &mut Mat<MAX_DOF, MAX_DOF>,
+    ) {
+        let (m, n) = (j.rows(), j.cols());
+        let mut transition = [0usize; MAX_DOF];
+        let mut count = 0;
+        let mut base = [false; MAX_DOF];
+        for (i, &f) in free[..n].iter().enumerate() {
+            if f >= 1.0 {
+                base[i] = true;
+            } else if f > 0.0 {
+                transition[count] = i;
+                count += 1;
+            }
+        }
+        k.reset(n, m);
+        r.reset(n, n);
+        for mask in 0..(1usize << count) {
+            let mut weight = 1.0;
+            let mut active = base;
+            for (bit, &i) in transition[..count].iter().enumerate() {
+                if mask & (1 << bit) != 0 {
+                    weight *= free[i];
+                    active[i] = true;
+                } else {
+                    weight *= 1.0 - free[i];
+                }
+            }
+            if weight != 0.0 {
+                self.add_term(j, &active[..n], weight, nu, sigma0, k, r);
+            }
+        }
+    }
+
+    /// `K += w (Ĵ_Q)^†`, `R += w (Ĵ_Q)^† Ĵ_Q`, scattered to the joints of `Q`.
+    #[allow(clippy::too_many_arguments)]
+    fn add_term(
+        &mut self,
+        j: &TaskMatrix,
+        active: &[bool],
+        weight: f64,
+        nu: f64,
+        sigma0: f64,
+        k: &mut InverseMatrix,
+        r: &mut Mat<MAX_DOF, MAX_DOF>,
+    ) {
+        let m = j.rows();
+        let mut cols = [0usize; MAX_DOF];
+        let mut q = 0;
+        for (c, _) in active.iter().enumerate().filter(|(_, &on)| on) {
+            cols[q] = c;
+            q += 1;
+        }
+        if q == 0 {
+            return;
+        }
+        self.compact.reset(m, q);
+        for row in 0..m {
+            for (a, &c) in cols[..q].iter().enumerate() {
+                self.compact[(row, a)] = j[(row, c)];
+            }
+        }
+        self.svd.compute(&self.compact);
+        let gains = smooth_filter_gains(&self.svd, nu, sigma0);
+        gains.form(&self.svd, &mut self.term);
+        for (a, &c) in cols[..q].iter().enumerate() {
+            for row in 0..m {
+                k[(c, row)] += weight * self.term[(a, row)];
+            }
+        }
+        // (Ĵ_Q)^† Ĵ_Q = Σ_i v_i v_i^T over the triplets with a non-zero v.
+        for i in 0..self.svd.singular_values().len() {
+            let v = self.svd.v(i);
+            for (a, &ca) in cols[..q].iter().enumerate() {
+                for (b, &cb) in cols[..q].iter().enumerate() {
+                    r[(ca, cb)] += weight * v[a] * v[b];
+                }
+            }
+        }
+    }
+}
