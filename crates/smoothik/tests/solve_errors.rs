@@ -51,7 +51,9 @@ fn unknown_parameter_lists_valid_ones() {
                     "beta",
                     "nu",
                     "sigma0",
-                    "joint_limit_error"
+                    "joint_limit_error",
+                    "secondary",
+                    "mu"
                 ]
             );
         }
