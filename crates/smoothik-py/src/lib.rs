@@ -7,6 +7,7 @@
 mod analytic;
 mod batch;
 mod control;
+mod control_tasks;
 mod convert;
 mod errors;
 mod interrupt;

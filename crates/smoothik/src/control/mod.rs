@@ -30,6 +30,7 @@ pub mod continuous;
 pub mod controller;
 pub mod frames;
 pub mod limit;
+pub mod operator;
 pub mod priority;
 pub mod task;
 pub mod workspace;
