@@ -18,6 +18,8 @@ use crate::linalg::{smooth_filter_gains, InverseMatrix, Mat, Svd, TaskMatrix, MA
 /// Scratch for [`FilteredContinuous::compute`] (no allocation per call).
 #[derive(Debug, Clone, Default)]
 pub struct FilteredContinuous {
+    /// Smallest singular value of the first term's `J_Q` (the joints fully free).
+    pub sigma_min: f64,
     svd: Svd,
     compact: TaskMatrix,
     term: InverseMatrix,
@@ -50,6 +52,7 @@ impl FilteredContinuous {
         }
         k.reset(n, m);
         r.reset(n, n);
+        self.sigma_min = f64::NAN;
         for mask in 0..(1usize << count) {
             let mut weight = 1.0;
             let mut active = base;
@@ -96,6 +99,9 @@ impl FilteredContinuous {
             }
         }
         self.svd.compute(&self.compact);
+        if self.sigma_min.is_nan() {
+            self.sigma_min = self.svd.smallest();
+        }
         let gains = smooth_filter_gains(&self.svd, nu, sigma0);
         gains.form(&self.svd, &mut self.term);
         for (a, &c) in cols[..q].iter().enumerate() {

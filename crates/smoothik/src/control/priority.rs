@@ -371,8 +371,16 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
         *d += sd - b;
     }
     if ws.info.sigma_min.is_nan() {
-        ws.svd2.compute(&ws.jac);
-        ws.info.sigma_min = ws.svd2.smallest();
+        ws.info.sigma_min = match op {
+            InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. } => {
+                ws.filtered_continuous.sigma_min
+            }
+            InverseOperator::Continuous => {
+                ws.svd2.compute(&ws.jac);
+                ws.svd2.smallest()
+            }
+            _ => ws.svd.smallest(),
+        };
     }
     if smooth {
         update_projector_smooth(ws, n);

@@ -15,7 +15,8 @@ pub struct StepInfo {
     pub velocity_scale: f64,
     /// Joints whose command the final clamp to the feasible interval changed.
     pub clamped: usize,
-    /// Smallest singular value of the first Cartesian level's Jacobian (NaN without one).
+    /// Smallest singular value of the first Cartesian level's Jacobian over
+    /// its free joints (NaN without a Cartesian level).
     pub sigma_min: f64,
     /// Whether a non-finite intermediate value was replaced by a zero command.
     pub fallback: bool,
