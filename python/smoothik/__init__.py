@@ -14,14 +14,18 @@ frame; Jacobians are (6, n) with rows [v; w] in world axes.
 """
 
 from smoothik import analytic, path, robots
+from smoothik import control as control
 from smoothik._core import (
     AnalyticNotApplicableError,
     BatchResult,
     CancelledError,
+    Controller,
+    ControlParameterError,
     EmptyChainError,
     IkResult,
     InvalidAxisError,
     InvalidJointTypeError,
+    InvalidLimitError,
     InvalidPathError,
     JointLimitsInvertedError,
     JointLimitsNonFiniteError,
@@ -36,6 +40,7 @@ from smoothik._core import (
     Trace,
     TrajectoryResult,
     UnknownConventionError,
+    UnknownFrameError,
     UnknownLinkError,
     UnknownMethodError,
     UnknownParameterError,
@@ -53,10 +58,13 @@ __all__ = [
     "AnalyticNotApplicableError",
     "BatchResult",
     "CancelledError",
+    "ControlParameterError",
+    "Controller",
     "EmptyChainError",
     "IkResult",
     "InvalidAxisError",
     "InvalidJointTypeError",
+    "InvalidLimitError",
     "InvalidPathError",
     "JointLimitsInvertedError",
     "JointLimitsNonFiniteError",
@@ -71,6 +79,7 @@ __all__ = [
     "Trace",
     "TrajectoryResult",
     "UnknownConventionError",
+    "UnknownFrameError",
     "UnknownLinkError",
     "UnknownMethodError",
     "UnknownParameterError",

@@ -6,6 +6,7 @@ from typing import Any, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import disjoint_base
 
 _ArrayLike: TypeAlias = npt.ArrayLike
 _F64: TypeAlias = npt.NDArray[np.float64]
@@ -424,3 +425,104 @@ def operator_gains(
 
 class InvalidPathError(SmoothikError): ...
 class PathTooLargeError(SmoothikError): ...
+class UnknownFrameError(SmoothikError): ...
+class ControlParameterError(SmoothikError): ...
+class InvalidLimitError(SmoothikError): ...
+
+@disjoint_base
+class Task:
+    def set_target(self, target: _ArrayLike) -> None: ...
+    @property
+    def target(self) -> Any: ...
+    @property
+    def kind(self) -> str: ...
+
+@final
+class Frame(Task):
+    def __new__(
+        cls,
+        frame: str,
+        target: _ArrayLike,
+        *,
+        position_weight: float = 1.0,
+        orientation_weight: float = 1.0,
+        gain: float = 1.0,
+        weight: float = 1.0,
+        task: str | None = None,
+    ) -> Frame: ...
+
+@final
+class Position(Task):
+    def __new__(
+        cls,
+        frame: str,
+        target: _ArrayLike,
+        *,
+        gain: float = 1.0,
+        weight: float = 1.0,
+        task: str | None = None,
+    ) -> Position: ...
+
+@final
+class Posture(Task):
+    def __new__(cls, target: _ArrayLike, *, gain: float = 1.0, weight: float = 1.0) -> Posture: ...
+
+@final
+class Manipulability(Task):
+    def __new__(
+        cls, *, gain: float = 1.0, weight: float = 1.0, task: str | None = None
+    ) -> Manipulability: ...
+
+@final
+class JointCentring(Task):
+    def __new__(cls, *, gain: float = 1.0, weight: float = 1.0) -> JointCentring: ...
+
+@final
+class Damping(Task):
+    def __new__(cls, *, weight: float = 1.0) -> Damping: ...
+
+@disjoint_base
+class Limit:
+    @property
+    def kind(self) -> str: ...
+
+@final
+class PositionLimit(Limit):
+    def __new__(cls, *, beta: float = 0.1, gain: float = 1.0) -> PositionLimit: ...
+
+@final
+class VelocityLimit(Limit):
+    def __new__(cls, v: Any) -> VelocityLimit: ...
+
+@final
+class AccelerationLimit(Limit):
+    def __new__(cls, a: Any) -> AccelerationLimit: ...
+
+def velocity_limits_from_urdf_text(robot: Robot, xml: str) -> _F64: ...
+
+@final
+class Controller:
+    def __new__(
+        cls,
+        robot: Robot,
+        tasks: Any,
+        limits: list[Limit] | None = None,
+        *,
+        inverse: str = "smooth",
+        params: dict[str, float] | None = None,
+        gamma_max: float | None = None,
+    ) -> Controller: ...
+    def step(self, q: _ArrayLike, dt: float) -> _F64: ...
+    def step_batch(
+        self,
+        q: _ArrayLike,
+        dt: float,
+        targets: list[_ArrayLike | None] | None = None,
+        previous: _ArrayLike | None = None,
+    ) -> _F64: ...
+    @property
+    def info(self) -> dict[str, Any]: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def inverse(self) -> str: ...
