@@ -111,7 +111,9 @@ fn results_record_parameters() {
             ("beta", 0.2),
             ("nu", 10.0),
             ("sigma0", 0.005),
-            ("joint_limit_error", 0.0)
+            ("joint_limit_error", 0.0),
+            ("secondary", 0.0),
+            ("mu", 0.2)
         ]
     );
     assert_eq!(r.params.method().id, "smooth");
