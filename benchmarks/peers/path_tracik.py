@@ -22,7 +22,10 @@ writes ``benchmarks/peers/path_tracik_results.md``.
 from __future__ import annotations
 
 import argparse
+import platform
 import sys
+import tempfile
+from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +35,7 @@ sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 from adapters import tracik  # noqa: E402
 from harness.robots import resolve  # noqa: E402
+from harness.urdf_chain import chain_copy  # noqa: E402
 from path_bench import TRACES, trace  # noqa: E402
 
 import smoothik as sik  # noqa: E402
@@ -70,8 +74,10 @@ def start(robot, kind: str, n: int, rng) -> tuple[np.ndarray, np.ndarray]:
     raise RuntimeError(f"no reachable start for {kind}")
 
 
-def run(name: str, paths: int, n: int) -> str:
-    spec, urdf = resolve(name)
+def run(name: str, paths: int, n: int, work: Path) -> str:
+    spec, source = resolve(name)
+    # The kinematics-only copy of the chain that every solver of run.py reads.
+    urdf = chain_copy(source, spec.base, spec.tip, work / f"{name}.urdf")
     robot = sik.Robot.from_urdf(str(urdf), base_link=spec.base, tip_link=spec.tip)
     solver = tracik.setup(str(urdf), spec.base, spec.tip, BUDGET_S)
     rng = np.random.default_rng(0)
@@ -108,8 +114,18 @@ def main() -> None:
         "| robot | paths | ik_path | ik_path reconfigurations | ik_trajectory | loop of ik "
         "| TRAC-IK loop | TRAC-IK waypoints missed |\n|---|--:|--:|--:|--:|--:|--:|--:|\n"
     )
-    rows = [run(name, args.paths, args.waypoints) for name in ("panda", "iiwa", "ur5")]
-    text = head + "\n".join(rows) + "\n"
+    with tempfile.TemporaryDirectory() as tmp:
+        rows = [
+            run(name, args.paths, args.waypoints, Path(tmp)) for name in ("panda", "iiwa", "ur5")
+        ]
+    machine = (
+        f"\nMeasured on {platform.machine()}, {platform.python_implementation()} "
+        f"{platform.python_version()}, numpy {np.__version__}, pytracik {version('pytracik')}, "
+        f"smoothik {sik.__version__}; each robot's URDF is the kinematics-only chain copy of "
+        "run.py, read by both solvers; starts in the middle half of the ranges, seed 0. "
+        "TRAC-IK: Speed mode, 5 ms a solve; a miss keeps the previous answer.\n"
+    )
+    text = head + "\n".join(rows) + "\n" + machine
     args.out.write_text(text, encoding="utf-8")
     print(text)
 
