@@ -142,11 +142,13 @@ fn test_bed_without_centring() {
     }
 }
 
-/// Passes, but takes about 4 minutes (the greedy trajectory's analytic
-/// checks while choosing reachable starts, and path mode's WAM source):
-/// too slow for CI until profiled; run with `--ignored`.
+/// Too slow for CI until profiled (the greedy trajectory's analytic checks
+/// while choosing reachable starts, and path mode's WAM source): it passed
+/// in about 4 minutes with the midpoint-only verifier; with the sound
+/// verifier and 3 starts per trace a release run had not finished after
+/// 8 minutes. Run with `--ignored`.
 #[test]
-#[ignore = "about 4 minutes on the WAM; see the doc comment"]
+#[ignore = "over 8 minutes on the WAM; see the doc comment"]
 fn wam_test_bed() {
     run_robot(&robots::wam(), &Options::default());
 }
