@@ -24,9 +24,9 @@
 
 use nalgebra::Vector3;
 
-use super::six_r::{line_distance, meet, parallel, AXIS_TOLERANCE};
+use super::six_r::{line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
 use crate::kinematics::fk::tool_pose;
-use crate::model::{JointKind, Model, Transform};
+use crate::model::{Model, Transform};
 
 /// An analytic 7R family recognised from the axis geometry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -80,33 +80,6 @@ pub struct Axes7 {
     pub w: Vector3<f64>,
 }
 
-/// The axes of `model` at `q = 0`, or why it is not a 7R arm whose joint
-/// `i` turns by `±q_i`.
-fn read_axes(model: &Model) -> Result<(Lines7, Lines7), String> {
-    if model.dof() != 7 || model.n_joints() != 7 {
-        return Err(format!(
-            "not a 7R arm: {} joints, {} variables",
-            model.n_joints(),
-            model.dof()
-        ));
-    }
-    let mut pose = *model.base();
-    let (mut h, mut o) = ([Vector3::zeros(); 7], [Vector3::zeros(); 7]);
-    for (i, joint) in model.joints().iter().enumerate() {
-        if joint.kind != JointKind::Revolute {
-            return Err(format!("joint {} is not revolute", i + 1));
-        }
-        if joint.variable != i || (joint.multiplier.abs() - 1.0).abs() > 1e-15 {
-            return Err(format!("joint {} is coupled (mimic) or reordered", i + 1));
-        }
-        let frame = pose * joint.origin;
-        h[i] = frame.rotation * joint.axis.into_inner() * joint.multiplier.signum();
-        o[i] = frame.translation.vector;
-        pose = joint.child_pose(&pose, joint.value(&[0.0; 7]));
-    }
-    Ok((h, o))
-}
-
 /// The point where axes `a` and `b` (0-based) meet, or why they do not.
 fn meeting(h: &Lines7, o: &Lines7, a: usize, b: usize, tol: f64) -> Result<Vector3<f64>, String> {
     match meet(&o[a], &h[a], &o[b], &h[b]) {
@@ -153,7 +126,7 @@ fn shoulder(h: &Lines7, o: &Lines7, tol: f64) -> Result<Vector3<f64>, String> {
 /// (the reason for the SRS family when the Panda's checks also fail at the
 /// shoulder, else the Panda's).
 pub fn recognise7(model: &Model) -> Result<Axes7, String> {
-    let (h, o) = read_axes(model)?;
+    let (h, o) = read_axes::<7>(model)?;
     let home = tool_pose(model, &[0.0; 7]);
     let far = o
         .iter()

@@ -98,21 +98,22 @@ pub(crate) fn parallel(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
     a.cross(b).norm() < AXIS_TOLERANCE
 }
 
-/// Six vectors, one per joint (axis directions or points, world frame).
-type Lines = [Vector3<f64>; 6];
-
-/// The axes of `model` at `q = 0`, or why it is not a 6R arm whose joint
-/// `i` turns by `±q_i`.
-fn read_axes(model: &Model) -> Result<(Lines, Lines), String> {
-    if model.dof() != 6 || model.n_joints() != 6 {
+/// The axes `h_i` (unit, signed by the joint's multiplier) and a point
+/// `o_i` on each (world frame, m) of an `N`-joint all-revolute `model` at
+/// `q = 0`, or why it is not an `N`R arm whose joint `i` turns by `±q_i`.
+/// Shared by the 6R and 7R recognisers.
+pub(crate) fn read_axes<const N: usize>(
+    model: &Model,
+) -> Result<([Vector3<f64>; N], [Vector3<f64>; N]), String> {
+    if model.dof() != N || model.n_joints() != N {
         return Err(format!(
-            "not a 6R arm: {} joints, {} variables",
+            "not a {N}R arm: {} joints, {} variables",
             model.n_joints(),
             model.dof()
         ));
     }
     let mut pose = *model.base();
-    let (mut h, mut o) = ([Vector3::zeros(); 6], [Vector3::zeros(); 6]);
+    let (mut h, mut o) = ([Vector3::zeros(); N], [Vector3::zeros(); N]);
     for (i, joint) in model.joints().iter().enumerate() {
         if joint.kind != JointKind::Revolute {
             return Err(format!("joint {} is not revolute", i + 1));
@@ -123,7 +124,7 @@ fn read_axes(model: &Model) -> Result<(Lines, Lines), String> {
         let frame = pose * joint.origin;
         h[i] = frame.rotation * joint.axis.into_inner() * joint.multiplier.signum();
         o[i] = frame.translation.vector;
-        pose = joint.child_pose(&pose, joint.value(&[0.0; 6]));
+        pose = joint.child_pose(&pose, joint.value(&[0.0; N]));
     }
     Ok((h, o))
 }
@@ -132,7 +133,7 @@ fn read_axes(model: &Model) -> Result<(Lines, Lines), String> {
 /// reason for the family it comes closest to: the UR family when axes 2,
 /// 3 and 4 are parallel, else the spherical wrist).
 pub fn recognise(model: &Model) -> Result<Axes, String> {
-    let (h, o) = read_axes(model)?;
+    let (h, o) = read_axes::<6>(model)?;
     let home = tool_pose(model, &[0.0; 6]);
     let far = o
         .iter()
