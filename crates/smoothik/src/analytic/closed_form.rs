@@ -44,11 +44,12 @@
 //! assert!(closed_form_for(&robots::planar3r()).is_none());
 //! ```
 
+use std::cmp::Ordering;
 use std::fmt::Debug;
 
 use super::solution::Solution;
 use super::subproblems::Few;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::model::Model;
@@ -73,6 +74,38 @@ pub struct Resolution {
     /// Samples per turn of each redundant parameter at every sub-pose (the
     /// WAM: swivel angles, `[4, 100000]`).
     pub samples: usize,
+}
+
+/// [`Error::ParameterOutOfRange`] for `sub_poses` outside `[1, 10000]`.
+pub(crate) fn check_resolution(r: Resolution) -> Result<()> {
+    if (1..=10_000).contains(&r.sub_poses) {
+        return Ok(());
+    }
+    Err(Error::ParameterOutOfRange {
+        name: "sub_poses".into(),
+        value: r.sub_poses as f64,
+        reason: "must be in [1, 10000]".into(),
+    })
+}
+
+/// [`Error::ParameterOutOfRange`] when `start` lies outside `model`'s
+/// limits ([`LIMIT_TOLERANCE`](crate::model::LIMIT_TOLERANCE)): the
+/// precondition of [`ClosedForm::continuous_between`].
+pub(crate) fn check_start_within(model: &Model, start: &[f64]) -> Result<()> {
+    if model.within_limits(start, crate::model::LIMIT_TOLERANCE) {
+        return Ok(());
+    }
+    Err(Error::ParameterOutOfRange {
+        name: "start".into(),
+        value: f64::NAN,
+        reason: "start must lie within the joint limits".into(),
+    })
+}
+
+/// The order of [`ClosedForm::seeds`] on `(within limits, largest joint
+/// change from q0)` keys: within limits first, then nearest first.
+pub(crate) fn within_then_nearest(a: (bool, f64), b: (bool, f64)) -> Ordering {
+    b.0.cmp(&a.0).then(a.1.total_cmp(&b.1))
 }
 
 /// The answer of a continuity check ([`ClosedForm::continuity`]) along the

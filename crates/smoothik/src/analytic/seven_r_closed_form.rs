@@ -10,11 +10,14 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::closed_form::{ClosedForm, Continuity, Resolution, SeedSet, MAX_SEEDS};
+use super::closed_form::{
+    check_resolution, check_start_within, within_then_nearest, ClosedForm, Continuity, Resolution,
+    SeedSet, MAX_SEEDS,
+};
 use super::seven_r::Family7;
 use super::seven_r_solve::wrist_out_of_reach;
-use super::seven_r_solver::{check_goal, max_change, SevenR};
-use super::solution::{make_solution, Cost, Solution};
+use super::seven_r_solver::SevenR;
+use super::solution::{check_goal, make_solution, max_change, Cost, Solution};
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::wrap_angle;
@@ -83,7 +86,7 @@ impl ClosedForm for SevenRClosedForm {
             }
         }
         let all: &mut [Ranked7] = &mut all[..n];
-        all.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.total_cmp(&b.1)));
+        all.sort_by(|a, b| within_then_nearest((a.0, a.1), (b.0, b.1)));
         for (_, _, q) in all.iter().take(MAX_SEEDS) {
             let mut s = [0.0; MAX_DOF];
             s[..7].copy_from_slice(q);
@@ -182,13 +185,7 @@ impl ClosedForm for SevenRClosedForm {
         self.0.model.check_q(start)?;
         self.0.model.check_q(end)?;
         check_resolution(resolution)?;
-        if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
-            return Err(Error::ParameterOutOfRange {
-                name: "start".into(),
-                value: f64::NAN,
-                reason: "start must lie within the joint limits".into(),
-            });
-        }
+        check_start_within(&self.0.model, start)?;
         if !self.0.model.within_limits(end, LIMIT_TOLERANCE) {
             return Ok(false);
         }
@@ -205,18 +202,6 @@ impl ClosedForm for SevenRClosedForm {
             },
         )
     }
-}
-
-/// [`Error::ParameterOutOfRange`] for `sub_poses` outside `[1, 10000]`.
-fn check_resolution(r: Resolution) -> Result<()> {
-    if (1..=10_000).contains(&r.sub_poses) {
-        return Ok(());
-    }
-    Err(Error::ParameterOutOfRange {
-        name: "sub_poses".into(),
-        value: r.sub_poses as f64,
-        reason: "must be in [1, 10000]".into(),
-    })
 }
 
 impl SevenRClosedForm {

@@ -9,7 +9,8 @@ use std::f64::consts::PI;
 use super::family::not_applicable;
 use super::seven_r::{recognise7, Axes7, Family7};
 use super::seven_r_solve::{solve7, srs_swivel_of, wrist_out_of_reach, RawSet7};
-use super::solution::{fit_angle, make_solution, rank, Branch, Cost, Solution};
+use super::solution::{check_goal, max_change};
+use super::solution::{fit_into_limits, make_solution, rank, Branch, Cost, Solution};
 use crate::error::{check_finite, Error, Result};
 use crate::model::{Model, Transform};
 
@@ -58,20 +59,6 @@ pub struct FreeBand {
 pub struct SevenR {
     pub(crate) model: Model,
     pub(crate) axes: Axes7,
-}
-
-/// [`Error::NonFinite`] for a goal with a non-finite entry.
-pub(crate) fn check_goal(goal: &Transform) -> Result<()> {
-    check_finite("goal translation", goal.translation.vector.as_slice())?;
-    check_finite("goal rotation", goal.rotation.matrix().as_slice())
-}
-
-/// Largest absolute joint difference.
-pub(crate) fn max_change(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
 }
 
 /// Index `0..8` of a branch (labels `0` count as `+1`).
@@ -188,10 +175,7 @@ impl SevenR {
         let mut raw = solve7(&self.axes, &self.model, goal, free, near);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
-            for (i, v) in self.model.variables().iter().enumerate() {
-                r.q[i] = fit_angle(r.q[i], v.lower, v.upper, near[i]);
-            }
-            within[k] = self.model.within_limits(&r.q, 0.0);
+            within[k] = fit_into_limits(&self.model, &mut r.q, near);
         }
         (raw, within)
     }

@@ -7,12 +7,17 @@
 
 use std::sync::Arc;
 
-use super::closed_form::{ClosedForm, Continuity, Resolution, SeedSet};
+use super::closed_form::{
+    check_resolution, check_start_within, within_then_nearest, ClosedForm, Continuity, Resolution,
+    SeedSet,
+};
 use super::family::not_applicable;
 use super::six_r::{recognise, Axes};
 use super::six_r_solve::{solve_raw, RawSet};
-use super::solution::{fit_angle, make_solution, rank, Cost, Solution};
-use crate::error::{check_finite, Result};
+use super::solution::{
+    check_goal, fit_into_limits, make_solution, max_change, rank, Cost, Solution,
+};
+use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
@@ -102,27 +107,10 @@ impl SixR {
         let mut raw = solve_raw(&self.axes, &self.model, goal, near);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
-            for (i, v) in self.model.variables().iter().enumerate() {
-                r.q[i] = fit_angle(r.q[i], v.lower, v.upper, near[i]);
-            }
-            within[k] = self.model.within_limits(&r.q, 0.0);
+            within[k] = fit_into_limits(&self.model, &mut r.q, near);
         }
         (raw, within)
     }
-}
-
-/// [`crate::Error::NonFinite`] for a goal with a non-finite entry.
-fn check_goal(goal: &Transform) -> Result<()> {
-    check_finite("goal translation", goal.translation.vector.as_slice())?;
-    check_finite("goal rotation", goal.rotation.matrix().as_slice())
-}
-
-/// Largest absolute joint difference.
-fn max_change(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs())
-        .fold(0.0, f64::max)
 }
 
 /// `SixR` as a [`ClosedForm`] (one per recognised model).
@@ -165,11 +153,8 @@ impl ClosedForm for SixRClosedForm {
         let (mut raw, within) = self.0.fitted(pose, q0);
         let n = raw.items.len();
         let mut order = [0usize, 1, 2, 3, 4, 5, 6, 7];
-        let key = |k: usize| (!within[k], max_change(&raw.items.as_slice()[k].q, q0));
-        order[..n].sort_by(|&a, &b| {
-            let (ka, kb) = (key(a), key(b));
-            ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
-        });
+        let key = |k: usize| (within[k], max_change(&raw.items.as_slice()[k].q, q0));
+        order[..n].sort_by(|&a, &b| within_then_nearest(key(a), key(b)));
         let items = raw.items.as_mut_slice();
         for &k in &order[..n] {
             let mut q = [0.0; MAX_DOF];
@@ -247,13 +232,7 @@ impl ClosedForm for SixRClosedForm {
         self.0.model.check_q(start)?;
         self.0.model.check_q(end)?;
         check_resolution(resolution)?;
-        if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
-            return Err(crate::Error::ParameterOutOfRange {
-                name: "start".into(),
-                value: f64::NAN,
-                reason: "start must lie within the joint limits".into(),
-            });
-        }
+        check_start_within(&self.0.model, start)?;
         if !self.0.model.within_limits(end, LIMIT_TOLERANCE) {
             return Ok(false);
         }
@@ -263,18 +242,6 @@ impl ClosedForm for SixRClosedForm {
             Continuity::Vanishes { .. } => false,
         })
     }
-}
-
-/// [`crate::Error::ParameterOutOfRange`] for `sub_poses` outside `[1, 10000]`.
-fn check_resolution(r: Resolution) -> Result<()> {
-    if (1..=10_000).contains(&r.sub_poses) {
-        return Ok(());
-    }
-    Err(crate::Error::ParameterOutOfRange {
-        name: "sub_poses".into(),
-        value: r.sub_poses as f64,
-        reason: "must be in [1, 10000]".into(),
-    })
 }
 
 impl SixRClosedForm {

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use crate::error::{check_finite, check_length, Result};
 use crate::kinematics::criteria::joint_centring;
-use crate::model::{JointKind, Model};
+use crate::model::{JointKind, Model, Transform};
 
 /// Which assembly mode a solution belongs to. Each field is `+1` or `-1`,
 /// or `0` where the solver has no such choice.
@@ -199,6 +199,32 @@ pub fn fit_angle(theta: f64, lo: f64, hi: f64, near: f64) -> f64 {
     } else {
         above
     }
+}
+
+/// Moves each value of `q` (the model's variables, rad) by whole turns
+/// into its limits, nearest `near` ([`fit_angle`]), and says whether `q`
+/// then lies within the limits (no tolerance). Allocation-free; shared by
+/// the 6R and 7R closed forms.
+pub(crate) fn fit_into_limits(model: &Model, q: &mut [f64], near: &[f64]) -> bool {
+    for (i, v) in model.variables().iter().enumerate() {
+        q[i] = fit_angle(q[i], v.lower, v.upper, near[i]);
+    }
+    model.within_limits(q, 0.0)
+}
+
+/// Largest absolute joint difference between `a` and `b` (rad or m).
+pub(crate) fn max_change(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// [`crate::Error::NonFinite`] for a pose goal (world frame) with a
+/// non-finite entry.
+pub(crate) fn check_goal(goal: &Transform) -> Result<()> {
+    check_finite("goal translation", goal.translation.vector.as_slice())?;
+    check_finite("goal rotation", goal.rotation.matrix().as_slice())
 }
 
 /// Turns joint values (after offsets) into a [`Solution`]: fits revolute
