@@ -41,10 +41,11 @@ use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 use super::paden_kahan::{angle_about, rot, sp3, sp4};
 use super::seven_r::{Axes7, Family7};
 use super::six_r::{Axes, FamilyName};
-use super::six_r_solve::{labelled, sp1_or, spherical, Raw, CONFIRM_TOLERANCE};
+use super::six_r_solve::{
+    confirms_at_scale, fk_error, labelled, sp1_or, spherical, Raw, CONFIRM_TOLERANCE,
+};
 use super::solution::Branch;
 use super::subproblems::Few;
-use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::{orientation_error, wrap_angle};
 use crate::model::{Model, Transform};
 
@@ -264,9 +265,7 @@ fn polish_confirm(
     }
     let (mut best, mut best_err) = (*q, (f64::INFINITY, f64::INFINITY));
     for step in 0..=3 {
-        let at = tool_pose(model, q);
-        let dp = (at.translation.vector - goal.translation.vector).norm();
-        let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
+        let (at, dp, dr) = fk_error(model, goal, q);
         if q.iter().all(|x| x.is_finite())
             && dp / axes.scale + dr < best_err.0 / axes.scale + best_err.1
         {
@@ -326,13 +325,7 @@ fn newton_step(
 
 /// Whether FK of `q` reaches `goal` within the confirmation tolerance.
 pub fn confirms(axes: &Axes7, model: &Model, goal: &Transform, q: &[f64; 7]) -> bool {
-    if q.iter().any(|x| !x.is_finite()) {
-        return false;
-    }
-    let at = tool_pose(model, q);
-    let dp = (at.translation.vector - goal.translation.vector).norm();
-    let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
-    dp <= CONFIRM_TOLERANCE * axes.scale && dr <= CONFIRM_TOLERANCE
+    confirms_at_scale(model, goal, q, axes.scale)
 }
 
 /// The range `[lo, hi]` of distances `|R(k, t) p - q|` over every `t`

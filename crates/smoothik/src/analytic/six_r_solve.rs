@@ -123,7 +123,7 @@ const POLISHED: f64 = 1e-13;
 
 /// FK of `q` against `goal`: position error (m) and the Frobenius norm of
 /// the rotation difference.
-fn fk_error(model: &Model, goal: &Transform, q: &[f64]) -> (Transform, f64, f64) {
+pub(crate) fn fk_error(model: &Model, goal: &Transform, q: &[f64]) -> (Transform, f64, f64) {
     let at = tool_pose(model, q);
     let dp = (at.translation.vector - goal.translation.vector).norm();
     let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
@@ -187,13 +187,19 @@ fn newton_step(axes: &Axes, goal: &Transform, at: &Transform, q: &mut [f64; 6]) 
 
 /// Whether FK of `q` reaches `goal` within [`CONFIRM_TOLERANCE`].
 pub fn confirms(axes: &Axes, model: &Model, goal: &Transform, q: &[f64; 6]) -> bool {
+    confirms_at_scale(model, goal, q, axes.scale)
+}
+
+/// Whether `q` (the model's variables, rad) is finite and its FK reaches
+/// the world pose `goal` within [`CONFIRM_TOLERANCE`] (position: times
+/// `scale`, m; rotation: Frobenius norm of the difference). Shared by the
+/// 6R and 7R closed forms.
+pub(crate) fn confirms_at_scale(model: &Model, goal: &Transform, q: &[f64], scale: f64) -> bool {
     if q.iter().any(|x| !x.is_finite()) {
         return false;
     }
-    let at = tool_pose(model, q);
-    let dp = (at.translation.vector - goal.translation.vector).norm();
-    let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
-    dp <= CONFIRM_TOLERANCE * axes.scale && dr <= CONFIRM_TOLERANCE
+    let (_, dp, dr) = fk_error(model, goal, q);
+    dp <= CONFIRM_TOLERANCE * scale && dr <= CONFIRM_TOLERANCE
 }
 
 /// The UR family's closed form (module docs).
