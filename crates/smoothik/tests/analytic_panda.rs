@@ -6,11 +6,11 @@
 //! with joint 7 locked; near-singular configurations; unreachable poses with
 //! a reason; bands over `q7`; the `ClosedForm` seeds and `auto`.
 
-mod analytic_seven_r_common;
+mod analytic_common;
 
-use analytic_seven_r_common::*;
+use analytic_common::*;
 use proptest::prelude::*;
-use smoothik::analytic::{closed_form_for, family7_of, Family7, SeedSet, SevenR};
+use smoothik::analytic::{closed_form_for, family7_of, Family7, SevenR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::model::{robots, Model};
@@ -186,14 +186,7 @@ fn seeds_are_exact_nearest_first_and_auto_answers() {
         let q = config(&m, &[0.3, 0.6, 0.4, 0.5, 0.2, 0.55, 0.5]);
         let goal = Goal::Pose(tool_pose(&m, &q));
         let family = closed_form_for(&m).unwrap();
-        let mut seeds = SeedSet::default();
-        family.seeds(&goal, &q, &mut seeds);
-        let first = &seeds.as_slice()[0][..7];
-        assert!(
-            first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8),
-            "{}",
-            m.name()
-        );
+        assert_first_seed_is(&*family, &goal, &q, m.name());
         let r = solve(&m, &goal, "auto", &m.middle(), &Options::default()).unwrap();
         assert!(r.converged, "{}", m.name());
         let r = solve(

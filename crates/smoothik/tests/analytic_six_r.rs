@@ -5,29 +5,21 @@
 //! 1e-10, the original configuration among them, the count against dense
 //! numeric solving, the singular wrist (`q5 = 0`) and the `ClosedForm` seeds.
 
-use std::f64::consts::PI;
+mod analytic_common;
 
+use analytic_common::*;
 use proptest::prelude::*;
 use smoothik::analytic::six_r_closed_form::six_r_closed_form;
-use smoothik::analytic::{family_of, six_r, FamilyName, SeedSet, SixR};
+use smoothik::analytic::{family_of, six_r, FamilyName, SixR};
 use smoothik::kinematics::fk::tool_pose;
-use smoothik::kinematics::task::wrap_angle;
 use smoothik::kinematics::Goal;
 use smoothik::model::transform::{rot_x, rot_z, translation};
-use smoothik::model::urdf;
 use smoothik::model::{robots, Model, Transform};
 use smoothik::solve::{solve, Options};
 use smoothik::Error;
 
-fn data(file: &str) -> String {
-    format!(
-        "{}/../../tests/data/urdf/{file}",
-        env!("CARGO_MANIFEST_DIR")
-    )
-}
-
 fn ur5_urdf() -> Model {
-    urdf::from_urdf_file(data("ur5/ur5_robot.urdf"), Some("base_link"), Some("tool0")).unwrap()
+    import("ur5/ur5_robot.urdf", Some("base_link"), Some("tool0"))
 }
 
 /// Every arm in a family, with its family: built-ins, the real URDF and
@@ -47,32 +39,6 @@ fn arms() -> Vec<(Model, FamilyName)> {
     out
 }
 
-/// Position and orientation error of `q` against `goal` (m, rad).
-fn error(model: &Model, q: &[f64], goal: &Transform) -> (f64, f64) {
-    let at = tool_pose(model, q);
-    (
-        (at.translation.vector - goal.translation.vector).norm(),
-        (at.rotation.matrix() - goal.rotation.matrix()).norm(),
-    )
-}
-
-/// Whether `a` and `b` are the same angles up to whole turns.
-fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
-    a.iter().zip(b).all(|(x, y)| wrap_angle(x - y).abs() <= tol)
-}
-
-fn config(model: &Model, u: &[f64]) -> Vec<f64> {
-    model
-        .variables()
-        .iter()
-        .zip(u)
-        .map(|(v, u)| {
-            let (lo, hi) = (v.lower.max(-PI), v.upper.min(PI));
-            lo + u * (hi - lo)
-        })
-        .collect()
-}
-
 #[test]
 fn families_are_recognised_by_axis_geometry() {
     for (m, f) in arms() {
@@ -82,40 +48,6 @@ fn families_are_recognised_by_axis_geometry() {
     for m in [robots::wam(), robots::panda(), robots::iiwa14()] {
         assert_eq!(family_of(&m), None, "{}", m.name());
     }
-}
-
-/// Perturbs joint `joint`'s origin by `dy` metres (y of its parent frame)
-/// and tilts it by `tilt` rad about its x axis.
-fn perturbed(model: &Model, joint: usize, dy: f64, tilt: f64) -> Model {
-    let specs: Vec<_> = model
-        .joints()
-        .iter()
-        .enumerate()
-        .map(|(i, j)| {
-            let mut origin = j.origin;
-            if i == joint {
-                origin.translation.vector.y += dy;
-                origin *= rot_x(tilt);
-            }
-            smoothik::model::JointSpec {
-                name: j.name.clone(),
-                kind: j.kind,
-                origin,
-                axis: j.axis.into_inner(),
-                offset: j.offset,
-                limits: Some((model.variables()[i].lower, model.variables()[i].upper)),
-                mimic: None,
-            }
-        })
-        .collect();
-    Model::new(
-        "perturbed",
-        *model.base(),
-        specs,
-        *model.flange(),
-        *model.tool(),
-    )
-    .unwrap()
 }
 
 #[test]
@@ -206,33 +138,14 @@ proptest! {
     }
 }
 
-/// Distinct numeric solutions of `goal` from many seeds (dls), wrapped.
+/// Distinct numeric solutions of `goal` from many seeds (dls at its
+/// default tolerances, 500 iterations), wrapped.
 fn numeric_solutions(model: &Model, goal: &Transform, seeds: usize) -> Vec<Vec<f64>> {
-    let mut found: Vec<Vec<f64>> = Vec::new();
-    let mut state = 12345u64;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
     let options = Options {
         max_iter: 500,
         ..Options::default()
     };
-    for _ in 0..seeds {
-        let q0: Vec<f64> = (0..6).map(|_| -PI + 2.0 * PI * next()).collect();
-        let r = solve(model, &Goal::Pose(*goal), "dls", &q0, &options).unwrap();
-        let (dp, dr) = error(model, &r.q, goal);
-        if dp > 1e-8 || dr > 1e-8 {
-            continue;
-        }
-        let q: Vec<f64> = r.q.iter().map(|x| wrap_angle(*x)).collect();
-        if !found.iter().any(|f| same_angles(f, &q, 1e-4)) {
-            found.push(q);
-        }
-    }
-    found
+    numeric_with(model, goal, seeds, &options)
 }
 
 #[test]
@@ -271,14 +184,7 @@ fn seeds_are_exact_and_nearest_first_and_auto_answers() {
         let q = config(&m, &[0.3, 0.6, 0.4, 0.7, 0.2, 0.55]);
         let goal = Goal::Pose(tool_pose(&m, &q));
         let family = six_r_closed_form(&m).unwrap();
-        let mut seeds = SeedSet::default();
-        family.seeds(&goal, &q, &mut seeds);
-        let first = &seeds.as_slice()[0][..6];
-        assert!(
-            first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8),
-            "{}",
-            m.name()
-        );
+        assert_first_seed_is(&*family, &goal, &q, m.name());
         let mut set = Vec::new();
         family.candidates(&goal, &q, 72, &mut set).unwrap();
         assert!(set.iter().all(|s| s.within_limits));

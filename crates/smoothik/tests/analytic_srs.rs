@@ -7,13 +7,13 @@
 //! straight); unreachable poses with a reason; bands; the `ClosedForm`
 //! seeds, candidates and `auto`.
 
-mod analytic_seven_r_common;
+mod analytic_common;
 
 use std::f64::consts::PI;
 
-use analytic_seven_r_common::*;
+use analytic_common::*;
 use proptest::prelude::*;
-use smoothik::analytic::{closed_form_for, family7_of, Family7, SeedSet, SevenR};
+use smoothik::analytic::{closed_form_for, family7_of, Family7, SevenR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::task::wrap_angle;
 use smoothik::kinematics::Goal;
@@ -229,14 +229,7 @@ fn seeds_are_exact_nearest_first_and_auto_answers() {
         let q = config(&m, &[0.3, 0.6, 0.4, 0.3, 0.2, 0.55, 0.5]);
         let goal = Goal::Pose(tool_pose(&m, &q));
         let family = closed_form_for(&m).unwrap();
-        let mut seeds = SeedSet::default();
-        family.seeds(&goal, &q, &mut seeds);
-        let first = &seeds.as_slice()[0][..7];
-        assert!(
-            first.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-8),
-            "{}",
-            m.name()
-        );
+        assert_first_seed_is(&*family, &goal, &q, m.name());
         let mut set = Vec::new();
         family.candidates(&goal, &q, 36, &mut set).unwrap();
         assert!(!set.is_empty() && set.iter().all(|s| s.within_limits));

@@ -1,12 +1,13 @@
-//! Helpers shared by `analytic_srs` and `analytic_panda`: arms in other
-//! frames, random configurations, the FK check of every solution, a dense
-//! numeric solve at a fixed free value and an axis perturbation.
+//! Helpers shared by `analytic_six_r`, `analytic_srs` and `analytic_panda`:
+//! URDF files, arms in other frames, random configurations, FK errors, the
+//! FK check of every 7R solution, dense numeric solves (at a fixed free
+//! value for 7R), axis perturbations and the nearest-first seed check.
 
 #![allow(dead_code)]
 
 use std::f64::consts::PI;
 
-use smoothik::analytic::SevenR;
+use smoothik::analytic::{ClosedForm, SeedSet, SevenR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::task::wrap_angle;
 use smoothik::kinematics::Goal;
@@ -117,6 +118,22 @@ pub fn numeric_with_q7(model: &Model, goal: &Transform, q7: f64, seeds: usize) -
 /// Distinct numeric solutions of `goal` (dls from `seeds` random starts in
 /// `[-pi, pi]^dof`, FK within 1e-8, deduplicated at 1e-4 rad up to turns).
 pub fn numeric(model: &Model, goal: &Transform, seeds: usize) -> Vec<Vec<f64>> {
+    let options = Options {
+        max_iter: 500,
+        tol_position: 1e-12,
+        tol_orientation: 1e-12,
+        ..Options::default()
+    };
+    numeric_with(model, goal, seeds, &options)
+}
+
+/// As [`numeric`], dls run with `options`.
+pub fn numeric_with(
+    model: &Model,
+    goal: &Transform,
+    seeds: usize,
+    options: &Options,
+) -> Vec<Vec<f64>> {
     let n = model.dof();
     let mut found: Vec<Vec<f64>> = Vec::new();
     let mut state = 12345u64;
@@ -126,15 +143,9 @@ pub fn numeric(model: &Model, goal: &Transform, seeds: usize) -> Vec<Vec<f64>> {
             .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
-    let options = Options {
-        max_iter: 500,
-        tol_position: 1e-12,
-        tol_orientation: 1e-12,
-        ..Options::default()
-    };
     for _ in 0..seeds {
         let q0: Vec<f64> = (0..n).map(|_| -PI + 2.0 * PI * next()).collect();
-        let r = solve(model, &Goal::Pose(*goal), "dls", &q0, &options).unwrap();
+        let r = solve(model, &Goal::Pose(*goal), "dls", &q0, options).unwrap();
         let (dp, dr) = error(model, &r.q, goal);
         if dp > 1e-8 || dr > 1e-8 {
             continue;
@@ -216,4 +227,16 @@ pub fn shifted(model: &Model, joint: usize, shift: [f64; 3], tilt: f64) -> Model
         *model.tool(),
     )
     .unwrap()
+}
+
+/// Asserts that `family`'s first seed of `goal` from `q0 = q` is `q`
+/// itself (within 1e-8 rad): seeds come nearest the start first.
+pub fn assert_first_seed_is(family: &dyn ClosedForm, goal: &Goal, q: &[f64], name: &str) {
+    let mut seeds = SeedSet::default();
+    family.seeds(goal, q, &mut seeds);
+    let first = &seeds.as_slice()[0][..q.len()];
+    assert!(
+        first.iter().zip(q).all(|(a, b)| (a - b).abs() < 1e-8),
+        "{name}"
+    );
 }
