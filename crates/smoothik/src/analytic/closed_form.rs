@@ -47,12 +47,12 @@
 use std::cmp::Ordering;
 use std::fmt::Debug;
 
-use super::solution::Solution;
+use super::solution::{check_goal, Solution};
 use super::subproblems::Few;
 use crate::error::{Error, Result};
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
-use crate::model::Model;
+use crate::model::{Model, Transform};
 
 /// Most seeds a family gives for one goal (a general 6R arm has 16 solutions).
 pub const MAX_SEEDS: usize = 16;
@@ -100,6 +100,15 @@ pub(crate) fn check_start_within(model: &Model, start: &[f64]) -> Result<()> {
         value: f64::NAN,
         reason: "start must lie within the joint limits".into(),
     })
+}
+
+/// The pose of a pose goal with finite entries (world frame), `None` for
+/// any other goal.
+pub(crate) fn finite_pose(goal: &Goal) -> Option<&Transform> {
+    match goal {
+        Goal::Pose(p) if check_goal(p).is_ok() => Some(p),
+        _ => None,
+    }
 }
 
 /// The order of [`ClosedForm::seeds`] on `(within limits, largest joint

@@ -11,8 +11,8 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::closed_form::{
-    check_resolution, check_start_within, within_then_nearest, ClosedForm, Continuity, Resolution,
-    SeedSet, MAX_SEEDS,
+    check_resolution, check_start_within, finite_pose, within_then_nearest, ClosedForm, Continuity,
+    Resolution, SeedSet, MAX_SEEDS,
 };
 use super::seven_r::Family7;
 use super::seven_r_solve::wrist_out_of_reach;
@@ -43,14 +43,6 @@ impl SevenRClosedForm {
             .ok()
             .map(|s| Arc::new(SevenRClosedForm(s)) as _)
     }
-
-    /// The pose of a pose goal with finite entries.
-    fn pose(goal: &Goal) -> Option<&Transform> {
-        match goal {
-            Goal::Pose(p) if check_goal(p).is_ok() => Some(p),
-            _ => None,
-        }
-    }
 }
 
 /// Candidates of one free value: `(within limits, largest change, q)`.
@@ -71,7 +63,9 @@ impl ClosedForm for SevenRClosedForm {
 
     fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet) {
         out.clear();
-        let Some(pose) = Self::pose(goal) else { return };
+        let Some(pose) = finite_pose(goal) else {
+            return;
+        };
         if q0.len() != 7 || q0.iter().any(|x| !x.is_finite()) {
             return;
         }
@@ -95,7 +89,7 @@ impl ClosedForm for SevenRClosedForm {
     }
 
     fn out_of_reach(&self, goal: &Goal) -> bool {
-        Self::pose(goal).is_some_and(|p| wrist_out_of_reach(&self.0.axes, p))
+        finite_pose(goal).is_some_and(|p| wrist_out_of_reach(&self.0.axes, p))
     }
 
     fn proves_unreachable(&self, goal: &Goal, _q0: &[f64]) -> bool {

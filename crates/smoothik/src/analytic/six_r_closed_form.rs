@@ -8,8 +8,8 @@
 use std::sync::Arc;
 
 use super::closed_form::{
-    check_resolution, check_start_within, within_then_nearest, ClosedForm, Continuity, Resolution,
-    SeedSet,
+    check_resolution, check_start_within, finite_pose, within_then_nearest, ClosedForm, Continuity,
+    Resolution, SeedSet,
 };
 use super::family::not_applicable;
 use super::six_r::{recognise, Axes};
@@ -124,14 +124,6 @@ impl SixRClosedForm {
             .ok()
             .map(|s| Arc::new(SixRClosedForm(s)) as _)
     }
-
-    /// The pose of a pose goal with finite entries.
-    fn pose(goal: &Goal) -> Option<&Transform> {
-        match goal {
-            Goal::Pose(p) if check_goal(p).is_ok() => Some(p),
-            _ => None,
-        }
-    }
 }
 
 impl ClosedForm for SixRClosedForm {
@@ -149,7 +141,9 @@ impl ClosedForm for SixRClosedForm {
 
     fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet) {
         out.clear();
-        let Some(pose) = Self::pose(goal) else { return };
+        let Some(pose) = finite_pose(goal) else {
+            return;
+        };
         let (mut raw, within) = self.0.fitted(pose, q0);
         let n = raw.items.len();
         let mut order = [0usize, 1, 2, 3, 4, 5, 6, 7];
@@ -164,7 +158,7 @@ impl ClosedForm for SixRClosedForm {
     }
 
     fn out_of_reach(&self, goal: &Goal) -> bool {
-        let Some(pose) = Self::pose(goal) else {
+        let Some(pose) = finite_pose(goal) else {
             return false;
         };
         let raw = solve_raw(&self.0.axes, &self.0.model, pose, &[0.0; 6]);
@@ -172,7 +166,7 @@ impl ClosedForm for SixRClosedForm {
     }
 
     fn proves_unreachable(&self, goal: &Goal, q0: &[f64]) -> bool {
-        let Some(pose) = Self::pose(goal) else {
+        let Some(pose) = finite_pose(goal) else {
             return false;
         };
         if q0.len() != 6 {
