@@ -24,7 +24,7 @@
 
 use nalgebra::Vector3;
 
-use super::six_r::{line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
+use super::six_r::{arm_scale, line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
 use crate::kinematics::fk::tool_pose;
 use crate::model::{Model, Transform};
 
@@ -128,11 +128,7 @@ fn shoulder(h: &Lines7, o: &Lines7, tol: f64) -> Result<Vector3<f64>, String> {
 pub fn recognise7(model: &Model) -> Result<Axes7, String> {
     let (h, o) = read_axes::<7>(model)?;
     let home = tool_pose(model, &[0.0; 7]);
-    let far = o
-        .iter()
-        .chain(std::iter::once(&home.translation.vector))
-        .map(|p| (p - o[0]).norm())
-        .fold(1.0, f64::max);
+    let far = arm_scale(&o, &home);
     let tol = AXIS_TOLERANCE * far;
     let s = shoulder(&h, &o, tol)?;
     let axes = |family, e, w| Axes7 {

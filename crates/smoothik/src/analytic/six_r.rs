@@ -129,17 +129,23 @@ pub(crate) fn read_axes<const N: usize>(
     Ok((h, o))
 }
 
+/// The arm's length scale (m): its largest distance from the point `o[0]`
+/// of axis 1 to a point `o_i` or to the tool at `home`, at least 1.
+/// Shared by the 6R and 7R recognisers.
+pub(crate) fn arm_scale(o: &[Vector3<f64>], home: &Transform) -> f64 {
+    o.iter()
+        .chain(std::iter::once(&home.translation.vector))
+        .map(|p| (p - o[0]).norm())
+        .fold(1.0, f64::max)
+}
+
 /// The axes and family of `model`, or the reason it is in no family (the
 /// reason for the family it comes closest to: the UR family when axes 2,
 /// 3 and 4 are parallel, else the spherical wrist).
 pub fn recognise(model: &Model) -> Result<Axes, String> {
     let (h, o) = read_axes::<6>(model)?;
     let home = tool_pose(model, &[0.0; 6]);
-    let far = o
-        .iter()
-        .chain(std::iter::once(&home.translation.vector))
-        .map(|p| (p - o[0]).norm())
-        .fold(1.0, f64::max);
+    let far = arm_scale(&o, &home);
     let tol = AXIS_TOLERANCE * far;
     let axes = |family, p_a, p_b| Axes {
         h,
