@@ -77,33 +77,10 @@ fn almost_fitting_arms_are_not_forced_in() {
 
 /// Solves the pose of `q` and checks every solution by FK (1e-10) and that
 /// `q` is among them.
-fn check_pose(model: &Model, q: &[f64]) {
+fn check_pose6(model: &Model, q: &[f64]) {
     let goal = tool_pose(model, q);
     let found = six_r(model, &goal, Some(q)).unwrap();
-    assert!(
-        !found.solutions.is_empty(),
-        "{}: none at {q:?}",
-        model.name()
-    );
-    assert!(found.solutions.len() <= 8);
-    for s in &found.solutions {
-        let (dp, dr) = error(model, &s.q, &goal);
-        assert!(
-            dp <= 1e-10 && dr <= 1e-10,
-            "{}: {dp:e} {dr:e}",
-            model.name()
-        );
-        assert!(s.q.iter().all(|x| x.is_finite()));
-        assert_eq!(s.within_limits, model.within_limits(&s.q, 0.0));
-    }
-    if !found.singular {
-        assert!(
-            found.solutions.iter().any(|s| same_angles(&s.q, q, 1e-6)),
-            "{}: {q:?} not among {:?}",
-            model.name(),
-            found.solutions
-        );
-    }
+    check_solutions(model, q, &goal, &found.solutions, found.singular);
 }
 
 proptest! {
@@ -112,7 +89,7 @@ proptest! {
     #[test]
     fn every_solution_of_random_poses_matches_fk(u in prop::collection::vec(0.0..1.0f64, 6)) {
         for (m, _) in arms() {
-            check_pose(&m, &config(&m, &u));
+            check_pose6(&m, &config(&m, &u));
         }
     }
 

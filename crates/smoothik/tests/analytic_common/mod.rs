@@ -7,7 +7,7 @@
 
 use std::f64::consts::PI;
 
-use smoothik::analytic::{ClosedForm, SeedSet, SevenR};
+use smoothik::analytic::{ClosedForm, SeedSet, SevenR, Solution};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::task::wrap_angle;
 use smoothik::kinematics::Goal;
@@ -74,15 +74,24 @@ pub fn check_pose(solver: &SevenR, q: &[f64]) {
     let model = solver.model();
     let goal = tool_pose(model, q);
     let found = solver.solve(&goal, None, Some(q)).unwrap();
-    assert!(
-        !found.solutions.is_empty(),
-        "{}: none at {q:?}",
-        model.name()
-    );
-    assert!(found.solutions.len() <= 8);
     assert!((wrap_angle(found.free - solver.free_of(q))).abs() < 1e-12);
-    for s in &found.solutions {
-        let (dp, dr) = error(model, &s.q, &goal);
+    check_solutions(model, q, &goal, &found.solutions, found.singular);
+}
+
+/// The solutions of the pose `goal` of `q`: one to eight, every one within
+/// 1e-10 by FK, finite, its limit flag right, and `q` among them unless
+/// the pose is `singular`.
+pub fn check_solutions(
+    model: &Model,
+    q: &[f64],
+    goal: &Transform,
+    solutions: &[Solution],
+    singular: bool,
+) {
+    assert!(!solutions.is_empty(), "{}: none at {q:?}", model.name());
+    assert!(solutions.len() <= 8);
+    for s in solutions {
+        let (dp, dr) = error(model, &s.q, goal);
         assert!(
             dp <= 1e-10 && dr <= 1e-10,
             "{}: {dp:e} {dr:e}",
@@ -91,12 +100,11 @@ pub fn check_pose(solver: &SevenR, q: &[f64]) {
         assert!(s.q.iter().all(|x| x.is_finite()));
         assert_eq!(s.within_limits, model.within_limits(&s.q, 0.0));
     }
-    if !found.singular {
+    if !singular {
         assert!(
-            found.solutions.iter().any(|s| same_angles(&s.q, q, 1e-6)),
-            "{}: {q:?} not among {:?}",
+            solutions.iter().any(|s| same_angles(&s.q, q, 1e-6)),
+            "{}: {q:?} not among {solutions:?}",
             model.name(),
-            found.solutions
         );
     }
 }
