@@ -98,13 +98,14 @@ pub(crate) fn parallel(a: &Vector3<f64>, b: &Vector3<f64>) -> bool {
     a.cross(b).norm() < AXIS_TOLERANCE
 }
 
+/// `N` vectors, one per joint (axis directions or points, world frame).
+pub(crate) type Lines<const N: usize> = [Vector3<f64>; N];
+
 /// The axes `h_i` (unit, signed by the joint's multiplier) and a point
 /// `o_i` on each (world frame, m) of an `N`-joint all-revolute `model` at
 /// `q = 0`, or why it is not an `N`R arm whose joint `i` turns by `±q_i`.
 /// Shared by the 6R and 7R recognisers.
-pub(crate) fn read_axes<const N: usize>(
-    model: &Model,
-) -> Result<([Vector3<f64>; N], [Vector3<f64>; N]), String> {
+pub(crate) fn read_axes<const N: usize>(model: &Model) -> Result<(Lines<N>, Lines<N>), String> {
     if model.dof() != N || model.n_joints() != N {
         return Err(format!(
             "not a {N}R arm: {} joints, {} variables",
