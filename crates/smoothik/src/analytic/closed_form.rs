@@ -102,6 +102,29 @@ pub(crate) fn check_start_within(model: &Model, start: &[f64]) -> Result<()> {
     })
 }
 
+/// The checked inputs of a family's [`ClosedForm::continuity`]: the end
+/// pose (world frame) when the follow should run; `None` (no statement) for
+/// a goal that is not a pose or a `start` outside `model`'s limits; an error
+/// for a non-rigid pose, a `start` of the wrong length or non-finite, or a
+/// resolution out of range.
+pub(crate) fn continuity_end<'g>(
+    model: &Model,
+    start: &[f64],
+    goal: &'g Goal,
+    resolution: Resolution,
+) -> Result<Option<&'g Transform>> {
+    let Goal::Pose(end) = goal else {
+        return Ok(None);
+    };
+    check_goal(end)?;
+    model.check_q(start)?;
+    check_resolution(resolution)?;
+    if !model.within_limits(start, crate::model::LIMIT_TOLERANCE) {
+        return Ok(None);
+    }
+    Ok(Some(end))
+}
+
 /// The pose of a pose goal with finite entries (world frame), `None` for
 /// any other goal.
 pub(crate) fn finite_pose(goal: &Goal) -> Option<&Transform> {

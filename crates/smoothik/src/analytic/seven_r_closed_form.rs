@@ -11,8 +11,8 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::closed_form::{
-    check_resolution, check_start_within, finite_pose, within_then_nearest, ClosedForm, Continuity,
-    Resolution, SeedSet, MAX_SEEDS,
+    check_resolution, check_start_within, continuity_end, finite_pose, within_then_nearest,
+    ClosedForm, Continuity, Resolution, SeedSet, MAX_SEEDS,
 };
 use super::seven_r::Family7;
 use super::seven_r_solve::wrist_out_of_reach;
@@ -153,15 +153,9 @@ impl ClosedForm for SevenRClosedForm {
         goal: &Goal,
         resolution: Resolution,
     ) -> Result<Option<Continuity>> {
-        let Goal::Pose(end) = goal else {
+        let Some(end) = continuity_end(&self.0.model, start, goal, resolution)? else {
             return Ok(None);
         };
-        check_goal(end)?;
-        self.0.model.check_q(start)?;
-        check_resolution(resolution)?;
-        if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
-            return Ok(None);
-        }
         // A failed follow is no proof (the self-motion may still join the
         // segment): no statement then.
         Ok(match self.follow(start, end, None, resolution.sub_poses) {

@@ -8,8 +8,8 @@
 use std::sync::Arc;
 
 use super::closed_form::{
-    check_resolution, check_start_within, finite_pose, within_then_nearest, ClosedForm, Continuity,
-    Resolution, SeedSet,
+    check_resolution, check_start_within, continuity_end, finite_pose, within_then_nearest,
+    ClosedForm, Continuity, Resolution, SeedSet,
 };
 use super::family::not_applicable;
 use super::six_r::{recognise, Axes};
@@ -205,15 +205,9 @@ impl ClosedForm for SixRClosedForm {
         goal: &Goal,
         resolution: Resolution,
     ) -> Result<Option<Continuity>> {
-        let Goal::Pose(end) = goal else {
+        let Some(end) = continuity_end(&self.0.model, start, goal, resolution)? else {
             return Ok(None);
         };
-        check_goal(end)?;
-        self.0.model.check_q(start)?;
-        check_resolution(resolution)?;
-        if !self.0.model.within_limits(start, LIMIT_TOLERANCE) {
-            return Ok(None);
-        }
         Ok(Some(self.follow(start, end, resolution.sub_poses)))
     }
 
