@@ -67,17 +67,20 @@ impl PositionLimit {
     }
 }
 
-/// Joint speeds `|dq_i| <= v_i` [rad/s or m/s]: a number for every joint or one per joint.
+/// Joint speeds `|dq_i| <= v_i` [rad/s or m/s]: a number for every joint or one
+/// per joint; without `v`, the robot's own limits (`Robot.velocity_limits`,
+/// from the URDF's <limit velocity>), inf where a joint has none.
 #[pyclass(frozen, extends = PyLimit, module = "smoothik._core")]
 pub struct VelocityLimit;
 
 #[pymethods]
 impl VelocityLimit {
     #[new]
-    fn new(v: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<VelocityLimit>> {
+    #[pyo3(signature = (v=None))]
+    fn new(v: Option<&Bound<'_, PyAny>>) -> PyResult<PyClassInitializer<VelocityLimit>> {
         let l = PyLimit {
             kind: "velocity",
-            values: rates(v)?,
+            values: v.map(rates).transpose()?.unwrap_or_default(),
             beta: 0.0,
             gain: 0.0,
         };
@@ -104,6 +107,7 @@ impl AccelerationLimit {
 }
 
 /// Speed limits of a robot's joints read from URDF `<limit velocity>` (inf where absent or 0).
+/// A robot imported with `Robot.from_urdf` already has them (`Robot.velocity_limits`).
 #[pyfunction]
 fn velocity_limits_from_urdf_text<'py>(
     py: Python<'py>,
@@ -127,6 +131,7 @@ fn core_limit(l: &PyLimit, n: usize) -> Limit {
             beta: l.beta,
             gain: l.gain,
         },
+        "velocity" if l.values.is_empty() => Limit::ModelVelocity,
         "velocity" => Limit::Velocity(v),
         _ => Limit::Acceleration(v),
     }

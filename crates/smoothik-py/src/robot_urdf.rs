@@ -3,6 +3,7 @@
 use std::ffi::CString;
 use std::path::PathBuf;
 
+use numpy::PyArray1;
 use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
@@ -85,6 +86,27 @@ impl Robot {
             PyErr::warn(py, category.as_any(), &message, 1)?;
         }
         Ok(Robot::new(imported.model))
+    }
+
+    /// Largest speed of every joint, a (dof,) array [rad/s or m/s] with inf
+    /// where a joint has none, from the URDF's <limit velocity> (0 there
+    /// means "not given") or a built-in robot's data sheet (panda, ur5);
+    /// None when no joint has one. `VelocityLimit()` without values uses them.
+    #[getter]
+    fn velocity_limits<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        self.model
+            .velocity_limits()
+            .map(|v| convert::array1(py, &v))
+    }
+
+    /// A copy of the robot with speed limits `v` (dof entries > 0 [rad/s or
+    /// m/s], None or inf for none).
+    fn with_velocity_limits(&self, v: Vec<Option<f64>>) -> PyResult<Robot> {
+        let v: Vec<Option<f64>> = v
+            .into_iter()
+            .map(|x| x.filter(|x| *x != f64::INFINITY))
+            .collect();
+        Ok(Robot::new(self.model.with_velocity_limits(&v).py()?))
     }
 
     /// The robot as a URDF document (a chain world, base_link, link1..N,

@@ -43,6 +43,10 @@ pub enum Limit {
     },
     /// Largest joint speed per variable, `dof` entries `> 0` (`inf` for none) \[rad/s or m/s\].
     Velocity(Vec<f64>),
+    /// The model's own speed limits ([`Model::velocity_limits`], read from
+    /// the URDF's `<limit velocity>` or a built-in's data), `inf` where a
+    /// variable has none. [`Error::InvalidLimit`] when the model has none at all.
+    ModelVelocity,
     /// Largest joint acceleration per variable, `dof` entries `> 0` \[rad/s² or m/s²\].
     Acceleration(Vec<f64>),
 }
@@ -109,6 +113,17 @@ impl Limits {
                 Limit::Velocity(v) => {
                     check_rates(&format!("limits[{k}].velocity"), v, n)?;
                     out.velocity[..n].copy_from_slice(v);
+                }
+                Limit::ModelVelocity => {
+                    let Some(v) = model.velocity_limits() else {
+                        return Err(invalid(
+                            format!("limits[{k}].velocity"),
+                            f64::NAN,
+                            "not given, and the model has no velocity limits (its URDF has no \
+                             <limit velocity>): give them",
+                        ));
+                    };
+                    out.velocity[..n].copy_from_slice(&v);
                 }
                 Limit::Acceleration(a) => {
                     check_rates(&format!("limits[{k}].acceleration"), a, n)?;
@@ -199,6 +214,10 @@ fn check_rates(field: &str, values: &[f64], n: usize) -> Result<()> {
 /// Speed limits of `model`'s variables read from a URDF document's
 /// `<limit velocity>` \[rad/s or m/s\], matched by joint name; `inf` where a
 /// joint has none or gives 0 (smoothik's own export writes 0 for unknown).
+///
+/// A model imported from a URDF already keeps these values
+/// ([`Model::velocity_limits`], used by [`Limit::ModelVelocity`]); this reads
+/// them from another document, e.g. for a model built from DH.
 /// Errors: [`Error::Urdf`] for a document that is not XML or a velocity that
 /// is not a number.
 pub fn velocity_limits_from_urdf(model: &Model, urdf: &str) -> Result<Vec<f64>> {

@@ -15,6 +15,7 @@ mod motion;
 pub mod robots;
 pub mod transform;
 pub mod urdf;
+mod velocity;
 
 use nalgebra::{Unit, Vector3};
 
@@ -133,6 +134,10 @@ pub struct Variable {
     pub lower: f64,
     /// Upper limit [rad or m]; `+inf` for a continuous joint.
     pub upper: f64,
+    /// Largest speed `|q̇|` [rad/s or m/s] when known (URDF `<limit velocity>`,
+    /// a built-in robot's data sheet); `None` when not given. Set with
+    /// [`Model::with_velocity_limits`].
+    pub velocity: Option<f64>,
 }
 
 impl Variable {
@@ -399,6 +404,7 @@ fn collect_variables(joints: &[JointSpec]) -> Result<(Vec<Variable>, Vec<usize>)
             kind: spec.kind,
             lower,
             upper,
+            velocity: None,
         });
     }
     Ok((variables, var_of_joint))

@@ -14,7 +14,9 @@ use crate::model::Model;
 /// `d = 0.333, 0, 0.316, 0, 0.384, 0, 0`,
 /// `alpha = 0, -pi/2, pi/2, pi/2, -pi/2, pi/2, pi/2`; flange `d = 0.107`) and
 /// its joint limits (rad): `±2.8973, ±1.7628, ±2.8973, [-3.0718, -0.0698],
-/// ±2.8973, [-0.0175, 3.7525], ±2.8973`.
+/// ±2.8973, [-0.0175, 3.7525], ±2.8973`, and speed limits (rad/s,
+/// [`Model::velocity_limits`]): `2.175` on joints 1-4, `2.61` on joints 5-7
+/// (the same as the `<limit velocity>` of the Panda URDF in `tests/data`).
 pub fn panda() -> Model {
     let a = [0.0, 0.0, 0.0, 0.0825, -0.0825, 0.0, 0.088];
     let d = [0.333, 0.0, 0.316, 0.0, 0.384, 0.0, 0.0];
@@ -43,5 +45,9 @@ pub fn panda() -> Model {
         "panda_joint7",
     ];
     let model = built_in("panda", Convention::Modified, &rows, &names);
-    model.with_flange(translation(0.0, 0.0, 0.107))
+    let speeds = [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61].map(Some);
+    model
+        .with_flange(translation(0.0, 0.0, 0.107))
+        .with_velocity_limits(&speeds)
+        .expect("published speeds are > 0")
 }

@@ -11,7 +11,8 @@ use crate::model::Model;
 /// `a = 0, -0.425, -0.39225, 0, 0, 0` m, `alpha = pi/2, 0, 0, pi/2, -pi/2, 0`.
 ///
 /// Source: Universal Robots, "DH parameters for calculations of kinematics and
-/// dynamics" (UR5 CB3), and the UR5 data sheet's joint range of ±360° on every joint.
+/// dynamics" (UR5 CB3), and the UR5 data sheet's joint range of ±360° and
+/// speed of 180 °/s (π rad/s, [`Model::velocity_limits`]) on every joint.
 pub fn ur5() -> Model {
     let d = [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823];
     let a = [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0];
@@ -28,4 +29,6 @@ pub fn ur5() -> Model {
         "wrist_3_joint",
     ];
     built_in("ur5", Convention::Standard, &rows, &names)
+        .with_velocity_limits(&[Some(PI); 6])
+        .expect("published speeds are > 0")
 }

@@ -24,7 +24,9 @@ use crate::model::{Joint, JointKind, Model, Transform};
 /// `<limit>` in a document marked `version="1.2"` (where omitted bounds mean
 /// infinity). A joint that follows another variable is written as a
 /// `<mimic>` of that variable's joint, with limits mapped from the leader's.
-/// `effort` and `velocity` are written as 0: the model has no dynamics.
+/// `velocity` is the variable's speed limit ([`Model::velocity_limits`],
+/// times `|multiplier|` for a mimic joint), 0 (URDF for "not given") where
+/// it has none; `effort` is 0: the model has no dynamics.
 /// Lengths in metres, angles in radians, numbers in Rust's shortest
 /// round-trip notation.
 pub fn to_urdf(model: &Model) -> String {
@@ -152,15 +154,21 @@ fn moving_joint(out: &mut String, model: &Model, joint: &Joint, spec: &ExportedJ
         "    <axis xyz=\"{}\"/>",
         triple(&joint.axis.into_inner())
     );
+    let speed = model.variables()[joint.variable]
+        .velocity
+        .map_or(0.0, |v| v * joint.multiplier.abs());
     match (limits, joint.kind) {
         (Some((lo, hi)), _) => {
             let _ = writeln!(
                 out,
-                "    <limit lower=\"{lo:?}\" upper=\"{hi:?}\" effort=\"0\" velocity=\"0\"/>"
+                "    <limit lower=\"{lo:?}\" upper=\"{hi:?}\" effort=\"0\" velocity=\"{speed:?}\"/>"
             );
         }
         (None, JointKind::Prismatic) => {
-            let _ = writeln!(out, "    <limit effort=\"0\" velocity=\"0\"/>");
+            let _ = writeln!(out, "    <limit effort=\"0\" velocity=\"{speed:?}\"/>");
+        }
+        (None, JointKind::Revolute) if speed > 0.0 => {
+            let _ = writeln!(out, "    <limit effort=\"0\" velocity=\"{speed:?}\"/>");
         }
         (None, JointKind::Revolute) => {}
     }

@@ -95,7 +95,50 @@ pub(super) fn chain_model(
     } else {
         &doc.name
     };
-    Model::new(name, Transform::identity(), specs, pending, request.tool)
+    let model = Model::new(name, Transform::identity(), specs, pending, request.tool)?;
+    let speeds = variable_speeds(&model, &path, &spec_of, warnings);
+    model.with_velocity_limits(&speeds)
+}
+
+/// The speed limit of each variable from the `<limit velocity>` of its joint
+/// and of the joints that mimic it (`|m q̇| <= v_f` narrows the leader to
+/// `v_f / |m|`). A velocity of 0 means "not given" (URDF writers put 0 for
+/// unknown); a negative or non-finite one is skipped with a warning.
+fn variable_speeds(
+    model: &Model,
+    path: &[&JointDecl],
+    spec_of: &[usize],
+    warnings: &mut Vec<String>,
+) -> Vec<Option<f64>> {
+    let mut speeds: Vec<Option<f64>> = vec![None; model.dof()];
+    for (i, joint) in path.iter().enumerate() {
+        if spec_of[i] == usize::MAX {
+            continue;
+        }
+        let Some(v) = joint.limit.and_then(|l| l.velocity) else {
+            continue;
+        };
+        if v == 0.0 {
+            continue;
+        }
+        if !(v.is_finite() && v > 0.0) {
+            warnings.push(format!(
+                "joint {:?} (line {}): <limit velocity=\"{v}\"> is not a speed > 0; the joint \
+                 gets no velocity limit",
+                joint.name, joint.line
+            ));
+            continue;
+        }
+        // An own joint has multiplier 1; a follower that never moves (0) bounds nothing.
+        let built = &model.joints()[spec_of[i]];
+        if built.multiplier == 0.0 {
+            continue;
+        }
+        let limit = v / built.multiplier.abs();
+        let slot = &mut speeds[built.variable];
+        *slot = Some(slot.map_or(limit, |s| s.min(limit)));
+    }
+    speeds
 }
 
 /// The base and tip links: as requested, or the defaults (the root of the

@@ -32,6 +32,8 @@ pub(super) enum JointType {
 pub(super) struct LimitDecl {
     pub lower: Option<f64>,
     pub upper: Option<f64>,
+    /// `velocity` [rad/s or m/s] as written.
+    pub velocity: Option<f64>,
 }
 
 /// A `<mimic>` as written (defaults applied: multiplier 1, offset 0).
@@ -272,6 +274,26 @@ impl<'x> Reader<'x> {
             .ok_or_else(|| self.number_error(node, owner, attr, text, "a number"))
     }
 
+    /// `<limit velocity>`, which never fails an import (it is not
+    /// kinematic): an empty value reads as not given, another value that is
+    /// not a number is dropped with a warning.
+    fn speed(
+        &self,
+        limit: Node<'_, '_>,
+        owner: Node<'_, '_>,
+        warnings: &mut Vec<String>,
+    ) -> Option<f64> {
+        let text = limit.attribute("velocity")?;
+        let value = parse_float(text);
+        if value.is_none() && !text.trim().is_empty() {
+            warnings.push(format!(
+                "{}: <limit velocity=\"{text}\"> is not a number; the joint gets no velocity limit",
+                self.describe(owner)
+            ));
+        }
+        value
+    }
+
     /// A whitespace-separated list of `N` floats (`None` when absent).
     fn floats<const N: usize>(
         &self,
@@ -347,6 +369,7 @@ impl<'x> Reader<'x> {
             Some(limit) => Some(LimitDecl {
                 lower: self.float(limit, node, "lower")?,
                 upper: self.float(limit, node, "upper")?,
+                velocity: self.speed(limit, node, warnings),
             }),
         };
         let mimic = match self.first_child(node, "mimic", warnings) {
