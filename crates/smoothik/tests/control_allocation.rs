@@ -49,3 +49,44 @@ fn a_step_does_not_allocate() {
     assert_eq!(change.allocations + change.reallocations, 0);
     assert!(out.iter().all(|v| v.is_finite()));
 }
+
+#[test]
+fn a_step_with_stacked_levels_does_not_allocate() {
+    // Weighted levels: frame + position + posture (16 rows), then a position
+    // task stacked with joint centring; a workspace from ControlWorkspace::new
+    // grows on its first step only.
+    let wam = robots::wam();
+    let mut q = wam.middle();
+    q[1] = wam.variables()[1].upper - 0.05;
+    let elbow = smoothik::kinematics::fk_frames(&wam, &q).unwrap()[4].translation.vector;
+    let tasks = vec![
+        vec![
+            Task::frame("tool", fk(&wam, &[0.3; 7]).unwrap()),
+            Task::position("j4", elbow),
+            Task::Posture {
+                target: wam.middle(),
+                gain: 1.0,
+                weight: 0.1,
+            },
+        ],
+        vec![
+            Task::position("j2", elbow),
+            Task::JointCentring {
+                gain: 1.0,
+                weight: 1.0,
+            },
+        ],
+    ];
+    let limits = [Limit::position(), Limit::Velocity(vec![2.0; 7])];
+    let ctl = Controller::new(&wam, tasks, &limits, ControlOptions::default()).unwrap();
+    let mut ws = ControlWorkspace::new(&wam);
+    let mut out = vec![0.0; 7];
+    ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
+    let region = Region::new(GLOBAL);
+    for _ in 0..10 {
+        ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
+    }
+    let change = region.change();
+    assert_eq!(change.allocations + change.reallocations, 0);
+    assert!(out.iter().all(|v| v.is_finite()));
+}

@@ -135,10 +135,15 @@ fn wrong_targets_are_errors() {
 
 #[test]
 fn too_many_rows_in_a_level_and_bad_operators_are_errors() {
+    // A frame and a position in one level are a weighted stack of 9 rows ...
     let tasks = vec![vec![
         Task::frame("tool", Transform::identity()),
         Task::position("j4", Vector3::zeros()),
     ]];
+    assert!(wam_ctl(tasks, &[]).is_ok());
+    // ... but a level has at most MAX_LEVEL_ROWS rows.
+    let many = smoothik::control::controller::MAX_LEVEL_ROWS / 6 + 1;
+    let tasks = vec![vec![Task::frame("tool", Transform::identity()); many]];
     let e = wam_ctl(tasks, &[]).unwrap_err();
     assert_eq!(field(e), "tasks[0]");
     let options = ControlOptions {

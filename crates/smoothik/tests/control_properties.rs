@@ -6,6 +6,9 @@
 //! never moves away from it when it started outside), |q̇_i| <= v_i, no NaN;
 //! and the command's Lipschitz constant in q and in the target, measured
 //! along the streams (singular configurations included), stays bounded.
+//! Half the cases weight a posture task into the frame task's level (a
+//! stacked level of `6 + dof` rows) and put a joint-centring term into the
+//! lower level's stack with a position task on a joint frame.
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -48,7 +51,7 @@ fn stream(model: &Model, a: &[f64], b: &[f64], ticks: usize, stretch: f64) -> Ve
         .collect()
 }
 
-fn controller(model: &Model, with_acceleration: bool) -> Controller {
+fn controller(model: &Model, with_acceleration: bool, mixed: bool) -> Controller {
     let n = model.dof();
     let task = if model.is_planar() || n < 6 {
         let mut t = Task::position("tool", Vector3::zeros());
@@ -60,6 +63,13 @@ fn controller(model: &Model, with_acceleration: bool) -> Controller {
         Task::frame("tool", Transform::identity())
     };
     let mut tasks = vec![vec![task]];
+    if mixed {
+        tasks[0].push(Task::Posture {
+            target: model.middle(),
+            gain: 1.0,
+            weight: 0.05,
+        });
+    }
     if n > 3 {
         tasks.push(vec![
             Task::JointCentring {
@@ -68,6 +78,13 @@ fn controller(model: &Model, with_acceleration: bool) -> Controller {
             },
             Task::Damping { weight: 0.5 },
         ]);
+        if mixed {
+            // A position task on the second joint's frame (its origin
+            // held) joins the joint-space terms in one stack.
+            let elbow = &model.joints()[1].name;
+            let at = kinematics::fk_frames(model, &model.middle()).unwrap()[2];
+            tasks[1].push(Task::position(elbow, at.translation.vector));
+        }
     }
     let mut limits = vec![Limit::position(), Limit::Velocity(vec![SPEED; n])];
     if with_acceleration {
@@ -93,13 +110,29 @@ fn outside(x: f64, l: f64, u: f64) -> f64 {
     (l - x).max(x - u).max(0.0)
 }
 
+/// Every target of `ctl` in order (for a per-call override), the first replaced by `first`.
+fn targets_with(ctl: &Controller, first: Target) -> Vec<Target> {
+    let mut all: Vec<Target> = ctl
+        .tasks()
+        .flatten()
+        .filter_map(|t| match t {
+            Task::Frame(f) => Some(Target::Pose(f.target)),
+            Task::Position(p) => Some(Target::Position(p.target)),
+            Task::Posture { target, .. } => Some(Target::Configuration(target.clone())),
+            _ => None,
+        })
+        .collect();
+    all[0] = first;
+    all
+}
+
 /// Measured `|q̇(q + δ) - q̇(q)| / |δ|` and the same for a target moved by `δ`.
 fn lipschitz(ctl: &Controller, q: &[f64], target: &Target, dir: &[f64]) -> (f64, f64) {
     let n = q.len();
     let eps = 1e-7;
     let mut ws = ControlWorkspace::new(ctl.model());
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
-    let t = [target.clone()];
+    let t = targets_with(ctl, target.clone());
     ctl.step_into(&mut ws, q, DT, Some(&t), &mut a).unwrap();
     let qd: Vec<f64> = q.iter().zip(dir).map(|(x, d)| x + eps * d).collect();
     ctl.step_into(&mut ws.clone(), &qd, DT, Some(&t), &mut b)
@@ -116,7 +149,7 @@ fn lipschitz(ctl: &Controller, q: &[f64], target: &Target, dir: &[f64]) -> (f64,
         Target::Configuration(c) => Target::Configuration(c.clone()),
     };
     ws.reset();
-    ctl.step_into(&mut ws, q, DT, Some(&[moved]), &mut b)
+    ctl.step_into(&mut ws, q, DT, Some(&targets_with(ctl, moved)), &mut b)
         .unwrap();
     let dq: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
     (in_q, norm(&dq) / eps)
@@ -126,10 +159,10 @@ fn check_stream(
     model: &Model,
     start: &[f64],
     targets: &[Transform],
-    accel: bool,
+    (accel, mixed): (bool, bool),
     dirs: &[f64],
 ) -> Result<(f64, f64), TestCaseError> {
-    let ctl_proto = controller(model, accel);
+    let ctl_proto = controller(model, accel, mixed);
     let mut ctl = ctl_proto.clone();
     let n = model.dof();
     let mut q = start.to_vec();
@@ -175,8 +208,16 @@ fn check_stream(
 }
 
 /// Robot index, start and end of the joint path, start configuration, stretch,
-/// acceleration limit on or off, directions of the Lipschitz probes.
-type Case = (usize, Vec<f64>, Vec<f64>, Vec<f64>, f64, bool, Vec<f64>);
+/// acceleration limit on or off, mixed levels or not, directions of the Lipschitz probes.
+type Case = (
+    usize,
+    Vec<f64>,
+    Vec<f64>,
+    Vec<f64>,
+    f64,
+    (bool, bool),
+    Vec<f64>,
+);
 
 fn case() -> impl Strategy<Value = Case> {
     (
@@ -185,7 +226,7 @@ fn case() -> impl Strategy<Value = Case> {
         prop::collection::vec(-1.0..1.0f64, 16),
         prop::collection::vec(-1.2..1.2f64, 16),
         prop::sample::select(vec![1.0, 1.6]),
-        any::<bool>(),
+        (any::<bool>(), any::<bool>()),
         prop::collection::vec(-1.0..1.0f64, 64),
     )
 }
@@ -237,10 +278,12 @@ fn the_command_is_lipschitz_through_the_stretched_singularity_on_every_robot() {
         let dirs: Vec<f64> = (0..64)
             .map(|i| ((i * 7919) % 13) as f64 / 6.0 - 1.0)
             .collect();
-        let (lq, lt) = check_stream(&model, &a, &targets, false, &dirs).unwrap();
-        println!(
-            "{}: Lipschitz {lq:.1} in q, {lt:.1} in target (n = {n})",
-            model.name()
-        );
+        for mixed in [false, true] {
+            let (lq, lt) = check_stream(&model, &a, &targets, (false, mixed), &dirs).unwrap();
+            println!(
+                "{} (mixed levels: {mixed}): Lipschitz {lq:.1} in q, {lt:.1} in target (n = {n})",
+                model.name()
+            );
+        }
     }
 }

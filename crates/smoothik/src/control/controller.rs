@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::error::{check_finite, check_length, Error, Result};
 use crate::kinematics::{compute_jacobian, update_frames};
-use crate::linalg::{MAX_DOF, MAX_TASK};
+use crate::linalg::MAX_DOF;
 use crate::methods::base::activations;
 use crate::model::Model;
 
@@ -14,6 +14,10 @@ use super::limit::{Limit, Limits};
 use super::priority::{apply_level, InverseOperator, Level, Targets, Tick};
 use super::task::{Target, Task};
 use super::workspace::ControlWorkspace;
+
+/// Most rows one level may stack (Cartesian rows, plus `dof` for its
+/// joint-space tasks): 16 frame tasks on a 16-variable robot.
+pub const MAX_LEVEL_ROWS: usize = 112;
 
 /// Settings of a controller besides its tasks and limits.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -42,14 +46,15 @@ pub struct Controller {
     options: ControlOptions,
     gamma: f64,
     targeted: usize,
-    ws: ControlWorkspace,
+    stack_rows: usize,
+    ws: Option<Box<ControlWorkspace>>,
 }
 
 impl Controller {
     /// Builds a controller. Errors (each naming its field, e.g. `tasks[1]\[0\].gain`):
     /// [`Error::UnknownFrame`], [`Error::ControlParameter`] (negative or NaN
     /// gain or weight, operator parameter `<= 0`, a level stacking more than
-    /// 6 rows), [`Error::WrongLength`] / [`Error::NonFinite`] for a posture
+    /// [`MAX_LEVEL_ROWS`] rows), [`Error::WrongLength`] / [`Error::NonFinite`] for a posture
     /// target, [`Error::TaskMismatch`] for a task space that does not fit,
     /// [`Error::InvalidLimit`] for a limit that cannot be met.
     pub fn new(
@@ -88,18 +93,16 @@ impl Controller {
                     None => None,
                 });
             }
-            if rows > MAX_TASK {
+            let stack = matches!(options.inverse, InverseOperator::Continuous);
+            let level = Level::new(level, frames_of, rows, stack);
+            if level.stack_rows(n) > MAX_LEVEL_ROWS {
                 return Err(Error::ControlParameter {
                     field: format!("tasks[{l}]"),
-                    value: rows as f64,
-                    reason: format!("a level stacks at most {MAX_TASK} task rows"),
+                    value: level.stack_rows(n) as f64,
+                    reason: format!("a level stacks at most {MAX_LEVEL_ROWS} rows"),
                 });
             }
-            levels.push(Level {
-                tasks: level,
-                frames: frames_of,
-                rows,
-            });
+            levels.push(level);
         }
         for (name, value) in options.inverse.parameters() {
             if !(value.is_finite() && value > 0.0) {
@@ -122,15 +125,19 @@ impl Controller {
             Some(g) => g,
             None => limits.slowest(n).map_or(8.0, |v| 4.0 * v),
         };
-        Ok(Controller {
+        let stack_rows = levels.iter().map(|l| l.stack_rows(n)).max().unwrap_or(0);
+        let mut ctl = Controller {
             model: model.clone(),
             levels,
             limits,
             options,
             gamma,
             targeted,
-            ws: ControlWorkspace::new(model),
-        })
+            stack_rows,
+            ws: None,
+        };
+        ctl.ws = Some(Box::new(ctl.new_workspace()));
+        Ok(ctl)
     }
 
     /// The robot.
@@ -161,7 +168,17 @@ impl Controller {
 
     /// The controller's own workspace (what the last [`Controller::step`] did).
     pub fn workspace(&self) -> &ControlWorkspace {
-        &self.ws
+        self.ws
+            .as_deref()
+            .expect("the controller keeps its workspace")
+    }
+
+    /// A workspace sized for this controller (its stacked levels included);
+    /// one made by [`ControlWorkspace::new`] grows on its first step instead.
+    pub fn new_workspace(&self) -> ControlWorkspace {
+        let mut ws = ControlWorkspace::new(&self.model);
+        ws.stack.ensure(self.stack_rows);
+        ws
     }
 
     /// Replaces the target of task `index` of level `level`. Errors:
@@ -186,10 +203,15 @@ impl Controller {
     /// command for the acceleration limit). Allocates the result only.
     pub fn step(&mut self, q: &[f64], dt: f64) -> Result<Vec<f64>> {
         let mut out = vec![0.0; self.model.dof()];
-        let mut ws = std::mem::replace(&mut self.ws, ControlWorkspace::new(&self.model));
-        let r = self.step_into(&mut ws, q, dt, None, &mut out);
-        self.ws = ws;
-        r.map(|_| out)
+        self.step_own(q, dt, &mut out).map(|_| out)
+    }
+
+    /// [`Controller::step`] into `out` (`dof` entries), without allocating.
+    pub fn step_own(&mut self, q: &[f64], dt: f64, out: &mut [f64]) -> Result<()> {
+        let mut ws = self.ws.take().expect("the controller keeps its workspace");
+        let r = self.step_into(&mut ws, q, dt, None, out);
+        self.ws = Some(ws);
+        r
     }
 
     /// One tick into `out` (`dof` entries) with scratch `ws`, without
@@ -225,6 +247,7 @@ impl Controller {
                 });
             }
         }
+        ws.stack.ensure(self.stack_rows);
         self.command(ws, q, dt, targets, out);
         Ok(())
     }
@@ -336,7 +359,7 @@ impl Controller {
             .zip(qs.par_chunks(n))
             .enumerate()
             .try_for_each_init(
-                || ControlWorkspace::new(&self.model),
+                || self.new_workspace(),
                 |ws, (r, (o, q))| {
                     ws.has_prev = false;
                     if let Some(p) = previous {

@@ -32,6 +32,8 @@ pub mod frames;
 pub mod limit;
 pub mod operator;
 pub mod priority;
+pub mod stack_svd;
+pub mod stacked;
 pub mod task;
 pub mod workspace;
 

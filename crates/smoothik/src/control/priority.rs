@@ -26,26 +26,76 @@
 use crate::kinematics::task::task_error;
 use crate::kinematics::{Goal, TaskSpace, TaskWeights};
 use crate::linalg::mat::{axpy, dot};
-use crate::linalg::{
-    damped_pseudoinverse, filtered_pseudoinverse, pseudoinverse, MAX_DOF, MAX_TASK,
-};
+use crate::linalg::{filter_damping, Gains, MAX_DOF, MAX_TASK};
 use crate::methods::base::{column_norms, decompose_operator};
 use crate::methods::sdls::selectively_damped_sum;
 use crate::model::{Model, Transform};
 
 use super::frames::{self, FrameRef};
+use super::stacked::{stacked_step, StackState};
 use super::task::Task;
 use super::workspace::ControlWorkspace;
 
 pub use super::operator::InverseOperator;
 
-/// A level's tasks with their resolved frames and the number of rows they stack.
+/// A level's tasks with their resolved frames, row scales and row count.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Level {
     /// The tasks, weighted within the level.
     pub tasks: Vec<Task>,
     pub(super) frames: Vec<Option<FrameRef>>,
+    /// Cartesian rows.
     pub(super) rows: usize,
+    /// `sqrt(w_t / w_max)` per task (0 when every weight of the level is 0).
+    pub(super) scales: Vec<f64>,
+    /// `sqrt(Σ w_t / w_max)` over the joint-space tasks.
+    pub(super) joint_scale: f64,
+    /// Whether the level has joint-space tasks.
+    pub(super) joint_space: bool,
+    /// Whether the level goes through the general stack ([`super::stacked`]):
+    /// more than 6 Cartesian rows, or Cartesian and joint-space tasks together.
+    pub(super) stacked: bool,
+}
+
+impl Level {
+    /// Resolves the row scales of `tasks` (`frames` and `rows` as resolved);
+    /// `stack` sends every Cartesian level through the general stack (the
+    /// `continuous` operator, whose per-term pseudoinverses need its noise floor).
+    pub(super) fn new(
+        tasks: Vec<Task>,
+        frames: Vec<Option<FrameRef>>,
+        rows: usize,
+        stack: bool,
+    ) -> Level {
+        let top = tasks.iter().map(Task::weight).fold(0.0, f64::max);
+        let rel = |w: f64| if top > 0.0 { (w / top).sqrt() } else { 0.0 };
+        let scales = tasks.iter().map(|t| rel(t.weight())).collect();
+        let joint: f64 = tasks
+            .iter()
+            .filter(|t| !t.is_cartesian())
+            .map(Task::weight)
+            .sum();
+        let joint_space = tasks.iter().any(|t| !t.is_cartesian());
+        Level {
+            stacked: rows > 0 && (stack || rows > MAX_TASK || joint_space),
+            tasks,
+            frames,
+            rows,
+            scales,
+            joint_scale: rel(joint),
+            joint_space,
+        }
+    }
+
+    /// Rows of the level's stack: Cartesian rows, plus `dof` identity rows
+    /// when it has joint-space tasks (0 for the levels that do not stack).
+    pub(super) fn stack_rows(&self, dof: usize) -> usize {
+        if self.stacked {
+            self.rows + if self.joint_space { dof } else { 0 }
+        } else {
+            0
+        }
+    }
 }
 
 /// Where a task's target comes from in one step: the task itself, or a
@@ -55,16 +105,18 @@ pub(super) struct Targets<'a> {
     pub next: usize,
 }
 
-/// `e` (weighted, stacked at `ws.err[offset..]`) and the weighted rows of
-/// `ws.jac` for a Cartesian task; returns the rows written.
+/// The weighted rows of a Cartesian task, scaled by `scale`, and its error
+/// `scale W min(1, K dt) e` \[m, rad\]; returns the rows written.
+#[allow(clippy::too_many_arguments)]
 fn stack_cartesian(
     model: &Model,
     ws: &mut ControlWorkspace,
     task: &Task,
     frame: FrameRef,
     target: Option<&super::Target>,
-    dt: f64,
-    offset: usize,
+    (dt, scale): (f64, f64),
+    rows: &mut [[f64; MAX_DOF]],
+    err: &mut [f64],
 ) -> usize {
     let pose = frames::pose(&ws.kin, frame);
     frames::jacobian(model, &ws.kin, frame, &mut ws.j6);
@@ -75,8 +127,8 @@ fn stack_cartesian(
                 _ => &t.target,
             };
             let w = TaskWeights {
-                position: t.position_weight * t.weight,
-                orientation: t.orientation_weight * t.weight,
+                position: t.position_weight * scale,
+                orientation: t.orientation_weight * scale,
             };
             (t.space, Goal::of_pose(t.space, target), w, t.gain)
         }
@@ -87,17 +139,17 @@ fn stack_cartesian(
             };
             let at = Transform::from_parts((*target).into(), Default::default());
             let w = TaskWeights {
-                position: t.weight,
-                orientation: t.weight,
+                position: scale,
+                orientation: scale,
             };
             (t.space, Goal::of_pose(t.space, &at), w, t.gain)
         }
         _ => return 0,
     };
     let d = space.dim();
-    task_error(&goal, &pose, &weights, &mut ws.err[offset..offset + d]);
+    task_error(&goal, &pose, &weights, &mut err[..d]);
     let g = (gain * dt).min(1.0);
-    ws.err[offset..offset + d].iter_mut().for_each(|e| *e *= g);
+    err[..d].iter_mut().for_each(|e| *e *= g);
     for (r, &row) in space.rows().iter().enumerate() {
         let w = if space.is_orientation_row(r) {
             weights.orientation
@@ -105,7 +157,7 @@ fn stack_cartesian(
             weights.position
         };
         for c in 0..model.dof() {
-            ws.jac[(offset + r, c)] = w * ws.j6[(row, c)];
+            rows[r][c] = w * ws.j6[(row, c)];
         }
     }
     d
@@ -198,6 +250,9 @@ pub(super) fn apply_level(
     tick: &Tick<'_>,
     targets: &mut Targets<'_>,
 ) {
+    if level.stacked {
+        return stacked_level(model, ws, level, tick, targets);
+    }
     let (q, dt, gamma, op) = (tick.q, tick.dt, tick.gamma, tick.op);
     let n = model.dof();
     // Joint-space prior: Δq += P D (v dt - Δq).
@@ -221,10 +276,26 @@ pub(super) fn apply_level(
     if level.rows > 0 {
         ws.jac.reset(level.rows, n);
         let mut offset = 0;
-        for (task, frame) in level.tasks.iter().zip(&level.frames) {
+        let mut rows = [[0.0; MAX_DOF]; MAX_TASK];
+        let mut err = [0.0; MAX_TASK];
+        for ((task, frame), &scale) in level.tasks.iter().zip(&level.frames).zip(&level.scales) {
             if let Some(frame) = frame {
                 let target = next_target(task, targets);
-                offset += stack_cartesian(model, ws, task, *frame, target, dt, offset);
+                let d = stack_cartesian(
+                    model,
+                    ws,
+                    task,
+                    *frame,
+                    target,
+                    (dt, scale),
+                    &mut rows,
+                    &mut err,
+                );
+                for r in 0..d {
+                    ws.jac.row_mut(offset + r).copy_from_slice(&rows[r][..n]);
+                    ws.err[offset + r] = err[r];
+                }
+                offset += d;
             }
         }
         cartesian_step(ws, op, gamma, n);
@@ -232,6 +303,75 @@ pub(super) fn apply_level(
     if has_joint_space {
         ws.p.reset(n, n);
         ws.p_identity = false;
+    }
+}
+
+/// A stacked level ([`super::stacked`]): its tasks' rows in task order,
+/// the joint-space ones merged into `dof` identity rows, then eq. (33).
+fn stacked_level(
+    model: &Model,
+    ws: &mut ControlWorkspace,
+    level: &Level,
+    tick: &Tick<'_>,
+    targets: &mut Targets<'_>,
+) {
+    let n = model.dof();
+    let mut m = 0;
+    let mut prior = [0.0; MAX_DOF];
+    let mut total = 0.0;
+    let mut rows = [[0.0; MAX_DOF]; MAX_TASK];
+    let mut err = [0.0; MAX_TASK];
+    for ((task, frame), &scale) in level.tasks.iter().zip(&level.frames).zip(&level.scales) {
+        let target = next_target(task, targets);
+        match frame {
+            _ if scale == 0.0 => {}
+            Some(frame) => {
+                let sizes = (tick.dt, scale);
+                let d =
+                    stack_cartesian(model, ws, task, *frame, target, sizes, &mut rows, &mut err);
+                ws.stack.jac[m..m + d].copy_from_slice(&rows[..d]);
+                ws.stack.err[m..m + d].copy_from_slice(&err[..d]);
+                m += d;
+            }
+            None => {
+                joint_space_velocity(model, ws, task, tick.q, target);
+                let w = task.weight();
+                axpy(w * tick.dt, &ws.v[..n], &mut prior[..n]);
+                total += w;
+            }
+        }
+    }
+    let mc = m;
+    if level.joint_space && level.joint_scale > 0.0 {
+        let s = level.joint_scale;
+        for i in 0..n {
+            let mut row = [0.0; MAX_DOF];
+            row[i] = s;
+            ws.stack.jac[m + i] = row;
+            ws.stack.err[m + i] = if total > 0.0 {
+                s * prior[i] / total
+            } else {
+                0.0
+            };
+        }
+        m += n;
+    }
+    if m == 0 {
+        return;
+    }
+    let mut free = [0.0; MAX_DOF];
+    for (f, &h) in free[..n].iter_mut().zip(&ws.h[..n]) {
+        *f = 1.0 - h;
+    }
+    let state = StackState {
+        dq: &mut ws.dq,
+        p: &mut ws.p,
+        p_identity: &mut ws.p_identity,
+        free: &free[..n],
+    };
+    stacked_step(&mut ws.stack, state, tick.op, tick.gamma, (m, mc));
+    if ws.info.sigma_min.is_nan() {
+        ws.info.sigma_min = ws.stack.sigma_min;
     }
 }
 
@@ -285,27 +425,31 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             );
             (matches!(op, InverseOperator::Smooth { .. }), false)
         }
-        InverseOperator::Continuous => {
-            ws.continuous
-                .compute(&ws.projected, &free[..n], &mut ws.inverse);
-            (false, false)
-        }
+        // (`continuous` levels go through the general stack.)
         _ => {
             ws.filtered.copy_from(&ws.projected);
             for (c, &f) in free[..n].iter().enumerate() {
                 ws.filtered.scale_column(c, f);
             }
             ws.svd.compute(&ws.filtered);
-            match *op {
-                InverseOperator::Damped { lambda } => {
-                    damped_pseudoinverse(&ws.svd, lambda, &mut ws.inverse)
-                }
+            let floor = noise_floor(ws.jac.norm(), m, n);
+            let svd = &ws.svd;
+            let tol = svd.rank_tolerance().max(floor);
+            let last = m.saturating_sub(1);
+            let l2 = match *op {
                 InverseOperator::Filtered {
                     epsilon,
                     lambda_max,
-                } => filtered_pseudoinverse(&ws.svd, epsilon, lambda_max, &mut ws.inverse),
-                _ => pseudoinverse(&ws.svd, &mut ws.inverse),
-            }
+                } => filter_damping(svd.smallest(), epsilon, lambda_max),
+                _ => 0.0,
+            };
+            Gains::from_fn(svd, |i, x| match *op {
+                InverseOperator::Damped { lambda } => damped_gain(x, lambda),
+                InverseOperator::Filtered { .. } if i == last && l2 > 0.0 => x / (x * x + l2),
+                _ if x > tol => 1.0 / x,
+                _ => 0.0,
+            })
+            .form(svd, &mut ws.inverse);
             (false, true)
         }
     };
@@ -375,10 +519,6 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
             InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. } => {
                 ws.filtered_continuous.sigma_min
             }
-            InverseOperator::Continuous => {
-                ws.svd2.compute(&ws.jac);
-                ws.svd2.smallest()
-            }
             _ => ws.svd.smallest(),
         };
     }
@@ -386,6 +526,23 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
         update_projector_smooth(ws, n);
     } else {
         update_projector(ws, n, m);
+    }
+}
+
+/// Singular values of a projected level matrix `J P` below this are
+/// rounding noise (`J P` of a rank-deficient product keeps entries of size
+/// `eps |J|`, whatever its own largest singular value): `10³ eps |J|_F (m + n)`.
+pub(super) fn noise_floor(frobenius: f64, m: usize, n: usize) -> f64 {
+    1e3 * f64::EPSILON * frobenius * (m + n) as f64
+}
+
+/// The damped least-squares gain `σ / (σ² + λ²)` (0 for the zero operator).
+pub(super) fn damped_gain(x: f64, lambda: f64) -> f64 {
+    let d = x * x + lambda * lambda;
+    if d > 0.0 {
+        x / d
+    } else {
+        0.0
     }
 }
 

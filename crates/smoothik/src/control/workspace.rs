@@ -4,7 +4,7 @@
 use nalgebra::Matrix6xX;
 
 use crate::kinematics::Workspace;
-use crate::linalg::{ContinuousInverse, InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF, MAX_TASK};
+use crate::linalg::{InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF, MAX_TASK};
 use crate::methods::base::Step;
 use crate::model::Model;
 
@@ -46,7 +46,6 @@ pub struct ControlWorkspace {
     pub(super) err: [f64; MAX_TASK],
     pub(super) svd: Svd,
     pub(super) svd2: Svd,
-    pub(super) continuous: ContinuousInverse,
     pub(super) inverse: InverseMatrix,
     pub(super) k: InverseMatrix,
     pub(super) p: Mat<MAX_DOF, MAX_DOF>,
@@ -60,6 +59,7 @@ pub struct ControlWorkspace {
     pub(super) grad: [f64; MAX_DOF],
     pub(super) prev: [f64; MAX_DOF],
     pub(super) has_prev: bool,
+    pub(super) stack: super::stacked::StackScratch,
     /// What the last step did.
     pub info: StepInfo,
 }
@@ -77,7 +77,6 @@ impl ControlWorkspace {
             err: [0.0; MAX_TASK],
             svd: Svd::new(),
             svd2: Svd::new(),
-            continuous: ContinuousInverse::new(),
             inverse: InverseMatrix::default(),
             k: InverseMatrix::default(),
             p: Mat::default(),
@@ -91,6 +90,7 @@ impl ControlWorkspace {
             grad: [0.0; MAX_DOF],
             prev: [0.0; MAX_DOF],
             has_prev: false,
+            stack: Default::default(),
             info: StepInfo::default(),
         }
     }
