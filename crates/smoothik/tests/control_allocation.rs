@@ -58,7 +58,9 @@ fn a_step_with_stacked_levels_does_not_allocate() {
     let wam = robots::wam();
     let mut q = wam.middle();
     q[1] = wam.variables()[1].upper - 0.05;
-    let elbow = smoothik::kinematics::fk_frames(&wam, &q).unwrap()[4].translation.vector;
+    let elbow = smoothik::kinematics::fk_frames(&wam, &q).unwrap()[4]
+        .translation
+        .vector;
     let tasks = vec![
         vec![
             Task::frame("tool", fk(&wam, &[0.3; 7]).unwrap()),

@@ -329,3 +329,46 @@ fn batch_targets_of_a_mixed_level_follow_task_order() {
         "a plain workspace grows to fit"
     );
 }
+
+#[test]
+fn a_lower_level_never_disturbs_the_one_above() {
+    // With exact operators the second level acts in the first one's null
+    // space: J_A Δq = e_A still (rank-deficient J_B P used to let rounding
+    // noise through as singular values of 1e-17 and gains of 1e17).
+    let wam = robots::wam();
+    let q = q0();
+    let dp = Vector3::new(0.05, 0.02, -0.04);
+    let elbow = pose(&wam, &q, Some(3)).translation.vector + Vector3::new(0.03, 0.0, 0.02);
+    let ja = jacobian(&wam, &q, None);
+    let ea = DVector::from_iterator(6, dp.iter().chain(&[0.0; 3]).map(|x| x * DT));
+    for op in [
+        InverseOperator::Pinv,
+        InverseOperator::Continuous,
+        InverseOperator::Filtered {
+            epsilon: 1e-3,
+            lambda_max: 0.01,
+        },
+    ] {
+        let tasks = vec![
+            vec![Task::frame("tool", frame_target(&wam, &q, dp))],
+            vec![Task::position("j4", elbow)],
+        ];
+        let ctl = controller(tasks, &[], op);
+        let dq = DVector::from_iterator(7, step(&ctl, &q).iter().map(|v| v * DT));
+        let residual = (&ja * &dq - &ea).norm();
+        assert!(
+            residual < 1e-9,
+            "{}: |J_A Δq - e_A| = {residual}",
+            op.name()
+        );
+        let first = vec![vec![Task::frame("tool", frame_target(&wam, &q, dp))]];
+        let alone: Vec<f64> = step(&controller(first, &[], op), &q)
+            .iter()
+            .map(|v| v * DT)
+            .collect();
+        assert!(
+            max_diff(dq.as_slice(), &alone) > 1e-6,
+            "the second level moves"
+        );
+    }
+}
