@@ -253,9 +253,15 @@ fn scaling_every_weight_of_a_level_changes_nothing() {
 fn a_task_of_weight_zero_changes_nothing() {
     // [frame, position(w = 0)] goes through the stacked path, [frame] through
     // the 6-row one: the two agree, with limits active, for every operator.
+    // Also away from the limits, where the 6-row path takes K's SVD from J's.
     let wam = robots::wam();
-    let q = banded_q(&wam);
-    let target = frame_target(&wam, &q, Vector3::new(0.05, 0.02, -0.04));
+    for q in [banded_q(&wam), q0()] {
+        weight_zero_at(&wam, &q);
+    }
+}
+
+fn weight_zero_at(wam: &Model, q: &[f64]) {
+    let target = frame_target(wam, q, Vector3::new(0.05, 0.02, -0.04));
     let limits = [Limit::position(), Limit::Velocity(vec![2.0; 7])];
     let lower = vec![Task::posture(wam.middle(), 1.0)];
     let ops = [
@@ -284,7 +290,7 @@ fn a_task_of_weight_zero_changes_nothing() {
         ] {
             let level = vec![Task::frame("tool", target), extra];
             let stacked = controller(vec![level, lower.clone()], &limits, op);
-            let (a, b) = (step(&plain, &q), step(&stacked, &q));
+            let (a, b) = (step(&plain, q), step(&stacked, q));
             assert!(max_diff(&a, &b) < 1e-9, "{}: {a:?} vs {b:?}", op.name());
         }
     }

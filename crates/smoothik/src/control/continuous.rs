@@ -20,6 +20,10 @@ use crate::linalg::{smooth_filter_gains, InverseMatrix, Mat, Svd, TaskMatrix, MA
 pub struct FilteredContinuous {
     /// Smallest singular value of the first term's `J_Q` (the joints fully free).
     pub sigma_min: f64,
+    /// Whether the last `K` was a single term over every joint (no joint in
+    /// its limit band): then `K = Σ_i g_i v_i u_iᵀ` on [`FilteredContinuous::svd`]'s
+    /// triplets with `g_i = 1/h(σ_i)`, an SVD of `K` itself.
+    pub whole: bool,
     svd: Svd,
     compact: TaskMatrix,
     term: InverseMatrix,
@@ -53,6 +57,7 @@ impl FilteredContinuous {
         k.reset(n, m);
         r.reset(n, n);
         self.sigma_min = f64::NAN;
+        self.whole = count == 0 && base[..n].iter().all(|&b| b);
         for mask in 0..(1usize << count) {
             let mut weight = 1.0;
             let mut active = base;
@@ -68,6 +73,11 @@ impl FilteredContinuous {
                 self.add_term(j, &active[..n], weight, nu, sigma0, k, r);
             }
         }
+    }
+
+    /// The decomposition of the last term's `J_Q` (all of `J` when [`FilteredContinuous::whole`]).
+    pub fn svd(&self) -> &Svd {
+        &self.svd
     }
 
     /// `K += w (Ĵ_Q)^†`, `R += w (Ĵ_Q)^† Ĵ_Q`, scattered to the joints of `Q`.

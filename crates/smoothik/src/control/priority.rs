@@ -26,7 +26,7 @@
 use crate::kinematics::task::task_error;
 use crate::kinematics::{Goal, TaskSpace, TaskWeights};
 use crate::linalg::mat::{axpy, dot};
-use crate::linalg::{filter_damping, Gains, MAX_DOF, MAX_TASK};
+use crate::linalg::{filter_damping, smooth_filter, Gains, MAX_DOF, MAX_TASK};
 use crate::methods::base::{column_norms, decompose_operator};
 use crate::methods::sdls::selectively_damped_sum;
 use crate::model::{Model, Transform};
@@ -492,16 +492,32 @@ fn cartesian_step(ws: &mut ControlWorkspace, op: &InverseOperator, gamma: f64, n
         ws.k.mul_vec(&jdq[..m], &mut back[..n]);
     }
     if selective {
-        decompose_operator(&ws.k, &mut ws.transposed, &mut ws.svd2);
-        let tol = ws.svd2.rank_tolerance();
+        // K's own SVD: J's when K is the one term over every joint (the
+        // first level away from the limits), else a decomposition of K.
+        let filter = match *op {
+            InverseOperator::Smooth { nu, sigma0 } => Some((nu, sigma0)),
+            _ => None,
+        };
+        let direct = ws.p_identity && ws.filtered_continuous.whole;
         let mut kappa = [0.0; MAX_TASK];
-        for (k, &x) in kappa.iter_mut().zip(ws.svd2.singular_values()) {
-            *k = if x > tol { x } else { 0.0 };
-        }
+        let svd = if let (true, Some((nu, sigma0))) = (direct, filter) {
+            let svd = ws.filtered_continuous.svd();
+            for (k, &x) in kappa.iter_mut().zip(svd.singular_values()) {
+                *k = 1.0 / smooth_filter(x, nu, sigma0);
+            }
+            svd
+        } else {
+            decompose_operator(&ws.k, &mut ws.transposed, &mut ws.svd2);
+            let tol = ws.svd2.rank_tolerance();
+            for (k, &x) in kappa.iter_mut().zip(ws.svd2.singular_values()) {
+                *k = if x > tol { x } else { 0.0 };
+            }
+            &ws.svd2
+        };
         let mut rho = [0.0; MAX_DOF];
         column_norms(&ws.jac, &mut rho);
         selectively_damped_sum(
-            &ws.svd2,
+            svd,
             &kappa[..m],
             &rho[..n],
             &ws.err[..m],
@@ -561,11 +577,15 @@ fn project(ws: &ControlWorkspace, x: &[f64], out: &mut [f64]) {
 /// `P ← P (I - R)` for the smooth operators.
 fn update_projector_smooth(ws: &mut ControlWorkspace, n: usize) {
     if ws.p_identity {
+        // P = I - R.
         ws.p.reset(n, n);
         for i in 0..n {
-            ws.p[(i, i)] = 1.0;
+            for c in 0..n {
+                ws.p[(i, c)] = f64::from(u8::from(i == c)) - ws.r[(i, c)];
+            }
         }
         ws.p_identity = false;
+        return;
     }
     let mut row = [0.0; MAX_DOF];
     for i in 0..n {
