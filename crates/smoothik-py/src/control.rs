@@ -1,7 +1,7 @@
 //! `smoothik.Controller` and its task and limit classes (`smoothik.control`):
 //! the core's differential-IK controller, one joint velocity per tick.
 
-use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pyo3::PyClassInitializer;
@@ -262,15 +262,50 @@ impl PyController {
     }
 
     /// One tick: the joint velocity (dof,) [rad/s or m/s] at `q` for a tick of `dt` [s].
+    ///
+    /// A contiguous float64 `q` is read in place; `out`, a writable
+    /// contiguous float64 array of shape (dof,), receives the command and
+    /// is returned (no new array per tick).
+    #[pyo3(signature = (q, dt, out=None))]
     fn step<'py>(
         &mut self,
         py: Python<'py>,
-        q: ArrayLike<'_>,
+        q: &Bound<'py, PyAny>,
         dt: f64,
+        out: Option<Bound<'py, PyArray1<f64>>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         self.sync(py)?;
-        let q = convert::config("q", &q, self.ctl.model().dof())?;
-        Ok(convert::array1(py, &self.ctl.step(&q, dt).py()?))
+        let n = self.ctl.model().dof();
+        let out = match out {
+            Some(o) => {
+                if o.len() != n {
+                    return Err(Error::WrongLength {
+                        what: "out".into(),
+                        expected: n,
+                        got: o.len(),
+                    })
+                    .py();
+                }
+                o
+            }
+            None => PyArray1::<f64>::zeros(py, n, false),
+        };
+        {
+            let mut w = out.try_readwrite()?;
+            let slice = w.as_slice_mut().map_err(|_| {
+                pyo3::exceptions::PyValueError::new_err("out must be a contiguous float64 array")
+            })?;
+            let fast = q.cast::<PyArray1<f64>>().ok().and_then(|a| a.try_readonly().ok());
+            match fast.as_ref().and_then(|r| r.as_slice().ok()) {
+                Some(qs) => self.ctl.step_own(qs, dt, slice).py()?,
+                None => {
+                    let q: ArrayLike<'_> = q.extract()?;
+                    let qs = convert::config("q", &q, n)?;
+                    self.ctl.step_own(&qs, dt, slice).py()?
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// Many robots at once (one per row of `Q`, shape (B, dof)), in parallel
