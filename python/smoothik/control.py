@@ -13,16 +13,25 @@ level of its own):
 - ``JointCentring()``: descent of the eq. (6) joint-limit potential;
 - ``Damping()``: zero velocity for what the level leaves free.
 
-Frame and Position tasks have a task Jacobian; the joint-space tasks of a level
-act in its null space. Priorities use the thesis's continuous task priority
+Frame and Position tasks have a task Jacobian; the joint-space tasks have
+``J = I``. Any mix of tasks may share a level: the level is their weighted
+least-squares stack, each task's rows scaled by ``sqrt(weight / w_max)``
+(``w_max`` the level's largest weight, so only ratios matter), e.g.
+``[[Frame("tool", T), Posture(q_ref, weight=0.01)], [Damping()]]``; alone
+in a lower level, joint-space tasks act in the null space above. Priorities use the thesis's continuous task priority
 (activation matrices and the continuous inverse, section 5.4.2) on the
 smoothly filtered Jacobian with selective damping (``inverse="smooth"``;
 ``"smooth_filter"``, ``"continuous"``, ``"pinv"``, ``"dls"``, ``"filtered"`` by option).
 
 Limits are guarantees: ``PositionLimit()`` (``q + dq * dt`` never leaves the
 range; a start outside moves back, with no error), ``VelocityLimit(v)`` and
-``AccelerationLimit(a)`` (a number for every joint or one per joint).
-Targets change between ticks with ``task.set_target(...)``.
+``AccelerationLimit(a)`` (a number for every joint or one per joint);
+``VelocityLimit()`` uses the robot's own ``Robot.velocity_limits`` (the
+URDF's ``<limit velocity>``, 0 there meaning "not given"; built-in data for
+the Panda and the UR5). ``velocity_limits_from_urdf(robot, xml)`` reads them
+from another document (for a robot built from DH).
+Targets change between ticks with ``task.set_target(...)``;
+``ctl.step(q, dt, out=buf)`` writes into a reused array.
 ``ctl.step_batch(Q, dt, targets=[...])`` steps one robot per row of ``Q`` in
 parallel with the GIL released.
 

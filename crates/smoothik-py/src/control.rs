@@ -295,7 +295,10 @@ impl PyController {
             let slice = w.as_slice_mut().map_err(|_| {
                 pyo3::exceptions::PyValueError::new_err("out must be a contiguous float64 array")
             })?;
-            let fast = q.cast::<PyArray1<f64>>().ok().and_then(|a| a.try_readonly().ok());
+            let fast = q
+                .cast::<PyArray1<f64>>()
+                .ok()
+                .and_then(|a| a.try_readonly().ok());
             match fast.as_ref().and_then(|r| r.as_slice().ok()) {
                 Some(qs) => self.ctl.step_own(qs, dt, slice).py()?,
                 None => {

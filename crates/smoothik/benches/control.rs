@@ -1,10 +1,12 @@
-//! Criterion benchmarks of the controller: one `step_into` on the WAM and
-//! the iiwa (7 DOF) with a frame task, a posture task and position and
-//! velocity limits (target: under 10 µs per step), with the default smooth
-//! operator and with `dls`; and `step_batch` of 256 robots (throughput on
-//! the machine's cores).
+//! Criterion benchmarks of the controller: one `step_into` on the WAM, the
+//! iiwa and the Panda (7 DOF) with a frame task, a posture task and position
+//! and velocity limits (target: under 10 µs per step), with the default
+//! smooth operator and with `dls`; the same tasks as one weighted level
+//! (`stacked`: 13 rows); and `step_batch` of 256 robots (throughput on the
+//! machine's cores).
 //!
-//! Bench ids: `control_step/<robot>/<operator>`, `control_batch/wam/256`.
+//! Bench ids: `control_step/<robot>/<operator>`, `control_step/<robot>/stacked`,
+//! `control_batch/wam/256`.
 
 use std::hint::black_box;
 
@@ -29,9 +31,18 @@ fn controller(model: &Model, q: &[f64], op: InverseOperator) -> Controller {
     Controller::new(model, tasks, &limits, options).unwrap()
 }
 
+/// A start inside the limits (the Panda's elbow range is negative).
+fn start(model: &Model) -> [f64; 7] {
+    if model.name() == "panda" {
+        [0.2, 0.5, -0.3, -1.4, 0.1, 1.4, -0.2]
+    } else {
+        [0.2, 0.5, -0.3, 1.4, 0.1, 0.4, -0.2]
+    }
+}
+
 fn bench_step(c: &mut Criterion) {
-    let q = [0.2, 0.5, -0.3, 1.4, 0.1, 0.4, -0.2];
-    for model in [robots::wam(), robots::iiwa14()] {
+    for model in [robots::wam(), robots::iiwa14(), robots::panda()] {
+        let q = start(&model);
         for op in [
             InverseOperator::default(),
             InverseOperator::Damped { lambda: 0.01 },
@@ -51,6 +62,27 @@ fn bench_step(c: &mut Criterion) {
                 },
             );
         }
+        let goal: Vec<f64> = q.iter().map(|x| x + 0.1).collect();
+        let level = vec![
+            Task::frame("tool", fk(&model, &goal).unwrap()),
+            Task::Posture {
+                target: q.to_vec(),
+                gain: 1.0,
+                weight: 0.01,
+            },
+        ];
+        let limits = [Limit::position(), Limit::Velocity(vec![2.0; 7])];
+        let ctl = Controller::new(&model, vec![level], &limits, Default::default()).unwrap();
+        let mut ws = ctl.new_workspace();
+        let mut out = vec![0.0; 7];
+        c.bench_function(&format!("control_step/{}/stacked", model.name()), |b| {
+            b.iter(|| {
+                ws.reset();
+                ctl.step_into(&mut ws, black_box(&q), 0.001, None, &mut out)
+                    .unwrap();
+                black_box(&out);
+            })
+        });
     }
 }
 

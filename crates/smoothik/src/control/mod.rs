@@ -5,8 +5,10 @@
 //! A [`Controller`] over a [`crate::Model`] returns one joint velocity per
 //! tick, `q̇ = step(q, dt)` \[rad/s or m/s\], from priority levels of
 //! [`Task`]s (frame, position, posture, manipulability, joint centring,
-//! damping) under [`Limit`]s (joint ranges, speeds, accelerations) that are
-//! guarantees: `q + q̇ dt` never leaves the range and `|q̇_i| <= v_i`.
+//! damping; any mix in one level, weighted by least squares) under
+//! [`Limit`]s (joint ranges, speeds, accelerations) that are guarantees:
+//! `q + q̇ dt` never leaves the range and `|q̇_i| <= v_i` (given, or the
+//! model's own speeds from its URDF: [`Limit::ModelVelocity`]).
 //! Priorities use the thesis's continuous task priority (activation
 //! matrices, the continuous inverse of eq. (31), section 5.4.2), on the
 //! smoothly filtered Jacobian with selective damping by default, so that

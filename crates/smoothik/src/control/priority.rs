@@ -6,18 +6,27 @@
 //! 1. joint limits, level 0: `Δq = H e_1 dt` with `H = diag(h)` the
 //!    activations of eq. (28) and `e_1 = -λ_jl (q - q_mid)` (eq. (35));
 //! 2. each level `k` in order, with `P` the (continuous) null-space projector
-//!    of the Cartesian levels above (`P = I` at first) and `D = I - H`:
-//!    - its joint-space tasks give the prior `Δq += P D (v dt - Δq)`
-//!      (`J = I` and `I^{⊕(I-H)} = I - H`, section 5.4.2), with `v` the
-//!      weighted mean of their desired velocities;
-//!    - its Cartesian tasks, stacked into `J_k` (`m_k <= 6` rows) with the
-//!      error `e_k = min(1, K dt) e`, give eq. (33):
+//!    of the levels above (`P = I` at first) and `D = I - H`. Its tasks are
+//!    weighted against each other: a weighted least-squares stack, each
+//!    task's rows scaled by `sqrt(w_t / w_max)` (`w_max` the level's largest
+//!    weight, so scaling every weight of a level changes nothing):
+//!    - a level of joint-space tasks only (`J = I`) gives the prior
+//!      `Δq += P D (v dt - Δq)` (`I^{⊕(I-H)} = I - H`, section 5.4.2), `v`
+//!      the weighted mean of their desired velocities (the least-squares
+//!      solution of their identity rows);
+//!    - a level of Cartesian tasks stacks their rows into `J_k` with the
+//!      error `e_k = min(1, K dt) e` and gives eq. (33):
 //!      `Δq += K_k (e_k - J_k Δq)` with `K_k = P · op(J_k P)`. The default
 //!      operator is the thesis's: `op = Ĵ^{(I-H)⊕}` (eq. (31)) of the
 //!      smoothly filtered `Ĵ` (section 5.4.1), with the error part
-//!      `K_k e_k` selectively damped (eqs. (37)-(38), `γ = γ_max dt`);
-//!    - then `P ← P - K_k J_k P` (zero after a level with a joint-space task,
-//!      which uses every remaining degree of freedom).
+//!      `K_k e_k` selectively damped (eqs. (37)-(38), `γ = γ_max dt`); up
+//!      to 6 rows on the fixed-size path here, more (several frames, frame
+//!      and position) or a mix with joint-space tasks (their identity rows
+//!      appended) through [`super::stacked`], the same eq. (33) on a stack
+//!      of any height;
+//!    - then `P ← P - K_k J_k P` (`P (I - R)` for the smooth operators;
+//!      zero after a level of joint-space tasks, which uses every remaining
+//!      degree of freedom).
 //!
 //! Every piece is continuous in `q`, in the targets and in the activations,
 //! so that a task or a limit entering or leaving changes the command

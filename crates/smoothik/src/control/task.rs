@@ -11,6 +11,15 @@
 //!   [`Task::JointCentring`], [`Task::Damping`]) have `J = I` and ask for a
 //!   desired joint velocity `v` \[rad/s or m/s\]: a posture error, the
 //!   gradient of a criterion of section 3.3 (`h = ±∇H`), or zero.
+//!
+//! Any mix of tasks may share a level: the level is the weighted
+//! least-squares stack of their rows, each task's rows scaled by
+//! `sqrt(weight / w_max)` (`w_max` the largest weight of the level; the
+//! frame task's `position_weight` and `orientation_weight` scale its rows
+//! on top, so a row's least-squares weight is `weight · position_weight²`).
+//! Joint-space tasks there add identity rows (`J = I`, error `v dt`); alone
+//! in a level, or in a lower level, they act in the null space of the
+//! levels above. See [`super::priority`].
 
 use nalgebra::Vector3;
 
@@ -56,7 +65,8 @@ pub struct FrameTask {
     pub orientation_weight: f64,
     /// Error gain `K` \[1/s, `>= 0`\]: the task asks for `J q̇ = K e`.
     pub gain: f64,
-    /// Weight of the task among the tasks of its level (row scale, `>= 0`).
+    /// Least-squares weight among the tasks of its level (`>= 0`; its rows
+    /// are scaled by `sqrt(weight / w_max)`).
     pub weight: f64,
 }
 
@@ -71,7 +81,7 @@ pub struct PositionTask {
     pub space: TaskSpace,
     /// Error gain \[1/s, `>= 0`\].
     pub gain: f64,
-    /// Weight among the tasks of its level (`>= 0`).
+    /// Least-squares weight among the tasks of its level (`>= 0`).
     pub weight: f64,
 }
 
@@ -88,7 +98,7 @@ pub enum Task {
         target: Vec<f64>,
         /// Gain \[1/s, `>= 0`\].
         gain: f64,
-        /// Weight among the joint-space tasks of its level (`>= 0`).
+        /// Least-squares weight among the tasks of its level (`>= 0`).
         weight: f64,
     },
     /// `v = gain ∇w(q)`: gradient ascent on Yoshikawa's manipulability
@@ -98,7 +108,7 @@ pub enum Task {
         space: TaskSpace,
         /// Gain \[rad/s per unit of `∇w`, `>= 0`\].
         gain: f64,
-        /// Weight among the joint-space tasks of its level (`>= 0`).
+        /// Least-squares weight among the tasks of its level (`>= 0`).
         weight: f64,
     },
     /// `v_i = -gain g_i / (1 + |g_i|)` with `g = ∇w` of the joint-limit
@@ -107,12 +117,12 @@ pub enum Task {
     JointCentring {
         /// Largest speed it asks for \[rad/s, `>= 0`\].
         gain: f64,
-        /// Weight among the joint-space tasks of its level (`>= 0`).
+        /// Least-squares weight among the tasks of its level (`>= 0`).
         weight: f64,
     },
     /// `v = 0`: pulls the remaining motion of its level toward rest.
     Damping {
-        /// Weight among the joint-space tasks of its level (`>= 0`).
+        /// Least-squares weight among the tasks of its level (`>= 0`).
         weight: f64,
     },
 }
