@@ -4,8 +4,8 @@ A level is the weighted least-squares stack of its tasks (rows scaled by
 sqrt(w / w_max)); checked against numpy's lstsq of the same stack, with the
 Jacobian from finite differences of FK."""
 
-from pathlib import Path
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest

@@ -18,10 +18,11 @@ Frame and Position tasks have a task Jacobian; the joint-space tasks have
 least-squares stack, each task's rows scaled by ``sqrt(weight / w_max)``
 (``w_max`` the level's largest weight, so only ratios matter), e.g.
 ``[[Frame("tool", T), Posture(q_ref, weight=0.01)], [Damping()]]``; alone
-in a lower level, joint-space tasks act in the null space above. Priorities use the thesis's continuous task priority
-(activation matrices and the continuous inverse, section 5.4.2) on the
-smoothly filtered Jacobian with selective damping (``inverse="smooth"``;
-``"smooth_filter"``, ``"continuous"``, ``"pinv"``, ``"dls"``, ``"filtered"`` by option).
+in a lower level, joint-space tasks act in the null space above. Priorities
+use the thesis's continuous task priority (activation matrices and the
+continuous inverse, section 5.4.2) on the smoothly filtered Jacobian with
+selective damping (``inverse="smooth"``; ``"smooth_filter"``,
+``"continuous"``, ``"pinv"``, ``"dls"``, ``"filtered"`` by option).
 
 Limits are guarantees: ``PositionLimit()`` (``q + dq * dt`` never leaves the
 range; a start outside moves back, with no error), ``VelocityLimit(v)`` and

@@ -165,8 +165,8 @@ fn stack_cartesian(
         } else {
             weights.position
         };
-        for c in 0..model.dof() {
-            rows[r][c] = w * ws.j6[(row, c)];
+        for (c, x) in rows[r][..model.dof()].iter_mut().enumerate() {
+            *x = w * ws.j6[(row, c)];
         }
     }
     d
