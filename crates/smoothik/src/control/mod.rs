@@ -28,6 +28,7 @@
 //! assert!(dq.iter().all(|v| v.abs() <= 2.0));
 //! ```
 
+mod cartesian;
 pub mod continuous;
 pub mod controller;
 pub mod frames;

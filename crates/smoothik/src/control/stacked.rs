@@ -85,7 +85,7 @@ pub(super) fn stacked_step(
         op,
         InverseOperator::Smooth { .. } | InverseOperator::SmoothFilter { .. }
     );
-    let floor = super::priority::noise_floor(frobenius(&s.jac[..m], n), m, n);
+    let floor = super::cartesian::noise_floor(frobenius(&s.jac[..m], n), m, n);
     let gain = |sigma: f64, tol: f64| -> f64 {
         let tol = tol.max(floor);
         match *op {
@@ -290,7 +290,7 @@ fn spectral_inverse(
     let smallest = s.svd.smallest();
     let gain = |i: usize, x: f64| -> f64 {
         match *op {
-            InverseOperator::Damped { lambda } => super::priority::damped_gain(x, lambda),
+            InverseOperator::Damped { lambda } => super::cartesian::damped_gain(x, lambda),
             InverseOperator::Filtered {
                 epsilon,
                 lambda_max,
