@@ -378,3 +378,57 @@ fn a_lower_level_never_disturbs_the_one_above() {
         );
     }
 }
+
+/// `h(σ)` of section 5.4.1.
+fn filter(s: f64, nu: f64, sigma0: f64) -> f64 {
+    s + 2.0 * sigma0 / (s * s + nu * s + 2.0)
+}
+
+#[test]
+fn a_smooth_filtered_stack_matches_the_dense_filtered_solve() {
+    // Frame + posture in one level, `smooth_filter` (no selective damping),
+    // no limits: Δq = Σ_i v_i (u_i · e) / h(σ_i) over the stack's n triplets,
+    // also at the stretched (singular) configuration.
+    let wam = robots::wam();
+    let (nu, sigma0) = (10.0, 0.005);
+    let op = InverseOperator::SmoothFilter { nu, sigma0 };
+    for q in [q0(), vec![0.0; 7]] {
+        let dp = Vector3::new(0.04, 0.02, -0.03);
+        let (w, gain) = (0.02, 1.5);
+        let reference: Vec<f64> = (0..7).map(|i| 0.1 * i as f64 - 0.3).collect();
+        let level = vec![
+            Task::frame("tool", frame_target(&wam, &q, dp)),
+            Task::Posture {
+                target: reference.clone(),
+                gain,
+                weight: w,
+            },
+        ];
+        let got: Vec<f64> = step(&controller(vec![level], &[], op), &q)
+            .iter()
+            .map(|v| v * DT)
+            .collect();
+        let mut a = DMatrix::zeros(13, 7);
+        a.rows_mut(0, 6).copy_from(&jacobian(&wam, &q, None));
+        a.rows_mut(6, 7)
+            .copy_from(&(DMatrix::identity(7, 7) * w.sqrt()));
+        let mut e = DVector::zeros(13);
+        for r in 0..3 {
+            e[r] = dp[r] * DT;
+        }
+        for i in 0..7 {
+            e[6 + i] = w.sqrt() * gain * (reference[i] - q[i]) * DT;
+        }
+        let svd = a.svd(true, true);
+        let (u, vt) = (svd.u.unwrap(), svd.v_t.unwrap());
+        let mut expected = DVector::zeros(7);
+        for i in 0..7 {
+            let c = u.column(i).dot(&e) / filter(svd.singular_values[i], nu, sigma0);
+            expected += vt.row(i).transpose() * c;
+        }
+        assert!(
+            max_diff(&got, expected.as_slice()) < 1e-8,
+            "{got:?} vs {expected:?}"
+        );
+    }
+}

@@ -37,6 +37,7 @@ pub mod operator;
 pub mod priority;
 pub mod stack_svd;
 pub mod stacked;
+mod structured;
 pub mod task;
 pub mod workspace;
 

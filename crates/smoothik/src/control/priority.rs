@@ -39,6 +39,7 @@ use crate::linalg::{MAX_DOF, MAX_TASK};
 use crate::model::{Model, Transform};
 
 use super::cartesian::cartesian_step;
+use super::structured;
 
 use super::frames::{self, FrameRef};
 use super::stacked::{stacked_step, StackState};
@@ -367,6 +368,10 @@ fn stacked_level(
     }
     if m == 0 {
         return;
+    }
+    let s = level.joint_scale;
+    if m == mc + n && structured::applies(ws, tick.op, mc, s) {
+        return structured::structured_step(ws, tick.op, tick.gamma, (mc, s), n);
     }
     let mut free = [0.0; MAX_DOF];
     for (f, &h) in free[..n].iter_mut().zip(&ws.h[..n]) {
