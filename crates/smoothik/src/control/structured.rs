@@ -122,8 +122,8 @@ pub(super) fn structured_step(
         ws.dq[i] += step[i] + joint[i] - free[i] * ws.dq[i];
     }
     ws.p.reset(n, n);
-    for i in 0..n {
-        ws.p[(i, i)] = 1.0 - free[i];
+    for (i, f) in free[..n].iter().enumerate() {
+        ws.p[(i, i)] = 1.0 - f;
     }
     ws.p_identity = false;
 }
