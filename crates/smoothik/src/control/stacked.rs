@@ -308,7 +308,7 @@ fn spectral_inverse(
             _ => 0.0,
         }
     };
-    let mut g = [0.0; 256];
+    let mut g = [0.0; super::controller::MAX_LEVEL_ROWS];
     let count = m.min(g.len());
     for (i, gi) in g[..count].iter_mut().enumerate() {
         *gi = gain(i, sigma[i]);
