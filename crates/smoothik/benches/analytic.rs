@@ -126,7 +126,7 @@ fn bench_seven_r(c: &mut Criterion) {
             .len();
         println!("{name}: {n} solutions per solve");
         c.bench_function(&format!("analytic/seven_r_raw_{name}"), |b| {
-            b.iter(|| black_box(solve7(solver.axes(), &model, black_box(&goal), free, &q)))
+            b.iter(|| black_box(solve7(solver.axes(), black_box(&goal), free, &q)))
         });
         c.bench_function(&format!("analytic/seven_r_all_{name}"), |b| {
             b.iter(|| black_box(solver.solve(black_box(&goal), Some(free), Some(&q))))

@@ -25,6 +25,8 @@
 use nalgebra::Vector3;
 
 use super::six_r::{arm_scale, line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
+use super::seven_r_fk::Chain7;
+use super::seven_r_solve::Fast7;
 use crate::kinematics::fk::tool_pose;
 use crate::model::{Model, Transform};
 
@@ -78,6 +80,15 @@ pub struct Axes7 {
     pub e: Vector3<f64>,
     /// SRS: the wrist centre `W` (axes 5-7); Panda: the point `P` of axes 5, 6.
     pub w: Vector3<f64>,
+    /// What the closed form precomputes: the fast FK and the family's constants.
+    pub(crate) fast: Fast7,
+}
+
+impl Axes7 {
+    /// The fast FK of the arm ([`Chain7`]), equal to the model's to rounding.
+    pub fn chain(&self) -> &Chain7 {
+        &self.fast.chain
+    }
 }
 
 /// The point where axes `a` and `b` (0-based) meet, or why they do not.
@@ -140,6 +151,7 @@ pub fn recognise7(model: &Model) -> Result<Axes7, String> {
         s,
         e,
         w,
+        fast: Fast7::new(model, family, &h, &o, (&s, &e, &w), &home),
     };
     match srs(&h, &o, &s, tol) {
         Ok((e, w)) => Ok(axes(Family7::Srs, e, w)),

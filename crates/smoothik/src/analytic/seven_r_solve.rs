@@ -22,31 +22,36 @@
 //! (subproblem 4: *wrist*), `q5` (free when axes 5 and 7 align) and `q7`.
 //!
 //! **Panda** at fixed `q7`: with `q7` fixed the arm is the 6R chain of
-//! joints 1-6 with home `T_7 = E_7(q7) T(0)`. Reversed
-//! (`T^-1 = E'_1(q6) ... E'_6(q1) T_7^-1`, axes `h'_k = -R h_{7-k}`,
-//! points `o'_k = T_7^-1 o_{7-k}`), it is a 6R arm whose first two axes
-//! meet (at `P`) and whose last three meet (at `S`): the spherical-wrist
-//! closed form of [`six_r_solve`](super::six_r_solve) solves it. Its elbow
-//! is `q4`, its shoulder label is the Panda's *wrist* (`q6`) and its wrist
-//! label the Panda's *shoulder* (`q2`).
+//! joints 1-6 whose first three axes meet (at `S`) and whose axes 5 and 6
+//! meet (at `P`): the distance `|E_4 P - S|` gives `q4` (*elbow*), the point
+//! `S` seen from the tip gives `q5` (subproblem 4: *wrist*) and `q6`, and
+//! the shoulder rotation gives `q2` (*shoulder*), `q1` and `q3`
+//! ([`seven_r_panda`](super::seven_r_panda)).
 //!
-//! Up to 8 solutions per free value, each polished by at most three Newton
-//! steps when rounding leaves an FK error above `1e-13` (the free joint of
-//! the Panda held, damped near singular Jacobians), and confirmed by FK (within
-//! [`CONFIRM_TOLERANCE`] times the
-//! scale); never NaN. Allocation-free.
+//! The closed forms ([`seven_r_srs`](super::seven_r_srs),
+//! [`seven_r_panda`](super::seven_r_panda)) run on constants precomputed
+//! at recognition and carry every angle with its cosine and sine, so each
+//! angle costs one `atan2` ([`seven_r_trig`](super::seven_r_trig)). Up to
+//! 8 solutions per free value, each confirmed by the fast FK of
+//! [`seven_r_fk`](super::seven_r_fk) (equal to the model's FK to rounding;
+//! the products of joint values shared between solutions are computed
+//! once) within [`CONFIRM_TOLERANCE`] times the scale, and polished first
+//! by at most three Newton steps when rounding leaves an FK error above
+//! `1e-13` (the free joint of the Panda held, damped near singular
+//! Jacobians); never NaN. Allocation-free.
 
-use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
+use nalgebra::Vector3;
 
-use super::paden_kahan::{angle_about, rot, sp3, sp4};
+use super::paden_kahan::rot;
 use super::seven_r::{Axes7, Family7};
-use super::six_r::{Axes, FamilyName};
-use super::six_r_solve::{
-    confirms_at_scale, fk_error, labelled, sp1_or, spherical, Raw, CONFIRM_TOLERANCE,
-};
+use super::seven_r_fk::{cs, Chain7, Cs, Frame};
+use super::seven_r_panda::solve_panda;
+use super::seven_r_polish::polish_confirm;
+use super::seven_r_srs::{plane_normal, solve_srs, swivel_frame};
+use super::seven_r_trig::Angle;
+pub use super::six_r_solve::CONFIRM_TOLERANCE;
 use super::solution::Branch;
 use super::subproblems::Few;
-use crate::kinematics::task::{orientation_error, wrap_angle};
 use crate::model::{Model, Transform};
 
 /// One raw 7R solution: joint values (rad, wrapped to `(-pi, pi]`) and branch.
@@ -68,38 +73,120 @@ pub struct RawSet7 {
     pub singular: bool,
 }
 
-/// Every solution of `goal` at free value `free` (SRS: the swivel angle;
-/// Panda: `q7`, rad), singular angles from `hint` (7 values), polished and
-/// FK-confirmed.
-pub fn solve7(axes: &Axes7, model: &Model, goal: &Transform, free: f64, hint: &[f64]) -> RawSet7 {
-    let mut set = RawSet7::default();
-    let mut found = Few::<Raw7, 8>::default();
-    match axes.family {
-        Family7::Srs => srs(axes, goal, free, hint, &mut found, &mut set.singular),
-        Family7::Panda => panda(axes, goal, free, hint, &mut found, &mut set.singular),
-    }
-    let fixed = (axes.family == Family7::Panda).then_some(6);
-    for raw in found.as_slice() {
-        let mut raw = *raw;
-        for x in raw.q.iter_mut() {
-            *x = wrap_angle(*x);
-        }
-        if polish_confirm(axes, model, goal, &mut raw.q, fixed) {
-            set.items.push(raw);
-        }
-    }
-    set
+/// Below this sine of the angle between upper and lower arm, the elbow is
+/// flagged straight (singular).
+pub const ELBOW_FLAG: f64 = 1e-6;
+
+/// FK error below which a solution is not polished (m per metre of scale, rad).
+pub(crate) const POLISHED: f64 = 1e-13;
+
+/// The FK confirmation of the closed forms' candidates: each one's tool
+/// pose (computed by the caller with shared products) against the goal;
+/// the confirmed ones collected, the others polished first or dropped.
+pub(crate) struct Confirm<'a> {
+    /// The fast FK.
+    pub(crate) chain: &'a Chain7,
+    axes: &'a Axes7,
+    goal: Frame,
+    /// The joint held fixed by the polishing (the Panda's `q7`).
+    fixed: Option<usize>,
+    /// Squared thresholds of the unpolished path (position, rotation).
+    polished: (f64, f64),
+    /// Whether a singular configuration was met.
+    pub(crate) singular: bool,
+    found: Few<Raw7, 8>,
 }
 
-/// The swivel frame `(u, r1, r2)` of a shoulder-to-wrist vector (module docs).
-fn swivel_frame(axes: &Axes7, sw: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let u = sw.normalize();
-    let mut r1 = axes.h[0] - u * u.dot(&axes.h[0]);
-    if r1.norm() < 1e-9 {
-        r1 = axes.h[1] - u * u.dot(&axes.h[1]);
+impl Confirm<'_> {
+    /// `(cos q, sin q)` of the returned angle (by `sin_cos` of `a.q`: the
+    /// FK sees the returned value, not the closed form's cosine and sine).
+    #[inline(always)]
+    pub(crate) fn cs(&self, a: Angle) -> Cs {
+        cs(a.q)
     }
-    let r1 = r1.normalize();
-    (u, r1, u.cross(&r1))
+
+    /// Keeps `q` when `fk` (its tool pose) is within [`POLISHED`] of the
+    /// goal, else when its polished value confirms.
+    #[inline(always)]
+    pub(crate) fn check(&mut self, fk: &Frame, mut q: [f64; 7], branch: Branch) {
+        let (dp, dr) = fk.errors2(&self.goal);
+        if dp <= self.polished.0 && dr <= self.polished.1
+            || polish_confirm(self.axes, &self.goal, &mut q, self.fixed)
+        {
+            self.found.push(Raw7 { q, branch });
+        }
+    }
+}
+
+/// Every solution of `goal` (world pose of the tool) at free value `free`
+/// (SRS: the swivel angle; Panda: `q7`, rad), singular angles from `hint`
+/// (7 values), polished where needed and FK-confirmed; angles in
+/// `(-pi, pi]`. Allocation-free.
+pub fn solve7(axes: &Axes7, goal: &Transform, free: f64, hint: &[f64]) -> RawSet7 {
+    let goal = Frame::of(goal);
+    let p = POLISHED * axes.scale;
+    let mut confirm = Confirm {
+        chain: &axes.fast.chain,
+        axes,
+        goal,
+        fixed: (axes.family == Family7::Panda).then_some(6),
+        polished: (p * p, POLISHED * POLISHED),
+        singular: false,
+        found: Few::default(),
+    };
+    match &axes.fast.consts {
+        Consts7::Srs(k) => solve_srs(k, &mut confirm, &goal, free, hint),
+        Consts7::Panda(k) => solve_panda(k, &mut confirm, &goal, free, hint),
+    }
+    RawSet7 {
+        items: confirm.found,
+        singular: confirm.singular,
+    }
+}
+
+/// The family's constants of the closed form.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Consts7 {
+    /// SRS.
+    Srs(super::seven_r_srs::SrsConsts),
+    /// Panda.
+    Panda(super::seven_r_panda::PandaConsts),
+}
+
+/// What the 7R closed forms precompute at recognition: the fast FK and the
+/// family's constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fast7 {
+    /// The re-framed chain of the fast FK.
+    pub chain: Chain7,
+    /// The family's constants.
+    pub consts: Consts7,
+}
+
+impl Fast7 {
+    /// The precomputed parts of `model`, whose axes `h` through points `o`,
+    /// shoulder `s`, points `e`, `w` (see [`Axes7`]) and tool pose `home`
+    /// at `q = 0` were recognised as `family`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        model: &Model,
+        family: Family7,
+        h: &[Vector3<f64>; 7],
+        o: &[Vector3<f64>; 7],
+        (s, e, w): (&Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
+        home: &Transform,
+    ) -> Fast7 {
+        let consts = match family {
+            Family7::Srs => Consts7::Srs(super::seven_r_srs::SrsConsts::new(h, s, e, w, home)),
+            Family7::Panda => {
+                Consts7::Panda(super::seven_r_panda::PandaConsts::new(h, o, s, w, home))
+            }
+        };
+        Fast7 {
+            chain: Chain7::new(model),
+            consts,
+        }
+    }
 }
 
 /// The SRS swivel angle of configuration `q` (7 values, rad); 0 when the
@@ -112,220 +199,23 @@ pub fn srs_swivel_of(axes: &Axes7, q: &[f64]) -> f64 {
     if sw.norm() < 1e-12 {
         return 0.0;
     }
-    let (u, r1, r2) = swivel_frame(axes, &sw);
+    let u = sw.normalize();
+    let (r1, r2) = swivel_frame(&axes.h[0], &axes.h[1], &u);
     let mut p = r123 * a1;
     p -= u * u.dot(&p);
     if p.norm() < 1e-9 * a1.norm() {
         // Straight elbow: the swivel is the direction of the plane normal.
-        let n = r123 * orthonormal_z(&a1, &(a1 + r4 * (axes.w - axes.e)), &axes.h[3]);
+        let n = r123 * plane_normal(&a1, &(a1 + r4 * (axes.w - axes.e)), &axes.h[3]);
         let pp = u.cross(&n);
         return pp.dot(&r2).atan2(pp.dot(&r1));
     }
     p.dot(&r2).atan2(p.dot(&r1))
 }
 
-/// The unit normal of the triangle `(a1, a2)` (sense of `a1 x a2`), the
-/// part of `h4` normal to `a1` when they are aligned.
-fn orthonormal_z(a1: &Vector3<f64>, a2: &Vector3<f64>, h4: &Vector3<f64>) -> Vector3<f64> {
-    let n = a1.cross(a2);
-    if n.norm() > 1e-12 * a1.norm() * a2.norm().max(1e-300) {
-        return n.normalize();
-    }
-    let x = a1.normalize();
-    (h4 - x * x.dot(h4)).normalize()
-}
-
-/// The rotation with columns `x`, `z x x`, `z` (`x`, `z` unit, orthogonal).
-fn frame(x: &Vector3<f64>, z: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::from_columns(&[*x, z.cross(x), *z])
-}
-
-/// Below this sine of the angle between upper and lower arm, the elbow is
-/// flagged straight (singular).
-pub const ELBOW_FLAG: f64 = 1e-6;
-
-/// The SRS closed form at swivel `psi` (module docs).
-fn srs(a: &Axes7, goal: &Transform, psi: f64, hint: &[f64], out: &mut Few<Raw7, 8>, s: &mut bool) {
-    let (h, sh) = (&a.h, a.s);
-    let m = goal * a.home.inverse();
-    let sw = m.transform_point(&a.w.into()).coords - sh;
-    let d = sw.norm();
-    if d < 1e-12 {
-        return;
-    }
-    let (u, r1, r2) = swivel_frame(a, &sw);
-    let (sn, cs) = psi.sin_cos();
-    let p = r1 * cs + r2 * sn;
-    let a1 = a.e - sh;
-    let (l1, l2) = (a1.norm(), (a.w - a.e).norm());
-    let cb = ((l1 * l1 + d * d - l2 * l2) / (2.0 * l1 * d)).clamp(-1.0, 1.0);
-    let sb = (1.0 - cb * cb).max(0.0).sqrt();
-    let b1 = (u * cb + p * sb) * l1;
-    let z_b = p.cross(&u);
-    let fb = frame(&(b1 / l1), &z_b);
-    let q4s = sp3(&h[3], &(a.w - a.e), &(sh - a.e), d);
-    for &(q4, elbow) in labelled(q4s, hint[3], s).as_slice() {
-        let r4 = rot(&h[3], q4);
-        let a2 = a1 + r4 * (a.w - a.e);
-        // The straight elbow is a double root of the distance equation,
-        // found only to about sqrt(eps): flag within 1e-6.
-        if a1.cross(&a2).norm() < ELBOW_FLAG * l1 * d {
-            *s = true;
-        }
-        let fa = frame(&(a1 / l1), &orthonormal_z(&a1, &a2, &h[3]));
-        let r123 = fb * fa.transpose();
-        let rw = (r123 * r4.matrix()).transpose() * m.rotation.matrix();
-        let q2s = sp4(&h[0], &h[1], &h[2], h[0].dot(&(r123 * h[2])));
-        for &(q2, shoulder) in labelled(q2s, hint[1], s).as_slice() {
-            let r2m = rot(&h[1], q2);
-            let q1 = sp1_or(&h[0], &(r2m * h[2]), &(r123 * h[2]), hint[0], s);
-            let r3 = (rot(&h[0], q1) * r2m).inverse().matrix() * r123;
-            let q3 = angle_about(&h[2], &nalgebra::Rotation3::from_matrix_unchecked(r3));
-            let q6s = sp4(&h[4], &h[5], &h[6], h[4].dot(&(rw * h[6])));
-            for &(q6, wrist) in labelled(q6s, hint[5], s).as_slice() {
-                let r6 = rot(&h[5], q6);
-                let q5 = sp1_or(&h[4], &(r6 * h[6]), &(rw * h[6]), hint[4], s);
-                let r7 = (rot(&h[4], q5) * r6).inverse().matrix() * rw;
-                let q7 = angle_about(&h[6], &nalgebra::Rotation3::from_matrix_unchecked(r7));
-                out.push(Raw7 {
-                    q: [q1, q2, q3, q4, q5, q6, q7],
-                    branch: Branch {
-                        elbow,
-                        shoulder,
-                        wrist,
-                    },
-                });
-            }
-        }
-    }
-}
-
-/// The Panda's closed form at `q7` (module docs): the reversed 6R chain.
-fn panda(a: &Axes7, goal: &Transform, q7: f64, hint: &[f64], out: &mut Few<Raw7, 8>, s: &mut bool) {
-    let r7 = rot(&a.h[6], q7);
-    let e7 = Transform::from_parts((a.o[6] - r7 * a.o[6]).into(), r7);
-    let home7 = e7 * a.home;
-    let inv = home7.inverse();
-    let mut h = [Vector3::zeros(); 6];
-    let mut o = [Vector3::zeros(); 6];
-    for k in 0..6 {
-        h[k] = -(inv.rotation * a.h[5 - k]);
-        o[k] = inv.transform_point(&a.o[5 - k].into()).coords;
-    }
-    let rev = Axes {
-        h,
-        o,
-        home: inv,
-        scale: a.scale,
-        family: FamilyName::SphericalWrist,
-        p_a: inv.transform_point(&a.w.into()).coords,
-        p_b: inv.transform_point(&a.s.into()).coords,
-    };
-    let e = goal.inverse() * home7;
-    let rhint = [hint[5], hint[4], hint[3], hint[2], hint[1], hint[0]];
-    let mut found = Few::<Raw, 8>::default();
-    spherical(&rev, &e, &rhint, &mut found, s);
-    for r in found.as_slice() {
-        let q = r.q;
-        out.push(Raw7 {
-            q: [q[5], q[4], q[3], q[2], q[1], q[0], q7],
-            branch: Branch {
-                elbow: r.branch.elbow,
-                shoulder: r.branch.wrist,
-                wrist: r.branch.shoulder,
-            },
-        });
-    }
-}
-
-/// FK error below which a solution is not polished (m per metre of scale, rad).
-const POLISHED: f64 = 1e-13;
-
-/// Damping `lambda^2` of the polishing steps: singular values of the
-/// Jacobian far below `1e-6` (a shoulder or wrist nearly aligned) take no
-/// step, instead of a huge one.
-const POLISH_DAMPING: f64 = 1e-12;
-
-/// Confirms `q` by FK and, when the closed form's FK error exceeds
-/// [`POLISHED`] (rounding near a singularity), polishes it first by up to
-/// three damped least-squares Newton steps
-/// `dq = J^T (J J^T + POLISH_DAMPING I)^-1 e` (the world-frame Jacobian of
-/// the product of exponentials, the `fixed` joint's column zeroed), keeping
-/// the best configuration met. Whether it is finite and within the
-/// confirmation tolerance. One FK on the common path; allocation-free.
-fn polish_confirm(
-    axes: &Axes7,
-    model: &Model,
-    goal: &Transform,
-    q: &mut [f64; 7],
-    fixed: Option<usize>,
-) -> bool {
-    if q.iter().any(|x| !x.is_finite()) {
-        return false;
-    }
-    let (mut best, mut best_err) = (*q, (f64::INFINITY, f64::INFINITY));
-    for step in 0..=3 {
-        let (at, dp, dr) = fk_error(model, goal, q);
-        if q.iter().all(|x| x.is_finite())
-            && dp / axes.scale + dr < best_err.0 / axes.scale + best_err.1
-        {
-            (best, best_err) = (*q, (dp, dr));
-        }
-        let polished = dp <= POLISHED * axes.scale && dr <= POLISHED;
-        if polished || step == 3 || !newton_step(axes, goal, &at, q, fixed) {
-            break;
-        }
-    }
-    *q = best;
-    best_err.0 <= CONFIRM_TOLERANCE * axes.scale && best_err.1 <= CONFIRM_TOLERANCE
-}
-
-/// One damped least-squares step on `q` from its tool pose `at`; `false`
-/// when it fails (then `q` is unchanged).
-fn newton_step(
-    axes: &Axes7,
-    goal: &Transform,
-    at: &Transform,
-    q: &mut [f64; 7],
-    fixed: Option<usize>,
-) -> bool {
-    let ep = goal.translation.vector - at.translation.vector;
-    let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
-    let mut jac = SMatrix::<f64, 6, 7>::zeros();
-    let mut e = Transform::identity();
-    for (i, qi) in q.iter().enumerate() {
-        let (h, o) = (
-            e.rotation * axes.h[i],
-            e.transform_point(&axes.o[i].into()).coords,
-        );
-        if fixed != Some(i) {
-            jac.fixed_view_mut::<3, 1>(0, i)
-                .copy_from(&h.cross(&(at.translation.vector - o)));
-            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
-        }
-        let r = rot(&axes.h[i], *qi);
-        e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
-    }
-    let mut err = Vector6::zeros();
-    err.fixed_rows_mut::<3>(0).copy_from(&ep);
-    err.fixed_rows_mut::<3>(3).copy_from(&eo);
-    let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * POLISH_DAMPING;
-    let Some(y) = jjt.lu().solve(&err) else {
-        return false;
-    };
-    let dq = jac.transpose() * y;
-    if dq.iter().any(|x| !x.is_finite()) {
-        return false;
-    }
-    for (x, d) in q.iter_mut().zip(dq.iter()) {
-        *x += d;
-    }
-    true
-}
-
-/// Whether FK of `q` reaches `goal` within the confirmation tolerance.
+/// Whether FK of `q` (by the model) reaches `goal` within the confirmation
+/// tolerance.
 pub fn confirms(axes: &Axes7, model: &Model, goal: &Transform, q: &[f64; 7]) -> bool {
-    confirms_at_scale(model, goal, q, axes.scale)
+    super::six_r_solve::confirms_at_scale(model, goal, q, axes.scale)
 }
 
 /// The range `[lo, hi]` of distances `|R(k, t) p - q|` over every `t`

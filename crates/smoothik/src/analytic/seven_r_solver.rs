@@ -131,7 +131,7 @@ impl SevenR {
         self.model.check_q(hint)?;
         let free = free.unwrap_or_else(|| self.free_of(hint));
         check_finite("free", &[free])?;
-        let raw = solve7(&self.axes, &self.model, goal, free, hint);
+        let raw = solve7(&self.axes, goal, free, hint);
         let cost = Cost::Weighted {
             reference: hint,
             weights: &UNIT_WEIGHTS,
@@ -172,7 +172,7 @@ impl SevenR {
     /// The raw solutions at `free` fitted into the limits nearest `near`
     /// (7 values), and which lie within limits. Allocation-free.
     pub(crate) fn fitted(&self, goal: &Transform, free: f64, near: &[f64]) -> (RawSet7, [bool; 8]) {
-        let mut raw = solve7(&self.axes, &self.model, goal, free, near);
+        let mut raw = solve7(&self.axes, goal, free, near);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
             within[k] = fit_into_limits(&self.model, &mut r.q, near);

@@ -1,0 +1,104 @@
+//! The 7R closed forms' rare path: a candidate whose FK error exceeds
+//! [`POLISHED`](super::seven_r_solve) (rounding near a singularity) is
+//! polished by up to three damped least-squares Newton steps before its
+//! confirmation. Fixed-size, allocation-free.
+
+use nalgebra::{Matrix6, SMatrix, Vector6};
+
+use super::paden_kahan::rot;
+use super::seven_r::Axes7;
+use super::seven_r_fk::Frame;
+use super::seven_r_solve::{CONFIRM_TOLERANCE, POLISHED};
+use crate::kinematics::task::{orientation_error, wrap_angle};
+use crate::model::Transform;
+
+/// Damping `lambda^2` of the polishing steps: singular values of the
+/// Jacobian far below `1e-6` (a shoulder or wrist nearly aligned) take no
+/// step, instead of a huge one.
+const POLISH_DAMPING: f64 = 1e-12;
+
+/// Position error (m) and Frobenius norm of the rotation difference of
+/// `at` against `goal`.
+fn errors(at: &Frame, goal: &Frame) -> (f64, f64) {
+    let (dp, dr) = at.errors2(goal);
+    (dp.sqrt(), dr.sqrt())
+}
+
+/// Confirms `q` by the fast FK and, when its error exceeds
+/// [`POLISHED`], polishes it first by up to three damped least-squares
+/// Newton steps `dq = J^T (J J^T + POLISH_DAMPING I)^-1 e` (the world-frame
+/// Jacobian of the product of exponentials, the `fixed` joint's column
+/// zeroed), keeping the best configuration met. Whether it is finite and
+/// within the confirmation tolerance ([`CONFIRM_TOLERANCE`] times the
+/// scale, and rad).
+pub(crate) fn polish_confirm(
+    axes: &Axes7,
+    goal: &Frame,
+    q: &mut [f64; 7],
+    fixed: Option<usize>,
+) -> bool {
+    if q.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    let chain = &axes.fast.chain;
+    let target = goal.transform();
+    let (mut best, mut best_err) = (*q, (f64::INFINITY, f64::INFINITY));
+    for step in 0..=3 {
+        let at = chain.fk(q);
+        let (dp, dr) = errors(&at, goal);
+        if q.iter().all(|x| x.is_finite())
+            && dp / axes.scale + dr < best_err.0 / axes.scale + best_err.1
+        {
+            (best, best_err) = (*q, (dp, dr));
+        }
+        let polished = dp <= POLISHED * axes.scale && dr <= POLISHED;
+        if polished || step == 3 || !newton_step(axes, &target, &at.transform(), q, fixed) {
+            break;
+        }
+    }
+    *q = best.map(wrap_angle);
+    best_err.0 <= CONFIRM_TOLERANCE * axes.scale && best_err.1 <= CONFIRM_TOLERANCE
+}
+
+/// One damped least-squares step on `q` from its tool pose `at`; `false`
+/// when it fails (then `q` is unchanged).
+fn newton_step(
+    axes: &Axes7,
+    goal: &Transform,
+    at: &Transform,
+    q: &mut [f64; 7],
+    fixed: Option<usize>,
+) -> bool {
+    let ep = goal.translation.vector - at.translation.vector;
+    let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
+    let mut jac = SMatrix::<f64, 6, 7>::zeros();
+    let mut e = Transform::identity();
+    for (i, qi) in q.iter().enumerate() {
+        let (h, o) = (
+            e.rotation * axes.h[i],
+            e.transform_point(&axes.o[i].into()).coords,
+        );
+        if fixed != Some(i) {
+            jac.fixed_view_mut::<3, 1>(0, i)
+                .copy_from(&h.cross(&(at.translation.vector - o)));
+            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
+        }
+        let r = rot(&axes.h[i], *qi);
+        e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
+    }
+    let mut err = Vector6::zeros();
+    err.fixed_rows_mut::<3>(0).copy_from(&ep);
+    err.fixed_rows_mut::<3>(3).copy_from(&eo);
+    let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * POLISH_DAMPING;
+    let Some(y) = jjt.lu().solve(&err) else {
+        return false;
+    };
+    let dq = jac.transpose() * y;
+    if dq.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    for (x, d) in q.iter_mut().zip(dq.iter()) {
+        *x += d;
+    }
+    true
+}

@@ -1,0 +1,222 @@
+//! The 7R closed forms' fixed-size sub-steps, without generic iteration:
+//! every angle is carried with its cosine and sine ([`Angle`]), computed
+//! from the subproblem's own numbers (never by `sin_cos` of the angle), so
+//! each angle costs one `atan2`. The same edge policy as the Paden-Kahan
+//! subproblems of [`paden_kahan`](super::paden_kahan) (an overshoot up to
+//! [`EDGE_SLACK`] is the double root; within [`DOUBLE_ROOT_TOLERANCE`] two
+//! roots merge). Unit axes; any one frame; radians.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::paden_kahan::{DEGENERATE, EDGE_SLACK};
+use super::six_r_solve::SINGULAR_FLAG;
+use super::subproblems::{Few, DOUBLE_ROOT_TOLERANCE};
+
+/// An angle \[rad, in `(-pi, pi]`\] with its cosine and sine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Angle {
+    /// The angle \[rad\].
+    pub q: f64,
+    /// `cos q`.
+    pub c: f64,
+    /// `sin q`.
+    pub s: f64,
+}
+
+impl Default for Angle {
+    fn default() -> Self {
+        Angle {
+            q: 0.0,
+            c: 1.0,
+            s: 0.0,
+        }
+    }
+}
+
+impl Angle {
+    /// The angle of the vector `(x, y)` (not both zero: else `0`).
+    #[inline(always)]
+    pub fn of_xy(x: f64, y: f64) -> Angle {
+        let n = (x * x + y * y).sqrt();
+        if !(n > 0.0 && n.is_finite()) {
+            return Angle::default();
+        }
+        let q = y.atan2(x);
+        Angle {
+            q: if q <= -PI { q + 2.0 * PI } else { q },
+            c: x / n,
+            s: y / n,
+        }
+    }
+
+    /// The angle `q` (any value), wrapped into `(-pi, pi]`, by `sin_cos`.
+    pub fn of(q: f64) -> Angle {
+        let q = crate::kinematics::task::wrap_angle(q);
+        let (s, c) = q.sin_cos();
+        Angle { q, c, s }
+    }
+
+    /// The opposite rotation (cosine kept, sine negated; `q` not used).
+    #[inline(always)]
+    pub fn inv(self) -> Angle {
+        Angle {
+            q: -self.q,
+            c: self.c,
+            s: -self.s,
+        }
+    }
+}
+
+/// A root with its branch label (`+1` first root, `-1` second, `0` the
+/// hint taken when every angle solves the equation).
+pub type Labelled = (Angle, i8);
+
+/// The roots of `a cos x + b sin x = c` with labels; the hint (label `0`)
+/// when every angle solves it (`a = b = c = 0`), which sets `singular`.
+/// Roots `x = psi -+ half` with `(cos psi, sin psi) = (a, b) / r` and
+/// `(cos half, sin half) = (c, sqrt(r² - c²)) / r`.
+#[inline(always)]
+pub fn trig_roots(a: f64, b: f64, c: f64, hint: f64, singular: &mut bool) -> Few<Labelled, 2> {
+    let mut out = Few::default();
+    let r2 = a * a + b * b;
+    let r = r2.sqrt();
+    if !(r.is_finite() && c.is_finite()) {
+        return out;
+    }
+    if r == 0.0 {
+        if c == 0.0 {
+            *singular = true;
+            out.push((Angle::of(hint), 0));
+        }
+        return out;
+    }
+    let ac = c.abs();
+    if ac > r * (1.0 + EDGE_SLACK) {
+        return out;
+    }
+    let (c, sigma) = if ac >= r * (1.0 - DOUBLE_ROOT_TOLERANCE) {
+        (r.copysign(c), 0.0)
+    } else {
+        (c, ((r - c) * (r + c)).sqrt())
+    };
+    let first = Angle::of_xy((a * c + b * sigma) / r2, (b * c - a * sigma) / r2);
+    out.push((first, 1));
+    if sigma > 0.0 {
+        let second = Angle::of_xy((a * c - b * sigma) / r2, (b * c + a * sigma) / r2);
+        out.push((second, -1));
+    }
+    out
+}
+
+/// `R(k, angle) v` (Rodrigues; `k` unit).
+#[inline(always)]
+pub fn rotate(k: &Vector3<f64>, a: Angle, v: &Vector3<f64>) -> Vector3<f64> {
+    v * a.c + k.cross(v) * a.s + k * (k.dot(v) * (1.0 - a.c))
+}
+
+/// `R(k, angle)` as a matrix (`k` unit).
+#[inline(always)]
+pub fn rotation(k: &Vector3<f64>, a: Angle) -> Matrix3<f64> {
+    let (c, s, t) = (a.c, a.s, 1.0 - a.c);
+    Matrix3::new(
+        c + t * k.x * k.x,
+        t * k.x * k.y - s * k.z,
+        t * k.x * k.z + s * k.y,
+        t * k.x * k.y + s * k.z,
+        c + t * k.y * k.y,
+        t * k.y * k.z - s * k.x,
+        t * k.x * k.z - s * k.y,
+        t * k.y * k.z + s * k.x,
+        c + t * k.z * k.z,
+    )
+}
+
+/// Subproblem 1 (the angle about unit `k` taking `p` closest to `q`), or
+/// the hint when `p` or `q` lies on the axis; sets `singular` when the
+/// part of `p` normal to `k` is below [`SINGULAR_FLAG`] of `|p|` (as the
+/// 6R closed forms' `sp1_or`).
+#[inline(always)]
+pub fn sp1_or(
+    k: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    hint: f64,
+    singular: &mut bool,
+) -> Angle {
+    let pp = p - k * k.dot(p);
+    let qp = q - k * k.dot(q);
+    let np = pp.norm();
+    if np < SINGULAR_FLAG * p.norm() {
+        *singular = true;
+    }
+    if np < DEGENERATE || qp.norm() < DEGENERATE {
+        *singular = true;
+        return Angle::of(hint);
+    }
+    Angle::of_xy(pp.dot(&qp), k.dot(&pp.cross(&qp)))
+}
+
+/// The angle about unit `k` of a rotation that takes the unit `x` (normal
+/// to `k`) to `y`.
+#[inline(always)]
+pub fn angle_of(k: &Vector3<f64>, x: &Vector3<f64>, y: &Vector3<f64>) -> Angle {
+    Angle::of_xy(x.dot(y), k.dot(&x.cross(y)))
+}
+
+/// The constant part of subproblem 4 `h . R(k, x) p = d` on fixed unit
+/// `h`, `k` and fixed `p`: `a cos x + b sin x = d - c0`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sp4 {
+    /// `h . p_perp`.
+    pub a: f64,
+    /// `h . (k x p)`.
+    pub b: f64,
+    /// `(h . k)(k . p)`.
+    pub c0: f64,
+}
+
+impl Sp4 {
+    /// The constants of `h . R(k, x) p = d`.
+    pub fn new(h: &Vector3<f64>, k: &Vector3<f64>, p: &Vector3<f64>) -> Sp4 {
+        let pp = p - k * k.dot(p);
+        Sp4 {
+            a: h.dot(&pp),
+            b: h.dot(&k.cross(p)),
+            c0: h.dot(k) * k.dot(p),
+        }
+    }
+
+    /// The labelled roots for the right-hand side `d`.
+    #[inline(always)]
+    pub fn roots(&self, d: f64, hint: f64, singular: &mut bool) -> Few<Labelled, 2> {
+        trig_roots(self.a, self.b, d - self.c0, hint, singular)
+    }
+}
+
+/// Three angles (of one spherical shoulder or wrist) and their label.
+pub type Three = ([Angle; 3], i8);
+
+/// The spherical shoulder `R(h_1, q1) R(h_2, q2) R(h_3, q3) = R` from
+/// `v3 = R h_3` and `vx = R x_3` (`x_3` unit normal to `h_3`; `shoulder`
+/// the constants of `h_1 . R(h_2, q2) h_3 = h_1 . v3`): `q2` by
+/// subproblem 4 (the label), `q1` by subproblem 1 (the hint's when axes 1
+/// and 3 align), `q3` from `R(h_3, q3) x_3 = (R_1 R_2)^T vx`.
+#[inline(always)]
+pub fn spherical_three(
+    h: [&Vector3<f64>; 3],
+    shoulder: &Sp4,
+    x3: &Vector3<f64>,
+    (v3, vx): (&Vector3<f64>, &Vector3<f64>),
+    hint: [f64; 2],
+    singular: &mut bool,
+) -> Few<Three, 2> {
+    let mut out = Few::default();
+    for &(q2, label) in shoulder.roots(h[0].dot(v3), hint[1], singular).as_slice() {
+        let q1 = sp1_or(h[0], &rotate(h[1], q2, h[2]), v3, hint[0], singular);
+        let z = rotate(h[1], q2.inv(), &rotate(h[0], q1.inv(), vx));
+        out.push(([q1, q2, angle_of(h[2], x3, &z)], label));
+    }
+    out
+}
