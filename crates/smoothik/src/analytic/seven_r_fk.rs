@@ -49,16 +49,22 @@ impl Frame {
     /// `self * b`.
     #[inline(always)]
     pub fn mul(&self, b: &Frame) -> Frame {
-        let (ra, rb) = (&self.r, &b.r);
-        let mut r = [[0.0; 3]; 3];
-        let mut t = self.t;
-        for i in 0..3 {
-            for j in 0..3 {
-                r[j][i] = ra[0][i] * rb[j][0] + ra[1][i] * rb[j][1] + ra[2][i] * rb[j][2];
+        let a = &self.r;
+        let col = |v: &[f64; 3]| {
+            let mut out = [0.0; 3];
+            for i in 0..3 {
+                out[i] = a[0][i] * v[0] + a[1][i] * v[1] + a[2][i] * v[2];
             }
-            t[i] += ra[0][i] * b.t[0] + ra[1][i] * b.t[1] + ra[2][i] * b.t[2];
+            out
+        };
+        let mut t = col(&b.t);
+        for i in 0..3 {
+            t[i] += self.t[i];
         }
-        Frame { r, t }
+        Frame {
+            r: [col(&b.r[0]), col(&b.r[1]), col(&b.r[2])],
+            t,
+        }
     }
 
     /// `self * R_z(q)` with `(c, s) = (cos q, sin q)`: columns 0 and 1 turn.
