@@ -43,11 +43,18 @@ impl Angle {
         if !(n > 0.0 && n.is_finite()) {
             return Angle::default();
         }
-        let q = y.atan2(x);
+        let inv = 1.0 / n;
+        Angle::unit(x * inv, y * inv)
+    }
+
+    /// The angle of the unit vector `(c, s)`.
+    #[inline(always)]
+    pub fn unit(c: f64, s: f64) -> Angle {
+        let q = s.atan2(c);
         Angle {
             q: if q <= -PI { q + 2.0 * PI } else { q },
-            c: x / n,
-            s: y / n,
+            c,
+            s,
         }
     }
 
@@ -101,10 +108,12 @@ pub fn trig_roots(a: f64, b: f64, c: f64, hint: f64, singular: &mut bool) -> Few
     } else {
         (c, ((r - c) * (r + c)).sqrt())
     };
-    let first = Angle::of_xy((a * c + b * sigma) / r2, (b * c - a * sigma) / r2);
+    // |(a c ± b sigma, b c ∓ a sigma)| = r² exactly (c² + sigma² = r²).
+    let inv = 1.0 / r2;
+    let first = Angle::unit((a * c + b * sigma) * inv, (b * c - a * sigma) * inv);
     out.push((first, 1));
     if sigma > 0.0 {
-        let second = Angle::of_xy((a * c - b * sigma) / r2, (b * c + a * sigma) / r2);
+        let second = Angle::unit((a * c - b * sigma) * inv, (b * c + a * sigma) * inv);
         out.push((second, -1));
     }
     out
