@@ -7,12 +7,13 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Vector3;
 use smoothik::analytic::seven_r_solve::solve7;
 use smoothik::analytic::six_r_solve::solve_raw;
-use smoothik::analytic::SevenR;
 use smoothik::analytic::{
     self, Cost, FixedJoint, Laparoscopic, Planar3r, SixR, Wam, REDUNDANT3R_SAMPLES,
     WAM_BAND_SAMPLES, WAM_SWIVEL_SAMPLES, WAM_WEIGHTS,
 };
+use smoothik::analytic::{closed_form_for, SeedSet, SevenR, SEVEN_R_BAND_SAMPLES};
 use smoothik::kinematics::fk;
+use smoothik::kinematics::Goal;
 use smoothik::model::robots;
 use std::hint::black_box;
 
@@ -134,5 +135,38 @@ fn bench_seven_r(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_wam, bench_others, bench_six_r, bench_seven_r);
+/// The 7R families' other hot paths: the feasible bands of the free
+/// parameter (360 samples, edges bisected), `auto`'s seeds from the
+/// `ClosedForm` (nearest `q0` first) and the fast FK of the confirmation.
+fn bench_seven_r_paths(c: &mut Criterion) {
+    for (name, model) in [("iiwa14", robots::iiwa14()), ("panda", robots::panda())] {
+        let q = [0.3, 0.6, -0.4, -1.6, 0.5, 1.8, 0.1];
+        let goal = fk(&model, &q).unwrap();
+        let solver = SevenR::new(&model).unwrap();
+        let bands = solver.feasible_bands(&goal, SEVEN_R_BAND_SAMPLES).unwrap();
+        println!("{name}: {} bands", bands.len());
+        c.bench_function(&format!("analytic/seven_r_bands_{name}"), |b| {
+            b.iter(|| black_box(solver.feasible_bands(black_box(&goal), SEVEN_R_BAND_SAMPLES)))
+        });
+        let family = closed_form_for(&model).unwrap();
+        let pose = Goal::Pose(goal);
+        let q0 = [0.35, 0.55, -0.45, -1.55, 0.45, 1.85, 0.15];
+        let mut seeds = SeedSet::default();
+        c.bench_function(&format!("analytic/seven_r_seeds_{name}"), |b| {
+            b.iter(|| {
+                family.seeds(black_box(&pose), black_box(&q0), &mut seeds);
+                black_box(seeds.len())
+            })
+        });
+    }
+}
+
+criterion_group!(
+    benches,
+    bench_wam,
+    bench_others,
+    bench_six_r,
+    bench_seven_r,
+    bench_seven_r_paths
+);
 criterion_main!(benches);

@@ -24,9 +24,9 @@
 
 use nalgebra::Vector3;
 
-use super::six_r::{arm_scale, line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
 use super::seven_r_fk::Chain7;
 use super::seven_r_solve::Fast7;
+use super::six_r::{arm_scale, line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
 use crate::kinematics::fk::tool_pose;
 use crate::model::{Model, Transform};
 

@@ -17,7 +17,8 @@ use super::closed_form::{
 use super::seven_r::Family7;
 use super::seven_r_solve::wrist_out_of_reach;
 use super::seven_r_solver::SevenR;
-use super::solution::{check_goal, make_solution, max_change, Cost, Solution};
+use super::solution::{check_goal, make_solution, max_change, Branch, Cost, Solution};
+use super::subproblems::Few;
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::wrap_angle;
@@ -25,8 +26,59 @@ use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::model::{Model, Transform, LIMIT_TOLERANCE};
 
-/// Offsets from `q0`'s free value \[rad\] at which `auto`'s seeds are taken.
-pub const SEED_OFFSETS: [f64; 5] = [0.0, -0.1, 0.1, -0.3, 0.3];
+/// Offsets from `q0`'s free value \[rad\] at which `auto`'s seeds are also
+/// taken when no solution at `q0`'s own free value lies within the limits.
+pub const SEED_OFFSETS: [f64; 4] = [-0.1, 0.1, -0.3, 0.3];
+
+/// The weights of the seeds' joint distance to `q0`: the seeds are ranked
+/// within limits first, then by `sum_i w_i (q_i - q0_i)^2` (revolute values
+/// moved by whole turns into the limits nearest `q0` first).
+pub const SEED_WEIGHTS: [f64; 7] = [1.0; 7];
+
+/// Largest step of the free value \[rad\] of the seeds' refinement.
+const REFINE_STEP: f64 = 0.5;
+
+/// One seed candidate: within limits, its weighted squared distance to
+/// `q0`, the joint values.
+#[derive(Debug, Clone, Copy, Default)]
+struct Seed7 {
+    within: bool,
+    cost: f64,
+    q: [f64; 7],
+    branch: Branch,
+}
+
+/// The candidates of the seeds (8 at `q0`'s free value and up to 30 from
+/// the refinements, or 8 at each of 5 free values and 15 from one refinement).
+#[derive(Debug, Default)]
+struct Seeds7 {
+    items: Few<Seed7, 64>,
+}
+
+impl Seeds7 {
+    fn push(&mut self, s: Seed7) {
+        self.items.push(s);
+    }
+
+    /// The nearest candidate (within limits only when `within`).
+    fn best(&self, within: bool) -> Option<Seed7> {
+        self.items
+            .as_slice()
+            .iter()
+            .filter(|c| c.within || !within)
+            .min_by(|a, b| a.cost.total_cmp(&b.cost))
+            .copied()
+    }
+}
+
+/// `sum_i w_i (q_i - q0_i)^2` with [`SEED_WEIGHTS`].
+fn seed_cost(q: &[f64; 7], q0: &[f64]) -> f64 {
+    q.iter()
+        .zip(q0)
+        .zip(SEED_WEIGHTS)
+        .map(|((a, b), w)| w * (a - b) * (a - b))
+        .sum()
+}
 
 /// Largest joint change between consecutive sub-poses \[rad\] accepted by
 /// [`ClosedForm::continuity`] as the same branch.
@@ -44,9 +96,6 @@ impl SevenRClosedForm {
             .map(|s| Arc::new(SevenRClosedForm(s)) as _)
     }
 }
-
-/// Candidates of one free value: `(within limits, largest change, q)`.
-type Ranked7 = (bool, f64, [f64; 7]);
 
 impl ClosedForm for SevenRClosedForm {
     fn family(&self) -> &'static str {
@@ -69,21 +118,28 @@ impl ClosedForm for SevenRClosedForm {
         if q0.len() != 7 || q0.iter().any(|x| !x.is_finite()) {
             return;
         }
+        let mut all = Seeds7::default();
         let f0 = self.0.free_of(q0);
-        let mut all = [(false, 0.0, [0.0; 7]); 40];
-        let mut n = 0;
-        for off in SEED_OFFSETS {
-            let (raw, within) = self.0.fitted(pose, f0 + off, q0);
-            for (r, w) in raw.items.as_slice().iter().zip(within) {
-                all[n] = (w, max_change(&r.q, q0), r.q);
-                n += 1;
+        self.add_at(pose, f0, q0, None, &mut all);
+        let nearest = all.best(false);
+        let within = all.best(true);
+        if let Some(n) = nearest {
+            self.refine(pose, q0, f0, n, &mut all);
+        }
+        if let Some(w) = within.filter(|w| Some(w.branch) != nearest.map(|n| n.branch)) {
+            self.refine(pose, q0, f0, w, &mut all);
+        }
+        if within.is_none() {
+            // None within limits at q0's own free value: look around it.
+            for off in SEED_OFFSETS {
+                self.add_at(pose, f0 + off, q0, None, &mut all);
             }
         }
-        let all: &mut [Ranked7] = &mut all[..n];
-        all.sort_by(|a, b| within_then_nearest((a.0, a.1), (b.0, b.1)));
-        for (_, _, q) in all.iter().take(MAX_SEEDS) {
+        let items = all.items.as_mut_slice();
+        items.sort_by(|a, b| within_then_nearest((a.within, a.cost), (b.within, b.cost)));
+        for c in items.iter().take(MAX_SEEDS) {
             let mut s = [0.0; MAX_DOF];
-            s[..7].copy_from_slice(q);
+            s[..7].copy_from_slice(&c.q);
             out.push(s);
         }
     }
@@ -193,6 +249,73 @@ impl ClosedForm for SevenRClosedForm {
 }
 
 impl SevenRClosedForm {
+    /// Adds the solutions at free value `free` (of branch `only`, or all),
+    /// fitted into the limits nearest `q0`, to `all`.
+    fn add_at(
+        &self,
+        pose: &Transform,
+        free: f64,
+        q0: &[f64],
+        only: Option<Branch>,
+        all: &mut Seeds7,
+    ) {
+        let (raw, within) = self.0.fitted_only(pose, free, q0, only);
+        for (r, w) in raw.items.as_slice().iter().zip(within) {
+            all.push(Seed7 {
+                within: w,
+                cost: seed_cost(&r.q, q0),
+                q: r.q,
+                branch: r.branch,
+            });
+        }
+    }
+
+    /// Refines the free value of `start`'s branch towards the solution
+    /// nearest `q0` (weighted distance, whatever the limits): three
+    /// parabolic steps from `f0` (samples at `-+ 0.05`, `-+ 0.01`, then
+    /// `-+ 0.002` around the last vertex, a tenth of that where the branch
+    /// ends within the step; each vertex at most [`REFINE_STEP`] away),
+    /// adding every within-limits solution met to `all`.
+    fn refine(&self, pose: &Transform, q0: &[f64], f0: f64, start: Seed7, all: &mut Seeds7) {
+        let (lo, hi) = self.0.free_domain();
+        let periodic = self.0.family() == Family7::Srs;
+        let mut at = |f: f64| -> Option<f64> {
+            let f = if periodic { f } else { f.clamp(lo, hi) };
+            let mut one = Seeds7::default();
+            self.add_at(pose, f, q0, Some(start.branch), &mut one);
+            let c = one
+                .items
+                .as_slice()
+                .iter()
+                .find(|c| c.branch == start.branch)?;
+            if c.within {
+                all.push(*c);
+            }
+            Some(c.cost)
+        };
+        let (mut centre, mut d0) = (f0, start.cost);
+        for mut h in [0.05, 0.01, 0.002] {
+            // A branch that ends within h of the centre: a shorter step.
+            let mut sides = (at(centre - h), at(centre + h));
+            if sides.0.is_none() || sides.1.is_none() {
+                h *= 0.1;
+                sides = (at(centre - h), at(centre + h));
+            }
+            let (Some(dm), Some(dp)) = sides else {
+                return;
+            };
+            let curve = dm + dp - 2.0 * d0;
+            if !(curve > 0.0) {
+                return;
+            }
+            centre += (h * (dm - dp) / (2.0 * curve)).clamp(-REFINE_STEP, REFINE_STEP);
+            match at(centre) {
+                Some(d) => d0 = d,
+                None => return,
+            }
+        }
+    }
+
     /// Follows the within-limits solution nearest the previous one, at the
     /// free value moving linearly from `start`'s to `free_end` (the shorter
     /// way round for the swivel; `start`'s own when `None`) or at the

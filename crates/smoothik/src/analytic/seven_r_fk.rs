@@ -141,7 +141,8 @@ impl Chain7 {
             let a = joint.axis.into_inner() * joint.multiplier.signum();
             let q = to_z(&a);
             let offset = Rotation3::from_axis_angle(&joint.axis, joint.offset);
-            let link = before * joint.origin * Transform::from_parts(Translation3::identity(), offset * q);
+            let link =
+                before * joint.origin * Transform::from_parts(Translation3::identity(), offset * q);
             links[i] = Frame::of(&link);
             before = Transform::from_parts(Translation3::identity(), q.inverse());
         }

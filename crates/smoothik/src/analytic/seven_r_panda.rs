@@ -4,7 +4,8 @@
 //! `M = g T(0)^-1 E_6(q7)^-1` the arm is `E_0 ... E_5 = M`:
 //! - `E_0 E_1 E_2` fix `S` and `E_4`, `E_5` fix `P`, so
 //!   `|E_3 P - S| = |P - M^-1 S| = |t|` with `t = M^-1 S - P` gives `q3`
-//!   (subproblem 3: *elbow*);
+//!   (subproblem 3: *elbow*; flagged singular within `ELBOW_FLAG` rad of
+//!   its double root, the elbow stretched or folded);
 //! - `R_5^T R_4^T u = t` with `u = E_3^-1 S - P`: `h_5 . R_4^T u = h_5 . t`
 //!   gives `q4` (subproblem 4: *wrist*), then `R_5 t = R_4^T u` gives `q5`
 //!   (subproblem 1; free when `t` lies along axis 5);
@@ -18,9 +19,9 @@
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use super::seven_r_fk::{normal_unit, Frame};
-use super::seven_r_solve::Confirm;
+use super::seven_r_solve::{wanted, Confirm, ELBOW_FLAG};
 use super::seven_r_trig::{
-    rotate, rotation, sp1_or, spherical_three, trig_roots, Angle, Labelled, Sp4, Three,
+    near_double, rotate, rotation, sp1_or, spherical_three, trig_roots, Angle, Labelled, Sp4, Three,
 };
 use super::solution::Branch;
 use super::subproblems::Few;
@@ -100,16 +101,29 @@ pub(crate) fn solve_panda(
     let rg = Matrix3::from_data(nalgebra::ArrayStorage(goal.r));
     let pg = Vector3::from(goal.t);
     // t = E_6 T(0) g^-1 S - P; R_M = R_g R_home^T R_6^T.
-    let y = k.home.transform_point(&Point3::from(rg.tr_mul(&(k.s - pg)))).coords;
+    let y = k
+        .home
+        .transform_point(&Point3::from(rg.tr_mul(&(k.s - pg))))
+        .coords;
     let t = k.o6 + r7 * (y - k.o6) - k.p;
     let rm = rg * k.home_rt * r7.transpose();
     let d2 = t.norm_squared();
     let mut flag = false;
     let singular = &mut flag;
     let (ea, eb, ec) = k.elbow;
-    let elbows = trig_roots(ea, eb, ec - 0.5 * d2, hint[3], singular);
+    let ce = ec - 0.5 * d2;
+    // The elbow stretched or folded (the distance at its extreme, a double
+    // root found only to about sqrt(eps)): flagged within ELBOW_FLAG rad.
+    if near_double(ea, eb, ce, 0.5 * ELBOW_FLAG * ELBOW_FLAG) {
+        *singular = true;
+    }
+    let elbows = trig_roots(ea, eb, ce, hint[3], singular);
     let tail6 = confirm.chain.before(6, confirm.cs(a7), confirm.chain.end());
+    let want = confirm.want();
     for &(q3, elbow) in elbows.as_slice() {
+        if !wanted(want[0], elbow) {
+            continue;
+        }
         let u = (k.o3 - k.p) + rotate(&h[3], q3.inv(), &(k.s - k.o3));
         // h_5 . R(-h_4, q4) u = h_5 . t.
         let kk = -h[4];
@@ -118,6 +132,9 @@ pub(crate) fn solve_panda(
         let c = h[5].dot(&t) - h[5].dot(&kk) * ku;
         let mut wrists = Few::<Wrist, 2>::default();
         for &(q4, label) in trig_roots(a, b, c, hint[4], singular).as_slice() {
+            if !wanted(want[2], label) {
+                continue;
+            }
             let q5 = sp1_or(&h[5], &t, &rotate(&h[4], q4.inv(), &u), hint[5], singular);
             wrists.push((q4, q5, label));
         }
@@ -133,9 +150,17 @@ pub(crate) fn solve_panda(
                 &k.x2,
                 (&back(&h[2]), &back(&k.x2)),
                 [hint[0], hint[1]],
+                want[1],
                 singular,
             );
-            confirm_wrist(confirm, &tail6, (q3, elbow), (q4, q5, wrist), &shoulders, a7);
+            confirm_wrist(
+                confirm,
+                &tail6,
+                (q3, elbow),
+                (q4, q5, wrist),
+                &shoulders,
+                a7,
+            );
         }
     }
     confirm.singular |= flag;

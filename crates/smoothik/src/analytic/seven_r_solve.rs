@@ -94,10 +94,27 @@ pub(crate) struct Confirm<'a> {
     polished: (f64, f64),
     /// Whether a singular configuration was met.
     pub(crate) singular: bool,
+    /// The only branch wanted (`None`: every branch).
+    only: Option<Branch>,
     found: Few<Raw7, 8>,
 }
 
+/// Whether label `label` (`0` counts as `+1`) is the sign `want` asks for.
+#[inline(always)]
+pub(crate) fn wanted(want: Option<i8>, label: i8) -> bool {
+    want.map_or(true, |w| (w < 0) == (label < 0))
+}
+
 impl Confirm<'_> {
+    /// The elbow, shoulder and wrist labels wanted (`None`: any).
+    #[inline(always)]
+    pub(crate) fn want(&self) -> [Option<i8>; 3] {
+        match self.only {
+            None => [None; 3],
+            Some(b) => [Some(b.elbow), Some(b.shoulder), Some(b.wrist)],
+        }
+    }
+
     /// `(cos q, sin q)` of the returned angle (by `sin_cos` of `a.q`: the
     /// FK sees the returned value, not the closed form's cosine and sine).
     #[inline(always)]
@@ -123,6 +140,19 @@ impl Confirm<'_> {
 /// (7 values), polished where needed and FK-confirmed; angles in
 /// `(-pi, pi]`. Allocation-free.
 pub fn solve7(axes: &Axes7, goal: &Transform, free: f64, hint: &[f64]) -> RawSet7 {
+    solve7_only(axes, goal, free, hint, None)
+}
+
+/// [`solve7`] for the branch `only` alone (its labels' signs, `0` counting
+/// as `+1`; `None`: every branch): the other branches' roots are skipped
+/// before their FK (the band edges' bisection).
+pub fn solve7_only(
+    axes: &Axes7,
+    goal: &Transform,
+    free: f64,
+    hint: &[f64],
+    only: Option<Branch>,
+) -> RawSet7 {
     let goal = Frame::of(goal);
     let p = POLISHED * axes.scale;
     let mut confirm = Confirm {
@@ -132,6 +162,7 @@ pub fn solve7(axes: &Axes7, goal: &Transform, free: f64, hint: &[f64]) -> RawSet
         fixed: (axes.family == Family7::Panda).then_some(6),
         polished: (p * p, POLISHED * POLISHED),
         singular: false,
+        only,
         found: Few::default(),
     };
     match &axes.fast.consts {

@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use super::family::not_applicable;
 use super::seven_r::{recognise7, Axes7, Family7};
-use super::seven_r_solve::{solve7, srs_swivel_of, wrist_out_of_reach, RawSet7};
+use super::seven_r_solve::{solve7, solve7_only, srs_swivel_of, wrist_out_of_reach, RawSet7};
 use super::solution::{check_goal, max_change};
 use super::solution::{fit_into_limits, make_solution, rank, Branch, Cost, Solution};
 use crate::error::{check_finite, Error, Result};
@@ -172,7 +172,18 @@ impl SevenR {
     /// The raw solutions at `free` fitted into the limits nearest `near`
     /// (7 values), and which lie within limits. Allocation-free.
     pub(crate) fn fitted(&self, goal: &Transform, free: f64, near: &[f64]) -> (RawSet7, [bool; 8]) {
-        let mut raw = solve7(&self.axes, goal, free, near);
+        self.fitted_only(goal, free, near, None)
+    }
+
+    /// [`SevenR::fitted`] for the branch `only` alone (`None`: every branch).
+    pub(crate) fn fitted_only(
+        &self,
+        goal: &Transform,
+        free: f64,
+        near: &[f64],
+        only: Option<Branch>,
+    ) -> (RawSet7, [bool; 8]) {
+        let mut raw = solve7_only(&self.axes, goal, free, near, only);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
             within[k] = fit_into_limits(&self.model, &mut r.q, near);
@@ -315,9 +326,15 @@ impl SevenR {
     /// Bisection between `out` (branch `b` infeasible) and `inside`
     /// (feasible): the edge nearest the feasible side.
     fn edge(&self, goal: &Transform, b: usize, mut out: f64, mut inside: f64, near: &[f64]) -> f64 {
+        let only = Some(label_of(b));
         for _ in 0..30 {
             let mid = 0.5 * (out + inside);
-            if self.feasible_at(goal, mid, near)[b] {
+            let (raw, within) = self.fitted_only(goal, mid, near, only);
+            let found = raw.items.as_slice().iter().zip(within);
+            if found
+                .into_iter()
+                .any(|(r, w)| w && branch_index(&r.branch) == b)
+            {
                 inside = mid;
             } else {
                 out = mid;

@@ -11,7 +11,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::seven_r_fk::{normal_unit, Frame};
-use super::seven_r_solve::{Confirm, ELBOW_FLAG};
+use super::seven_r_solve::{wanted, Confirm, ELBOW_FLAG};
 use super::seven_r_trig::{
     angle_of, rotate, sp1_or, spherical_three, trig_roots, Labelled, Sp4, Three,
 };
@@ -92,7 +92,11 @@ impl SrsConsts {
 
 /// The unit normal of the triangle `(a1, a2)` (sense of `a1 x a2`), the
 /// part of `h4` normal to `a1` when they are aligned.
-pub(crate) fn plane_normal(a1: &Vector3<f64>, a2: &Vector3<f64>, h4: &Vector3<f64>) -> Vector3<f64> {
+pub(crate) fn plane_normal(
+    a1: &Vector3<f64>,
+    a2: &Vector3<f64>,
+    h4: &Vector3<f64>,
+) -> Vector3<f64> {
     let n = a1.cross(a2);
     let nn = n.norm();
     if nn > 1e-12 * a1.norm() * a2.norm().max(1e-300) {
@@ -153,7 +157,11 @@ pub(crate) fn solve_srs(
     let mut flag = false;
     let singular = &mut flag;
     let (ea, eb, ec) = k.elbow;
+    let want = confirm.want();
     for &(q4, elbow) in trig_roots(ea, eb, ec - 0.5 * d * d, hint[3], singular).as_slice() {
+        if !wanted(want[0], elbow) {
+            continue;
+        }
         let a2 = k.a1 + rotate(&h[3], q4, &k.bw);
         // The straight elbow is a double root of the distance equation,
         // found only to about sqrt(eps): flag within ELBOW_FLAG.
@@ -168,6 +176,7 @@ pub(crate) fn solve_srs(
             &k.x3,
             (&(r123 * h[2]), &(r123 * k.x3)),
             [hint[0], hint[1]],
+            want[1],
             singular,
         );
         // R_w v = R4^T R_123^T R_M v.
@@ -175,6 +184,9 @@ pub(crate) fn solve_srs(
         let wx = rotate(&h[3], q4.inv(), &r123.tr_mul(&mx7));
         let mut wrists = Few::<Three, 2>::default();
         for &(q6, wrist) in k.wrist.roots(h[4].dot(&w7), hint[5], singular).as_slice() {
+            if !wanted(want[2], wrist) {
+                continue;
+            }
             let q5 = sp1_or(&h[4], &rotate(&h[5], q6, &h[6]), &w7, hint[4], singular);
             let z = rotate(&h[5], q6.inv(), &rotate(&h[4], q5.inv(), &wx));
             wrists.push(([q5, q6, angle_of(&h[6], &k.x7, &z)], wrist));

@@ -119,6 +119,13 @@ pub fn trig_roots(a: f64, b: f64, c: f64, hint: f64, singular: &mut bool) -> Few
     out
 }
 
+/// Whether `a cos x + b sin x = c` is within `tol` of its double root:
+/// `|c| >= (1 - tol) hypot(a, b)`.
+#[inline(always)]
+pub fn near_double(a: f64, b: f64, c: f64, tol: f64) -> bool {
+    c.abs() >= (1.0 - tol) * (a * a + b * b).sqrt()
+}
+
 /// `R(k, angle) v` (Rodrigues; `k` unit).
 #[inline(always)]
 pub fn rotate(k: &Vector3<f64>, a: Angle, v: &Vector3<f64>) -> Vector3<f64> {
@@ -211,7 +218,8 @@ pub type Three = ([Angle; 3], i8);
 /// `v3 = R h_3` and `vx = R x_3` (`x_3` unit normal to `h_3`; `shoulder`
 /// the constants of `h_1 . R(h_2, q2) h_3 = h_1 . v3`): `q2` by
 /// subproblem 4 (the label), `q1` by subproblem 1 (the hint's when axes 1
-/// and 3 align), `q3` from `R(h_3, q3) x_3 = (R_1 R_2)^T vx`.
+/// and 3 align), `q3` from `R(h_3, q3) x_3 = (R_1 R_2)^T vx`; only the
+/// roots of `q2` whose label has the sign `want` (`None`: both).
 #[inline(always)]
 pub fn spherical_three(
     h: [&Vector3<f64>; 3],
@@ -219,10 +227,14 @@ pub fn spherical_three(
     x3: &Vector3<f64>,
     (v3, vx): (&Vector3<f64>, &Vector3<f64>),
     hint: [f64; 2],
+    want: Option<i8>,
     singular: &mut bool,
 ) -> Few<Three, 2> {
     let mut out = Few::default();
     for &(q2, label) in shoulder.roots(h[0].dot(v3), hint[1], singular).as_slice() {
+        if !super::seven_r_solve::wanted(want, label) {
+            continue;
+        }
         let q1 = sp1_or(h[0], &rotate(h[1], q2, h[2]), v3, hint[0], singular);
         let z = rotate(h[1], q2.inv(), &rotate(h[0], q1.inv(), vx));
         out.push(([q1, q2, angle_of(h[2], x3, &z)], label));
