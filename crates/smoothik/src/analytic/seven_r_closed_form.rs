@@ -38,6 +38,10 @@ pub const SEED_WEIGHTS: [f64; 7] = [1.0; 7];
 /// Largest step of the free value \[rad\] of the seeds' refinement.
 const REFINE_STEP: f64 = 0.5;
 
+/// Weighted squared distance to `q0` below which the nearest seed is not
+/// refined (`q0` itself solves the goal).
+const REFINED: f64 = 1e-16;
+
 /// One seed candidate: within limits, its weighted squared distance to
 /// `q0`, the joint values.
 #[derive(Debug, Clone, Copy, Default)]
@@ -48,8 +52,8 @@ struct Seed7 {
     branch: Branch,
 }
 
-/// The candidates of the seeds (8 at `q0`'s free value and up to 30 from
-/// the refinements, or 8 at each of 5 free values and 15 from one refinement).
+/// The candidates of the seeds (8 at each of at most 5 free values and up
+/// to 10 from the refinement).
 #[derive(Debug, Default)]
 struct Seeds7 {
     items: Few<Seed7, 64>,
@@ -121,13 +125,13 @@ impl ClosedForm for SevenRClosedForm {
         let mut all = Seeds7::default();
         let f0 = self.0.free_of(q0);
         self.add_at(pose, f0, q0, None, &mut all);
-        let nearest = all.best(false);
+        // Refine the nearest within-limits branch (the nearest of any when
+        // none is within limits: it may enter them), unless q0 solves it.
         let within = all.best(true);
-        if let Some(n) = nearest {
-            self.refine(pose, q0, f0, n, &mut all);
-        }
-        if let Some(w) = within.filter(|w| Some(w.branch) != nearest.map(|n| n.branch)) {
-            self.refine(pose, q0, f0, w, &mut all);
+        if let Some(start) = within.or_else(|| all.best(false)) {
+            if start.cost > REFINED {
+                self.refine(pose, q0, f0, start, &mut all);
+            }
         }
         if within.is_none() {
             // None within limits at q0's own free value: look around it.
@@ -271,30 +275,32 @@ impl SevenRClosedForm {
     }
 
     /// Refines the free value of `start`'s branch towards the solution
-    /// nearest `q0` (weighted distance, whatever the limits): three
-    /// parabolic steps from `f0` (samples at `-+ 0.05`, `-+ 0.01`, then
-    /// `-+ 0.002` around the last vertex, a tenth of that where the branch
-    /// ends within the step; each vertex at most [`REFINE_STEP`] away),
-    /// adding every within-limits solution met to `all`.
+    /// nearest `q0` (weighted distance, whatever the limits): two
+    /// parabolic steps from `f0` (samples at `-+ 0.05`, then `-+ 0.01`
+    /// around the first vertex, a tenth of that where the branch ends
+    /// within the step; each vertex at most [`REFINE_STEP`] away), adding
+    /// every within-limits solution met to `all`.
     fn refine(&self, pose: &Transform, q0: &[f64], f0: f64, start: Seed7, all: &mut Seeds7) {
         let (lo, hi) = self.0.free_domain();
         let periodic = self.0.family() == Family7::Srs;
         let mut at = |f: f64| -> Option<f64> {
             let f = if periodic { f } else { f.clamp(lo, hi) };
-            let mut one = Seeds7::default();
-            self.add_at(pose, f, q0, Some(start.branch), &mut one);
-            let c = one
-                .items
-                .as_slice()
-                .iter()
-                .find(|c| c.branch == start.branch)?;
-            if c.within {
-                all.push(*c);
+            let (raw, within) = self.0.fitted_only(pose, f, q0, Some(start.branch));
+            let items = raw.items.as_slice();
+            let k = items.iter().position(|r| r.branch == start.branch)?;
+            let cost = seed_cost(&items[k].q, q0);
+            if within[k] {
+                all.push(Seed7 {
+                    within: true,
+                    cost,
+                    q: items[k].q,
+                    branch: start.branch,
+                });
             }
-            Some(c.cost)
+            Some(cost)
         };
         let (mut centre, mut d0) = (f0, start.cost);
-        for mut h in [0.05, 0.01, 0.002] {
+        for mut h in [0.05, 0.01] {
             // A branch that ends within h of the centre: a shorter step.
             let mut sides = (at(centre - h), at(centre + h));
             if sides.0.is_none() || sides.1.is_none() {
@@ -305,7 +311,7 @@ impl SevenRClosedForm {
                 return;
             };
             let curve = dm + dp - 2.0 * d0;
-            if !(curve > 0.0) {
+            if curve.is_nan() || curve <= 0.0 {
                 return;
             }
             centre += (h * (dm - dp) / (2.0 * curve)).clamp(-REFINE_STEP, REFINE_STEP);

@@ -58,8 +58,8 @@ impl Frame {
             out
         };
         let mut t = col(&b.t);
-        for i in 0..3 {
-            t[i] += self.t[i];
+        for (x, y) in t.iter_mut().zip(self.t) {
+            *x += y;
         }
         Frame {
             r: [col(&b.r[0]), col(&b.r[1]), col(&b.r[2])],
