@@ -1,5 +1,8 @@
 //! The 7R families' [`ClosedForm`] for generic code: `auto`'s seeds (the
-//! solutions at a few free values around `q0`'s own, nearest `q0` first),
+//! solutions at `q0`'s own free value and along the nearest branch's
+//! refined free value, within limits first, then nearest `q0` by the
+//! weighted distance [`SEED_WEIGHTS`]; other free values only when none at
+//! `q0`'s is within limits),
 //! the out-of-reach proof (the wrist point beyond the elbow's reach for
 //! every free value), path mode's candidates (the within-limits solutions
 //! over sampled free values) and a continuity check that follows the
