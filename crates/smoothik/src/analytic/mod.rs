@@ -44,6 +44,7 @@ pub mod planar3r;
 pub mod redundant3r;
 pub mod seven_r;
 pub mod seven_r_closed_form;
+mod seven_r_confirm;
 pub mod seven_r_fk;
 pub mod seven_r_panda;
 mod seven_r_polish;

@@ -25,7 +25,8 @@
 use nalgebra::Vector3;
 
 use super::seven_r_fk::Chain7;
-use super::seven_r_solve::Fast7;
+use super::seven_r_panda::PandaConsts;
+use super::seven_r_srs::SrsConsts;
 use super::six_r::{arm_scale, line_distance, meet, parallel, read_axes, AXIS_TOLERANCE};
 use crate::kinematics::fk::tool_pose;
 use crate::model::{Model, Transform};
@@ -88,6 +89,49 @@ impl Axes7 {
     /// The fast FK of the arm ([`Chain7`]), equal to the model's to rounding.
     pub fn chain(&self) -> &Chain7 {
         &self.fast.chain
+    }
+}
+
+/// The family's constants of the closed form.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Consts7 {
+    /// SRS.
+    Srs(SrsConsts),
+    /// Panda.
+    Panda(PandaConsts),
+}
+
+/// What the 7R closed forms precompute at recognition: the fast FK and the
+/// family's constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fast7 {
+    /// The re-framed chain of the fast FK.
+    pub chain: Chain7,
+    /// The family's constants.
+    pub consts: Consts7,
+}
+
+impl Fast7 {
+    /// The precomputed parts of `model`, whose axes `h` through points `o`,
+    /// shoulder `s`, points `e`, `w` (see [`Axes7`]) and tool pose `home`
+    /// at `q = 0` were recognised as `family`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        model: &Model,
+        family: Family7,
+        h: &[Vector3<f64>; 7],
+        o: &[Vector3<f64>; 7],
+        (s, e, w): (&Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
+        home: &Transform,
+    ) -> Fast7 {
+        let consts = match family {
+            Family7::Srs => Consts7::Srs(SrsConsts::new(h, s, e, w, home)),
+            Family7::Panda => Consts7::Panda(PandaConsts::new(h, o, s, w, home)),
+        };
+        Fast7 {
+            chain: Chain7::new(model),
+            consts,
+        }
     }
 }
 

@@ -18,10 +18,11 @@
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
+use super::seven_r_confirm::{Confirm, ELBOW_FLAG};
 use super::seven_r_fk::{normal_unit, Frame};
-use super::seven_r_solve::{wanted, Confirm, ELBOW_FLAG};
 use super::seven_r_trig::{
-    near_double, rotate, rotation, sp1_or, spherical_three, trig_roots, Angle, Labelled, Sp4, Three,
+    near_double, rotate, rotation, sp1_or, spherical_three, trig_roots, wanted, Angle, Labelled,
+    Sp4, Three,
 };
 use super::solution::Branch;
 use super::subproblems::Few;

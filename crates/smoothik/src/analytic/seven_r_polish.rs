@@ -5,12 +5,26 @@
 
 use nalgebra::{Matrix6, SMatrix, Vector6};
 
+use nalgebra::Vector3;
+
 use super::paden_kahan::rot;
-use super::seven_r::Axes7;
-use super::seven_r_fk::Frame;
-use super::seven_r_solve::{CONFIRM_TOLERANCE, POLISHED};
+use super::seven_r_fk::{Chain7, Frame};
+use super::six_r_solve::CONFIRM_TOLERANCE;
 use crate::kinematics::task::{orientation_error, wrap_angle};
 use crate::model::Transform;
+
+/// FK error below which a solution is not polished (m per metre of scale, rad).
+pub(crate) const POLISHED: f64 = 1e-13;
+
+/// What the polishing needs of a recognised arm: its fast FK, its axes
+/// `h` through points `o` (world frame, `q = 0`) and its scale (m).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Polish<'a> {
+    pub(crate) chain: &'a Chain7,
+    pub(crate) h: &'a [Vector3<f64>; 7],
+    pub(crate) o: &'a [Vector3<f64>; 7],
+    pub(crate) scale: f64,
+}
 
 /// Damping `lambda^2` of the polishing steps: singular values of the
 /// Jacobian far below `1e-6` (a shoulder or wrist nearly aligned) take no
@@ -32,7 +46,7 @@ fn errors(at: &Frame, goal: &Frame) -> (f64, f64) {
 /// within the confirmation tolerance ([`CONFIRM_TOLERANCE`] times the
 /// scale, and rad).
 pub(crate) fn polish_confirm(
-    axes: &Axes7,
+    axes: &Polish<'_>,
     goal: &Frame,
     q: &mut [f64; 7],
     fixed: Option<usize>,
@@ -40,7 +54,7 @@ pub(crate) fn polish_confirm(
     if q.iter().any(|x| !x.is_finite()) {
         return false;
     }
-    let chain = &axes.fast.chain;
+    let chain = axes.chain;
     let target = goal.transform();
     let (mut best, mut best_err) = (*q, (f64::INFINITY, f64::INFINITY));
     for step in 0..=3 {
@@ -63,7 +77,7 @@ pub(crate) fn polish_confirm(
 /// One damped least-squares step on `q` from its tool pose `at`; `false`
 /// when it fails (then `q` is unchanged).
 fn newton_step(
-    axes: &Axes7,
+    axes: &Polish<'_>,
     goal: &Transform,
     at: &Transform,
     q: &mut [f64; 7],

@@ -43,97 +43,17 @@
 use nalgebra::Vector3;
 
 use super::paden_kahan::rot;
-use super::seven_r::{Axes7, Family7};
-use super::seven_r_fk::{cs, Chain7, Cs, Frame};
+use super::seven_r::{Axes7, Consts7, Family7};
+use super::seven_r_confirm::Confirm;
+pub use super::seven_r_confirm::{Raw7, RawSet7, ELBOW_FLAG};
+use super::seven_r_fk::Frame;
 use super::seven_r_panda::solve_panda;
-use super::seven_r_polish::polish_confirm;
+use super::seven_r_polish::{Polish, POLISHED};
 use super::seven_r_srs::{plane_normal, solve_srs, swivel_frame};
-use super::seven_r_trig::Angle;
 pub use super::six_r_solve::CONFIRM_TOLERANCE;
 use super::solution::Branch;
 use super::subproblems::Few;
 use crate::model::{Model, Transform};
-
-/// One raw 7R solution: joint values (rad, wrapped to `(-pi, pi]`) and branch.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Raw7 {
-    /// Joint values \[rad\].
-    pub q: [f64; 7],
-    /// Branch labels.
-    pub branch: Branch,
-}
-
-/// Up to eight raw solutions at one free value and the singular flag.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct RawSet7 {
-    /// The FK-confirmed solutions.
-    pub items: Few<Raw7, 8>,
-    /// Whether a free angle (or the straight elbow) was met: the solutions
-    /// then represent a continuum.
-    pub singular: bool,
-}
-
-/// Below this sine of the angle between upper and lower arm, the elbow is
-/// flagged straight (singular).
-pub const ELBOW_FLAG: f64 = 1e-6;
-
-/// FK error below which a solution is not polished (m per metre of scale, rad).
-pub(crate) const POLISHED: f64 = 1e-13;
-
-/// The FK confirmation of the closed forms' candidates: each one's tool
-/// pose (computed by the caller with shared products) against the goal;
-/// the confirmed ones collected, the others polished first or dropped.
-pub(crate) struct Confirm<'a> {
-    /// The fast FK.
-    pub(crate) chain: &'a Chain7,
-    axes: &'a Axes7,
-    goal: Frame,
-    /// The joint held fixed by the polishing (the Panda's `q7`).
-    fixed: Option<usize>,
-    /// Squared thresholds of the unpolished path (position, rotation).
-    polished: (f64, f64),
-    /// Whether a singular configuration was met.
-    pub(crate) singular: bool,
-    /// The only branch wanted (`None`: every branch).
-    only: Option<Branch>,
-    found: Few<Raw7, 8>,
-}
-
-/// Whether label `label` (`0` counts as `+1`) is the sign `want` asks for.
-#[inline(always)]
-pub(crate) fn wanted(want: Option<i8>, label: i8) -> bool {
-    want.map_or(true, |w| (w < 0) == (label < 0))
-}
-
-impl Confirm<'_> {
-    /// The elbow, shoulder and wrist labels wanted (`None`: any).
-    #[inline(always)]
-    pub(crate) fn want(&self) -> [Option<i8>; 3] {
-        match self.only {
-            None => [None; 3],
-            Some(b) => [Some(b.elbow), Some(b.shoulder), Some(b.wrist)],
-        }
-    }
-
-    /// `(cos q, sin q)` of the returned angle (by `sin_cos` of `a.q`: the
-    /// FK sees the returned value, not the closed form's cosine and sine).
-    #[inline(always)]
-    pub(crate) fn cs(&self, a: Angle) -> Cs {
-        cs(a.q)
-    }
-
-    /// Keeps `q` when `fk` (its tool pose) is within [`POLISHED`] of the
-    /// goal, else when its polished value confirms.
-    #[inline(always)]
-    pub(crate) fn check(&mut self, fk: &Frame, mut q: [f64; 7], branch: Branch) {
-        let (dp, dr) = fk.errors2(&self.goal);
-        if dp <= self.polished.0 && dr <= self.polished.1
-            || polish_confirm(self.axes, &self.goal, &mut q, self.fixed)
-        {
-            self.found.push(Raw7 { q, branch });
-        }
-    }
-}
 
 /// Every solution of `goal` (world pose of the tool) at free value `free`
 /// (SRS: the swivel angle; Panda: `q7`, rad), singular angles from `hint`
@@ -157,7 +77,12 @@ pub fn solve7_only(
     let p = POLISHED * axes.scale;
     let mut confirm = Confirm {
         chain: &axes.fast.chain,
-        axes,
+        axes: Polish {
+            chain: &axes.fast.chain,
+            h: &axes.h,
+            o: &axes.o,
+            scale: axes.scale,
+        },
         goal,
         fixed: (axes.family == Family7::Panda).then_some(6),
         polished: (p * p, POLISHED * POLISHED),
@@ -172,51 +97,6 @@ pub fn solve7_only(
     RawSet7 {
         items: confirm.found,
         singular: confirm.singular,
-    }
-}
-
-/// The family's constants of the closed form.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Consts7 {
-    /// SRS.
-    Srs(super::seven_r_srs::SrsConsts),
-    /// Panda.
-    Panda(super::seven_r_panda::PandaConsts),
-}
-
-/// What the 7R closed forms precompute at recognition: the fast FK and the
-/// family's constants.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Fast7 {
-    /// The re-framed chain of the fast FK.
-    pub chain: Chain7,
-    /// The family's constants.
-    pub consts: Consts7,
-}
-
-impl Fast7 {
-    /// The precomputed parts of `model`, whose axes `h` through points `o`,
-    /// shoulder `s`, points `e`, `w` (see [`Axes7`]) and tool pose `home`
-    /// at `q = 0` were recognised as `family`.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn new(
-        model: &Model,
-        family: Family7,
-        h: &[Vector3<f64>; 7],
-        o: &[Vector3<f64>; 7],
-        (s, e, w): (&Vector3<f64>, &Vector3<f64>, &Vector3<f64>),
-        home: &Transform,
-    ) -> Fast7 {
-        let consts = match family {
-            Family7::Srs => Consts7::Srs(super::seven_r_srs::SrsConsts::new(h, s, e, w, home)),
-            Family7::Panda => {
-                Consts7::Panda(super::seven_r_panda::PandaConsts::new(h, o, s, w, home))
-            }
-        };
-        Fast7 {
-            chain: Chain7::new(model),
-            consts,
-        }
     }
 }
 

@@ -10,10 +10,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::seven_r_confirm::{Confirm, ELBOW_FLAG};
 use super::seven_r_fk::{normal_unit, Frame};
-use super::seven_r_solve::{wanted, Confirm, ELBOW_FLAG};
 use super::seven_r_trig::{
-    angle_of, rotate, sp1_or, spherical_three, trig_roots, Labelled, Sp4, Three,
+    angle_of, rotate, sp1_or, spherical_three, trig_roots, wanted, Labelled, Sp4, Three,
 };
 use super::solution::Branch;
 use super::subproblems::Few;

@@ -232,7 +232,7 @@ pub fn spherical_three(
 ) -> Few<Three, 2> {
     let mut out = Few::default();
     for &(q2, label) in shoulder.roots(h[0].dot(v3), hint[1], singular).as_slice() {
-        if !super::seven_r_solve::wanted(want, label) {
+        if !wanted(want, label) {
             continue;
         }
         let q1 = sp1_or(h[0], &rotate(h[1], q2, h[2]), v3, hint[0], singular);
@@ -240,4 +240,10 @@ pub fn spherical_three(
         out.push(([q1, q2, angle_of(h[2], x3, &z)], label));
     }
     out
+}
+
+/// Whether label `label` (`0` counts as `+1`) is the sign `want` asks for.
+#[inline(always)]
+pub(crate) fn wanted(want: Option<i8>, label: i8) -> bool {
+    want.map_or(true, |w| (w < 0) == (label < 0))
 }

@@ -1,0 +1,83 @@
+//! The FK confirmation of the 7R closed forms' candidates ([`Confirm`]) and
+//! their raw solutions ([`Raw7`], [`RawSet7`]): each candidate's tool pose,
+//! computed by the closed form with the products it shares with other
+//! candidates ([`seven_r_fk`](super::seven_r_fk)), against the goal.
+
+use super::seven_r_fk::{cs, Chain7, Cs, Frame};
+use super::seven_r_polish::{polish_confirm, Polish};
+use super::seven_r_trig::Angle;
+use super::solution::Branch;
+use super::subproblems::Few;
+
+/// One raw 7R solution: joint values (rad, wrapped to `(-pi, pi]`) and branch.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Raw7 {
+    /// Joint values \[rad\].
+    pub q: [f64; 7],
+    /// Branch labels.
+    pub branch: Branch,
+}
+
+/// Up to eight raw solutions at one free value and the singular flag.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RawSet7 {
+    /// The FK-confirmed solutions.
+    pub items: Few<Raw7, 8>,
+    /// Whether a free angle (or the straight elbow) was met: the solutions
+    /// then represent a continuum.
+    pub singular: bool,
+}
+
+/// Below this sine of the angle between upper and lower arm, the elbow is
+/// flagged straight (singular).
+pub const ELBOW_FLAG: f64 = 1e-6;
+
+/// The FK confirmation of the closed forms' candidates: each one's tool
+/// pose (computed by the caller with shared products) against the goal;
+/// the confirmed ones collected, the others polished first or dropped.
+pub(crate) struct Confirm<'a> {
+    /// The fast FK.
+    pub(crate) chain: &'a Chain7,
+    /// The axes and points (world, `q = 0`) and the scale, for polishing.
+    pub(crate) axes: Polish<'a>,
+    pub(crate) goal: Frame,
+    /// The joint held fixed by the polishing (the Panda's `q7`).
+    pub(crate) fixed: Option<usize>,
+    /// Squared thresholds of the unpolished path (position, rotation).
+    pub(crate) polished: (f64, f64),
+    /// Whether a singular configuration was met.
+    pub(crate) singular: bool,
+    /// The only branch wanted (`None`: every branch).
+    pub(crate) only: Option<Branch>,
+    pub(crate) found: Few<Raw7, 8>,
+}
+
+impl Confirm<'_> {
+    /// The elbow, shoulder and wrist labels wanted (`None`: any).
+    #[inline(always)]
+    pub(crate) fn want(&self) -> [Option<i8>; 3] {
+        match self.only {
+            None => [None; 3],
+            Some(b) => [Some(b.elbow), Some(b.shoulder), Some(b.wrist)],
+        }
+    }
+
+    /// `(cos q, sin q)` of the returned angle (by `sin_cos` of `a.q`: the
+    /// FK sees the returned value, not the closed form's cosine and sine).
+    #[inline(always)]
+    pub(crate) fn cs(&self, a: Angle) -> Cs {
+        cs(a.q)
+    }
+
+    /// Keeps `q` when `fk` (its tool pose) is within [`POLISHED`] of the
+    /// goal, else when its polished value confirms.
+    #[inline(always)]
+    pub(crate) fn check(&mut self, fk: &Frame, mut q: [f64; 7], branch: Branch) {
+        let (dp, dr) = fk.errors2(&self.goal);
+        if dp <= self.polished.0 && dr <= self.polished.1
+            || polish_confirm(&self.axes, &self.goal, &mut q, self.fixed)
+        {
+            self.found.push(Raw7 { q, branch });
+        }
+    }
+}
