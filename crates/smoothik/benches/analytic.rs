@@ -86,8 +86,9 @@ fn bench_others(c: &mut Criterion) {
 }
 
 /// Every solution of one pose of the 6R families (UR5: 8 solutions; PUMA
-/// 560), the allocation-free raw solve and the full `SixR::solve` with
-/// ranking and `Solution`s.
+/// 560): the reference raw solve (`six_r_solve::solve_raw`), the fast one
+/// (`SixR::solve_raw`, every solution FK-confirmed) and the full
+/// `SixR::solve` with ranking and `Solution`s.
 fn bench_six_r(c: &mut Criterion) {
     for (name, model, q) in [
         ("ur5", robots::ur5(), [0.3, -1.1, 1.4, -0.6, 1.2, 0.4]),
@@ -103,6 +104,9 @@ fn bench_six_r(c: &mut Criterion) {
         println!("{name}: {n} solutions per solve");
         c.bench_function(&format!("analytic/six_r_raw_{name}"), |b| {
             b.iter(|| black_box(solve_raw(solver.axes(), &model, black_box(&goal), &q)))
+        });
+        c.bench_function(&format!("analytic/six_r_fast_{name}"), |b| {
+            b.iter(|| black_box(solver.solve_raw(black_box(&goal), &q)))
         });
         c.bench_function(&format!("analytic/six_r_all_{name}"), |b| {
             b.iter(|| black_box(solver.solve(black_box(&goal), Some(&q))))

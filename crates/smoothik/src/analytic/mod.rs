@@ -48,6 +48,8 @@ pub mod seven_r_solve;
 pub mod seven_r_solver;
 pub mod six_r;
 pub mod six_r_closed_form;
+pub mod six_r_fast;
+mod six_r_fast_forms;
 pub mod six_r_solve;
 pub mod solution;
 pub mod subproblems;

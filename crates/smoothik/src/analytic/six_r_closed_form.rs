@@ -13,7 +13,8 @@ use super::closed_form::{
 };
 use super::family::not_applicable;
 use super::six_r::{recognise, Axes};
-use super::six_r_solve::{solve_raw, RawSet};
+use super::six_r_fast::Fast6;
+use super::six_r_solve::RawSet;
 use super::solution::{
     check_goal, fit_into_limits, make_solution, max_change, rank, Cost, Solution,
 };
@@ -51,6 +52,7 @@ pub struct SixRSolutions {
 pub struct SixR {
     model: Model,
     axes: Axes,
+    fast: Fast6,
 }
 
 impl SixR {
@@ -60,6 +62,7 @@ impl SixR {
         let axes = recognise(model).map_err(|r| not_applicable("analytic", r))?;
         Ok(SixR {
             model: model.clone(),
+            fast: Fast6::new(&axes),
             axes,
         })
     }
@@ -74,6 +77,19 @@ impl SixR {
         &self.axes
     }
 
+    /// The model solved (a clone of the one recognised).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Every FK-confirmed solution of the world pose `goal` (joint values
+    /// wrapped into `(-pi, pi]`, not yet fitted into the limits), free
+    /// angles from `hint` (6 values, rad): the allocation-free core of
+    /// [`SixR::solve`] ([`Fast6::solve`]).
+    pub fn solve_raw(&self, goal: &Transform, hint: &[f64]) -> RawSet {
+        self.fast.solve(&self.model, &self.axes, goal, hint)
+    }
+
     /// Every solution of the world pose `goal` of the tool, free angles and
     /// whole-turn fitting from `hint` (6 values, rad; the middle of the
     /// limits when `None`). An unreachable pose gives no solutions.
@@ -85,7 +101,7 @@ impl SixR {
         let middle = self.model.middle();
         let hint = hint.unwrap_or(&middle);
         self.model.check_q(hint)?;
-        let raw = solve_raw(&self.axes, &self.model, goal, hint);
+        let raw = self.solve_raw(goal, hint);
         let cost = Cost::Weighted {
             reference: hint,
             weights: &UNIT_WEIGHTS,
@@ -104,7 +120,7 @@ impl SixR {
 
     /// The raw solutions fitted into the limits nearest `near`, without allocating.
     fn fitted(&self, goal: &Transform, near: &[f64]) -> (RawSet, [bool; 8]) {
-        let mut raw = solve_raw(&self.axes, &self.model, goal, near);
+        let mut raw = self.solve_raw(goal, near);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
             within[k] = fit_into_limits(&self.model, &mut r.q, near);
@@ -161,7 +177,7 @@ impl ClosedForm for SixRClosedForm {
         let Some(pose) = finite_pose(goal) else {
             return false;
         };
-        let raw = solve_raw(&self.0.axes, &self.0.model, pose, &[0.0; 6]);
+        let raw = self.0.solve_raw(pose, &[0.0; 6]);
         raw.items.is_empty()
     }
 

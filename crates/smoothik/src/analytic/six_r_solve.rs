@@ -136,7 +136,12 @@ pub(crate) fn fk_error(model: &Model, goal: &Transform, q: &[f64]) -> (Transform
 /// of the product of exponentials). Whether the final `q` is finite and
 /// within [`CONFIRM_TOLERANCE`]. One FK on the common path;
 /// allocation-free.
-fn polish_confirm(axes: &Axes, model: &Model, goal: &Transform, q: &mut [f64; 6]) -> bool {
+pub(crate) fn polish_confirm(
+    axes: &Axes,
+    model: &Model,
+    goal: &Transform,
+    q: &mut [f64; 6],
+) -> bool {
     if q.iter().any(|x| !x.is_finite()) {
         return false;
     }

@@ -1,0 +1,99 @@
+//! The fast path of the 6R closed forms (`analytic::six_r_fast`): its FK
+//! (product of exponentials on precomputed axis data) equals the model's
+//! general FK to 1e-12, and its solutions equal the reference
+//! `six_r_solve::solve_raw`'s (same count, branches and angles to 1e-9;
+//! the same count next to the wrist singularity),
+//! on every 6R arm of a family (built-ins, the real UR5 URDF, in other
+//! frames), including poses at the wrist singularity and unreachable ones.
+
+mod analytic_common;
+
+use analytic_common::*;
+use proptest::prelude::*;
+use smoothik::analytic::six_r_fast::Fast6;
+use smoothik::analytic::six_r_solve::{solve_raw, RawSet};
+use smoothik::analytic::SixR;
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::model::transform::{rot_x, rot_z, translation};
+use smoothik::model::{robots, Model};
+
+/// Every 6R arm of a family, in its own frame and with a moved base and tool.
+fn arms() -> Vec<Model> {
+    let frame = translation(0.3, -0.2, 0.5) * rot_x(0.7) * rot_z(-1.2);
+    let tool = translation(0.01, 0.02, 0.15) * rot_x(0.3);
+    let mut out = Vec::new();
+    for m in [
+        robots::ur5(),
+        robots::puma560(),
+        import("ur5/ur5_robot.urdf", Some("base_link"), Some("tool0")),
+    ] {
+        out.push(m.with_base(frame).with_tool(tool));
+        out.push(m);
+    }
+    out
+}
+
+/// Whether the two sets hold the same solutions (as sets: each of `a` has
+/// a partner in `b` with the same branch and angles within `tol`, and the
+/// counts agree) and the same singular flag.
+fn same_sets(a: &RawSet, b: &RawSet, tol: f64) -> bool {
+    a.singular == b.singular
+        && a.items.len() == b.items.len()
+        && a.items.as_slice().iter().all(|x| {
+            b.items
+                .as_slice()
+                .iter()
+                .any(|y| x.branch == y.branch && same_angles(&x.q, &y.q, tol))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn fast_fk_equals_the_general_fk(u in prop::collection::vec(0.0..1.0f64, 6)) {
+        for m in arms() {
+            let solver = SixR::new(&m).unwrap();
+            let fast = Fast6::new(solver.axes());
+            let q: [f64; 6] = config(&m, &u).try_into().unwrap();
+            let (a, b) = (fast.fk(&q), tool_pose(&m, &q));
+            let dp = (a.translation.vector - b.translation.vector).abs().max();
+            let dr = (a.rotation.matrix() - b.rotation.matrix()).abs().max();
+            prop_assert!(dp <= 1e-12 && dr <= 1e-12, "{}: {dp:e} {dr:e}", m.name());
+        }
+    }
+
+    #[test]
+    fn fast_solutions_equal_the_reference_ones(
+        u in prop::collection::vec(0.0..1.0f64, 6),
+        wrist in prop_oneof![Just(None), Just(Some(0.0)), (-1e-6..1e-6f64).prop_map(Some)],
+        far in prop::bool::weighted(0.1),
+    ) {
+        for m in arms() {
+            let solver = SixR::new(&m).unwrap();
+            let mut q = config(&m, &u);
+            if let Some(w) = wrist {
+                q[4] = w;
+            }
+            let mut goal = tool_pose(&m, &q);
+            if far {
+                goal.translation.vector.x += 5.0;
+            }
+            let fast = solver.solve_raw(&goal, &q);
+            let reference = solve_raw(solver.axes(), &m, &goal, &q);
+            // Near the wrist singularity the solutions are ill-conditioned
+            // (rounding moves them by ~1e-5): the same count there, the
+            // same solutions elsewhere.
+            if wrist.is_none() || wrist == Some(0.0) {
+                prop_assert!(same_sets(&fast, &reference, 1e-9), "{}: {fast:?} vs {reference:?}", m.name());
+            } else {
+                prop_assert_eq!(fast.items.len(), reference.items.len(), "{}", m.name());
+            }
+            prop_assert_eq!(fast.items.is_empty(), far);
+            for s in fast.items.as_slice() {
+                let (dp, dr) = error(&m, &s.q, &goal);
+                prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
+            }
+        }
+    }
+}
