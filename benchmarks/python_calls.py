@@ -1,14 +1,23 @@
-"""Per-call cost of the Python API (FK and Jacobian of the WAM and the Panda).
+"""Per-call cost of the Python API: FK and Jacobian of the WAM and the Panda,
+the binding overhead (a property read, a no-op-ish call), the analytic solver
+on the UR5 and `auto` on the Panda, iiwa and UR5.
 
 Run: ``.venv/bin/python benchmarks/python_calls.py``. Prints microseconds per
-call measured with timeit on one thread, with the machine and versions, so the
-binding overhead can be compared with the criterion numbers of
-``cargo bench -p smoothik --bench kinematics`` in the same run.
+call with the machine, versions and load average, so the binding overhead can
+be compared with the criterion numbers of ``cargo bench -p smoothik --bench
+kinematics`` (and ``analytic``, ``auto``) in the same run. FK and friends:
+best of 5 timeit repeats of one call (one thread). Analytic and auto: the
+median over 256 goals (FK of seeded uniform random configurations within the
+limits, from the middle of the ranges), one call per goal, every answer checked
+(``auto``: the percentage valid, converged within limits by FK).
 """
 
 from __future__ import annotations
 
+import os
 import platform
+import statistics
+import time
 import timeit
 
 import numpy as np
@@ -21,23 +30,63 @@ def per_call_us(fn, repeat: int = 5, number: int = 20000) -> float:
     return min(timeit.repeat(fn, repeat=repeat, number=number)) / number * 1e6
 
 
+def median_us(fn, args, rounds: int = 5) -> tuple[float, float, list]:
+    """Per-call times of `fn(a)` for each `a` in `args`, `rounds` passes:
+    the median over every call, the median of each goal's fastest pass (less
+    disturbed by other jobs on a shared machine), and the answers."""
+    best = [float("inf")] * len(args)
+    every = []
+    answers = [None] * len(args)
+    for _ in range(rounds):
+        for i, a in enumerate(args):
+            t0 = time.perf_counter()
+            answers[i] = fn(a)
+            t = time.perf_counter() - t0
+            every.append(t)
+            best[i] = min(best[i], t)
+    return statistics.median(every) * 1e6, statistics.median(best) * 1e6, answers
+
+
+def goals(robot, n: int = 256, seed: int = 1) -> list[np.ndarray]:
+    rng = np.random.default_rng(seed)
+    lo = np.maximum(robot.limits[:, 0], -np.pi)
+    hi = np.minimum(robot.limits[:, 1], np.pi)
+    return [robot.fk(q) for q in rng.uniform(lo, hi, size=(n, robot.dof))]
+
+
 def main() -> None:
     """Print a Markdown table of per-call costs."""
     print(
         f"machine: {platform.processor() or platform.machine()}, python {platform.python_version()}"
     )
-    print(f"smoothik {sik.__version__}, numpy {np.__version__}\n")
-    print("| robot | call | µs per call |")
+    print(f"smoothik {sik.__version__}, numpy {np.__version__}")
+    print(f"load average at the start: {os.getloadavg()}\n")
+    print("| robot | call | µs per call (median of all calls; of each goal's fastest pass) |")
     print("|---|---|---|")
     for name in ["wam", "panda"]:
         robot = sik.robots.load(name)
         q = robot.middle() + 0.1
         for label, fn in [
+            ("dof (property read)", lambda r=robot: r.dof),
             ("fk", lambda r=robot, q=q: r.fk(q)),
             ("jacobian", lambda r=robot, q=q: r.jacobian(q)),
             ("fk_frames", lambda r=robot, q=q: r.fk_frames(q)),
         ]:
             print(f"| {name} | {label} | {per_call_us(fn):.2f} |")
+    ur5 = sik.robots.ur5()
+    poses = goals(ur5)
+    med, fast, answers = median_us(lambda p: sik.analytic.solve(ur5, p), poses)
+    count = np.mean([len(a) for a in answers])
+    print(f"| ur5 | analytic.solve ({count:.2f} solutions) | {med:.2f}; {fast:.2f} |")
+    med, fast, _ = median_us(lambda p: [s.q for s in sik.analytic.solve(ur5, p)], poses)
+    print(f"| ur5 | analytic.solve and every s.q | {med:.2f}; {fast:.2f} |")
+    for name in ["panda", "iiwa14", "ur5"]:
+        robot = sik.robots.load(name)
+        poses = goals(robot)
+        med, fast, answers = median_us(robot.ik, poses)
+        valid = 100.0 * np.mean([r.converged and r.within_limits for r in answers])
+        print(f"| {name} | ik (auto, {valid:.1f} % valid) | {med:.2f}; {fast:.2f} |")
+    print(f"\nload average at the end: {os.getloadavg()}")
 
 
 if __name__ == "__main__":

@@ -7,7 +7,8 @@ locked (q7 = 0.3: the 6R problem the peers solve; smoothik solves the Panda at
 so its iiwa counts are of a different slice and are reported as such). Goals are
 FK of uniform random configurations within the limits (seeded). Every answer
 is checked here with smoothik's FK (1e-8 m / rad); a solution counts only when
-FK confirms it. Times are medians per call from Python, one thread.
+FK confirms it. Times are per call from Python, one thread, over ``--rounds``
+passes: the median of every call and the median of each goal's fastest pass.
 
 Not run in CI. Set up the venv as benchmarks/peers/setup.sh does, then add the
 two peers (``pip install EAIK ik-geo`` inside benchmarks/peers/.venv) and run
@@ -21,6 +22,8 @@ reported as unavailable with the reason; nothing is guessed.
 from __future__ import annotations
 
 import argparse
+import itertools
+import os
 import statistics
 import time
 from pathlib import Path
@@ -70,14 +73,22 @@ def confirmed(robot, pose, q_list, locked):
     return count
 
 
-def timed(fn, poses):
-    times, answers = [], []
-    for pose in poses:
-        t0 = time.perf_counter()
-        out = fn(pose)
-        times.append(time.perf_counter() - t0)
-        answers.append(out)
-    return statistics.median(times) * 1e6, answers
+def timed(fn, poses, rounds):
+    """Per-call times of `fn` on every pose, `rounds` passes: the median over
+    every call and the median of each pose's fastest pass (less disturbed by
+    other jobs on a shared machine), in µs, and the answers of the last pass."""
+    best = [float("inf")] * len(poses)
+    every, answers = [], []
+    for _ in range(rounds):
+        answers = []
+        for i, pose in enumerate(poses):
+            t0 = time.perf_counter()
+            out = fn(pose)
+            t = time.perf_counter() - t0
+            every.append(t)
+            best[i] = min(best[i], t)
+            answers.append(out)
+    return statistics.median(every) * 1e6, statistics.median(best) * 1e6, answers
 
 
 def smoothik_solver(name, robot, qs):
@@ -85,10 +96,10 @@ def smoothik_solver(name, robot, qs):
     if robot.dof == 7:
         for i, q in enumerate(qs):
             free[i] = sik.analytic.free_value(robot, q)
-    it = iter(range(len(qs)))
+    it = itertools.count()
 
     def solve(pose):
-        i = next(it)
+        i = next(it) % len(qs)
         return [s.q for s in sik.analytic.solve(robot, pose, free=free[i])]
 
     return solve
@@ -187,9 +198,14 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--goals", type=int, default=200)
     ap.add_argument("--seed", type=int, default=11)
+    ap.add_argument("--rounds", type=int, default=5, help="passes over the goals")
     args = ap.parse_args()
-    print("| robot | solver | median per call [µs] | mean solutions (FK-confirmed) |")
-    print("|---|---|---|---|")
+    print(f"load average at the start: {os.getloadavg()}\n")
+    print(
+        "| robot | solver | median per call [µs] | median of each goal's fastest pass [µs] "
+        "| mean solutions (FK-confirmed) |"
+    )
+    print("|---|---|---|---|---|")
     for name, robot, urdf, locked in robots():
         qs, poses = goals(robot, args.goals, args.seed, locked)
         for label in ("smoothik", "EAIK", "ik-geo"):
@@ -200,12 +216,13 @@ def main() -> None:
                     fn = eaik_solver(robot, urdf, locked)
                 else:
                     fn = ikgeo_solver(robot, locked)
-                med, answers = timed(fn, poses)
+                med, fast, answers = timed(fn, poses, args.rounds)
             except Exception as exc:  # a peer's failure is reported, not fatal
-                print(f"| {name} | {label} | unavailable: {type(exc).__name__}: {exc} | |")
+                print(f"| {name} | {label} | unavailable: {type(exc).__name__}: {exc} | | |")
                 continue
             counts = [confirmed(robot, p, a, locked) for p, a in zip(poses, answers, strict=True)]
-            print(f"| {name} | {label} | {med:.2f} | {np.mean(counts):.2f} |")
+            print(f"| {name} | {label} | {med:.2f} | {fast:.2f} | {np.mean(counts):.2f} |")
+    print(f"\nload average at the end: {os.getloadavg()}")
 
 
 if __name__ == "__main__":

@@ -147,18 +147,21 @@ fn orientation_weight_changes_the_path_not_the_tolerance() {
 
 /// The tolerance passed is the tolerance used: a looser one is met (and
 /// stops the search earlier: fewer iterations in all), a tighter one too.
+/// The numeric search on the UR5 (`analytic = "seeds"`: its closed form,
+/// which answers first by default, is exact whatever the tolerance).
 #[test]
 fn the_tolerance_passed_is_the_tolerance_used() {
     let model = robots::ur5();
+    let numeric = || options(&[("analytic", "seeds".into())]);
     let loose = Options {
         tol_position: 1e-2,
         tol_orientation: 1e-1,
-        ..options(&[])
+        ..numeric()
     };
     let tight = Options {
         tol_position: 1e-9,
         tol_orientation: 1e-8,
-        ..options(&[])
+        ..numeric()
     };
     let (mut loose_iter, mut default_iter) = (0, 0);
     let mut looser_than_default = 0;
@@ -168,7 +171,7 @@ fn the_tolerance_passed_is_the_tolerance_used() {
         assert!(r.converged && r.within_limits && dp <= 1e-2 && dr <= 1e-1);
         looser_than_default += usize::from(dp > 1e-5 || dr > 1e-4);
         loose_iter += r.iterations;
-        default_iter += solve(&model, &goal, "auto", &q0, &options(&[]))
+        default_iter += solve(&model, &goal, "auto", &q0, &numeric())
             .unwrap()
             .iterations;
         let r = solve(&model, &goal, "auto", &q0, &tight).unwrap();

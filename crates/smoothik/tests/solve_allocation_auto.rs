@@ -60,11 +60,13 @@ fn warm_allocations(
 /// Goals by FK of random configurations, from random starts, plus goals moved
 /// out of reach; in mode `distance` every seed is tried (the WAM's analytic
 /// seeds, the middle of the ranges, random ones), and the unreachable goals
-/// also run the WAM's proof of unreachability. The time budget is lifted so
+/// also run the WAM's proof of unreachability. The UR5's reachable goals
+/// are answered in closed form (its unreachable ones search and are proved
+/// unreachable by it). The time budget is lifted so
 /// that the seeds tried do not depend on the clock.
 #[test]
 fn warm_auto_solve_allocates_only_its_result() {
-    for model in [robots::wam(), robots::panda()] {
+    for model in [robots::wam(), robots::panda(), robots::ur5()] {
         let mut rng = SplitMix64::new(3);
         let (mut goals, mut starts) = (Vec::new(), Vec::new());
         for i in 0..10 {

@@ -200,6 +200,21 @@ pub trait ClosedForm: Send + Sync + Debug {
     /// Allocation-free.
     fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet);
 
+    /// The exact answer nearest `q0` (`dof` values), into `out` (`dof`
+    /// values), for a family whose solutions of a pose are finitely many and
+    /// all known (the 6R families): of every FK-confirmed solution, revolute
+    /// values moved by whole turns into the limits nearest `q0`, the one
+    /// within limits with the smallest squared joint distance
+    /// `sum (q_i - q0_i)^2` to `q0`. `false` (and `out` unspecified) when
+    /// the family cannot say: a goal it does not
+    /// [`solve`](ClosedForm::solves), a singular pose (a continuum of
+    /// solutions: a nearer one may exist), no solution within limits, or a
+    /// family with a free parameter (the default). Allocation-free. `auto`
+    /// answers with it before any numeric step.
+    fn nearest_exact(&self, _goal: &Goal, _q0: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
+
     /// A cheap proof that `goal` is out of reach whatever the configuration
     /// (the WAM: its wrist centre lies beyond the arm's reach); `false` when
     /// it does not prove it.

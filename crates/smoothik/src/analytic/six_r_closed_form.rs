@@ -173,12 +173,44 @@ impl ClosedForm for SixRClosedForm {
         }
     }
 
+    fn nearest_exact(&self, goal: &Goal, q0: &[f64], out: &mut [f64]) -> bool {
+        let Some(pose) = finite_pose(goal) else {
+            return false;
+        };
+        if q0.len() != 6 || out.len() != 6 {
+            return false;
+        }
+        let (raw, within) = self.0.fitted(pose, q0);
+        if raw.singular {
+            return false;
+        }
+        let distance2 =
+            |q: &[f64; 6]| -> f64 { q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum() };
+        let nearest = raw
+            .items
+            .as_slice()
+            .iter()
+            .zip(within)
+            .filter(|(_, w)| *w)
+            .map(|(r, _)| (distance2(&r.q), r.q))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        match nearest {
+            Some((_, q)) => {
+                out.copy_from_slice(&q);
+                true
+            }
+            None => false,
+        }
+    }
+
     fn out_of_reach(&self, goal: &Goal) -> bool {
         let Some(pose) = finite_pose(goal) else {
             return false;
         };
+        // A singular pose's free angle is taken from the hint: solutions
+        // at other values of it may exist, so no solution proves nothing.
         let raw = self.0.solve_raw(pose, &[0.0; 6]);
-        raw.items.is_empty()
+        raw.items.is_empty() && !raw.singular
     }
 
     fn proves_unreachable(&self, goal: &Goal, q0: &[f64]) -> bool {

@@ -1,5 +1,12 @@
 //! `auto`'s registry entry ([`INFO`], its parameters, and [`solve`]): the
-//! solver to pick first. A fast local step (damped least
+//! solver to pick first. On a full-pose goal for an arm whose analytic
+//! family has finitely many, all known solutions (the 6R families), the
+//! closed form answers first: the within-limits solution nearest `q0`
+//! (squared joint distance, revolute joints turned into the limits nearest
+//! `q0`), confirmed by FK against the tolerances, with `iterations = 0`
+//! (parameter `analytic = "seeds"` turns this off). Otherwise, or when it
+//! cannot answer (a singular pose, no solution within limits, a tolerance
+//! missed), a fast local step (damped least
 //! squares by Cholesky of the `m x m` matrix `J J^T + λ² I`, Sugihara's
 //! adaptive damping, an error-decrease check, joint limits respected at every
 //! step, full-turn revolute joints wrapped by `2π` rather than clamped) from
@@ -35,7 +42,8 @@ use crate::solve::{IkResult, Options};
 /// Registry entry of `auto`.
 pub const INFO: MethodInfo = MethodInfo {
     id: "auto",
-    description: "damped least squares by Cholesky, limits at every step, restarts from \
+    description: "the nearest within-limits closed-form solution for 6R family arms; else \
+                  damped least squares by Cholesky, limits at every step, restarts from \
                   analytic, mid-range and random seeds within a budget (first or closest valid)",
     handles_limits: true,
     iterative: false,
@@ -92,6 +100,14 @@ pub const INFO: MethodInfo = MethodInfo {
             1.0,
             "gain of a joint-centring step in the task's kernel, keeping joints away from \
              their limits (0: none, fastest; solve_trajectory uses 0.1 unless set)",
+        ),
+        ParamSpec::choice(
+            "analytic",
+            0,
+            &["first", "seeds"],
+            "first: a family with finitely many known solutions (6R: UR, spherical wrist) \
+             answers with the within-limits solution nearest q0 in closed form (iterations 0), \
+             the numeric search only as fallback; seeds: its solutions only seed the restarts",
         ),
     ],
 };

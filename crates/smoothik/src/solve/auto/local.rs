@@ -50,7 +50,7 @@ const SLOW_STEPS: usize = 3;
 const SLOW_RATIO: f64 = 0.9;
 
 /// Factor on the tolerances for the local convergence test (see [`Local::solve`]).
-const MARGIN: f64 = 1.0 - 1e-9;
+pub(crate) const MARGIN: f64 = 1.0 - 1e-9;
 
 /// Most trials (damping increases) per iteration before the local solve gives up.
 const TRIALS: usize = 4;

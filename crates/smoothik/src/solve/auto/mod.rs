@@ -1,4 +1,10 @@
-//! The search of method `auto` (its registry entry: [`entry`]): a local
+//! The search of method `auto` (its registry entry: [`entry`]): for a model
+//! whose analytic family has finitely many, all known solutions (the 6R
+//! families: the UR arms, spherical wrists), the within-limits solution
+//! nearest the start in closed form ([`ClosedForm::nearest_exact`]), FK-checked
+//! against the tolerances, with `iterations = 0`; otherwise (or for a
+//! singular pose, no solution within limits, a tolerance missed, or
+//! parameter `analytic = "seeds"`) a local
 //! damped-least-squares solve ([`local`]) from the start, then restarts from
 //! new seeds ([`seeds`]) until a solution within limits is confirmed by FK
 //! (mode `speed`) or the budget is used up (mode `distance`: the valid
@@ -71,6 +77,10 @@ pub struct Settings {
     pub seed: u64,
     /// Gain of the joint-centring step in the task's kernel.
     pub centring: f64,
+    /// Whether a family with finitely many, all known solutions (the 6R
+    /// families) answers first ([`ClosedForm::nearest_exact`]); parameter
+    /// `analytic` (`first`, the default, or `seeds`).
+    pub analytic_first: bool,
 }
 
 impl Settings {
@@ -90,6 +100,7 @@ impl Settings {
             local_iter: (get("local_iter") as usize).min(options.max_iter),
             seed: get("seed") as u64,
             centring: get("centring"),
+            analytic_first: params.choice("analytic") != Some("seeds"),
         }
     }
 }
@@ -165,6 +176,10 @@ pub fn run(
             });
         }
         let cache = slot.as_mut().expect("filled above");
+        if let Some(exact) = closed_form_answer(model, goal, q0, options, &settings, &cache.family)
+        {
+            return exact;
+        }
         let mut seeds = Seeds::new(settings.seed, cache.family.clone());
         let family = &cache.family;
         let mut proves_unreachable = |cheap: bool| {
@@ -197,6 +212,43 @@ pub fn run(
         &settings,
         params,
     ))
+}
+
+/// The closed-form answer ([`ClosedForm::nearest_exact`]: the within-limits
+/// solution nearest `q0` of a family whose solutions are finitely many and
+/// all known) when `settings.analytic_first` and it meets the tolerances by
+/// FK (with the local solve's margin), as the best state after no
+/// iteration; `None` to search numerically (no such family, a singular
+/// pose, no solution within limits, a tolerance missed). Asks
+/// `options.cancel` first, as before every seed.
+fn closed_form_answer(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    settings: &Settings,
+    family: &Option<Arc<dyn ClosedForm>>,
+) -> Option<Result<(Best, usize, bool)>> {
+    let family = family.as_ref().filter(|_| settings.analytic_first)?;
+    if options.cancel.requested() {
+        return Some(Err(Error::Cancelled));
+    }
+    let n = model.dof();
+    let mut q = [0.0; MAX_DOF];
+    if !family.nearest_exact(goal, q0, &mut q[..n]) {
+        return None;
+    }
+    let (dp, dr) = goal_distance(goal, &tool_pose(model, &q[..n]));
+    let margin = local::MARGIN;
+    if dp > settings.tol_position * margin || dr > settings.tol_orientation * margin {
+        return None;
+    }
+    let best = Best {
+        q,
+        valid: true,
+        score: distance2(&q[..n], q0),
+    };
+    Some(Ok((best, 0, false)))
 }
 
 /// The result for `q`, its status by independent FK: converged when it meets
