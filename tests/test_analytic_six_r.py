@@ -1,6 +1,7 @@
 """The 6R analytic families from Python: robot.analytic_family, analytic.solve
 (every solution FK-confirmed, the original configuration among them), the
-unreachable pose, AnalyticNotApplicableError with its reason."""
+unreachable pose, AnalyticNotApplicableError with its reason, and auto's
+closed-form answer on the UR5."""
 
 import numpy as np
 import pytest
@@ -53,3 +54,23 @@ def test_not_in_a_family_raises_with_the_reason():
     with pytest.raises(sik.AnalyticNotApplicableError, match="not a 6R arm"):
         sik.analytic.solve(sik.robots.planar3r(), np.eye(4))
     assert issubclass(sik.AnalyticNotApplicableError, ValueError)
+
+
+def test_auto_on_the_ur5_answers_with_the_nearest_within_limits_solution():
+    """robot.ik (auto) on the UR5 answers in closed form (no iteration), with
+    the within-limits solution of analytic.solve nearest the start; with
+    params analytic="seeds" it searches numerically and still converges."""
+    ur5 = sik.robots.ur5()
+    rng = np.random.default_rng(4)
+    lo, hi = ur5.limits[:, 0], ur5.limits[:, 1]
+    for _ in range(20):
+        q, q0 = rng.uniform(lo, hi), rng.uniform(lo, hi)
+        pose = ur5.fk(q)
+        res = ur5.ik(pose, q0=q0)
+        assert res.converged and res.within_limits and res.iterations == 0
+        assert np.allclose(ur5.fk(res.q), pose, atol=1e-9)
+        within = [s.q for s in sik.analytic.solve(ur5, pose, hint=q0) if s.within_limits]
+        nearest = min(within, key=lambda s: float(np.sum((s - q0) ** 2)))
+        assert np.allclose(res.q, nearest, atol=1e-12)
+        numeric = ur5.ik(pose, q0=q0, params={"analytic": "seeds"})
+        assert numeric.converged and numeric.within_limits and numeric.iterations > 0

@@ -1,12 +1,14 @@
 //! Bindings of the analytic solvers (thesis section 4): `smoothik.analytic`.
 
 use std::cell::RefCell;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use smoothik::analytic::{
-    self, Cost, FixedJoint, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP, WAM_SWIVEL_SAMPLES,
+    self, Cost, FixedJoint, SevenR, SixR, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP,
+    WAM_SWIVEL_SAMPLES,
 };
 use smoothik::{Error, Model};
 
@@ -87,6 +89,43 @@ type PyFound = (Vec<PySolution>, bool, Option<f64>, Option<String>);
 /// One free band for Python: (elbow, shoulder, wrist) signs, lo, hi (rad).
 type PyBand = ((i8, i8, i8), f64, f64);
 
+/// The solver of a family, kept per thread for the model last used
+/// ([`Model::identity`]: a clone matches, nothing else does), so that a
+/// call does not recognise the axes and clone the model again.
+struct Cached<T> {
+    model: u64,
+    solver: Arc<T>,
+}
+
+thread_local! {
+    static SIX_R: RefCell<Option<Cached<SixR>>> = const { RefCell::new(None) };
+    static SEVEN_R: RefCell<Option<Cached<SevenR>>> = const { RefCell::new(None) };
+}
+
+/// The cached solver of `model` in `slot`, or a new one from `make` (an
+/// error is not cached).
+fn cached<T>(
+    slot: &'static std::thread::LocalKey<RefCell<Option<Cached<T>>>>,
+    model: &Model,
+    make: impl FnOnce(&Model) -> smoothik::Result<T>,
+) -> PyResult<Arc<T>> {
+    slot.with(|cell| {
+        if let Some(c) = cell
+            .borrow()
+            .as_ref()
+            .filter(|c| c.model == model.identity())
+        {
+            return Ok(Arc::clone(&c.solver));
+        }
+        let solver = Arc::new(make(model).py()?);
+        *cell.borrow_mut() = Some(Cached {
+            model: model.identity(),
+            solver: Arc::clone(&solver),
+        });
+        Ok(solver)
+    })
+}
+
 /// The solutions of a 6R family (`free` must be None) or of a 7R family at
 /// `free` (the hint's free value when None).
 fn solve_any(
@@ -98,7 +137,8 @@ fn solve_any(
     let goal = convert::transform("goal", goal)?;
     let hint = optional_config(&robot.model, "hint", hint)?;
     if robot.model.dof() == 7 {
-        let found = analytic::seven_r(&robot.model, &goal, free, hint.as_deref()).py()?;
+        let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
+        let found = solver.solve(&goal, free, hint.as_deref()).py()?;
         return Ok((
             found.solutions,
             found.singular,
@@ -114,7 +154,8 @@ fn solve_any(
         })
         .py();
     }
-    let found = analytic::six_r(&robot.model, &goal, hint.as_deref()).py()?;
+    let solver = cached(&SIX_R, &robot.model, SixR::new)?;
+    let found = solver.solve(&goal, hint.as_deref()).py()?;
     let reason = found
         .solutions
         .is_empty()
@@ -177,7 +218,7 @@ pub fn solve_all(
 /// arm: its swivel angle ("srs") or q7 ("panda").
 #[pyfunction(name = "analytic_free_value")]
 pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
-    let solver = analytic::SevenR::new(&robot.model).py()?;
+    let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
     let q = convert::config("q", &q, 7)?;
     Ok(solver.free_of(&q))
 }
@@ -191,7 +232,7 @@ pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
 #[pyo3(signature = (robot, goal, samples=360))]
 pub fn free_bands(robot: &Robot, goal: ArrayLike<'_>, samples: usize) -> PyResult<Vec<PyBand>> {
     let goal = convert::transform("goal", &goal)?;
-    let solver = analytic::SevenR::new(&robot.model).py()?;
+    let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
     let bands = solver.feasible_bands(&goal, samples).py()?;
     Ok(bands
         .into_iter()

@@ -276,7 +276,9 @@ impl Robot {
     /// methods record none and warn). params: method parameters by name, e.g.
     /// {"gamma_max": 0.5}. position_weight / orientation_weight scale the task
     /// rows. Continuous (unbounded revolute) joints come back within half a
-    /// turn of q0, in (q0 - pi, q0 + pi]. The GIL is released while solving.
+    /// turn of q0, in (q0 - pi, q0 + pi]. The GIL is released while solving
+    /// (except for auto's closed-form answer on a 6R family arm, which takes
+    /// microseconds).
     #[pyo3(signature = (goal, method="auto", q0=None, task=None, tol=1e-5, tol_orientation=1e-4, max_iter=1000, stall_window=200, trace=false, params=None, position_weight=1.0, orientation_weight=1.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
@@ -309,6 +311,16 @@ impl Robot {
             position_weight,
             orientation_weight,
         )?;
+        // auto's closed-form answer (6R families) takes microseconds: given
+        // holding the GIL, whose release and retake would cost a good part
+        // of it; the numeric search runs with the GIL released.
+        if method == "auto" {
+            if let Some(inner) =
+                solve::auto::closed_form_only(&self.model, &goal, &q0, &options).py()?
+            {
+                return Ok(PyIkResult { inner });
+            }
+        }
         let model = self.model.clone();
         let method = method.to_string();
         interrupt::inline(py, move |cancel| {

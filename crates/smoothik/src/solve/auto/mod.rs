@@ -168,14 +168,7 @@ pub fn run(
     }
     let (best, iterations, unreachable) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
-        if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
-            *slot = Some(Cache {
-                model: model.identity(),
-                family: closed_form_for(model),
-                local: Local::new(model),
-            });
-        }
-        let cache = slot.as_mut().expect("filled above");
+        let cache = cache_for(&mut slot, model);
         if let Some(exact) = closed_form_answer(model, goal, q0, options, &settings, &cache.family)
         {
             return exact;
@@ -212,6 +205,61 @@ pub fn run(
         &settings,
         params,
     ))
+}
+
+/// `auto`'s answer when the closed form gives it ([`closed_form_answer`]),
+/// without the numeric machinery: `Ok(Some(result))` equal to what
+/// `solve(model, goal, "auto", q0, options)` returns in that case, `Ok(None)`
+/// when `auto` would search numerically (or `options.max_iter` is 0), and
+/// the same errors as that call for bad inputs. Takes microseconds (one
+/// closed-form solve), so a caller such as the Python binding may run it
+/// without releasing its lock, and solve in full only on `None`.
+pub fn closed_form_only(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+) -> Result<Option<IkResult>> {
+    crate::solve::validate::check_inputs(model, goal, q0, options)?;
+    let params = Params::with_overrides(&entry::INFO, &options.params)?;
+    let settings = Settings::new(&params, options);
+    if options.max_iter == 0 || !settings.analytic_first {
+        return Ok(None);
+    }
+    let answer = CACHE.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        let cache = cache_for(&mut slot, model);
+        closed_form_answer(model, goal, q0, options, &settings, &cache.family)
+    });
+    match answer {
+        None => Ok(None),
+        Some(Err(e)) => Err(e),
+        Some(Ok((best, iterations, unreachable))) => {
+            let q = best.q[..model.dof()].to_vec();
+            Ok(Some(judge(
+                model,
+                goal,
+                q,
+                q0,
+                iterations,
+                unreachable,
+                &settings,
+                &params,
+            )))
+        }
+    }
+}
+
+/// The per-thread cache, filled for `model` when it holds another model.
+fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
+    if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
+        *slot = Some(Cache {
+            model: model.identity(),
+            family: closed_form_for(model),
+            local: Local::new(model),
+        });
+    }
+    slot.as_mut().expect("filled above")
 }
 
 /// The closed-form answer ([`ClosedForm::nearest_exact`]: the within-limits
