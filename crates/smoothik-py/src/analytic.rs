@@ -1,7 +1,6 @@
 //! Bindings of the analytic solvers (thesis section 4): `smoothik.analytic`.
 
 use std::cell::RefCell;
-use std::sync::Arc;
 
 use nalgebra::Vector3;
 use numpy::PyArray1;
@@ -12,6 +11,7 @@ use smoothik::analytic::{
 };
 use smoothik::{Error, Model};
 
+use crate::analytic_cache::{cached, SEVEN_R, SIX_R};
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
 use crate::robot::Robot;
@@ -88,43 +88,6 @@ type PyFound = (Vec<PySolution>, bool, Option<f64>, Option<String>);
 
 /// One free band for Python: (elbow, shoulder, wrist) signs, lo, hi (rad).
 type PyBand = ((i8, i8, i8), f64, f64);
-
-/// The solver of a family, kept per thread for the model last used
-/// ([`Model::identity`]: a clone matches, nothing else does), so that a
-/// call does not recognise the axes and clone the model again.
-struct Cached<T> {
-    model: u64,
-    solver: Arc<T>,
-}
-
-thread_local! {
-    static SIX_R: RefCell<Option<Cached<SixR>>> = const { RefCell::new(None) };
-    static SEVEN_R: RefCell<Option<Cached<SevenR>>> = const { RefCell::new(None) };
-}
-
-/// The cached solver of `model` in `slot`, or a new one from `make` (an
-/// error is not cached).
-fn cached<T>(
-    slot: &'static std::thread::LocalKey<RefCell<Option<Cached<T>>>>,
-    model: &Model,
-    make: impl FnOnce(&Model) -> smoothik::Result<T>,
-) -> PyResult<Arc<T>> {
-    slot.with(|cell| {
-        if let Some(c) = cell
-            .borrow()
-            .as_ref()
-            .filter(|c| c.model == model.identity())
-        {
-            return Ok(Arc::clone(&c.solver));
-        }
-        let solver = Arc::new(make(model).py()?);
-        *cell.borrow_mut() = Some(Cached {
-            model: model.identity(),
-            solver: Arc::clone(&solver),
-        });
-        Ok(solver)
-    })
-}
 
 /// The solutions of a 6R family (`free` must be None) or of a 7R family at
 /// `free` (the hint's free value when None).

@@ -5,6 +5,7 @@
 //! behaviour lives in the `smoothik` crate.
 
 mod analytic;
+mod analytic_cache;
 mod batch;
 mod control;
 mod control_tasks;

@@ -5,7 +5,7 @@
 //! `R v = c v + s (h x v) + (1 - c)(h . v) h` without `sin`/`cos` calls or
 //! matrices, the roots of each one-angle equation taken in closed form,
 //! fixed-size nalgebra types and no allocation. The equations are in
-//! [`six_r_fast_forms`](super::six_r_fast_forms).
+//! `six_r_fast_forms.rs`.
 //!
 //! Every solution is confirmed by the product of exponentials
 //! `T(q) = E_1(q_1) ... E_6(q_6) T(0)` ([`Fast6::fk`]) evaluated at the
@@ -396,11 +396,10 @@ impl Fast6 {
                 prefix[k + 1] = prefix[k].then(&self.axes[k], &angles[k]);
             }
             if !(split..6).all(same) {
-                suffix = Motion::IDENTITY;
-                for k in split..6 {
-                    suffix = suffix.then(&self.axes[k], &angles[k]);
-                }
-                suffix = suffix.compose(&Motion::of(&self.home));
+                suffix = (self.axes[split..].iter())
+                    .zip(&angles[split..])
+                    .fold(Motion::IDENTITY, |m, (axis, a)| m.then(axis, a))
+                    .compose(&Motion::of(&self.home));
             }
             last = Some(bits);
             let at = prefix[split].compose(&suffix);

@@ -207,7 +207,8 @@ pub fn run(
     ))
 }
 
-/// `auto`'s answer when the closed form gives it ([`closed_form_answer`]),
+/// `auto`'s answer when the closed form gives it
+/// ([`ClosedForm::nearest_exact`], checked against the tolerances),
 /// without the numeric machinery: `Ok(Some(result))` equal to what
 /// `solve(model, goal, "auto", q0, options)` returns in that case, `Ok(None)`
 /// when `auto` would search numerically (or `options.max_iter` is 0), and
