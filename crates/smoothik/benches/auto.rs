@@ -1,7 +1,8 @@
 //! Criterion benchmarks of method `auto`, per robot: one solve of a random
 //! reachable pose from the middle of the ranges (cycling through 256
-//! prepared goals), a batch of those 256 goals, and the thesis's WAM
-//! trajectory (50 waypoints).
+//! prepared goals; on the UR5 also with `analytic = "seeds"`, the numeric
+//! search without the closed-form answer), a batch of those 256 goals, and
+//! the thesis's WAM trajectory (50 waypoints).
 
 use std::f64::consts::PI;
 use std::hint::black_box;
@@ -40,6 +41,18 @@ fn bench_solve(c: &mut Criterion) {
                 black_box(solver.solve_with(&model, &goals[k], &mid, &options, &mut ws))
             })
         });
+        if name == "ur5" {
+            // The numeric search alone (closed-form solutions as seeds only),
+            // as `auto` ran on the UR5 before its closed form answered first.
+            let params = vec![("analytic".to_string(), "seeds".into())];
+            let seeds_only = Solver::with_params("auto", &params).unwrap();
+            c.bench_function("auto/ur5_analytic_seeds", |b| {
+                b.iter(|| {
+                    k = (k + 1) % GOALS;
+                    black_box(seeds_only.solve_with(&model, &goals[k], &mid, &options, &mut ws))
+                })
+            });
+        }
         c.bench_function(&format!("auto/{name}_batch_{GOALS}"), |b| {
             b.iter(|| {
                 black_box(solve_batch(
