@@ -6,10 +6,12 @@ use nalgebra::Vector3;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use smoothik::analytic::{
-    self, Cost, FixedJoint, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP, WAM_SWIVEL_SAMPLES,
+    self, Cost, FixedJoint, SevenR, SixR, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP,
+    WAM_SWIVEL_SAMPLES,
 };
 use smoothik::{Error, Model};
 
+use crate::analytic_cache::{cached, SEVEN_R, SIX_R};
 use crate::convert::{self, ArrayLike};
 use crate::errors::IntoPyResult;
 use crate::robot::Robot;
@@ -98,7 +100,8 @@ fn solve_any(
     let goal = convert::transform("goal", goal)?;
     let hint = optional_config(&robot.model, "hint", hint)?;
     if robot.model.dof() == 7 {
-        let found = analytic::seven_r(&robot.model, &goal, free, hint.as_deref()).py()?;
+        let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
+        let found = solver.solve(&goal, free, hint.as_deref()).py()?;
         return Ok((
             found.solutions,
             found.singular,
@@ -114,7 +117,8 @@ fn solve_any(
         })
         .py();
     }
-    let found = analytic::six_r(&robot.model, &goal, hint.as_deref()).py()?;
+    let solver = cached(&SIX_R, &robot.model, SixR::new)?;
+    let found = solver.solve(&goal, hint.as_deref()).py()?;
     let reason = found
         .solutions
         .is_empty()
@@ -177,7 +181,7 @@ pub fn solve_all(
 /// arm: its swivel angle ("srs") or q7 ("panda").
 #[pyfunction(name = "analytic_free_value")]
 pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
-    let solver = analytic::SevenR::new(&robot.model).py()?;
+    let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
     let q = convert::config("q", &q, 7)?;
     Ok(solver.free_of(&q))
 }
@@ -191,7 +195,7 @@ pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
 #[pyo3(signature = (robot, goal, samples=360))]
 pub fn free_bands(robot: &Robot, goal: ArrayLike<'_>, samples: usize) -> PyResult<Vec<PyBand>> {
     let goal = convert::transform("goal", &goal)?;
-    let solver = analytic::SevenR::new(&robot.model).py()?;
+    let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
     let bands = solver.feasible_bands(&goal, samples).py()?;
     Ok(bands
         .into_iter()

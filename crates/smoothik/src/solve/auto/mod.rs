@@ -1,4 +1,10 @@
-//! The search of method `auto` (its registry entry: [`entry`]): a local
+//! The search of method `auto` (its registry entry: [`entry`]): for a model
+//! whose analytic family has finitely many, all known solutions (the 6R
+//! families: the UR arms, spherical wrists), the within-limits solution
+//! nearest the start in closed form ([`ClosedForm::nearest_exact`]), FK-checked
+//! against the tolerances, with `iterations = 0`; otherwise (or for a
+//! singular pose, no solution within limits, a tolerance missed, or
+//! parameter `analytic = "seeds"`) a local
 //! damped-least-squares solve ([`local`]) from the start, then restarts from
 //! new seeds ([`seeds`]) until a solution within limits is confirmed by FK
 //! (mode `speed`) or the budget is used up (mode `distance`: the valid
@@ -71,6 +77,10 @@ pub struct Settings {
     pub seed: u64,
     /// Gain of the joint-centring step in the task's kernel.
     pub centring: f64,
+    /// Whether a family with finitely many, all known solutions (the 6R
+    /// families) answers first ([`ClosedForm::nearest_exact`]); parameter
+    /// `analytic` (`first`, the default, or `seeds`).
+    pub analytic_first: bool,
 }
 
 impl Settings {
@@ -90,6 +100,7 @@ impl Settings {
             local_iter: (get("local_iter") as usize).min(options.max_iter),
             seed: get("seed") as u64,
             centring: get("centring"),
+            analytic_first: params.choice("analytic") != Some("seeds"),
         }
     }
 }
@@ -157,14 +168,11 @@ pub fn run(
     }
     let (best, iterations, unreachable) = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
-        if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
-            *slot = Some(Cache {
-                model: model.identity(),
-                family: closed_form_for(model),
-                local: Local::new(model),
-            });
+        let cache = cache_for(&mut slot, model);
+        if let Some(exact) = closed_form_answer(model, goal, q0, options, &settings, &cache.family)
+        {
+            return exact;
         }
-        let cache = slot.as_mut().expect("filled above");
         let mut seeds = Seeds::new(settings.seed, cache.family.clone());
         let family = &cache.family;
         let mut proves_unreachable = |cheap: bool| {
@@ -197,6 +205,99 @@ pub fn run(
         &settings,
         params,
     ))
+}
+
+/// `auto`'s answer when the closed form gives it
+/// ([`ClosedForm::nearest_exact`], checked against the tolerances),
+/// without the numeric machinery: `Ok(Some(result))` equal to what
+/// `solve(model, goal, "auto", q0, options)` returns in that case, `Ok(None)`
+/// when `auto` would search numerically (or `options.max_iter` is 0), and
+/// the same errors as that call for bad inputs. Takes microseconds (one
+/// closed-form solve), so a caller such as the Python binding may run it
+/// without releasing its lock, and solve in full only on `None`.
+pub fn closed_form_only(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+) -> Result<Option<IkResult>> {
+    crate::solve::validate::check_inputs(model, goal, q0, options)?;
+    let params = Params::with_overrides(&entry::INFO, &options.params)?;
+    let settings = Settings::new(&params, options);
+    if options.max_iter == 0 || !settings.analytic_first {
+        return Ok(None);
+    }
+    let answer = CACHE.with(|cell| {
+        let mut slot = cell.borrow_mut();
+        let cache = cache_for(&mut slot, model);
+        closed_form_answer(model, goal, q0, options, &settings, &cache.family)
+    });
+    match answer {
+        None => Ok(None),
+        Some(Err(e)) => Err(e),
+        Some(Ok((best, iterations, unreachable))) => {
+            let q = best.q[..model.dof()].to_vec();
+            Ok(Some(judge(
+                model,
+                goal,
+                q,
+                q0,
+                iterations,
+                unreachable,
+                &settings,
+                &params,
+            )))
+        }
+    }
+}
+
+/// The per-thread cache, filled for `model` when it holds another model.
+fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
+    if !slot.as_ref().is_some_and(|c| c.model == model.identity()) {
+        *slot = Some(Cache {
+            model: model.identity(),
+            family: closed_form_for(model),
+            local: Local::new(model),
+        });
+    }
+    slot.as_mut().expect("filled above")
+}
+
+/// The closed-form answer ([`ClosedForm::nearest_exact`]: the within-limits
+/// solution nearest `q0` of a family whose solutions are finitely many and
+/// all known) when `settings.analytic_first` and it meets the tolerances by
+/// FK (with the local solve's margin), as the best state after no
+/// iteration; `None` to search numerically (no such family, a singular
+/// pose, no solution within limits, a tolerance missed). Asks
+/// `options.cancel` first, as before every seed.
+fn closed_form_answer(
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    settings: &Settings,
+    family: &Option<Arc<dyn ClosedForm>>,
+) -> Option<Result<(Best, usize, bool)>> {
+    let family = family.as_ref().filter(|_| settings.analytic_first)?;
+    if options.cancel.requested() {
+        return Some(Err(Error::Cancelled));
+    }
+    let n = model.dof();
+    let mut q = [0.0; MAX_DOF];
+    if !family.nearest_exact(goal, q0, &mut q[..n]) {
+        return None;
+    }
+    let (dp, dr) = goal_distance(goal, &tool_pose(model, &q[..n]));
+    let margin = local::MARGIN;
+    if dp > settings.tol_position * margin || dr > settings.tol_orientation * margin {
+        return None;
+    }
+    let best = Best {
+        q,
+        valid: true,
+        score: distance2(&q[..n], q0),
+    };
+    Some(Ok((best, 0, false)))
 }
 
 /// The result for `q`, its status by independent FK: converged when it meets
