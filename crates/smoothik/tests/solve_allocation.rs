@@ -13,11 +13,21 @@ use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
-fn allocations_of(f: impl FnOnce()) -> usize {
-    let region = Region::new(GLOBAL);
-    f();
-    let change = region.change();
-    change.allocations + change.reallocations
+/// The fewest allocations over three runs of `f`. The counter is global to
+/// the process, so another thread (the test harness's own) can add to one
+/// measurement on a loaded machine (seen once for `sdls`). The solves are
+/// deterministic, so one that allocates does so on every run and the minimum
+/// still catches it.
+fn allocations_of(mut f: impl FnMut()) -> usize {
+    (0..3)
+        .map(|_| {
+            let region = Region::new(GLOBAL);
+            f();
+            let change = region.change();
+            change.allocations + change.reallocations
+        })
+        .min()
+        .unwrap()
 }
 
 /// For every method on the WAM, trace on and off: a solve stopped after 2
