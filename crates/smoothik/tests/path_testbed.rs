@@ -1,6 +1,6 @@
 //! Path mode on the test bed (circles, squares, lines, a rotation about the
-//! tool axis, a figure eight) on the Panda, iiwa and UR5 (the UR5 with its
-//! 6R closed form's candidates) from several mid-range starts: every step
+//! tool axis, a figure eight) on the Panda, iiwa, UR5 (with its 6R closed
+//! form's candidates) and WAM (its analytic candidates) from several mid-range starts: every step
 //! reported continuous re-verified by dense re-solving, never more breaks
 //! than the greedy trajectory or a seeded loop of `auto`; also with the
 //! tracker's centring off.
@@ -142,13 +142,13 @@ fn test_bed_without_centring() {
     }
 }
 
-/// Too slow for CI until profiled (the greedy trajectory's analytic checks
-/// while choosing reachable starts, and path mode's WAM source): it passed
-/// in about 4 minutes with the midpoint-only verifier; with the sound
-/// verifier and 3 starts per trace a release run had not finished after
-/// 8 minutes. Run with `--ignored`.
+/// The WAM (its analytic candidates and continuity checks). Profiled: the
+/// 8 minutes it once took were the start search of `reachable_start`
+/// (the greedy trajectory's analytic continuity check on every waypoint of
+/// traces that leave the workspace), now skipped by the closed-form
+/// pre-filter, and the continuity graph's per-layer memory and unused cost
+/// evaluation; about 11 s at the test profile here.
 #[test]
-#[ignore = "over 8 minutes on the WAM; see the doc comment"]
 fn wam_test_bed() {
     run_robot(&robots::wam(), &Options::default());
 }

@@ -163,15 +163,42 @@ pub fn jumps(q: &[Vec<f64>]) -> Vec<f64> {
         .collect()
 }
 
+/// Samples per turn of each redundant parameter of the closed-form
+/// pre-filter of [`reachable_start`].
+pub const PREFILTER_SAMPLES: usize = 72;
+
 /// The `index`-th start (drawn from seeds `1000 * index ..`, spread 0.5)
 /// from which the greedy trajectory reaches every waypoint of trace `kind`
 /// (`n` poses): the test bed's traces lie inside the reachable workspace.
 /// The middle of the ranges is a stretched singular arm on the iiwa and
 /// the UR5, which many traces leave.
+///
+/// Where the model has a closed form, a trace with a waypoint that has no
+/// within-limits solution at [`PREFILTER_SAMPLES`] samples per turn is
+/// skipped before the greedy trajectory runs: the greedy trajectory could
+/// not reach it either, and on the WAM each unreachable waypoint costs it
+/// a full analytic continuity check (the WAM bed spent over 2 minutes in
+/// this search alone without the filter).
 pub fn reachable_start(model: &Model, kind: &str, n: usize, index: u64) -> (Vec<f64>, Vec<Goal>) {
+    let family = smoothik::analytic::closed_form_for(model);
+    let hint = model.middle();
+    let mut found = Vec::new();
     for s in 0..200 {
         let q0 = mid_range_start(model, 1000 * index + s, 0.5);
         let goals = trace(model, &q0, kind, n);
+        if let Some(f) = &family {
+            let unreachable = goals.iter().any(|g| {
+                f.solves(g) && {
+                    found.clear();
+                    f.candidates(g, &hint, PREFILTER_SAMPLES, &mut found)
+                        .unwrap();
+                    found.is_empty()
+                }
+            });
+            if unreachable {
+                continue;
+            }
+        }
         let g = smoothik::solve::trajectory::solve_trajectory(
             model,
             &goals,

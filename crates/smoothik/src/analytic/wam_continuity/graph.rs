@@ -37,8 +37,17 @@ pub(super) struct Layer {
     pub(super) extra: Vec<([f64; 7], bool)>,
     pub(super) goal: WamGoal,
     pub(super) frame: Option<SwivelFrame>,
-    pub(super) cells: Vec<Option<[Option<[f64; 7]>; PER_SAMPLE]>>,
+    pub(super) cells: Cells,
     pub(super) links: Vec<Link>,
+}
+
+/// The sampled nodes of one sub-pose, computed on first use: per swivel
+/// sample its index in `store` (`u32::MAX`: not yet computed), so that a
+/// layer costs memory only for the samples the search touches.
+#[derive(Default)]
+pub(super) struct Cells {
+    slot: Vec<u32>,
+    store: Vec<[Option<[f64; 7]>; PER_SAMPLE]>,
 }
 
 /// The search over the sampled graph.
@@ -58,7 +67,7 @@ impl Search<'_, '_> {
         Ok(Layer {
             frame: goal.frame,
             goal,
-            cells: Vec::new(),
+            cells: Cells::default(),
             links: vec![Link::Unreached; self.samples * PER_SAMPLE],
             extra: Vec::new(),
         })
@@ -89,7 +98,9 @@ impl Search<'_, '_> {
             .wam
             .raw_at_swivel(&layer.goal, frame, phi, None, &self.th);
         for (j, r) in raws.as_slice().iter().enumerate() {
-            let c = self.wam.evaluate(r, &self.hint, &Cost::JointCentring);
+            // The graph uses only the configuration and whether it is
+            // within limits: no cost is computed.
+            let c = self.wam.evaluate(r, &self.hint, &Cost::Custom(&|_| 0.0));
             if c.within || !within_only {
                 out[j] = Some(c.q);
             }
@@ -103,13 +114,15 @@ impl Search<'_, '_> {
             return layer.extra.get(index - grid).map(|e| e.0);
         }
         let k = index / PER_SAMPLE;
-        if layer.cells.is_empty() {
-            layer.cells = vec![None; self.samples];
+        if layer.cells.slot.is_empty() {
+            layer.cells.slot = vec![u32::MAX; self.samples];
         }
-        if layer.cells[k].is_none() {
-            layer.cells[k] = Some(self.solutions(layer, self.phi(k)));
+        if layer.cells.slot[k] == u32::MAX {
+            let c = self.solutions(layer, self.phi(k));
+            layer.cells.slot[k] = layer.cells.store.len() as u32;
+            layer.cells.store.push(c);
         }
-        layer.cells[k].and_then(|c| c[index % PER_SAMPLE])
+        layer.cells.store[layer.cells.slot[k] as usize][index % PER_SAMPLE]
     }
 
     /// Whether `(phi_a, a)` and `(phi_b, b)` of branch `j` on one sub-pose
@@ -315,7 +328,7 @@ impl Search<'_, '_> {
         let layer = Layer {
             goal,
             frame: Some(frame),
-            cells: Vec::new(),
+            cells: Cells::default(),
             links: Vec::new(),
             extra: Vec::new(),
         };
@@ -387,7 +400,7 @@ impl Search<'_, '_> {
                     path[i] = self
                         .node(&mut layers[i], idx)
                         .map_or_else(Vec::new, |q| q.to_vec());
-                    layers[i].cells = Vec::new();
+                    layers[i].cells = Cells::default();
                 }
                 Link::Start | Link::Unreached => break,
             }

@@ -185,7 +185,7 @@ impl<'m> Wam<'m> {
             }
             search.flood(&mut next, queue);
             // Only the links of earlier sub-poses are kept (nodes are recomputed).
-            prev.cells = Vec::new();
+            prev.cells = graph::Cells::default();
             layers.push(next);
         }
         Ok((search, Ok(layers)))
