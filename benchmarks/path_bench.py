@@ -1,4 +1,4 @@
-"""Path mode against the greedy options on the test bed (Panda, iiwa14, UR5).
+"""Path mode against the greedy options on the test bed (Panda, iiwa14, UR5, WAM).
 
 For each robot, `--paths` random mid-range starts, each with a circle,
 square, line, 150 deg rotation about the tool axis and figure eight of
@@ -13,6 +13,11 @@ loop on the Panda): ``--why`` prints, per extra jump, whether the two
 answers differ already at the previous waypoint.
 
     python benchmarks/path_bench.py --waypoints 200 --paths 5
+    python benchmarks/path_bench.py --robots wam --paths 1
+
+On the WAM a trace with a waypoint that has no within-limits analytic
+solution is skipped before the greedy trajectory runs (its analytic
+continuity check on every unreachable waypoint would dominate the run).
 """
 
 from __future__ import annotations
@@ -65,6 +70,10 @@ def reachable_start(robot, kind, n, rng):
     for _ in range(200):
         q = 0.5 * (lo + hi) + rng.uniform(-0.25, 0.25, robot.dof) * (hi - lo)
         poses = trace(robot, q, kind, n)
+        if robot.analytic_family() == "wam" and not all(
+            any(s.within_limits for s in sik.analytic.wam(robot, p)) for p in poses
+        ):
+            continue
         if robot.ik_trajectory(poses, q0=q).converged.all():
             return q, poses
     raise RuntimeError("no reachable start")
@@ -75,8 +84,9 @@ def main() -> None:
     ap.add_argument("--waypoints", type=int, default=200)
     ap.add_argument("--paths", type=int, default=4)
     ap.add_argument("--why", action="store_true")
+    ap.add_argument("--robots", default="panda,iiwa14,ur5,wam")
     args = ap.parse_args()
-    for name in ["panda", "iiwa14", "ur5"]:
+    for name in args.robots.split(","):
         robot = getattr(sik.robots, name)()
         rng = np.random.default_rng(0)
         tot = {"path": [0, 0.0], "trajectory": [0, 0.0], "loop": [0, 0.0]}

@@ -1,6 +1,8 @@
 //! Path mode on a 7-DOF arm (Panda): a circle of 200 and 1000 waypoints
 //! from a mid-range start, on one thread and on the pool (one thread per
-//! core); the greedy trajectory beside it.
+//! core); the greedy trajectory beside it. The WAM (analytic candidates and
+//! continuity checks): a circle and a 150 degree rotation about the tool
+//! axis of 200 waypoints from the middle of its ranges, on one thread.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use smoothik::kinematics::fk::tool_pose;
@@ -12,7 +14,10 @@ use smoothik::solve::trajectory::solve_trajectory;
 use smoothik::solve::Options;
 
 fn circle(n: usize) -> (smoothik::Model, Vec<f64>, Vec<Goal>) {
-    let arm = robots::panda();
+    circle_of(robots::panda(), n)
+}
+
+fn circle_of(arm: smoothik::Model, n: usize) -> (smoothik::Model, Vec<f64>, Vec<Goal>) {
     let q0 = arm.middle();
     let p0 = tool_pose(&arm, &q0);
     let goals = (0..n)
@@ -26,6 +31,50 @@ fn circle(n: usize) -> (smoothik::Model, Vec<f64>, Vec<Goal>) {
         })
         .collect();
     (arm, q0, goals)
+}
+
+/// A rotation of 150 degrees about the tool axis in `n` poses from the
+/// middle of the WAM's ranges.
+fn wam_rotation(n: usize) -> (smoothik::Model, Vec<f64>, Vec<Goal>) {
+    let arm = robots::wam();
+    let q0 = arm.middle();
+    let p0 = tool_pose(&arm, &q0);
+    let goals = (0..n)
+        .map(|i| {
+            let a = 150f64.to_radians() * i as f64 / (n - 1) as f64;
+            let spin = nalgebra::Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), a);
+            Goal::Pose(Transform::from_parts(p0.translation, p0.rotation * spin))
+        })
+        .collect();
+    (arm, q0, goals)
+}
+
+fn bench_wam(c: &mut Criterion) {
+    let mut g = c.benchmark_group("path");
+    g.sample_size(10);
+    let o = Options::default();
+    let p = PathOptions {
+        threads: Some(1),
+        ..PathOptions::default()
+    };
+    for (name, (arm, q0, goals)) in [
+        ("circle", circle_of(robots::wam(), 200)),
+        ("rotation", wam_rotation(200)),
+    ] {
+        let r = solve_path(&arm, &goals, Some(&q0), &o, &p).unwrap();
+        eprintln!(
+            "wam {name}: {} of 200 reached, {} reconfigurations",
+            r.reached.iter().filter(|&&x| x).count(),
+            r.reconfigurations.len()
+        );
+        g.bench_function(format!("ik_path_wam_{name}_200_1_thread"), |b| {
+            b.iter(|| solve_path(&arm, &goals, Some(&q0), &o, &p).unwrap())
+        });
+        g.bench_function(format!("ik_trajectory_wam_{name}_200"), |b| {
+            b.iter(|| solve_trajectory(&arm, &goals, &q0, "auto", &o, None).unwrap())
+        });
+    }
+    g.finish();
 }
 
 fn bench(c: &mut Criterion) {
@@ -50,5 +99,5 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group!(benches, bench, bench_wam);
 criterion_main!(benches);
