@@ -267,4 +267,44 @@ pub trait ClosedForm: Send + Sync + Debug {
         end: &[f64],
         resolution: Resolution,
     ) -> Result<bool>;
+
+    /// As [`ClosedForm::continuity`], but every piece of `goal`'s
+    /// within-limits solution set that the solutions joined to `start`
+    /// reach: one configuration (`dof` values) per connected piece of the
+    /// sampled solution set of the end pose (empty when they vanish), so
+    /// that a band that splits along the segment is followed on every
+    /// side. `None` as for [`ClosedForm::continuity`]. The default gives
+    /// the end of [`ClosedForm::continuity`]'s path alone (a family whose
+    /// check does not tell pieces apart).
+    ///
+    /// Errors: as [`ClosedForm::continuity`].
+    fn reached_pieces(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+    ) -> Result<Option<Vec<Vec<f64>>>> {
+        Ok(self.continuity(start, goal, resolution)?.map(|c| match c {
+            Continuity::Path(mut p) => p.pop().into_iter().collect(),
+            Continuity::Vanishes { .. } => Vec::new(),
+        }))
+    }
+
+    /// One within-limits solution of `goal` per connected piece of its
+    /// sampled solution set at `samples` samples per turn of each redundant
+    /// parameter (the WAM: pieces of the self-motion joined along the
+    /// swivel angle, as in [`ClosedForm::continuity`]'s graph), fitted near
+    /// `q_hint`. The default gives every [`ClosedForm::candidates`] entry.
+    ///
+    /// Errors: as [`ClosedForm::candidates`].
+    fn solution_pieces(
+        &self,
+        goal: &Goal,
+        q_hint: &[f64],
+        samples: usize,
+    ) -> Result<Vec<Vec<f64>>> {
+        let mut out = Vec::new();
+        self.candidates(goal, q_hint, samples, &mut out)?;
+        Ok(out.into_iter().map(|s| s.q).collect())
+    }
 }

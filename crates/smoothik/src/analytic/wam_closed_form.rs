@@ -153,4 +153,37 @@ impl ClosedForm for WamClosedForm {
         self.wam()
             .continuous_between(start, end, resolution.sub_poses, resolution.samples)
     }
+
+    fn reached_pieces(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+    ) -> Result<Option<Vec<Vec<f64>>>> {
+        let Goal::Pose(end) = goal else {
+            return Ok(None);
+        };
+        self.model.check_q(start)?;
+        if !self.model.within_limits(start, LIMIT_TOLERANCE) {
+            return Ok(None);
+        }
+        let pieces =
+            self.wam()
+                .reached_pieces(start, end, resolution.sub_poses, resolution.samples)?;
+        Ok(Some(pieces.iter().map(|q| q.to_vec()).collect()))
+    }
+
+    fn solution_pieces(
+        &self,
+        goal: &Goal,
+        q_hint: &[f64],
+        samples: usize,
+    ) -> Result<Vec<Vec<f64>>> {
+        let Goal::Pose(pose) = goal else {
+            return Ok(Vec::new());
+        };
+        self.model.check_q(q_hint)?;
+        let pieces = self.wam().solution_pieces(pose, q_hint, samples)?;
+        Ok(pieces.iter().map(|q| q.to_vec()).collect())
+    }
 }

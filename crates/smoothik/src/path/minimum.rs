@@ -11,30 +11,49 @@
 //! reconfigurations is the number of pieces less one, and each piece's end
 //! is a break no path with fewer breaks avoids.
 //!
-//! "Every configuration" of a waypoint: its within-limits solutions at
-//! `samples` samples per turn of each redundant parameter, on every branch
-//! ([`ClosedForm::candidates`]); each is followed waypoint by waypoint by the
+//! "Every configuration" of a waypoint: one within-limits solution per
+//! connected piece of its sampled solution set
+//! ([`ClosedForm::solution_pieces`]; on the WAM the self-motion at
+//! `samples` swivel angles per turn, every branch, pieces joined along the
+//! swivel). Each is followed waypoint by waypoint by the family's
 //! continuity check, which explores everything joined to it (on the WAM,
-//! all swivel angles of its band, through the singularities) and either
-//! returns a continuous path to the next pose or proves, at its resolution,
-//! that the band holding it vanishes. Followed configurations closer than
-//! [`MERGE`] are merged.
+//! all swivel angles of its band, through the singularities) and gives one
+//! configuration per piece of the next pose's solution set that it reaches
+//! ([`ClosedForm::reached_pieces`]): a band that splits between two
+//! waypoints is followed on every side. Where every followed configuration
+//! vanishes, the step is checked again at twice and four times the
+//! resolution ([`REFINEMENTS`]); a break counts only when it is confirmed
+//! at the finest ([`Minimum::confirmed`]).
 //!
-//! Resolution, honestly: a proof by sampling, as the continuity check's own
-//! (see [`crate::analytic::wam_continuity`]): a within-limits window
-//! narrower than the sample spacing can be missed at a piece's start, and
-//! where a band splits between two waypoints each followed configuration
-//! goes one way, so a branch of the split that none of them takes is not
-//! followed.
+//! What is proven, precisely. The count is a lower bound on the breaks of
+//! any within-limits path **on the sampled graph** of the continuity check
+//! at the confirming resolution, and an upper bound is a path: the one
+//! given in [`Minimum::path`] (and the path [`super::solve_path`] makes,
+//! each step of which its own verifier confirms). A false "joined" on the
+//! graph can only lower the count, so the lower bound is sound against
+//! everything but a false "vanishes", which needs a continuous
+//! within-limits motion the graph misses: a within-limits window of the
+//! swivel angle narrower than the spacing `2 pi / samples` at a sub-pose,
+//! or joint motion faster than the graph's step (0.1 rad) between two
+//! sub-poses or two swivel samples that neither the halvings (16) nor the
+//! damped-Newton continuation through a singularity resolves. Refining to
+//! four times the resolution narrows both; it does not bound them (no
+//! Lipschitz constant of the swivel-to-joint map holds through the
+//! singularities), so the lower bound remains a statement at the finest
+//! resolution, not a certificate over the continuum.
 
 use super::edges::largest_change;
-use crate::analytic::{ClosedForm, Continuity, Resolution, Solution};
+use crate::analytic::{ClosedForm, Resolution};
 use crate::error::Result;
 use crate::kinematics::Goal;
 
 /// Followed configurations closer than this (largest joint change) are one
 /// [rad or m].
 pub const MERGE: f64 = 0.02;
+
+/// Where every followed configuration vanishes, the step is checked again
+/// at this many doublings of the resolution (sub-poses and samples).
+pub const REFINEMENTS: usize = 2;
 
 /// The fewest reconfigurations of a path and where they fall.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,6 +70,10 @@ pub struct Minimum {
     /// followed configuration reached there (an empty vector where no
     /// configuration exists).
     pub path: Vec<Vec<f64>>,
+    /// Per break, in order (the start's first when
+    /// [`Minimum::breaks_at_start`]): the waypoint it arrives at and the
+    /// finest resolution at which the vanishing was confirmed.
+    pub confirmed: Vec<(usize, Resolution)>,
 }
 
 impl Minimum {
@@ -80,18 +103,24 @@ pub fn fewest_reconfigurations(
     }
     let hint = family.model().middle();
     let mut pieces = Vec::new();
+    let mut confirmed = Vec::new();
     let mut path = vec![Vec::new(); goals.len()];
     let mut first = 0;
     let mut set: Followed = match start {
-        Some(q) => match follow(family, &[q.to_vec()], &goals[0], resolution)? {
-            Some(next) => next,
+        Some(q) => match follow_refined(family, &[q.to_vec()], &goals[0], resolution)? {
+            Some((next, finest)) => {
+                if next.is_empty() {
+                    confirmed.push((0, finest));
+                }
+                next
+            }
             None => return Ok(None),
         },
-        None => fresh(all_solutions(family, &goals[0], &hint, samples)?),
+        None => fresh(family.solution_pieces(&goals[0], &hint, samples)?),
     };
     let breaks_at_start = start.is_some() && set.is_empty();
     if breaks_at_start {
-        set = fresh(all_solutions(family, &goals[0], &hint, samples)?);
+        set = fresh(family.solution_pieces(&goals[0], &hint, samples)?);
     }
     loop {
         // `layers[i]`: the followed configurations at waypoint `first + i`
@@ -102,11 +131,13 @@ pub fn fewest_reconfigurations(
                 .iter()
                 .map(|x| x.0.clone())
                 .collect();
-            let goal = &goals[first + layers.len()];
-            let Some(next) = follow(family, &from, goal, resolution)? else {
+            let at = first + layers.len();
+            let Some((next, finest)) = follow_refined(family, &from, &goals[at], resolution)?
+            else {
                 return Ok(None);
             };
             if next.is_empty() {
+                confirmed.push((at, finest));
                 break;
             }
             layers.push(next);
@@ -127,13 +158,17 @@ pub fn fewest_reconfigurations(
             break;
         }
         first = last + 1;
-        set = fresh(all_solutions(family, &goals[first], &hint, samples)?);
+        set = fresh(family.solution_pieces(&goals[first], &hint, samples)?);
     }
+    let breaks = pieces.len().saturating_sub(1) + usize::from(breaks_at_start);
+    // A vanishing followed only by unreachable waypoints is no break.
+    confirmed.truncate(breaks);
     Ok(Some(Minimum {
-        breaks: pieces.len().saturating_sub(1) + usize::from(breaks_at_start),
+        breaks,
         pieces,
         breaks_at_start,
         path,
+        confirmed,
     }))
 }
 
@@ -144,25 +179,35 @@ fn fresh(set: Vec<Vec<f64>>) -> Followed {
     set.into_iter().map(|q| (q, 0)).collect()
 }
 
-/// Every within-limits solution of `goal` at `samples` per turn.
-fn all_solutions(
+/// [`follow`] at `resolution`, and where every configuration vanishes
+/// again at up to [`REFINEMENTS`] doublings of it: the followed set and the
+/// resolution of the last check made.
+fn follow_refined(
     family: &dyn ClosedForm,
+    set: &[Vec<f64>],
     goal: &Goal,
-    hint: &[f64],
-    samples: usize,
-) -> Result<Vec<Vec<f64>>> {
-    let mut out: Vec<Solution> = Vec::new();
-    family.candidates(goal, hint, samples, &mut out)?;
-    let mut set = Vec::with_capacity(out.len());
-    for s in out {
-        super::candidates::push_distinct(&mut set, s.q, MERGE);
+    resolution: Resolution,
+) -> Result<Option<(Followed, Resolution)>> {
+    let mut r = resolution;
+    for level in 0..=REFINEMENTS {
+        let Some(next) = follow(family, set, goal, r)? else {
+            return Ok(None);
+        };
+        if !next.is_empty() || level == REFINEMENTS {
+            return Ok(Some((next, r)));
+        }
+        r = Resolution {
+            sub_poses: (2 * r.sub_poses).min(10_000),
+            samples: (2 * r.samples).min(100_000),
+        };
     }
-    Ok(set)
+    unreachable!("the last level returns")
 }
 
-/// Each of `set` followed to `goal` by the continuity check: the ends of the
-/// continuous paths (merged within [`MERGE`]) with the index of their start
-/// in `set`; `None` when the family cannot decide.
+/// Each of `set` followed to `goal` by the continuity check: one
+/// configuration per piece of `goal`'s solutions it reaches (merged within
+/// [`MERGE`]) with the index of its start in `set`; `None` when the family
+/// cannot decide.
 fn follow(
     family: &dyn ClosedForm,
     set: &[Vec<f64>],
@@ -171,15 +216,12 @@ fn follow(
 ) -> Result<Option<Followed>> {
     let mut next: Followed = Vec::new();
     for (i, q) in set.iter().enumerate() {
-        match family.continuity(q, goal, resolution)? {
-            None => return Ok(None),
-            Some(Continuity::Vanishes { .. }) => {}
-            Some(Continuity::Path(p)) => {
-                if let Some(end) = p.last() {
-                    if !next.iter().any(|(x, _)| largest_change(x, end) <= MERGE) {
-                        next.push((end.clone(), i));
-                    }
-                }
+        let Some(ends) = family.reached_pieces(q, goal, resolution)? else {
+            return Ok(None);
+        };
+        for end in ends {
+            if !next.iter().any(|(x, _)| largest_change(x, &end) <= MERGE) {
+                next.push((end, i));
             }
         }
     }

@@ -68,8 +68,10 @@ use crate::solve::trajectory::solve_trajectory;
 use crate::solve::{Options, Solver, SolverWorkspace};
 
 /// Samples per turn of each redundant parameter where
-/// [`PathOptions::prove_minimum`] starts a continuous piece.
-pub const MINIMUM_SAMPLES: usize = 36;
+/// [`PathOptions::prove_minimum`] starts a continuous piece (one
+/// configuration per connected piece of the waypoint's sampled solution
+/// set, [`crate::analytic::ClosedForm::solution_pieces`]).
+pub const MINIMUM_SAMPLES: usize = 360;
 
 /// Iterations of one local solve when tracking: the seeds are close, and a
 /// solve that has not converged by then has lost the branch.

@@ -185,6 +185,60 @@ impl Search<'_, '_> {
         }
     }
 
+    /// One reached node per connected piece of `layer`'s reached nodes,
+    /// joined as [`Search::flood`] joins them (neighbouring swivel samples
+    /// within a step, or one branch refined by [`Search::joined`]); a
+    /// carried node not joined to a grid node is a piece of its own.
+    pub(super) fn pieces(&self, layer: &mut Layer) -> Vec<[f64; 7]> {
+        let n = self.samples;
+        let grid = n * PER_SAMPLE;
+        let h = 2.0 * PI / n as f64;
+        let mut seen = vec![false; grid];
+        let mut out = Vec::new();
+        for first in 0..grid {
+            if seen[first] || layer.links[first] == Link::Unreached {
+                continue;
+            }
+            let Some(q0) = self.node(layer, first) else {
+                continue;
+            };
+            out.push(q0);
+            seen[first] = true;
+            let mut queue = VecDeque::from([first]);
+            while let Some(idx) = queue.pop_front() {
+                let (k, j) = (idx / PER_SAMPLE, idx % PER_SAMPLE);
+                let Some(q) = self.node(layer, idx) else {
+                    continue;
+                };
+                for dk in [n - 1, 1] {
+                    let k2 = (k + dk) % n;
+                    let phi2 = self.phi(k) + if dk == 1 { h } else { -h };
+                    for j2 in 0..PER_SAMPLE {
+                        let i2 = k2 * PER_SAMPLE + j2;
+                        if seen[i2] || layer.links[i2] == Link::Unreached {
+                            continue;
+                        }
+                        let Some(q2) = self.node(layer, i2) else {
+                            continue;
+                        };
+                        if distance(&q, &q2) <= STEP
+                            || (j2 == j && self.joined(layer, (self.phi(k), &q), (phi2, &q2), j))
+                        {
+                            seen[i2] = true;
+                            queue.push_back(i2);
+                        }
+                    }
+                }
+            }
+        }
+        for (e, (q, alone)) in layer.extra.iter().enumerate() {
+            if *alone && layer.links[grid + e] != Link::Unreached {
+                out.push(*q);
+            }
+        }
+        out
+    }
+
     /// The nodes of `layer` at the two swivel samples around `phi0` joined
     /// to the off-grid configuration `q0` (branch `j0`; any branch within a
     /// step).
@@ -406,6 +460,42 @@ impl Search<'_, '_> {
             }
         }
         path
+    }
+}
+
+impl Search<'_, '_> {
+    /// Every node of the graph path from the start to node `idx` of the
+    /// last layer, in order: `(sub-pose, configuration)`, consecutive
+    /// entries joined by one link (the same sub-pose: neighbouring swivel
+    /// samples or a refined join; consecutive sub-poses: within a step or
+    /// carried).
+    pub(super) fn walk_to(&self, layers: &mut [Layer], mut idx: usize) -> Vec<(usize, [f64; 7])> {
+        let mut i = layers.len() - 1;
+        let mut out = Vec::new();
+        // Every link points to an earlier node, so this ends.
+        loop {
+            if let Some(q) = self.node(&mut layers[i], idx) {
+                out.push((i, q));
+            }
+            match layers[i].links[idx] {
+                Link::Same(p) => idx = p,
+                Link::Below(p) => {
+                    i -= 1;
+                    idx = p;
+                }
+                Link::Start | Link::Unreached => break,
+            }
+        }
+        out.reverse();
+        out
+    }
+
+    /// The reached node of `layer` within `tol` of `q`, if any.
+    pub(super) fn reached_at(&self, layer: &mut Layer, q: &[f64; 7], tol: f64) -> Option<usize> {
+        (0..layer.links.len()).find(|&i| {
+            layer.links[i] != Link::Unreached
+                && self.node(layer, i).is_some_and(|n| distance(&n, q) <= tol)
+        })
     }
 }
 

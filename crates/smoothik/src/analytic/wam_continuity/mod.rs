@@ -145,6 +145,84 @@ impl<'m> Wam<'m> {
         Ok(joined.iter().any(|&i| last.links[i] != Link::Unreached))
     }
 
+    /// Every piece of the end pose's within-limits solutions that the
+    /// solutions joined to `start` reach along the segment (the graph of
+    /// [`Wam::continuity`], same resolution): one reached configuration per
+    /// connected piece of the end pose's sampled solution set, so that a
+    /// band that splits along the segment is reported on every side; empty
+    /// when they vanish. Errors as [`Wam::continuity`].
+    pub fn reached_pieces(
+        &self,
+        start: &[f64],
+        end: &Transform,
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<Vec<[f64; 7]>> {
+        let (search, layers) = self.reach(start, end, sub_poses, samples)?;
+        Ok(match layers {
+            Ok(mut layers) => {
+                let last = layers.last_mut().expect("layer 0 is always there");
+                search.pieces(last)
+            }
+            Err(_) => Vec::new(),
+        })
+    }
+
+    /// The graph path of [`Wam::continuity`] (same resolution) from `start`
+    /// to the reached configuration of the end pose within 1e-9 rad of
+    /// `target` (one that [`Wam::reached_pieces`] gave for the same
+    /// inputs): every node in order, `(sub-pose, configuration)`, each
+    /// joined to the next by one link of the graph: a move along the
+    /// self-motion of one sub-pose (neighbouring swivel samples within a
+    /// step, or a refined join) or a step between consecutive sub-poses.
+    /// `None` when no reached node is there. An independent check can
+    /// re-solve every link densely. Errors as [`Wam::continuity`].
+    pub fn graph_path(
+        &self,
+        start: &[f64],
+        end: &Transform,
+        target: &[f64; 7],
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<Option<Vec<(usize, [f64; 7])>>> {
+        let (search, layers) = self.reach(start, end, sub_poses, samples)?;
+        let Ok(mut layers) = layers else {
+            return Ok(None);
+        };
+        let last = layers.len() - 1;
+        let Some(idx) = search.reached_at(&mut layers[last], target, 1e-9) else {
+            return Ok(None);
+        };
+        Ok(Some(search.walk_to(&mut layers, idx)))
+    }
+
+    /// One within-limits solution of the world pose `pose` per connected
+    /// piece of its sampled solution set (`samples` swivel angles per turn,
+    /// every branch, joined as in [`Wam::continuity`]'s graph), joints with
+    /// a range over a full turn fitted near `hint` (7 values). Errors:
+    /// [`Error::ParameterOutOfRange`] for `samples` outside `[4, 100000]`,
+    /// [`Error::NonFinite`] for the pose.
+    pub fn solution_pieces(
+        &self,
+        pose: &Transform,
+        hint: &[f64],
+        samples: usize,
+    ) -> Result<Vec<[f64; 7]>> {
+        check_samples(samples)?;
+        let search = Search {
+            wam: self,
+            from: *pose,
+            to: *pose,
+            sub_poses: 1,
+            samples,
+            hint: hint.to_vec(),
+            th: self.theta_hint(hint),
+        };
+        let mut layer = search.layer(pose)?;
+        layer.links.fill(Link::Start);
+        Ok(search.pieces(&mut layer))
+    }
+
     /// The layers of the sampled graph flooded from `start`, or the first
     /// sub-pose that no joined node reaches.
     #[allow(clippy::type_complexity)]
