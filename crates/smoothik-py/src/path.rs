@@ -118,7 +118,10 @@ impl PyPathResult {
         self.inner.candidates.clone()
     }
     /// With prove_minimum and an analytic family: the fewest
-    /// reconfigurations any within-limits path needs (else None).
+    /// reconfigurations any within-limits path needs, over every piece of
+    /// the solution set reached (else None). Such a path may hold a pose
+    /// while moving along the self-motion, which this path's steps do not,
+    /// so reconfigurations can be more (the thesis's WAM trajectory: 0, 1).
     #[getter]
     fn minimum_reconfigurations(&self) -> Option<usize> {
         self.inner.minimum_reconfigurations

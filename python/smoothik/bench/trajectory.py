@@ -25,9 +25,12 @@ how many of them the check proved unavoidable.
 Path mode (``Robot.ik_path`` with ``prove_minimum=True``, row ``ik_path``)
 solves the whole path at once and establishes, from the WAM's analytic
 continuity check, the fewest reconfigurations any within-limits path from
-the start needs (:mod:`smoothik` ``path::minimum``: every within-limits
-solution followed as far as it goes, a proof by sampling at 36 swivel samples
-per turn, 20 sub-poses a step and 360 swivel samples in the check).
+the start needs (:mod:`smoothik` ``path::minimum``: one configuration per
+connected piece of each waypoint's sampled solution set, every piece the
+start reaches followed as far as it goes, 20 sub-poses a step and 360 swivel
+samples, a break re-checked at 2 and 4 times that). A path counted there may
+hold a pose while it moves along the self-motion; ``ik_path``'s steps follow
+the Cartesian segments without holding one, so it can make more.
 """
 
 from __future__ import annotations
@@ -246,12 +249,23 @@ def minimum_sentence(rows: list[Summary]) -> str:
         if greedy is not None and greedy.reported_switches is not None
         else ""
     )
+    zero = (
+        " A path with none exists: it holds some poses while the arm moves along "
+        "their self-motion (the band `ik_path` follows vanishes between waypoints 23 "
+        "and 24, another piece of the solution set reached earlier goes on), and "
+        "each of its links is re-solved densely in the tests "
+        "(`path_wam_minimum.rs`); `ik_path`'s steps follow the Cartesian segments "
+        "without holding a pose."
+        if path.minimum == 0 and path.reported_switches
+        else ""
+    )
     return (
         f"\nThe fewest reconfigurations any within-limits path from the start needs, "
-        f"established from the WAM's analytic continuity check (path mode's "
-        f"`prove_minimum`, a proof by sampling): **{path.minimum}**. `ik_path` makes "
+        f"from the WAM's analytic continuity check over every piece of the solution "
+        f"set the start reaches (path mode's `prove_minimum`, on the sampled graph "
+        f"of the check): **{path.minimum}**. `ik_path` makes "
         f"{len(path.reported_switches or [])}, at waypoints {path.reported_switches} "
-        f"({path.proven_switches} established analytically){greedy_part}.\n"
+        f"({path.proven_switches} established analytically){greedy_part}.{zero}\n"
     )
 
 

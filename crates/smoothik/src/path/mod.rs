@@ -131,7 +131,8 @@ pub struct PathOptions {
     pub seed: u64,
     /// Also establish the fewest reconfigurations any within-limits path
     /// needs from the model's analytic family, when it has one
-    /// ([`minimum`]; seconds on the WAM): its continuous pieces join the
+    /// ([`minimum`]; seconds on the WAM; a path counted there may hold a
+    /// pose while moving along the self-motion): its pieces join the
     /// reference paths, and reconfigurations no more than that minimum are
     /// [`Established::Analytic`] (default false).
     pub prove_minimum: bool,

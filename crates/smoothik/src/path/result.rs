@@ -116,6 +116,11 @@ pub struct PathResult {
     pub candidates: Vec<usize>,
     /// With [`super::PathOptions::prove_minimum`] and an analytic family:
     /// the fewest reconfigurations any within-limits path needs, from the
-    /// family's continuity check ([`super::minimum`]); else `None`.
+    /// family's continuity check over every piece of the solution set
+    /// reached ([`super::minimum`], on its sampled graph); else `None`. A
+    /// path counted there may hold a pose while it moves along the
+    /// self-motion; this path's steps follow the Cartesian segments without
+    /// holding one, so `reconfigurations` can be more (the thesis's WAM
+    /// trajectory: 0 and 1).
     pub minimum_reconfigurations: Option<usize>,
 }
