@@ -151,3 +151,32 @@ def test_the_path_is_the_same_on_any_number_of_threads():
     assert np.array_equal(one.q, two.q) and one.complete and two.complete
     with pytest.raises(ValueError):
         robot.ik_path(poses, q0=q0, threads=0)
+
+
+def test_position_goals_path_length_and_reconfiguration_fields():
+    robot = sik.robots.panda()
+    q0 = robot.middle()
+    points = _circle(robot, q0, n=25)[:, :3, 3]
+    r = robot.ik_path(points, q0=q0, task="position")
+    assert r.reached.all() and not r.reconfigurations
+    for k, row in enumerate(r.rows):
+        assert np.linalg.norm(robot.fk(r.q[row])[:3, 3] - points[k]) <= 1e-5 * 1.01
+    steps = np.diff(np.vstack([q0, r.q]), axis=0)
+    assert np.isclose(r.path_length, np.linalg.norm(steps, axis=1).sum(), rtol=1e-12)
+    assert np.allclose(r.largest_step, np.abs(steps).max(axis=1))
+    # Breaks: sub-steps of at most 1e-4 rad cannot be verified (as in the budget test).
+    r = robot.ik_path(_circle(robot, q0, n=8), q0=q0, candidate_budget=1, max_step=1e-4)
+    assert r.reached.all() and len(r.reconfigurations) >= 1
+    for c in r.reconfigurations:
+        assert set(c) >= {"row", "waypoint", "reason", "established"}
+        assert c["reason"] in ("joint_limit", "tracking_lost", "deviation")
+        assert c["established"] in ("exhaustive", "analytic")
+        assert not r.continuous[c["row"]] and r.rows[c["waypoint"]] == c["row"]
+
+
+def test_goals_of_the_wrong_dimension_are_errors():
+    robot = sik.robots.panda()
+    with pytest.raises(sik.TaskMismatchError):
+        robot.ik_path(np.zeros((3, 5)))
+    with pytest.raises(ValueError):
+        robot.ik_path(np.zeros((3, 3)), task="pose")

@@ -97,7 +97,12 @@ class Robot:
     ) -> TrajectoryResult:
         """K waypoints, each seeded by the previous answer; ``method``, ``tol`` [m]
         (default 1e-5) and ``tol_orientation`` [rad] (default 1e-4) as in
-        :meth:`ik`. Continuous joints come back nearest to the previous waypoint."""
+        :meth:`ik`. Continuous joints come back nearest to the previous waypoint.
+
+        Greedy and fast: a bad early decision is kept, and a step below ``max_jump``
+        counts as continuous even when it changes branch. :meth:`ik_path` solves the
+        whole path globally with every continuous step verified, never with more
+        breaks (docs/path.md compares the two)."""
     def ik_path(
         self,
         poses: _ArrayLike,
@@ -118,7 +123,13 @@ class Robot:
         seed: int = 0,
         threads: int | None = None,
         prove_minimum: bool = False,
-    ) -> PathResult: ...
+    ) -> PathResult:
+        """The whole path at once: candidates per waypoint (the greedy
+        :meth:`ik_trajectory` path and a seeded loop of :meth:`ik` among them),
+        edges verified to follow the Cartesian segment within ``precision`` [m] and
+        ``precision_orientation`` [rad], and a dynamic programme: fewest
+        reconfigurations, then ``cost``. Never more breaks than
+        :meth:`ik_trajectory`, at a few times its time (docs/path.md)."""
     @property
     def name(self) -> str: ...
     @property

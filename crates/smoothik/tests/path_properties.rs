@@ -1,5 +1,8 @@
 //! Property: a path made by FK of a smooth joint curve within limits comes
-//! back with no reconfiguration, every waypoint reached.
+//! back with no reconfiguration, every waypoint reached, and a joint path
+//! that a continuous one follows: every step confirmed by dense re-solving.
+
+mod path_common;
 
 use proptest::prelude::*;
 use smoothik::kinematics::fk::tool_pose;
@@ -45,5 +48,13 @@ proptest! {
         prop_assert!(r.reached.iter().all(|&x| x));
         prop_assert_eq!(r.reconfigurations.len(), 0, "{:?}", r.reconfigurations);
         prop_assert!(r.steps.iter().all(|s| s.continuous));
+        for (i, q) in r.q.iter().enumerate() {
+            let qa = if i == 0 { &qs[0] } else { &r.q[i - 1] };
+            let goal = Goal::Pose(tool_pose(&model, q));
+            prop_assert!(
+                path_common::dense_continuous(&model, qa, q, &goal, 16, 0.05),
+                "row {} not confirmed", i
+            );
+        }
     }
 }
