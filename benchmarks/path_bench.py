@@ -70,7 +70,7 @@ def reachable_start(robot, kind, n, rng):
     for _ in range(200):
         q = 0.5 * (lo + hi) + rng.uniform(-0.25, 0.25, robot.dof) * (hi - lo)
         poses = trace(robot, q, kind, n)
-        if robot.analytic_family() == "wam" and not all(
+        if robot.analytic_family == "wam" and not all(
             any(s.within_limits for s in sik.analytic.wam(robot, p)) for p in poses
         ):
             continue

@@ -170,5 +170,7 @@ fn the_first_step_is_continuous_from_q0() {
     assert!(r.steps[0].continuous && r.reconfigurations.is_empty());
     // The 3 cm first step needs inserted points, mapped before waypoint 0.
     assert!(r.rows[0] > 0, "{:?}", r.source);
-    assert!(r.source[..r.rows[0]].iter().all(|&s| (-1.0..0.0).contains(&s)));
+    assert!(r.source[..r.rows[0]]
+        .iter()
+        .all(|&s| (-1.0..0.0).contains(&s)));
 }

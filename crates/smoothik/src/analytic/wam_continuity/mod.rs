@@ -61,6 +61,10 @@ pub const WAM_CONTINUITY_SUB_POSES: usize = 100;
 /// Default number of swivel samples per turn for each sub-pose.
 pub const WAM_CONTINUITY_SAMPLES: usize = 1440;
 
+/// Nodes of the continuity graph in order along a path ([`Wam::graph_path`]):
+/// `(sub-pose, configuration)`, rad.
+pub type GraphPath = Vec<(usize, [f64; 7])>;
+
 /// The answer of [`Wam::continuity`] (defined with the generic
 /// [`ClosedForm`](super::ClosedForm) trait, re-exported here).
 pub use super::closed_form::Continuity;
@@ -184,7 +188,7 @@ impl<'m> Wam<'m> {
         target: &[f64; 7],
         sub_poses: usize,
         samples: usize,
-    ) -> Result<Option<Vec<(usize, [f64; 7])>>> {
+    ) -> Result<Option<GraphPath>> {
         let (search, layers) = self.reach(start, end, sub_poses, samples)?;
         let Ok(mut layers) = layers else {
             return Ok(None);
