@@ -256,6 +256,13 @@ impl<'m> Wam<'m> {
         for &i in &seeds {
             first.links[i] = Link::Start;
         }
+        if seeds.is_empty() {
+            // A start joined to no grid node (near a singularity, where the
+            // samples around it are farther than a step): carried itself,
+            // rather than reported vanishing at the first sub-pose.
+            first.extra.push((q0, true));
+            first.links.push(Link::Start);
+        }
         search.flood(&mut first, seeds.into());
         let mut layers = vec![first];
         for i in 1..=sub_poses {
