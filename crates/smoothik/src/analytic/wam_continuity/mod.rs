@@ -27,7 +27,11 @@
 //!
 //! A continuous path exists (at this resolution) when the nodes joined to
 //! the start reach the end pose; otherwise the band holding the start
-//! vanishes, and the sub-pose where it vanished is reported.
+//! vanishes, and the sub-pose where it vanished is reported. A start joined
+//! to no node of its own sub-pose is carried itself. Every connected piece
+//! of the end pose's solutions that is reached is given by
+//! [`Wam::reached_pieces`], and the whole node sequence of a path to one by
+//! [`Wam::graph_path`] (for independent checks of every link).
 //!
 //! Resolution, honestly: both answers are statements about the sampled
 //! graph. Nodes are exact solutions within limits, but a path between two
