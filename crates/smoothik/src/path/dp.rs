@@ -19,6 +19,9 @@ struct Score {
     cost: f64,
     from: usize,
     link: Option<usize>,
+    /// The self-motion edge (index into `ladder.selfs[k]`) into this node,
+    /// `None` when the path arrives here from the previous layer.
+    selfm: Option<usize>,
 }
 
 impl Score {
@@ -33,8 +36,21 @@ pub struct Choice {
     pub nodes: Vec<usize>,
     /// Link index into each layer, `None` for a jump (or no start).
     pub links: Vec<Option<usize>>,
+    /// Per layer, the self-motion edges taken there (indices into
+    /// `ladder.selfs[k]`, in order), from the node the path arrives at to
+    /// `nodes[k]`.
+    pub self_moves: Vec<Vec<usize>>,
     /// The reconfigurations of the chosen path.
     pub breaks: usize,
+}
+
+impl Choice {
+    /// The node the path arrives at in layer `k` (before its self-motion).
+    pub fn arrival(&self, ladder: &Ladder, k: usize) -> usize {
+        self.self_moves[k]
+            .first()
+            .map_or(self.nodes[k], |&si| ladder.selfs[k][si].from)
+    }
 }
 
 /// Runs the programme; `start` is whether a `q0` is given.
@@ -50,6 +66,7 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
                 cost: f64::INFINITY,
                 from: 0,
                 link: None,
+                selfm: None,
             };
             let prev: Vec<(&[f64], bool, Score)> = if k == 0 {
                 match start {
@@ -73,6 +90,7 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
                     cost: opts.combine(s.cost, opts.step_cost(qa, &node.q)),
                     from,
                     link: None,
+                    selfm: None,
                 };
                 if jump.better(&best) {
                     best = jump;
@@ -89,6 +107,7 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
                     cost: opts.combine(s.cost, link.edge.cost),
                     from: link.from,
                     link: Some(li),
+                    selfm: None,
                 };
                 if via.better(&best) {
                     best = via;
@@ -96,6 +115,7 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
             }
             row.push(best);
         }
+        settle(&mut row, &ladder.selfs[k], opts);
         scores.push(row);
     }
     let last = &scores[n - 1];
@@ -103,15 +123,52 @@ pub fn choose(ladder: &Ladder, start: Option<&[f64]>, opts: &PathOptions) -> Cho
     let breaks = last[at].breaks;
     let mut nodes = vec![0; n];
     let mut links = vec![None; n];
+    let mut self_moves = vec![Vec::new(); n];
     for k in (0..n).rev() {
         nodes[k] = at;
+        while let Some(si) = scores[k][at].selfm {
+            self_moves[k].push(si);
+            at = ladder.selfs[k][si].from;
+        }
+        self_moves[k].reverse();
         links[k] = scores[k][at].link;
         at = scores[k][at].from;
     }
     Choice {
         nodes,
         links,
+        self_moves,
         breaks,
+    }
+}
+
+/// Relaxes the self-motion edges of one layer (Bellman-Ford: the layer is
+/// small, costs are non-negative and improvements strict, so it ends): a
+/// node reached by moving along the self-motion from another keeps that
+/// one's reconfigurations and adds the edge's joint cost.
+fn settle(row: &mut [Score], selfs: &[super::ladder::Link], opts: &PathOptions) {
+    for _ in 0..row.len() {
+        let mut changed = false;
+        for (si, l) in selfs.iter().enumerate() {
+            let s = row[l.from];
+            if s.breaks == usize::MAX {
+                continue;
+            }
+            let via = Score {
+                breaks: s.breaks,
+                cost: opts.combine(s.cost, l.edge.cost),
+                from: s.from,
+                link: s.link,
+                selfm: Some(si),
+            };
+            if via.better(&row[l.to]) {
+                row[l.to] = via;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
     }
 }
 
@@ -121,6 +178,7 @@ fn zero() -> Score {
         cost: 0.0,
         from: 0,
         link: None,
+        selfm: None,
     }
 }
 
@@ -134,6 +192,9 @@ pub struct Assembly<'a> {
     pub start: Option<(&'a [f64], Goal)>,
     /// Tolerances for `reached`.
     pub options: &'a Options,
+    /// Whether self-motion edges were searched at the breaks (recorded in
+    /// each [`Reconfiguration`]).
+    pub self_motion: bool,
 }
 
 /// The result of the chosen nodes; reconfigurations established as
@@ -157,13 +218,13 @@ pub fn assemble(a: &Assembly<'_>, ladder: &Ladder, choice: &Choice) -> PathResul
     };
     let mut prev: Option<(Vec<f64>, Goal, bool)> = a.start.map(|(q, g)| (q.to_vec(), g, true));
     for k in 0..n {
-        let node = &ladder.layers[k][choice.nodes[k]];
+        let node = &ladder.layers[k][choice.arrival(ladder, k)];
         let goal = a.goals[k];
         let link: Option<&Link> = choice.links[k].map(|i| &ladder.links[k][i]);
         if let (Some(link), Some((_, ga, _))) = (link, prev.clone()) {
             for (t, q) in &link.edge.inserted {
                 let g = goal_between(&ga, &goal, *t);
-                push_row(a, &mut out, &mut prev, q, g, k as f64 - 1.0 + t, true);
+                push_row(a, &mut out, &mut prev, q, g, k as f64 - 1.0 + t, true, false);
             }
         }
         let continuous = link.is_some() || prev.is_none();
@@ -174,12 +235,21 @@ pub fn assemble(a: &Assembly<'_>, ladder: &Ladder, choice: &Choice) -> PathResul
                 waypoint: k,
                 reason,
                 established: Established::Exhaustive,
+                self_motion: a.self_motion,
             });
         }
         out.rows.push(out.q.len());
-        push_row(a, &mut out, &mut prev, &node.q, goal, k as f64, continuous);
+        push_row(a, &mut out, &mut prev, &node.q, goal, k as f64, continuous, false);
         if let Some(p) = prev.as_mut() {
             p.2 = node.reached;
+        }
+        for &si in &choice.self_moves[k] {
+            let l = &ladder.selfs[k][si];
+            for (_, q) in &l.edge.inserted {
+                push_row(a, &mut out, &mut prev, q, goal, k as f64, true, true);
+            }
+            let q = &ladder.layers[k][l.to].q;
+            push_row(a, &mut out, &mut prev, q, goal, k as f64, true, true);
         }
         let (dp, dr) = goal_distance(&goal, &tool_pose(a.model, &node.q));
         let reached = dp <= a.options.tol_position
@@ -204,6 +274,7 @@ fn ladder_reason(ladder: &Ladder, k: usize, choice: &Choice) -> super::result::B
         .unwrap_or(super::result::BreakReason::Deviation)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn push_row(
     a: &Assembly<'_>,
     out: &mut PathResult,
@@ -212,6 +283,7 @@ fn push_row(
     goal: Goal,
     source: f64,
     continuous: bool,
+    self_motion: bool,
 ) {
     let step = match prev.as_ref() {
         None => Step {
@@ -219,6 +291,7 @@ fn push_row(
             largest_step: 0.0,
             position_deviation: 0.0,
             orientation_deviation: 0.0,
+            self_motion: false,
         },
         Some((qp, gp, _)) => {
             let mid: Vec<f64> = qp.iter().zip(q).map(|(x, y)| 0.5 * (x + y)).collect();
@@ -234,6 +307,7 @@ fn push_row(
                 largest_step: super::edges::largest_change(qp, q),
                 position_deviation: dp,
                 orientation_deviation: dr,
+                self_motion,
             }
         }
     };

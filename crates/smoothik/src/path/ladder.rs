@@ -50,6 +50,10 @@ pub struct Ladder {
     pub layers: Vec<Vec<Node>>,
     /// `links[k]`: verified edges from layer `k - 1` (from the start for `k = 0`) into layer `k`.
     pub links: Vec<Vec<Link>>,
+    /// `selfs[k]`: verified self-motion edges between two candidates of
+    /// layer `k` holding waypoint `k`'s goal (both indices in layer `k`;
+    /// added lazily at breaks, [`super::self_motion`]).
+    pub selfs: Vec<Vec<Link>>,
     /// A budget ran out before the ladder was complete.
     pub incomplete: bool,
 }
@@ -92,6 +96,7 @@ pub fn build(
         ladder: Ladder {
             layers: vec![Vec::new(); n],
             links: vec![Vec::new(); n],
+            selfs: vec![Vec::new(); n],
             incomplete: false,
         },
         began: Instant::now(),
@@ -408,6 +413,7 @@ where
     Ok(Ladder {
         layers,
         links,
+        selfs: vec![Vec::new(); n],
         incomplete: false,
     })
 }

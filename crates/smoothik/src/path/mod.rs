@@ -55,6 +55,7 @@ pub mod interpolate;
 pub mod ladder;
 pub mod minimum;
 pub mod result;
+pub mod self_motion;
 
 pub use candidates::{CandidateSource, NumericSource};
 pub use result::{BreakReason, Established, PathResult, Reconfiguration, Step};
@@ -136,6 +137,12 @@ pub struct PathOptions {
     /// reference paths, and reconfigurations no more than that minimum are
     /// [`Established::Analytic`] (default false).
     pub prove_minimum: bool,
+    /// Let the path hold a waypoint's pose while the joints move along its
+    /// self-motion, where that removes a reconfiguration ([`self_motion`]:
+    /// verified self-motion edges searched only at the breaks of the chosen
+    /// path; such rows are flagged [`Step::self_motion`]). Default true;
+    /// ignored unless the robot has more joints than the task's dimension.
+    pub self_motion: bool,
     /// Threads of the parallel stages (`None`: one per core; `Some(t)`, `t`
     /// in `[1, 1024]`, clamped to the cores). The result is the same on any
     /// number.
@@ -164,6 +171,7 @@ impl Default for PathOptions {
             seed: 0,
             threads: None,
             prove_minimum: false,
+            self_motion: true,
         }
     }
 }
@@ -307,20 +315,30 @@ pub fn solve_path(
     };
     let pool = crate::solve::batch::pool(path.threads)?;
     let make_tracker = || edges::Tracker::for_path(model, options, path);
+    let self_motion = self_motion::applies(model, goals, path);
     let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool)?;
     let mut choice = dp::choose(&ladder, q0, path);
+    let floor = minimum.as_ref().map_or(0, |m| m.breaks);
+    if self_motion && choice.breaks > floor {
+        let mut tracker = make_tracker()?;
+        choice = self_motion::resolve(&mut ladder, choice, &mut tracker, goals, q0, path)?;
+    }
     let mut source: Option<Box<dyn CandidateSource>> = None;
-    if choice.breaks > minimum.as_ref().map_or(0, |m| m.breaks) {
+    if choice.breaks > floor {
         let mut tracker = make_tracker()?;
         let src = source.insert(candidate_source(model, options, path)?);
         ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;
         choice = dp::choose(&ladder, q0, path);
+        if self_motion && choice.breaks > 0 {
+            choice = self_motion::resolve(&mut ladder, choice, &mut tracker, goals, q0, path)?;
+        }
     }
     let assembly = dp::Assembly {
         model,
         goals,
         start: start_goal,
         options,
+        self_motion,
     };
     let mut out = dp::assemble(&assembly, &ladder, &choice);
     out.minimum_reconfigurations = minimum.as_ref().map(|m| m.breaks);

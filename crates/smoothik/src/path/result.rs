@@ -62,6 +62,11 @@ pub struct Reconfiguration {
     pub reason: BreakReason,
     /// How it was established.
     pub established: Established,
+    /// Whether it was established with self-motion considered: the path
+    /// may hold a waypoint's pose while moving along its self-motion
+    /// ([`super::PathOptions::self_motion`]), and no verified self-motion
+    /// edge tried at this break removed it.
+    pub self_motion: bool,
 }
 
 /// One step of the joint path, from the previous row (from `q0` for row 0,
@@ -79,6 +84,11 @@ pub struct Step {
     pub position_deviation: f64,
     /// Orientation deviation, as `position_deviation` \[rad\].
     pub orientation_deviation: f64,
+    /// A self-motion step: the pose of the waypoint this row maps to is
+    /// held while the joints move along its self-motion (a row inserted
+    /// after the waypoint's own row, its `source` the waypoint's index;
+    /// [`super::self_motion`]).
+    pub self_motion: bool,
 }
 
 /// A joint path through a sequence of goals ([`super::solve_path`]).
@@ -87,9 +97,11 @@ pub struct PathResult {
     /// The joint path, `M >= N` rows of `dof` values [rad or m]: the input
     /// waypoints and the midpoints inserted between them.
     pub q: Vec<Vec<f64>>,
-    /// Per row, where it lies along the input: `k` for waypoint `k`,
-    /// `k + t` (`0 < t < 1`) for a point inserted between waypoints `k` and
-    /// `k + 1`, `t - 1` for one inserted between `q0` and waypoint 0.
+    /// Per row, where it lies along the input: `k` for waypoint `k` and for
+    /// the self-motion rows that hold its pose after it
+    /// ([`Step::self_motion`]), `k + t` (`0 < t < 1`) for a point inserted
+    /// between waypoints `k` and `k + 1`, `t - 1` for one inserted between
+    /// `q0` and waypoint 0.
     pub source: Vec<f64>,
     /// Per input waypoint, its row in `q`.
     pub rows: Vec<usize>,
