@@ -224,7 +224,16 @@ pub fn assemble(a: &Assembly<'_>, ladder: &Ladder, choice: &Choice) -> PathResul
         if let (Some(link), Some((_, ga, _))) = (link, prev.clone()) {
             for (t, q) in &link.edge.inserted {
                 let g = goal_between(&ga, &goal, *t);
-                push_row(a, &mut out, &mut prev, q, g, k as f64 - 1.0 + t, true, false);
+                push_row(
+                    a,
+                    &mut out,
+                    &mut prev,
+                    q,
+                    g,
+                    k as f64 - 1.0 + t,
+                    true,
+                    false,
+                );
             }
         }
         let continuous = link.is_some() || prev.is_none();
@@ -239,7 +248,9 @@ pub fn assemble(a: &Assembly<'_>, ladder: &Ladder, choice: &Choice) -> PathResul
             });
         }
         out.rows.push(out.q.len());
-        push_row(a, &mut out, &mut prev, &node.q, goal, k as f64, continuous, false);
+        push_row(
+            a, &mut out, &mut prev, &node.q, goal, k as f64, continuous, false,
+        );
         if let Some(p) = prev.as_mut() {
             p.2 = node.reached;
         }

@@ -28,8 +28,10 @@
 
 use std::collections::HashSet;
 
+use super::candidates::find_close;
 use super::dp::{self, Choice};
-use super::edges::{largest_change, Tracker};
+use super::edges::{largest_change, Edge, Inserted, Tracker, MAX_HOLD_STEPS, PAIR_DEPTH};
+use super::ladder::Node;
 use super::ladder::{Ladder, Link};
 use super::PathOptions;
 use crate::error::Result;
@@ -53,6 +55,7 @@ pub fn resolve(
     opts: &PathOptions,
 ) -> Result<Choice> {
     let mut tried: HashSet<(usize, usize, usize)> = HashSet::new();
+    let mut explored: HashSet<(usize, usize)> = HashSet::new();
     while choice.breaks > 0 {
         let mut added = false;
         for (k, pairs) in candidate_pairs(ladder, &choice) {
@@ -61,13 +64,30 @@ pub fn resolve(
                     continue;
                 }
                 let (qa, qb) = (&ladder.layers[k][a].q, &ladder.layers[k][b].q);
-                if let Ok(edge) = tracker.verify(qa, qb, &goals[k], &goals[k], opts.max_depth)? {
+                if let Ok(edge) = tracker.hold(qa, qb, &goals[k])? {
                     ladder.selfs[k].push(Link {
                         from: a,
                         to: b,
                         edge,
                     });
                     added = true;
+                }
+            }
+        }
+        if !added {
+            'breaks: for k in 1..ladder.layers.len() {
+                if !is_break(ladder, &choice, k) {
+                    continue;
+                }
+                let lo = (k - 1).saturating_sub(opts.backtrack);
+                for j in (lo..k).rev() {
+                    let a = choice.nodes[j];
+                    if ladder.layers[j][a].reached && explored.insert((j, a)) {
+                        added |= explore(ladder, tracker, goals, j, a, opts)?;
+                        if added {
+                            break 'breaks;
+                        }
+                    }
                 }
             }
         }
@@ -121,6 +141,163 @@ fn candidate_pairs(ladder: &Ladder, choice: &Choice) -> Vec<(usize, Vec<(usize, 
 
 fn sort_near(layer: &[super::ladder::Node], a: usize, bs: &mut [usize]) {
     bs.sort_by(|&x, &y| {
-        largest_change(&layer[a].q, &layer[x].q).total_cmp(&largest_change(&layer[a].q, &layer[y].q))
+        largest_change(&layer[a].q, &layer[x].q)
+            .total_cmp(&largest_change(&layer[a].q, &layer[y].q))
     });
+}
+
+/// Whether the chosen path jumps into layer `k` between two reached nodes.
+fn is_break(ladder: &Ladder, choice: &Choice, k: usize) -> bool {
+    k > 0
+        && choice.links[k].is_none()
+        && ladder.layers[k][choice.arrival(ladder, k)].reached
+        && ladder.layers[k - 1][choice.nodes[k - 1]].reached
+}
+
+/// Most configurations of one explored self-motion joined to the next
+/// waypoint ([`explore`]).
+pub const MAX_BRANCHES: usize = 4;
+
+/// Walks the self-motion of layer `k`'s goal from its node `a`, both ways
+/// (a step of `max_step` along the secant, projected onto the goal and
+/// verified, [`Tracker::hold_step`]; the first direction found by moving
+/// one joint at a time), until the walk stalls (a limit, a singularity) or
+/// closes; at each point it tracks the configuration to waypoint `k + 1`,
+/// and where that succeeds onto a configuration not met yet, adds the point
+/// to layer `k` with the self-motion edge from `a`, and the tracked one to
+/// layer `k + 1` (merged with a close candidate when their step verifies),
+/// tracked forward until it meets a candidate or fails. Whether anything
+/// was added.
+fn explore(
+    ladder: &mut Ladder,
+    tracker: &mut Tracker<'_>,
+    goals: &[Goal],
+    k: usize,
+    a: usize,
+    opts: &PathOptions,
+) -> Result<bool> {
+    let (g, gn) = (goals[k], goals[k + 1]);
+    let qa = ladder.layers[k][a].q.clone();
+    let step = opts.max_step;
+    let mut first: Option<(f64, Vec<f64>)> = None;
+    for j in 0..qa.len() {
+        for sign in [1.0, -1.0] {
+            let mut seed = qa.clone();
+            seed[j] += sign * step;
+            if let Ok((q, _)) = tracker.hold_step(&qa, &seed, &g)? {
+                let moved = largest_change(&q, &qa);
+                if moved > 0.02 * step && first.as_ref().map_or(true, |f| moved > f.0) {
+                    first = Some((moved, scaled(&qa, &q, step)));
+                }
+            }
+        }
+    }
+    let first = first.map(|f| f.1);
+    let Some(d) = first else {
+        return Ok(false);
+    };
+    let back: Vec<f64> = d.iter().map(|x| -x).collect();
+    let mut met: Vec<Vec<f64>> = Vec::new();
+    for d in [d, back] {
+        let (mut cur, mut dir) = (qa.clone(), d);
+        let (mut pts, mut cost): (Inserted, f64) = (Vec::new(), 0.0);
+        for i in 0..MAX_HOLD_STEPS {
+            let seed: Vec<f64> = cur.iter().zip(&dir).map(|(c, d)| c + d).collect();
+            let Ok((next, edge)) = tracker.hold_step(&cur, &seed, &g)? else {
+                break;
+            };
+            if largest_change(&next, &cur) < 0.2 * step {
+                break;
+            }
+            pts.extend(edge.inserted);
+            cost = opts.combine(cost, edge.cost);
+            dir = scaled(&cur, &next, step);
+            cur = next;
+            if i > 2 && largest_change(&cur, &qa) < step {
+                break;
+            }
+            if let Ok((qn, onward)) = tracker.track(&cur, &g, &gn)? {
+                if find_close(&met, &qn, opts.min_separation).is_none() {
+                    met.push(qn.clone());
+                    let held = Edge {
+                        inserted: pts.clone(),
+                        cost,
+                    };
+                    attach(ladder, tracker, goals, k, a, &cur, held, qn, onward, opts)?;
+                    if met.len() >= MAX_BRANCHES {
+                        return Ok(true);
+                    }
+                }
+            }
+            pts.push((0.0, cur.clone()));
+        }
+    }
+    Ok(!met.is_empty())
+}
+
+/// The step from `a` to `b` scaled to a largest joint change of `step`.
+fn scaled(a: &[f64], b: &[f64], step: f64) -> Vec<f64> {
+    let f = step / largest_change(a, b).max(1e-12);
+    a.iter().zip(b).map(|(x, y)| f * (y - x)).collect()
+}
+
+/// Adds `q` to layer `k` with the self-motion `held` from node `a`, `qn`
+/// to layer `k + 1` with the verified step `onward`, and tracks on (see
+/// [`explore`]).
+#[allow(clippy::too_many_arguments)]
+fn attach(
+    ladder: &mut Ladder,
+    tracker: &mut Tracker<'_>,
+    goals: &[Goal],
+    k: usize,
+    a: usize,
+    q: &[f64],
+    held: Edge,
+    qn: Vec<f64>,
+    onward: Edge,
+    opts: &PathOptions,
+) -> Result<()> {
+    let from = push_node(ladder, k, q.to_vec());
+    ladder.selfs[k].push(Link {
+        from: a,
+        to: from,
+        edge: held,
+    });
+    let (mut j, mut from, mut q, mut edge) = (k + 1, from, qn, onward);
+    loop {
+        let qs: Vec<Vec<f64>> = ladder.layers[j].iter().map(|n| n.q.clone()).collect();
+        if let Some(i) = find_close(&qs, &q, opts.min_separation) {
+            let qp = ladder.layers[j - 1][from].q.clone();
+            let (gp, gj) = (goals[j - 1], goals[j]);
+            if let Ok(e) = tracker.verify(&qp, &qs[i], &gp, &gj, PAIR_DEPTH)? {
+                ladder.links[j].push(Link {
+                    from,
+                    to: i,
+                    edge: e,
+                });
+                return Ok(());
+            }
+        }
+        let to = push_node(ladder, j, q.clone());
+        ladder.links[j].push(Link { from, to, edge });
+        if j + 1 >= goals.len() {
+            return Ok(());
+        }
+        match tracker.track(&q, &goals[j], &goals[j + 1])? {
+            Ok((qn, e)) => (j, from, q, edge) = (j + 1, to, qn, e),
+            Err(reason) => {
+                ladder.layers[j][to].fail = Some(reason);
+                return Ok(());
+            }
+        }
+    }
+}
+
+fn push_node(ladder: &mut Ladder, k: usize, q: Vec<f64>) -> usize {
+    ladder.layers[k].push(Node {
+        q,
+        reached: true,
+        fail: None,
+    });
+    ladder.layers[k].len() - 1
 }
