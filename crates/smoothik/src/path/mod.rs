@@ -140,10 +140,8 @@ pub struct PathOptions {
     /// Let the path hold a waypoint's pose while the joints move along its
     /// self-motion, where that removes a reconfiguration ([`self_motion`]:
     /// verified self-motion edges searched only at the breaks of the chosen
-    /// path; such rows are flagged [`Step::self_motion`]). Default false
-    /// (experimental: on the thesis's WAM trajectory the walks found do
-    /// not yet remove its break); ignored unless the robot has more joints
-    /// than the task's dimension.
+    /// path; such rows are flagged [`Step::self_motion`]). Default true;
+    /// ignored unless the robot has more joints than the task's dimension.
     pub self_motion: bool,
     /// Threads of the parallel stages (`None`: one per core; `Some(t)`, `t`
     /// in `[1, 1024]`, clamped to the cores). The result is the same on any
@@ -173,7 +171,7 @@ impl Default for PathOptions {
             seed: 0,
             threads: None,
             prove_minimum: false,
-            self_motion: false,
+            self_motion: true,
         }
     }
 }

@@ -156,7 +156,44 @@ fn is_break(ladder: &Ladder, choice: &Choice, k: usize) -> bool {
 
 /// Most configurations of one explored self-motion joined to the next
 /// waypoint ([`explore`]).
-pub const MAX_BRANCHES: usize = 4;
+pub const MAX_BRANCHES: usize = 8;
+
+/// Most turns of one walk ([`explore`]).
+pub const MAX_TURNS: usize = 3;
+
+/// The direction (largest joint change `step`) in which `q` moves along
+/// the self-motion of `goal` the most when one joint at a time is moved by
+/// `step` either way and projected back (`None`: none moves it); with
+/// `not_back`, directions going back along it are skipped.
+fn probe(
+    tracker: &mut Tracker<'_>,
+    q: &[f64],
+    goal: &Goal,
+    not_back: Option<&[f64]>,
+    step: f64,
+) -> Result<Option<Vec<f64>>> {
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for j in 0..q.len() {
+        for sign in [1.0, -1.0] {
+            let mut seed = q.to_vec();
+            seed[j] += sign * step;
+            if let Ok((p, _)) = tracker.hold_step(q, &seed, goal)? {
+                let moved = largest_change(&p, q);
+                let d = scaled(q, &p, step);
+                let back = not_back.is_some_and(|b| {
+                    let dot: f64 = b.iter().zip(&d).map(|(x, y)| x * y).sum();
+                    let nb: f64 = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    let nd: f64 = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    dot < -0.5 * nb * nd
+                });
+                if !back && moved > 0.02 * step && best.as_ref().map_or(true, |b| moved > b.0) {
+                    best = Some((moved, d));
+                }
+            }
+        }
+    }
+    Ok(best.map(|b| b.1))
+}
 
 /// Walks the self-motion of layer `k`'s goal from its node `a`, both ways
 /// (a step of `max_step` along the secant, projected onto the goal and
@@ -179,20 +216,7 @@ fn explore(
     let (g, gn) = (goals[k], goals[k + 1]);
     let qa = ladder.layers[k][a].q.clone();
     let step = opts.max_step;
-    let mut first: Option<(f64, Vec<f64>)> = None;
-    for j in 0..qa.len() {
-        for sign in [1.0, -1.0] {
-            let mut seed = qa.clone();
-            seed[j] += sign * step;
-            if let Ok((q, _)) = tracker.hold_step(&qa, &seed, &g)? {
-                let moved = largest_change(&q, &qa);
-                if moved > 0.02 * step && first.as_ref().map_or(true, |f| moved > f.0) {
-                    first = Some((moved, scaled(&qa, &q, step)));
-                }
-            }
-        }
-    }
-    let first = first.map(|f| f.1);
+    let first = probe(tracker, &qa, &g, None, step)?;
     let Some(d) = first else {
         return Ok(false);
     };
@@ -201,7 +225,22 @@ fn explore(
     for d in [d, back] {
         let (mut cur, mut dir) = (qa.clone(), d);
         let (mut pts, mut cost): (Inserted, f64) = (Vec::new(), 0.0);
+        let mut turns = 0;
         for i in 0..MAX_HOLD_STEPS {
+            let seed: Vec<f64> = cur.iter().zip(&dir).map(|(c, d)| c + d).collect();
+            let stuck = match tracker.hold_step(&cur, &seed, &g)? {
+                Ok((next, _)) => largest_change(&next, &cur) < 0.2 * step,
+                Err(_) => true,
+            };
+            if stuck && turns < MAX_TURNS {
+                // A limit or a branch point (a singular configuration
+                // where two self-motion curves cross): turn onto another
+                // direction, not back.
+                turns += 1;
+                if let Some(d) = probe(tracker, &cur, &g, Some(&dir), step)? {
+                    dir = d;
+                }
+            }
             let seed: Vec<f64> = cur.iter().zip(&dir).map(|(c, d)| c + d).collect();
             let Ok((next, edge)) = tracker.hold_step(&cur, &seed, &g)? else {
                 break;
