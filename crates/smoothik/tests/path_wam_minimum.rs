@@ -1,8 +1,9 @@
 //! The thesis's WAM trajectory (section 6.2): the fewest reconfigurations
 //! any within-limits path from the start needs is 0, shown by a path whose
-//! every link is re-solved densely; path mode, whose steps follow the
-//! Cartesian segments without holding a pose, makes 1; the greedy `auto`
-//! makes more. And a break every path needs is confirmed at four times the
+//! every link is re-solved densely; path mode makes 0 too, moving along a
+//! waypoint's self-motion where its piece ends (and 1 with `self_motion`
+//! off, its steps then following the Cartesian segments only); the greedy
+//! `auto` makes more. And a break every path needs is confirmed at four times the
 //! resolution.
 
 mod path_common;
@@ -42,7 +43,7 @@ fn thesis_trajectory() -> (smoothik::Model, Vec<f64>, Vec<Goal>) {
 }
 
 #[test]
-fn the_wam_trajectory_needs_no_reconfiguration_and_path_mode_makes_one() {
+fn the_wam_trajectory_needs_no_reconfiguration_and_path_mode_makes_none() {
     let (wam, q0, goals) = thesis_trajectory();
     let o = Options::default();
     let p = PathOptions {
@@ -56,9 +57,9 @@ fn the_wam_trajectory_needs_no_reconfiguration_and_path_mode_makes_one() {
     // followed (the band holding the piece path mode follows vanishes
     // between waypoints 23 and 24; another piece reached earlier goes on).
     assert_eq!(minimum, 0);
-    assert_eq!(r.reconfigurations.len(), 1);
-    assert_eq!(r.reconfigurations[0].waypoint, 24);
+    assert!(r.reconfigurations.is_empty(), "{:?}", r.reconfigurations);
     assert!(r.reached.iter().all(|&x| x));
+    assert!(r.steps.iter().any(|s| s.self_motion), "a pose is held");
     // Every step reported continuous is confirmed by dense re-solving, but
     // those of the first segment: the start is doubly singular (q2 = q6 =
     // 0), and leaving it the arm slides along the singular self-motion of
@@ -66,7 +67,8 @@ fn the_wam_trajectory_needs_no_reconfiguration_and_path_mode_makes_one() {
     // precision all along), where re-solving from the joint interpolation
     // lands up to 0.08 rad away on that continuum.
     for (i, step) in r.steps.iter().enumerate() {
-        if step.continuous && r.source[i] > 1.0 {
+        assert!(step.continuous, "row {i}");
+        if r.source[i] > 1.0 {
             let qa = if i == 0 { &q0 } else { &r.q[i - 1] };
             let goal = Goal::Pose(tool_pose(&wam, &r.q[i]));
             assert!(
@@ -74,7 +76,21 @@ fn the_wam_trajectory_needs_no_reconfiguration_and_path_mode_makes_one() {
                 "row {i}"
             );
         }
+        if step.self_motion {
+            held_densely(&wam, &r.q[i - 1], &r.q[i], &goals[r.source[i] as usize], &p);
+        }
     }
+    // Without self-motion, path mode's steps follow the Cartesian segments
+    // only: 1 reconfiguration, where the band of its piece vanishes.
+    let off = PathOptions {
+        self_motion: false,
+        ..PathOptions::default()
+    };
+    let r1 = solve_path(&wam, &goals, Some(&q0), &o, &off).unwrap();
+    assert_eq!(r1.reconfigurations.len(), 1);
+    assert_eq!(r1.reconfigurations[0].waypoint, 24);
+    assert!(!r1.reconfigurations[0].self_motion);
+    assert!(r1.steps.iter().all(|s| !s.self_motion));
     let greedy = solve_trajectory(&wam, &goals, &q0, "auto", &o, None).unwrap();
     assert!(
         greedy.switches.len() >= r.reconfigurations.len(),
@@ -184,5 +200,21 @@ fn a_break_every_path_needs_is_confirmed_at_four_times_the_resolution() {
                 .continuous_between(&start, &s.q, 4 * at * base.sub_poses, 720)
                 .unwrap());
         }
+    }
+}
+
+/// A self-motion step from `qa` to `qb` holds `goal`: at 33 fractions of
+/// the joint interpolation the tool is within the precision of the goal
+/// (by FK) and the joints within limits.
+fn held_densely(model: &smoothik::Model, qa: &[f64], qb: &[f64], goal: &Goal, p: &PathOptions) {
+    for s in 0..=32 {
+        let t = s as f64 / 32.0;
+        let q: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
+        let (dp, dr) = smoothik::kinematics::task::goal_distance(goal, &tool_pose(model, &q));
+        assert!(
+            dp <= p.precision_position && dr <= p.precision_orientation,
+            "{t}: {dp} {dr}"
+        );
+        assert!(model.within_limits(&q, 1e-9), "{t}");
     }
 }
