@@ -93,8 +93,26 @@ fn run_trace(model: &Model, options: &Options, kind: &str, start: u64) {
         assert!(dp <= 1e-4 && dr <= 1e-3);
         assert!(model.within_limits(&r.q[row], 1e-9));
     }
-    assert!(r.source.windows(2).all(|w| w[0] < w[1]));
+    for (i, w) in r.source.windows(2).enumerate() {
+        // A self-motion row holds the waypoint of the row before it.
+        assert!(w[0] < w[1] || (w[0] == w[1] && r.steps[i + 1].self_motion));
+    }
     check_continuous_steps(model, &q0, &r);
+    for (i, step) in r.steps.iter().enumerate() {
+        if step.self_motion {
+            held_densely(model, &r.q[i - 1], &r.q[i], &goals[r.source[i] as usize]);
+        }
+    }
+    let off = PathOptions {
+        self_motion: false,
+        ..PathOptions::default()
+    };
+    let r_off = solve_path(model, &goals, Some(&q0), options, &off).unwrap();
+    assert!(
+        r.reconfigurations.len() <= r_off.reconfigurations.len(),
+        "{} {kind} start {start}: self-motion makes more breaks",
+        model.name()
+    );
     let breaks = r.steps.iter().filter(|s| !s.continuous).count();
     assert_eq!(breaks, r.reconfigurations.len());
     let greedy = solve_trajectory(model, &goals, &q0, "auto", options, None).unwrap();
@@ -151,4 +169,21 @@ fn test_bed_without_centring() {
 #[test]
 fn wam_test_bed() {
     run_robot(&robots::wam(), &Options::default());
+}
+
+/// A self-motion step from `qa` to `qb` holds `goal`: at 33 fractions of
+/// the joint interpolation the tool is within the default precision of the
+/// goal (by FK), the joints within limits.
+fn held_densely(model: &Model, qa: &[f64], qb: &[f64], goal: &Goal) {
+    let p = PathOptions::default();
+    for s in 0..=32 {
+        let t = s as f64 / 32.0;
+        let q: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
+        let (dp, dr) = smoothik::kinematics::task::goal_distance(goal, &tool_pose(model, &q));
+        assert!(
+            dp <= p.precision_position && dr <= p.precision_orientation,
+            "{t}: {dp} {dr}"
+        );
+        assert!(model.within_limits(&q, 1e-9), "{t}");
+    }
 }
