@@ -123,13 +123,17 @@ class Robot:
         seed: int = 0,
         threads: int | None = None,
         prove_minimum: bool = False,
+        self_motion: bool = True,
     ) -> PathResult:
         """The whole path at once: candidates per waypoint (the greedy
         :meth:`ik_trajectory` path and a seeded loop of :meth:`ik` among them),
         edges verified to follow the Cartesian segment within ``precision`` [m] and
         ``precision_orientation`` [rad], and a dynamic programme: fewest
         reconfigurations, then ``cost``. Never more breaks than
-        :meth:`ik_trajectory`, at a few times its time (docs/path.md)."""
+        :meth:`ik_trajectory`, at a few times its time (docs/path.md). With
+        ``self_motion`` (redundant robots), where a break would come the path may
+        hold a waypoint's pose while the joints move along its self-motion (rows
+        flagged in :attr:`PathResult.self_motion`)."""
     @property
     def name(self) -> str: ...
     @property
@@ -260,13 +264,15 @@ class PathResult:
     @property
     def continuous(self) -> npt.NDArray[np.bool_]: ...
     @property
+    def self_motion(self) -> npt.NDArray[np.bool_]: ...
+    @property
     def largest_step(self) -> _F64: ...
     @property
     def position_deviation(self) -> _F64: ...
     @property
     def orientation_deviation(self) -> _F64: ...
     @property
-    def reconfigurations(self) -> list[dict[str, int | str]]: ...
+    def reconfigurations(self) -> list[dict[str, int | str | bool]]: ...
     @property
     def unreachable(self) -> list[int]: ...
     @property

@@ -62,6 +62,12 @@ impl PyPathResult {
     fn continuous<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
         PyArray1::from_iter(py, self.inner.steps.iter().map(|s| s.continuous))
     }
+    /// Per row: whether the step into it is a self-motion holding the pose
+    /// of the waypoint the row maps to (its source), shape (M,).
+    #[getter]
+    fn self_motion<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.inner.steps.iter().map(|s| s.self_motion))
+    }
     /// Per row: the largest joint change of the step into it, shape (M,).
     #[getter]
     fn largest_step<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -93,6 +99,7 @@ impl PyPathResult {
                 d.set_item("waypoint", r.waypoint)?;
                 d.set_item("reason", r.reason.name())?;
                 d.set_item("established", r.established.name())?;
+                d.set_item("self_motion", r.self_motion)?;
                 Ok(d)
             })
             .collect()
@@ -141,8 +148,10 @@ impl Robot {
     /// cost: "path_length" or "largest_step"; weights: per joint. threads:
     /// of the parallel stages (None: one per core); the path is the same on
     /// any number. prove_minimum: also establish the fewest reconfigurations
-    /// from the robot's analytic family (seconds on the WAM).
-    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None, prove_minimum=false))]
+    /// from the robot's analytic family (seconds on the WAM). self_motion:
+    /// where it removes a reconfiguration, hold a waypoint's pose while the
+    /// joints move along its self-motion (redundant robots only).
+    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None, prove_minimum=false, self_motion=true))]
     #[allow(clippy::too_many_arguments)]
     fn ik_path(
         &self,
@@ -165,6 +174,7 @@ impl Robot {
         #[pyo3(from_py_with = convert::seed)] seed: usize,
         #[pyo3(from_py_with = convert::threads)] threads: Option<usize>,
         prove_minimum: bool,
+        self_motion: bool,
     ) -> PyResult<PyPathResult> {
         let goals = indexed_goals(py, self, &poses, task)?;
         let q0 = match q0 {
@@ -209,6 +219,7 @@ impl Robot {
             seed: seed as u64,
             threads,
             prove_minimum,
+            self_motion,
             ..defaults
         };
         let model = self.model.clone();
