@@ -180,3 +180,42 @@ def test_goals_of_the_wrong_dimension_are_errors():
         robot.ik_path(np.zeros((3, 5)))
     with pytest.raises(ValueError):
         robot.ik_path(np.zeros((3, 3)), task="pose")
+
+
+def _thesis_wam():
+    """The thesis's WAM trajectory (section 6.2), 50 waypoints."""
+    robot = sik.robots.wam()
+    q0 = np.array([0.0, 0.0, 0.0, 2.2, 0.0, 0.0, 0.0])
+    p0 = robot.fk(q0)
+    poses = []
+    for t in np.linspace(0.0, 1.0, 50):
+        p = p0.copy()
+        p[:3, 3] += [
+            -0.05 * t,
+            0.2 * t * np.cos(4 * np.pi * t),
+            0.1 * np.sin(4 * np.pi * t),
+        ]
+        poses.append(p)
+    return robot, q0, np.asarray(poses)
+
+
+def test_self_motion_removes_the_wam_break_and_holds_the_pose():
+    robot, q0, poses = _thesis_wam()
+    r = robot.ik_path(poses, q0=q0)
+    assert r.reconfigurations == []
+    assert r.continuous.all() and r.reached.all()
+    held = np.flatnonzero(r.self_motion)
+    assert held.size > 0
+    q = np.asarray(r.q)
+    for i in held:
+        k = int(r.source[i])
+        assert r.source[i - 1] == k
+        for t in np.linspace(0.0, 1.0, 17):
+            qt = q[i - 1] + t * (q[i] - q[i - 1])
+            p = robot.fk(qt)
+            assert np.linalg.norm(p[:3, 3] - poses[k][:3, 3]) <= 1e-3
+            assert robot.within_limits(qt)
+    off = robot.ik_path(poses, q0=q0, self_motion=False)
+    assert [c["waypoint"] for c in off.reconfigurations] == [24]
+    assert off.reconfigurations[0]["self_motion"] is False
+    assert not np.asarray(off.self_motion).any()
