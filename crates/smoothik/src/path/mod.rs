@@ -19,6 +19,10 @@
 //!    midpoints inserted adaptively where it does not.
 //! 3. A dynamic programme over this ladder ([`dp`]): fewest
 //!    reconfigurations, then the joint cost ([`CostKind`]).
+//!    Where its path still breaks, for a redundant robot, verified
+//!    self-motion edges holding a waypoint's pose are searched at the
+//!    breaks and the programme run again ([`self_motion`],
+//!    [`PathOptions::self_motion`]).
 //! 4. The result ([`result::PathResult`]): rows with the inserted points
 //!    mapped to the input, per waypoint reached by independent FK, per step
 //!    continuity, largest joint step and deviation.

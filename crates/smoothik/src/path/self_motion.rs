@@ -5,26 +5,37 @@
 //! only where every continuous path within limits breaks, so such a motion
 //! is not one.
 //!
-//! An edge between two candidates `qa`, `qb` of the same waypoint is
-//! verified by [`Tracker::verify`] with the segment from the waypoint's
-//! goal to itself: the joint interpolation between them is projected back
-//! onto the held goal by the same local solves, midpoints inserted where it
-//! strays, with the standard of [`super::edges`] (the pose within the
-//! precision along every sub-step, every point within limits, each
-//! sub-step on one branch). The target of every sub-step is the held pose
-//! itself, so the tool's ideal motion has no Cartesian deviation.
+//! Every self-motion edge is verified sub-step by sub-step with the
+//! standard of [`super::edges`], the segment of each sub-step the held
+//! goal to itself ([`Tracker::hold`], [`Tracker::hold_step`]): the pose
+//! within the precision along the whole sub-step, every point within
+//! limits, the projected midpoint on the same branch, midpoints inserted
+//! where needed. The target is the held pose itself, so the tool's ideal
+//! motion has no Cartesian deviation.
 //!
 //! Lazily: only at the breaks of the chosen path, so a path without breaks
-//! costs nothing more. At a jump into waypoint `k`, edges are tried at
-//! waypoint `k - 1` from the chosen candidate to each other candidate
-//! with a verified edge to waypoint `k`, and at waypoint `k` from each
-//! candidate with a verified edge from the chosen one at `k - 1` to the
-//! candidate jumped to; the programme is run again with those verified,
-//! and so on until no untried pair is left at the remaining breaks.
-//! "Other candidate" is not tested for being on another connected piece
-//! of the self-motion (path mode has no piece labels for a generic arm):
-//! an edge between two candidates of one piece is merely a costlier
-//! alternative the programme does not take.
+//! costs nothing more. At a jump into waypoint `k`:
+//!
+//! 1. pairs of existing candidates: at waypoint `k - 1` from the chosen
+//!    candidate to each other one with a verified edge to waypoint `k`,
+//!    and at waypoint `k` from each candidate with a verified edge from the
+//!    chosen one at `k - 1` to the candidate jumped to ([`Tracker::hold`],
+//!    a march of projected steps towards the target);
+//! 2. where no pair verifies: walks along the self-motion of the chosen
+//!    candidate at `k - 1`, then `k - 2`, ... (up to
+//!    [`PathOptions::backtrack`] back), both ways, turning where a walk
+//!    stalls (a limit, a branch point); each point of a walk is tracked to
+//!    the next waypoint and on, and where that succeeds it joins the
+//!    ladder with the walk as its self-motion edge.
+//!
+//! The programme is run again after each round, until the path has no
+//! break or nothing new is found. "Other candidate" is not tested for
+//! being on another connected piece of the self-motion (path mode has no
+//! piece labels for a generic arm): an edge between two candidates of one
+//! piece is merely a costlier alternative. A walk follows one curve of the
+//! self-motion from its start (turning at most [`MAX_TURNS`] times), so a
+//! break still reported is one this search did not remove, not one proven
+//! needed.
 
 use std::collections::HashSet;
 
@@ -155,10 +166,10 @@ fn is_break(ladder: &Ladder, choice: &Choice, k: usize) -> bool {
 }
 
 /// Most configurations of one explored self-motion joined to the next
-/// waypoint ([`explore`]).
+/// waypoint (the walks of the module).
 pub const MAX_BRANCHES: usize = 8;
 
-/// Most turns of one walk ([`explore`]).
+/// Most turns of one walk along a self-motion (see the module).
 pub const MAX_TURNS: usize = 3;
 
 /// The direction (largest joint change `step`) in which `q` moves along
