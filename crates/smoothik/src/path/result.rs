@@ -131,8 +131,9 @@ pub struct PathResult {
     /// family's continuity check over every piece of the solution set
     /// reached ([`super::minimum`], on its sampled graph); else `None`. A
     /// path counted there may hold a pose while it moves along the
-    /// self-motion; this path's steps follow the Cartesian segments without
-    /// holding one, so `reconfigurations` can be more (the thesis's WAM
-    /// trajectory: 0 and 1).
+    /// self-motion; this path does so only where
+    /// [`super::PathOptions::self_motion`]'s search finds it at a break, so
+    /// `reconfigurations` can be more (the thesis's WAM trajectory: 0 and
+    /// 0; with `self_motion` off, 0 and 1).
     pub minimum_reconfigurations: Option<usize>,
 }
