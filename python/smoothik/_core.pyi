@@ -97,7 +97,12 @@ class Robot:
     ) -> TrajectoryResult:
         """K waypoints, each seeded by the previous answer; ``method``, ``tol`` [m]
         (default 1e-5) and ``tol_orientation`` [rad] (default 1e-4) as in
-        :meth:`ik`. Continuous joints come back nearest to the previous waypoint."""
+        :meth:`ik`. Continuous joints come back nearest to the previous waypoint.
+
+        Greedy and fast: a bad early decision is kept, and a step below ``max_jump``
+        counts as continuous even when it changes branch. :meth:`ik_path` solves the
+        whole path globally with every continuous step verified, never with more
+        breaks (docs/path.md compares the two)."""
     def ik_path(
         self,
         poses: _ArrayLike,
@@ -118,7 +123,17 @@ class Robot:
         seed: int = 0,
         threads: int | None = None,
         prove_minimum: bool = False,
-    ) -> PathResult: ...
+        self_motion: bool = True,
+    ) -> PathResult:
+        """The whole path at once: candidates per waypoint (the greedy
+        :meth:`ik_trajectory` path and a seeded loop of :meth:`ik` among them),
+        edges verified to follow the Cartesian segment within ``precision`` [m] and
+        ``precision_orientation`` [rad], and a dynamic programme: fewest
+        reconfigurations, then ``cost``. Never more breaks than
+        :meth:`ik_trajectory`, at a few times its time (docs/path.md). With
+        ``self_motion`` (redundant robots), where a break would come the path may
+        hold a waypoint's pose while the joints move along its self-motion (rows
+        flagged in :attr:`PathResult.self_motion`)."""
     @property
     def name(self) -> str: ...
     @property
@@ -252,13 +267,15 @@ class PathResult:
     @property
     def continuous(self) -> npt.NDArray[np.bool_]: ...
     @property
+    def self_motion(self) -> npt.NDArray[np.bool_]: ...
+    @property
     def largest_step(self) -> _F64: ...
     @property
     def position_deviation(self) -> _F64: ...
     @property
     def orientation_deviation(self) -> _F64: ...
     @property
-    def reconfigurations(self) -> list[dict[str, int | str]]: ...
+    def reconfigurations(self) -> list[dict[str, int | str | bool]]: ...
     @property
     def unreachable(self) -> list[int]: ...
     @property

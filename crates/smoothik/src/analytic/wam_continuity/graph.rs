@@ -37,8 +37,17 @@ pub(super) struct Layer {
     pub(super) extra: Vec<([f64; 7], bool)>,
     pub(super) goal: WamGoal,
     pub(super) frame: Option<SwivelFrame>,
-    pub(super) cells: Vec<Option<[Option<[f64; 7]>; PER_SAMPLE]>>,
+    pub(super) cells: Cells,
     pub(super) links: Vec<Link>,
+}
+
+/// The sampled nodes of one sub-pose, computed on first use: per swivel
+/// sample its index in `store` (`u32::MAX`: not yet computed), so that a
+/// layer costs memory only for the samples the search touches.
+#[derive(Default)]
+pub(super) struct Cells {
+    slot: Vec<u32>,
+    store: Vec<[Option<[f64; 7]>; PER_SAMPLE]>,
 }
 
 /// The search over the sampled graph.
@@ -58,7 +67,7 @@ impl Search<'_, '_> {
         Ok(Layer {
             frame: goal.frame,
             goal,
-            cells: Vec::new(),
+            cells: Cells::default(),
             links: vec![Link::Unreached; self.samples * PER_SAMPLE],
             extra: Vec::new(),
         })
@@ -89,7 +98,9 @@ impl Search<'_, '_> {
             .wam
             .raw_at_swivel(&layer.goal, frame, phi, None, &self.th);
         for (j, r) in raws.as_slice().iter().enumerate() {
-            let c = self.wam.evaluate(r, &self.hint, &Cost::JointCentring);
+            // The graph uses only the configuration and whether it is
+            // within limits: no cost is computed.
+            let c = self.wam.evaluate(r, &self.hint, &Cost::Custom(&|_| 0.0));
             if c.within || !within_only {
                 out[j] = Some(c.q);
             }
@@ -103,13 +114,15 @@ impl Search<'_, '_> {
             return layer.extra.get(index - grid).map(|e| e.0);
         }
         let k = index / PER_SAMPLE;
-        if layer.cells.is_empty() {
-            layer.cells = vec![None; self.samples];
+        if layer.cells.slot.is_empty() {
+            layer.cells.slot = vec![u32::MAX; self.samples];
         }
-        if layer.cells[k].is_none() {
-            layer.cells[k] = Some(self.solutions(layer, self.phi(k)));
+        if layer.cells.slot[k] == u32::MAX {
+            let c = self.solutions(layer, self.phi(k));
+            layer.cells.slot[k] = layer.cells.store.len() as u32;
+            layer.cells.store.push(c);
         }
-        layer.cells[k].and_then(|c| c[index % PER_SAMPLE])
+        layer.cells.store[layer.cells.slot[k] as usize][index % PER_SAMPLE]
     }
 
     /// Whether `(phi_a, a)` and `(phi_b, b)` of branch `j` on one sub-pose
@@ -170,6 +183,60 @@ impl Search<'_, '_> {
                 }
             }
         }
+    }
+
+    /// One reached node per connected piece of `layer`'s reached nodes,
+    /// joined as [`Search::flood`] joins them (neighbouring swivel samples
+    /// within a step, or one branch refined by [`Search::joined`]); a
+    /// carried node not joined to a grid node is a piece of its own.
+    pub(super) fn pieces(&self, layer: &mut Layer) -> Vec<[f64; 7]> {
+        let n = self.samples;
+        let grid = n * PER_SAMPLE;
+        let h = 2.0 * PI / n as f64;
+        let mut seen = vec![false; grid];
+        let mut out = Vec::new();
+        for first in 0..grid {
+            if seen[first] || layer.links[first] == Link::Unreached {
+                continue;
+            }
+            let Some(q0) = self.node(layer, first) else {
+                continue;
+            };
+            out.push(q0);
+            seen[first] = true;
+            let mut queue = VecDeque::from([first]);
+            while let Some(idx) = queue.pop_front() {
+                let (k, j) = (idx / PER_SAMPLE, idx % PER_SAMPLE);
+                let Some(q) = self.node(layer, idx) else {
+                    continue;
+                };
+                for dk in [n - 1, 1] {
+                    let k2 = (k + dk) % n;
+                    let phi2 = self.phi(k) + if dk == 1 { h } else { -h };
+                    for j2 in 0..PER_SAMPLE {
+                        let i2 = k2 * PER_SAMPLE + j2;
+                        if seen[i2] || layer.links[i2] == Link::Unreached {
+                            continue;
+                        }
+                        let Some(q2) = self.node(layer, i2) else {
+                            continue;
+                        };
+                        if distance(&q, &q2) <= STEP
+                            || (j2 == j && self.joined(layer, (self.phi(k), &q), (phi2, &q2), j))
+                        {
+                            seen[i2] = true;
+                            queue.push_back(i2);
+                        }
+                    }
+                }
+            }
+        }
+        for (e, (q, alone)) in layer.extra.iter().enumerate() {
+            if *alone && layer.links[grid + e] != Link::Unreached {
+                out.push(*q);
+            }
+        }
+        out
     }
 
     /// The nodes of `layer` at the two swivel samples around `phi0` joined
@@ -315,7 +382,7 @@ impl Search<'_, '_> {
         let layer = Layer {
             goal,
             frame: Some(frame),
-            cells: Vec::new(),
+            cells: Cells::default(),
             links: Vec::new(),
             extra: Vec::new(),
         };
@@ -387,12 +454,48 @@ impl Search<'_, '_> {
                     path[i] = self
                         .node(&mut layers[i], idx)
                         .map_or_else(Vec::new, |q| q.to_vec());
-                    layers[i].cells = Vec::new();
+                    layers[i].cells = Cells::default();
                 }
                 Link::Start | Link::Unreached => break,
             }
         }
         path
+    }
+}
+
+impl Search<'_, '_> {
+    /// Every node of the graph path from the start to node `idx` of the
+    /// last layer, in order: `(sub-pose, configuration)`, consecutive
+    /// entries joined by one link (the same sub-pose: neighbouring swivel
+    /// samples or a refined join; consecutive sub-poses: within a step or
+    /// carried).
+    pub(super) fn walk_to(&self, layers: &mut [Layer], mut idx: usize) -> Vec<(usize, [f64; 7])> {
+        let mut i = layers.len() - 1;
+        let mut out = Vec::new();
+        // Every link points to an earlier node, so this ends.
+        loop {
+            if let Some(q) = self.node(&mut layers[i], idx) {
+                out.push((i, q));
+            }
+            match layers[i].links[idx] {
+                Link::Same(p) => idx = p,
+                Link::Below(p) => {
+                    i -= 1;
+                    idx = p;
+                }
+                Link::Start | Link::Unreached => break,
+            }
+        }
+        out.reverse();
+        out
+    }
+
+    /// The reached node of `layer` within `tol` of `q`, if any.
+    pub(super) fn reached_at(&self, layer: &mut Layer, q: &[f64; 7], tol: f64) -> Option<usize> {
+        (0..layer.links.len()).find(|&i| {
+            layer.links[i] != Link::Unreached
+                && self.node(layer, i).is_some_and(|n| distance(&n, q) <= tol)
+        })
     }
 }
 

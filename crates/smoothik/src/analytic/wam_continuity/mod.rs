@@ -27,7 +27,11 @@
 //!
 //! A continuous path exists (at this resolution) when the nodes joined to
 //! the start reach the end pose; otherwise the band holding the start
-//! vanishes, and the sub-pose where it vanished is reported.
+//! vanishes, and the sub-pose where it vanished is reported. A start joined
+//! to no node of its own sub-pose is carried itself. Every connected piece
+//! of the end pose's solutions that is reached is given by
+//! [`Wam::reached_pieces`], and the whole node sequence of a path to one by
+//! [`Wam::graph_path`] (for independent checks of every link).
 //!
 //! Resolution, honestly: both answers are statements about the sampled
 //! graph. Nodes are exact solutions within limits, but a path between two
@@ -60,6 +64,10 @@ pub const WAM_CONTINUITY_SUB_POSES: usize = 100;
 
 /// Default number of swivel samples per turn for each sub-pose.
 pub const WAM_CONTINUITY_SAMPLES: usize = 1440;
+
+/// Nodes of the continuity graph in order along a path ([`Wam::graph_path`]):
+/// `(sub-pose, configuration)`, rad.
+pub type GraphPath = Vec<(usize, [f64; 7])>;
 
 /// The answer of [`Wam::continuity`] (defined with the generic
 /// [`ClosedForm`](super::ClosedForm) trait, re-exported here).
@@ -145,6 +153,84 @@ impl<'m> Wam<'m> {
         Ok(joined.iter().any(|&i| last.links[i] != Link::Unreached))
     }
 
+    /// Every piece of the end pose's within-limits solutions that the
+    /// solutions joined to `start` reach along the segment (the graph of
+    /// [`Wam::continuity`], same resolution): one reached configuration per
+    /// connected piece of the end pose's sampled solution set, so that a
+    /// band that splits along the segment is reported on every side; empty
+    /// when they vanish. Errors as [`Wam::continuity`].
+    pub fn reached_pieces(
+        &self,
+        start: &[f64],
+        end: &Transform,
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<Vec<[f64; 7]>> {
+        let (search, layers) = self.reach(start, end, sub_poses, samples)?;
+        Ok(match layers {
+            Ok(mut layers) => {
+                let last = layers.last_mut().expect("layer 0 is always there");
+                search.pieces(last)
+            }
+            Err(_) => Vec::new(),
+        })
+    }
+
+    /// The graph path of [`Wam::continuity`] (same resolution) from `start`
+    /// to the reached configuration of the end pose within 1e-9 rad of
+    /// `target` (one that [`Wam::reached_pieces`] gave for the same
+    /// inputs): every node in order, `(sub-pose, configuration)`, each
+    /// joined to the next by one link of the graph: a move along the
+    /// self-motion of one sub-pose (neighbouring swivel samples within a
+    /// step, or a refined join) or a step between consecutive sub-poses.
+    /// `None` when no reached node is there. An independent check can
+    /// re-solve every link densely. Errors as [`Wam::continuity`].
+    pub fn graph_path(
+        &self,
+        start: &[f64],
+        end: &Transform,
+        target: &[f64; 7],
+        sub_poses: usize,
+        samples: usize,
+    ) -> Result<Option<GraphPath>> {
+        let (search, layers) = self.reach(start, end, sub_poses, samples)?;
+        let Ok(mut layers) = layers else {
+            return Ok(None);
+        };
+        let last = layers.len() - 1;
+        let Some(idx) = search.reached_at(&mut layers[last], target, 1e-9) else {
+            return Ok(None);
+        };
+        Ok(Some(search.walk_to(&mut layers, idx)))
+    }
+
+    /// One within-limits solution of the world pose `pose` per connected
+    /// piece of its sampled solution set (`samples` swivel angles per turn,
+    /// every branch, joined as in [`Wam::continuity`]'s graph), joints with
+    /// a range over a full turn fitted near `hint` (7 values). Errors:
+    /// [`Error::ParameterOutOfRange`] for `samples` outside `[4, 100000]`,
+    /// [`Error::NonFinite`] for the pose.
+    pub fn solution_pieces(
+        &self,
+        pose: &Transform,
+        hint: &[f64],
+        samples: usize,
+    ) -> Result<Vec<[f64; 7]>> {
+        check_samples(samples)?;
+        let search = Search {
+            wam: self,
+            from: *pose,
+            to: *pose,
+            sub_poses: 1,
+            samples,
+            hint: hint.to_vec(),
+            th: self.theta_hint(hint),
+        };
+        let mut layer = search.layer(pose)?;
+        layer.links.fill(Link::Start);
+        Ok(search.pieces(&mut layer))
+    }
+
     /// The layers of the sampled graph flooded from `start`, or the first
     /// sub-pose that no joined node reaches.
     #[allow(clippy::type_complexity)]
@@ -174,6 +260,13 @@ impl<'m> Wam<'m> {
         for &i in &seeds {
             first.links[i] = Link::Start;
         }
+        if seeds.is_empty() {
+            // A start joined to no grid node (near a singularity, where the
+            // samples around it are farther than a step): carried itself,
+            // rather than reported vanishing at the first sub-pose.
+            first.extra.push((q0, true));
+            first.links.push(Link::Start);
+        }
         search.flood(&mut first, seeds.into());
         let mut layers = vec![first];
         for i in 1..=sub_poses {
@@ -185,7 +278,7 @@ impl<'m> Wam<'m> {
             }
             search.flood(&mut next, queue);
             // Only the links of earlier sub-poses are kept (nodes are recomputed).
-            prev.cells = Vec::new();
+            prev.cells = graph::Cells::default();
             layers.push(next);
         }
         Ok((search, Ok(layers)))
