@@ -43,26 +43,29 @@ def test_the_default_method_is_auto():
 
 def test_the_tolerance_passed_is_the_tolerance_used():
     """auto stops at a loose tolerance (earlier, fewer iterations) and honours a
-    tight one; before, it could only tighten its built-in 1e-5 m / 1e-4 rad."""
+    tight one; before, it could only tighten its built-in 1e-5 m / 1e-4 rad.
+    The UR5's closed-form answer is exact whatever the tolerance, so the numeric
+    search is measured with analytic="seeds"."""
     ur5 = sik.robots.ur5()
+    seeds = {**CAP, "analytic": "seeds"}
     rng = np.random.default_rng(3)
     lo, hi = ur5.limits[:, 0], ur5.limits[:, 1]
     loose_iter = default_iter = looser = 0
     for _ in range(10):
         goal = ur5.fk(rng.uniform(lo, hi))
         q0 = rng.uniform(lo, hi)
-        loose = ur5.ik(goal, q0=q0, tol=1e-2, tol_orientation=1e-1, params=CAP)
+        loose = ur5.ik(goal, q0=q0, tol=1e-2, tol_orientation=1e-1, params=seeds)
         assert loose.converged
         assert loose.position_error <= 1e-2 and loose.orientation_error <= 1e-1
         looser += loose.position_error > 1e-5 or loose.orientation_error > 1e-4
         loose_iter += loose.iterations
-        default_iter += ur5.ik(goal, q0=q0, params=CAP).iterations
-        tight = ur5.ik(goal, q0=q0, tol=1e-9, tol_orientation=1e-8, params=CAP)
+        default_iter += ur5.ik(goal, q0=q0, params=seeds).iterations
+        tight = ur5.ik(goal, q0=q0, tol=1e-9, tol_orientation=1e-8, params=seeds)
         assert tight.converged and tight.position_error <= 1e-9
         assert tight.orientation_error <= 1e-8
     assert looser > 0 and loose_iter < default_iter
     goals = np.array([ur5.fk(rng.uniform(lo, hi)) for _ in range(5)])
-    batch = ur5.ik_batch(goals, tol=1e-2, tol_orientation=1e-1, params=CAP)
+    batch = ur5.ik_batch(goals, tol=1e-2, tol_orientation=1e-1, params=seeds)
     assert batch.converged.all() and (batch.position_error <= 1e-2).all()
 
 
