@@ -29,8 +29,9 @@ the start needs (:mod:`smoothik` ``path::minimum``: one configuration per
 connected piece of each waypoint's sampled solution set, every piece the
 start reaches followed as far as it goes, 20 sub-poses a step and 360 swivel
 samples, a break re-checked at 2 and 4 times that). A path counted there may
-hold a pose while it moves along the self-motion; ``ik_path``'s steps follow
-the Cartesian segments without holding one, so it can make more.
+hold a pose while it moves along the self-motion; ``ik_path`` holds one only
+where its ``self_motion`` search finds such a motion at a break, so it can
+make more.
 """
 
 from __future__ import annotations
@@ -254,8 +255,7 @@ def minimum_sentence(rows: list[Summary]) -> str:
         "their self-motion (the band `ik_path` follows vanishes between waypoints 23 "
         "and 24, another piece of the solution set reached earlier goes on), and "
         "each of its links is re-solved densely in the tests "
-        "(`path_wam_minimum.rs`); `ik_path`'s steps follow the Cartesian segments "
-        "without holding a pose."
+        "(`path_wam_minimum.rs`); `ik_path`'s self-motion search did not find it."
         if path.minimum == 0 and path.reported_switches
         else ""
     )
