@@ -29,7 +29,8 @@ DT = teleop.DT
 
 
 def urdf_text(mujoco: bool = False) -> str:
-    text = sik.robots.wam().to_urdf().replace('velocity="0"', f'velocity="{SPEED}"')
+    wam = sik.robots.wam()
+    text = wam.with_velocity_limits([SPEED] * wam.dof).to_urdf()
     if mujoco:
         inertial = (
             '<inertial><mass value="1"/>'
