@@ -2,7 +2,8 @@
 
 Issue 14's test bed (circle, square, line, 150 deg rotation about the tool
 axis, figure eight; ``benchmarks/path_bench.py``'s traces) on the Panda, iiwa
-and UR5 loaded from the same URDFs the peers benchmark uses, from random
+and UR5 loaded from the same URDFs the peers benchmark uses, and on the WAM
+from smoothik's URDF export of its DH model, from random
 mid-range starts. Per robot: steps whose largest joint change exceeds 0.25 rad
 for
 
@@ -69,17 +70,35 @@ def start(robot, kind: str, n: int, rng) -> tuple[np.ndarray, np.ndarray]:
     for _ in range(200):
         q = 0.5 * (lo + hi) + rng.uniform(-0.25, 0.25, robot.dof) * (hi - lo)
         poses = trace(robot, q, kind, n)
+        # ik_batch first: a trace leaving the workspace is rejected in
+        # milliseconds, where the greedy trajectory's continuity checks take
+        # seconds on the WAM.
+        if not robot.ik_batch(poses).converged.all():
+            continue
         if robot.ik_trajectory(poses, q0=q).converged.all():
             return q, poses
     raise RuntimeError(f"no reachable start for {kind}")
 
 
-def run(name: str, paths: int, n: int, work: Path) -> str:
+def chain(name: str, work: Path) -> tuple[Path, str, str]:
+    """The URDF both solvers read, with its base and tip links.
+
+    The WAM has no published URDF among the peers' packages: both read
+    smoothik's own export of the built-in DH model (``world`` to ``tool``).
+    Every other robot is the kinematics-only copy of the chain that run.py reads.
+    """
+    if name == "wam":
+        urdf = work / "wam.urdf"
+        urdf.write_text(sik.robots.wam().to_urdf(), encoding="utf-8")
+        return urdf, "world", "tool"
     spec, source = resolve(name)
-    # The kinematics-only copy of the chain that every solver of run.py reads.
-    urdf = chain_copy(source, spec.base, spec.tip, work / f"{name}.urdf")
-    robot = sik.Robot.from_urdf(str(urdf), base_link=spec.base, tip_link=spec.tip)
-    solver = tracik.setup(str(urdf), spec.base, spec.tip, BUDGET_S)
+    return chain_copy(source, spec.base, spec.tip, work / f"{name}.urdf"), spec.base, spec.tip
+
+
+def run(name: str, paths: int, n: int, work: Path) -> str:
+    urdf, base, tip = chain(name, work)
+    robot = sik.Robot.from_urdf(str(urdf), base_link=base, tip_link=tip)
+    solver = tracik.setup(str(urdf), base, tip, BUDGET_S)
     rng = np.random.default_rng(0)
     counts = {"ik_path": 0, "ik_path reconfigurations": 0, "ik_trajectory": 0, "loop of ik": 0}
     counts["TRAC-IK loop"] = 0
@@ -108,6 +127,7 @@ def main() -> None:
     ap.add_argument("--paths", type=int, default=4)
     ap.add_argument("--waypoints", type=int, default=200)
     ap.add_argument("--out", type=Path, default=HERE / "path_tracik_results.md")
+    ap.add_argument("--robots", nargs="+", default=["panda", "iiwa", "ur5", "wam"])
     args = ap.parse_args()
     head = (
         f"# Jumps above {BOUND} rad over the path test bed ({args.waypoints} waypoints a path)\n\n"
@@ -116,7 +136,7 @@ def main() -> None:
     )
     with tempfile.TemporaryDirectory() as tmp:
         rows = [
-            run(name, args.paths, args.waypoints, Path(tmp)) for name in ("panda", "iiwa", "ur5")
+            run(name, args.paths, args.waypoints, Path(tmp)) for name in args.robots
         ]
     machine = (
         f"\nMeasured on {platform.machine()}, {platform.python_implementation()} "
