@@ -135,14 +135,13 @@ def main() -> None:
         "| TRAC-IK loop | TRAC-IK waypoints missed |\n|---|--:|--:|--:|--:|--:|--:|--:|\n"
     )
     with tempfile.TemporaryDirectory() as tmp:
-        rows = [
-            run(name, args.paths, args.waypoints, Path(tmp)) for name in args.robots
-        ]
+        rows = [run(name, args.paths, args.waypoints, Path(tmp)) for name in args.robots]
     machine = (
         f"\nMeasured on {platform.machine()}, {platform.python_implementation()} "
         f"{platform.python_version()}, numpy {np.__version__}, pytracik {version('pytracik')}, "
         f"smoothik {sik.__version__}; each robot's URDF is the kinematics-only chain copy of "
-        "run.py, read by both solvers; starts in the middle half of the ranges, seed 0. "
+        "run.py (the WAM's: smoothik's export of its DH model), read by both solvers; starts "
+        "in the middle half of the ranges whose trace ik_batch and ik_trajectory reach, seed 0. "
         "TRAC-IK: Speed mode, 5 ms a solve; a miss keeps the previous answer.\n"
     )
     text = head + "\n".join(rows) + "\n" + machine
