@@ -4,7 +4,10 @@
 //! closed form answers first: the within-limits solution nearest `q0`
 //! (squared joint distance, revolute joints turned into the limits nearest
 //! `q0`), confirmed by FK against the tolerances, with `iterations = 0`
-//! (parameter `analytic = "seeds"` turns this off). Otherwise, or when it
+//! (parameter `analytic = "seeds"` turns this off). On the 7R families (the
+//! iiwa, the Panda), for a start far from the goal, the same from the
+//! closed form at a few free values near the start's
+//! ([`crate::solve::auto`]'s `seven_first`). Otherwise, or when it
 //! cannot answer (a singular pose, no solution within limits, a tolerance
 //! missed), a fast local step (damped least
 //! squares by Cholesky of the `m x m` matrix `J J^T + λ² I`, Sugihara's

@@ -2,7 +2,9 @@
 //! whose analytic family has finitely many, all known solutions (the 6R
 //! families: the UR arms, spherical wrists), the within-limits solution
 //! nearest the start in closed form ([`ClosedForm::nearest_exact`]), FK-checked
-//! against the tolerances, with `iterations = 0`; otherwise (or for a
+//! against the tolerances, with `iterations = 0`. On the 7R families (iiwa,
+//! Panda), for a start far from the goal, the same from the closed form at a
+//! few free values near the start's ([`seven_first`]). Otherwise (or for a
 //! singular pose, no solution within limits, a tolerance missed, or
 //! parameter `analytic = "seeds"`) a local
 //! damped-least-squares solve ([`local`]) from the start, then restarts from
@@ -29,6 +31,7 @@ pub mod cholesky;
 pub mod entry;
 pub mod local;
 pub mod seeds;
+mod seven_first;
 mod task_terms;
 
 use std::cell::RefCell;
@@ -38,7 +41,7 @@ use std::time::{Duration, Instant};
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
-use crate::analytic::{closed_form_for, ClosedForm};
+use crate::analytic::{closed_form_for, ClosedForm, SevenR};
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
@@ -112,6 +115,8 @@ impl Settings {
 struct Cache {
     model: u64,
     family: Option<Arc<dyn ClosedForm>>,
+    /// The 7R family's solver, when the model is in one ([`seven_first`]).
+    seven: Option<SevenR>,
     local: Local,
 }
 
@@ -173,6 +178,25 @@ pub fn run(
         {
             return exact;
         }
+        let (mut first, mut found) = (None, None);
+        if let Some(seven) = cache
+            .seven
+            .as_ref()
+            .filter(|_| settings.analytic_first && settings.centring == 0.0)
+        {
+            let tol = (settings.tol_position, settings.tol_orientation);
+            if options.cancel.requested() {
+                return Err(Error::Cancelled);
+            }
+            match seven_first::answer(seven, model, goal, q0, tol) {
+                seven_first::First::Exact(best) if settings.mode == Mode::Speed => {
+                    return Ok((best, 0, false))
+                }
+                seven_first::First::Exact(best) => found = Some(best),
+                seven_first::First::Seed(q) => first = Some(q),
+                seven_first::First::Nothing => {}
+            }
+        }
         let mut seeds = Seeds::new(settings.seed, cache.family.clone());
         let family = &cache.family;
         let mut proves_unreachable = |cheap: bool| {
@@ -187,7 +211,7 @@ pub fn run(
         search(
             model,
             goal,
-            q0,
+            (q0, first.as_ref().map(|q| &q[..model.dof()]), found),
             options,
             &settings,
             (&mut cache.local, &mut seeds),
@@ -257,6 +281,7 @@ fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
         *slot = Some(Cache {
             model: model.identity(),
             family: closed_form_for(model),
+            seven: SevenR::new(model).ok(),
             local: Local::new(model),
         });
     }
@@ -335,11 +360,13 @@ fn judge(
 /// whether `proves_unreachable` (the family's closed form) showed the goal out
 /// of reach: its cheap form (`true`: [`ClosedForm::out_of_reach`]) is asked
 /// after the first local solve fails and ends the search at once, the full
-/// one when the search ends without a valid state.
+/// one when the search ends without a valid state. `first` replaces the
+/// (pulled) start as the first seed, `found` is a valid state found before
+/// (the 7R closed form's, [`seven_first`]) that only a closer one replaces.
 fn search(
     model: &Model,
     goal: &Goal,
-    q0: &[f64],
+    (q0, first, found): (&[f64], Option<&[f64]>, Option<Best>),
     options: &Options,
     s: &Settings,
     (local, seeds): (&mut Local, &mut Seeds),
@@ -358,14 +385,20 @@ fn search(
     };
     let mut seed = [0.0; MAX_DOF];
     seed[..n].copy_from_slice(q0);
-    let mut best = Best {
+    let mut best = found.unwrap_or(Best {
         q: seed,
         valid: false,
         score: f64::INFINITY,
-    };
+    });
     let mut iterations = 0;
     local.centring = s.centring;
-    let pulled = pull_far_start(model, goal, &mut seed[..n]);
+    let pulled = match first {
+        Some(q) => {
+            seed[..n].copy_from_slice(q);
+            true
+        }
+        None => pull_far_start(model, goal, &mut seed[..n]),
+    };
     for restart in 0..=s.max_restarts {
         if options.cancel.requested() {
             return Err(Error::Cancelled);
