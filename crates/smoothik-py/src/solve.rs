@@ -311,8 +311,9 @@ impl Robot {
             position_weight,
             orientation_weight,
         )?;
-        // auto's closed-form answer (6R families) takes microseconds: given
-        // holding the GIL, whose release and retake would cost a good part
+        // auto's closed-form answer (6R families; 7R families from a far
+        // start, whose closed form the full solve reuses when it gives no
+        // answer) takes microseconds: given holding the GIL, whose release and retake would cost a good part
         // of it; the numeric search runs with the GIL released.
         if method == "auto" {
             if let Some(inner) =

@@ -117,6 +117,8 @@ struct Cache {
     family: Option<Arc<dyn ClosedForm>>,
     /// The 7R family's solver, when the model is in one ([`seven_first`]).
     seven: Option<SevenR>,
+    /// The 7R closed form's last answer ([`seven_first::Memo`]).
+    memo: Option<seven_first::Memo>,
     local: Local,
 }
 
@@ -126,6 +128,7 @@ thread_local! {
 
 /// The best state seen: a valid one (with its distance to `q0`) beats any
 /// invalid one; invalid ones are ranked by squared weighted error.
+#[derive(Clone, Copy)]
 struct Best {
     q: [f64; MAX_DOF],
     valid: bool,
@@ -188,7 +191,7 @@ pub fn run(
             if options.cancel.requested() {
                 return Err(Error::Cancelled);
             }
-            match seven_first::answer(seven, model, goal, q0, tol) {
+            match seven_first::answer_memo(&mut cache.memo, seven, model, goal, q0, tol) {
                 seven_first::First::Exact(best) if settings.mode == Mode::Speed => {
                     return Ok((best, 0, false))
                 }
@@ -232,7 +235,8 @@ pub fn run(
 }
 
 /// `auto`'s answer when the closed form gives it
-/// ([`ClosedForm::nearest_exact`], checked against the tolerances),
+/// ([`ClosedForm::nearest_exact`], checked against the tolerances; on the
+/// 7R families in mode `speed`, [`seven_first`]'s),
 /// without the numeric machinery: `Ok(Some(result))` equal to what
 /// `solve(model, goal, "auto", q0, options)` returns in that case, `Ok(None)`
 /// when `auto` would search numerically (or `options.max_iter` is 0), and
@@ -254,7 +258,16 @@ pub fn closed_form_only(
     let answer = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         let cache = cache_for(&mut slot, model);
-        closed_form_answer(model, goal, q0, options, &settings, &cache.family)
+        let exact = closed_form_answer(model, goal, q0, options, &settings, &cache.family);
+        if exact.is_some() || settings.mode != Mode::Speed || settings.centring != 0.0 {
+            return exact;
+        }
+        let seven = cache.seven.as_ref()?;
+        let tol = (settings.tol_position, settings.tol_orientation);
+        match seven_first::answer_memo(&mut cache.memo, seven, model, goal, q0, tol) {
+            seven_first::First::Exact(best) => Some(Ok((best, 0, false))),
+            _ => None,
+        }
     });
     match answer {
         None => Ok(None),
@@ -282,6 +295,7 @@ fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
             model: model.identity(),
             family: closed_form_for(model),
             seven: SevenR::new(model).ok(),
+            memo: None,
             local: Local::new(model),
         });
     }

@@ -26,7 +26,7 @@ use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::{goal_distance, wrap_angle};
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
-use crate::model::Model;
+use crate::model::{Model, Transform};
 
 /// Offsets from the start's free value \[rad\] tried in turn until one has
 /// a solution within limits (with two the Panda's median was 20 % slower,
@@ -34,6 +34,7 @@ use crate::model::Model;
 const FREE_OFFSETS: [f64; 5] = [0.0, 1.0, -1.0, 2.0, -2.0];
 
 /// What the closed form gives `auto` (see the module documentation).
+#[derive(Clone, Copy)]
 pub(super) enum First {
     /// A confirmed answer, after no iteration.
     Exact(Best),
@@ -111,4 +112,45 @@ pub(super) fn answer(
         valid: true,
         score,
     })
+}
+
+/// The last [`answer`] of a thread for its cached model, with its inputs:
+/// the Python binding asks [`super::closed_form_only`] first, then, when it
+/// gives no answer, solves in full with the same inputs, which then reuses
+/// this rather than solving the closed form again ([`answer`] is a function
+/// of the model and these inputs alone).
+#[derive(Clone, Copy)]
+pub(super) struct Memo {
+    goal: Transform,
+    q0: [f64; 7],
+    tol: (f64, f64),
+    first: First,
+}
+
+/// [`answer`], from `memo` when it holds the same inputs (else computed and
+/// kept there).
+pub(super) fn answer_memo(
+    memo: &mut Option<Memo>,
+    seven: &SevenR,
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    tol: (f64, f64),
+) -> First {
+    let (Goal::Pose(pose), Ok(q)) = (goal, <[f64; 7]>::try_from(q0)) else {
+        return First::Nothing;
+    };
+    if let Some(m) = memo.as_ref() {
+        if m.goal == *pose && m.q0 == q && m.tol == tol {
+            return m.first;
+        }
+    }
+    let first = answer(seven, model, goal, q0, tol);
+    *memo = Some(Memo {
+        goal: *pose,
+        q0: q,
+        tol,
+        first,
+    });
+    first
 }
