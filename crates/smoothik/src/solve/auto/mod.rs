@@ -181,25 +181,14 @@ pub fn run(
         {
             return exact;
         }
-        let (mut first, mut found) = (None, None);
-        if let Some(seven) = cache
-            .seven
-            .as_ref()
-            .filter(|_| settings.analytic_first && settings.centring == 0.0)
-        {
-            let tol = (settings.tol_position, settings.tol_orientation);
-            if options.cancel.requested() {
-                return Err(Error::Cancelled);
+        let (first, found) = match seven_first::start(cache, model, goal, q0, options, &settings)? {
+            seven_first::First::Exact(best) if settings.mode == Mode::Speed => {
+                return Ok((best, 0, false))
             }
-            match seven_first::answer_memo(&mut cache.memo, seven, model, goal, q0, tol) {
-                seven_first::First::Exact(best) if settings.mode == Mode::Speed => {
-                    return Ok((best, 0, false))
-                }
-                seven_first::First::Exact(best) => found = Some(best),
-                seven_first::First::Seed(q) => first = Some(q),
-                seven_first::First::Nothing => {}
-            }
-        }
+            seven_first::First::Exact(best) => (None, Some(best)),
+            seven_first::First::Seed(q) => (Some(q), None),
+            seven_first::First::Nothing => (None, None),
+        };
         let mut seeds = Seeds::new(settings.seed, cache.family.clone());
         let family = &cache.family;
         let mut proves_unreachable = |cheap: bool| {
@@ -259,14 +248,13 @@ pub fn closed_form_only(
         let mut slot = cell.borrow_mut();
         let cache = cache_for(&mut slot, model);
         let exact = closed_form_answer(model, goal, q0, options, &settings, &cache.family);
-        if exact.is_some() || settings.mode != Mode::Speed || settings.centring != 0.0 {
+        if exact.is_some() || settings.mode != Mode::Speed {
             return exact;
         }
-        let seven = cache.seven.as_ref()?;
-        let tol = (settings.tol_position, settings.tol_orientation);
-        match seven_first::answer_memo(&mut cache.memo, seven, model, goal, q0, tol) {
-            seven_first::First::Exact(best) => Some(Ok((best, 0, false))),
-            _ => None,
+        match seven_first::start(cache, model, goal, q0, options, &settings) {
+            Ok(seven_first::First::Exact(best)) => Some(Ok((best, 0, false))),
+            Ok(_) => None,
+            Err(e) => Some(Err(e)),
         }
     });
     match answer {

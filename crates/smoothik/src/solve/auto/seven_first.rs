@@ -20,18 +20,43 @@
 //! `auto`'s median per call by about a third (`examples/auto_profile.rs`,
 //! `benchmarks/auto_results.md`).
 
-use super::{local, Best, FAR_ORIENTATION, FAR_POSITION};
+use super::{local, Best, Cache, Settings, FAR_ORIENTATION, FAR_POSITION};
 use crate::analytic::{Family7, SevenR};
+use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::{goal_distance, wrap_angle};
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::model::{Model, Transform};
+use crate::solve::Options;
 
 /// Offsets from the start's free value \[rad\] tried in turn until one has
 /// a solution within limits (with two the Panda's median was 20 % slower,
 /// most of its random goals having none within limits at `q0`'s `q7`).
 const FREE_OFFSETS: [f64; 5] = [0.0, 1.0, -1.0, 2.0, -2.0];
+
+/// The 7R closed form's start ((this module)) with `analytic = "first"`
+/// and no centring, after asking `options.cancel`.
+pub(super) fn start(
+    cache: &mut Cache,
+    model: &Model,
+    goal: &Goal,
+    q0: &[f64],
+    options: &Options,
+    s: &Settings,
+) -> Result<First> {
+    let Some(seven) = cache.seven.as_ref() else {
+        return Ok(First::Nothing);
+    };
+    if !s.analytic_first || s.centring != 0.0 {
+        return Ok(First::Nothing);
+    }
+    if options.cancel.requested() {
+        return Err(Error::Cancelled);
+    }
+    let tol = (s.tol_position, s.tol_orientation);
+    Ok(answer_memo(&mut cache.memo, seven, model, goal, q0, tol))
+}
 
 /// What the closed form gives `auto` (see the module documentation).
 #[derive(Clone, Copy)]
@@ -153,4 +178,87 @@ pub(super) fn answer_memo(
         first,
     });
     first
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{answer, First};
+    use crate::analytic::SevenR;
+    use crate::kinematics::fk::tool_pose;
+    use crate::kinematics::task::goal_distance;
+    use crate::kinematics::Goal;
+    use crate::model::{robots, LIMIT_TOLERANCE};
+    use crate::solve::auto::seeds::SplitMix64;
+
+    #[test]
+    fn exact_answers_meet_fk_within_limits_and_near_starts_are_left_alone() {
+        for name in ["iiwa14", "panda"] {
+            let model = robots::load(name).expect("built-in");
+            let seven = SevenR::new(&model).expect("a 7R family");
+            let mid = model.middle();
+            let mut rng = SplitMix64::new(7);
+            let mut q = vec![0.0; 7];
+            let mut exact = 0;
+            for _ in 0..64 {
+                rng.configuration(&model, &mut q);
+                let goal = Goal::Pose(tool_pose(&model, &q));
+                let tol = (1e-5, 1e-4);
+                if let First::Exact(best) = answer(&seven, &model, &goal, &mid, tol) {
+                    exact += 1;
+                    let (dp, dr) = goal_distance(&goal, &tool_pose(&model, &best.q[..7]));
+                    assert!(dp <= tol.0 && dr <= tol.1, "{name}: {dp} {dr}");
+                    assert!(model.within_limits(&best.q[..7], LIMIT_TOLERANCE), "{name}");
+                    assert!(best.valid);
+                }
+                // A start next to the goal (tracking) goes to the local solve.
+                let near: Vec<f64> = q.iter().map(|x| x + 1e-4).collect();
+                assert!(matches!(
+                    answer(&seven, &model, &goal, &near, tol),
+                    First::Nothing
+                ));
+            }
+            // Most random goals are answered in closed form from the middle.
+            assert!(exact >= 32, "{name}: {exact} of 64");
+        }
+    }
+
+    #[test]
+    fn closed_form_only_and_the_memo_give_the_full_solve_answer() {
+        use crate::solve::auto::closed_form_only;
+        use crate::solve::{solve, Options};
+        let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for name in ["iiwa14", "panda"] {
+            let model = robots::load(name).expect("built-in");
+            let mid = model.middle();
+            let opts = Options::default();
+            let mut rng = SplitMix64::new(11);
+            let mut q = vec![0.0; 7];
+            let goals: Vec<Goal> = (0..32)
+                .map(|_| {
+                    rng.configuration(&model, &mut q);
+                    Goal::Pose(tool_pose(&model, &q))
+                })
+                .collect();
+            // Without any memo: each goal on a fresh thread.
+            let fresh: Vec<Vec<u64>> = goals
+                .iter()
+                .map(|g| {
+                    std::thread::scope(|s| {
+                        s.spawn(|| bits(&solve(&model, g, "auto", &mid, &opts).unwrap().q))
+                            .join()
+                            .unwrap()
+                    })
+                })
+                .collect();
+            for (g, want) in goals.iter().zip(&fresh) {
+                let quick = closed_form_only(&model, g, &mid, &opts).unwrap();
+                let full = solve(&model, g, "auto", &mid, &opts).unwrap();
+                assert_eq!(&bits(&full.q), want, "{name}");
+                if let Some(r) = quick {
+                    assert_eq!(&bits(&r.q), want, "{name}");
+                    assert!(r.converged && r.iterations == 0);
+                }
+            }
+        }
+    }
 }
