@@ -4,7 +4,7 @@
 //! nearest the start in closed form ([`ClosedForm::nearest_exact`]), FK-checked
 //! against the tolerances, with `iterations = 0`. On the 7R families (iiwa,
 //! Panda), for a start far from the goal, the same from the closed form at a
-//! few free values near the start's ([`seven_first`]). Otherwise (or for a
+//! few free values near the start's (`seven_first.rs`). Otherwise (or for a
 //! singular pose, no solution within limits, a tolerance missed, or
 //! parameter `analytic = "seeds"`) a local
 //! damped-least-squares solve ([`local`]) from the start, then restarts from
@@ -225,7 +225,7 @@ pub fn run(
 
 /// `auto`'s answer when the closed form gives it
 /// ([`ClosedForm::nearest_exact`], checked against the tolerances; on the
-/// 7R families in mode `speed`, [`seven_first`]'s),
+/// 7R families in mode `speed`, the closed form's at a few free values),
 /// without the numeric machinery: `Ok(Some(result))` equal to what
 /// `solve(model, goal, "auto", q0, options)` returns in that case, `Ok(None)`
 /// when `auto` would search numerically (or `options.max_iter` is 0), and
