@@ -2,7 +2,9 @@
 //! whose analytic family has finitely many, all known solutions (the 6R
 //! families: the UR arms, spherical wrists), the within-limits solution
 //! nearest the start in closed form ([`ClosedForm::nearest_exact`]), FK-checked
-//! against the tolerances, with `iterations = 0`; otherwise (or for a
+//! against the tolerances, with `iterations = 0`. On the 7R families (iiwa,
+//! Panda), for a start far from the goal, the same from the closed form at a
+//! few free values near the start's (`seven_first.rs`). Otherwise (or for a
 //! singular pose, no solution within limits, a tolerance missed, or
 //! parameter `analytic = "seeds"`) a local
 //! damped-least-squares solve ([`local`]) from the start, then restarts from
@@ -29,6 +31,7 @@ pub mod cholesky;
 pub mod entry;
 pub mod local;
 pub mod seeds;
+mod seven_first;
 mod task_terms;
 
 use std::cell::RefCell;
@@ -38,7 +41,7 @@ use std::time::{Duration, Instant};
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
-use crate::analytic::{closed_form_for, ClosedForm};
+use crate::analytic::{closed_form_for, ClosedForm, SevenR};
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
@@ -112,6 +115,10 @@ impl Settings {
 struct Cache {
     model: u64,
     family: Option<Arc<dyn ClosedForm>>,
+    /// The 7R family's solver, when the model is in one ([`seven_first`]).
+    seven: Option<SevenR>,
+    /// The 7R closed form's last answer ([`seven_first::Memo`]).
+    memo: Option<seven_first::Memo>,
     local: Local,
 }
 
@@ -121,6 +128,7 @@ thread_local! {
 
 /// The best state seen: a valid one (with its distance to `q0`) beats any
 /// invalid one; invalid ones are ranked by squared weighted error.
+#[derive(Clone, Copy)]
 struct Best {
     q: [f64; MAX_DOF],
     valid: bool,
@@ -173,6 +181,14 @@ pub fn run(
         {
             return exact;
         }
+        let (first, found) = match seven_first::start(cache, model, goal, q0, options, &settings)? {
+            seven_first::First::Exact(best) if settings.mode == Mode::Speed => {
+                return Ok((best, 0, false))
+            }
+            seven_first::First::Exact(best) => (None, Some(best)),
+            seven_first::First::Seed(q) => (Some(q), None),
+            seven_first::First::Nothing => (None, None),
+        };
         let mut seeds = Seeds::new(settings.seed, cache.family.clone());
         let family = &cache.family;
         let mut proves_unreachable = |cheap: bool| {
@@ -187,7 +203,7 @@ pub fn run(
         search(
             model,
             goal,
-            q0,
+            (q0, first.as_ref().map(|q| &q[..model.dof()]), found),
             options,
             &settings,
             (&mut cache.local, &mut seeds),
@@ -208,7 +224,8 @@ pub fn run(
 }
 
 /// `auto`'s answer when the closed form gives it
-/// ([`ClosedForm::nearest_exact`], checked against the tolerances),
+/// ([`ClosedForm::nearest_exact`], checked against the tolerances; on the
+/// 7R families in mode `speed`, the closed form's at a few free values),
 /// without the numeric machinery: `Ok(Some(result))` equal to what
 /// `solve(model, goal, "auto", q0, options)` returns in that case, `Ok(None)`
 /// when `auto` would search numerically (or `options.max_iter` is 0), and
@@ -230,7 +247,15 @@ pub fn closed_form_only(
     let answer = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         let cache = cache_for(&mut slot, model);
-        closed_form_answer(model, goal, q0, options, &settings, &cache.family)
+        let exact = closed_form_answer(model, goal, q0, options, &settings, &cache.family);
+        if exact.is_some() || settings.mode != Mode::Speed {
+            return exact;
+        }
+        match seven_first::start(cache, model, goal, q0, options, &settings) {
+            Ok(seven_first::First::Exact(best)) => Some(Ok((best, 0, false))),
+            Ok(_) => None,
+            Err(e) => Some(Err(e)),
+        }
     });
     match answer {
         None => Ok(None),
@@ -257,6 +282,8 @@ fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
         *slot = Some(Cache {
             model: model.identity(),
             family: closed_form_for(model),
+            seven: SevenR::new(model).ok(),
+            memo: None,
             local: Local::new(model),
         });
     }
@@ -335,11 +362,13 @@ fn judge(
 /// whether `proves_unreachable` (the family's closed form) showed the goal out
 /// of reach: its cheap form (`true`: [`ClosedForm::out_of_reach`]) is asked
 /// after the first local solve fails and ends the search at once, the full
-/// one when the search ends without a valid state.
+/// one when the search ends without a valid state. `first` replaces the
+/// (pulled) start as the first seed, `found` is a valid state found before
+/// (the 7R closed form's, [`seven_first`]) that only a closer one replaces.
 fn search(
     model: &Model,
     goal: &Goal,
-    q0: &[f64],
+    (q0, first, found): (&[f64], Option<&[f64]>, Option<Best>),
     options: &Options,
     s: &Settings,
     (local, seeds): (&mut Local, &mut Seeds),
@@ -358,14 +387,20 @@ fn search(
     };
     let mut seed = [0.0; MAX_DOF];
     seed[..n].copy_from_slice(q0);
-    let mut best = Best {
+    let mut best = found.unwrap_or(Best {
         q: seed,
         valid: false,
         score: f64::INFINITY,
-    };
+    });
     let mut iterations = 0;
     local.centring = s.centring;
-    let pulled = pull_far_start(model, goal, &mut seed[..n]);
+    let pulled = match first {
+        Some(q) => {
+            seed[..n].copy_from_slice(q);
+            true
+        }
+        None => pull_far_start(model, goal, &mut seed[..n]),
+    };
     for restart in 0..=s.max_restarts {
         if options.cancel.requested() {
             return Err(Error::Cancelled);
