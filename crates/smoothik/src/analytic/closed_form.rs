@@ -215,6 +215,33 @@ pub trait ClosedForm: Send + Sync + Debug {
         false
     }
 
+    /// Whether [`nearest_over_free`](ClosedForm::nearest_over_free) answers:
+    /// a family with one free parameter solved in closed form at each of its
+    /// values (the 7R S-R-S and Panda families). `false` by default.
+    fn answers_over_free(&self) -> bool {
+        false
+    }
+
+    /// For a family with one free parameter (the swivel angle, the Panda's
+    /// `q7`): the solutions of `pose` at `q0`'s own free value plus each of
+    /// `offsets` \[rad\] in turn (a periodic parameter wrapped, a joint held
+    /// in its limits), revolute values turned into the limits nearest `q0`
+    /// (`dof` values), until one value has a solution within limits. Written
+    /// into `out` (`dof` values): the one within limits nearest `q0` (squared
+    /// joint distance) at that value, else the nearest of the first value
+    /// with any solution. `Some(within limits)`, or `None` when no value
+    /// has a solution or the family has no free parameter (the default).
+    /// Allocation-free; `auto` answers far starts with it.
+    fn nearest_over_free(
+        &self,
+        _pose: &Transform,
+        _q0: &[f64],
+        _offsets: &[f64],
+        _out: &mut [f64],
+    ) -> Option<bool> {
+        None
+    }
+
     /// A cheap proof that `goal` is out of reach whatever the configuration
     /// (the WAM: its wrist centre lies beyond the arm's reach); `false` when
     /// it does not prove it.

@@ -87,6 +87,11 @@ fn seed_cost(q: &[f64; 7], q0: &[f64]) -> f64 {
         .sum()
 }
 
+/// `sum (a_i - b_i)^2` (unweighted, unlike the seeds' ranking).
+fn squared_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
 /// Largest joint change between consecutive sub-poses \[rad\] accepted by
 /// [`ClosedForm::continuity`] as the same branch.
 pub const SEVEN_R_STEP: f64 = 0.25;
@@ -115,6 +120,53 @@ impl ClosedForm for SevenRClosedForm {
 
     fn solves(&self, goal: &Goal) -> bool {
         matches!(goal, Goal::Pose(_))
+    }
+
+    fn answers_over_free(&self) -> bool {
+        true
+    }
+
+    fn nearest_over_free(
+        &self,
+        pose: &Transform,
+        q0: &[f64],
+        offsets: &[f64],
+        out: &mut [f64],
+    ) -> Option<bool> {
+        if q0.len() != 7 || out.len() != 7 {
+            return None;
+        }
+        let seven = &self.0;
+        let f0 = seven.free_of(q0);
+        let (lo, hi) = seven.free_domain();
+        let periodic = seven.family() == Family7::Srs;
+        let mut nearest: Option<([f64; 7], bool, f64)> = None;
+        for off in offsets {
+            let f = if periodic {
+                wrap_angle(f0 + off)
+            } else {
+                (f0 + off).clamp(lo, hi)
+            };
+            let (raw, within) = seven.fitted(pose, f, q0);
+            // The nearest within limits, else the nearest of any.
+            let here = raw
+                .items
+                .as_slice()
+                .iter()
+                .zip(within)
+                .map(|(r, w)| (r.q, w, squared_distance(&r.q, q0)))
+                .min_by(|a, b| b.1.cmp(&a.1).then(a.2.total_cmp(&b.2)));
+            if nearest.is_none() {
+                nearest = here;
+            }
+            if let Some(h) = here.filter(|h| h.1) {
+                nearest = Some(h);
+                break;
+            }
+        }
+        let (q, within, _) = nearest?;
+        out.copy_from_slice(&q);
+        Some(within)
     }
 
     fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet) {

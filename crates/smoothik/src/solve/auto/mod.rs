@@ -41,7 +41,7 @@ use std::time::{Duration, Instant};
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
-use crate::analytic::{closed_form_for, ClosedForm, SevenR};
+use crate::analytic::{closed_form_for, ClosedForm};
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
@@ -115,8 +115,6 @@ impl Settings {
 struct Cache {
     model: u64,
     family: Option<Arc<dyn ClosedForm>>,
-    /// The 7R family's solver, when the model is in one ([`seven_first`]).
-    seven: Option<SevenR>,
     /// The 7R closed form's last answer ([`seven_first::Memo`]).
     memo: Option<seven_first::Memo>,
     local: Local,
@@ -282,7 +280,6 @@ fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
         *slot = Some(Cache {
             model: model.identity(),
             family: closed_form_for(model),
-            seven: SevenR::new(model).ok(),
             memo: None,
             local: Local::new(model),
         });

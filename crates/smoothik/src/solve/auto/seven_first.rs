@@ -2,9 +2,10 @@
 //! arms, the Panda): for a full-pose goal far from the start (the
 //! conditions of [`super::pull_far_start`]: no tracking), the solutions at
 //! the start's own free value (its swivel angle, or the Panda's `q7`) are
-//! computed in closed form ([`SevenR::fitted`]: up to eight, revolute values
-//! turned into the limits nearest `q0`), then, while none is within limits,
-//! at the free values [`FREE_OFFSETS`] away. The within-limits one nearest
+//! computed in closed form (the family's
+//! [`ClosedForm::nearest_over_free`]: up to eight, revolute values turned
+//! into the limits nearest `q0`), then, while none is within limits, at the
+//! free values [`FREE_OFFSETS`] away. The within-limits one nearest
 //! `q0` (squared joint distance) at the first such free value is the answer
 //! when FK confirms both tolerances (with the local solve's margin), after
 //! no iteration (mode `distance`: a candidate the search may still beat).
@@ -21,10 +22,10 @@
 //! `benchmarks/auto_results.md`).
 
 use super::{local, Best, Cache, Settings, FAR_ORIENTATION, FAR_POSITION};
-use crate::analytic::{Family7, SevenR};
+use crate::analytic::ClosedForm;
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
-use crate::kinematics::task::{goal_distance, wrap_angle};
+use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::model::{Model, Transform};
@@ -45,7 +46,7 @@ pub(super) fn start(
     options: &Options,
     s: &Settings,
 ) -> Result<First> {
-    let Some(seven) = cache.seven.as_ref() else {
+    let Some(seven) = cache.family.as_deref().filter(|f| f.answers_over_free()) else {
         return Ok(First::Nothing);
     };
     if !s.analytic_first || s.centring != 0.0 {
@@ -73,7 +74,7 @@ pub(super) enum First {
 /// The closed form's answer or first seed (see the module documentation).
 /// Allocation-free.
 pub(super) fn answer(
-    seven: &SevenR,
+    seven: &dyn ClosedForm,
     model: &Model,
     goal: &Goal,
     q0: &[f64],
@@ -89,35 +90,8 @@ pub(super) fn answer(
     if dp <= FAR_POSITION && dr <= FAR_ORIENTATION {
         return First::Nothing;
     }
-    let f0 = seven.free_of(q0);
-    let (lo, hi) = seven.free_domain();
-    let srs = seven.family() == Family7::Srs;
-    let mut nearest: Option<([f64; 7], bool, f64)> = None;
-    for off in FREE_OFFSETS {
-        // The swivel angle is periodic; the Panda's q7 is held in its limits.
-        let f = if srs {
-            wrap_angle(f0 + off)
-        } else {
-            (f0 + off).clamp(lo, hi)
-        };
-        let (raw, within) = seven.fitted(pose, f, q0);
-        // The nearest within limits, else the nearest of any.
-        let here = raw
-            .items
-            .as_slice()
-            .iter()
-            .zip(within)
-            .map(|(r, w)| (r.q, w, super::distance2(&r.q, q0)))
-            .min_by(|a, b| b.1.cmp(&a.1).then(a.2.total_cmp(&b.2)));
-        if nearest.is_none() {
-            nearest = here;
-        }
-        if let Some(h) = here.filter(|h| h.1) {
-            nearest = Some(h);
-            break;
-        }
-    }
-    let Some((qs, within, _)) = nearest else {
+    let mut qs = [0.0; 7];
+    let Some(within) = seven.nearest_over_free(pose, q0, &FREE_OFFSETS, &mut qs) else {
         return First::Nothing;
     };
     let mut q = [0.0; MAX_DOF];
@@ -156,7 +130,7 @@ pub(super) struct Memo {
 /// kept there).
 pub(super) fn answer_memo(
     memo: &mut Option<Memo>,
-    seven: &SevenR,
+    seven: &dyn ClosedForm,
     model: &Model,
     goal: &Goal,
     q0: &[f64],
@@ -183,7 +157,7 @@ pub(super) fn answer_memo(
 #[cfg(test)]
 mod tests {
     use super::{answer, First};
-    use crate::analytic::SevenR;
+    use crate::analytic::closed_form_for;
     use crate::kinematics::fk::tool_pose;
     use crate::kinematics::task::goal_distance;
     use crate::kinematics::Goal;
@@ -194,7 +168,8 @@ mod tests {
     fn exact_answers_meet_fk_within_limits_and_near_starts_are_left_alone() {
         for name in ["iiwa14", "panda"] {
             let model = robots::load(name).expect("built-in");
-            let seven = SevenR::new(&model).expect("a 7R family");
+            let seven = closed_form_for(&model).expect("a 7R family");
+            assert!(seven.answers_over_free(), "{name}");
             let mid = model.middle();
             let mut rng = SplitMix64::new(7);
             let mut q = vec![0.0; 7];
@@ -203,7 +178,7 @@ mod tests {
                 rng.configuration(&model, &mut q);
                 let goal = Goal::Pose(tool_pose(&model, &q));
                 let tol = (1e-5, 1e-4);
-                if let First::Exact(best) = answer(&seven, &model, &goal, &mid, tol) {
+                if let First::Exact(best) = answer(&*seven, &model, &goal, &mid, tol) {
                     exact += 1;
                     let (dp, dr) = goal_distance(&goal, &tool_pose(&model, &best.q[..7]));
                     assert!(dp <= tol.0 && dr <= tol.1, "{name}: {dp} {dr}");
@@ -213,7 +188,7 @@ mod tests {
                 // A start next to the goal (tracking) goes to the local solve.
                 let near: Vec<f64> = q.iter().map(|x| x + 1e-4).collect();
                 assert!(matches!(
-                    answer(&seven, &model, &goal, &near, tol),
+                    answer(&*seven, &model, &goal, &near, tol),
                     First::Nothing
                 ));
             }
