@@ -13,7 +13,9 @@
 //! their limits leave the rest of the arm singular. Each term decomposes
 //! only the free columns (`m x |Q|`), so blocked joints never move.
 
-use crate::linalg::{smooth_filter_gains, InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF};
+use crate::linalg::{
+    smooth_filter_gains, ActivationSubsets, InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF,
+};
 
 /// Scratch for [`FilteredContinuous::compute`] (no allocation per call).
 #[derive(Debug, Clone, Default)]
@@ -43,35 +45,13 @@ impl FilteredContinuous {
         r: &mut Mat<MAX_DOF, MAX_DOF>,
     ) {
         let (m, n) = (j.rows(), j.cols());
-        let mut transition = [0usize; MAX_DOF];
-        let mut count = 0;
-        let mut base = [false; MAX_DOF];
-        for (i, &f) in free[..n].iter().enumerate() {
-            if f >= 1.0 {
-                base[i] = true;
-            } else if f > 0.0 {
-                transition[count] = i;
-                count += 1;
-            }
-        }
+        let subsets = ActivationSubsets::new(&free[..n]);
         k.reset(n, m);
         r.reset(n, n);
         self.sigma_min = f64::NAN;
-        self.whole = count == 0 && base[..n].iter().all(|&b| b);
-        for mask in 0..(1usize << count) {
-            let mut weight = 1.0;
-            let mut active = base;
-            for (bit, &i) in transition[..count].iter().enumerate() {
-                if mask & (1 << bit) != 0 {
-                    weight *= free[i];
-                    active[i] = true;
-                } else {
-                    weight *= 1.0 - free[i];
-                }
-            }
-            if weight != 0.0 {
-                self.add_term(j, &active[..n], weight, nu, sigma0, k, r);
-            }
+        self.whole = subsets.whole();
+        for (weight, active) in subsets {
+            self.add_term(j, &active[..n], weight, nu, sigma0, k, r);
         }
     }
 

@@ -13,7 +13,7 @@
 //! and `P ← P (I - R)`. With the pseudoinverse, `K e` solves the weighted
 //! normal equations `Aᵀ W A Δq = Aᵀ W e` of the level.
 
-use crate::linalg::{smooth_filter, Mat, MAX_DOF};
+use crate::linalg::{smooth_filter, ActivationSubsets, Mat, MAX_DOF};
 use crate::methods::base::{clamp_max_abs, motion_bound};
 
 use super::operator::InverseOperator;
@@ -179,33 +179,10 @@ fn continuous_inverse(
     m: usize,
     n: usize,
 ) {
-    let mut transition = [0usize; MAX_DOF];
-    let mut count = 0;
-    let mut base = [false; MAX_DOF];
-    for (i, &f) in free.iter().enumerate() {
-        if f >= 1.0 {
-            base[i] = true;
-        } else if f > 0.0 {
-            transition[count] = i;
-            count += 1;
-        }
-    }
     s.kt[..m].iter_mut().for_each(|row| *row = [0.0; MAX_DOF]);
     s.sigma_min = f64::NAN;
-    for mask in 0..(1usize << count) {
-        let mut weight = 1.0;
-        let mut active = base;
-        for (bit, &i) in transition[..count].iter().enumerate() {
-            if mask & (1 << bit) != 0 {
-                weight *= free[i];
-                active[i] = true;
-            } else {
-                weight *= 1.0 - free[i];
-            }
-        }
-        if weight != 0.0 {
-            add_term(s, &active[..n], weight, gain, r, m);
-        }
+    for (weight, active) in ActivationSubsets::new(free) {
+        add_term(s, &active[..n], weight, gain, r, m);
     }
 }
 

@@ -15,7 +15,7 @@
 //! - `K_j e_j = Σ_i g(σ_A,i) (s / σ_A,i) (v_i·e_j) v_i + g(s) N Nᵀ e_j`,
 //! - `R = I_Q` (`A_Q` has full column rank), so `Σ_Q w_Q R_Q = D`.
 
-use crate::linalg::{smooth_filter, MAX_DOF, MAX_TASK};
+use crate::linalg::{smooth_filter, ActivationSubsets, MAX_DOF, MAX_TASK};
 use crate::methods::base::{column_norms, decompose_operator};
 use crate::methods::sdls::selectively_damped_sum;
 
@@ -48,36 +48,15 @@ pub(super) fn structured_step(
     };
     let gain = |x: f64| 1.0 / smooth_filter(x, nu, sigma0);
     let mut free = [0.0; MAX_DOF];
-    let mut transition = [0usize; MAX_DOF];
-    let mut count = 0;
-    let mut base = [false; MAX_DOF];
-    for i in 0..n {
-        free[i] = 1.0 - ws.h[i];
-        if free[i] >= 1.0 {
-            base[i] = true;
-        } else if free[i] > 0.0 {
-            transition[count] = i;
-            count += 1;
-        }
+    for (f, &h) in free[..n].iter_mut().zip(&ws.h[..n]) {
+        *f = 1.0 - h;
     }
-    let whole = count == 0 && base[..n].iter().all(|&b| b);
+    let subsets = ActivationSubsets::new(&free[..n]);
+    let whole = subsets.whole();
     ws.k.reset(n, mc);
     let mut joint = [0.0; MAX_DOF];
     let mut record = ws.info.sigma_min.is_nan();
-    for mask in 0..(1usize << count) {
-        let mut weight = 1.0;
-        let mut active = base;
-        for (bit, &i) in transition[..count].iter().enumerate() {
-            if mask & (1 << bit) != 0 {
-                weight *= free[i];
-                active[i] = true;
-            } else {
-                weight *= 1.0 - free[i];
-            }
-        }
-        if weight == 0.0 {
-            continue;
-        }
+    for (weight, active) in subsets {
         let sigma_min = add_term(ws, &active[..n], weight, (mc, s), &gain, &mut joint);
         if record {
             ws.info.sigma_min = sigma_min;

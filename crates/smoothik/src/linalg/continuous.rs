@@ -34,35 +34,13 @@ impl ContinuousInverse {
     /// of pseudoinverses summed (`2^k`, `k` = joints in transition).
     pub fn compute(&mut self, j: &TaskMatrix, h: &[f64], out: &mut InverseMatrix) -> usize {
         let (m, n) = (j.rows(), j.cols());
-        let mut transition = [0usize; MAX_DOF];
-        let mut k = 0;
-        let mut base = [false; MAX_DOF];
-        for (i, &hi) in h[..n].iter().enumerate() {
-            if hi >= 1.0 {
-                base[i] = true;
-            } else if hi > 0.0 {
-                transition[k] = i;
-                k += 1;
-            }
-        }
+        let subsets = ActivationSubsets::new(&h[..n]);
         out.reset(n, m);
-        let subsets = 1usize << k;
-        for mask in 0..subsets {
-            let mut weight = 1.0;
-            let mut active = base;
-            for (bit, &i) in transition[..k].iter().enumerate() {
-                if mask & (1 << bit) != 0 {
-                    weight *= h[i];
-                    active[i] = true;
-                } else {
-                    weight *= 1.0 - h[i];
-                }
-            }
-            if weight != 0.0 {
-                self.add_term(j, &active[..n], weight, out);
-            }
+        let count = subsets.subset_count();
+        for (weight, active) in subsets {
+            self.add_term(j, &active[..n], weight, out);
         }
-        subsets
+        count
     }
 
     /// `out += weight * (J H_Q)^†` with `Q` the joints marked in `active`.
@@ -75,5 +53,83 @@ impl ContinuousInverse {
         }
         self.pinv.form(&self.masked, &mut self.term);
         out.add_scaled(weight, &self.term);
+    }
+}
+
+/// The subsets `Q` of eq. (31) with nonzero weight, for the activations `h`
+/// (one value a joint, in `[0, 1]`): each holds every fully active joint
+/// (`h_i >= 1`) and some of the `k` joints in transition (`0 < h_i < 1`),
+/// with weight `Π_{i∈Q} h_i Π_{i∉Q} (1 - h_i)` over those `k`. Yields
+/// `(w_Q, mask of Q)` in the order of the `2^k` bit masks, skipping zero
+/// weights; fixed-size, no allocation.
+#[derive(Debug, Clone, Copy)]
+pub struct ActivationSubsets<'a> {
+    h: &'a [f64],
+    base: [bool; MAX_DOF],
+    transition: [usize; MAX_DOF],
+    in_transition: usize,
+    next_mask: usize,
+}
+
+impl<'a> ActivationSubsets<'a> {
+    /// Splits the joints of `h` (at most [`MAX_DOF`]) into fully active and in transition.
+    #[inline]
+    pub fn new(h: &'a [f64]) -> ActivationSubsets<'a> {
+        let mut transition = [0usize; MAX_DOF];
+        let mut in_transition = 0;
+        let mut base = [false; MAX_DOF];
+        for (i, &hi) in h.iter().enumerate() {
+            if hi >= 1.0 {
+                base[i] = true;
+            } else if hi > 0.0 {
+                transition[in_transition] = i;
+                in_transition += 1;
+            }
+        }
+        ActivationSubsets {
+            h,
+            base,
+            transition,
+            in_transition,
+            next_mask: 0,
+        }
+    }
+
+    /// The number of subsets enumerated, zero weights included: `2^k`.
+    #[inline]
+    pub fn subset_count(&self) -> usize {
+        1usize << self.in_transition
+    }
+
+    /// Whether the only subset is every joint (none in transition or blocked).
+    #[inline]
+    pub fn whole(&self) -> bool {
+        self.in_transition == 0 && self.base[..self.h.len()].iter().all(|&b| b)
+    }
+}
+
+impl Iterator for ActivationSubsets<'_> {
+    type Item = (f64, [bool; MAX_DOF]);
+
+    #[inline]
+    fn next(&mut self) -> Option<(f64, [bool; MAX_DOF])> {
+        while self.next_mask < self.subset_count() {
+            let mask = self.next_mask;
+            self.next_mask += 1;
+            let mut weight = 1.0;
+            let mut active = self.base;
+            for (bit, &i) in self.transition[..self.in_transition].iter().enumerate() {
+                if mask & (1 << bit) != 0 {
+                    weight *= self.h[i];
+                    active[i] = true;
+                } else {
+                    weight *= 1.0 - self.h[i];
+                }
+            }
+            if weight != 0.0 {
+                return Some((weight, active));
+            }
+        }
+        None
     }
 }
