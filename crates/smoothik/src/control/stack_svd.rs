@@ -10,7 +10,8 @@
 //! triplets are surplus, `σ = 0` and `v = 0`, and contribute nothing. Rows
 //! whose norm is rounding noise count as exact zeros.
 
-use crate::linalg::mat::{axpy, dot, norm};
+use crate::linalg::mat::{dot, norm};
+use crate::linalg::svd::complete_null_vectors;
 use crate::linalg::MAX_DOF;
 
 const MAX_SWEEPS: usize = 60;
@@ -186,35 +187,7 @@ impl StackSvd {
             self.sigma[i] = 0.0;
             self.v[i] = [0.0; MAX_DOF];
         }
-        for i in 0..m.min(n) {
-            if self.sigma[i] > 0.0 {
-                continue;
-            }
-            let mut best = [0.0; MAX_DOF];
-            let mut best_norm = 0.0;
-            for k in 0..n {
-                let mut cand = [0.0; MAX_DOF];
-                cand[k] = 1.0;
-                for _ in 0..2 {
-                    for j in (0..m).filter(|&j| j != i && (self.sigma[j] > 0.0 || j < i)) {
-                        let vj = &self.v[j][..n];
-                        let c = dot(&cand[..n], vj);
-                        axpy(-c, vj, &mut cand[..n]);
-                    }
-                }
-                let r = norm(&cand[..n]);
-                if r > best_norm + 1e-12 {
-                    best_norm = r;
-                    best = cand;
-                }
-            }
-            self.v[i] = [0.0; MAX_DOF];
-            if best_norm > 1e-8 {
-                for (dst, &b) in self.v[i][..n].iter_mut().zip(&best[..n]) {
-                    *dst = b / best_norm;
-                }
-            }
-        }
+        complete_null_vectors(&self.sigma[..m], &mut self.v[..m], n, m.min(n));
     }
 }
 

@@ -237,34 +237,51 @@ impl Svd {
     /// residual), when `n` leaves room for one.
     fn complete_null_vectors(&mut self) {
         let (m, n) = (self.m, self.n);
-        for i in 0..m {
-            if self.sigma[i] > 0.0 {
-                continue;
+        complete_null_vectors(&self.sigma[..m], &mut self.v[..m], n, m);
+    }
+}
+
+/// Gives each of the first `count` triplets whose singular value in `sigma`
+/// is exactly zero a unit right vector (length `n`, in `v`) orthogonal to
+/// the right vectors of the nonzero ones and of the zero ones before it:
+/// Gram-Schmidt (twice) on the coordinate axis with the largest residual;
+/// `v_i = 0` when none is left (residual under `1e-8`). Shared by
+/// [`Svd`] and the controller's stacked SVD; no allocation.
+#[inline]
+pub(crate) fn complete_null_vectors(
+    sigma: &[f64],
+    v: &mut [[f64; MAX_DOF]],
+    n: usize,
+    count: usize,
+) {
+    let m = sigma.len();
+    for i in 0..count {
+        if sigma[i] > 0.0 {
+            continue;
+        }
+        let mut best = [0.0; MAX_DOF];
+        let mut best_norm = 0.0;
+        for k in 0..n {
+            let mut cand = [0.0; MAX_DOF];
+            cand[k] = 1.0;
+            // Twice: classical Gram-Schmidt, re-orthogonalised.
+            for _ in 0..2 {
+                for j in (0..m).filter(|&j| j != i && (sigma[j] > 0.0 || j < i)) {
+                    let vj = &v[j][..n];
+                    let c = dot(&cand[..n], vj);
+                    axpy(-c, vj, &mut cand[..n]);
+                }
             }
-            let mut best = [0.0; MAX_DOF];
-            let mut best_norm = 0.0;
-            for k in 0..n {
-                let mut cand = [0.0; MAX_DOF];
-                cand[k] = 1.0;
-                // Twice: classical Gram-Schmidt, re-orthogonalised.
-                for _ in 0..2 {
-                    for j in (0..m).filter(|&j| j != i && (self.sigma[j] > 0.0 || j < i)) {
-                        let vj = &self.v[j][..n];
-                        let c = dot(&cand[..n], vj);
-                        axpy(-c, vj, &mut cand[..n]);
-                    }
-                }
-                let r = norm(&cand[..n]);
-                if r > best_norm + 1e-12 {
-                    best_norm = r;
-                    best = cand;
-                }
+            let r = norm(&cand[..n]);
+            if r > best_norm + 1e-12 {
+                best_norm = r;
+                best = cand;
             }
-            self.v[i] = [0.0; MAX_DOF];
-            if best_norm > 1e-8 {
-                for (dst, &b) in self.v[i][..n].iter_mut().zip(&best[..n]) {
-                    *dst = b / best_norm;
-                }
+        }
+        v[i] = [0.0; MAX_DOF];
+        if best_norm > 1e-8 {
+            for (dst, &b) in v[i][..n].iter_mut().zip(&best[..n]) {
+                *dst = b / best_norm;
             }
         }
     }
