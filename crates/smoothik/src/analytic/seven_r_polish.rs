@@ -3,14 +3,11 @@
 //! polished by up to three damped least-squares Newton steps before its
 //! confirmation. Fixed-size, allocation-free.
 
-use nalgebra::{Matrix6, SMatrix, Vector6};
+use nalgebra::{Matrix6, Vector3};
 
-use nalgebra::Vector3;
-
-use super::paden_kahan::rot;
 use super::seven_r_fk::{Chain7, Frame};
-use super::six_r_solve::CONFIRM_TOLERANCE;
-use crate::kinematics::task::{orientation_error, wrap_angle};
+use super::six_r_solve::{chain_jacobian, pose_error, CONFIRM_TOLERANCE};
+use crate::kinematics::task::wrap_angle;
 use crate::model::Transform;
 
 /// FK error below which a solution is not polished (m per metre of scale, rad).
@@ -83,26 +80,8 @@ fn newton_step(
     q: &mut [f64; 7],
     fixed: Option<usize>,
 ) -> bool {
-    let ep = goal.translation.vector - at.translation.vector;
-    let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
-    let mut jac = SMatrix::<f64, 6, 7>::zeros();
-    let mut e = Transform::identity();
-    for (i, qi) in q.iter().enumerate() {
-        let (h, o) = (
-            e.rotation * axes.h[i],
-            e.transform_point(&axes.o[i].into()).coords,
-        );
-        if fixed != Some(i) {
-            jac.fixed_view_mut::<3, 1>(0, i)
-                .copy_from(&h.cross(&(at.translation.vector - o)));
-            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
-        }
-        let r = rot(&axes.h[i], *qi);
-        e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
-    }
-    let mut err = Vector6::zeros();
-    err.fixed_rows_mut::<3>(0).copy_from(&ep);
-    err.fixed_rows_mut::<3>(3).copy_from(&eo);
+    let jac = chain_jacobian(axes.h, axes.o, q, at, fixed);
+    let err = pose_error(goal, at);
     let jjt: Matrix6<f64> = jac * jac.transpose() + Matrix6::identity() * POLISH_DAMPING;
     let Some(y) = jjt.lu().solve(&err) else {
         return false;

@@ -10,8 +10,8 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::paden_kahan::{DEGENERATE, EDGE_SLACK};
-use super::six_r_solve::SINGULAR_FLAG;
+use super::paden_kahan::EDGE_SLACK;
+use super::six_r_solve::sp1_terms;
 use super::subproblems::{Few, DOUBLE_ROOT_TOLERANCE};
 
 /// An angle \[rad, in `(-pi, pi]`\] with its cosine and sine.
@@ -151,7 +151,7 @@ pub fn rotation(k: &Vector3<f64>, a: Angle) -> Matrix3<f64> {
 
 /// Subproblem 1 (the angle about unit `k` taking `p` closest to `q`), or
 /// the hint when `p` or `q` lies on the axis; sets `singular` when the
-/// part of `p` normal to `k` is below [`SINGULAR_FLAG`] of `|p|` (as the
+/// part of `p` normal to `k` is below [`SINGULAR_FLAG`](super::six_r_solve::SINGULAR_FLAG) of `|p|` (as the
 /// 6R closed forms' `sp1_or`).
 #[inline(always)]
 pub fn sp1_or(
@@ -161,17 +161,10 @@ pub fn sp1_or(
     hint: f64,
     singular: &mut bool,
 ) -> Angle {
-    let pp = p - k * k.dot(p);
-    let qp = q - k * k.dot(q);
-    let np = pp.norm();
-    if np < SINGULAR_FLAG * p.norm() {
-        *singular = true;
+    match sp1_terms(k, p, q, singular) {
+        Some((x, y)) => Angle::of_xy(x, y),
+        None => Angle::of(hint),
     }
-    if np < DEGENERATE || qp.norm() < DEGENERATE {
-        *singular = true;
-        return Angle::of(hint);
-    }
-    Angle::of_xy(pp.dot(&qp), k.dot(&pp.cross(&qp)))
 }
 
 /// The angle about unit `k` of a rotation that takes the unit `x` (normal

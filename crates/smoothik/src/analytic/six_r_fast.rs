@@ -23,9 +23,9 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::paden_kahan::{DEGENERATE, EDGE_SLACK};
+use super::paden_kahan::EDGE_SLACK;
 use super::six_r::{Axes, FamilyName};
-use super::six_r_solve::{polish_confirm, Raw, RawSet, SINGULAR_FLAG};
+use super::six_r_solve::{polish_confirm, sp1_terms, Raw, RawSet};
 use super::solution::Branch;
 use super::subproblems::{Few, DOUBLE_ROOT_TOLERANCE};
 use crate::kinematics::task::wrap_angle;
@@ -247,18 +247,10 @@ pub(super) fn labelled(
 /// [`sp1_or`](super::six_r_solve::sp1_or)).
 #[inline]
 pub(super) fn sp1(axis: &Axis, p: &V3, q: &V3, hint: f64, singular: &mut bool) -> Angle {
-    let k = &axis.h;
-    let pp = p - k * k.dot(p);
-    let qp = q - k * k.dot(q);
-    let np = pp.norm();
-    if np < SINGULAR_FLAG * p.norm() {
-        *singular = true;
+    match sp1_terms(&axis.h, p, q, singular) {
+        Some((c, s)) => Angle::of_cs(c, s),
+        None => Angle::of(hint),
     }
-    if np < DEGENERATE || qp.norm() < DEGENERATE {
-        *singular = true;
-        return Angle::of(hint);
-    }
-    Angle::of_cs(pp.dot(&qp), k.dot(&pp.cross(&qp)))
 }
 
 /// The constant terms `(a, b, c0)` of subproblem 4, `h . R(k, x) p = d`:

@@ -27,9 +27,9 @@
 //! [`CONFIRM_TOLERANCE`] times the arm's scale, orientation within it in
 //! rad) and dropped otherwise; up to 8 solutions, never NaN.
 
-use nalgebra::{Matrix6, Rotation3, Vector3, Vector6};
+use nalgebra::{Rotation3, SMatrix, Vector3, Vector6};
 
-use super::paden_kahan::{angle_about, rot, sp1, sp3, sp4};
+use super::paden_kahan::{angle_about, rot, sp1, sp3, sp4, DEGENERATE};
 use super::six_r::{Axes, FamilyName};
 use super::solution::Branch;
 use super::subproblems::{Few, TrigRoots};
@@ -94,6 +94,32 @@ pub(crate) fn sp1_or(
         *s = true;
         hint
     })
+}
+
+/// The parts of subproblem 1 shared by the fast closed forms (6R and 7R):
+/// for unit `k`, the cosine and sine terms `(p' . q', k . (p' x q'))` of the
+/// angle about `k` taking `p` closest to `q` (`p'`, `q'`: the parts normal
+/// to `k`), to be normalised by the caller's angle type; `None` when `p` or
+/// `q` lies on the axis (the angle is free). Sets `singular` then, and when
+/// `|p'|` is below [`SINGULAR_FLAG`] of `|p|`.
+#[inline(always)]
+pub(crate) fn sp1_terms(
+    k: &Vector3<f64>,
+    p: &Vector3<f64>,
+    q: &Vector3<f64>,
+    singular: &mut bool,
+) -> Option<(f64, f64)> {
+    let pp = p - k * k.dot(p);
+    let qp = q - k * k.dot(q);
+    let np = pp.norm();
+    if np < SINGULAR_FLAG * p.norm() {
+        *singular = true;
+    }
+    if np < DEGENERATE || qp.norm() < DEGENERATE {
+        *singular = true;
+        return None;
+    }
+    Some((pp.dot(&qp), k.dot(&pp.cross(&qp))))
 }
 
 /// Every solution of world pose `goal` for the arm of `axes` (model
@@ -163,24 +189,8 @@ pub(crate) fn polish_confirm(
 /// One Newton step on `q` from its tool pose `at`; `false` when the SVD
 /// fails (then `q` is unchanged).
 fn newton_step(axes: &Axes, goal: &Transform, at: &Transform, q: &mut [f64; 6]) -> bool {
-    let ep = goal.translation.vector - at.translation.vector;
-    let eo = orientation_error(at.rotation.matrix(), goal.rotation.matrix());
-    let mut jac = Matrix6::zeros();
-    let mut e = Transform::identity();
-    for (i, qi) in q.iter().enumerate() {
-        let (h, o) = (
-            e.rotation * axes.h[i],
-            e.transform_point(&axes.o[i].into()).coords,
-        );
-        let lin = h.cross(&(at.translation.vector - o));
-        jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
-        jac.fixed_view_mut::<3, 1>(3, i).copy_from(&h);
-        let r = rot(&axes.h[i], *qi);
-        e *= Transform::from_parts((axes.o[i] - r * axes.o[i]).into(), r);
-    }
-    let mut err = Vector6::zeros();
-    err.fixed_rows_mut::<3>(0).copy_from(&ep);
-    err.fixed_rows_mut::<3>(3).copy_from(&eo);
+    let jac = chain_jacobian(&axes.h, &axes.o, q, at, None);
+    let err = pose_error(goal, at);
     let Ok(dq) = jac.svd(true, true).solve(&err, 1e-9) else {
         return false;
     };
@@ -188,6 +198,48 @@ fn newton_step(axes: &Axes, goal: &Transform, at: &Transform, q: &mut [f64; 6]) 
         *x += d;
     }
     true
+}
+
+/// The geometric Jacobian (`6 x N`, world frame: rows 0-2 the velocity of
+/// the tool point of `at` (m/rad), rows 3-5 the angular velocity) of the
+/// revolute chain with unit axes `h` through `o` (world, at `q = 0`), at
+/// `q` (rad); the column of joint `held`, if any, left zero. Shared by the
+/// 6R and 7R polishing steps.
+#[inline]
+pub(crate) fn chain_jacobian<const N: usize>(
+    h: &[Vector3<f64>; N],
+    o: &[Vector3<f64>; N],
+    q: &[f64; N],
+    at: &Transform,
+    held: Option<usize>,
+) -> SMatrix<f64, 6, N> {
+    let mut jac = SMatrix::<f64, 6, N>::zeros();
+    let mut e = Transform::identity();
+    for (i, qi) in q.iter().enumerate() {
+        let (hi, oi) = (e.rotation * h[i], e.transform_point(&o[i].into()).coords);
+        if held != Some(i) {
+            let lin = hi.cross(&(at.translation.vector - oi));
+            jac.fixed_view_mut::<3, 1>(0, i).copy_from(&lin);
+            jac.fixed_view_mut::<3, 1>(3, i).copy_from(&hi);
+        }
+        let r = rot(&h[i], *qi);
+        e *= Transform::from_parts((o[i] - r * o[i]).into(), r);
+    }
+    jac
+}
+
+/// The error of pose `at` from `goal` (world frame): position (m) over
+/// orientation (rad, as [`orientation_error`]).
+#[inline]
+pub(crate) fn pose_error(goal: &Transform, at: &Transform) -> Vector6<f64> {
+    let mut err = Vector6::zeros();
+    err.fixed_rows_mut::<3>(0)
+        .copy_from(&(goal.translation.vector - at.translation.vector));
+    err.fixed_rows_mut::<3>(3).copy_from(&orientation_error(
+        at.rotation.matrix(),
+        goal.rotation.matrix(),
+    ));
+    err
 }
 
 /// Whether FK of `q` reaches `goal` within [`CONFIRM_TOLERANCE`].
