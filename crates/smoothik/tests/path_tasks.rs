@@ -6,14 +6,17 @@
 //! given `q0` is the start of a continuous first step to a first goal away
 //! from its pose.
 
+mod path_common;
+
 use nalgebra::{Vector2, Vector3};
+use path_common::dense_continuous;
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::task::goal_distance;
 use smoothik::kinematics::Goal;
 use smoothik::model::{robots, Model};
 use smoothik::path::interpolate::goal_between;
 use smoothik::path::{solve_path, CostKind, PathOptions, PathResult};
-use smoothik::solve::{Options, Solver, SolverWorkspace, LIMIT_TOLERANCE};
+use smoothik::solve::{Options, LIMIT_TOLERANCE};
 
 /// The checks of the module on one result.
 fn check(model: &Model, q0: &[f64], goals: &[Goal], r: &PathResult, options: &Options) {
@@ -48,7 +51,7 @@ fn check(model: &Model, q0: &[f64], goals: &[Goal], r: &PathResult, options: &Op
             .sqrt();
         if r.steps[row].continuous {
             assert!(
-                dense(model, &prev, q, &goal, 16),
+                dense_continuous(model, &prev, q, &goal, 16, 0.05),
                 "row {row} reported continuous, not confirmed"
             );
         }
@@ -59,47 +62,6 @@ fn check(model: &Model, q0: &[f64], goals: &[Goal], r: &PathResult, options: &Op
         r.steps.iter().filter(|s| !s.continuous).count(),
         r.reconfigurations.len()
     );
-}
-
-/// Dense re-solving of the step from `qa` to `qb` (goal `gb`) for any task:
-/// `sub` goals along the segment from `qa`'s own goal, each solved by
-/// `auto` (one local solve) from the joint interpolation, converged within
-/// limits within 0.05 rad of it and moving at most twice the
-/// interpolation's own step per sub-step plus 0.05 / `sub`.
-fn dense(model: &Model, qa: &[f64], qb: &[f64], gb: &Goal, sub: usize) -> bool {
-    let ga = Goal::of_pose(gb.task(), &tool_pose(model, qa));
-    let solver = Solver::with_params("auto", &[("max_restarts".into(), 0.0.into())]).unwrap();
-    let opts = Options {
-        tol_position: 1e-6,
-        tol_orientation: 1e-5,
-        ..Options::default()
-    };
-    let mut ws = SolverWorkspace::new(model);
-    let span = qa
-        .iter()
-        .zip(qb)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    let mut prev = qa.to_vec();
-    (1..=sub).all(|s| {
-        let t = s as f64 / sub as f64;
-        let seed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
-        let r = solver
-            .solve_with(model, &goal_between(&ga, gb, t), &seed, &opts, &mut ws)
-            .unwrap();
-        let far = |x: &[f64]| {
-            r.q.iter()
-                .zip(x)
-                .map(|(a, b)| (a - b).abs())
-                .fold(0.0, f64::max)
-        };
-        let ok = r.converged
-            && model.within_limits(&r.q, LIMIT_TOLERANCE)
-            && far(&seed) <= 0.05
-            && far(&prev) <= 2.0 * span / sub as f64 + 0.05 / sub as f64;
-        prev.clone_from(&r.q);
-        ok
-    })
 }
 
 #[test]

@@ -7,7 +7,7 @@
 
 mod path_common;
 
-use path_common::{dense_continuous, reachable_start, TRACES};
+use path_common::{dense_continuous, held_densely, reachable_start, TRACES};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::model::{robots, Model};
@@ -100,7 +100,8 @@ fn run_trace(model: &Model, options: &Options, kind: &str, start: u64) {
     check_continuous_steps(model, &q0, &r);
     for (i, step) in r.steps.iter().enumerate() {
         if step.self_motion {
-            held_densely(model, &r.q[i - 1], &r.q[i], &goals[r.source[i] as usize]);
+            let goal = &goals[r.source[i] as usize];
+            held_densely(model, &r.q[i - 1], &r.q[i], goal, &PathOptions::default());
         }
     }
     let off = PathOptions {
@@ -169,21 +170,4 @@ fn test_bed_without_centring() {
 #[test]
 fn wam_test_bed() {
     run_robot(&robots::wam(), &Options::default());
-}
-
-/// A self-motion step from `qa` to `qb` holds `goal`: at 33 fractions of
-/// the joint interpolation the tool is within the default precision of the
-/// goal (by FK), the joints within limits.
-fn held_densely(model: &Model, qa: &[f64], qb: &[f64], goal: &Goal) {
-    let p = PathOptions::default();
-    for s in 0..=32 {
-        let t = s as f64 / 32.0;
-        let q: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
-        let (dp, dr) = smoothik::kinematics::task::goal_distance(goal, &tool_pose(model, &q));
-        assert!(
-            dp <= p.precision_position && dr <= p.precision_orientation,
-            "{t}: {dp} {dr}"
-        );
-        assert!(model.within_limits(&q, 1e-9), "{t}");
-    }
 }

@@ -8,7 +8,7 @@
 
 mod path_common;
 
-use path_common::dense_continuous;
+use path_common::{dense_continuous, held_densely};
 use smoothik::analytic::{Cost, Resolution, Wam};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
@@ -200,21 +200,5 @@ fn a_break_every_path_needs_is_confirmed_at_four_times_the_resolution() {
                 .continuous_between(&start, &s.q, 4 * at * base.sub_poses, 720)
                 .unwrap());
         }
-    }
-}
-
-/// A self-motion step from `qa` to `qb` holds `goal`: at 33 fractions of
-/// the joint interpolation the tool is within the precision of the goal
-/// (by FK) and the joints within limits.
-fn held_densely(model: &smoothik::Model, qa: &[f64], qb: &[f64], goal: &Goal, p: &PathOptions) {
-    for s in 0..=32 {
-        let t = s as f64 / 32.0;
-        let q: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
-        let (dp, dr) = smoothik::kinematics::task::goal_distance(goal, &tool_pose(model, &q));
-        assert!(
-            dp <= p.precision_position && dr <= p.precision_orientation,
-            "{t}: {dp} {dr}"
-        );
-        assert!(model.within_limits(&q, 1e-9), "{t}");
     }
 }

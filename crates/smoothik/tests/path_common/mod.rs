@@ -8,7 +8,8 @@ use nalgebra::{Rotation3, Vector3};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::model::{Model, Transform};
-use smoothik::path::interpolate::pose_between;
+use smoothik::path::interpolate::goal_between;
+use smoothik::path::PathOptions;
 use smoothik::solve::{Options, Solver, SolverWorkspace, LIMIT_TOLERANCE};
 
 /// The kinds of trace of the test bed.
@@ -90,7 +91,8 @@ fn shifted(p0: &Transform, d: Vector3<f64>) -> Transform {
 }
 
 /// Independent check of one step from `qa` to `qb` (reaching `goal_b`):
-/// `sub` poses along the Cartesian segment from the pose of `qa` are each
+/// `sub` goals along the task-space segment from the goal `qa` reaches
+/// (the task of `goal_b`; poses by slerp) are each
 /// solved afresh (`auto`, one local solve) seeded at the matching point of
 /// the joint interpolation; each must converge within limits within
 /// `close` (largest joint change) of that point, and consecutive solutions
@@ -105,10 +107,7 @@ pub fn dense_continuous(
     sub: usize,
     close: f64,
 ) -> bool {
-    let Goal::Pose(end) = goal_b else {
-        return false;
-    };
-    let start = tool_pose(model, qa);
+    let goal_a = Goal::of_pose(goal_b.task(), &tool_pose(model, qa));
     let solver = Solver::with_params("auto", &[("max_restarts".into(), 0.0.into())]).unwrap();
     let opts = Options {
         tol_position: 1e-6,
@@ -125,9 +124,9 @@ pub fn dense_continuous(
     for s in 1..=sub {
         let t = s as f64 / sub as f64;
         let seed: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
-        let pose = pose_between(&start, end, t);
+        let goal = goal_between(&goal_a, goal_b, t);
         let r = solver
-            .solve_with(model, &Goal::Pose(pose), &seed, &opts, &mut ws)
+            .solve_with(model, &goal, &seed, &opts, &mut ws)
             .unwrap();
         let off =
             r.q.iter()
@@ -213,4 +212,20 @@ pub fn reachable_start(model: &Model, kind: &str, n: usize, index: u64) -> (Vec<
         }
     }
     panic!("no start reaches the whole {kind} trace");
+}
+
+/// A self-motion step from `qa` to `qb` holds `goal`: at 33 fractions of
+/// the joint interpolation the tool is within the precision of `p` of the
+/// goal (by FK) and the joints within limits.
+pub fn held_densely(model: &Model, qa: &[f64], qb: &[f64], goal: &Goal, p: &PathOptions) {
+    for s in 0..=32 {
+        let t = s as f64 / 32.0;
+        let q: Vec<f64> = qa.iter().zip(qb).map(|(a, b)| a + t * (b - a)).collect();
+        let (dp, dr) = smoothik::kinematics::task::goal_distance(goal, &tool_pose(model, &q));
+        assert!(
+            dp <= p.precision_position && dr <= p.precision_orientation,
+            "{t}: {dp} {dr}"
+        );
+        assert!(model.within_limits(&q, 1e-9), "{t}");
+    }
 }
