@@ -14,7 +14,8 @@
 //! only the free columns (`m x |Q|`), so blocked joints never move.
 
 use crate::linalg::{
-    smooth_filter_gains, ActivationSubsets, InverseMatrix, Mat, Svd, TaskMatrix, MAX_DOF,
+    active_columns, smooth_filter_gains, ActivationSubsets, InverseMatrix, Mat, Svd, TaskMatrix,
+    MAX_DOF,
 };
 
 /// Scratch for [`FilteredContinuous::compute`] (no allocation per call).
@@ -73,12 +74,7 @@ impl FilteredContinuous {
         r: &mut Mat<MAX_DOF, MAX_DOF>,
     ) {
         let m = j.rows();
-        let mut cols = [0usize; MAX_DOF];
-        let mut q = 0;
-        for (c, _) in active.iter().enumerate().filter(|(_, &on)| on) {
-            cols[q] = c;
-            q += 1;
-        }
+        let (cols, q) = active_columns(active);
         if q == 0 {
             return;
         }

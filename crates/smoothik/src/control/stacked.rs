@@ -13,7 +13,7 @@
 //! and `P ← P (I - R)`. With the pseudoinverse, `K e` solves the weighted
 //! normal equations `Aᵀ W A Δq = Aᵀ W e` of the level.
 
-use crate::linalg::{smooth_filter, ActivationSubsets, Mat, MAX_DOF};
+use crate::linalg::{active_columns, smooth_filter, ActivationSubsets, Mat, MAX_DOF};
 use crate::methods::base::{clamp_max_abs, motion_bound};
 
 use super::operator::InverseOperator;
@@ -195,12 +195,7 @@ fn add_term(
     r: &mut Mat<MAX_DOF, MAX_DOF>,
     m: usize,
 ) {
-    let mut cols = [0usize; MAX_DOF];
-    let mut q = 0;
-    for (c, _) in active.iter().enumerate().filter(|(_, &on)| on) {
-        cols[q] = c;
-        q += 1;
-    }
+    let (cols, q) = active_columns(active);
     if q == 0 {
         return;
     }

@@ -15,7 +15,7 @@
 //! - `K_j e_j = Σ_i g(σ_A,i) (s / σ_A,i) (v_i·e_j) v_i + g(s) N Nᵀ e_j`,
 //! - `R = I_Q` (`A_Q` has full column rank), so `Σ_Q w_Q R_Q = D`.
 
-use crate::linalg::{smooth_filter, ActivationSubsets, MAX_DOF, MAX_TASK};
+use crate::linalg::{active_columns, smooth_filter, ActivationSubsets, MAX_DOF, MAX_TASK};
 use crate::methods::base::{column_norms, decompose_operator};
 use crate::methods::sdls::selectively_damped_sum;
 
@@ -118,12 +118,7 @@ fn add_term(
     gain: &dyn Fn(f64) -> f64,
     joint: &mut [f64; MAX_DOF],
 ) -> f64 {
-    let mut cols = [0usize; MAX_DOF];
-    let mut q = 0;
-    for (c, _) in active.iter().enumerate().filter(|(_, &on)| on) {
-        cols[q] = c;
-        q += 1;
-    }
+    let (cols, q) = active_columns(active);
     if q == 0 {
         return f64::NAN;
     }

@@ -133,3 +133,17 @@ impl Iterator for ActivationSubsets<'_> {
         None
     }
 }
+
+/// The indices of the joints marked in `active` (a subset `Q` of
+/// [`ActivationSubsets`]), in order, and how many there are: the columns
+/// of `J_Q`.
+#[inline]
+pub fn active_columns(active: &[bool]) -> ([usize; MAX_DOF], usize) {
+    let mut cols = [0usize; MAX_DOF];
+    let mut q = 0;
+    for (c, _) in active.iter().enumerate().filter(|(_, &on)| on) {
+        cols[q] = c;
+        q += 1;
+    }
+    (cols, q)
+}

@@ -17,7 +17,7 @@ pub mod smooth_filter;
 pub mod spectral;
 pub mod svd;
 
-pub use continuous::{ActivationSubsets, ContinuousInverse};
+pub use continuous::{active_columns, ActivationSubsets, ContinuousInverse};
 pub use damped::{damped_gains, damped_pseudoinverse};
 pub use filtered::{
     filter_damping, filtered_gains, filtered_gains_as_printed, filtered_pseudoinverse,
