@@ -10,8 +10,8 @@
 //! triplets are surplus, `σ = 0` and `v = 0`, and contribute nothing. Rows
 //! whose norm is rounding noise count as exact zeros.
 
-use crate::linalg::mat::{dot, norm};
-use crate::linalg::svd::complete_null_vectors;
+use crate::linalg::mat::dot;
+use crate::linalg::svd::{complete_null_vectors, normalise_right_vectors};
 use crate::linalg::MAX_DOF;
 
 const MAX_SWEEPS: usize = 60;
@@ -153,16 +153,7 @@ impl StackSvd {
 
     fn normalise_and_sort(&mut self, negligible: f64) {
         let (m, n, cap) = (self.m, self.n, self.cap);
-        for i in 0..m {
-            let s = norm(&self.v[i][..n]);
-            if s * s > negligible && s > 0.0 {
-                self.sigma[i] = s;
-                self.v[i][..n].iter_mut().for_each(|x| *x /= s);
-            } else {
-                self.sigma[i] = 0.0;
-                self.v[i] = [0.0; MAX_DOF];
-            }
-        }
+        normalise_right_vectors(&mut self.sigma[..m], &mut self.v[..m], n, negligible);
         for i in 0..m {
             let best = (i..m)
                 .max_by(|&a, &b| self.sigma[a].total_cmp(&self.sigma[b]))

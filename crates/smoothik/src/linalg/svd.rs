@@ -210,16 +210,7 @@ impl Svd {
     /// deficiency, `|w_i|² <= negligible`) become exact zero singular values.
     fn normalise_and_sort(&mut self, negligible: f64) {
         let (m, n) = (self.m, self.n);
-        for i in 0..m {
-            let s = norm(&self.v[i][..n]);
-            if s * s > negligible && s > 0.0 {
-                self.sigma[i] = s;
-                self.v[i][..n].iter_mut().for_each(|x| *x /= s);
-            } else {
-                self.sigma[i] = 0.0;
-                self.v[i] = [0.0; MAX_DOF];
-            }
-        }
+        normalise_right_vectors(&mut self.sigma[..m], &mut self.v[..m], n, negligible);
         for i in 0..m {
             let best = (i..m)
                 .max_by(|&a, &b| self.sigma[a].total_cmp(&self.sigma[b]))
@@ -238,6 +229,30 @@ impl Svd {
     fn complete_null_vectors(&mut self) {
         let (m, n) = (self.m, self.n);
         complete_null_vectors(&self.sigma[..m], &mut self.v[..m], n, m);
+    }
+}
+
+/// `σ_i = |w_i|`, `v_i = w_i / σ_i` for the rows `w_i` (length `n`) held
+/// in `v`, one a singular value of `sigma`; a row of negligible norm
+/// (`|w_i|² <= negligible`, rounding noise of a rank deficiency) becomes an
+/// exact zero: `σ_i = 0`, `v_i = 0`. Shared by [`Svd`] and the controller's
+/// stacked SVD.
+#[inline]
+pub(crate) fn normalise_right_vectors(
+    sigma: &mut [f64],
+    v: &mut [[f64; MAX_DOF]],
+    n: usize,
+    negligible: f64,
+) {
+    for (si, vi) in sigma.iter_mut().zip(v.iter_mut()) {
+        let s = norm(&vi[..n]);
+        if s * s > negligible && s > 0.0 {
+            *si = s;
+            vi[..n].iter_mut().for_each(|x| *x /= s);
+        } else {
+            *si = 0.0;
+            *vi = [0.0; MAX_DOF];
+        }
     }
 }
 
