@@ -210,16 +210,7 @@ impl Svd {
     /// deficiency, `|w_i|² <= negligible`) become exact zero singular values.
     fn normalise_and_sort(&mut self, negligible: f64) {
         let (m, n) = (self.m, self.n);
-        for i in 0..m {
-            let s = norm(&self.v[i][..n]);
-            if s * s > negligible && s > 0.0 {
-                self.sigma[i] = s;
-                self.v[i][..n].iter_mut().for_each(|x| *x /= s);
-            } else {
-                self.sigma[i] = 0.0;
-                self.v[i] = [0.0; MAX_DOF];
-            }
-        }
+        normalise_right_vectors(&mut self.sigma[..m], &mut self.v[..m], n, negligible);
         for i in 0..m {
             let best = (i..m)
                 .max_by(|&a, &b| self.sigma[a].total_cmp(&self.sigma[b]))
@@ -237,34 +228,75 @@ impl Svd {
     /// residual), when `n` leaves room for one.
     fn complete_null_vectors(&mut self) {
         let (m, n) = (self.m, self.n);
-        for i in 0..m {
-            if self.sigma[i] > 0.0 {
-                continue;
+        complete_null_vectors(&self.sigma[..m], &mut self.v[..m], n, m);
+    }
+}
+
+/// `σ_i = |w_i|`, `v_i = w_i / σ_i` for the rows `w_i` (length `n`) held
+/// in `v`, one a singular value of `sigma`; a row of negligible norm
+/// (`|w_i|² <= negligible`, rounding noise of a rank deficiency) becomes an
+/// exact zero: `σ_i = 0`, `v_i = 0`. Shared by [`Svd`] and the controller's
+/// stacked SVD.
+#[inline]
+pub(crate) fn normalise_right_vectors(
+    sigma: &mut [f64],
+    v: &mut [[f64; MAX_DOF]],
+    n: usize,
+    negligible: f64,
+) {
+    for (si, vi) in sigma.iter_mut().zip(v.iter_mut()) {
+        let s = norm(&vi[..n]);
+        if s * s > negligible && s > 0.0 {
+            *si = s;
+            vi[..n].iter_mut().for_each(|x| *x /= s);
+        } else {
+            *si = 0.0;
+            *vi = [0.0; MAX_DOF];
+        }
+    }
+}
+
+/// Gives each of the first `count` triplets whose singular value in `sigma`
+/// is exactly zero a unit right vector (length `n`, in `v`) orthogonal to
+/// the right vectors of the nonzero ones and of the zero ones before it:
+/// Gram-Schmidt (twice) on the coordinate axis with the largest residual;
+/// `v_i = 0` when none is left (residual under `1e-8`). Shared by
+/// [`Svd`] and the controller's stacked SVD; no allocation.
+#[inline]
+pub(crate) fn complete_null_vectors(
+    sigma: &[f64],
+    v: &mut [[f64; MAX_DOF]],
+    n: usize,
+    count: usize,
+) {
+    let m = sigma.len();
+    for i in 0..count {
+        if sigma[i] > 0.0 {
+            continue;
+        }
+        let mut best = [0.0; MAX_DOF];
+        let mut best_norm = 0.0;
+        for k in 0..n {
+            let mut cand = [0.0; MAX_DOF];
+            cand[k] = 1.0;
+            // Twice: classical Gram-Schmidt, re-orthogonalised.
+            for _ in 0..2 {
+                for j in (0..m).filter(|&j| j != i && (sigma[j] > 0.0 || j < i)) {
+                    let vj = &v[j][..n];
+                    let c = dot(&cand[..n], vj);
+                    axpy(-c, vj, &mut cand[..n]);
+                }
             }
-            let mut best = [0.0; MAX_DOF];
-            let mut best_norm = 0.0;
-            for k in 0..n {
-                let mut cand = [0.0; MAX_DOF];
-                cand[k] = 1.0;
-                // Twice: classical Gram-Schmidt, re-orthogonalised.
-                for _ in 0..2 {
-                    for j in (0..m).filter(|&j| j != i && (self.sigma[j] > 0.0 || j < i)) {
-                        let vj = &self.v[j][..n];
-                        let c = dot(&cand[..n], vj);
-                        axpy(-c, vj, &mut cand[..n]);
-                    }
-                }
-                let r = norm(&cand[..n]);
-                if r > best_norm + 1e-12 {
-                    best_norm = r;
-                    best = cand;
-                }
+            let r = norm(&cand[..n]);
+            if r > best_norm + 1e-12 {
+                best_norm = r;
+                best = cand;
             }
-            self.v[i] = [0.0; MAX_DOF];
-            if best_norm > 1e-8 {
-                for (dst, &b) in self.v[i][..n].iter_mut().zip(&best[..n]) {
-                    *dst = b / best_norm;
-                }
+        }
+        v[i] = [0.0; MAX_DOF];
+        if best_norm > 1e-8 {
+            for (dst, &b) in v[i][..n].iter_mut().zip(&best[..n]) {
+                *dst = b / best_norm;
             }
         }
     }
