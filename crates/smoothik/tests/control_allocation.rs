@@ -3,6 +3,7 @@
 //! joint-centring tasks, limits, joints in their activation band).
 
 use std::alloc::System;
+use std::sync::Mutex;
 
 use smoothik::control::{ControlOptions, ControlWorkspace, Controller, Limit, Task};
 use smoothik::kinematics::{fk, TaskSpace};
@@ -12,8 +13,28 @@ use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
+/// The counter is global to the process: the two tests take turns (each
+/// would otherwise count the other's set-up), and each takes the fewest
+/// allocations of three measurements (the harness's own threads can add to
+/// one). A step that allocates does so every time, so the minimum catches it.
+static SERIAL: Mutex<()> = Mutex::new(());
+
+/// The fewest allocations of three runs of `f`.
+fn fewest_allocations_of(mut f: impl FnMut()) -> usize {
+    (0..3)
+        .map(|_| {
+            let region = Region::new(GLOBAL);
+            f();
+            let change = region.change();
+            change.allocations + change.reallocations
+        })
+        .min()
+        .unwrap()
+}
+
 #[test]
 fn a_step_does_not_allocate() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let wam = robots::wam();
     let mut q = wam.middle();
     q[1] = wam.variables()[1].upper - 0.05; // in its activation band
@@ -41,17 +62,18 @@ fn a_step_does_not_allocate() {
     let mut ws = ControlWorkspace::new(&wam);
     let mut out = vec![0.0; 7];
     ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
-    let region = Region::new(GLOBAL);
-    for _ in 0..10 {
-        ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
-    }
-    let change = region.change();
-    assert_eq!(change.allocations + change.reallocations, 0);
+    let allocations = fewest_allocations_of(|| {
+        for _ in 0..10 {
+            ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
+        }
+    });
+    assert_eq!(allocations, 0);
     assert!(out.iter().all(|v| v.is_finite()));
 }
 
 #[test]
 fn a_step_with_stacked_levels_does_not_allocate() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     // Weighted levels: frame + position + posture (16 rows), then a position
     // task stacked with joint centring; a workspace from ControlWorkspace::new
     // grows on its first step only.
@@ -84,11 +106,11 @@ fn a_step_with_stacked_levels_does_not_allocate() {
     let mut ws = ControlWorkspace::new(&wam);
     let mut out = vec![0.0; 7];
     ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
-    let region = Region::new(GLOBAL);
-    for _ in 0..10 {
-        ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
-    }
-    let change = region.change();
-    assert_eq!(change.allocations + change.reallocations, 0);
+    let allocations = fewest_allocations_of(|| {
+        for _ in 0..10 {
+            ctl.step_into(&mut ws, &q, 0.01, None, &mut out).unwrap();
+        }
+    });
+    assert_eq!(allocations, 0);
     assert!(out.iter().all(|v| v.is_finite()));
 }
