@@ -12,8 +12,9 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use smoothik::analytic::seven_r_solve::solve7;
 use smoothik::analytic::six_r_solve::solve_raw;
-use smoothik::analytic::SixR;
+use smoothik::analytic::{SevenR, SixR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::model::robots;
@@ -93,6 +94,9 @@ fn main() {
             ),
         );
     }
+    for name in ["iiwa14", "panda"] {
+        seven_r_rows(name);
+    }
     for name in ["ur5", "iiwa14", "panda"] {
         let model = robots::load(name).expect("built-in");
         let mut rng = SplitMix64::new(1);
@@ -123,4 +127,46 @@ fn main() {
             ),
         );
     }
+}
+
+/// The 7R closed forms over 256 random goals (FK of uniform random
+/// configurations within the limits), each at its configuration's own free
+/// value: the raw solve (every branch, FK-confirmed) and the full
+/// `SevenR::solve` (fitted, ranked `Solution`s).
+fn seven_r_rows(name: &str) {
+    let model = robots::load(name).expect("built-in");
+    let solver = SevenR::new(&model).expect("a 7R family");
+    let mut rng = SplitMix64::new(1);
+    let mut q = vec![0.0; 7];
+    let cases: Vec<_> = (0..256)
+        .map(|_| {
+            rng.configuration(&model, &mut q);
+            (tool_pose(&model, &q), solver.free_of(&q), q.clone())
+        })
+        .collect();
+    let mut k = 0;
+    row(
+        &format!("{name} seven_r solve7 (256 random goals, own free value)"),
+        time(
+            || {
+                k = (k + 1) % cases.len();
+                let (goal, free, q) = &cases[k];
+                black_box(solve7(solver.axes(), black_box(goal), *free, q));
+            },
+            50,
+            400,
+        ),
+    );
+    row(
+        &format!("{name} seven_r SevenR::solve (ranked Solutions)"),
+        time(
+            || {
+                k = (k + 1) % cases.len();
+                let (goal, free, q) = &cases[k];
+                black_box(solver.solve(black_box(goal), Some(*free), Some(q)).ok());
+            },
+            50,
+            400,
+        ),
+    );
 }

@@ -3,7 +3,7 @@
 //! computed by the closed form with the products it shares with other
 //! candidates ([`seven_r_fk`](super::seven_r_fk)), against the goal.
 
-use super::seven_r_fk::{cs, Chain7, Cs, Frame};
+use super::seven_r_fk::{Chain7, Cs, Frame};
 use super::seven_r_polish::{polish_confirm, Polish};
 use super::seven_r_trig::Angle;
 use super::solution::Branch;
@@ -62,11 +62,13 @@ impl Confirm<'_> {
         }
     }
 
-    /// `(cos q, sin q)` of the returned angle (by `sin_cos` of `a.q`: the
-    /// FK sees the returned value, not the closed form's cosine and sine).
+    /// `(cos q, sin q)` of the returned angle `q = atan2(s, c)`: the unit
+    /// pair it is taken from (equal to `sin_cos` of `q` to about an ulp, as
+    /// in the 6R fast path), so the confirmation calls no `sin_cos` (about
+    /// a fifth of a solve on the iiwa).
     #[inline(always)]
     pub(crate) fn cs(&self, a: Angle) -> Cs {
-        cs(a.q)
+        (a.c, a.s)
     }
 
     /// Keeps `q` when `fk` (its tool pose) is within [`POLISHED`] of the

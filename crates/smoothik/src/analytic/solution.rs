@@ -180,6 +180,9 @@ pub fn fit_angle(theta: f64, lo: f64, hi: f64, near: f64) -> f64 {
             }
         }
     }
+    if let Some(t) = fit_wide(theta, lo, hi, near) {
+        return t;
+    }
     let (lo_c, hi_c) = if lo.is_finite() && hi.is_finite() {
         (lo, hi)
     } else {
@@ -210,6 +213,34 @@ pub(crate) fn fit_into_limits(model: &Model, q: &mut [f64], near: &[f64]) -> boo
         q[i] = fit_angle(q[i], v.lower, v.upper, near[i]);
     }
     model.within_limits(q, 0.0)
+}
+
+/// [`fit_angle`] for a finite range of a turn or more, without the
+/// library calls of `round`/`ceil`/`floor` (each a call on baseline
+/// x86-64): the copy of `theta` nearest `near`, moved by one turn into
+/// `[lo, hi]` when it lies just outside (then the copy nearest `near`
+/// among those inside, the range holding at least one of every angle);
+/// `None` for the general path (a copy farther out, or `near - theta`
+/// beyond `2^20` turns).
+#[inline]
+fn fit_wide(theta: f64, lo: f64, hi: f64, near: f64) -> Option<f64> {
+    const TURNS: f64 = (1u64 << 20) as f64;
+    let two_pi = 2.0 * PI;
+    let x = (near - theta) / two_pi;
+    if !(lo.is_finite() && hi.is_finite() && x.abs() < TURNS) {
+        return None;
+    }
+    // round(x), half away from zero, by truncation of |x| + 1/2.
+    let k = ((x.abs() + 0.5) as i64 as f64).copysign(x);
+    let t = theta + k * two_pi;
+    let t = if t < lo {
+        theta + (k + 1.0) * two_pi
+    } else if t > hi {
+        theta + (k - 1.0) * two_pi
+    } else {
+        t
+    };
+    (t >= lo && t <= hi).then_some(t)
 }
 
 /// Largest absolute joint difference between `a` and `b` (rad or m).
@@ -350,6 +381,37 @@ mod tests {
         assert!(
             (fit_angle(3.0, f64::NEG_INFINITY, f64::INFINITY, -3.0) + 2.0 * PI - 3.0).abs() < 1e-15
         );
+    }
+
+    #[test]
+    fn the_wide_range_path_equals_the_general_rule() {
+        // The general rule of fit_angle, spelt out with round/ceil/floor.
+        let general = |theta: f64, lo: f64, hi: f64, near: f64| {
+            let two_pi = 2.0 * PI;
+            let k_min = ((lo - theta) / two_pi).ceil();
+            let k_max = ((hi - theta) / two_pi).floor();
+            let k = ((near - theta) / two_pi).round().clamp(k_min, k_max);
+            theta + k * two_pi
+        };
+        let mut x = 0.123_f64;
+        let mut next = || {
+            x = (x * 7919.0 + 0.377).fract();
+            x
+        };
+        for _ in 0..20000 {
+            let theta = (next() - 0.5) * 2.0 * PI;
+            let lo = -2.0 * PI - next() * 3.0;
+            let hi = lo + 2.0 * PI + next() * 9.0;
+            let near = lo - 1.0 + (hi - lo + 2.0) * next();
+            let want = general(theta, lo, hi, near);
+            let got = fit_angle(theta, lo, hi, near);
+            assert!(got >= lo && got <= hi, "{theta} {lo} {hi} {near}");
+            // Equal, or a tie of two copies equally near `near`.
+            assert!(
+                got == want || ((got - near).abs() - (want - near).abs()).abs() < 1e-9,
+                "{theta} {lo} {hi} {near}: {got} vs {want}"
+            );
+        }
     }
 
     #[test]
