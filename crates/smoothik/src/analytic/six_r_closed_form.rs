@@ -118,6 +118,40 @@ impl SixR {
         })
     }
 
+    /// The FK-confirmed within-limits solution nearest `q0` (squared joint
+    /// distance; 6 values, rad, fitted into the limits nearest `q0`) of the
+    /// world pose `goal`, `None` for a singular pose or when none is within
+    /// limits: the nearest of [`SixR::fitted`]'s within-limits solutions,
+    /// with only the candidates tried in order of distance FK-confirmed (the
+    /// one returned, and any nearer that fail). Allocation-free.
+    pub(crate) fn nearest_within(&self, goal: &Transform, q0: &[f64]) -> Option<[f64; 6]> {
+        let mut singular = false;
+        let found = self.fast.candidates(goal, q0, &mut singular);
+        if singular {
+            return None;
+        }
+        let distance2 =
+            |q: &[f64; 6]| -> f64 { q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum() };
+        // (distance, index) of the within-limits candidates, nearest first.
+        let mut order = [(f64::INFINITY, 0usize); 8];
+        let mut n = 0;
+        for (i, (angles, _)) in found.as_slice().iter().enumerate() {
+            let mut q = angles.map(|a| a.q);
+            if fit_into_limits(&self.model, &mut q, q0) {
+                order[n] = (distance2(&q), i);
+                n += 1;
+            }
+        }
+        order[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        order[..n].iter().find_map(|&(_, i)| {
+            let angles = &found.as_slice()[i].0;
+            let mut q = self
+                .fast
+                .confirm_one(&self.model, &self.axes, goal, angles)?;
+            fit_into_limits(&self.model, &mut q, q0).then_some(q)
+        })
+    }
+
     /// The raw solutions fitted into the limits nearest `near`, without allocating.
     fn fitted(&self, goal: &Transform, near: &[f64]) -> (RawSet, [bool; 8]) {
         let mut raw = self.solve_raw(goal, near);
@@ -180,22 +214,8 @@ impl ClosedForm for SixRClosedForm {
         if q0.len() != 6 || out.len() != 6 {
             return false;
         }
-        let (raw, within) = self.0.fitted(pose, q0);
-        if raw.singular {
-            return false;
-        }
-        let distance2 =
-            |q: &[f64; 6]| -> f64 { q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum() };
-        let nearest = raw
-            .items
-            .as_slice()
-            .iter()
-            .zip(within)
-            .filter(|(_, w)| *w)
-            .map(|(r, _)| (distance2(&r.q), r.q))
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        match nearest {
-            Some((_, q)) => {
+        match self.0.nearest_within(pose, q0) {
+            Some(q) => {
                 out.copy_from_slice(&q);
                 true
             }

@@ -84,11 +84,11 @@ impl Motion {
 }
 
 /// The unconfirmed solutions of one pose: the six angles and the branch.
-pub(super) type Found = Few<([Angle; 6], Branch), 8>;
+pub type Found = Few<([Angle; 6], Branch), 8>;
 
 /// An angle (rad, in `(-pi, pi]`) with its cosine and sine.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(super) struct Angle {
+pub struct Angle {
     /// The angle \[rad\].
     pub q: f64,
     /// `cos q`.
@@ -365,12 +365,7 @@ impl Fast6 {
     /// the general path's polish and check on `model` (the arm's model).
     pub fn solve(&self, model: &Model, axes: &Axes, goal: &Transform, hint: &[f64]) -> RawSet {
         let mut set = RawSet::default();
-        let mut found = Found::default();
-        let e = goal * self.home_inv;
-        match self.family {
-            FamilyName::ThreeParallel => self.ur(&e, hint, &mut found, &mut set.singular),
-            FamilyName::SphericalWrist => self.spherical(&e, hint, &mut found, &mut set.singular),
-        }
+        let found = self.candidates(goal, hint, &mut set.singular);
         let split = self.split();
         // prefix[k]: the product of joints 1..=k of the last solution.
         let mut prefix = [Motion::IDENTITY; 7];
@@ -407,5 +402,39 @@ impl Fast6 {
             }
         }
         set
+    }
+
+    /// Every solution of the world pose `goal` before the FK confirmation
+    /// (angles wrapped into `(-pi, pi]`, with their unit cosine and sine),
+    /// free angles from `hint` (6 values, rad); sets `singular` as
+    /// [`Fast6::solve`] does.
+    pub fn candidates(&self, goal: &Transform, hint: &[f64], singular: &mut bool) -> Found {
+        let mut found = Found::default();
+        let e = goal * self.home_inv;
+        match self.family {
+            FamilyName::ThreeParallel => self.ur(&e, hint, &mut found, singular),
+            FamilyName::SphericalWrist => self.spherical(&e, hint, &mut found, singular),
+        }
+        found
+    }
+
+    /// The FK confirmation of [`Fast6::solve`] for one candidate: `q` (the
+    /// angles of `a`) when [`Fast6::fk`] of `a` (by its cosines and sines)
+    /// is within `1e-13` of `goal`, else the general path's Newton polish
+    /// and check on `model`; `None` when it does not confirm.
+    pub fn confirm_one(
+        &self,
+        model: &Model,
+        axes: &Axes,
+        goal: &Transform,
+        a: &[Angle; 6],
+    ) -> Option<[f64; 6]> {
+        let at = self.fk_angles(a);
+        let dp = (at.translation.vector - goal.translation.vector).norm();
+        let dr = (at.rotation.matrix() - goal.rotation.matrix()).norm();
+        let mut q = a.map(|x| x.q);
+        let ok = dp <= POLISHED * self.scale && dr <= POLISHED
+            || polish_confirm(axes, model, goal, &mut q);
+        ok.then_some(q)
     }
 }

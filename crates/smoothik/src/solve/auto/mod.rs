@@ -172,18 +172,25 @@ pub fn run(
             params,
         ));
     }
-    let (best, iterations, unreachable) = CACHE.with(|cell| {
+    let outcome = CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         let cache = cache_for(&mut slot, model);
-        if let Some(exact) = closed_form_answer(model, goal, q0, options, &settings, &cache.family)
-        {
-            return exact;
+        let exact = closed_form_answer(model, goal, q0, options, &settings, params, &cache.family);
+        if let Some(result) = exact.transpose()? {
+            return Ok(Outcome::Done(result));
         }
         let (first, found) = match seven_first::start(cache, model, goal, q0, options, &settings)? {
-            seven_first::First::Exact(best) if settings.mode == Mode::Speed => {
-                return Ok((best, 0, false))
-            }
-            seven_first::First::Exact(best) => (None, Some(best)),
+            seven_first::First::Within(best) => match settings.mode {
+                Mode::Speed => match exact_result(model, goal, &best.q, q0, &settings, params) {
+                    Some(result) => return Ok(Outcome::Done(result)),
+                    None => (Some(best.q), None),
+                },
+                // A candidate the search may beat: checked without a result.
+                Mode::Distance if meets_with_margin(model, goal, &best.q, &settings) => {
+                    (None, Some(best))
+                }
+                Mode::Distance => (Some(best.q), None),
+            },
             seven_first::First::Seed(q) => (Some(q), None),
             seven_first::First::Nothing => (None, None),
         };
@@ -207,7 +214,12 @@ pub fn run(
             (&mut cache.local, &mut seeds),
             &mut proves_unreachable,
         )
+        .map(|(best, iterations, unreachable)| Outcome::Searched(best, iterations, unreachable))
     })?;
+    let (best, iterations, unreachable) = match outcome {
+        Outcome::Done(result) => return Ok(result),
+        Outcome::Searched(best, iterations, unreachable) => (best, iterations, unreachable),
+    };
     let q = best.q[..model.dof()].to_vec();
     Ok(judge(
         model,
@@ -219,6 +231,14 @@ pub fn run(
         &settings,
         params,
     ))
+}
+
+/// How [`run`]'s search ended: a closed-form answer, already judged by
+/// independent FK, or the best state of the numeric search, its
+/// iterations and whether the goal was proven unreachable.
+enum Outcome {
+    Done(IkResult),
+    Searched(Best, usize, bool),
 }
 
 /// `auto`'s answer when the closed form gives it
@@ -242,36 +262,22 @@ pub fn closed_form_only(
     if options.max_iter == 0 || !settings.analytic_first {
         return Ok(None);
     }
-    let answer = CACHE.with(|cell| {
+    CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         let cache = cache_for(&mut slot, model);
-        let exact = closed_form_answer(model, goal, q0, options, &settings, &cache.family);
+        let exact = closed_form_answer(model, goal, q0, options, &settings, &params, &cache.family);
         if exact.is_some() || settings.mode != Mode::Speed {
-            return exact;
+            return exact.transpose();
         }
-        match seven_first::start(cache, model, goal, q0, options, &settings) {
-            Ok(seven_first::First::Exact(best)) => Some(Ok((best, 0, false))),
-            Ok(_) => None,
-            Err(e) => Some(Err(e)),
-        }
-    });
-    match answer {
-        None => Ok(None),
-        Some(Err(e)) => Err(e),
-        Some(Ok((best, iterations, unreachable))) => {
-            let q = best.q[..model.dof()].to_vec();
-            Ok(Some(judge(
-                model,
-                goal,
-                q,
-                q0,
-                iterations,
-                unreachable,
-                &settings,
-                &params,
-            )))
-        }
-    }
+        Ok(
+            match seven_first::start(cache, model, goal, q0, options, &settings)? {
+                seven_first::First::Within(best) => {
+                    exact_result(model, goal, &best.q, q0, &settings, &params)
+                }
+                _ => None,
+            },
+        )
+    })
 }
 
 /// The per-thread cache, filled for `model` when it holds another model.
@@ -290,8 +296,8 @@ fn cache_for<'a>(slot: &'a mut Option<Cache>, model: &Model) -> &'a mut Cache {
 /// The closed-form answer ([`ClosedForm::nearest_exact`]: the within-limits
 /// solution nearest `q0` of a family whose solutions are finitely many and
 /// all known) when `settings.analytic_first` and it meets the tolerances by
-/// FK (with the local solve's margin), as the best state after no
-/// iteration; `None` to search numerically (no such family, a singular
+/// independent FK (with the local solve's margin: [`exact_result`]), after
+/// no iteration; `None` to search numerically (no such family, a singular
 /// pose, no solution within limits, a tolerance missed). Asks
 /// `options.cancel` first, as before every seed.
 fn closed_form_answer(
@@ -300,8 +306,9 @@ fn closed_form_answer(
     q0: &[f64],
     options: &Options,
     settings: &Settings,
+    params: &Params,
     family: &Option<Arc<dyn ClosedForm>>,
-) -> Option<Result<(Best, usize, bool)>> {
+) -> Option<Result<IkResult>> {
     let family = family.as_ref().filter(|_| settings.analytic_first)?;
     if options.cancel.requested() {
         return Some(Err(Error::Cancelled));
@@ -311,17 +318,36 @@ fn closed_form_answer(
     if !family.nearest_exact(goal, q0, &mut q[..n]) {
         return None;
     }
-    let (dp, dr) = goal_distance(goal, &tool_pose(model, &q[..n]));
+    exact_result(model, goal, &q, q0, settings, params).map(Ok)
+}
+
+/// The result of a closed-form solution `q` (the first `model.dof()`
+/// entries) after no iteration, its errors by independent FK (the one FK of
+/// the answer): `Some` when they meet the tolerances with the local solve's
+/// margin ([`local::MARGIN`]) and `q` is within limits (then converged),
+/// `None` to search numerically.
+fn exact_result(
+    model: &Model,
+    goal: &Goal,
+    q: &[f64; MAX_DOF],
+    q0: &[f64],
+    settings: &Settings,
+    params: &Params,
+) -> Option<IkResult> {
+    let q = q[..model.dof()].to_vec();
+    let result = judge(model, goal, q, q0, 0, false, settings, params);
     let margin = local::MARGIN;
-    if dp > settings.tol_position * margin || dr > settings.tol_orientation * margin {
-        return None;
-    }
-    let best = Best {
-        q,
-        valid: true,
-        score: distance2(&q[..n], q0),
-    };
-    Some(Ok((best, 0, false)))
+    (result.converged
+        && result.position_error <= settings.tol_position * margin
+        && result.orientation_error <= settings.tol_orientation * margin)
+        .then_some(result)
+}
+
+/// Whether `q` (the first `model.dof()` entries) meets the tolerances by
+/// independent FK with the local solve's margin ([`local::MARGIN`]).
+fn meets_with_margin(model: &Model, goal: &Goal, q: &[f64; MAX_DOF], s: &Settings) -> bool {
+    let (dp, dr) = goal_distance(goal, &tool_pose(model, &q[..model.dof()]));
+    dp <= s.tol_position * local::MARGIN && dr <= s.tol_orientation * local::MARGIN
 }
 
 /// The result for `q`, its status by independent FK: converged when it meets

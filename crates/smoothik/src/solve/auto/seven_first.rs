@@ -7,7 +7,8 @@
 //! into the limits nearest `q0`), then, while none is within limits, at the
 //! free values [`FREE_OFFSETS`] away. The within-limits one nearest
 //! `q0` (squared joint distance) at the first such free value is the answer
-//! when FK confirms both tolerances (with the local solve's margin), after
+//! when independent FK confirms both tolerances (with the local solve's
+//! margin; the caller's check, the answer's one FK), after
 //! no iteration (mode `distance`: a candidate the search may still beat).
 //! Otherwise (none within limits, a singular pose, a tolerance missed) the
 //! numeric search runs, its first local solve starting from the nearest
@@ -21,7 +22,7 @@
 //! `auto`'s median per call by about a third (`examples/auto_profile.rs`,
 //! `benchmarks/auto_results.md`).
 
-use super::{local, Best, Cache, Settings, FAR_ORIENTATION, FAR_POSITION};
+use super::{Best, Cache, Settings, FAR_ORIENTATION, FAR_POSITION};
 use crate::analytic::ClosedForm;
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
@@ -55,15 +56,16 @@ pub(super) fn start(
     if options.cancel.requested() {
         return Err(Error::Cancelled);
     }
-    let tol = (s.tol_position, s.tol_orientation);
-    Ok(answer_memo(&mut cache.memo, seven, model, goal, q0, tol))
+    Ok(answer_memo(&mut cache.memo, seven, model, goal, q0))
 }
 
 /// What the closed form gives `auto` (see the module documentation).
 #[derive(Clone, Copy)]
 pub(super) enum First {
-    /// A confirmed answer, after no iteration.
-    Exact(Best),
+    /// A within-limits closed-form solution (FK-confirmed by the closed
+    /// form; the caller checks the tolerances by independent FK, which
+    /// makes it the answer after no iteration, else the first seed).
+    Within(Best),
     /// No confirmed answer, but a solution outside the limits: the first
     /// local solve starts from it (clamped into the limits) instead of `q0`.
     Seed([f64; MAX_DOF]),
@@ -73,13 +75,7 @@ pub(super) enum First {
 
 /// The closed form's answer or first seed (see the module documentation).
 /// Allocation-free.
-pub(super) fn answer(
-    seven: &dyn ClosedForm,
-    model: &Model,
-    goal: &Goal,
-    q0: &[f64],
-    tol: (f64, f64),
-) -> First {
+pub(super) fn answer(seven: &dyn ClosedForm, model: &Model, goal: &Goal, q0: &[f64]) -> First {
     let Goal::Pose(pose) = goal else {
         return First::Nothing;
     };
@@ -101,12 +97,8 @@ pub(super) fn answer(
     if !within {
         return First::Seed(q);
     }
-    let (dp, dr) = goal_distance(goal, &tool_pose(model, &q[..7]));
-    if dp > tol.0 * local::MARGIN || dr > tol.1 * local::MARGIN {
-        return First::Seed(q);
-    }
     let score = super::distance2(&q[..7], q0);
-    First::Exact(Best {
+    First::Within(Best {
         q,
         valid: true,
         score,
@@ -122,7 +114,6 @@ pub(super) fn answer(
 pub(super) struct Memo {
     goal: Transform,
     q0: [f64; 7],
-    tol: (f64, f64),
     first: First,
 }
 
@@ -134,21 +125,19 @@ pub(super) fn answer_memo(
     model: &Model,
     goal: &Goal,
     q0: &[f64],
-    tol: (f64, f64),
 ) -> First {
     let (Goal::Pose(pose), Ok(q)) = (goal, <[f64; 7]>::try_from(q0)) else {
         return First::Nothing;
     };
     if let Some(m) = memo.as_ref() {
-        if m.goal == *pose && m.q0 == q && m.tol == tol {
+        if m.goal == *pose && m.q0 == q {
             return m.first;
         }
     }
-    let first = answer(seven, model, goal, q0, tol);
+    let first = answer(seven, model, goal, q0);
     *memo = Some(Memo {
         goal: *pose,
         q0: q,
-        tol,
         first,
     });
     first
@@ -178,7 +167,7 @@ mod tests {
                 rng.configuration(&model, &mut q);
                 let goal = Goal::Pose(tool_pose(&model, &q));
                 let tol = (1e-5, 1e-4);
-                if let First::Exact(best) = answer(&*seven, &model, &goal, &mid, tol) {
+                if let First::Within(best) = answer(&*seven, &model, &goal, &mid) {
                     exact += 1;
                     let (dp, dr) = goal_distance(&goal, &tool_pose(&model, &best.q[..7]));
                     assert!(dp <= tol.0 && dr <= tol.1, "{name}: {dp} {dr}");
@@ -188,7 +177,7 @@ mod tests {
                 // A start next to the goal (tracking) goes to the local solve.
                 let near: Vec<f64> = q.iter().map(|x| x + 1e-4).collect();
                 assert!(matches!(
-                    answer(&*seven, &model, &goal, &near, tol),
+                    answer(&*seven, &model, &goal, &near),
                     First::Nothing
                 ));
             }
