@@ -140,33 +140,33 @@ impl ClosedForm for SevenRClosedForm {
         let f0 = seven.free_of(q0);
         let (lo, hi) = seven.free_domain();
         let periodic = seven.family() == Family7::Srs;
-        let mut nearest: Option<([f64; 7], bool, f64)> = None;
-        for off in offsets {
-            let f = if periodic {
+        let free = |off: f64| {
+            if periodic {
                 wrap_angle(f0 + off)
             } else {
                 (f0 + off).clamp(lo, hi)
-            };
-            let (raw, within) = seven.fitted(pose, f, q0);
-            // The nearest within limits, else the nearest of any.
-            let here = raw
-                .items
-                .as_slice()
-                .iter()
-                .zip(within)
-                .map(|(r, w)| (r.q, w, squared_distance(&r.q, q0)))
-                .min_by(|a, b| b.1.cmp(&a.1).then(a.2.total_cmp(&b.2)));
-            if nearest.is_none() {
-                nearest = here;
             }
-            if let Some(h) = here.filter(|h| h.1) {
-                nearest = Some(h);
-                break;
+        };
+        // The nearest within limits at the first free value with one
+        // (only solutions that can fit the limits are solved for).
+        for off in offsets {
+            let (raw, within) = seven.fitted_within(pose, free(*off), q0);
+            let here = (raw.items.as_slice().iter().zip(within))
+                .filter(|(_, w)| *w)
+                .map(|(r, _)| (r.q, squared_distance(&r.q, q0)))
+                .min_by(|a, b| a.1.total_cmp(&b.1));
+            if let Some((q, _)) = here {
+                out.copy_from_slice(&q);
+                return Some(true);
             }
         }
-        let (q, within, _) = nearest?;
+        // None: the nearest of any at the first free value.
+        let (raw, _) = seven.fitted(pose, free(*offsets.first()?), q0);
+        let (q, _) = (raw.items.as_slice().iter())
+            .map(|r| (r.q, squared_distance(&r.q, q0)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
         out.copy_from_slice(&q);
-        Some(within)
+        Some(false)
     }
 
     fn seeds(&self, goal: &Goal, q0: &[f64], out: &mut SeedSet) {

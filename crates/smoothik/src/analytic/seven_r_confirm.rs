@@ -49,8 +49,18 @@ pub(crate) struct Confirm<'a> {
     pub(crate) singular: bool,
     /// The only branch wanted (`None`: every branch).
     pub(crate) only: Option<Branch>,
+    /// The joint limits `(lo, hi)` \[rad\] a solution must fit (by whole
+    /// turns) to be kept: roots that cannot are dropped as soon as they
+    /// are found, before the joints that depend on them and their FK
+    /// (`None`: every solution is kept).
+    pub(crate) limits: Option<[(f64, f64); 7]>,
     pub(crate) found: Few<Raw7, 8>,
 }
+
+/// Slack \[rad\] of [`Confirm::fits`]: a root this close outside a limit is
+/// kept (the polish may move it in; the caller fits every solution into
+/// the limits exactly).
+pub const FITS_SLACK: f64 = 1e-9;
 
 impl Confirm<'_> {
     /// The elbow, shoulder and wrist labels wanted (`None`: any).
@@ -69,6 +79,28 @@ impl Confirm<'_> {
     #[inline(always)]
     pub(crate) fn cs(&self, a: Angle) -> Cs {
         (a.c, a.s)
+    }
+
+    /// Whether joint `j`'s root `a` can lie within its limits (some whole
+    /// turn of it within [`FITS_SLACK`]); always without `limits`.
+    #[inline(always)]
+    pub(crate) fn fits(&self, j: usize, a: Angle) -> bool {
+        let Some(limits) = &self.limits else {
+            return true;
+        };
+        let (lo, hi) = limits[j];
+        let (lo, hi) = (lo - FITS_SLACK, hi + FITS_SLACK);
+        let turn = 2.0 * std::f64::consts::PI;
+        hi - lo >= turn
+            || [a.q, a.q - turn, a.q + turn]
+                .iter()
+                .any(|&t| t >= lo && t <= hi)
+    }
+
+    /// [`Confirm::fits`] of the three roots `a` of joints `first..first + 3`.
+    #[inline(always)]
+    pub(crate) fn fits3(&self, first: usize, a: &[Angle; 3]) -> bool {
+        (0..3).all(|i| self.fits(first + i, a[i]))
     }
 
     /// Keeps `q` when `fk` (its tool pose) is within [`POLISHED`] of the

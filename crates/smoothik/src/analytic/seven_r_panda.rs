@@ -122,7 +122,7 @@ pub(crate) fn solve_panda(
     let tail6 = confirm.chain.before(6, confirm.cs(a7), confirm.chain.end());
     let want = confirm.want();
     for &(q3, elbow) in elbows.as_slice() {
-        if !wanted(want[0], elbow) {
+        if !wanted(want[0], elbow) || !confirm.fits(3, q3) {
             continue;
         }
         let u = (k.o3 - k.p) + rotate(&h[3], q3.inv(), &(k.s - k.o3));
@@ -133,11 +133,13 @@ pub(crate) fn solve_panda(
         let c = h[5].dot(&t) - h[5].dot(&kk) * ku;
         let mut wrists = Few::<Wrist, 2>::default();
         for &(q4, label) in trig_roots(a, b, c, hint[4], singular).as_slice() {
-            if !wanted(want[2], label) {
+            if !wanted(want[2], label) || !confirm.fits(4, q4) {
                 continue;
             }
             let q5 = sp1_or(&h[5], &t, &rotate(&h[4], q4.inv(), &u), hint[5], singular);
-            wrists.push((q4, q5, label));
+            if confirm.fits(5, q5) {
+                wrists.push((q4, q5, label));
+            }
         }
         for &(q4, q5, wrist) in wrists.as_slice() {
             // R_012 v = R_M R_5^T R_4^T R_3^T v.
@@ -182,6 +184,9 @@ fn confirm_wrist(
     tail = chain.before(4, confirm.cs(q4), &tail);
     tail = chain.before(3, confirm.cs(q3), &tail);
     for (sh, shoulder) in shoulders.as_slice() {
+        if !confirm.fits3(0, sh) {
+            continue;
+        }
         let mut head = chain.joint(0, confirm.cs(sh[0]));
         head = chain.then(&head, 1, confirm.cs(sh[1]));
         head = chain.then(&head, 2, confirm.cs(sh[2]));

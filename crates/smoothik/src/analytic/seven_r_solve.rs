@@ -73,6 +73,34 @@ pub fn solve7_only(
     hint: &[f64],
     only: Option<Branch>,
 ) -> RawSet7 {
+    solve7_filtered(axes, goal, free, hint, only, None)
+}
+
+/// [`solve7`] keeping only the solutions whose every joint value fits
+/// `limits` (`(lo, hi)` per joint, rad, by whole turns, within
+/// [`FITS_SLACK`](super::seven_r_confirm::FITS_SLACK)): a root that cannot
+/// is dropped when found, before the joints that depend on it and before
+/// its FK, so a free value whose solutions all leave the limits costs a
+/// fraction of a full solve (`auto`'s search over the free value).
+pub fn solve7_within(
+    axes: &Axes7,
+    goal: &Transform,
+    free: f64,
+    hint: &[f64],
+    limits: [(f64, f64); 7],
+) -> RawSet7 {
+    solve7_filtered(axes, goal, free, hint, None, Some(limits))
+}
+
+/// [`solve7`] for the branch `only` and the `limits` given.
+fn solve7_filtered(
+    axes: &Axes7,
+    goal: &Transform,
+    free: f64,
+    hint: &[f64],
+    only: Option<Branch>,
+    limits: Option<[(f64, f64); 7]>,
+) -> RawSet7 {
     let goal = Frame::of(goal);
     let p = POLISHED * axes.scale;
     let mut confirm = Confirm {
@@ -88,6 +116,7 @@ pub fn solve7_only(
         polished: (p * p, POLISHED * POLISHED),
         singular: false,
         only,
+        limits,
         found: Few::default(),
     };
     match &axes.fast.consts {

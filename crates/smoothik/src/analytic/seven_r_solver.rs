@@ -8,7 +8,9 @@ use std::f64::consts::PI;
 
 use super::family::not_applicable;
 use super::seven_r::{recognise7, Axes7, Family7};
-use super::seven_r_solve::{solve7, solve7_only, srs_swivel_of, wrist_out_of_reach, RawSet7};
+use super::seven_r_solve::{
+    solve7, solve7_only, solve7_within, srs_swivel_of, wrist_out_of_reach, RawSet7,
+};
 use super::solution::{check_goal, max_change};
 use super::solution::{fit_into_limits, make_solution, rank, Branch, Cost, Solution};
 use crate::error::{check_finite, Error, Result};
@@ -173,6 +175,24 @@ impl SevenR {
     /// (7 values), and which lie within limits. Allocation-free.
     pub(crate) fn fitted(&self, goal: &Transform, free: f64, near: &[f64]) -> (RawSet7, [bool; 8]) {
         self.fitted_only(goal, free, near, None)
+    }
+
+    /// [`SevenR::fitted`] of the solutions that can fit the limits alone
+    /// ([`solve7_within`]: the others are dropped before their FK).
+    pub(crate) fn fitted_within(
+        &self,
+        goal: &Transform,
+        free: f64,
+        near: &[f64],
+    ) -> (RawSet7, [bool; 8]) {
+        let v = self.model.variables();
+        let limits = std::array::from_fn(|j| (v[j].lower, v[j].upper));
+        let mut raw = solve7_within(&self.axes, goal, free, near, limits);
+        let mut within = [false; 8];
+        for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {
+            within[k] = fit_into_limits(&self.model, &mut r.q, near);
+        }
+        (raw, within)
     }
 
     /// [`SevenR::fitted`] for the branch `only` alone (`None`: every branch).

@@ -159,7 +159,7 @@ pub(crate) fn solve_srs(
     let (ea, eb, ec) = k.elbow;
     let want = confirm.want();
     for &(q4, elbow) in trig_roots(ea, eb, ec - 0.5 * d * d, hint[3], singular).as_slice() {
-        if !wanted(want[0], elbow) {
+        if !wanted(want[0], elbow) || !confirm.fits(3, q4) {
             continue;
         }
         let a2 = k.a1 + rotate(&h[3], q4, &k.bw);
@@ -189,7 +189,10 @@ pub(crate) fn solve_srs(
             }
             let q5 = sp1_or(&h[4], &rotate(&h[5], q6, &h[6]), &w7, hint[4], singular);
             let z = rotate(&h[5], q6.inv(), &rotate(&h[4], q5.inv(), &wx));
-            wrists.push(([q5, q6, angle_of(&h[6], &k.x7, &z)], wrist));
+            let w = [q5, q6, angle_of(&h[6], &k.x7, &z)];
+            if confirm.fits3(4, &w) {
+                wrists.push((w, wrist));
+            }
         }
         confirm_elbow(confirm, (q4, elbow), &shoulders, &wrists);
     }
@@ -214,6 +217,9 @@ fn confirm_elbow(
         *tail = chain.before(4, confirm.cs(w[0]), &f);
     }
     for (sh, shoulder) in shoulders.as_slice() {
+        if !confirm.fits3(0, sh) {
+            continue;
+        }
         let mut head = chain.joint(0, confirm.cs(sh[0]));
         head = chain.then(&head, 1, confirm.cs(sh[1]));
         head = chain.then(&head, 2, confirm.cs(sh[2]));

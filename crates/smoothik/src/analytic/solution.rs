@@ -170,6 +170,7 @@ impl<'a> Cost<'a> {
 /// Moves a revolute value by multiples of `2 pi` into `[lo, hi]`, choosing
 /// the copy nearest `near` when several fit; when none fits, the copy
 /// nearest the interval. Unbounded joints take the copy nearest `near`.
+#[inline]
 pub fn fit_angle(theta: f64, lo: f64, hi: f64, near: f64) -> f64 {
     let two_pi = 2.0 * PI;
     // Fast path: a range narrower than a turn holds at most one copy.
@@ -226,7 +227,7 @@ pub(crate) fn fit_into_limits(model: &Model, q: &mut [f64], near: &[f64]) -> boo
 fn fit_wide(theta: f64, lo: f64, hi: f64, near: f64) -> Option<f64> {
     const TURNS: f64 = (1u64 << 20) as f64;
     let two_pi = 2.0 * PI;
-    let x = (near - theta) / two_pi;
+    let x = (near - theta) * (0.5 * std::f64::consts::FRAC_1_PI);
     if !(lo.is_finite() && hi.is_finite() && x.abs() < TURNS) {
         return None;
     }

@@ -35,7 +35,10 @@ use crate::solve::Options;
 /// Offsets from the start's free value \[rad\] tried in turn until one has
 /// a solution within limits (with two the Panda's median was 20 % slower,
 /// most of its random goals having none within limits at `q0`'s `q7`).
-const FREE_OFFSETS: [f64; 5] = [0.0, 1.0, -1.0, 2.0, -2.0];
+const FREE_OFFSETS: [f64; 21] = [
+    0.0, 0.3, -0.3, 0.6, -0.6, 0.9, -0.9, 1.2, -1.2, 1.5, -1.5, 1.8, -1.8, 2.1, -2.1, 2.4, -2.4,
+    2.7, -2.7, 3.0, -3.0,
+];
 
 /// The 7R closed form's start ((this module)) with `analytic = "first"`
 /// and no centring, after asking `options.cancel`.
