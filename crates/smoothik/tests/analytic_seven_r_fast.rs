@@ -1,7 +1,8 @@
 //! The 7R families' fast path: the re-framed fixed-size FK of the
 //! confirmation equals the model's FK to 1e-12 on every recognised arm (in
 //! other frames too); a single-branch solve gives exactly that branch of
-//! the full solve; near the shoulder and wrist singularities and the
+//! the full solve; the within-limits solve keeps exactly the full solve's
+//! solutions that fit the joint limits; near the shoulder and wrist singularities and the
 //! straight elbow of the iiwa and the Panda (within 1e-4 rad, past the
 //! flags' thresholds) every solution matches FK to 1e-10 and the original
 //! configuration is found unless flagged; `auto`'s seeds come nearest `q0`
@@ -18,7 +19,7 @@ use std::f64::consts::PI;
 use analytic_common::*;
 use proptest::prelude::*;
 use smoothik::analytic::seven_r_closed_form::SEED_WEIGHTS;
-use smoothik::analytic::seven_r_solve::{solve7, solve7_only};
+use smoothik::analytic::seven_r_solve::{solve7, solve7_only, solve7_within};
 use smoothik::analytic::{closed_form_for, SeedSet, SevenR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
@@ -90,6 +91,43 @@ proptest! {
                 let same: Vec<_> = all.items.as_slice().iter()
                     .filter(|o| o.branch == r.branch).copied().collect();
                 prop_assert_eq!(one.items.as_slice(), &same[..]);
+            }
+        }
+    }
+
+    #[test]
+    fn within_limits_solve_keeps_exactly_the_solutions_that_fit(
+        u in prop::collection::vec(0.0..1.0f64, 7),
+        h in prop::collection::vec(0.0..1.0f64, 7),
+        free in -PI..PI,
+    ) {
+        for m in [robots::iiwa14(), robots::panda()] {
+            let solver = SevenR::new(&m).unwrap();
+            let (q, hint) = (config(&m, &u), config(&m, &h));
+            let goal = tool_pose(&m, &q);
+            let v = m.variables();
+            let limits: [(f64, f64); 7] = std::array::from_fn(|j| (v[j].lower, v[j].upper));
+            // Some whole turn of every joint value within its limits.
+            let fits = |q: &[f64; 7]| {
+                q.iter().zip(&limits).all(|(x, (lo, hi))| {
+                    [*x, x - 2.0 * PI, x + 2.0 * PI].iter().any(|t| t >= lo && t <= hi)
+                })
+            };
+            // The goal's own free value (a solution within limits exists
+            // there) and a random one.
+            for f in [solver.free_of(&q), free] {
+                let all = solve7(solver.axes(), &goal, f, &hint);
+                let kept = solve7_within(solver.axes(), &goal, f, &hint, limits);
+                let (all, kept) = (all.items.as_slice(), kept.items.as_slice());
+                for r in all.iter().filter(|r| fits(&r.q)) {
+                    prop_assert!(kept.contains(r), "{}: {r:?} fits but was dropped", m.name());
+                }
+                for r in kept {
+                    prop_assert!(all.contains(r), "{}: {r:?} is not a solution", m.name());
+                }
+                if f == solver.free_of(&q) {
+                    prop_assert!(!kept.is_empty(), "{}: the goal's own solution fits", m.name());
+                }
             }
         }
     }

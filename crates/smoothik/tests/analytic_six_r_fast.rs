@@ -4,7 +4,8 @@
 //! `six_r_solve::solve_raw`'s (same count, branches and angles to 1e-9;
 //! the same count next to the wrist singularity),
 //! on every 6R arm of a family (built-ins, the real UR5 URDF, in other
-//! frames), including poses at the wrist singularity and unreachable ones.
+//! frames), including poses at the wrist singularity and unreachable ones;
+//! `auto`'s closed-form answer is the nearest within-limits solution.
 
 mod analytic_common;
 
@@ -12,8 +13,9 @@ use analytic_common::*;
 use proptest::prelude::*;
 use smoothik::analytic::six_r_fast::Fast6;
 use smoothik::analytic::six_r_solve::{solve_raw, RawSet};
-use smoothik::analytic::SixR;
+use smoothik::analytic::{closed_form_for, SixR};
 use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::Goal;
 use smoothik::model::transform::{rot_x, rot_z, translation};
 use smoothik::model::{robots, Model};
 
@@ -92,6 +94,47 @@ proptest! {
             prop_assert_eq!(fast.items.is_empty(), far);
             for s in fast.items.as_slice() {
                 let (dp, dr) = error(&m, &s.q, &goal);
+                prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
+            }
+        }
+    }
+}
+
+/// Squared joint distance.
+fn distance2(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// `auto`'s closed-form answer (`ClosedForm::nearest_exact`, which
+    /// FK-confirms only the candidates it tries) is the within-limits
+    /// solution of the full solve nearest `q0`, and reaches the goal.
+    #[test]
+    fn nearest_exact_is_the_nearest_within_limits_solution(
+        u in prop::collection::vec(0.0..1.0f64, 6),
+        v in prop::collection::vec(0.0..1.0f64, 6),
+    ) {
+        for m in arms() {
+            let solver = SixR::new(&m).unwrap();
+            let family = closed_form_for(&m).unwrap();
+            let (q, q0) = (config(&m, &u), config(&m, &v));
+            let goal = tool_pose(&m, &q);
+            let all = solver.solve(&goal, Some(&q0)).unwrap();
+            let best = all.solutions.iter().filter(|s| s.within_limits)
+                .map(|s| distance2(&s.q, &q0)).min_by(f64::total_cmp);
+            let mut out = [0.0; 6];
+            let got = family.nearest_exact(&Goal::Pose(goal), &q0, &mut out);
+            if all.singular {
+                prop_assert!(!got, "{}: a singular pose is left to the search", m.name());
+                continue;
+            }
+            prop_assert_eq!(got, best.is_some(), "{}", m.name());
+            if let Some(d) = best {
+                prop_assert!((distance2(&out, &q0) - d).abs() <= 1e-9 * (1.0 + d), "{}", m.name());
+                prop_assert!(m.within_limits(&out, 0.0), "{}", m.name());
+                let (dp, dr) = error(&m, &out, &goal);
                 prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
             }
         }
