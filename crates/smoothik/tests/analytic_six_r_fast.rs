@@ -38,7 +38,7 @@ fn arms() -> Vec<Model> {
 /// Whether the two sets hold the same solutions (as sets: each of `a` has
 /// a partner in `b` with the same branch and angles within `tol`, and the
 /// counts agree) and the same singular flag.
-fn same_sets(a: &RawSet, b: &RawSet, tol: f64) -> bool {
+fn same_sets(a: &RawSet<6>, b: &RawSet<6>, tol: f64) -> bool {
     a.singular == b.singular
         && a.items.len() == b.items.len()
         && a.items.as_slice().iter().all(|x| {

@@ -464,7 +464,7 @@ fn the_checker_finds_a_cycle_between_family_files() {
             "analytic/wam_geometry.rs",
             "use super::wam_swivel::SwivelFrame;",
         ),
-        ("analytic/wam.rs", "use super::wam_geometry::Raw;"),
+        ("analytic/wam.rs", "use super::wam_geometry::WamRaw;"),
     ]));
     assert!(found.iter().any(|f| f.contains("cycle")), "{found:?}");
 }

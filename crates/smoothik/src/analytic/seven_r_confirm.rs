@@ -1,32 +1,13 @@
 //! The FK confirmation of the 7R closed forms' candidates ([`Confirm`]) and
-//! their raw solutions ([`Raw7`], [`RawSet7`]): each candidate's tool pose,
+//! their raw solutions ([`Raw`]`<7>`): each candidate's tool pose,
 //! computed by the closed form with the products it shares with other
 //! candidates ([`seven_r_fk`](super::seven_r_fk)), against the goal.
 
 use super::seven_r_fk::{Chain7, Cs, Frame};
 use super::seven_r_polish::{polish_confirm, Polish};
 use super::seven_r_trig::Angle;
-use super::solution::Branch;
+use super::solution::{Branch, Raw};
 use super::subproblems::Few;
-
-/// One raw 7R solution: joint values (rad, wrapped to `(-pi, pi]`) and branch.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Raw7 {
-    /// Joint values \[rad\].
-    pub q: [f64; 7],
-    /// Branch labels.
-    pub branch: Branch,
-}
-
-/// Up to eight raw solutions at one free value and the singular flag.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct RawSet7 {
-    /// The FK-confirmed solutions.
-    pub items: Few<Raw7, 8>,
-    /// Whether a free angle (or the straight elbow) was met: the solutions
-    /// then represent a continuum.
-    pub singular: bool,
-}
 
 /// Below this sine of the angle between upper and lower arm, the elbow is
 /// flagged straight (singular).
@@ -54,7 +35,7 @@ pub(crate) struct Confirm<'a> {
     /// are found, before the joints that depend on them and their FK
     /// (`None`: every solution is kept).
     pub(crate) limits: Option<[(f64, f64); 7]>,
-    pub(crate) found: Few<Raw7, 8>,
+    pub(crate) found: Few<Raw<7>, 8>,
 }
 
 /// Slack \[rad\] of [`Confirm::fits`]: a root this close outside a limit is
@@ -111,7 +92,7 @@ impl Confirm<'_> {
         if dp <= self.polished.0 && dr <= self.polished.1
             || polish_confirm(&self.axes, &self.goal, &mut q, self.fixed)
         {
-            self.found.push(Raw7 { q, branch });
+            self.found.push(Raw { q, branch });
         }
     }
 }

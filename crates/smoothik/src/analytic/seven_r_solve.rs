@@ -45,13 +45,14 @@ use nalgebra::Vector3;
 use super::paden_kahan::rot;
 use super::seven_r::{Axes7, Consts7, Family7};
 use super::seven_r_confirm::Confirm;
-pub use super::seven_r_confirm::{Raw7, RawSet7, ELBOW_FLAG};
+pub use super::seven_r_confirm::ELBOW_FLAG;
 use super::seven_r_fk::Frame;
 use super::seven_r_panda::solve_panda;
 use super::seven_r_polish::{Polish, POLISHED};
 use super::seven_r_srs::{plane_normal, solve_srs, swivel_frame};
 pub use super::six_r_solve::CONFIRM_TOLERANCE;
 use super::solution::Branch;
+pub use super::solution::{Raw, RawSet};
 use super::subproblems::Few;
 use crate::model::{Model, Transform};
 
@@ -59,7 +60,7 @@ use crate::model::{Model, Transform};
 /// (SRS: the swivel angle; Panda: `q7`, rad), singular angles from `hint`
 /// (7 values), polished where needed and FK-confirmed; angles in
 /// `(-pi, pi]`. Allocation-free.
-pub fn solve7(axes: &Axes7, goal: &Transform, free: f64, hint: &[f64]) -> RawSet7 {
+pub fn solve7(axes: &Axes7, goal: &Transform, free: f64, hint: &[f64]) -> RawSet<7> {
     solve7_only(axes, goal, free, hint, None)
 }
 
@@ -72,7 +73,7 @@ pub fn solve7_only(
     free: f64,
     hint: &[f64],
     only: Option<Branch>,
-) -> RawSet7 {
+) -> RawSet<7> {
     solve7_filtered(axes, goal, free, hint, only, None)
 }
 
@@ -88,7 +89,7 @@ pub fn solve7_within(
     free: f64,
     hint: &[f64],
     limits: [(f64, f64); 7],
-) -> RawSet7 {
+) -> RawSet<7> {
     solve7_filtered(axes, goal, free, hint, None, Some(limits))
 }
 
@@ -100,7 +101,7 @@ fn solve7_filtered(
     hint: &[f64],
     only: Option<Branch>,
     limits: Option<[(f64, f64); 7]>,
-) -> RawSet7 {
+) -> RawSet<7> {
     let goal = Frame::of(goal);
     let p = POLISHED * axes.scale;
     let mut confirm = Confirm {
@@ -123,7 +124,7 @@ fn solve7_filtered(
         Consts7::Srs(k) => solve_srs(k, &mut confirm, &goal, free, hint),
         Consts7::Panda(k) => solve_panda(k, &mut confirm, &goal, free, hint),
     }
-    RawSet7 {
+    RawSet {
         items: confirm.found,
         singular: confirm.singular,
     }

@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 use super::family::not_applicable;
 use super::seven_r::{recognise7, Axes7, Family7};
 use super::seven_r_solve::{
-    solve7, solve7_only, solve7_within, srs_swivel_of, wrist_out_of_reach, RawSet7,
+    solve7, solve7_only, solve7_within, srs_swivel_of, wrist_out_of_reach, RawSet,
 };
 use super::solution::{check_goal, max_change};
 use super::solution::{fit_into_limits, make_solution, rank, Branch, Cost, Solution};
@@ -173,7 +173,12 @@ impl SevenR {
 
     /// The raw solutions at `free` fitted into the limits nearest `near`
     /// (7 values), and which lie within limits. Allocation-free.
-    pub(crate) fn fitted(&self, goal: &Transform, free: f64, near: &[f64]) -> (RawSet7, [bool; 8]) {
+    pub(crate) fn fitted(
+        &self,
+        goal: &Transform,
+        free: f64,
+        near: &[f64],
+    ) -> (RawSet<7>, [bool; 8]) {
         self.fitted_only(goal, free, near, None)
     }
 
@@ -184,7 +189,7 @@ impl SevenR {
         goal: &Transform,
         free: f64,
         near: &[f64],
-    ) -> (RawSet7, [bool; 8]) {
+    ) -> (RawSet<7>, [bool; 8]) {
         let v = self.model.variables();
         let limits = std::array::from_fn(|j| (v[j].lower, v[j].upper));
         let mut raw = solve7_within(&self.axes, goal, free, near, limits);
@@ -202,7 +207,7 @@ impl SevenR {
         free: f64,
         near: &[f64],
         only: Option<Branch>,
-    ) -> (RawSet7, [bool; 8]) {
+    ) -> (RawSet<7>, [bool; 8]) {
         let mut raw = solve7_only(&self.axes, goal, free, near, only);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {

@@ -86,7 +86,7 @@ impl SixR {
     /// wrapped into `(-pi, pi]`, not yet fitted into the limits), free
     /// angles from `hint` (6 values, rad): the allocation-free core of
     /// [`SixR::solve`] ([`Fast6::solve`]).
-    pub fn solve_raw(&self, goal: &Transform, hint: &[f64]) -> RawSet {
+    pub fn solve_raw(&self, goal: &Transform, hint: &[f64]) -> RawSet<6> {
         self.fast.solve(&self.model, &self.axes, goal, hint)
     }
 
@@ -153,7 +153,7 @@ impl SixR {
     }
 
     /// The raw solutions fitted into the limits nearest `near`, without allocating.
-    fn fitted(&self, goal: &Transform, near: &[f64]) -> (RawSet, [bool; 8]) {
+    fn fitted(&self, goal: &Transform, near: &[f64]) -> (RawSet<6>, [bool; 8]) {
         let mut raw = self.solve_raw(goal, near);
         let mut within = [false; 8];
         for (k, r) in raw.items.as_mut_slice().iter_mut().enumerate() {

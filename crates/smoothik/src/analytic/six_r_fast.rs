@@ -363,8 +363,8 @@ impl Fast6 {
     /// Every solution of the world pose `goal`, free angles from `hint` (6
     /// values, rad), each FK-confirmed: [`Fast6::fk`] within `1e-13`, else
     /// the general path's polish and check on `model` (the arm's model).
-    pub fn solve(&self, model: &Model, axes: &Axes, goal: &Transform, hint: &[f64]) -> RawSet {
-        let mut set = RawSet::default();
+    pub fn solve(&self, model: &Model, axes: &Axes, goal: &Transform, hint: &[f64]) -> RawSet<6> {
+        let mut set = RawSet::<6>::default();
         let found = self.candidates(goal, hint, &mut set.singular);
         let split = self.split();
         // prefix[k]: the product of joints 1..=k of the last solution.

@@ -32,6 +32,7 @@ use nalgebra::{Rotation3, SMatrix, Vector3, Vector6};
 use super::paden_kahan::{angle_about, rot, sp1, sp3, sp4, DEGENERATE};
 use super::six_r::{Axes, FamilyName};
 use super::solution::Branch;
+pub use super::solution::{Raw, RawSet};
 use super::subproblems::{Few, TrigRoots};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::{orientation_error, wrap_angle};
@@ -39,25 +40,6 @@ use crate::model::{Model, Transform};
 
 /// Largest FK error of a kept solution (m per metre of scale, and rad).
 pub const CONFIRM_TOLERANCE: f64 = 1e-9;
-
-/// One raw solution: joint values (rad, wrapped to `(-pi, pi]`) and branch.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Raw {
-    /// Joint values \[rad\].
-    pub q: [f64; 6],
-    /// Branch labels.
-    pub branch: Branch,
-}
-
-/// Up to eight raw solutions and whether a free angle was taken from the hint.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct RawSet {
-    /// The FK-confirmed solutions.
-    pub items: Few<Raw, 8>,
-    /// Whether a singular (free) angle was met: the solutions are then
-    /// representatives of a continuum.
-    pub singular: bool,
-}
 
 /// The roots of `roots` with their labels `+1`, `-1`; the hint once (label
 /// `0`) when every angle solves it, which sets `singular`.
@@ -124,10 +106,10 @@ pub(crate) fn sp1_terms(
 
 /// Every solution of world pose `goal` for the arm of `axes` (model
 /// `model`), free angles from `hint` (6 values).
-pub fn solve_raw(axes: &Axes, model: &Model, goal: &Transform, hint: &[f64]) -> RawSet {
+pub fn solve_raw(axes: &Axes, model: &Model, goal: &Transform, hint: &[f64]) -> RawSet<6> {
     let e = goal * axes.home.inverse();
-    let mut set = RawSet::default();
-    let mut found = Few::<Raw, 8>::default();
+    let mut set = RawSet::<6>::default();
+    let mut found = Few::<Raw<6>, 8>::default();
     match axes.family {
         FamilyName::ThreeParallel => ur(axes, &e, hint, &mut found, &mut set.singular),
         FamilyName::SphericalWrist => spherical(axes, &e, hint, &mut found, &mut set.singular),
@@ -260,7 +242,7 @@ pub(crate) fn confirms_at_scale(model: &Model, goal: &Transform, q: &[f64], scal
 }
 
 /// The UR family's closed form (module docs).
-fn ur(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw, 8>, s: &mut bool) {
+fn ur(a: &Axes, e: &Transform, hint: &[f64], out: &mut Few<Raw<6>, 8>, s: &mut bool) {
     let (h, o) = (&a.h, &a.o);
     let hp = h[1];
     let rg = e.rotation;
@@ -290,7 +272,7 @@ fn ur_planar(
     [q1, q5, q6]: [f64; 3],
     (shoulder, wrist): (i8, i8),
     hint: &[f64],
-    out: &mut Few<Raw, 8>,
+    out: &mut Few<Raw<6>, 8>,
     s: &mut bool,
 ) {
     let (h, o) = (&a.h, &a.o);
@@ -317,7 +299,7 @@ pub(crate) fn spherical(
     a: &Axes,
     e: &Transform,
     hint: &[f64],
-    out: &mut Few<Raw, 8>,
+    out: &mut Few<Raw<6>, 8>,
     s: &mut bool,
 ) {
     let (h, o) = (&a.h, &a.o);

@@ -21,7 +21,7 @@ use nalgebra::Matrix3;
 use super::family::{check_family, not_applicable, origin_translation, Chain};
 use super::solution::{fit_angle, Branch, Cost, Solution};
 use super::subproblems::{trig_equation, wrist_centre, zyz_angles, Few};
-use super::wam_geometry::{rot_y, Candidate, Elbow, Raw, SwivelFrame, WamGoal};
+use super::wam_geometry::{rot_y, Candidate, Elbow, SwivelFrame, WamGoal, WamRaw};
 use crate::error::{check_finite, Result};
 use crate::kinematics::task::wrap_angle;
 use crate::model::{Model, Transform};
@@ -182,14 +182,14 @@ impl<'m> Wam<'m> {
         e: &Elbow,
         hint5: f64,
         swivel: f64,
-        out: &mut Few<Raw, 8>,
+        out: &mut Few<WamRaw, 8>,
     ) {
         let (t4, elbow) = (e.t4, e.sign);
         let r04 = rs * e.ry;
         let wrists = zyz_angles(&(r04.transpose() * g.r), hint5);
         for s in shoulders {
             for w in &wrists {
-                out.push(Raw {
+                out.push(WamRaw {
                     theta: [s[0], s[1], s[2], t4, w[0], w[1], w[2]],
                     branch: Branch {
                         elbow,
@@ -213,7 +213,7 @@ impl<'m> Wam<'m> {
 
     /// Offsets removed, revolute values fitted into the limits (nearest
     /// `hint`), limits flagged, cost evaluated.
-    pub(crate) fn evaluate(&self, raw: &Raw, hint: &[f64], cost: &Cost) -> Candidate {
+    pub(crate) fn evaluate(&self, raw: &WamRaw, hint: &[f64], cost: &Cost) -> Candidate {
         let mut q = [0.0; 7];
         let mut within = true;
         for i in 0..7 {

@@ -12,7 +12,7 @@ use super::solution::{rank_in_place, Cost, Solution};
 use super::subproblems::{trig_equation, Few, TrigRoots};
 use super::wam::Wam;
 pub use super::wam_geometry::FixedJoint;
-use super::wam_geometry::{shoulder_rotation, Candidate, Elbow, Raw, WamGoal};
+use super::wam_geometry::{shoulder_rotation, Candidate, Elbow, WamGoal, WamRaw};
 use crate::error::{check_finite, Error, Result};
 use crate::kinematics::task::wrap_angle;
 use crate::model::Transform;
@@ -39,7 +39,7 @@ impl Wam<'_> {
         g: &WamGoal,
         t1: f64,
         hint: &[f64; 7],
-    ) -> Few<Raw, MAX_FIXED_SOLUTIONS> {
+    ) -> Few<WamRaw, MAX_FIXED_SOLUTIONS> {
         let mut out = Few::default();
         let (s1, c1) = t1.sin_cos();
         let p = g.pw;
@@ -71,7 +71,7 @@ impl Wam<'_> {
         g: &WamGoal,
         t3: f64,
         hint: &[f64; 7],
-    ) -> Few<Raw, MAX_FIXED_SOLUTIONS> {
+    ) -> Few<WamRaw, MAX_FIXED_SOLUTIONS> {
         let mut out = Few::default();
         let (s3, c3) = t3.sin_cos();
         let p = g.pw;

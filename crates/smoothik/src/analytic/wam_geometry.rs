@@ -54,7 +54,7 @@ impl WamDims {
 
 /// One raw solution: DH joint angles and assembly mode.
 #[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Raw {
+pub(crate) struct WamRaw {
     pub theta: [f64; 7],
     pub branch: Branch,
     /// Swivel angle \[rad\].

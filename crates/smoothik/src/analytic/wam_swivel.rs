@@ -25,7 +25,7 @@ use super::optimise::polish;
 use super::solution::{rank, Cost, Solution};
 use super::subproblems::{zyz_angles, Few};
 use super::wam::Wam;
-use super::wam_geometry::{shoulder_rotation, Candidate, Raw, SwivelFrame, WamGoal};
+use super::wam_geometry::{shoulder_rotation, Candidate, SwivelFrame, WamGoal, WamRaw};
 use crate::error::{check_finite, Error, Result};
 use crate::model::Transform;
 
@@ -55,7 +55,7 @@ impl Wam<'_> {
         SwivelFrame::new(&pw).map_or(0.0, |f| f.angle_of(&rs, vx, vz))
     }
 
-    /// Raw solutions at swivel `phi` for the elbows selected by `elbow_index`
+    /// WamRaw solutions at swivel `phi` for the elbows selected by `elbow_index`
     /// (`None`: all), in the order elbow, shoulder `epsilon = +1, -1`, wrist
     /// `epsilon = +1, -1`.
     pub(crate) fn raw_at_swivel(
@@ -65,7 +65,7 @@ impl Wam<'_> {
         phi: f64,
         elbow_index: Option<usize>,
         hint: &[f64; 7],
-    ) -> Few<Raw, 8> {
+    ) -> Few<WamRaw, 8> {
         let mut out = Few::default();
         for (k, e) in g.elbows.as_slice().iter().enumerate() {
             if elbow_index.is_some_and(|i| i != k) {
