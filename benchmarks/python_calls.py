@@ -1,6 +1,7 @@
 """Per-call cost of the Python API: FK and Jacobian of the WAM and the Panda,
 the binding overhead (a property read, a no-op-ish call), the analytic solver
-on the UR5 and `auto` on the Panda, iiwa and UR5.
+on the UR5 (``analytic.solve``, with every ``s.q`` read, and
+``analytic.solve_array``) and `auto` on the Panda, iiwa and UR5.
 
 Run: ``.venv/bin/python benchmarks/python_calls.py``. Prints microseconds per
 call with the machine, versions and load average, so the binding overhead can
@@ -80,6 +81,8 @@ def main() -> None:
     print(f"| ur5 | analytic.solve ({count:.2f} solutions) | {med:.2f}; {fast:.2f} |")
     med, fast, _ = median_us(lambda p: [s.q for s in sik.analytic.solve(ur5, p)], poses)
     print(f"| ur5 | analytic.solve and every s.q | {med:.2f}; {fast:.2f} |")
+    med, fast, _ = median_us(lambda p: sik.analytic.solve_array(ur5, p), poses)
+    print(f"| ur5 | analytic.solve_array (every q, one array) | {med:.2f}; {fast:.2f} |")
     for name in ["panda", "iiwa14", "ur5"]:
         robot = sik.robots.load(name)
         poses = goals(robot)

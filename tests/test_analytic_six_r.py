@@ -1,5 +1,6 @@
 """The 6R analytic families from Python: robot.analytic_family, analytic.solve
-(every solution FK-confirmed, the original configuration among them), the
+(every solution FK-confirmed, the original configuration among them),
+analytic.solve_array (the same solutions as one array, also on the 7R arms), the
 unreachable pose, AnalyticNotApplicableError with its reason, and auto's
 closed-form answer on the UR5."""
 
@@ -38,6 +39,29 @@ def test_every_solution_matches_fk_and_contains_the_original(name):
             assert np.allclose(robot.fk(s.q), pose, atol=1e-10)
         wrapped = [np.angle(np.exp(1j * (s.q - q))) for s in solutions]
         assert any(np.abs(w).max() < 1e-6 for w in wrapped)
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560", "iiwa14", "panda"])
+def test_solve_array_holds_the_solutions_of_solve_in_order(name):
+    robot = sik.robots.load(name)
+    rng = np.random.default_rng(5)
+    lo, hi = np.maximum(robot.limits[:, 0], -np.pi), np.minimum(robot.limits[:, 1], np.pi)
+    for _ in range(20):
+        q = rng.uniform(lo, hi)
+        pose = robot.fk(q)
+        free = sik.analytic.free_value(robot, q) if robot.dof == 7 else None
+        hint = rng.uniform(lo, hi)
+        solutions = sik.analytic.solve(robot, pose, free=free, hint=hint)
+        qs, within = sik.analytic.solve_array(robot, pose, free=free, hint=hint)
+        assert qs.shape == (len(solutions), robot.dof) and within.shape == (len(solutions),)
+        assert within.dtype == np.bool_ and within.any()
+        for row, w, s in zip(qs, within, solutions, strict=True):
+            assert np.array_equal(row, s.q) and w == s.within_limits
+            assert np.allclose(robot.fk(row), pose, atol=1e-10)
+    far = robot.fk(q)
+    far[0, 3] += 5.0
+    qs, within = sik.analytic.solve_array(robot, far)
+    assert qs.shape == (0, robot.dof) and within.shape == (0,)
 
 
 def test_unreachable_pose_has_no_solutions_and_singular_flag():

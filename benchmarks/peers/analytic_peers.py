@@ -9,6 +9,9 @@ FK of uniform random configurations within the limits (seeded). Every answer
 is checked here with smoothik's FK (1e-8 m / rad); a solution counts only when
 FK confirms it. Times are per call from Python, one thread, over ``--rounds``
 passes: the median of every call and the median of each goal's fastest pass.
+smoothik is timed twice: ``analytic.solve`` with every solution's ``q`` read
+(a Python object per solution) and ``analytic.solve_array`` (one array of
+every solution's ``q``, as the peers return theirs).
 
 Not run in CI. Set up the venv as benchmarks/peers/setup.sh does, then add the
 two peers (``pip install EAIK ik-geo`` inside benchmarks/peers/.venv) and run
@@ -91,7 +94,10 @@ def timed(fn, poses, rounds):
     return statistics.median(every) * 1e6, statistics.median(best) * 1e6, answers
 
 
-def smoothik_solver(name, robot, qs):
+def smoothik_solver(name, robot, qs, array=False):
+    """smoothik's every solution at the goal's own free value (7R): a list
+    of each solution's q from ``analytic.solve``, or (``array``) the rows of
+    ``analytic.solve_array``'s one array."""
     free = {i: None for i in range(len(qs))}
     if robot.dof == 7:
         for i, q in enumerate(qs):
@@ -102,7 +108,11 @@ def smoothik_solver(name, robot, qs):
         i = next(it) % len(qs)
         return [s.q for s in sik.analytic.solve(robot, pose, free=free[i])]
 
-    return solve
+    def solve_array(pose):
+        i = next(it) % len(qs)
+        return sik.analytic.solve_array(robot, pose, free=free[i])[0]
+
+    return solve_array if array else solve
 
 
 def eaik_solver(robot, urdf, locked):
@@ -208,10 +218,10 @@ def main() -> None:
     print("|---|---|---|---|---|")
     for name, robot, urdf, locked in robots():
         qs, poses = goals(robot, args.goals, args.seed, locked)
-        for label in ("smoothik", "EAIK", "ik-geo"):
+        for label in ("smoothik", "smoothik solve_array", "EAIK", "ik-geo"):
             try:
-                if label == "smoothik":
-                    fn = smoothik_solver(name, robot, qs)
+                if label.startswith("smoothik"):
+                    fn = smoothik_solver(name, robot, qs, array=label != "smoothik")
                 elif label == "EAIK":
                     fn = eaik_solver(robot, urdf, locked)
                 else:

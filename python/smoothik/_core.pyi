@@ -344,6 +344,12 @@ def analytic_solve(
     free: float | None = None,
     hint: _ArrayLike | None = None,
 ) -> list[AnalyticSolution]: ...
+def analytic_solve_array(
+    robot: Robot,
+    goal: _ArrayLike,
+    free: float | None = None,
+    hint: _ArrayLike | None = None,
+) -> tuple[_F64, npt.NDArray[np.bool_]]: ...
 def analytic_solve_singular(
     robot: Robot,
     goal: _ArrayLike,

@@ -26,6 +26,13 @@ intersecting shoulder axes, else None) and :func:`solve` gives every solution:
 >>> len(solutions), all(np.allclose(ur5.fk(s.q), pose, atol=1e-9) for s in solutions)
 (8, True)
 
+:func:`solve_array` gives the same solutions as one array, shape (k, n), with
+whether each is within the joint limits (one Python object for the whole set):
+
+>>> q, within = sik.analytic.solve_array(ur5, pose)
+>>> q.shape, bool(np.allclose(q, [s.q for s in solutions]))
+((8, 6), True)
+
 The 7R families have one free parameter: ``"srs"`` (the KUKA iiwa: spherical
 shoulder and wrist, elbow axis meeting axes 3 and 5) the swivel angle, and
 ``"panda"`` (spherical shoulder, axes 5 and 6 meeting) ``q7``. :func:`solve`
@@ -55,6 +62,7 @@ from smoothik._core import analytic_redundant3r as redundant3r
 from smoothik._core import analytic_redundant3r_interval as redundant3r_interval
 from smoothik._core import analytic_solve as solve
 from smoothik._core import analytic_solve_all as solve_all
+from smoothik._core import analytic_solve_array as solve_array
 from smoothik._core import analytic_solve_singular as solve_singular
 from smoothik._core import analytic_wam as wam
 from smoothik._core import analytic_wam_at_swivel as wam_at_swivel
@@ -75,6 +83,7 @@ __all__ = [
     "redundant3r_interval",
     "solve",
     "solve_all",
+    "solve_array",
     "solve_singular",
     "wam",
     "wam_at_swivel",

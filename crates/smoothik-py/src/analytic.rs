@@ -3,7 +3,7 @@
 use std::cell::RefCell;
 
 use nalgebra::Vector3;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use smoothik::analytic::{
     self, Cost, FixedJoint, SevenR, SixR, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP,
@@ -144,6 +144,32 @@ pub fn solve(
     hint: Option<ArrayLike<'_>>,
 ) -> PyResult<Vec<PySolution>> {
     Ok(wrap(solve_any(robot, &goal, free, hint)?.0))
+}
+
+/// analytic_solve_array's answer: every solution's q, shape (k, n), and
+/// whether each is within limits, shape (k,).
+type SolutionArrays<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>);
+
+/// As analytic_solve, as two arrays: the joint values of every solution,
+/// shape (k, n) (rad; best first, as analytic_solve ranks them; k = 0 when
+/// unreachable), and whether each is within the joint limits, shape (k,).
+/// One array for all solutions instead of a Python object per solution
+/// (the fast path for code that wants the set, as EAIK's and ik-geo's
+/// solution arrays).
+#[pyfunction(name = "analytic_solve_array")]
+#[pyo3(signature = (robot, goal, free=None, hint=None))]
+pub fn solve_array<'py>(
+    py: Python<'py>,
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    free: Option<f64>,
+    hint: Option<ArrayLike<'_>>,
+) -> PyResult<SolutionArrays<'py>> {
+    let solutions = solve_any(robot, &goal, free, hint)?.0;
+    let n = robot.model.dof();
+    let q = convert::array2(py, solutions.len(), n, |r, c| solutions[r].q[c]);
+    let within: Vec<bool> = solutions.iter().map(|s| s.within_limits).collect();
+    Ok((q, PyArray1::from_vec(py, within)))
 }
 
 /// As analytic_solve, with whether the pose is singular for the family (a
@@ -530,6 +556,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySolution>()?;
     for f in [
         wrap_pyfunction!(solve, m)?,
+        wrap_pyfunction!(solve_array, m)?,
         wrap_pyfunction!(solve_singular, m)?,
         wrap_pyfunction!(solve_all, m)?,
         wrap_pyfunction!(free_value, m)?,
