@@ -165,10 +165,21 @@ pub fn solve_array<'py>(
     free: Option<f64>,
     hint: Option<ArrayLike<'_>>,
 ) -> PyResult<SolutionArrays<'py>> {
-    let solutions = solve_any(robot, &goal, free, hint)?.0;
     let n = robot.model.dof();
+    if n == 6 && free.is_none() {
+        // The 6R families: ranked without a Solution per solution.
+        let goal = convert::transform("goal", &goal)?;
+        let hint = optional_config(&robot.model, "hint", hint)?;
+        let solver = cached(&SIX_R, &robot.model, SixR::new)?;
+        let (ranked, _) = solver.solve_ranked(&goal, hint.as_deref()).py()?;
+        let ranked = ranked.as_slice();
+        let q = convert::array2(py, ranked.len(), n, |r, c| ranked[r].q[c]);
+        let within = ranked.iter().map(|s| s.within_limits).collect();
+        return Ok((q, PyArray1::from_vec(py, within)));
+    }
+    let solutions = solve_any(robot, &goal, free, hint)?.0;
     let q = convert::array2(py, solutions.len(), n, |r, c| solutions[r].q[c]);
-    let within: Vec<bool> = solutions.iter().map(|s| s.within_limits).collect();
+    let within = solutions.iter().map(|s| s.within_limits).collect();
     Ok((q, PyArray1::from_vec(py, within)))
 }
 

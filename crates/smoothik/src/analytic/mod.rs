@@ -41,6 +41,7 @@ pub mod laparoscopic;
 mod optimise;
 pub mod paden_kahan;
 pub mod planar3r;
+pub mod raw;
 pub mod redundant3r;
 pub mod seven_r;
 pub mod seven_r_closed_form;
@@ -73,6 +74,7 @@ pub use closed_form::{ClosedForm, Continuity, Resolution, SeedSet, CANDIDATE_SAM
 pub use families::closed_form_for;
 pub use laparoscopic::Laparoscopic;
 pub use planar3r::Planar3r;
+pub use raw::{RankedRaw, Raw, RawSet};
 pub use seven_r::{family7_of, Family7};
 pub use seven_r_closed_form::seven_r_closed_form;
 pub use seven_r_solver::{

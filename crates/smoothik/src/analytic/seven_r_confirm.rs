@@ -3,10 +3,11 @@
 //! computed by the closed form with the products it shares with other
 //! candidates ([`seven_r_fk`](super::seven_r_fk)), against the goal.
 
+use super::raw::Raw;
 use super::seven_r_fk::{Chain7, Cs, Frame};
 use super::seven_r_polish::{polish_confirm, Polish};
 use super::seven_r_trig::Angle;
-use super::solution::{Branch, Raw};
+use super::solution::Branch;
 use super::subproblems::Few;
 
 /// Below this sine of the angle between upper and lower arm, the elbow is

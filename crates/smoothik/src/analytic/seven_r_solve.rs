@@ -43,6 +43,7 @@
 use nalgebra::Vector3;
 
 use super::paden_kahan::rot;
+pub use super::raw::{Raw, RawSet};
 use super::seven_r::{Axes7, Consts7, Family7};
 use super::seven_r_confirm::Confirm;
 pub use super::seven_r_confirm::ELBOW_FLAG;
@@ -52,7 +53,6 @@ use super::seven_r_polish::{Polish, POLISHED};
 use super::seven_r_srs::{plane_normal, solve_srs, swivel_frame};
 pub use super::six_r_solve::CONFIRM_TOLERANCE;
 use super::solution::Branch;
-pub use super::solution::{Raw, RawSet};
 use super::subproblems::Few;
 use crate::model::{Model, Transform};
 

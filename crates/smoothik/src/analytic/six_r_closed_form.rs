@@ -12,12 +12,12 @@ use super::closed_form::{
     ClosedForm, Continuity, Resolution, SeedSet,
 };
 use super::family::not_applicable;
+use super::raw::{ranked, RankedRaw};
 use super::six_r::{recognise, Axes};
 use super::six_r_fast::Fast6;
 use super::six_r_solve::RawSet;
-use super::solution::{
-    check_goal, fit_into_limits, make_solution, max_change, rank, Cost, Solution,
-};
+use super::solution::{check_goal, fit_into_limits, max_change, Cost, Solution};
+use super::subproblems::Few;
 use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::Goal;
@@ -97,8 +97,29 @@ impl SixR {
     /// Errors: [`crate::Error::WrongLength`] / [`crate::Error::NonFinite`]
     /// for `hint` or a non-finite goal.
     pub fn solve(&self, goal: &Transform, hint: Option<&[f64]>) -> Result<SixRSolutions> {
+        let (ranked, singular) = self.solve_ranked(goal, hint)?;
+        Ok(SixRSolutions {
+            solutions: ranked
+                .as_slice()
+                .iter()
+                .map(RankedRaw::to_solution)
+                .collect(),
+            singular,
+        })
+    }
+
+    /// [`SixR::solve`]'s solutions, ranked the same, without allocating,
+    /// and the singular flag.
+    ///
+    /// Errors: as [`SixR::solve`].
+    pub fn solve_ranked(
+        &self,
+        goal: &Transform,
+        hint: Option<&[f64]>,
+    ) -> Result<(Few<RankedRaw<6>, 8>, bool)> {
         check_goal(goal)?;
-        let middle = self.model.middle();
+        let v = self.model.variables();
+        let middle: [f64; 6] = std::array::from_fn(|i| v.get(i).map_or(0.0, |v| v.middle()));
         let hint = hint.unwrap_or(&middle);
         self.model.check_q(hint)?;
         let raw = self.solve_raw(goal, hint);
@@ -106,16 +127,7 @@ impl SixR {
             reference: hint,
             weights: &UNIT_WEIGHTS,
         };
-        let all = raw
-            .items
-            .as_slice()
-            .iter()
-            .map(|r| make_solution(&self.model, r.q.to_vec(), hint, &cost, r.branch))
-            .collect();
-        Ok(SixRSolutions {
-            solutions: rank(all),
-            singular: raw.singular,
-        })
+        Ok((ranked(&self.model, &raw, hint, &cost), raw.singular))
     }
 
     /// The FK-confirmed within-limits solution nearest `q0` (squared joint

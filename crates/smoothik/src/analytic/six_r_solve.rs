@@ -30,9 +30,9 @@
 use nalgebra::{Rotation3, SMatrix, Vector3, Vector6};
 
 use super::paden_kahan::{angle_about, rot, sp1, sp3, sp4, DEGENERATE};
+pub use super::raw::{Raw, RawSet};
 use super::six_r::{Axes, FamilyName};
 use super::solution::Branch;
-pub use super::solution::{Raw, RawSet};
 use super::subproblems::{Few, TrigRoots};
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::{orientation_error, wrap_angle};

@@ -3,7 +3,6 @@
 
 use std::f64::consts::PI;
 
-use super::subproblems::Few;
 use crate::error::{check_finite, check_length, Result};
 use crate::kinematics::criteria::joint_centring;
 use crate::model::{JointKind, Model, Transform};
@@ -168,47 +167,6 @@ impl<'a> Cost<'a> {
     }
 }
 
-/// One raw closed-form solution of an `N`-joint arm (the 6R and 7R
-/// families): joint values (rad, wrapped to `(-pi, pi]`, in the model's
-/// variables) and branch labels.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Raw<const N: usize> {
-    /// Joint values \[rad\].
-    pub q: [f64; N],
-    /// Branch labels.
-    pub branch: Branch,
-}
-
-impl<const N: usize> Default for Raw<N> {
-    fn default() -> Self {
-        Raw {
-            q: [0.0; N],
-            branch: Branch::default(),
-        }
-    }
-}
-
-/// Up to eight raw solutions of one pose (6R) or one free value (7R), and
-/// whether a singular configuration was met (a free angle taken from the
-/// hint, or the 7R straight elbow): the solutions then represent a
-/// continuum.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RawSet<const N: usize> {
-    /// The FK-confirmed solutions.
-    pub items: Few<Raw<N>, 8>,
-    /// Whether a singular configuration was met.
-    pub singular: bool,
-}
-
-impl<const N: usize> Default for RawSet<N> {
-    fn default() -> Self {
-        RawSet {
-            items: Few::default(),
-            singular: false,
-        }
-    }
-}
-
 /// Moves a revolute value by multiples of `2 pi` into `[lo, hi]`, choosing
 /// the copy nearest `near` when several fit; when none fits, the copy
 /// nearest the interval. Unbounded joints take the copy nearest `near`.
@@ -336,7 +294,7 @@ pub fn rank(mut solutions: Vec<Solution>) -> Vec<Solution> {
 }
 
 /// What [`rank_in_place`] orders by: within limits, cost and joint values.
-pub(crate) trait Ranked {
+pub trait Ranked {
     /// `(within limits, cost, q)`.
     fn rank_key(&self) -> (bool, f64, &[f64]);
 }
