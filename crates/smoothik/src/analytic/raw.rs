@@ -1,7 +1,7 @@
 //! The raw solutions of the 6R and 7R closed forms, without allocation:
 //! [`Raw`] (joint values and branch, as solved), [`RawSet`] (up to eight,
 //! with the singular flag) and [`RankedRaw`] (fitted into the limits, with
-//! the flag and cost a [`Solution`] carries, ranked as [`rank`] ranks).
+//! the flag and cost a [`Solution`] carries, ranked as [`rank`](super::solution::rank) ranks).
 
 use super::solution::{fit_angle, rank_in_place, Branch, Cost, Ranked, Solution};
 use super::subproblems::Few;

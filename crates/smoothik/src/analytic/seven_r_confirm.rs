@@ -85,8 +85,8 @@ impl Confirm<'_> {
         (0..3).all(|i| self.fits(first + i, a[i]))
     }
 
-    /// Keeps `q` when `fk` (its tool pose) is within [`POLISHED`] of the
-    /// goal, else when its polished value confirms.
+    /// Keeps `q` when `fk` (its tool pose) is within `polished` of the
+    /// goal ([`UNPOLISHED_TOLERANCE`](super::six_r_solve::UNPOLISHED_TOLERANCE)), else when its polished value confirms.
     #[inline(always)]
     pub(crate) fn check(&mut self, fk: &Frame, mut q: [f64; 7], branch: Branch) {
         let (dp, dr) = fk.errors2(&self.goal);

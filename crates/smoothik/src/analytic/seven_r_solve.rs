@@ -37,7 +37,7 @@
 //! the products of joint values shared between solutions are computed
 //! once) within [`CONFIRM_TOLERANCE`] times the scale, and polished first
 //! by at most three Newton steps when rounding leaves an FK error above
-//! `1e-13` (the free joint of the Panda held, damped near singular
+//! [`UNPOLISHED_TOLERANCE`] (`1e-11`; the free joint of the Panda held, damped near singular
 //! Jacobians); never NaN. Allocation-free.
 
 use nalgebra::Vector3;
@@ -49,9 +49,9 @@ use super::seven_r_confirm::Confirm;
 pub use super::seven_r_confirm::ELBOW_FLAG;
 use super::seven_r_fk::Frame;
 use super::seven_r_panda::solve_panda;
-use super::seven_r_polish::{Polish, POLISHED};
+use super::seven_r_polish::Polish;
 use super::seven_r_srs::{plane_normal, solve_srs, swivel_frame};
-pub use super::six_r_solve::CONFIRM_TOLERANCE;
+pub use super::six_r_solve::{CONFIRM_TOLERANCE, UNPOLISHED_TOLERANCE};
 use super::solution::Branch;
 use super::subproblems::Few;
 use crate::model::{Model, Transform};
@@ -79,7 +79,7 @@ pub fn solve7_only(
 
 /// [`solve7`] keeping only the solutions whose every joint value fits
 /// `limits` (`(lo, hi)` per joint, rad, by whole turns, within
-/// [`FITS_SLACK`](super::seven_r_confirm::FITS_SLACK)): a root that cannot
+/// `FITS_SLACK` (1e-9 rad)): a root that cannot
 /// is dropped when found, before the joints that depend on it and before
 /// its FK, so a free value whose solutions all leave the limits costs a
 /// fraction of a full solve (`auto`'s search over the free value).
@@ -103,7 +103,7 @@ fn solve7_filtered(
     limits: Option<[(f64, f64); 7]>,
 ) -> RawSet<7> {
     let goal = Frame::of(goal);
-    let p = POLISHED * axes.scale;
+    let p = UNPOLISHED_TOLERANCE * axes.scale;
     let mut confirm = Confirm {
         chain: &axes.fast.chain,
         axes: Polish {
@@ -114,7 +114,7 @@ fn solve7_filtered(
         },
         goal,
         fixed: (axes.family == Family7::Panda).then_some(6),
-        polished: (p * p, POLISHED * POLISHED),
+        polished: (p * p, UNPOLISHED_TOLERANCE * UNPOLISHED_TOLERANCE),
         singular: false,
         only,
         limits,

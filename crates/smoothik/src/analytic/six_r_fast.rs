@@ -14,8 +14,9 @@
 //! called again); products of leading (and, for the UR family, trailing)
 //! joints that consecutive solutions share are reused. [`Fast6::fk`] equals
 //! the model's general FK to 1e-12 (`tests/analytic_six_r_fast.rs`). A
-//! solution whose FK error exceeds `1e-13` (a URDF with rounded right
-//! angles) goes to the general path's Newton polish and FK check. The
+//! solution whose FK error exceeds [`UNPOLISHED_TOLERANCE`] (`1e-11`:
+//! rounding near a singularity) goes to the general path's Newton polish
+//! and FK check. The
 //! answers equal [`solve_raw`](super::six_r_solve::solve_raw)'s (the
 //! reference, kept for tests and benchmarks) up to rounding.
 
@@ -25,7 +26,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::paden_kahan::EDGE_SLACK;
 use super::six_r::{Axes, FamilyName};
-use super::six_r_solve::{polish_confirm, sp1_terms, Raw, RawSet};
+use super::six_r_solve::{polish_confirm, sp1_terms, Raw, RawSet, UNPOLISHED_TOLERANCE};
 use super::solution::Branch;
 use super::subproblems::{Few, DOUBLE_ROOT_TOLERANCE};
 use crate::kinematics::task::wrap_angle;
@@ -35,8 +36,8 @@ type V3 = Vector3<f64>;
 type M3 = Matrix3<f64>;
 
 /// FK error below which a solution is accepted without the Newton polish
-/// (m per metre of scale, rad): the general path's threshold.
-const POLISHED: f64 = 1e-13;
+/// (m per metre of scale, rad).
+const POLISHED: f64 = UNPOLISHED_TOLERANCE;
 
 /// A rigid motion `x -> r x + t` (world frame, m).
 #[derive(Debug, Clone, Copy)]
@@ -361,7 +362,7 @@ impl Fast6 {
     }
 
     /// Every solution of the world pose `goal`, free angles from `hint` (6
-    /// values, rad), each FK-confirmed: [`Fast6::fk`] within `1e-13`, else
+    /// values, rad), each FK-confirmed: [`Fast6::fk`] within [`UNPOLISHED_TOLERANCE`], else
     /// the general path's polish and check on `model` (the arm's model).
     pub fn solve(&self, model: &Model, axes: &Axes, goal: &Transform, hint: &[f64]) -> RawSet<6> {
         let mut set = RawSet::<6>::default();
@@ -420,7 +421,7 @@ impl Fast6 {
 
     /// The FK confirmation of [`Fast6::solve`] for one candidate: `q` (the
     /// angles of `a`) when [`Fast6::fk`] of `a` (by its cosines and sines)
-    /// is within `1e-13` of `goal`, else the general path's Newton polish
+    /// is within [`UNPOLISHED_TOLERANCE`] of `goal`, else the general path's Newton polish
     /// and check on `model`; `None` when it does not confirm.
     pub fn confirm_one(
         &self,

@@ -41,6 +41,15 @@ use crate::model::{Model, Transform};
 /// Largest FK error of a kept solution (m per metre of scale, and rad).
 pub const CONFIRM_TOLERANCE: f64 = 1e-9;
 
+/// FK error (m per metre of scale, and rad) below which the fast closed
+/// forms (6R and 7R) keep a solution as computed, without the Newton
+/// polish: 100x below [`CONFIRM_TOLERANCE`] and 10x below the 1e-10 the
+/// tests assert. A URDF whose right angles are rounded (the iiwa's
+/// `1.57079632679`) leaves about 3e-12 m, which polishing every solution
+/// cost 6x the solve; above this the polish still runs (rounding near a
+/// singularity).
+pub const UNPOLISHED_TOLERANCE: f64 = 1e-11;
+
 /// The roots of `roots` with their labels `+1`, `-1`; the hint once (label
 /// `0`) when every angle solves it, which sets `singular`.
 pub(crate) fn labelled(roots: TrigRoots, hint: f64, singular: &mut bool) -> Few<(f64, i8), 2> {

@@ -293,7 +293,8 @@ pub fn rank(mut solutions: Vec<Solution>) -> Vec<Solution> {
     solutions
 }
 
-/// What [`rank_in_place`] orders by: within limits, cost and joint values.
+/// What [`rank`] orders by (in place, for fixed-size solutions too): within
+/// limits, cost and joint values.
 pub trait Ranked {
     /// `(within limits, cost, q)`.
     fn rank_key(&self) -> (bool, f64, &[f64]);
