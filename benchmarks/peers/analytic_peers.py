@@ -77,9 +77,12 @@ def confirmed(robot, pose, q_list, locked):
 
 
 def timed(fn, poses, rounds):
-    """Per-call times of `fn` on every pose, `rounds` passes: the median over
+    """Per-call times of `fn` on every pose, `rounds` passes after an untimed
+    one: the median over
     every call and the median of each pose's fastest pass (less disturbed by
     other jobs on a shared machine), in µs, and the answers of the last pass."""
+    for pose in poses:  # one untimed pass: caches, lazy set-up, clock ramp
+        fn(pose)
     best = [float("inf")] * len(poses)
     every, answers = [], []
     for _ in range(rounds):

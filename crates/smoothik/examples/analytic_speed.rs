@@ -94,8 +94,18 @@ fn main() {
             ),
         );
     }
-    for name in ["iiwa14", "panda"] {
-        seven_r_rows(name);
+    let iiwa_urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/urdf/iiwa/model.urdf"
+    );
+    let iiwa_urdf = smoothik::model::urdf::from_urdf_file(iiwa_urdf, None, None)
+        .expect("the iiwa URDF imports");
+    for (name, model) in [
+        ("iiwa14", robots::iiwa14()),
+        ("iiwa14_urdf", iiwa_urdf),
+        ("panda", robots::panda()),
+    ] {
+        seven_r_rows(name, &model);
     }
     for name in ["ur5", "iiwa14", "panda"] {
         let model = robots::load(name).expect("built-in");
@@ -129,19 +139,18 @@ fn main() {
     }
 }
 
-/// The 7R closed forms over 256 random goals (FK of uniform random
+/// The 7R closed forms of `model` over 256 random goals (FK of uniform random
 /// configurations within the limits), each at its configuration's own free
 /// value: the raw solve (every branch, FK-confirmed) and the full
 /// `SevenR::solve` (fitted, ranked `Solution`s).
-fn seven_r_rows(name: &str) {
-    let model = robots::load(name).expect("built-in");
-    let solver = SevenR::new(&model).expect("a 7R family");
+fn seven_r_rows(name: &str, model: &smoothik::Model) {
+    let solver = SevenR::new(model).expect("a 7R family");
     let mut rng = SplitMix64::new(1);
     let mut q = vec![0.0; 7];
     let cases: Vec<_> = (0..256)
         .map(|_| {
-            rng.configuration(&model, &mut q);
-            (tool_pose(&model, &q), solver.free_of(&q), q.clone())
+            rng.configuration(model, &mut q);
+            (tool_pose(model, &q), solver.free_of(&q), q.clone())
         })
         .collect();
     let mut k = 0;
