@@ -18,9 +18,8 @@
 //! there it converges in an iteration or two, cheaper than the closed form.
 //!
 //! On the random goals of `benchmarks/python_calls.py` from the middle of
-//! the ranges this answers every iiwa goal and most Panda goals, and cuts
-//! `auto`'s median per call by about a third (`examples/auto_profile.rs`,
-//! `benchmarks/auto_results.md`).
+//! the ranges this answers every iiwa goal and 255 of 256 Panda goals
+//! (`benchmarks/auto_results.md`).
 
 use super::{Best, Cache, Settings, FAR_ORIENTATION, FAR_POSITION};
 use crate::analytic::ClosedForm;
@@ -33,11 +32,18 @@ use crate::model::{Model, Transform};
 use crate::solve::Options;
 
 /// Offsets from the start's free value \[rad\] tried in turn until one has
-/// a solution within limits (with two the Panda's median was 20 % slower,
-/// most of its random goals having none within limits at `q0`'s `q7`).
-const FREE_OFFSETS: [f64; 21] = [
-    0.0, 0.3, -0.3, 0.6, -0.6, 0.9, -0.9, 1.2, -1.2, 1.5, -1.5, 1.8, -1.8, 2.1, -2.1, 2.4, -2.4,
-    2.7, -2.7, 3.0, -3.0,
+/// a solution within limits, coarse to fine over about ±3 rad: multiples
+/// of 0.9 rad, then the odd multiples of 0.45, then of 0.225. A free value
+/// whose solutions all leave the limits costs a fraction of a solve (their
+/// roots are dropped when found), and the feasible free values of a random
+/// goal form bands about 2 rad wide on average, so a coarse step finds one
+/// in fewer tries than an outward walk: on 256 random Panda goals from the
+/// middle of the ranges, a median of 2.7 µs in Rust against 3.3 µs for 21
+/// offsets 0.3 rad apart and 5.1 µs for the five offsets 0, ±1, ±2 tried
+/// before (`examples/analytic_speed.rs` times `auto` on such goals).
+const FREE_OFFSETS: [f64; 27] = [
+    0.0, 0.9, -0.9, 1.8, -1.8, 2.7, -2.7, 0.45, -0.45, 1.35, -1.35, 2.25, -2.25, 0.225, -0.225,
+    0.675, -0.675, 1.125, -1.125, 1.575, -1.575, 2.025, -2.025, 2.475, -2.475, 2.925, -2.925,
 ];
 
 /// The 7R closed form's start ((this module)) with `analytic = "first"`
