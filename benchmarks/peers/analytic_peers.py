@@ -115,6 +115,14 @@ def smoothik_solver(name, robot, qs, array=False):
         i = next(it) % len(qs)
         return sik.analytic.solve_array(robot, pose, free=free[i])[0]
 
+    # A 6R arm has no free value to look up (the peers' closures look up
+    # nothing either).
+    if robot.dof == 6:
+        return (
+            (lambda p: sik.analytic.solve_array(robot, p)[0])
+            if array
+            else (lambda p: [s.q for s in sik.analytic.solve(robot, p)])
+        )
     return solve_array if array else solve
 
 

@@ -19,11 +19,14 @@ type Recognise = fn(&Model) -> Option<Arc<dyn ClosedForm>>;
 
 /// Every family with a [`ClosedForm`], tried in order (the WAM first; the
 /// 7R and 6R families take models of different numbers of joints).
-const FAMILIES: &[Recognise] = &[
-    WamClosedForm::recognise,
-    SevenRClosedForm::recognise,
-    SixRClosedForm::recognise,
-];
+const FAMILIES: &[Recognise] = &[wam, SevenRClosedForm::recognise, SixRClosedForm::recognise];
+
+/// The WAM's closed form, answering over a free parameter with the 7R
+/// family's closed form of the same model (the WAM's axes have the Panda's
+/// geometry, `q7` free) where that recognises it.
+fn wam(model: &Model) -> Option<Arc<dyn ClosedForm>> {
+    WamClosedForm::recognise(model, SevenRClosedForm::recognise)
+}
 
 /// Models remembered per thread by [`closed_form_for`].
 const CACHED_MODELS: usize = 4;

@@ -22,15 +22,27 @@ use crate::model::{Model, LIMIT_TOLERANCE};
 pub(crate) struct WamClosedForm {
     model: Model,
     parts: WamParts,
+    /// Another family's closed form of the same model over one free
+    /// parameter (the WAM's axes have the Panda's geometry, so the 7R
+    /// family's `q7` form solves it too), which answers
+    /// [`ClosedForm::nearest_over_free`] for `auto`'s far starts.
+    over_free: Option<Arc<dyn ClosedForm>>,
 }
 
 impl WamClosedForm {
-    /// The WAM's closed form of `model`, `None` when it is not a WAM.
-    pub(crate) fn recognise(model: &Model) -> Option<Arc<dyn ClosedForm>> {
+    /// The WAM's closed form of `model`, `None` when it is not a WAM;
+    /// `over_free` (asked only for a WAM: another family's closed form of
+    /// the same model answering over a free parameter, or `None`) answers
+    /// `auto`'s far starts.
+    pub(crate) fn recognise(
+        model: &Model,
+        over_free: impl FnOnce(&Model) -> Option<Arc<dyn ClosedForm>>,
+    ) -> Option<Arc<dyn ClosedForm>> {
         let parts = Wam::new(model).ok()?.parts();
         Some(Arc::new(WamClosedForm {
             model: model.clone(),
             parts,
+            over_free: over_free(model).filter(|f| f.answers_over_free()),
         }))
     }
 
@@ -55,6 +67,22 @@ impl ClosedForm for WamClosedForm {
 
     fn model(&self) -> &Model {
         &self.model
+    }
+
+    fn answers_over_free(&self) -> bool {
+        self.over_free.is_some()
+    }
+
+    fn nearest_over_free(
+        &self,
+        pose: &crate::model::Transform,
+        q0: &[f64],
+        offsets: &[f64],
+        out: &mut [f64],
+    ) -> Option<bool> {
+        self.over_free
+            .as_ref()?
+            .nearest_over_free(pose, q0, offsets, out)
     }
 
     fn solves(&self, goal: &Goal) -> bool {

@@ -164,7 +164,7 @@ mod tests {
 
     #[test]
     fn exact_answers_meet_fk_within_limits_and_near_starts_are_left_alone() {
-        for name in ["iiwa14", "panda"] {
+        for name in ["iiwa14", "panda", "wam"] {
             let model = robots::load(name).expect("built-in");
             let seven = closed_form_for(&model).expect("a 7R family");
             assert!(seven.answers_over_free(), "{name}");
@@ -200,7 +200,7 @@ mod tests {
         use crate::solve::auto::closed_form_only;
         use crate::solve::{solve, Options};
         let bits = |q: &[f64]| q.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        for name in ["iiwa14", "panda"] {
+        for name in ["iiwa14", "panda", "wam"] {
             let model = robots::load(name).expect("built-in");
             let mid = model.middle();
             let opts = Options::default();
