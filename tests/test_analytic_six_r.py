@@ -25,14 +25,18 @@ def test_analytic_family_of_built_ins(name, family):
     assert sik.robots.load(name).analytic_family == family
 
 
+def random_poses(robot, seed, n=20):
+    """n (q, FK pose) pairs of seeded uniform random configurations within the
+    limits (revolute ranges cut to one turn)."""
+    rng = np.random.default_rng(seed)
+    lo, hi = np.maximum(robot.limits[:, 0], -np.pi), np.minimum(robot.limits[:, 1], np.pi)
+    return [(q, robot.fk(q)) for q in rng.uniform(lo, hi, size=(n, robot.dof))]
+
+
 @pytest.mark.parametrize("name", ["ur5", "puma560"])
 def test_every_solution_matches_fk_and_contains_the_original(name):
     robot = sik.robots.load(name)
-    rng = np.random.default_rng(3)
-    lo, hi = np.maximum(robot.limits[:, 0], -np.pi), np.minimum(robot.limits[:, 1], np.pi)
-    for _ in range(20):
-        q = rng.uniform(lo, hi)
-        pose = robot.fk(q)
+    for q, pose in random_poses(robot, seed=3):
         solutions = sik.analytic.solve(robot, pose, hint=q)
         assert 1 <= len(solutions) <= 8
         for s in solutions:
@@ -44,13 +48,9 @@ def test_every_solution_matches_fk_and_contains_the_original(name):
 @pytest.mark.parametrize("name", ["ur5", "puma560", "iiwa14", "panda"])
 def test_solve_array_holds_the_solutions_of_solve_in_order(name):
     robot = sik.robots.load(name)
-    rng = np.random.default_rng(5)
-    lo, hi = np.maximum(robot.limits[:, 0], -np.pi), np.minimum(robot.limits[:, 1], np.pi)
-    for _ in range(20):
-        q = rng.uniform(lo, hi)
-        pose = robot.fk(q)
+    hints = random_poses(robot, seed=6)
+    for (q, pose), (hint, _) in zip(random_poses(robot, seed=5), hints, strict=True):
         free = sik.analytic.free_value(robot, q) if robot.dof == 7 else None
-        hint = rng.uniform(lo, hi)
         solutions = sik.analytic.solve(robot, pose, free=free, hint=hint)
         qs, within = sik.analytic.solve_array(robot, pose, free=free, hint=hint)
         assert qs.shape == (len(solutions), robot.dof) and within.shape == (len(solutions),)
