@@ -6,33 +6,59 @@ mod common;
 
 use common::{dense_inv, task_matrix};
 
-use nalgebra::DMatrix;
+use nalgebra::linalg::SymmetricEigen;
+use nalgebra::{DMatrix, Dyn};
 use proptest::prelude::*;
 use smoothik::linalg::{ContinuousInverse, InverseMatrix, TaskMatrix};
 
-/// `(J H_Q)^†` computed independently of the crate's SVD: the active columns
-/// `A` of `J` have full rank for the random test matrices, so
-/// `A^† = A^T (A A^T)^{-1}` or `(A^T A)^{-1} A^T`, placed back in the rows of `Q`.
+/// Eigenvalues of `A^T A` below this fraction of the largest are zero
+/// singular values (`sigma < 1e-6 sigma_max`): the eigenvalues carry an
+/// absolute error of about `eps lambda_max`, and the random test matrices
+/// have no singular value between this and the crate's rank tolerance
+/// except exact zeros (the zero columns proptest shrinks toward).
+const RANK_ZERO: f64 = 1e-12;
+
+/// `(J H_Q)^†` computed independently of the crate's SVD: from the
+/// symmetric eigen-decomposition of `(J H_Q)^T (J H_Q)`, so that a
+/// rank-deficient `J H_Q` is inverted as Moore-Penrose asks (nalgebra's
+/// SVD of the second regression case of this file returned right singular
+/// vectors 2 % off, and the normal equations used before have no inverse
+/// there).
 fn masked_pinv(j: &DMatrix<f64>, q: u32) -> DMatrix<f64> {
-    let (m, n) = (j.nrows(), j.ncols());
-    let cols: Vec<usize> = (0..n).filter(|c| q & (1 << c) != 0).collect();
-    let mut out = DMatrix::zeros(n, m);
-    if cols.is_empty() {
-        return out;
-    }
-    let a = j.select_columns(&cols);
-    let ap = if cols.len() >= m {
-        a.transpose() * (&a * a.transpose()).try_inverse().expect("full row rank")
-    } else {
-        (a.transpose() * &a)
-            .try_inverse()
-            .expect("full column rank")
-            * a.transpose()
-    };
-    for (k, &c) in cols.iter().enumerate() {
-        out.row_mut(c).copy_from(&ap.row(k));
+    // A^† = sum over the eigenpairs (lambda_i, v_i) of A^T A with lambda_i
+    // above rounding: v_i v_i^T A^T / lambda_i.
+    let (a, eig) = masked_gram_eigen(j, q);
+    let top = eig.eigenvalues.max().max(0.0);
+    let mut out = DMatrix::zeros(j.ncols(), j.nrows());
+    for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
+        if lambda > RANK_ZERO * top {
+            let v = eig.eigenvectors.column(i);
+            out += v * (v.transpose() * a.transpose()) / lambda;
+        }
     }
     out
+}
+
+/// The squared condition number of `J H_Q` over its non-zero singular
+/// values (`lambda_max / lambda_min` of `(J H_Q)^T (J H_Q)`; 1 for `Q`
+/// empty): the normal equations of the crate's Cholesky path and of
+/// [`masked_pinv`] lose about `eps` times this, relative.
+fn condition2(j: &DMatrix<f64>, q: u32) -> f64 {
+    let eig = masked_gram_eigen(j, q).1;
+    let top = eig.eigenvalues.max();
+    let kept = eig.eigenvalues.iter().filter(|&&l| l > RANK_ZERO * top);
+    kept.fold(1.0, |k: f64, &l| k.max(top / l))
+}
+
+/// `A = J H_Q` (the columns outside `Q` zeroed) and the symmetric
+/// eigen-decomposition of `A^T A`.
+fn masked_gram_eigen(j: &DMatrix<f64>, q: u32) -> (DMatrix<f64>, SymmetricEigen<f64, Dyn>) {
+    let mut a = j.clone();
+    for c in (0..j.ncols()).filter(|c| q & (1 << c) == 0) {
+        a.column_mut(c).fill(0.0);
+    }
+    let eig = (a.transpose() * &a).symmetric_eigen();
+    (a, eig)
 }
 
 /// Eq. (31) literally: the sum over every subset `Q` of the `n` joints.
@@ -78,7 +104,11 @@ proptest! {
         prop_assert_eq!(terms, 1 << k);
         let j = DMatrix::from_fn(a.rows(), a.cols(), |i, c| a[(i, c)]);
         let want = brute_force(&j, &h);
-        prop_assert!((dense_inv(&out) - &want).norm() < 1e-9 * (1.0 + want.norm()));
+        // Both sides solve normal equations: allow eps times the worst
+        // squared condition number of the subsets summed (x100), relative.
+        let kappa2 = (0..(1u32 << j.ncols())).map(|q| condition2(&j, q)).fold(1.0, f64::max);
+        let tol = 1e-9 * (1.0 + want.norm()) + 100.0 * f64::EPSILON * kappa2 * want.norm();
+        prop_assert!((dense_inv(&out) - &want).norm() < tol);
     }
 
     /// With binary `H` it is the Moore-Penrose pseudoinverse of `J H`.
@@ -91,7 +121,8 @@ proptest! {
         let j = DMatrix::from_fn(a.rows(), a.cols(), |i, c| a[(i, c)]);
         let q = hb.iter().enumerate().fold(0u32, |acc, (i, &x)| if x == 1.0 { acc | 1 << i } else { acc });
         let want = masked_pinv(&j, q);
-        prop_assert!((dense_inv(&out) - &want).norm() < 1e-9 * (1.0 + want.norm()));
+        let tol = 1e-9 * (1.0 + want.norm()) + 100.0 * f64::EPSILON * condition2(&j, q) * want.norm();
+        prop_assert!((dense_inv(&out) - &want).norm() < tol);
     }
 
     /// Continuity in `H`: eq. (31) is multilinear in `h`, so changing one
