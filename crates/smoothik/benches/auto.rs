@@ -22,14 +22,7 @@ const GOALS: usize = 256;
 fn bench_solve(c: &mut Criterion) {
     for name in ["panda", "iiwa14", "ur5", "wam"] {
         let model = robots::load(name).unwrap();
-        let mut rng = SplitMix64::new(1);
-        let mut q = vec![0.0; model.dof()];
-        let goals: Vec<Goal> = (0..GOALS)
-            .map(|_| {
-                rng.configuration(&model, &mut q);
-                Goal::Pose(tool_pose(&model, &q))
-            })
-            .collect();
+        let goals = SplitMix64::new(1).pose_goals(&model, GOALS);
         let mid = model.middle();
         let solver = Solver::new("auto").unwrap();
         let options = Options::default();

@@ -13,8 +13,6 @@ use std::time::Instant;
 
 use smoothik::analytic::closed_form::SeedSet;
 use smoothik::analytic::closed_form_for;
-use smoothik::kinematics::fk::tool_pose;
-use smoothik::kinematics::Goal;
 use smoothik::model::robots;
 use smoothik::solve::auto::seeds::SplitMix64;
 use smoothik::solve::{Options, Solver, SolverWorkspace};
@@ -31,14 +29,7 @@ fn main() {
     println!("|---|---|---|---|---|");
     for name in ["panda", "iiwa14"] {
         let model = robots::load(name).expect("built-in");
-        let mut rng = SplitMix64::new(1);
-        let mut q = vec![0.0; model.dof()];
-        let goals: Vec<Goal> = (0..256)
-            .map(|_| {
-                rng.configuration(&model, &mut q);
-                Goal::Pose(tool_pose(&model, &q))
-            })
-            .collect();
+        let goals = SplitMix64::new(1).pose_goals(&model, 256);
         let mid = model.middle();
         let auto = Solver::new("auto").expect("registered");
         let options = Options::default();

@@ -48,6 +48,19 @@ impl SplitMix64 {
             *x = lo + (hi - lo) * self.next_f64();
         }
     }
+
+    /// `n` reachable full-pose goals: the tool poses (world frame) of `n`
+    /// uniform configurations within the limits ([`SplitMix64::configuration`]),
+    /// as the benchmarks draw them.
+    pub fn pose_goals(&mut self, model: &Model, n: usize) -> Vec<Goal> {
+        let mut q = vec![0.0; model.dof()];
+        (0..n)
+            .map(|_| {
+                self.configuration(model, &mut q);
+                Goal::Pose(crate::kinematics::fk::tool_pose(model, &q))
+            })
+            .collect()
+    }
 }
 
 /// The seed sequence of one solve: index 0 the start, then the analytic
