@@ -18,6 +18,7 @@ use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyList, PyString, PyTuple};
+use smallvec::SmallVec;
 
 /// numpy dtype kinds that are not real numbers: bool, complex, bytes,
 /// str, void, datetime, timedelta.
@@ -26,19 +27,23 @@ const NOT_REAL: &[u8] = b"bcSUVMm";
 /// Nesting depth of lists read without numpy (a batch of poses is 3).
 const MAX_LIST_DEPTH: usize = 4;
 
+/// A shape, inline up to the deepest nest read without numpy (no
+/// allocation for the shape of any argument of the microsecond calls).
+type Shape = SmallVec<[usize; MAX_LIST_DEPTH]>;
+
 /// Any array-like of real numbers: float64 arrays as they are; lists,
 /// tuples, integer and other float arrays converted to float64. Bools,
 /// complex values, strings, bytes and dates are rejected with a `TypeError`
 /// naming what was given (numpy would read `True` as 1.0, drop an imaginary
 /// part or parse a string silently).
 pub struct ArrayLike<'py> {
-    shape: Vec<usize>,
+    shape: Shape,
     data: Vec<f64>,
     _py: PhantomData<Python<'py>>,
 }
 
 impl<'py> ArrayLike<'py> {
-    fn new(shape: Vec<usize>, data: Vec<f64>) -> ArrayLike<'py> {
+    fn new(shape: Shape, data: Vec<f64>) -> ArrayLike<'py> {
         ArrayLike {
             shape,
             data,
@@ -107,7 +112,7 @@ impl<'a, 'py> FromPyObject<'a, 'py> for ArrayLike<'py> {
 /// A float64 array's shape and entries in row-major order (a copy: nothing
 /// keeps a reference into the array after this call).
 fn from_f64_array(array: &Bound<'_, PyArrayDyn<f64>>) -> ArrayLike<'static> {
-    let shape = array.shape().to_vec();
+    let shape = Shape::from_slice(array.shape());
     if array.is_c_contiguous() {
         if let Ok(data) = array.to_vec() {
             return ArrayLike::new(shape, data);
@@ -157,7 +162,7 @@ fn float64(py: Python<'_>) -> PyResult<&Bound<'_, PyAny>> {
 /// it.
 #[derive(Default)]
 struct Nested {
-    shape: Vec<usize>,
+    shape: Shape,
     /// Depth of the numbers, once the first is seen.
     leaf: Option<usize>,
     data: Vec<f64>,

@@ -108,6 +108,9 @@ pub struct Joint {
     pub offset: f64,
     /// Whether `axis` is a coordinate axis, precomputed for [`Joint::child_pose`].
     axis_kind: motion::AxisKind,
+    /// Whether `origin`'s rotation is a signed axis permutation, precomputed
+    /// for [`Joint::child_pose`].
+    origin_kind: motion::OriginKind,
 }
 
 impl Joint {
@@ -552,6 +555,7 @@ fn build_joint(specs: &[JointSpec], index: usize, var_of_joint: &[usize]) -> Res
         multiplier,
         offset,
         axis_kind: motion::AxisKind::of(&axis),
+        origin_kind: motion::OriginKind::of(&spec.origin),
     })
 }
 

@@ -3,7 +3,10 @@
 //!
 //! A rotation about a coordinate axis (every DH joint turns about its `z`)
 //! only mixes two columns of `parent * origin`; other axes use Rodrigues'
-//! formula. The result equals `parent * origin * motion(value)` to rounding.
+//! formula. An origin whose rotation is a signed permutation (every DH
+//! twist of 0 or ±pi/2, every URDF `rpy` of quarter turns) places the
+//! columns of `parent` instead of multiplying by them. The result equals
+//! `parent * origin * motion(value)` to rounding.
 
 use nalgebra::{Matrix3, Rotation3, Translation3, Vector3};
 
@@ -33,14 +36,54 @@ impl AxisKind {
     }
 }
 
+/// Entries of an origin rotation within this of 0 or ±1 count as exactly
+/// 0 or ±1 ([`OriginKind::of`]): `cos(pi/2)` is 6.1e-17 in `f64`, and
+/// placing columns instead of multiplying moves each entry of the product
+/// by at most this much (the product's own rounding is of the same size).
+const PERMUTATION_TOL: f64 = 1e-15;
+
+/// Whether a joint origin's rotation is a signed permutation of the axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum OriginKind {
+    /// Column `c` of the rotation is `sign * e_row` for `(row, sign)` at `c`.
+    Permutation([(usize, f64); 3]),
+    /// Any other rotation.
+    General,
+}
+
+impl OriginKind {
+    /// The kind of the rotation of `origin`.
+    pub(crate) fn of(origin: &Transform) -> OriginKind {
+        let m = origin.rotation.matrix();
+        let mut columns = [(0, 0.0); 3];
+        let mut used = [false; 3];
+        for (c, column) in columns.iter_mut().enumerate() {
+            let Some(row) = (0..3).find(|&r| (m[(r, c)].abs() - 1.0).abs() <= PERMUTATION_TOL)
+            else {
+                return OriginKind::General;
+            };
+            let rest_zero = (0..3).all(|r| r == row || m[(r, c)].abs() <= PERMUTATION_TOL);
+            if !rest_zero || used[row] {
+                return OriginKind::General;
+            }
+            used[row] = true;
+            *column = (row, m[(row, c)].signum());
+        }
+        OriginKind::Permutation(columns)
+    }
+}
+
 impl Joint {
     /// The pose of this joint's frame after its motion, given the pose
     /// `parent` of the previous joint's frame (after that joint's motion; the
     /// base for the first joint) and the joint value `value` (rad or m):
     /// `parent * origin * motion(value)`, in the frame `parent` is given in.
-    #[inline]
+    #[inline(always)]
     pub fn child_pose(&self, parent: &Transform, value: f64) -> Transform {
-        let m = compose(parent, &self.origin);
+        let m = match self.origin_kind {
+            OriginKind::Permutation(columns) => place_columns(parent, &self.origin, &columns),
+            OriginKind::General => compose(parent, &self.origin),
+        };
         match self.kind {
             JointKind::Prismatic => {
                 let t = m.translation.vector + m.rotation * (self.axis.into_inner() * value);
@@ -81,6 +124,25 @@ pub(crate) fn compose(a: &Transform, b: &Transform) -> Transform {
     )
 }
 
+/// `a * b` for `b` whose rotation is the signed permutation `columns`
+/// ([`OriginKind::Permutation`]): column `c` of the product's rotation is
+/// `sign * (column row of a)`; the translation is `a`'s plus `a`'s rotation
+/// of `b`'s.
+#[inline]
+fn place_columns(a: &Transform, b: &Transform, columns: &[(usize, f64); 3]) -> Transform {
+    let ra = &a.rotation.matrix().data.0;
+    let tb = &b.translation.vector.data.0[0];
+    let mut t = a.translation.vector.data.0[0];
+    for (i, ti) in t.iter_mut().enumerate() {
+        *ti += ra[0][i] * tb[0] + ra[1][i] * tb[1] + ra[2][i] * tb[2];
+    }
+    let r = columns.map(|(row, sign)| ra[row].map(|x| sign * x));
+    Transform::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        Rotation3::from_matrix_unchecked(Matrix3::from_data(nalgebra::ArrayStorage(r))),
+    )
+}
+
 /// `r * R_k(angle)` for a rotation about coordinate axis `k` (0 = x, 1 = y,
 /// 2 = z) whose other axes are `(i, j)` in cyclic order: column `k` is
 /// kept, columns `i` and `j` are rotated into each other.
@@ -100,22 +162,68 @@ fn rotate_columns(r: &Matrix3<f64>, i: usize, j: usize, angle: f64) -> Rotation3
 mod tests {
     use nalgebra::{Unit, Vector3};
 
-    use super::AxisKind;
+    use super::{AxisKind, OriginKind};
     use crate::model::transform::{rot_x, rpy, translation};
     use crate::model::{Joint, JointKind, Transform};
 
-    fn joint(kind: JointKind, axis: Vector3<f64>) -> Joint {
+    fn joint_at(kind: JointKind, axis: Vector3<f64>, origin: Transform) -> Joint {
         let axis = Unit::new_normalize(axis);
         Joint {
             name: "j".into(),
             kind,
-            origin: translation(0.1, -0.2, 0.3) * rot_x(0.4),
+            origin,
             axis,
             variable: 0,
             multiplier: 1.0,
             offset: 0.0,
             axis_kind: AxisKind::of(&axis),
+            origin_kind: OriginKind::of(&origin),
         }
+    }
+
+    fn joint(kind: JointKind, axis: Vector3<f64>) -> Joint {
+        joint_at(kind, axis, translation(0.1, -0.2, 0.3) * rot_x(0.4))
+    }
+
+    /// Every signed permutation of the axes (the 48 rotations and
+    /// reflections of the cube, quarter-turn `rpy` and DH twists among them)
+    /// is placed, not multiplied, and the pose still equals the product;
+    /// other rotations are general.
+    #[test]
+    fn permuted_origins_are_placed_and_equal_the_product() {
+        let parent =
+            Transform::from_parts(translation(0.5, 0.1, -0.3).translation, rpy(0.3, -1.1, 2.0));
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let mut placed = 0;
+        for (r, p, y) in itertools_grid([-2.0, -1.0, 0.0, 1.0, 2.0]) {
+            let origin = Transform::from_parts(
+                translation(0.1, -0.2, 0.3).translation,
+                rpy(r * quarter, p * quarter, y * quarter),
+            );
+            for axis in [Vector3::z(), Vector3::new(0.3, -0.4, 0.5)] {
+                let j = joint_at(JointKind::Revolute, axis, origin);
+                placed += usize::from(matches!(j.origin_kind, OriginKind::Permutation(_)));
+                for value in [-2.5, 0.0, 0.7] {
+                    let expected = parent * j.origin * j.motion(value);
+                    let diff = (expected.to_homogeneous()
+                        - j.child_pose(&parent, value).to_homogeneous())
+                    .abs()
+                    .max();
+                    assert!(diff < 1e-14, "rpy {r} {p} {y} axis {axis:?}: {diff}");
+                }
+            }
+        }
+        assert_eq!(placed, 2 * 125, "every quarter-turn rpy is a permutation");
+        let tilted =
+            Transform::from_parts(translation(0.0, 0.0, 0.0).translation, rpy(1e-9, 0.0, 0.0));
+        assert_eq!(OriginKind::of(&tilted), OriginKind::General);
+    }
+
+    fn itertools_grid(v: [f64; 5]) -> impl Iterator<Item = (f64, f64, f64)> {
+        v.into_iter().flat_map(move |a| {
+            v.into_iter()
+                .flat_map(move |b| v.into_iter().map(move |c| (a, b, c)))
+        })
     }
 
     #[test]
