@@ -10,7 +10,7 @@ Run: ``.venv/bin/python benchmarks/python_calls.py``. Prints microseconds per
 call with the machine, versions and load average, so the binding overhead can
 be compared with the criterion numbers of ``cargo bench -p smoothik --bench
 kinematics`` (and ``analytic``, ``auto``) in the same run. FK and friends:
-best of 5 timeit repeats of one call (one thread). Analytic and auto: the
+the fastest of 1,000 timeit blocks of 200 calls (one thread). Analytic and auto: the
 median over 256 goals (FK of seeded uniform random configurations within the
 limits, from the middle of the ranges), one call per goal, every answer checked
 (``auto``: the percentage valid, converged within limits by FK).
@@ -34,8 +34,11 @@ UR5_URDF = (
 )
 
 
-def per_call_us(fn, repeat: int = 5, number: int = 20000) -> float:
-    """Best-of-`repeat` time of one call, in microseconds."""
+def per_call_us(fn, repeat: int = 1000, number: int = 200) -> float:
+    """The fastest of `repeat` blocks of `number` calls, per call, in
+    microseconds: a block of 200 sub-microsecond calls lasts about 0.1 ms, so
+    on a shared machine some blocks run undisturbed, and the fastest is the
+    call's own cost (long blocks of 20,000 each held a preemption or two)."""
     return min(timeit.repeat(fn, repeat=repeat, number=number)) / number * 1e6
 
 
