@@ -33,8 +33,8 @@ fn random_pose(rng: &mut SplitMix64, reach: f64) -> Transform {
 }
 
 /// A random scene: boxes, balls, cylinders, capsules, a tilted floor, a
-/// point cloud, an object of two boxes; some link-object and link-link
-/// pairs allowed by the scene.
+/// slab, a point cloud of 5 to 150 points, an object of two boxes; some
+/// link-object and link-link pairs allowed by the scene.
 fn random_scene(seed: u64, links: &[&str], reach: f64) -> Scene {
     let mut rng = SplitMix64::new(seed);
     let mut scene = Scene::new();
@@ -72,8 +72,12 @@ fn random_scene(seed: u64, links: &[&str], reach: f64) -> Scene {
     scene
         .add_shape("floor", floor, Transform::identity())
         .unwrap();
-    let centers = (0..20)
-        .map(|_| Point3::new(0.1 * rng.next_f64(), 0.1 * rng.next_f64(), 0.0))
+    // From 5 to 150 points: the scene's element count falls on either side
+    // of the boolean check's switch from one pass to the grid.
+    let n_points = 5 + (rng.next_f64() * 145.0) as usize;
+    let spread = 0.1 + 0.5 * rng.next_f64();
+    let centers = (0..n_points)
+        .map(|_| Point3::new(spread * rng.next_f64(), spread * rng.next_f64(), 0.0))
         .collect();
     let cloud = Geometry::Spheres {
         centers,
@@ -81,6 +85,15 @@ fn random_scene(seed: u64, links: &[&str], reach: f64) -> Scene {
     };
     scene
         .add("cloud", cloud, random_pose(&mut rng, reach))
+        .unwrap();
+    // A slab below the base, too large for the grid's cells (visited by
+    // every query).
+    let slab = Shape::Box {
+        size: [3.0, 2.5, 0.1],
+    };
+    let depth = -0.35 - 0.3 * rng.next_f64();
+    scene
+        .add_shape("slab", slab, Transform::translation(0.1, -0.2, depth))
         .unwrap();
     let small = Shape::Box {
         size: [0.1, 0.05, 0.05],

@@ -7,6 +7,10 @@ use crate::collision::distance::segment;
 use crate::error::Result;
 use crate::model::Transform;
 
+/// Scenes with more world elements than this take the grid in the boolean
+/// check (`Checker::world_closer`).
+pub(crate) const GRID_MIN: usize = 64;
+
 impl Checker {
     /// Whether the robot at `q` is in collision with itself or the scene:
     /// some checked pair has a signed distance below `margin` (m) (0 for
@@ -61,18 +65,29 @@ impl Checker {
         false
     }
 
-    /// Whether some link is closer than its margin to some world element:
-    /// the elements whose boxes meet the box of the whole robot (every
-    /// link's bounding sphere, grown by its margin) first, then each link's
-    /// bounding sphere against each of them. (For one link at a time the
-    /// scene's hierarchy is the faster filter, as the nearest-pair search
-    /// uses it; for the whole arm in clutter, one pass over the elements'
-    /// boxes costs fewer instructions: measured with `collision_profile`.)
+    /// Whether some link is closer than its margin to some world element.
+    /// Up to [`GRID_MIN`] elements: the elements whose boxes meet the box
+    /// of the whole robot (every link's bounding sphere, grown by its
+    /// margin) are gathered once, then each link's bounding sphere is
+    /// tested against each of their boxes. Beyond: each link's bounding
+    /// sphere visits the elements that the scene's grid lists in the cells
+    /// it overlaps, so a link far from a large point cloud costs a few
+    /// cells, not one test per point. (Measured with `collision_profile`:
+    /// on 50 boxes the single pass costs fewer instructions than the grid.)
     fn world_closer(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
-        let (r, w) = (&self.robot, &self.world);
+        let w = &self.world;
         if w.elements.is_empty() {
-            return false;
+            false
+        } else if w.elements.len() <= GRID_MIN {
+            self.world_closer_pass(ws, margin)
+        } else {
+            self.world_closer_grid(ws, margin)
         }
+    }
+
+    /// [`Checker::world_closer`] by one pass over every element's box.
+    fn world_closer_pass(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
+        let (r, w) = (&self.robot, &self.world);
         let (mut lo, mut hi) = (
             nalgebra::Vector3::repeat(f64::INFINITY),
             nalgebra::Vector3::repeat(f64::NEG_INFINITY),
@@ -85,10 +100,10 @@ impl Checker {
         let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
         let mut near = std::mem::take(&mut ws.near);
         near.clear();
-        for e in 0..w.elements.len() {
-            let apart = (c.x - w.cx[e]).abs() > h.x + w.hx[e]
-                || (c.y - w.cy[e]).abs() > h.y + w.hy[e]
-                || (c.z - w.cz[e]).abs() > h.z + w.hz[e];
+        for (e, b) in w.boxes.iter().enumerate() {
+            let apart = (c.x - b[0]).abs() > h.x + b[3]
+                || (c.y - b[1]).abs() > h.y + b[4]
+                || (c.z - b[2]).abs() > h.z + b[5];
             if !apart {
                 near.push(e as u32);
             }
@@ -103,6 +118,27 @@ impl Checker {
         hit
     }
 
+    /// [`Checker::world_closer`] through the scene's grid.
+    fn world_closer_grid(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
+        let (r, w) = (&self.robot, &self.world);
+        let mut seen = std::mem::take(&mut ws.seen);
+        let hit = (0..r.len()).any(|l| {
+            let limit = margin + ws.inflate[l];
+            let reach = r.radius[l] + limit;
+            ws.stamp = ws.stamp.wrapping_add(1);
+            if ws.stamp == 0 {
+                seen.fill(0);
+                ws.stamp = 1;
+            }
+            let p = ws.centers[l].coords.into();
+            w.grid.query(p, reach, &mut seen, ws.stamp, |e| {
+                self.link_element_closer(ws, l, e, reach, limit)
+            })
+        });
+        ws.seen = seen;
+        hit
+    }
+
     /// Whether active link `l` is closer than `limit` to world element `e`
     /// (`reach`: its bounding sphere's radius plus `limit`).
     fn link_element_closer(
@@ -114,14 +150,7 @@ impl Checker {
         limit: f64,
     ) -> bool {
         let w = &self.world;
-        let c = ws.centers[l];
-        let dx = ((c.x - w.cx[e]).abs() - w.hx[e]).max(0.0);
-        let dy = ((c.y - w.cy[e]).abs() - w.hy[e]).max(0.0);
-        let dz = ((c.z - w.cz[e]).abs() - w.hz[e]).max(0.0);
-        // Outside the element's box, the box distance bounds the distance
-        // from below; inside it, nothing does.
-        let outside = dx * dx + dy * dy + dz * dz;
-        if outside > 0.0 && (reach <= 0.0 || outside >= reach * reach) {
+        if w.box_clear(&ws.centers[l].coords, reach, e) {
             return false;
         }
         let element = &w.elements[e];

@@ -85,10 +85,23 @@ impl Bvh {
         self.build(left + 1, mid, end, c, h);
     }
 
+    /// The squared distance (m^2) from `p` to node `k`'s box (0 inside).
+    #[inline]
+    fn gap2(&self, k: u32, p: &[f64; 3]) -> f64 {
+        let node = &self.nodes[k as usize];
+        let mut d2 = 0.0;
+        for ((&x, lo), hi) in p.iter().zip(node.lo).zip(node.hi) {
+            let d = (lo - x).max(x - hi).max(0.0);
+            d2 += d * d;
+        }
+        d2
+    }
+
     /// Calls `visit(e, radius)` for every element whose box may come
     /// within `*radius` of `p` (every element whose box holds `p`, none
     /// when `*radius <= 0` otherwise), until `visit` returns `true` (then
-    /// `query` does too). `visit` may shrink `*radius` as it goes.
+    /// `query` does too). `visit` may shrink `*radius` as it goes; the
+    /// nearer child of a node is visited first, so that it shrinks early.
     #[inline]
     pub(crate) fn query(
         &self,
@@ -104,23 +117,25 @@ impl Bvh {
         if self.nodes.is_empty() {
             return false;
         }
-        // Median splits keep the depth below log2(elements) + 1.
-        let mut stack = [0u32; 64];
+        let outside = |d2: f64, radius: f64| d2 > 0.0 && (radius <= 0.0 || d2 >= radius * radius);
+        // Median splits keep the depth below log2(elements) + 1 (32 for
+        // 2^32 elements); each level leaves at most one sibling on the stack.
+        let (mut stack, mut gaps) = ([0u32; 40], [0.0f64; 40]);
+        gaps[0] = self.gap2(0, &p);
         let mut top = 1;
         while top > 0 {
             top -= 1;
-            let node = &self.nodes[stack[top] as usize];
-            let mut d2 = 0.0;
-            for ((&x, lo), hi) in p.iter().zip(node.lo).zip(node.hi) {
-                let d = (lo - x).max(x - hi).max(0.0);
-                d2 += d * d;
-            }
-            if d2 > 0.0 && (*radius <= 0.0 || d2 >= *radius * *radius) {
+            let (k, d2) = (stack[top], gaps[top]);
+            if outside(d2, *radius) {
                 continue;
             }
+            let node = &self.nodes[k as usize];
             if node.count == 0 {
-                stack[top] = node.first + 1;
-                stack[top + 1] = node.first;
+                let (a, b) = (node.first, node.first + 1);
+                let (da, db) = (self.gap2(a, &p), self.gap2(b, &p));
+                let (near, far) = if da <= db { ((a, da), (b, db)) } else { ((b, db), (a, da)) };
+                (stack[top], gaps[top]) = far;
+                (stack[top + 1], gaps[top + 1]) = near;
                 top += 2;
                 continue;
             }

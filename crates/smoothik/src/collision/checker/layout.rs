@@ -8,6 +8,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::bvh::Bvh;
+use super::grid::Grid;
 use super::element::Local;
 use crate::collision::acm::pair_key;
 use crate::collision::model::CollisionModel;
@@ -116,6 +117,14 @@ impl RobotLayout {
     pub(crate) fn len(&self) -> usize {
         self.link.len()
     }
+
+    /// The side (m) of the world grid's cells: the mean diameter of the
+    /// links' bounding spheres (a link's sphere then overlaps about 8
+    /// cells), at least 2 cm.
+    pub(crate) fn grid_cell(&self) -> f64 {
+        let n = self.radius.len().max(1) as f64;
+        (2.0 * self.radius.iter().sum::<f64>() / n).max(0.02)
+    }
 }
 
 /// `reach[k][f]`: a bound on the distance from joint `k`'s axis origin
@@ -185,8 +194,10 @@ pub(crate) struct WorldLayout {
     pub elements: Vec<Element>,
     /// Each element's inverse pose and sphere closed form.
     pub local: Vec<Local>,
-    /// The hierarchy over the elements' boxes.
+    /// The hierarchy over the elements' boxes (nearest-pair search).
     pub bvh: Bvh,
+    /// The grid over the elements' boxes (boolean check).
+    pub grid: Grid,
     /// Axis-aligned box of each element: centre and half extents (infinite
     /// for a half-space), one array per coordinate.
     pub cx: Vec<f64>,
@@ -195,6 +206,12 @@ pub(crate) struct WorldLayout {
     pub hx: Vec<f64>,
     pub hy: Vec<f64>,
     pub hz: Vec<f64>,
+    /// The same boxes, one row per element (centre, then half extents):
+    /// one bounds check per element in the hot loops.
+    pub boxes: Vec<[f64; 6]>,
+    /// Per element: the radius (m) of a ball about its origin that holds
+    /// it (infinite for a half-space).
+    pub ball: Vec<f64>,
     /// Object names, by object index.
     pub objects: Vec<String>,
     /// `skip[active_link * words + object / 64]` bit `object % 64`: the
@@ -248,6 +265,11 @@ impl WorldLayout {
             }
         }
         out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
+        out.grid = Grid::new(
+            [&out.cx, &out.cy, &out.cz],
+            [&out.hx, &out.hy, &out.hz],
+            robot.grid_cell(),
+        );
         out.words = out.objects.len().div_ceil(64);
         out.skip = vec![0; out.words * robot.len()];
         let allowed: Vec<&(String, String)> = scene.allowed().iter().collect();
@@ -270,6 +292,14 @@ impl WorldLayout {
         self.hx.push(h.x);
         self.hy.push(h.y);
         self.hz.push(h.z);
+        self.boxes.push([c.x, c.y, c.z, h.x, h.y, h.z]);
+        self.ball.push(match shape {
+            Shape::Sphere { radius } => radius,
+            Shape::Capsule { radius, length } => radius + 0.5 * length,
+            Shape::Box { size } => 0.5 * Vector3::from(size).norm(),
+            Shape::Cylinder { radius, length } => radius.hypot(0.5 * length),
+            Shape::HalfSpace { .. } => f64::INFINITY,
+        });
         self.local.push(Local::new(&shape, &pose));
         self.elements.push(Element {
             shape,
@@ -278,9 +308,28 @@ impl WorldLayout {
         });
     }
 
+    /// Whether the point `c` (world) is at least `reach` (m) from element
+    /// `e`'s axis-aligned box, which holds the element: then nothing within
+    /// `reach` of `c` touches it. Inside the box nothing is decided (`false`).
+    #[inline(always)]
+    pub(crate) fn box_clear(&self, c: &Vector3<f64>, reach: f64, e: usize) -> bool {
+        box_clear(&self.boxes[e], c, reach)
+    }
+
     /// Whether the scene allows active link `link` and object `object` to touch.
     #[inline]
     pub(crate) fn skipped(&self, link: usize, object: usize) -> bool {
         self.words > 0 && self.skip[link * self.words + object / 64] & (1 << (object % 64)) != 0
     }
+}
+
+/// Whether the point `c` is at least `reach` (m) from the axis-aligned box
+/// `b` (centre, then half extents); inside the box, `false`.
+#[inline(always)]
+pub(crate) fn box_clear(b: &[f64; 6], c: &Vector3<f64>, reach: f64) -> bool {
+    let dx = ((c.x - b[0]).abs() - b[3]).max(0.0);
+    let dy = ((c.y - b[1]).abs() - b[4]).max(0.0);
+    let dz = ((c.z - b[2]).abs() - b[5]).max(0.0);
+    let outside = dx * dx + dy * dy + dz * dz;
+    outside > 0.0 && (reach <= 0.0 || outside >= reach * reach)
 }

@@ -4,7 +4,9 @@
 //! threads; each thread keeps a [`CollisionWorkspace`]. Every query first
 //! runs forward kinematics into the workspace, then a broad phase (each
 //! link's bounding sphere against the other links' and against the world
-//! elements' axis-aligned boxes) and the closed forms of
+//! elements' axis-aligned boxes, found through a uniform grid for the
+//! boolean check and a bounding volume hierarchy for distances) and the
+//! closed forms of
 //! [`crate::collision::distance`] on the pairs that survive it; links
 //! covered by spheres only take the sphere fast paths (`spheres.rs`: each
 //! sphere against the other side's bounding sphere first, boxes in their
@@ -26,6 +28,7 @@ mod batch;
 mod boolean;
 mod bvh;
 mod element;
+mod grid;
 mod layout;
 mod nearest;
 mod search;
@@ -95,14 +98,17 @@ pub struct CollisionWorkspace {
     inflate: Vec<f64>,
     /// Indices of the world elements near the whole robot (boolean check).
     near: Vec<u32>,
+    /// Per world element: the stamp of the last grid query that visited it.
+    seen: Vec<u32>,
+    /// The stamp of the current grid query (never 0 once queried).
+    stamp: u32,
     /// Lower bounds of every candidate pair (nearest-pair search).
     bounds: Vec<f64>,
-    /// Per proxy: its centre in the world (m), for links of spheres only.
+    /// Per proxy: its centre in the world (m), for the spheres of links of
+    /// spheres only that the last filter let through.
     wx: Vec<f64>,
     wy: Vec<f64>,
     wz: Vec<f64>,
-    /// Per active link: `wx`/`wy`/`wz` hold its spheres for this query.
-    placed: Vec<bool>,
     /// Sphere indices near the other side of a pair (scratch).
     near_a: Vec<u32>,
     near_b: Vec<u32>,
@@ -149,10 +155,11 @@ impl Checker {
             inflate: vec![0.0; n],
             bounds: Vec::with_capacity(self.world.self_pairs.len() + self.world.elements.len()),
             near: Vec::with_capacity(self.world.elements.len()),
+            seen: vec![0; self.world.elements.len()],
+            stamp: 0,
             wx: vec![0.0; self.robot.proxies.len()],
             wy: vec![0.0; self.robot.proxies.len()],
             wz: vec![0.0; self.robot.proxies.len()],
-            placed: vec![false; n],
             near_a: Vec::with_capacity(self.robot.proxies.len()),
             near_b: Vec::with_capacity(self.robot.proxies.len()),
         }
@@ -194,7 +201,6 @@ impl Checker {
             let frame = &ws.kinematics.frames[self.robot.frame[l]];
             ws.centers[l] = frame * self.robot.center[l];
             ws.ready[l] = false;
-            ws.placed[l] = false;
         }
     }
 

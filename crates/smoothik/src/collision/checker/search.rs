@@ -117,11 +117,7 @@ impl Checker {
             return;
         }
         let c = ws.centers[l];
-        let dx = ((c.x - w.cx[e]).abs() - w.hx[e]).max(0.0);
-        let dy = ((c.y - w.cy[e]).abs() - w.hy[e]).max(0.0);
-        let dz = ((c.z - w.cz[e]).abs() - w.hz[e]).max(0.0);
-        let outside = dx * dx + dy * dy + dz * dz;
-        if outside > 0.0 && outside.sqrt() - r.radius[l] >= best.distance {
+        if w.box_clear(&c.coords, r.radius[l] + best.distance, e) {
             return;
         }
         // The signed distance is 1-Lipschitz: no point of the link's

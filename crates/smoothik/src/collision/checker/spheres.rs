@@ -1,66 +1,93 @@
 //! The fast paths of links covered by spheres only (the fitted built-ins,
-//! spherized URDFs, cuRobo sphere files): the spheres' world centres as
-//! coordinate arrays, each sphere first tested against the other side's
-//! bounding sphere, squared distances where they decide, and a square root
-//! only for a candidate nearest pair.
+//! spherized URDFs, cuRobo sphere files): the spheres as coordinate arrays
+//! in their link's frame, each first tested there against a ball about
+//! the other side (its bounding sphere, or the ball about a world
+//! element's centre that holds it), so that only the few spheres that
+//! survive are moved to the world; squared distances where they decide,
+//! and a square root only for a candidate nearest pair.
 //!
 //! Each answer is the one the general closed forms give on the same
 //! spheres (`tests/collision_checker_plain.rs` compares them on random
 //! configurations and scenes).
 
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 
 use super::element::{sphere_shape_closer, sphere_shape_distance};
 use super::{Checker, CollisionWorkspace};
 
 impl Checker {
-    /// The world centres of active link `l`'s spheres, computed once per query.
-    #[inline]
-    pub(super) fn place_spheres(&self, ws: &mut CollisionWorkspace, l: usize) {
-        if ws.placed[l] {
-            return;
-        }
+    /// Into `out`: the spheres of active link `l` that may be closer than
+    /// `cut` (m) to the ball of centre `c` (world) and radius `radius` (m),
+    /// decided in the link's frame (the ball's centre is moved there, not
+    /// the spheres); each survivor's world centre is left in `ws.wx`,
+    /// `ws.wy`, `ws.wz`.
+    fn spheres_near_ball(
+        &self,
+        ws: &mut CollisionWorkspace,
+        l: usize,
+        c: &Point3<f64>,
+        radius: f64,
+        cut: f64,
+        out: &mut Vec<u32>,
+    ) {
         let r = &self.robot;
         let f = &ws.kinematics.frames[r.frame[l]];
         let (m, t) = (f.rotation.matrix(), f.translation.vector);
+        let p = f.inverse_transform_point(c);
+        out.clear();
         let (start, end) = r.range[l];
-        for k in start..end {
-            let (x, y, z) = (r.sx[k], r.sy[k], r.sz[k]);
-            ws.wx[k] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
-            ws.wy[k] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
-            ws.wz[k] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
+        let local = r.sx[start..end]
+            .iter()
+            .zip(&r.sy[start..end])
+            .zip(&r.sz[start..end])
+            .zip(&r.sr[start..end]);
+        for (k, (((&x, &y), &z), &sr)) in (start..).zip(local) {
+            let reach = sr + radius + cut;
+            let (dx, dy, dz) = (x - p.x, y - p.y, z - p.z);
+            if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
+                ws.wx[k] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
+                ws.wy[k] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
+                ws.wz[k] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
+                out.push(k as u32);
+            }
         }
-        ws.placed[l] = true;
     }
 
-    /// Sphere `k`'s world centre (placed).
-    #[inline]
-    fn sphere_center(ws: &CollisionWorkspace, k: usize) -> Vector3<f64> {
-        Vector3::new(ws.wx[k], ws.wy[k], ws.wz[k])
-    }
-
-    /// Into `out`: the spheres of active link `l` closer than `cut` to the
-    /// bounding sphere of active link `other` (a bound on their distance
-    /// to anything of `other`).
+    /// Into `out`: the spheres of active link `l` that may be closer than
+    /// `cut` to active link `other` (its bounding sphere bounds their
+    /// distance to anything of it), placed.
     fn spheres_near(
         &self,
-        ws: &CollisionWorkspace,
+        ws: &mut CollisionWorkspace,
         l: usize,
         other: usize,
         cut: f64,
         out: &mut Vec<u32>,
     ) {
-        let r = &self.robot;
-        let c = ws.centers[other];
-        out.clear();
-        let (start, end) = r.range[l];
-        for k in start..end {
-            let reach = r.sr[k] + r.radius[other] + cut;
-            let (dx, dy, dz) = (ws.wx[k] - c.x, ws.wy[k] - c.y, ws.wz[k] - c.z);
-            if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
-                out.push(k as u32);
-            }
-        }
+        let (c, radius) = (ws.centers[other], self.robot.radius[other]);
+        self.spheres_near_ball(ws, l, &c, radius, cut, out);
+    }
+
+    /// Into `out`: the spheres of active link `l` that may be closer than
+    /// `cut` to world element `e` (the ball about its centre that holds
+    /// it), placed.
+    fn spheres_near_element(
+        &self,
+        ws: &mut CollisionWorkspace,
+        l: usize,
+        e: usize,
+        cut: f64,
+        out: &mut Vec<u32>,
+    ) {
+        let w = &self.world;
+        let c = Point3::from(w.elements[e].pose.translation.vector);
+        self.spheres_near_ball(ws, l, &c, w.ball[e], cut, out);
+    }
+
+    /// Sphere `k`'s world centre (placed by [`Checker::spheres_near_ball`]).
+    #[inline]
+    fn sphere_center(ws: &CollisionWorkspace, k: usize) -> Vector3<f64> {
+        Vector3::new(ws.wx[k], ws.wy[k], ws.wz[k])
     }
 
     /// Whether some sphere of active link `i` is closer than `limit` to
@@ -72,8 +99,6 @@ impl Checker {
         j: usize,
         limit: f64,
     ) -> bool {
-        self.place_spheres(ws, i);
-        self.place_spheres(ws, j);
         let (mut near_i, mut near_j) = (
             std::mem::take(&mut ws.near_a),
             std::mem::take(&mut ws.near_b),
@@ -107,14 +132,18 @@ impl Checker {
         e: usize,
         limit: f64,
     ) -> bool {
-        self.place_spheres(ws, l);
+        let mut near = std::mem::take(&mut ws.near_a);
+        self.spheres_near_element(ws, l, e, limit, &mut near);
         let (r, w) = (&self.robot, &self.world);
         let (local, element) = (&w.local[e], &w.elements[e]);
-        let (start, end) = r.range[l];
-        (start..end).any(|k| {
+        let hit = near.iter().any(|&k| {
+            let k = k as usize;
             let c = Self::sphere_center(ws, k);
-            sphere_shape_closer(local, &c, r.sr[k], &element.pose, &element.shape, limit)
-        })
+            !w.box_clear(&c, r.sr[k] + limit, e)
+                && sphere_shape_closer(local, &c, r.sr[k], &element.pose, &element.shape, limit)
+        });
+        ws.near_a = near;
+        hit
     }
 
     /// The nearest pair of spheres of active links `i` and `j` (covered by
@@ -127,14 +156,16 @@ impl Checker {
         j: usize,
         mut cut: f64,
     ) -> Option<(f64, usize, usize)> {
-        self.place_spheres(ws, i);
-        self.place_spheres(ws, j);
         let (mut near_i, mut near_j) = (
             std::mem::take(&mut ws.near_a),
             std::mem::take(&mut ws.near_b),
         );
         self.spheres_near(ws, i, j, cut, &mut near_i);
-        self.spheres_near(ws, j, i, cut, &mut near_j);
+        if !near_i.is_empty() {
+            self.spheres_near(ws, j, i, cut, &mut near_j);
+        } else {
+            near_j.clear();
+        }
         let sr = &self.robot.sr;
         let mut best = None;
         for &a in &near_i {
@@ -166,19 +197,24 @@ impl Checker {
         e: usize,
         mut cut: f64,
     ) -> Option<(f64, usize)> {
-        self.place_spheres(ws, l);
+        let mut near = std::mem::take(&mut ws.near_a);
+        self.spheres_near_element(ws, l, e, cut, &mut near);
         let (r, w) = (&self.robot, &self.world);
         let (local, element) = (&w.local[e], &w.elements[e]);
-        let (start, end) = r.range[l];
         let mut best = None;
-        for k in start..end {
+        for &k in &near {
+            let k = k as usize;
             let c = Self::sphere_center(ws, k);
+            if w.box_clear(&c, r.sr[k] + cut, e) {
+                continue;
+            }
             let d = sphere_shape_distance(local, &c, r.sr[k], &element.pose, &element.shape);
             if d < cut {
                 cut = d;
                 best = Some((d, k));
             }
         }
+        ws.near_a = near;
         best
     }
 }
