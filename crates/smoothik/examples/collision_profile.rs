@@ -11,7 +11,10 @@
 //! `check_free`, `check_self`, `distance`) on each of the benchmark's 1,024
 //! configurations ROUNDS times (default 1) and prints a checksum; the
 //! instructions of the `run_*` function divided by `1024 x ROUNDS` are the
-//! cost of one query.
+//! cost of one query. `batch` runs `in_collision_batch` on 65,536 rows (the
+//! 1,024 repeated) ROUNDS times on rayon's pool (`RAYON_NUM_THREADS=2` for
+//! 2 threads) and prints the wall-clock rate, for a quick figure where
+//! criterion would take too long to build.
 
 #[path = "../benches/common/collision_scene.rs"]
 mod collision_scene;
@@ -53,6 +56,32 @@ fn run_distance(c: &Checker, ws: &mut CollisionWorkspace, base: &Transform, qs: 
     sum
 }
 
+#[inline(never)]
+fn run_batch(c: &Checker, qs: &[f64], rounds: usize) -> f64 {
+    let n = 65_536;
+    let rows = qs.len() / c.model().dof();
+    let batch: Vec<f64> = (0..n)
+        .flat_map(|r| {
+            let k = r % rows;
+            qs[k * c.model().dof()..(k + 1) * c.model().dof()].to_vec()
+        })
+        .collect();
+    let mut out = vec![false; n];
+    c.in_collision_batch(&batch, &[], 0.0, &mut out).unwrap();
+    let start = std::time::Instant::now();
+    for _ in 0..rounds {
+        c.in_collision_batch(black_box(&batch), &[], 0.0, &mut out)
+            .unwrap();
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    println!(
+        "batch: {:.3} M configurations/s ({} threads)",
+        (n * rounds) as f64 / seconds / 1e6,
+        rayon::current_num_threads()
+    );
+    out.iter().filter(|&&x| x).count() as f64
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let query = args.get(1).map_or("check", String::as_str);
@@ -84,6 +113,7 @@ fn main() {
             "check" | "check_free" => run_check(&checker, &mut ws, &base, &qs),
             "check_self" => run_check(&bare, &mut ws_bare, &base, &qs),
             "distance" => run_distance(&checker, &mut ws, &base, &qs),
+            "batch" => run_batch(&checker, &qs, 1),
             other => panic!("unknown query {other:?}"),
         };
     }

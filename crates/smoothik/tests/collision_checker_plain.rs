@@ -73,7 +73,8 @@ fn random_scene(seed: u64, links: &[&str], reach: f64) -> Scene {
         .add_shape("floor", floor, Transform::identity())
         .unwrap();
     // From 5 to 150 points: the scene's element count falls on either side
-    // of the boolean check's switch from one pass to the grid.
+    // of the nearest-pair search's switch from one pass over the boxes to
+    // the hierarchy (64 elements).
     let n_points = 5 + (rng.next_f64() * 145.0) as usize;
     let spread = 0.1 + 0.5 * rng.next_f64();
     let centers = (0..n_points)
@@ -86,8 +87,7 @@ fn random_scene(seed: u64, links: &[&str], reach: f64) -> Scene {
     scene
         .add("cloud", cloud, random_pose(&mut rng, reach))
         .unwrap();
-    // A slab below the base, too large for the grid's cells (visited by
-    // every query).
+    // A slab below the base, wider than the robot's reach.
     let slab = Shape::Box {
         size: [3.0, 2.5, 0.1],
     };
@@ -239,11 +239,14 @@ fn agree(checker: &Checker, scene: Option<&Scene>, q: &[f64]) -> Result<(), Test
             prop_assert_eq!(
                 hit,
                 d < margin,
-                "{} q={:?} margin {}: d {}",
+                "{} q={:?} margin {}: d {} between {} and {:?} (scene: {})",
                 name,
                 q,
                 margin,
-                d
+                d,
+                best.0,
+                best.1,
+                scene.is_some()
             );
         }
     }

@@ -2,14 +2,11 @@
 //! at the first such pair.
 
 use super::element::proxy_closer;
+use super::layout::box_clear;
 use super::{Checker, CollisionWorkspace};
 use crate::collision::distance::segment;
 use crate::error::Result;
 use crate::model::Transform;
-
-/// Scenes with more world elements than this take the grid in the boolean
-/// check (`Checker::world_closer`).
-pub(crate) const GRID_MIN: usize = 64;
 
 impl Checker {
     /// Whether the robot at `q` is in collision with itself or the scene:
@@ -45,17 +42,19 @@ impl Checker {
     /// ws.inflate[a] + ws.inflate[b]` (inflation per active link, 0 for the
     /// world), at the configuration last placed.
     pub(super) fn any_closer(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
-        let r = &self.robot;
         // The world first: in a cluttered scene most collisions are there,
         // and the check stops at the first.
         if self.world_closer(ws, margin) {
             return true;
         }
-        for &(i, j) in &self.world.self_pairs {
+        let pairs = self.world.self_pairs.iter().zip(&self.world.self_reach);
+        for (&(i, j), &sum) in pairs {
             let (i, j) = (i as usize, j as usize);
             let limit = margin + ws.inflate[i] + ws.inflate[j];
-            let gap = (ws.centers[i] - ws.centers[j]).norm() - r.radius[i] - r.radius[j];
-            if gap >= limit {
+            // Bounding spheres apart by `limit` or more: nothing to look at.
+            let reach = sum + limit;
+            let d2 = (ws.centers[i] - ws.centers[j]).norm_squared();
+            if reach <= 0.0 || d2 >= reach * reach {
                 continue;
             }
             if self.pair_closer(ws, i, j, limit) {
@@ -65,28 +64,37 @@ impl Checker {
         false
     }
 
-    /// Whether some link is closer than its margin to some world element.
-    /// Up to [`GRID_MIN`] elements: the elements whose boxes meet the box
-    /// of the whole robot (every link's bounding sphere, grown by its
-    /// margin) are gathered once, then each link's bounding sphere is
-    /// tested against each of their boxes. Beyond: each link's bounding
-    /// sphere visits the elements that the scene's grid lists in the cells
-    /// it overlaps, so a link far from a large point cloud costs a few
-    /// cells, not one test per point. (Measured with `collision_profile`:
-    /// on 50 boxes the single pass costs fewer instructions than the grid.)
+    /// Whether some link is closer than its margin to some world element:
+    /// the elements whose boxes meet the box of the whole robot (every
+    /// link's bounding sphere, grown by its margin) are gathered once, then
+    /// each link's bounding sphere is tested against each of their boxes.
     fn world_closer(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
-        let w = &self.world;
-        if w.elements.is_empty() {
-            false
-        } else if w.elements.len() <= GRID_MIN {
-            self.world_closer_pass(ws, margin)
-        } else {
-            self.world_closer_grid(ws, margin)
+        if self.world.elements.is_empty() {
+            return false;
         }
+        let r = &self.robot;
+        self.gather_near(ws, margin);
+        let (near, boxes) = (
+            std::mem::take(&mut ws.near),
+            std::mem::take(&mut ws.near_boxes),
+        );
+        let hit = (0..r.len()).any(|l| {
+            let limit = margin + ws.inflate[l];
+            let reach = r.radius[l] + limit;
+            let c = ws.centers[l].coords;
+            near.iter().zip(&boxes).any(|(&e, b)| {
+                !box_clear(b, &c, reach) && self.link_element_closer(ws, l, e as usize, limit)
+            })
+        });
+        (ws.near, ws.near_boxes) = (near, boxes);
+        hit
     }
 
-    /// [`Checker::world_closer`] by one pass over every element's box.
-    fn world_closer_pass(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
+    /// Into `ws.near` and `ws.near_boxes`: the world elements (and their
+    /// boxes) that meet the box of the whole robot, every link's bounding
+    /// sphere grown by `margin + ws.inflate[l]` (every element when that
+    /// is not finite).
+    pub(super) fn gather_near(&self, ws: &mut CollisionWorkspace, margin: f64) {
         let (r, w) = (&self.robot, &self.world);
         let (mut lo, mut hi) = (
             nalgebra::Vector3::repeat(f64::INFINITY),
@@ -98,61 +106,31 @@ impl Checker {
             hi = hi.sup(&(ws.centers[l].coords.add_scalar(reach)));
         }
         let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
-        let mut near = std::mem::take(&mut ws.near);
-        near.clear();
+        let every = !(c.iter().chain(&h).all(|x| x.is_finite()));
+        ws.near.clear();
+        ws.near_boxes.clear();
         for (e, b) in w.boxes.iter().enumerate() {
-            let apart = (c.x - b[0]).abs() > h.x + b[3]
-                || (c.y - b[1]).abs() > h.y + b[4]
-                || (c.z - b[2]).abs() > h.z + b[5];
-            if !apart {
-                near.push(e as u32);
+            // `|`, not `||`: three compares and no branch between them.
+            let apart = ((c.x - b[0]).abs() > h.x + b[3])
+                | ((c.y - b[1]).abs() > h.y + b[4])
+                | ((c.z - b[2]).abs() > h.z + b[5]);
+            if every || !apart {
+                ws.near.push(e as u32);
+                ws.near_boxes.push(*b);
             }
         }
-        let hit = (0..r.len()).any(|l| {
-            let limit = margin + ws.inflate[l];
-            let reach = r.radius[l] + limit;
-            near.iter()
-                .any(|&e| self.link_element_closer(ws, l, e as usize, reach, limit))
-        });
-        ws.near = near;
-        hit
-    }
-
-    /// [`Checker::world_closer`] through the scene's grid.
-    fn world_closer_grid(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
-        let (r, w) = (&self.robot, &self.world);
-        let mut seen = std::mem::take(&mut ws.seen);
-        let hit = (0..r.len()).any(|l| {
-            let limit = margin + ws.inflate[l];
-            let reach = r.radius[l] + limit;
-            ws.stamp = ws.stamp.wrapping_add(1);
-            if ws.stamp == 0 {
-                seen.fill(0);
-                ws.stamp = 1;
-            }
-            let p = ws.centers[l].coords.into();
-            w.grid.query(p, reach, &mut seen, ws.stamp, |e| {
-                self.link_element_closer(ws, l, e, reach, limit)
-            })
-        });
-        ws.seen = seen;
-        hit
     }
 
     /// Whether active link `l` is closer than `limit` to world element `e`
-    /// (`reach`: its bounding sphere's radius plus `limit`).
+    /// (after the cheap test of its bounding sphere against the element's box).
     fn link_element_closer(
         &self,
         ws: &mut CollisionWorkspace,
         l: usize,
         e: usize,
-        reach: f64,
         limit: f64,
     ) -> bool {
         let w = &self.world;
-        if w.box_clear(&ws.centers[l].coords, reach, e) {
-            return false;
-        }
         let element = &w.elements[e];
         if w.skipped(l, element.object) {
             return false;

@@ -5,6 +5,12 @@
 //! Elements without a finite box (half-spaces) are kept aside and always
 //! visited.
 
+/// Scenes of up to this many world elements are searched for the nearest
+/// pair by one pass over the elements' boxes (fewer instructions on 50
+/// boxes, measured with `collision_profile`); larger ones (point clouds)
+/// through the hierarchy, which is built only for them.
+pub(crate) const PASS_MAX: usize = 64;
+
 /// Most elements in a leaf.
 const LEAF: usize = 4;
 
@@ -133,7 +139,11 @@ impl Bvh {
             if node.count == 0 {
                 let (a, b) = (node.first, node.first + 1);
                 let (da, db) = (self.gap2(a, &p), self.gap2(b, &p));
-                let (near, far) = if da <= db { ((a, da), (b, db)) } else { ((b, db), (a, da)) };
+                let (near, far) = if da <= db {
+                    ((a, da), (b, db))
+                } else {
+                    ((b, db), (a, da))
+                };
                 (stack[top], gaps[top]) = far;
                 (stack[top + 1], gaps[top + 1]) = near;
                 top += 2;

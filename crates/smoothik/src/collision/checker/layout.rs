@@ -8,7 +8,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::bvh::Bvh;
-use super::grid::Grid;
+use super::bvh::PASS_MAX;
 use super::element::Local;
 use crate::collision::acm::pair_key;
 use crate::collision::model::CollisionModel;
@@ -117,14 +117,6 @@ impl RobotLayout {
     pub(crate) fn len(&self) -> usize {
         self.link.len()
     }
-
-    /// The side (m) of the world grid's cells: the mean diameter of the
-    /// links' bounding spheres (a link's sphere then overlaps about 8
-    /// cells), at least 2 cm.
-    pub(crate) fn grid_cell(&self) -> f64 {
-        let n = self.radius.len().max(1) as f64;
-        (2.0 * self.radius.iter().sum::<f64>() / n).max(0.02)
-    }
 }
 
 /// `reach[k][f]`: a bound on the distance from joint `k`'s axis origin
@@ -194,10 +186,9 @@ pub(crate) struct WorldLayout {
     pub elements: Vec<Element>,
     /// Each element's inverse pose and sphere closed form.
     pub local: Vec<Local>,
-    /// The hierarchy over the elements' boxes (nearest-pair search).
+    /// The hierarchy over the elements' boxes (nearest-pair search; empty
+    /// up to [`PASS_MAX`] elements).
     pub bvh: Bvh,
-    /// The grid over the elements' boxes (boolean check).
-    pub grid: Grid,
     /// Axis-aligned box of each element: centre and half extents (infinite
     /// for a half-space), one array per coordinate.
     pub cx: Vec<f64>,
@@ -221,6 +212,8 @@ pub(crate) struct WorldLayout {
     /// Pairs of active links to check (neither the robot's ACM nor the
     /// scene allows them).
     pub self_pairs: Vec<(u32, u32)>,
+    /// Per self pair: the sum of its links' bounding radii (m).
+    pub self_reach: Vec<f64>,
 }
 
 impl WorldLayout {
@@ -241,6 +234,7 @@ impl WorldLayout {
                 let (a, b) = (names[i], names[j]);
                 if !collision.acm().is_disabled(a, b) && !allows(a, b) {
                     out.self_pairs.push((i as u32, j as u32));
+                    out.self_reach.push(robot.radius[i] + robot.radius[j]);
                 }
             }
         }
@@ -264,12 +258,9 @@ impl WorldLayout {
                 }
             }
         }
-        out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
-        out.grid = Grid::new(
-            [&out.cx, &out.cy, &out.cz],
-            [&out.hx, &out.hy, &out.hz],
-            robot.grid_cell(),
-        );
+        if out.elements.len() > PASS_MAX {
+            out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
+        }
         out.words = out.objects.len().div_ceil(64);
         out.skip = vec![0; out.words * robot.len()];
         let allowed: Vec<&(String, String)> = scene.allowed().iter().collect();

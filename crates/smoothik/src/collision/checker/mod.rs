@@ -4,12 +4,13 @@
 //! threads; each thread keeps a [`CollisionWorkspace`]. Every query first
 //! runs forward kinematics into the workspace, then a broad phase (each
 //! link's bounding sphere against the other links' and against the world
-//! elements' axis-aligned boxes, found through a uniform grid for the
-//! boolean check and a bounding volume hierarchy for distances) and the
-//! closed forms of
+//! elements' axis-aligned boxes, gathered by one pass over them, or found
+//! through a bounding volume hierarchy for the distances of large scenes)
+//! and the closed forms of
 //! [`crate::collision::distance`] on the pairs that survive it; links
 //! covered by spheres only take the sphere fast paths (`spheres.rs`: each
-//! sphere against the other side's bounding sphere first, boxes in their
+//! sphere tested in its link's frame against a ball about the other side
+//! first, so that only the survivors are moved to the world; boxes in their
 //! own frames). Pairs that the robot's ACM or the scene allows are never
 //! looked at (the pairs to check are listed once, when the checker is
 //! built). No query allocates.
@@ -28,7 +29,6 @@ mod batch;
 mod boolean;
 mod bvh;
 mod element;
-mod grid;
 mod layout;
 mod nearest;
 mod search;
@@ -98,10 +98,8 @@ pub struct CollisionWorkspace {
     inflate: Vec<f64>,
     /// Indices of the world elements near the whole robot (boolean check).
     near: Vec<u32>,
-    /// Per world element: the stamp of the last grid query that visited it.
-    seen: Vec<u32>,
-    /// The stamp of the current grid query (never 0 once queried).
-    stamp: u32,
+    /// Their boxes (centre, half extents), in the same order.
+    near_boxes: Vec<[f64; 6]>,
     /// Lower bounds of every candidate pair (nearest-pair search).
     bounds: Vec<f64>,
     /// Per proxy: its centre in the world (m), for the spheres of links of
@@ -155,8 +153,7 @@ impl Checker {
             inflate: vec![0.0; n],
             bounds: Vec::with_capacity(self.world.self_pairs.len() + self.world.elements.len()),
             near: Vec::with_capacity(self.world.elements.len()),
-            seen: vec![0; self.world.elements.len()],
-            stamp: 0,
+            near_boxes: Vec::with_capacity(self.world.elements.len()),
             wx: vec![0.0; self.robot.proxies.len()],
             wy: vec![0.0; self.robot.proxies.len()],
             wz: vec![0.0; self.robot.proxies.len()],

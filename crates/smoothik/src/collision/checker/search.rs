@@ -1,12 +1,17 @@
 //! The nearest checked pair by bound and prune: a lower bound for every
 //! candidate (link bounding spheres against each other; each link's
-//! bounding sphere against the scene's hierarchy of boxes, then against
-//! the element's box and the element in its own frame), the self pair of
-//! least bound solved first, then only the candidates whose bound is below
-//! the least distance found so far. Links of spheres only compare distances
+//! bounding sphere against the elements' boxes, then against the element
+//! in its own frame), the self pair of least bound solved first, then only
+//! the candidates whose bound is below the least distance found so far.
+//! The world candidates come from one pass over the elements' boxes that
+//! the whole robot's box, grown by that distance, meets (up to
+//! [`PASS_MAX`] elements), or from each link's query of the scene's
+//! hierarchy with a radius shrinking as it goes (larger scenes). Links of spheres only compare distances
 //! of spheres; the witness points and normal are computed once, for the
 //! winning pair, by the general closed forms.
 
+use super::bvh::PASS_MAX;
+use super::layout::box_clear;
 use super::{Checker, CollisionWorkspace, PairContact, PairEnd};
 use crate::collision::distance::{proxy_proxy, proxy_shape};
 
@@ -44,8 +49,8 @@ impl Best {
 impl Checker {
     /// The nearest checked pair at the configuration last placed, `None`
     /// when nothing is checked: the self pair of least bound first, then
-    /// each link against the scene's hierarchy with the radius shrinking
-    /// to the least distance so far, then the other self pairs.
+    /// each link against the world elements near it (see the module's
+    /// notes), then the other self pairs.
     pub(super) fn nearest_pair(&self, ws: &mut CollisionWorkspace) -> Option<PairContact> {
         let (r, w) = (&self.robot, &self.world);
         ws.bounds.clear();
@@ -63,12 +68,34 @@ impl Checker {
             let (i, j) = w.self_pairs[k];
             self.solve_self_pair(ws, i as usize, j as usize, &mut best);
         }
-        if !w.elements.is_empty() {
+        if w.elements.is_empty() {
+        } else if w.elements.len() <= PASS_MAX {
+            // Small scenes: the elements that the whole robot's box, grown
+            // by the best distance so far, meets; each link against their
+            // boxes.
+            ws.inflate.fill(0.0);
+            self.gather_near(ws, best.distance);
+            let (near, boxes) = (
+                std::mem::take(&mut ws.near),
+                std::mem::take(&mut ws.near_boxes),
+            );
+            for l in 0..r.len() {
+                let c = ws.centers[l].coords;
+                for (&e, b) in near.iter().zip(&boxes) {
+                    if !box_clear(b, &c, r.radius[l] + best.distance) {
+                        self.solve_link_element(ws, l, e as usize, &mut best);
+                    }
+                }
+            }
+            (ws.near, ws.near_boxes) = (near, boxes);
+        } else {
             for l in 0..r.len() {
                 let mut reach = r.radius[l] + best.distance;
                 let p = ws.centers[l].coords.into();
                 w.bvh.query(p, &mut reach, |e, reach| {
-                    self.solve_link_element(ws, l, e, &mut best);
+                    if !w.box_clear(&ws.centers[l].coords, *reach, e) {
+                        self.solve_link_element(ws, l, e, &mut best);
+                    }
                     *reach = r.radius[l] + best.distance;
                     false
                 });
@@ -108,8 +135,9 @@ impl Checker {
         }
     }
 
-    /// Active link `l` and world element `e`: the link's bounding sphere
-    /// against the element first, then its nearest proxy, if nearer than `best`.
+    /// Active link `l` and world element `e` (whose box the caller found
+    /// within `best` of the link's bounding sphere): that sphere against the
+    /// element first, then the link's nearest proxy, if nearer than `best`.
     fn solve_link_element(&self, ws: &mut CollisionWorkspace, l: usize, e: usize, best: &mut Best) {
         let (r, w) = (&self.robot, &self.world);
         let element = &w.elements[e];
@@ -117,9 +145,6 @@ impl Checker {
             return;
         }
         let c = ws.centers[l];
-        if w.box_clear(&c.coords, r.radius[l] + best.distance, e) {
-            return;
-        }
         // The signed distance is 1-Lipschitz: no point of the link's
         // sphere is nearer than the centre's distance less the radius.
         if let Some(bound) = w.local[e].sphere_distance(&c.coords, r.radius[l]) {
