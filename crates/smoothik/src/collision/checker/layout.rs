@@ -8,6 +8,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::bvh::Bvh;
+use super::bvh::PASS_MAX;
 use super::element::Local;
 use crate::collision::acm::pair_key;
 use crate::collision::model::CollisionModel;
@@ -185,7 +186,8 @@ pub(crate) struct WorldLayout {
     pub elements: Vec<Element>,
     /// Each element's inverse pose and sphere closed form.
     pub local: Vec<Local>,
-    /// The hierarchy over the elements' boxes.
+    /// The hierarchy over the elements' boxes (nearest-pair search; empty
+    /// up to [`PASS_MAX`] elements).
     pub bvh: Bvh,
     /// Axis-aligned box of each element: centre and half extents (infinite
     /// for a half-space), one array per coordinate.
@@ -195,6 +197,12 @@ pub(crate) struct WorldLayout {
     pub hx: Vec<f64>,
     pub hy: Vec<f64>,
     pub hz: Vec<f64>,
+    /// The same boxes, one row per element (centre, then half extents):
+    /// one bounds check per element in the hot loops.
+    pub boxes: Vec<[f64; 6]>,
+    /// Per element: the radius (m) of a ball about its origin that holds
+    /// it (infinite for a half-space).
+    pub ball: Vec<f64>,
     /// Object names, by object index.
     pub objects: Vec<String>,
     /// `skip[active_link * words + object / 64]` bit `object % 64`: the
@@ -204,6 +212,8 @@ pub(crate) struct WorldLayout {
     /// Pairs of active links to check (neither the robot's ACM nor the
     /// scene allows them).
     pub self_pairs: Vec<(u32, u32)>,
+    /// Per self pair: the sum of its links' bounding radii (m).
+    pub self_reach: Vec<f64>,
 }
 
 impl WorldLayout {
@@ -224,6 +234,7 @@ impl WorldLayout {
                 let (a, b) = (names[i], names[j]);
                 if !collision.acm().is_disabled(a, b) && !allows(a, b) {
                     out.self_pairs.push((i as u32, j as u32));
+                    out.self_reach.push(robot.radius[i] + robot.radius[j]);
                 }
             }
         }
@@ -247,7 +258,9 @@ impl WorldLayout {
                 }
             }
         }
-        out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
+        if out.elements.len() > PASS_MAX {
+            out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
+        }
         out.words = out.objects.len().div_ceil(64);
         out.skip = vec![0; out.words * robot.len()];
         let allowed: Vec<&(String, String)> = scene.allowed().iter().collect();
@@ -270,6 +283,14 @@ impl WorldLayout {
         self.hx.push(h.x);
         self.hy.push(h.y);
         self.hz.push(h.z);
+        self.boxes.push([c.x, c.y, c.z, h.x, h.y, h.z]);
+        self.ball.push(match shape {
+            Shape::Sphere { radius } => radius,
+            Shape::Capsule { radius, length } => radius + 0.5 * length,
+            Shape::Box { size } => 0.5 * Vector3::from(size).norm(),
+            Shape::Cylinder { radius, length } => radius.hypot(0.5 * length),
+            Shape::HalfSpace { .. } => f64::INFINITY,
+        });
         self.local.push(Local::new(&shape, &pose));
         self.elements.push(Element {
             shape,
@@ -278,9 +299,28 @@ impl WorldLayout {
         });
     }
 
+    /// Whether the point `c` (world) is at least `reach` (m) from element
+    /// `e`'s axis-aligned box, which holds the element: then nothing within
+    /// `reach` of `c` touches it. Inside the box nothing is decided (`false`).
+    #[inline(always)]
+    pub(crate) fn box_clear(&self, c: &Vector3<f64>, reach: f64, e: usize) -> bool {
+        box_clear(&self.boxes[e], c, reach)
+    }
+
     /// Whether the scene allows active link `link` and object `object` to touch.
     #[inline]
     pub(crate) fn skipped(&self, link: usize, object: usize) -> bool {
         self.words > 0 && self.skip[link * self.words + object / 64] & (1 << (object % 64)) != 0
     }
+}
+
+/// Whether the point `c` is at least `reach` (m) from the axis-aligned box
+/// `b` (centre, then half extents); inside the box, `false`.
+#[inline(always)]
+pub(crate) fn box_clear(b: &[f64; 6], c: &Vector3<f64>, reach: f64) -> bool {
+    let dx = ((c.x - b[0]).abs() - b[3]).max(0.0);
+    let dy = ((c.y - b[1]).abs() - b[4]).max(0.0);
+    let dz = ((c.z - b[2]).abs() - b[5]).max(0.0);
+    let outside = dx * dx + dy * dy + dz * dz;
+    outside > 0.0 && (reach <= 0.0 || outside >= reach * reach)
 }

@@ -4,10 +4,13 @@
 //! threads; each thread keeps a [`CollisionWorkspace`]. Every query first
 //! runs forward kinematics into the workspace, then a broad phase (each
 //! link's bounding sphere against the other links' and against the world
-//! elements' axis-aligned boxes) and the closed forms of
+//! elements' axis-aligned boxes, gathered by one pass over them, or found
+//! through a bounding volume hierarchy for the distances of large scenes)
+//! and the closed forms of
 //! [`crate::collision::distance`] on the pairs that survive it; links
 //! covered by spheres only take the sphere fast paths (`spheres.rs`: each
-//! sphere against the other side's bounding sphere first, boxes in their
+//! sphere tested in its link's frame against a ball about the other side
+//! first, so that only the survivors are moved to the world; boxes in their
 //! own frames). Pairs that the robot's ACM or the scene allows are never
 //! looked at (the pairs to check are listed once, when the checker is
 //! built). No query allocates.
@@ -95,14 +98,15 @@ pub struct CollisionWorkspace {
     inflate: Vec<f64>,
     /// Indices of the world elements near the whole robot (boolean check).
     near: Vec<u32>,
+    /// Their boxes (centre, half extents), in the same order.
+    near_boxes: Vec<[f64; 6]>,
     /// Lower bounds of every candidate pair (nearest-pair search).
     bounds: Vec<f64>,
-    /// Per proxy: its centre in the world (m), for links of spheres only.
+    /// Per proxy: its centre in the world (m), for the spheres of links of
+    /// spheres only that the last filter let through.
     wx: Vec<f64>,
     wy: Vec<f64>,
     wz: Vec<f64>,
-    /// Per active link: `wx`/`wy`/`wz` hold its spheres for this query.
-    placed: Vec<bool>,
     /// Sphere indices near the other side of a pair (scratch).
     near_a: Vec<u32>,
     near_b: Vec<u32>,
@@ -149,10 +153,10 @@ impl Checker {
             inflate: vec![0.0; n],
             bounds: Vec::with_capacity(self.world.self_pairs.len() + self.world.elements.len()),
             near: Vec::with_capacity(self.world.elements.len()),
+            near_boxes: Vec::with_capacity(self.world.elements.len()),
             wx: vec![0.0; self.robot.proxies.len()],
             wy: vec![0.0; self.robot.proxies.len()],
             wz: vec![0.0; self.robot.proxies.len()],
-            placed: vec![false; n],
             near_a: Vec::with_capacity(self.robot.proxies.len()),
             near_b: Vec::with_capacity(self.robot.proxies.len()),
         }
@@ -194,7 +198,6 @@ impl Checker {
             let frame = &ws.kinematics.frames[self.robot.frame[l]];
             ws.centers[l] = frame * self.robot.center[l];
             ws.ready[l] = false;
-            ws.placed[l] = false;
         }
     }
 
