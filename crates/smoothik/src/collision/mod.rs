@@ -14,6 +14,9 @@
 //! - [`Checker`]: a collision model and a scene compiled for queries
 //!   (boolean checks, distances with gradients, contacts, batches, and
 //!   certified joint-space segments).
+//! - [`Certifier`]: certified joint-space segments with bounds measured at
+//!   each sample (the distance of every proxy to every joint axis), for
+//!   path edges.
 //!
 //! Units: metres and radians. Poses are [`crate::Transform`]s in the world
 //! frame (the frame of [`crate::Model::base`]). A signed distance is > 0
@@ -25,6 +28,7 @@
 
 pub mod acm;
 pub mod acm_sample;
+pub mod certificate;
 pub mod checker;
 pub mod distance;
 pub mod io;
@@ -38,6 +42,7 @@ pub mod shape;
 pub mod urdf;
 
 pub use acm::{Acm, DisabledPair, Reason};
+pub use certificate::{CertificateWorkspace, Certifier, EdgeCertificate};
 pub use checker::{Checker, CollisionWorkspace, EdgeCheck, PairContact, PairEnd};
 pub use distance::Contact;
 pub use link::CollisionLink;
