@@ -52,8 +52,19 @@ struct FamilySource<'a> {
 
 impl CandidateSource for FamilySource<'_> {
     fn candidates(&mut self, goal: &Goal, count: usize) -> Result<Vec<Vec<f64>>> {
+        self.candidates_where(goal, count, &mut |_| true)
+    }
+
+    /// Every sampled solution that `keep` accepts (every branch, every
+    /// swivel sample), then thinned: no free branch is lost to the thinning.
+    fn candidates_where(
+        &mut self,
+        goal: &Goal,
+        count: usize,
+        keep: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> Result<Vec<Vec<f64>>> {
         if !self.family.solves(goal) {
-            return self.numeric.candidates(goal, count);
+            return self.numeric.candidates_where(goal, count, keep);
         }
         self.family.candidates(
             goal,
@@ -61,7 +72,12 @@ impl CandidateSource for FamilySource<'_> {
             PATH_CANDIDATE_SAMPLES,
             &mut self.solutions,
         )?;
-        let all: Vec<Vec<f64>> = self.solutions.drain(..).map(|s| s.q).collect();
+        let all: Vec<Vec<f64>> = self
+            .solutions
+            .drain(..)
+            .map(|s| s.q)
+            .filter(|q| keep(q))
+            .collect();
         Ok(farthest_points(all, count))
     }
 

@@ -13,11 +13,40 @@ use crate::methods::ParamValue;
 use crate::model::Model;
 use crate::solve::{Options, Solver, SolverWorkspace, LIMIT_TOLERANCE};
 
+/// Rounds of [`CandidateSource::candidates_where`]'s default: the source
+/// is asked again while fewer than the wanted candidates pass the filter.
+pub const FILTER_ROUNDS: usize = 3;
+
 /// Where a waypoint's candidates come from.
 pub trait CandidateSource {
     /// Up to `count` solutions of `goal` within limits, spread over its
     /// solution set [rad or m, `dof` values each].
     fn candidates(&mut self, goal: &Goal, count: usize) -> Result<Vec<Vec<f64>>>;
+
+    /// Up to `count` solutions that `keep` accepts (path mode's collision
+    /// filter, [`super::collision`]). The default filters
+    /// [`Self::candidates`], asking again (fresh random starts) up to
+    /// [`FILTER_ROUNDS`] times while fewer than `count` pass; a source that
+    /// enumerates its solutions filters them before it thins them.
+    fn candidates_where(
+        &mut self,
+        goal: &Goal,
+        count: usize,
+        keep: &mut dyn FnMut(&[f64]) -> bool,
+    ) -> Result<Vec<Vec<f64>>> {
+        let mut out = Vec::with_capacity(count);
+        for _ in 0..FILTER_ROUNDS {
+            for q in self.candidates(goal, count)? {
+                if out.len() < count && keep(&q) {
+                    out.push(q);
+                }
+            }
+            if out.len() >= count {
+                break;
+            }
+        }
+        Ok(out)
+    }
 
     /// Whether the solutions within limits joined continuously to `from`
     /// provably vanish along the Cartesian segment from its pose to `goal`:

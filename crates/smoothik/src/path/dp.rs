@@ -215,6 +215,7 @@ pub fn assemble(a: &Assembly<'_>, ladder: &Ladder, choice: &Choice) -> PathResul
         complete: !ladder.incomplete,
         candidates: ladder.layers.iter().map(Vec::len).collect(),
         minimum_reconfigurations: None,
+        collision: None,
     };
     let mut prev: Option<(Vec<f64>, Goal, bool)> = a.start.map(|(q, g)| (q.to_vec(), g, true));
     for k in 0..n {

@@ -34,10 +34,18 @@
 //! Resolution, honestly: items 1 and 2 hold for the whole sub-step by the
 //! bound; item 3 is checked at the midpoint of each sub-step, where the
 //! distance of a smooth solution curve from its chord peaks.
+//!
+//! In a scene ([`Tracker::with_collision`], [`super::collision`]) a
+//! sub-step is verified only when, also, its joint interpolation is
+//! certified collision-free; where it is not, the solved midpoint is
+//! inserted as for a deviation, unless it collides itself (the edge is
+//! refuted: [`BreakReason::Collision`]).
 
+use super::collision::PathCollision;
 use super::interpolate::goal_between;
 use super::result::BreakReason;
 use super::PathOptions;
+use crate::collision::CertificateWorkspace;
 use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
@@ -130,6 +138,8 @@ pub struct Tracker<'a> {
     travel: Vec<f64>,
     /// Local solves made (for the budgets).
     pub solves: usize,
+    /// The scene's checks, with their workspace (`None`: no collision checking).
+    collision: Option<(&'a PathCollision, CertificateWorkspace)>,
 }
 
 impl<'a> Tracker<'a> {
@@ -176,6 +186,31 @@ impl<'a> Tracker<'a> {
             lever: lever_bounds(model),
             travel: vec![0.0; model.joints().len()],
             solves: 0,
+            collision: None,
+        }
+    }
+
+    /// The same tracker, every verified sub-step also certified
+    /// collision-free by `collision` (`None`: no collision checking).
+    pub fn with_collision(mut self, collision: Option<&'a PathCollision>) -> Self {
+        self.collision = collision.map(|c| (c, c.workspace()));
+        self
+    }
+
+    /// Whether the joint interpolation from `qa` to `qb` is certified
+    /// collision-free (true without a scene).
+    fn chord_free(&mut self, qa: &[f64], qb: &[f64]) -> Result<bool> {
+        match &mut self.collision {
+            None => Ok(true),
+            Some((c, ws)) => Ok(c.chord(ws, qa, qb)?.certified()),
+        }
+    }
+
+    /// Whether `q` is collision-free (true without a scene).
+    fn node_free(&mut self, q: &[f64]) -> bool {
+        match &mut self.collision {
+            None => true,
+            Some((c, ws)) => c.free(ws, q),
         }
     }
 
@@ -371,16 +406,23 @@ impl<'a> Tracker<'a> {
             Ok(q) => q,
             Err(reason) => return Ok(Err(reason)),
         };
+        let mut why = BreakReason::Deviation;
         if mid_ok && largest_change(&qm, &seed) <= BRANCH_DEVIATION {
-            let len = self.path.step_cost(qa, qb);
-            *cost = self.path.combine(*cost, len);
-            return Ok(Ok(()));
+            if self.chord_free(qa, qb)? {
+                let len = self.path.step_cost(qa, qb);
+                *cost = self.path.combine(*cost, len);
+                return Ok(Ok(()));
+            }
+            why = BreakReason::Collision;
         }
         if depth >= self.path.max_depth {
-            return Ok(Err(BreakReason::Deviation));
+            return Ok(Err(why));
         }
         if largest_change(&qm, qa).max(largest_change(&qm, qb)) > span + 1e-9 {
             return Ok(Err(BreakReason::Deviation));
+        }
+        if !self.node_free(&qm) {
+            return Ok(Err(BreakReason::Collision));
         }
         if let Err(r) = self.verify_span(seg, qa, ta, &qm, tm, depth + 1, inserted, cost)? {
             return Ok(Err(r));

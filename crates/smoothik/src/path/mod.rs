@@ -27,6 +27,9 @@
 //!    mapped to the input, per waypoint reached by independent FK, per step
 //!    continuity, largest joint step and deviation.
 //!
+//! In a scene ([`solve_path_avoiding`], [`collision`]) every node is
+//! collision-free and every verified sub-step certified collision-free.
+//!
 //! Because the greedy path and a seeded loop of `auto` are in the ladder with
 //! their verified steps, the chosen path never has more breaks than either
 //! has steps the verifier does not confirm.
@@ -53,6 +56,7 @@
 
 pub mod analytic_source;
 pub mod candidates;
+pub mod collision;
 pub mod dp;
 pub mod edges;
 pub mod interpolate;
@@ -62,7 +66,8 @@ pub mod result;
 pub mod self_motion;
 
 pub use candidates::{CandidateSource, NumericSource};
-pub use result::{BreakReason, Established, PathResult, Reconfiguration, Step};
+pub use collision::PathCollision;
+pub use result::{BreakReason, Clearances, Established, PathResult, Reconfiguration, Step};
 
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
@@ -283,7 +288,28 @@ pub fn solve_path(
     options: &Options,
     path: &PathOptions,
 ) -> Result<PathResult> {
+    solve_path_avoiding(model, goals, q0, options, path, None)
+}
+
+/// [`solve_path`] in a scene: with `collision`, every node is
+/// collision-free and every continuous step certified collision-free
+/// ([`collision`]); the result's [`PathResult::collision`] holds the
+/// certificate of every step. `None`: [`solve_path`].
+///
+/// Errors: those of [`solve_path`]; a `collision` compiled for another model
+/// ([`Error::CollisionModelMismatch`]).
+pub fn solve_path_avoiding(
+    model: &Model,
+    goals: &[Goal],
+    q0: Option<&[f64]>,
+    options: &Options,
+    path: &PathOptions,
+    collision: Option<&PathCollision>,
+) -> Result<PathResult> {
     check_inputs(model, goals, q0, options, path)?;
+    if let Some(c) = collision {
+        c.certifier().checker().collision().check_fits(model)?;
+    }
     let start = q0.map_or_else(|| model.middle(), <[f64]>::to_vec);
     let greedy = solve_trajectory(model, goals, &start, "auto", options, None)?;
     let task = goals[0].task();
@@ -292,6 +318,9 @@ pub fn solve_path(
         (greedy.q, greedy.converged),
         seeded_loop(model, goals, &start, options)?,
     ];
+    if let Some(c) = collision {
+        c.filter_chains(&mut chains);
+    }
     let minimum = match (path.prove_minimum, crate::analytic::closed_form_for(model)) {
         (true, Some(family)) => minimum::fewest_reconfigurations(
             family.as_ref(),
@@ -318,7 +347,8 @@ pub fn solve_path(
         chains: &chains,
     };
     let pool = crate::solve::batch::pool(path.threads)?;
-    let make_tracker = || edges::Tracker::for_path(model, options, path);
+    let make_tracker =
+        || edges::Tracker::for_path(model, options, path).map(|t| t.with_collision(collision));
     let self_motion = self_motion::applies(model, goals, path);
     let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool)?;
     let mut choice = dp::choose(&ladder, q0, path);
@@ -328,9 +358,15 @@ pub fn solve_path(
         choice = self_motion::resolve(&mut ladder, choice, &mut tracker, goals, q0, path)?;
     }
     let mut source: Option<Box<dyn CandidateSource>> = None;
-    if choice.breaks > floor {
+    // In a scene the reference paths may collide where free solutions exist.
+    let dropped = collision.is_some() && ladder.layers.iter().any(|l| l.iter().all(|n| !n.reached));
+    if choice.breaks > floor || dropped {
         let mut tracker = make_tracker()?;
-        let src = source.insert(candidate_source(model, options, path)?);
+        let mut src = candidate_source(model, options, path)?;
+        if let Some(c) = collision {
+            src = Box::new(collision::FreeSource::new(src, c));
+        }
+        let src = source.insert(src);
         ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;
         choice = dp::choose(&ladder, q0, path);
         if self_motion && choice.breaks > 0 {
@@ -360,6 +396,9 @@ pub fn solve_path(
                 r.established = Established::Analytic;
             }
         }
+    }
+    if let Some(c) = collision {
+        c.annotate(&mut out, q0)?;
     }
     Ok(out)
 }

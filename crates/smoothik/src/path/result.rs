@@ -13,15 +13,21 @@ pub enum BreakReason {
     /// within the precision by inserting midpoints (the joints would have to
     /// move too fast: a branch change or a singularity).
     Deviation,
+    /// In a scene ([`super::collision`]): the motion could not be certified
+    /// collision-free (a configuration on it collides, or the certificate
+    /// ran out of samples), also with midpoints inserted.
+    Collision,
 }
 
 impl BreakReason {
-    /// The name used by the bindings: `joint_limit`, `tracking_lost`, `deviation`.
+    /// The name used by the bindings: `joint_limit`, `tracking_lost`,
+    /// `deviation`, `collision`.
     pub fn name(self) -> &'static str {
         match self {
             BreakReason::JointLimit => "joint_limit",
             BreakReason::TrackingLost => "tracking_lost",
             BreakReason::Deviation => "deviation",
+            BreakReason::Collision => "collision",
         }
     }
 }
@@ -91,6 +97,27 @@ pub struct Step {
     pub self_motion: bool,
 }
 
+/// Per row of a path solved in a scene ([`super::solve_path_avoiding`]): the
+/// collision certificate of the step into it ([`super::collision`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Clearances {
+    /// Per row: the joint interpolation of the step into it (from the
+    /// previous row, from `q0` for row 0) is certified collision-free, a
+    /// reconfiguration's jump included; row 0 without `q0`: its
+    /// configuration is free. Every continuous step is certified.
+    pub certified: Vec<bool>,
+    /// Per row: a lower bound on the signed distance of every checked pair
+    /// along the step \[m\] (`>= margin` when certified, `-inf` when not).
+    pub clearance: Vec<f64>,
+    /// Per row: the signed distance of the row's configuration \[m\] (the
+    /// nearest checked pair; `inf` when nothing is checked).
+    pub distance: Vec<f64>,
+    /// Per row: the samples (collision queries) of the step's certificate.
+    pub samples: Vec<usize>,
+    /// The clearance every certificate holds \[m\].
+    pub margin: f64,
+}
+
 /// A joint path through a sequence of goals ([`super::solve_path`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PathResult {
@@ -136,4 +163,7 @@ pub struct PathResult {
     /// `reconfigurations` can be more (the thesis's WAM trajectory: 0 and
     /// 0; with `self_motion` off, 0 and 1).
     pub minimum_reconfigurations: Option<usize>,
+    /// In a scene ([`super::solve_path_avoiding`]): per row, the collision
+    /// certificate of the step into it; `None` without collision checking.
+    pub collision: Option<Clearances>,
 }

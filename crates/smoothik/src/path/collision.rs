@@ -1,0 +1,265 @@
+//! Path mode in a scene: collision-free nodes and certified edges.
+//!
+//! With a [`PathCollision`] ([`super::solve_path_avoiding`]):
+//!
+//! - **Nodes** are collision-free: the reference paths' configurations that
+//!   collide are dropped ([`PathCollision::filter_chains`]), and the
+//!   candidate sources' answers are filtered ([`FreeSource`]; an analytic
+//!   family filters every sampled branch before thinning). Every other node
+//!   is the end of a certified edge.
+//! - **Edges**: every sub-step the verifier accepts ([`super::edges`]: the
+//!   Cartesian steps with their inserted midpoints, and the self-motion
+//!   steps) is also certified collision-free over its whole joint
+//!   interpolation ([`crate::collision::Certifier`]: the bound measured at
+//!   each sample). Where the chord is not certified, the solved midpoint is
+//!   inserted, as for a deviation (the halves follow the Cartesian path
+//!   more closely); a midpoint in collision refutes the edge, and so does a
+//!   chord still uncertified at the last halving: the break's reason is
+//!   [`BreakReason::Collision`].
+//! - **The result** holds, per row, the certificate of the step into it
+//!   ([`Clearances`], [`PathCollision::annotate`]): certified or not, a
+//!   lower bound on the distance along it, the distance at the row.
+//!
+//! Where the numeric source's answers collide, it is asked again
+//! ([`super::candidates::FILTER_ROUNDS`]): rejection, not a collision-aware
+//! solve. A solver that keeps distances as constraints would replace
+//! [`FreeSource`]'s filter.
+
+use super::candidates::CandidateSource;
+use super::result::{BreakReason, Clearances, PathResult, Reconfiguration};
+use crate::collision::{
+    Acm, CertificateWorkspace, Certifier, Checker, CollisionModel, DisabledPair, EdgeCertificate,
+    Reason, Scene,
+};
+use crate::error::{Error, Result};
+use crate::kinematics::Goal;
+use crate::model::Model;
+
+/// A scene and a robot's collision model, compiled for path mode.
+#[derive(Debug, Clone)]
+pub struct PathCollision {
+    certifier: Certifier,
+    margin: f64,
+}
+
+impl PathCollision {
+    /// Checks `model` with `collision` against `scene` (`None`: the robot
+    /// alone), its own links too when `self_collision`, every certificate
+    /// holding clearance `margin` \[m\].
+    ///
+    /// Errors: a collision model made for another robot
+    /// ([`Error::CollisionModelMismatch`]); a `margin` that is not finite.
+    pub fn new(
+        model: &Model,
+        collision: &CollisionModel,
+        scene: Option<&Scene>,
+        self_collision: bool,
+        margin: f64,
+    ) -> Result<PathCollision> {
+        let checker = if self_collision {
+            Checker::new(model, collision, scene)?
+        } else {
+            Checker::new(model, &world_only(collision)?, scene)?
+        };
+        PathCollision::from_checker(checker, margin)
+    }
+
+    /// A compiled checker (its scene and allowed pairs), every certificate
+    /// holding clearance `margin` \[m\].
+    ///
+    /// Errors: a `margin` that is not finite ([`Error::ParameterOutOfRange`]).
+    pub fn from_checker(checker: Checker, margin: f64) -> Result<PathCollision> {
+        if !margin.is_finite() {
+            return Err(Error::ParameterOutOfRange {
+                name: "margin".into(),
+                value: margin,
+                reason: "must be finite".into(),
+            });
+        }
+        Ok(PathCollision {
+            certifier: Certifier::new(checker),
+            margin,
+        })
+    }
+
+    /// The clearance every check holds \[m\].
+    pub fn margin(&self) -> f64 {
+        self.margin
+    }
+
+    /// The certifier (and through it the checker).
+    pub fn certifier(&self) -> &Certifier {
+        &self.certifier
+    }
+
+    /// A workspace for the checks.
+    pub fn workspace(&self) -> CertificateWorkspace {
+        self.certifier.workspace()
+    }
+
+    /// Whether `q` (`(dof,)`, finite) is free: no checked pair closer than the margin.
+    pub fn free(&self, ws: &mut CertificateWorkspace, q: &[f64]) -> bool {
+        let checker = self.certifier.checker();
+        let base = *checker.model().base();
+        !checker.in_collision_unchecked(&mut ws.collision, &base, q, self.margin)
+    }
+
+    /// The certificate of the joint interpolation from `qa` to `qb`.
+    ///
+    /// Errors: configurations of the wrong length or not finite.
+    pub fn chord(
+        &self,
+        ws: &mut CertificateWorkspace,
+        qa: &[f64],
+        qb: &[f64],
+    ) -> Result<EdgeCertificate> {
+        self.certifier.certify(ws, qa, qb, self.margin)
+    }
+
+    /// Marks every reference-path configuration in collision as not
+    /// reaching its waypoint (it leaves the ladder).
+    pub fn filter_chains(&self, chains: &mut [(Vec<Vec<f64>>, Vec<bool>)]) {
+        let mut ws = self.workspace();
+        for (qs, reached) in chains.iter_mut() {
+            for (q, r) in qs.iter().zip(reached.iter_mut()) {
+                *r = *r && self.free(&mut ws, q);
+            }
+        }
+    }
+
+    /// Fills `out.collision` with the certificate of every step
+    /// ([`Clearances`]), from `q0` into row 0 when given. A waypoint whose
+    /// row collides is no longer reached (it joins `unreachable`), and a
+    /// break from a `q0` in collision has reason `collision`. A step the
+    /// search verified but whose certificate fails here (in neither
+    /// direction: the search certified it in one) would be made a break
+    /// with reason `collision`, so that every continuous step is certified.
+    pub fn annotate(&self, out: &mut PathResult, q0: Option<&[f64]>) -> Result<()> {
+        let mut ws = self.workspace();
+        let checker = self.certifier.checker();
+        let mut c = Clearances {
+            certified: Vec::with_capacity(out.q.len()),
+            clearance: Vec::with_capacity(out.q.len()),
+            distance: Vec::with_capacity(out.q.len()),
+            samples: Vec::with_capacity(out.q.len()),
+            margin: self.margin,
+        };
+        let mut broken = Vec::new();
+        for (row, q) in out.q.iter().enumerate() {
+            let from = if row == 0 {
+                q0
+            } else {
+                Some(&out.q[row - 1][..])
+            };
+            let cert = match from {
+                Some(p) => {
+                    let forward = self.chord(&mut ws, p, q)?;
+                    if forward.certified() || !out.steps[row].continuous {
+                        forward
+                    } else {
+                        self.chord(&mut ws, q, p)?
+                    }
+                }
+                None => self.chord(&mut ws, q, q)?,
+            };
+            let nearest = checker.distance(&mut ws.collision, q)?;
+            c.distance
+                .push(nearest.map_or(f64::INFINITY, |p| p.contact.distance));
+            c.certified.push(cert.certified());
+            c.clearance.push(cert.clearance);
+            c.samples.push(cert.samples);
+            if out.steps[row].continuous && from.is_some() && !cert.certified() {
+                out.steps[row].continuous = false;
+                broken.push(row);
+            }
+        }
+        self.drop_colliding_waypoints(out, &c);
+        self.mark_breaks(out, &broken, q0, &mut ws);
+        out.collision = Some(c);
+        Ok(())
+    }
+
+    /// Waypoints whose rows collide are not reached.
+    fn drop_colliding_waypoints(&self, out: &mut PathResult, c: &Clearances) {
+        for (k, &row) in out.rows.iter().enumerate() {
+            if out.reached[k] && c.distance[row] < self.margin {
+                out.reached[k] = false;
+                out.unreachable.push(k);
+            }
+        }
+        out.unreachable.sort_unstable();
+        out.unreachable.dedup();
+    }
+
+    /// Reason `collision` for a break out of a `q0` in collision, and a
+    /// break for each row in `broken`.
+    fn mark_breaks(
+        &self,
+        out: &mut PathResult,
+        broken: &[usize],
+        q0: Option<&[f64]>,
+        ws: &mut CertificateWorkspace,
+    ) {
+        let start_collides = q0.is_some_and(|q| !self.free(ws, q));
+        for r in &mut out.reconfigurations {
+            if r.row == 0 && start_collides {
+                r.reason = BreakReason::Collision;
+            }
+        }
+        let self_motion = out.reconfigurations.first().is_some_and(|r| r.self_motion);
+        for &row in broken {
+            let waypoint = out.source[row].ceil().max(0.0) as usize;
+            out.reconfigurations.push(Reconfiguration {
+                row,
+                waypoint: waypoint.min(out.rows.len() - 1),
+                reason: BreakReason::Collision,
+                established: super::result::Established::Exhaustive,
+                self_motion,
+            });
+        }
+        out.reconfigurations.sort_by_key(|r| r.row);
+    }
+}
+
+/// `collision` with every link pair disabled: the world only.
+fn world_only(collision: &CollisionModel) -> Result<CollisionModel> {
+    let names = collision.link_names();
+    let mut acm = Acm::new();
+    for (i, a) in names.iter().enumerate() {
+        for b in &names[i + 1..] {
+            acm.disable(a, b, DisabledPair::because(Reason::User));
+        }
+    }
+    collision.with_acm(&acm)
+}
+
+/// A candidate source whose answers are collision-free: the inner source's
+/// [`CandidateSource::candidates_where`] with the check as its filter.
+pub struct FreeSource<'a> {
+    inner: Box<dyn CandidateSource + 'a>,
+    guard: &'a PathCollision,
+    ws: CertificateWorkspace,
+}
+
+impl<'a> FreeSource<'a> {
+    /// `inner`'s candidates that `guard` finds free.
+    pub fn new(inner: Box<dyn CandidateSource + 'a>, guard: &'a PathCollision) -> FreeSource<'a> {
+        FreeSource {
+            inner,
+            ws: guard.workspace(),
+            guard,
+        }
+    }
+}
+
+impl CandidateSource for FreeSource<'_> {
+    fn candidates(&mut self, goal: &Goal, count: usize) -> Result<Vec<Vec<f64>>> {
+        let (guard, ws) = (self.guard, &mut self.ws);
+        self.inner
+            .candidates_where(goal, count, &mut |q| guard.free(ws, q))
+    }
+
+    fn proves_break(&mut self, from: &[f64], goal: &Goal) -> Result<Option<bool>> {
+        self.inner.proves_break(from, goal)
+    }
+}
