@@ -3,7 +3,9 @@
 
 use nalgebra::Matrix4;
 use numpy::ndarray::{aview2, ArrayView2, ArrayView3};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArray3, ToPyArray};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArray3, PyUntypedArray, PyUntypedArrayMethods, ToPyArray,
+};
 use pyo3::exceptions::{PyOverflowError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat};
@@ -106,6 +108,35 @@ pub fn path_cost(name: &str) -> PyResult<CostKind> {
             &["path_length", "largest_step"],
         )),
     }
+}
+
+/// The `out` argument of a call that writes into the caller's array: a 1-D
+/// float64 numpy array of `n` entries. Anything else is a `TypeError` naming
+/// what was given (type, or dtype and dimensions); another length is
+/// `WrongLengthError`.
+pub fn out_array<'py>(obj: &Bound<'py, PyAny>, n: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let Ok(array) = obj.cast::<PyArray1<f64>>() else {
+        let got = match obj.cast::<PyUntypedArray>() {
+            Ok(a) => format!(
+                "an array of dtype {} with {} dimension(s)",
+                a.dtype().str()?,
+                a.ndim()
+            ),
+            Err(_) => obj.get_type().name()?.to_string(),
+        };
+        return Err(PyTypeError::new_err(format!(
+            "out must be a 1-D float64 numpy array of {n} entries, got {got}"
+        )));
+    };
+    if array.len() != n {
+        return Err(Error::WrongLength {
+            what: "out".into(),
+            expected: n,
+            got: array.len(),
+        })
+        .py();
+    }
+    Ok(array.clone())
 }
 
 fn shape_error(what: &str, expected: &str, got: &[usize]) -> Error {

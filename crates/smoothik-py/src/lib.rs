@@ -9,8 +9,10 @@ mod analytic_cache;
 mod array_like;
 mod batch;
 mod collision;
+mod collision_mesh;
 mod collision_shapes;
 mod control;
+mod control_batch;
 mod control_tasks;
 mod convert;
 mod errors;
@@ -64,6 +66,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     pickle::register(m)?;
     path::register(m)?;
     control::register(m)?;
+    collision_mesh::register(m)?;
     collision::register(m)?;
     robot_collision::register(m)?;
     Ok(())

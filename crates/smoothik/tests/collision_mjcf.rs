@@ -180,7 +180,15 @@ fn the_acm_is_mujocos_collision_filter() {
 fn the_collision_model_covers_every_geom_it_can() {
     let (model, c) = collision(None);
     let proxies = CollisionModel::from_mjcf(&model, &c).unwrap();
+    // cover.obj does not exist: that geom is left out, the reader's error
+    // naming the file is a warning, and the rest of the model stands.
     assert_eq!(proxies.skipped, ["fore_mesh (mesh)"]);
+    assert_eq!(proxies.warnings.len(), 1, "{:?}", proxies.warnings);
+    assert!(
+        proxies.warnings[0].contains("cover.obj"),
+        "{:?}",
+        proxies.warnings
+    );
     let cm = &proxies.model;
     assert_eq!(
         cm.link_names(),

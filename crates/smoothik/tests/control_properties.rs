@@ -10,6 +10,9 @@
 //! stacked level of `6 + dof` rows) and put a joint-centring term into the
 //! lower level's stack with a position task on a joint frame.
 
+mod common;
+
+use common::place;
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use smoothik::control::{ControlOptions, ControlWorkspace, Controller, Limit, Target, Task};
@@ -126,14 +129,23 @@ fn targets_with(ctl: &Controller, first: Target) -> Vec<Target> {
     all
 }
 
-/// Measured `|q̇(q + δ) - q̇(q)| / |δ|` and the same for a target moved by `δ`.
-fn lipschitz(ctl: &Controller, q: &[f64], target: &Target, dir: &[f64]) -> (f64, f64) {
+/// Measured `|q̇(q + δ) - q̇(q)| / |δ|` and the same for a target moved by
+/// `δ`, every command after the same previous command `prev` (the
+/// acceleration limit's).
+fn lipschitz(
+    ctl: &Controller,
+    (q, prev): (&[f64], &[f64]),
+    target: &Target,
+    dir: &[f64],
+) -> (f64, f64) {
     let n = q.len();
     let eps = 1e-7;
     let mut ws = ControlWorkspace::new(ctl.model());
+    ws.set_previous(prev).unwrap();
     let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
     let t = targets_with(ctl, target.clone());
-    ctl.step_into(&mut ws, q, DT, Some(&t), &mut a).unwrap();
+    ctl.step_into(&mut ws.clone(), q, DT, Some(&t), &mut a)
+        .unwrap();
     let qd: Vec<f64> = q.iter().zip(dir).map(|(x, d)| x + eps * d).collect();
     ctl.step_into(&mut ws.clone(), &qd, DT, Some(&t), &mut b)
         .unwrap();
@@ -148,7 +160,6 @@ fn lipschitz(ctl: &Controller, q: &[f64], target: &Target, dir: &[f64]) -> (f64,
         Target::Position(p) => Target::Position(p + Vector3::new(eps, 0.0, 0.0)),
         Target::Configuration(c) => Target::Configuration(c.clone()),
     };
-    ws.reset();
     ctl.step_into(&mut ws, q, DT, Some(&targets_with(ctl, moved)), &mut b)
         .unwrap();
     let dq: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
@@ -194,7 +205,7 @@ fn check_stream(
         }
         if k % 10 == 0 {
             let dir = &dirs[(k / 10 * n) % (dirs.len() - n)..][..n];
-            let (a, b) = lipschitz(&ctl_proto, &q, &target, dir);
+            let (a, b) = lipschitz(&ctl_proto, (&q, ws.previous(n)), &target, dir);
             lq = lq.max(a);
             lt = lt.max(b);
         }
@@ -231,23 +242,6 @@ fn case() -> impl Strategy<Value = Case> {
     )
 }
 
-/// A configuration `u` (entries in [-1, 1]) mapped into the range, or up to
-/// 20 % of the range outside it when `u` is beyond ±1.
-fn place(model: &Model, u: &[f64]) -> Vec<f64> {
-    model
-        .variables()
-        .iter()
-        .zip(u)
-        .map(|(v, &x)| {
-            if v.is_bounded() {
-                v.middle() + 0.5 * x * (v.upper - v.lower)
-            } else {
-                x * 3.0
-            }
-        })
-        .collect()
-}
-
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
 
@@ -257,9 +251,9 @@ proptest! {
     ) {
         let model = robots::all().swap_remove(r);
         let n = model.dof();
-        let a = place(&model, &a[..n]);
-        let b = place(&model, &b[..n]);
-        let start = place(&model, &s[..n]);
+        let a = place(&model, &a[..n], 1.0);
+        let b = place(&model, &b[..n], 1.0);
+        let start = place(&model, &s[..n], 1.0);
         let targets = stream(&model, &a, &b, 150, stretch);
         check_stream(&model, &start, &targets, accel, &dirs)?;
     }
