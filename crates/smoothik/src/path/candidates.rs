@@ -24,7 +24,7 @@ pub trait CandidateSource {
     fn candidates(&mut self, goal: &Goal, count: usize) -> Result<Vec<Vec<f64>>>;
 
     /// Up to `count` solutions that `keep` accepts (path mode's collision
-    /// filter, [`super::collision`]). The default filters
+    /// filter, `super::free_source`). The default filters
     /// [`Self::candidates`], asking again (fresh random starts) up to
     /// [`FILTER_ROUNDS`] times while fewer than `count` pass; a source that
     /// enumerates its solutions filters them before it thins them.

@@ -4,7 +4,7 @@
 //!
 //! - **Nodes** are collision-free: the reference paths' configurations that
 //!   collide are dropped ([`PathCollision::filter_chains`]), and the
-//!   candidate sources' answers are filtered ([`FreeSource`]; an analytic
+//!   candidate sources' answers are filtered (`super::free_source`; an analytic
 //!   family filters every sampled branch before thinning). Every other node
 //!   is the end of a certified edge.
 //! - **Edges**: every sub-step the verifier accepts ([`super::edges`]: the
@@ -23,16 +23,14 @@
 //! Where the numeric source's answers collide, it is asked again
 //! ([`super::candidates::FILTER_ROUNDS`]): rejection, not a collision-aware
 //! solve. A solver that keeps distances as constraints would replace
-//! [`FreeSource`]'s filter.
+//! that filter.
 
-use super::candidates::CandidateSource;
 use super::result::{BreakReason, Clearances, PathResult, Reconfiguration};
 use crate::collision::{
     Acm, CertificateWorkspace, Certifier, Checker, CollisionModel, DisabledPair, EdgeCertificate,
     Reason, Scene,
 };
 use crate::error::{Error, Result};
-use crate::kinematics::Goal;
 use crate::model::Model;
 
 /// A scene and a robot's collision model, compiled for path mode.
@@ -231,35 +229,4 @@ fn world_only(collision: &CollisionModel) -> Result<CollisionModel> {
         }
     }
     collision.with_acm(&acm)
-}
-
-/// A candidate source whose answers are collision-free: the inner source's
-/// [`CandidateSource::candidates_where`] with the check as its filter.
-pub struct FreeSource<'a> {
-    inner: Box<dyn CandidateSource + 'a>,
-    guard: &'a PathCollision,
-    ws: CertificateWorkspace,
-}
-
-impl<'a> FreeSource<'a> {
-    /// `inner`'s candidates that `guard` finds free.
-    pub fn new(inner: Box<dyn CandidateSource + 'a>, guard: &'a PathCollision) -> FreeSource<'a> {
-        FreeSource {
-            inner,
-            ws: guard.workspace(),
-            guard,
-        }
-    }
-}
-
-impl CandidateSource for FreeSource<'_> {
-    fn candidates(&mut self, goal: &Goal, count: usize) -> Result<Vec<Vec<f64>>> {
-        let (guard, ws) = (self.guard, &mut self.ws);
-        self.inner
-            .candidates_where(goal, count, &mut |q| guard.free(ws, q))
-    }
-
-    fn proves_break(&mut self, from: &[f64], goal: &Goal) -> Result<Option<bool>> {
-        self.inner.proves_break(from, goal)
-    }
 }

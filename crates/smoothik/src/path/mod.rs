@@ -59,6 +59,7 @@ pub mod candidates;
 pub mod collision;
 pub mod dp;
 pub mod edges;
+pub mod free_source;
 pub mod interpolate;
 pub mod ladder;
 pub mod minimum;
@@ -364,7 +365,7 @@ pub fn solve_path_avoiding(
         let mut tracker = make_tracker()?;
         let mut src = candidate_source(model, options, path)?;
         if let Some(c) = collision {
-            src = Box::new(collision::FreeSource::new(src, c));
+            src = Box::new(free_source::FreeSource::new(src, c));
         }
         let src = source.insert(src);
         ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;

@@ -13,7 +13,7 @@ pub enum BreakReason {
     /// within the precision by inserting midpoints (the joints would have to
     /// move too fast: a branch change or a singularity).
     Deviation,
-    /// In a scene ([`super::collision`]): the motion could not be certified
+    /// In a scene (`super::collision`): the motion could not be certified
     /// collision-free (a configuration on it collides, or the certificate
     /// ran out of samples), also with midpoints inserted.
     Collision,
@@ -98,7 +98,7 @@ pub struct Step {
 }
 
 /// Per row of a path solved in a scene ([`super::solve_path_avoiding`]): the
-/// collision certificate of the step into it ([`super::collision`]).
+/// collision certificate of the step into it (`super::collision`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Clearances {
     /// Per row: the joint interpolation of the step into it (from the
