@@ -139,6 +139,9 @@ class Robot:
         threads: int | None = None,
         prove_minimum: bool = False,
         self_motion: bool = True,
+        scene: Scene | None = None,
+        self_collision: bool | None = None,
+        margin: float = 0.0,
     ) -> PathResult:
         """The whole path at once: candidates per waypoint (the greedy
         :meth:`ik_trajectory` path and a seeded loop of :meth:`ik` among them),
@@ -148,7 +151,11 @@ class Robot:
         :meth:`ik_trajectory`, at a few times its time (docs/path.md). With
         ``self_motion`` (redundant robots), where a break would come the path may
         hold a waypoint's pose while the joints move along its self-motion (rows
-        flagged in :attr:`PathResult.self_motion`)."""
+        flagged in :attr:`PathResult.self_motion`). With a ``scene`` (and
+        ``self_collision``, None: on when the robot has a collision model) every
+        node is collision-free and every continuous step certified collision-free
+        with clearance ``margin`` [m]; an uncertifiable step is a reconfiguration
+        with reason ``collision`` (:attr:`PathResult.certified`)."""
     @property
     def name(self) -> str: ...
     @property
@@ -329,6 +336,14 @@ class PathResult:
     def candidates(self) -> list[int]: ...
     @property
     def minimum_reconfigurations(self) -> int | None: ...
+    @property
+    def certified(self) -> npt.NDArray[np.bool_] | None: ...
+    @property
+    def clearance(self) -> _F64 | None: ...
+    @property
+    def distance(self) -> _F64 | None: ...
+    @property
+    def certificate_samples(self) -> npt.NDArray[np.uint64] | None: ...
     def __len__(self) -> int: ...
 
 @final

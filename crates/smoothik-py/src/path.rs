@@ -3,9 +3,12 @@
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use smoothik::path::{solve_path, PathOptions, PathResult};
+use smoothik::path::{solve_path_avoiding, PathCollision, PathOptions, PathResult};
+
+use crate::collision::PyScene;
 
 use crate::convert::{self, ArrayLike};
+use crate::errors::IntoPyResult;
 use crate::interrupt;
 use crate::robot::Robot;
 use crate::solve::ik_options;
@@ -16,7 +19,9 @@ use crate::solve::ik_options;
 /// per waypoint reached / position_errors (m) / orientation_errors (rad),
 /// per row the step into it (continuous, largest_step, position_deviation
 /// (m), orientation_deviation (rad)), reconfigurations, unreachable,
-/// path_length, complete and candidates.
+/// path_length, complete and candidates; in a scene, per row the
+/// certificate of the step into it (certified, clearance (m), distance (m),
+/// certificate_samples).
 #[pyclass(frozen, module = "smoothik._core", name = "PathResult")]
 pub struct PyPathResult {
     inner: PathResult,
@@ -131,6 +136,38 @@ impl PyPathResult {
     fn minimum_reconfigurations(&self) -> Option<usize> {
         self.inner.minimum_reconfigurations
     }
+    /// In a scene (or with self_collision): per row, whether the joint
+    /// interpolation of the step into it (from the previous row; row 0 from
+    /// q0, else its configuration alone) is certified collision-free, shape
+    /// (M,); None without collision checking.
+    #[getter]
+    fn certified<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<bool>>> {
+        let c = self.inner.collision.as_ref()?;
+        Some(PyArray1::from_slice(py, &c.certified))
+    }
+    /// Per row: a lower bound on the signed distance along the step into it
+    /// (m; >= margin when certified, -inf when not), shape (M,); None without
+    /// collision checking.
+    #[getter]
+    fn clearance<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        let c = self.inner.collision.as_ref()?;
+        Some(PyArray1::from_slice(py, &c.clearance))
+    }
+    /// Per row: the signed distance of its configuration (m; the nearest
+    /// checked pair, inf when nothing is checked), shape (M,); None without
+    /// collision checking.
+    #[getter]
+    fn distance<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
+        let c = self.inner.collision.as_ref()?;
+        Some(PyArray1::from_slice(py, &c.distance))
+    }
+    /// Per row: collision queries of the step's certificate, shape (M,);
+    /// None without collision checking.
+    #[getter]
+    fn certificate_samples<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<u64>>> {
+        let c = self.inner.collision.as_ref()?;
+        Some(PyArray1::from_iter(py, c.samples.iter().map(|&n| n as u64)))
+    }
     fn __len__(&self) -> usize {
         self.inner.q.len()
     }
@@ -149,7 +186,11 @@ impl Robot {
     /// from the robot's analytic family (seconds on the WAM). self_motion:
     /// where it removes a reconfiguration, hold a waypoint's pose while the
     /// joints move along its self-motion (redundant robots only).
-    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None, prove_minimum=false, self_motion=true))]
+    /// scene: every node collision-free and every continuous step certified
+    /// collision-free with clearance margin [m] (an uncertifiable step is a
+    /// reconfiguration with reason "collision"); self_collision: check the
+    /// robot's own links too (None: when the robot has a collision model).
+    #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None, prove_minimum=false, self_motion=true, scene=None, self_collision=None, margin=0.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_path(
         &self,
@@ -173,6 +214,9 @@ impl Robot {
         #[pyo3(from_py_with = convert::threads)] threads: Option<usize>,
         prove_minimum: bool,
         self_motion: bool,
+        scene: Option<PyRef<'_, PyScene>>,
+        self_collision: Option<bool>,
+        margin: f64,
     ) -> PyResult<PyPathResult> {
         let goals = convert::goals(py, &self.model, &poses, task, "poses")?;
         let q0 = match q0 {
@@ -207,16 +251,50 @@ impl Robot {
             self_motion,
             ..defaults
         };
+        let collision = self.path_collision(scene.as_deref(), self_collision, margin)?;
         let model = self.model.clone();
         // Ctrl-C stops the search (KeyboardInterrupt): every solve asks the hook.
         let inner = interrupt::inline(py, move |cancel| {
             options.cancel = cancel;
-            solve_path(&model, &goals, q0.as_deref(), &options, &path)
+            solve_path_avoiding(
+                &model,
+                &goals,
+                q0.as_deref(),
+                &options,
+                &path,
+                collision.as_ref(),
+            )
         })?;
         Ok(PyPathResult {
             inner,
             dof: self.model.dof(),
         })
+    }
+}
+
+impl Robot {
+    /// The checks of a path: with a scene or self-collision (None: on when
+    /// the robot has a collision model), else none.
+    fn path_collision(
+        &self,
+        scene: Option<&PyScene>,
+        self_collision: Option<bool>,
+        margin: f64,
+    ) -> PyResult<Option<PathCollision>> {
+        let self_collision = self_collision.unwrap_or(self.collision.is_some());
+        if scene.is_none() && !self_collision {
+            return Ok(None);
+        }
+        let collision = self.collision_model()?;
+        PathCollision::new(
+            &self.model,
+            collision,
+            scene.map(|s| &s.scene),
+            self_collision,
+            margin,
+        )
+        .map(Some)
+        .py()
     }
 }
 

@@ -115,7 +115,7 @@ fn point3(p: &nalgebra::Point3<f64>) -> [f64; 3] {
 }
 
 impl Robot {
-    fn collision_model(&self) -> PyResult<&Arc<CollisionModel>> {
+    pub(crate) fn collision_model(&self) -> PyResult<&Arc<CollisionModel>> {
         self.collision
             .as_ref()
             .ok_or_else(|| Error::CollisionModelMismatch {

@@ -78,6 +78,9 @@ def add_reach(sub) -> None:
         action="store_true",
         help="probe every voxel's orientations, also where its position is not reached",
     )
+    p.add_argument(
+        "--scene", default=None, help="scene YAML (MoveIt or cuRobo): count collision-free only"
+    )
     p.add_argument("--keep-samples", action="store_true", help="also write samples.parquet")
     p.add_argument("--out", required=True, help="map folder: new, empty, or the same map")
     p.add_argument("--force", action="store_true", help="replace a map with other parameters")
@@ -126,10 +129,11 @@ def run_reach(args: argparse.Namespace) -> int:
         max_restarts=args.max_restarts,
         local_iter=args.local_iter,
         precheck=not args.no_precheck,
+        scene=args.scene,
     )
     engine = "ray" if (args.ray or args.ray_address) else "embedded"
     try:
-        for flag, path in (("--urdf", args.urdf), ("--mjcf", args.mjcf)):
+        for flag, path in (("--urdf", args.urdf), ("--mjcf", args.mjcf), ("--scene", args.scene)):
             if path is not None and not Path(path).is_file():
                 raise ReachError(f"{flag} {path}: no such file")
         summary = build_map(

@@ -9,6 +9,13 @@ independent FK errors meet both tolerances and ``q`` is within limits.
 Batches give the same answers whatever the thread count, so a shard computed
 by any engine, on any number of threads, is the same arrays.
 
+With a scene (``MapParams.scene``), a solved sample whose answer collides
+(:meth:`smoothik.Robot.in_collision_batch`: the robot's proxies against the
+scene and themselves) counts as unsolved: rejection after the solve, so a
+voxel whose only free answers ``auto`` did not find counts them as missing.
+The position pre-check ignores the scene (a position no configuration reaches
+has no free answer either).
+
 With ``precheck`` (the default), each voxel's centre is first solved for
 its position alone (:func:`_positions_solved`); a voxel whose position is not
 reached has all its samples unsolved without probing them (``q`` NaN).
@@ -75,6 +82,8 @@ def make_plan(params: MapParams, robot=None, grid_only: bool = False) -> Plan:
     ``grid_only`` skips listing the probed voxels and drawing the orientation
     set (for estimates before a run: nothing is allocated per voxel or sample)."""
     robot = robot if robot is not None else params.load_robot()
+    if params.scene is not None and robot.collision is None:
+        raise ReachError("--scene needs a robot with a collision model (robot.collision is None)")
     centre, radius = reach_sphere(robot)
     if params.radius is not None:
         radius = float(params.radius)
@@ -160,6 +169,11 @@ def compute_shard(plan: Plan, shard: int, robot, threads: int | None = None) -> 
     solved = np.zeros(N, dtype=bool)
     if probe.any():
         q[probe], solved[probe] = _solve(plan, goals[probe], q0[probe], robot, shard, threads)
+    scene = p.load_scene()
+    if scene is not None and solved.any():
+        # Only collision-free answers count (self and scene, the robot's proxies).
+        hits = robot.in_collision_batch(q[solved], scene)
+        solved[np.flatnonzero(solved)[np.asarray(hits)]] = False
     w = np.full(N, np.nan)
     for i in np.flatnonzero(solved):
         w[i] = robot.manipulability(q[i], plan.task)

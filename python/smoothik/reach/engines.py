@@ -151,6 +151,8 @@ def run_ray(
         params_json, digest = plan.params.to_json(), plan.params.digest()
         if plan.params.urdf is not None:
             params_json["urdf"] = Path(plan.params.urdf).read_text(encoding="utf-8")
+        if plan.params.scene is not None and "\n" not in plan.params.scene:
+            params_json["scene"] = Path(plan.params.scene).read_text(encoding="utf-8")
         if plan.params.mjcf is not None:
             # An MJCF model may include other files: its chain travels as URDF text.
             params_json["urdf"] = plan.params.load_robot().to_urdf()

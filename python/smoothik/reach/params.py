@@ -12,6 +12,7 @@ Units: metres and radians; ``tol`` [m], ``tol_orientation`` [rad].
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import os
@@ -21,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 import smoothik
-from smoothik._core import Robot
+from smoothik._core import Robot, Scene
 
 #: Orientation schemes: uniform SO(3) (super-Fibonacci) or Zacharias' approach directions.
 SAMPLINGS = ("so3", "approach")
@@ -59,7 +60,11 @@ class MapParams:
     ``shard_voxels``: voxels per shard (None: about 8192 samples a shard).
     ``max_restarts``/``local_iter``: ``auto``'s budget per sample. ``precheck``:
     probe a voxel's orientations only when its centre's position is reached
-    (:func:`smoothik.reach.compute.compute_shard`).
+    (:func:`smoothik.reach.compute.compute_shard`). ``scene``: a scene YAML file
+    (MoveIt planning scene or cuRobo world, :meth:`smoothik.Scene.from_yaml`) or its
+    text; a sample then counts as solved only when its answer is also collision-free
+    (the robot's proxies against the scene and themselves), and the scene's content
+    is part of :meth:`digest`.
     """
 
     robot: str | None = "panda"
@@ -81,6 +86,7 @@ class MapParams:
     max_restarts: int = 10
     local_iter: int = 30
     precheck: bool = True
+    scene: str | None = None
 
     def validate(self) -> None:
         """Raise :class:`ReachError` naming the first bad field."""
@@ -112,6 +118,14 @@ class MapParams:
             raise ReachError(f"sampling must be one of {SAMPLINGS}, got {self.sampling!r}")
         if self.task not in TASKS:
             raise ReachError(f"task must be one of {TASKS}, got {self.task!r}")
+        if self.scene is not None:
+            self.load_scene()
+
+    def load_scene(self) -> Scene | None:
+        """The scene (None without one; :class:`ReachError` if it cannot be read)."""
+        if self.scene is None:
+            return None
+        return _read_scene(self.scene)
 
     @property
     def per_voxel(self) -> int:
@@ -158,9 +172,29 @@ class MapParams:
             urdf = self.load_robot().to_urdf()
             data["mjcf_chain_sha256"] = hashlib.sha256(urdf.encode()).hexdigest()
             data["mjcf"] = os.path.basename(self.mjcf)
+        scene = self.load_scene()
+        if scene is not None:
+            # The scene's content (objects, poses, allowed pairs), not its file's bytes.
+            content = scene.to_yaml() + json.dumps(sorted(scene.allowed))
+            data["scene_sha256"] = hashlib.sha256(content.encode()).hexdigest()
+            data["scene"] = _scene_name(self.scene)
         data["smoothik"] = smoothik.__version__
         text = json.dumps(data, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+@functools.lru_cache(maxsize=4)
+def _read_scene(source: str) -> Scene:
+    """The scene of a file or YAML text, read once per process."""
+    try:
+        return Scene.from_yaml(source)
+    except (OSError, ValueError) as err:
+        raise ReachError(f"cannot read --scene {_scene_name(source)}: {err}") from err
+
+
+def _scene_name(source: str) -> str:
+    """A scene's file name, or "<text>" for YAML text."""
+    return "<text>" if "\n" in source else os.path.basename(source)
 
 
 def memory_estimate(voxels: int, per_voxel: int, shard_samples: int, dof: int, keep: bool) -> int:
