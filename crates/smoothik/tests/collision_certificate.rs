@@ -13,7 +13,7 @@ use nalgebra::{Point3, Vector3};
 use proptest::prelude::*;
 use smoothik::collision::acm_sample::sample_configuration;
 use smoothik::collision::robots::builtin_collision;
-use smoothik::collision::{Certifier, Checker, EdgeCheck, Scene};
+use smoothik::collision::{Certifier, Checker, EdgeCheck};
 use smoothik::kinematics::{fk, Workspace};
 use smoothik::model::robots;
 use smoothik::Model;
@@ -103,14 +103,14 @@ proptest! {
             let sigma = (s - delta + 2.0 * delta * i as f64 / 20.0).clamp(0.0, 1.0);
             lerp(&a, &b, sigma, &mut q);
             fk::update_frames(&model, &mut w1, &q);
-            for l in 0..collision.links().len() {
+            for (l, &b) in bound.iter().enumerate() {
                 let p0 = link_points(&collision, &w0, l);
                 let p1 = link_points(&collision, &w1, l);
                 for (x, y) in p0.iter().zip(&p1) {
                     let moved = (x - y).norm();
                     prop_assert!(
-                        moved <= bound[l] + 1e-12,
-                        "{} link {l}: moved {moved} > bound {}", model.name(), bound[l]
+                        moved <= b + 1e-12,
+                        "{} link {l}: moved {moved} > bound {b}", model.name()
                     );
                 }
             }

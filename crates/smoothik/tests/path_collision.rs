@@ -65,36 +65,35 @@ fn sphere_at(p: Vector3<f64>, radius: f64) -> Scene {
 
 #[test]
 fn a_path_through_free_space_is_certified_on_every_step() {
-    for name in ["panda"] {
-        let model = robots::load(name).unwrap();
-        let collision = builtin_collision(&model).unwrap().unwrap();
-        let q0 = mid_range_start(&model, 3, 0.2);
-        let goals = trace(&model, &q0, "line", 8);
-        let scene = sphere_at(Vector3::new(-1.5, -1.5, 1.5), 0.1);
-        let guard = PathCollision::new(&model, &collision, Some(&scene), true, 0.0).unwrap();
-        let out = solve_path_avoiding(
-            &model,
-            &goals,
-            Some(&q0),
-            &Options::default(),
-            &PathOptions::default(),
-            Some(&guard),
-        )
-        .unwrap();
-        let c = out.collision.as_ref().unwrap();
-        assert!(
-            out.reconfigurations.is_empty(),
-            "{name}: {:?}",
-            out.reconfigurations
-        );
-        assert!(c.certified.iter().all(|&x| x), "{name}: {:?}", c.certified);
-        assert!(out.reached.iter().all(|&x| x));
-        let checker = guard.certifier().checker();
-        assert_certificates_hold(&model, checker, &out, &q0);
-        let samples: usize = c.samples.iter().sum();
-        println!(
-            "{name}: {} rows, {samples} certificate samples",
-            out.q.len()
-        );
-    }
+    let name = "panda";
+    let model = robots::load(name).unwrap();
+    let collision = builtin_collision(&model).unwrap().unwrap();
+    let q0 = mid_range_start(&model, 3, 0.2);
+    let goals = trace(&model, &q0, "line", 8);
+    let scene = sphere_at(Vector3::new(-1.5, -1.5, 1.5), 0.1);
+    let guard = PathCollision::new(&model, &collision, Some(&scene), true, 0.0).unwrap();
+    let out = solve_path_avoiding(
+        &model,
+        &goals,
+        Some(&q0),
+        &Options::default(),
+        &PathOptions::default(),
+        Some(&guard),
+    )
+    .unwrap();
+    let c = out.collision.as_ref().unwrap();
+    assert!(
+        out.reconfigurations.is_empty(),
+        "{name}: {:?}",
+        out.reconfigurations
+    );
+    assert!(c.certified.iter().all(|&x| x), "{name}: {:?}", c.certified);
+    assert!(out.reached.iter().all(|&x| x));
+    let checker = guard.certifier().checker();
+    assert_certificates_hold(&model, checker, &out, &q0);
+    let samples: usize = c.samples.iter().sum();
+    println!(
+        "{name}: {} rows, {samples} certificate samples",
+        out.q.len()
+    );
 }
