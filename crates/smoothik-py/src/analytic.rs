@@ -11,9 +11,13 @@ use smoothik::analytic::{
 };
 use smoothik::{Error, Model};
 
+use smoothik::solve::CollisionScratch;
+
 use crate::analytic_cache::{cached, SEVEN_R, SIX_R};
+use crate::collision::PyScene;
 use crate::convert::{self, ArrayLike};
 use crate::errors::{self, IntoPyResult};
+use crate::interrupt;
 use crate::robot::Robot;
 
 /// One analytic IK solution: q (rad or m), whether it is within the joint
@@ -22,6 +26,9 @@ use crate::robot::Robot;
 #[pyclass(frozen, module = "smoothik._core", name = "AnalyticSolution")]
 pub struct PySolution {
     pub(crate) inner: Solution,
+    /// With collision checks (analytic.solve with a scene): the least
+    /// signed distance less the margin [m]; None without.
+    pub(crate) distance: Option<f64>,
 }
 
 #[pymethods]
@@ -51,6 +58,14 @@ impl PySolution {
     fn branch(&self) -> (i8, i8, i8) {
         let b = self.inner.branch;
         (b.elbow, b.shoulder, b.wrist)
+    }
+    /// With collision checks (analytic.solve with scene= or
+    /// self_collision=True): the least signed distance at q over every
+    /// checked pair less the margin [m], >= 0 (only free solutions are
+    /// returned); None without checks.
+    #[getter]
+    fn distance(&self) -> Option<f64> {
+        self.distance
     }
     /// Whether the solution meets the goal exactly (False: closest in a least-squares sense).
     #[getter]
@@ -131,15 +146,41 @@ fn solve_any(
 /// WAM, whose axes have the Panda's geometry); None takes the hint's. The
 /// 6R families have none (free must be None). Raises
 /// AnalyticNotApplicableError with the reason for a robot in no family.
+///
+/// scene (a Scene, world frame), self_collision, margin (clearance [m]):
+/// with a scene or self_collision=True only the collision-free solutions
+/// are returned (by the proxies: every checked pair at least margin
+/// apart), in the same order, each with its distance (the least signed
+/// distance less the margin, >= 0). self_collision None is on when a scene
+/// is given and the robot has a collision model, as in Robot.ik.
 #[pyfunction(name = "analytic_solve")]
-#[pyo3(signature = (robot, goal, free=None, hint=None))]
+#[pyo3(signature = (robot, goal, free=None, hint=None, scene=None, self_collision=None, margin=0.0))]
 pub fn solve(
     robot: &Robot,
     goal: ArrayLike<'_>,
     free: Option<f64>,
     hint: Option<ArrayLike<'_>>,
+    scene: Option<PyRef<'_, PyScene>>,
+    self_collision: Option<bool>,
+    margin: f64,
 ) -> PyResult<Vec<PySolution>> {
-    Ok(wrap(solve_any(robot, &goal, free, hint)?.0))
+    let check = robot.solve_check(scene.as_deref(), self_collision, margin)?;
+    let solutions = solve_any(robot, &goal, free, hint)?.0;
+    let Some(check) = check else {
+        return Ok(wrap(solutions));
+    };
+    let mut scratch = CollisionScratch::new();
+    let ws = scratch.workspace(&check);
+    Ok(solutions
+        .into_iter()
+        .filter_map(|inner| {
+            let d = check.distance(ws, &inner.q);
+            (d >= 0.0).then_some(PySolution {
+                inner,
+                distance: Some(d),
+            })
+        })
+        .collect())
 }
 
 /// analytic_solve_array's answer: every solution's q, shape (k, n), and
@@ -231,7 +272,11 @@ pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
 /// the free domain, edges refined by bisection.
 #[pyfunction(name = "analytic_free_bands")]
 #[pyo3(signature = (robot, goal, samples=360))]
-pub fn free_bands(robot: &Robot, goal: ArrayLike<'_>, samples: usize) -> PyResult<Vec<PyBand>> {
+pub fn free_bands(
+    robot: &Robot,
+    goal: ArrayLike<'_>,
+    #[pyo3(from_py_with = convert::samples)] samples: usize,
+) -> PyResult<Vec<PyBand>> {
     let goal = convert::transform("goal", &goal)?;
     let solver = cached(&SEVEN_R, &robot.model, SevenR::new)?;
     let bands = solver.feasible_bands(&goal, samples).py()?;
@@ -261,7 +306,10 @@ pub const CONTINUITY_WORK: usize = 10_000_000;
 fn wrap(solutions: Vec<Solution>) -> Vec<PySolution> {
     solutions
         .into_iter()
-        .map(|inner| PySolution { inner })
+        .map(|inner| PySolution {
+            inner,
+            distance: None,
+        })
         .collect()
 }
 
@@ -479,10 +527,12 @@ pub fn wam_continuous(
     let q_start = convert::config("q_start", &q_start, dof)?;
     let q_end = convert::config("q_end", &q_end, dof)?;
     let model = robot.model.clone();
-    py.detach(move || {
-        analytic::Wam::new(&model)?.continuous_between(&q_start, &q_end, sub_poses, samples)
+    // Ctrl-C stops the graph's search (it asks the hook every few dozen nodes).
+    interrupt::inline(py, move |cancel| {
+        let stop = || cancel.requested();
+        analytic::Wam::new(&model)?
+            .continuous_between_until(&q_start, &q_end, sub_poses, samples, &stop)
     })
-    .py()
 }
 
 /// 3R planar arm, planar pose (x, y, phi) [m, rad]: both assembly modes (thesis section 4.1.1).

@@ -216,6 +216,32 @@ pub(crate) fn follows_to(
     )
 }
 
+/// Fills `out` with the `(q, within)` items of `solutions` that are within
+/// limits, nearest `q0` first (squared joint distance): the answer of
+/// [`ClosedForm::within_limits_at`] for a family's raw solutions.
+pub(crate) fn within_nearest_first<const N: usize>(
+    items: impl Iterator<Item = ([f64; N], bool)>,
+    q0: &[f64],
+    out: &mut SeedSet,
+) {
+    out.clear();
+    let mut keyed = Few::<(f64, [f64; MAX_DOF]), MAX_SEEDS>::default();
+    for (q, within) in items {
+        if within {
+            let d: f64 = q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum();
+            let mut s = [0.0; MAX_DOF];
+            s[..N].copy_from_slice(&q);
+            keyed.push((d, s));
+        }
+    }
+    keyed
+        .as_mut_slice()
+        .sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    for (_, q) in keyed.as_slice() {
+        out.push(*q);
+    }
+}
+
 /// The order of [`ClosedForm::seeds`] on `(within limits, largest joint
 /// change from q0)` keys: within limits first, then nearest first.
 pub(crate) fn within_then_nearest(a: (bool, f64), b: (bool, f64)) -> Ordering {
@@ -230,10 +256,11 @@ pub(crate) fn within_then_nearest(a: (bool, f64), b: (bool, f64)) -> Ordering {
 pub enum Continuity {
     /// A continuous path within limits: `q[i]` (`dof` values, rad or m)
     /// reaches sub-pose `i` exactly, `q[0]` the start pose and the last the
-    /// end pose; of the reachable configurations of the end pose, the last
-    /// is the one with the smallest largest joint change from the start.
-    /// Between consecutive entries the path may also move along the
-    /// self-motion of a sub-pose.
+    /// end pose; the last is the configuration with the smallest largest
+    /// joint change from the start among those of the end pose that the
+    /// family's search reached first (the WAM: those joined along the
+    /// swivel to the first one reached). Between consecutive entries the
+    /// path may also move along the self-motion of a sub-pose.
     Path(Vec<Vec<f64>>),
     /// The within-limits solutions joined to the start do not reach sub-pose
     /// `vanished` (`1..=sub_poses`), at the fraction `fraction` of the
@@ -252,6 +279,15 @@ impl Continuity {
         matches!(self, Continuity::Path(_))
     }
 }
+
+/// A stop hook: asked now and then during a long check (the WAM's
+/// continuity graph); once it answers true the check ends with
+/// [`crate::Error::Cancelled`]. Callers wire it to their cancellation and
+/// budgets.
+pub type Stop<'a> = &'a dyn Fn() -> bool;
+
+/// The hook that never stops.
+pub const NEVER: Stop<'static> = &|| false;
 
 /// What an analytic (closed-form) family knows about a model it recognised,
 /// for generic code. Object-safe, `Send + Sync`: one `Arc<dyn ClosedForm>`
@@ -320,6 +356,31 @@ pub trait ClosedForm: Send + Sync + Debug {
         _q0: &[f64],
         _offsets: &[f64],
         _out: &mut [f64],
+    ) -> Option<bool> {
+        None
+    }
+
+    /// The within-limits solutions of `pose` (world frame) for a caller
+    /// that filters them (`auto` with collision checks): each FK-confirmed,
+    /// revolute values turned by whole turns into the limits nearest `q0`
+    /// (`dof` values), nearest `q0` first (squared joint distance), into
+    /// `out` (cleared first; `dof` values each, zeros after). A family
+    /// whose solutions are finitely many and all known (the 6R families)
+    /// gives every one (`offset` is ignored); a family with one free
+    /// parameter (the 7R families, the WAM through its `q7` form) those at
+    /// `q0`'s own free value plus `offset` \[rad\] (the swivel wrapped, `q7`
+    /// held in its domain, as [`nearest_over_free`](ClosedForm::nearest_over_free)).
+    ///
+    /// `Some(complete)`: `complete` when `out` holds every within-limits
+    /// solution of the pose (a non-singular 6R pose), so that no other
+    /// configuration reaches it; `None` when the family cannot list them
+    /// (the default) or the goal is not one it solves. Allocation-free.
+    fn within_limits_at(
+        &self,
+        _pose: &Transform,
+        _q0: &[f64],
+        _offset: f64,
+        _out: &mut SeedSet,
     ) -> Option<bool> {
         None
     }
@@ -399,6 +460,45 @@ pub trait ClosedForm: Send + Sync + Debug {
         end: &[f64],
         resolution: Resolution,
     ) -> Result<bool>;
+
+    /// [`ClosedForm::continuity`], asking `stop` during a long check (see
+    /// [`Stop`]). The default asks nothing: a family whose check is short
+    /// (a follow of one solution) runs [`ClosedForm::continuity`].
+    ///
+    /// Errors: as [`ClosedForm::continuity`], and [`crate::Error::Cancelled`].
+    fn continuity_until(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+        _stop: Stop<'_>,
+    ) -> Result<Option<Continuity>> {
+        self.continuity(start, goal, resolution)
+    }
+
+    /// [`ClosedForm::continuous_between`], asking `stop` as
+    /// [`ClosedForm::continuity_until`] does.
+    fn continuous_between_until(
+        &self,
+        start: &[f64],
+        end: &[f64],
+        resolution: Resolution,
+        _stop: Stop<'_>,
+    ) -> Result<bool> {
+        self.continuous_between(start, end, resolution)
+    }
+
+    /// [`ClosedForm::reached_pieces`], asking `stop` as
+    /// [`ClosedForm::continuity_until`] does.
+    fn reached_pieces_until(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+        _stop: Stop<'_>,
+    ) -> Result<Option<Vec<Vec<f64>>>> {
+        self.reached_pieces(start, goal, resolution)
+    }
 
     /// As [`ClosedForm::continuity`], but every piece of `goal`'s
     /// within-limits solution set that the solutions joined to `start`

@@ -58,6 +58,11 @@ pub const MAX_SAMPLES: usize = 512;
 /// this share of the least sampled one.
 pub const KEEP: f64 = 0.25;
 
+/// Samples between two questions to the stop hook of
+/// [`Certifier::certify_until`] (a sample is one collision query, a few
+/// microseconds).
+pub const STOP_INTERVAL: usize = 16;
+
 /// Where the next sample sits past the covered end, in radii of the last
 /// ball: below 1, so that a ball barely smaller than the last still reaches
 /// back (radii change slowly along a segment).
@@ -189,6 +194,22 @@ impl Certifier {
         q1: &[f64],
         margin: f64,
     ) -> Result<EdgeCertificate> {
+        self.certify_until(ws, q0, q1, margin, &|| false)
+    }
+
+    /// [`Self::certify`], asking `stop` before the first sample and every
+    /// [`STOP_INTERVAL`] samples (a caller's cancellation, a time budget):
+    /// once it answers true the certificate ends with [`Error::Cancelled`].
+    ///
+    /// Errors: those of [`Self::certify`]; [`Error::Cancelled`].
+    pub fn certify_until(
+        &self,
+        ws: &mut CertificateWorkspace,
+        q0: &[f64],
+        q1: &[f64],
+        margin: f64,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<EdgeCertificate> {
         let model = self.checker.model();
         model.check_q(q0)?;
         model.check_q(q1)?;
@@ -199,7 +220,7 @@ impl Certifier {
             return Err(out_of_range("keep", self.keep, "must be in [0, 1)"));
         }
         self.prepare(ws, q0, q1)?;
-        Ok(self.cover(ws, q0, margin))
+        self.cover(ws, q0, margin, stop)
     }
 
     /// The bound `B_l(delta)` \[m\] of the module for every link of the
@@ -305,7 +326,13 @@ impl Certifier {
     }
 
     /// The cover of the module: balls of parameter from `s = 0` on.
-    fn cover(&self, ws: &mut CertificateWorkspace, q0: &[f64], margin: f64) -> EdgeCertificate {
+    fn cover(
+        &self,
+        ws: &mut CertificateWorkspace,
+        q0: &[f64],
+        margin: f64,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<EdgeCertificate> {
         let base = *self.checker.model().base();
         let shrink = 1.0 - self.keep;
         let mut out = EdgeCertificate {
@@ -319,6 +346,9 @@ impl Certifier {
         let mut island: Option<(f64, f64)> = None;
         let mut pieces = 0;
         while out.samples < self.max_samples {
+            if out.samples % STOP_INTERVAL == 0 && stop() {
+                return Err(Error::Cancelled);
+            }
             let s = next.min(1.0);
             out.samples += 1;
             for ((x, a), d) in ws.q.iter_mut().zip(q0).zip(&ws.dq) {
@@ -344,7 +374,7 @@ impl Certifier {
                     out.least = out.least.min(least);
                     out.verdict = EdgeCheck::Colliding { at: s };
                     out.clearance = f64::NEG_INFINITY;
-                    return out;
+                    return Ok(out);
                 }
             };
             out.least = out.least.min(least);
@@ -364,7 +394,7 @@ impl Certifier {
                 }
                 if covered >= 1.0 {
                     out.verdict = EdgeCheck::Certified { pieces };
-                    return out;
+                    return Ok(out);
                 }
                 next = covered + REACH * radius;
             } else {
@@ -380,7 +410,7 @@ impl Certifier {
         }
         out.verdict = EdgeCheck::Uncertified { at: covered };
         out.clearance = f64::NEG_INFINITY;
-        out
+        Ok(out)
     }
 
     /// The largest `B_l(delta)` over the links.

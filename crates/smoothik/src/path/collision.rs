@@ -25,10 +25,11 @@
 //! solve. A solver that keeps distances as constraints would replace
 //! that filter.
 
+use super::budget::Budget;
 use super::result::{BreakReason, Clearances, PathResult, Reconfiguration};
 use crate::collision::{
     Acm, CertificateWorkspace, Certifier, Checker, CollisionModel, DisabledPair, EdgeCertificate,
-    Reason, Scene,
+    EdgeCheck, Reason, Scene,
 };
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -102,26 +103,29 @@ impl PathCollision {
         !checker.in_collision_unchecked(&mut ws.collision, &base, q, self.margin)
     }
 
-    /// The certificate of the joint interpolation from `qa` to `qb`.
+    /// The certificate of the joint interpolation from `qa` to `qb`,
+    /// asking `stop` every few samples
+    /// ([`crate::collision::Certifier::certify_until`]).
     ///
-    /// Errors: configurations of the wrong length or not finite.
+    /// Errors: configurations of the wrong length or not finite;
+    /// [`Error::Cancelled`] once `stop` answers true.
     pub fn chord(
         &self,
         ws: &mut CertificateWorkspace,
         qa: &[f64],
         qb: &[f64],
+        stop: &dyn Fn() -> bool,
     ) -> Result<EdgeCertificate> {
-        self.certifier.certify(ws, qa, qb, self.margin)
+        self.certifier
+            .certify_until(ws, qa, qb, self.margin, stop)
     }
 
-    /// Marks every reference-path configuration in collision as not
-    /// reaching its waypoint (it leaves the ladder).
-    pub fn filter_chains(&self, chains: &mut [(Vec<Vec<f64>>, Vec<bool>)]) {
+    /// Marks every configuration of a reference path (`qs`, per waypoint)
+    /// in collision as not reaching its waypoint (it leaves the ladder).
+    pub fn filter_nodes(&self, qs: &[Vec<f64>], reached: &mut [bool]) {
         let mut ws = self.workspace();
-        for (qs, reached) in chains.iter_mut() {
-            for (q, r) in qs.iter().zip(reached.iter_mut()) {
-                *r = *r && self.free(&mut ws, q);
-            }
+        for (q, r) in qs.iter().zip(reached.iter_mut()) {
+            *r = *r && self.free(&mut ws, q);
         }
     }
 
@@ -132,7 +136,14 @@ impl PathCollision {
     /// search verified but whose certificate fails here (in neither
     /// direction: the search certified it in one) would be made a break
     /// with reason `collision`, so that every continuous step is certified.
-    pub fn annotate(&self, out: &mut PathResult, q0: Option<&[f64]>) -> Result<()> {
+    ///
+    /// The certificates are asked of `budget`: once it runs out, the rows
+    /// left are not certified (no samples), their steps are breaks with
+    /// reason `collision` (not certified), and the result is incomplete
+    /// (the caller clears [`PathResult::complete`]).
+    ///
+    /// Errors: the caller's cancellation ([`Error::Cancelled`]).
+    pub fn annotate(&self, out: &mut PathResult, q0: Option<&[f64]>, budget: &Budget) -> Result<()> {
         let mut ws = self.workspace();
         let checker = self.certifier.checker();
         let mut c = Clearances {
@@ -149,17 +160,9 @@ impl PathCollision {
             } else {
                 Some(&out.q[row - 1][..])
             };
-            let cert = match from {
-                Some(p) => {
-                    let forward = self.chord(&mut ws, p, q)?;
-                    if forward.certified() || !out.steps[row].continuous {
-                        forward
-                    } else {
-                        self.chord(&mut ws, q, p)?
-                    }
-                }
-                None => self.chord(&mut ws, q, q)?,
-            };
+            let cert = budget
+                .settle(self.step_certificate(&mut ws, from, q, out.steps[row].continuous, budget))?
+                .unwrap_or(UNCERTIFIED);
             let nearest = checker.distance(&mut ws.collision, q)?;
             c.distance
                 .push(nearest.map_or(f64::INFINITY, |p| p.contact.distance));
@@ -175,6 +178,28 @@ impl PathCollision {
         self.mark_breaks(out, &broken, q0, &mut ws);
         out.collision = Some(c);
         Ok(())
+    }
+
+    /// The certificate of the step from `from` (`None`: the row alone) to
+    /// `q`: forward, and backward too where the step is continuous and the
+    /// forward one fails (the search certified it in one direction).
+    fn step_certificate(
+        &self,
+        ws: &mut CertificateWorkspace,
+        from: Option<&[f64]>,
+        q: &[f64],
+        continuous: bool,
+        budget: &Budget,
+    ) -> Result<EdgeCertificate> {
+        let stop = || budget.spent();
+        let Some(p) = from else {
+            return self.chord(ws, q, q, &stop);
+        };
+        let forward = self.chord(ws, p, q, &stop)?;
+        if forward.certified() || !continuous {
+            return Ok(forward);
+        }
+        self.chord(ws, q, p, &stop)
     }
 
     /// Waypoints whose rows collide are not reached.
@@ -218,6 +243,14 @@ impl PathCollision {
         out.reconfigurations.sort_by_key(|r| r.row);
     }
 }
+
+/// The certificate of a step left unchecked when the budget ran out.
+const UNCERTIFIED: EdgeCertificate = EdgeCertificate {
+    verdict: EdgeCheck::Uncertified { at: 0.0 },
+    samples: 0,
+    clearance: f64::NEG_INFINITY,
+    least: f64::INFINITY,
+};
 
 /// `collision` with every link pair disabled: the world only.
 fn world_only(collision: &CollisionModel) -> Result<CollisionModel> {

@@ -199,10 +199,13 @@ impl<'a> Tracker<'a> {
 
     /// Whether the joint interpolation from `qa` to `qb` is certified
     /// collision-free (true without a scene).
+    /// The certificate asks the solves' cancellation hook (path mode's
+    /// budget and the caller's Ctrl-C) every few samples.
     fn chord_free(&mut self, qa: &[f64], qb: &[f64]) -> Result<bool> {
+        let cancel = &self.options.cancel;
         match &mut self.collision {
             None => Ok(true),
-            Some((c, ws)) => Ok(c.chord(ws, qa, qb)?.certified()),
+            Some((c, ws)) => Ok(c.chord(ws, qa, qb, &|| cancel.requested())?.certified()),
         }
     }
 
@@ -233,6 +236,45 @@ impl<'a> Tracker<'a> {
             Ok(()) => Ok(Ok(Edge { inserted, cost })),
             Err(reason) => Ok(Err(reason)),
         }
+    }
+
+    /// Verifies the motion from `qa` at goal `ga` to `qb` at goal `gb`
+    /// through known points `through` (`(t, q)` in order of `t` in
+    /// `(0, 1)`, each a solution within limits of the goal at the fraction
+    /// `t` of the segment, e.g. the WAM's analytic continuation): each
+    /// sub-step between consecutive points verified as [`Self::verify`]
+    /// verifies one (midpoints inserted, at most `depth_budget` halvings),
+    /// the known points kept among the inserted ones. The edge or why it
+    /// fails.
+    pub fn verify_through(
+        &mut self,
+        qa: &[f64],
+        through: &[(f64, Vec<f64>)],
+        qb: &[f64],
+        ga: &Goal,
+        gb: &Goal,
+        depth_budget: usize,
+    ) -> Result<std::result::Result<Edge, BreakReason>> {
+        let seg = Segment { ga, gb };
+        let depth = self.path.max_depth.saturating_sub(depth_budget);
+        let (mut inserted, mut cost) = (Vec::new(), 0.0);
+        let (mut from, mut ta) = (qa, 0.0);
+        for (tb, q) in through
+            .iter()
+            .map(|(t, q)| (*t, q.as_slice()))
+            .chain([(1.0, qb)])
+        {
+            if let Err(r) =
+                self.verify_span(&seg, from, ta, q, tb, depth, &mut inserted, &mut cost)?
+            {
+                return Ok(Err(r));
+            }
+            if tb < 1.0 {
+                inserted.push((tb, q.to_vec()));
+            }
+            (from, ta) = (q, tb);
+        }
+        Ok(Ok(Edge { inserted, cost }))
     }
 
     /// Verifies a self-motion from `qa` to `qb`, two solutions of `goal`

@@ -5,8 +5,8 @@
 //! Figure 45, section 6.2).
 //!
 //! Four stages, run lazily: first over the reference paths alone (the
-//! greedy trajectory and a seeded loop of `auto`, their steps verified in
-//! parallel across waypoints, [`ladder::chains_only`]); only when their
+//! greedy trajectory ([`greedy`]) and a seeded loop of `auto`, their steps
+//! verified in parallel across waypoints, [`ladder::chains_only`]); only when their
 //! best path breaks somewhere is the full ladder of candidates built:
 //!
 //! 1. Candidates per waypoint ([`candidates`], [`analytic_source`]): the
@@ -55,11 +55,13 @@
 //! ```
 
 pub mod analytic_source;
+pub mod budget;
 pub mod candidates;
 pub mod collision;
 pub mod dp;
 pub mod edges;
 pub mod free_source;
+pub mod greedy;
 pub mod interpolate;
 pub mod ladder;
 pub mod minimum;
@@ -75,8 +77,9 @@ use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::check_goal;
 use crate::kinematics::Goal;
 use crate::model::Model;
-use crate::solve::trajectory::solve_trajectory;
 use crate::solve::{Options, Solver, SolverWorkspace};
+use budget::Budget;
+use ladder::Chain;
 
 /// Samples per turn of each redundant parameter where
 /// [`PathOptions::prove_minimum`] starts a continuous piece (one
@@ -130,9 +133,14 @@ pub struct PathOptions {
     pub min_separation: f64,
     /// Pairs of consecutive candidates closer than this are verified [rad or m] (default 0.25).
     pub pair_radius: f64,
-    /// Wall-clock budget of the search \[s\] (default: none). When it runs
-    /// out, the best path over the candidates found so far is returned,
-    /// flagged incomplete.
+    /// Wall-clock budget of the whole call \[s\] (default: none), honoured
+    /// in every stage ([`budget`]: the greedy trajectory, the seeded loop,
+    /// the minimum, the verification, the self-motion search, the full
+    /// ladder, the break proofs). When it runs out, the work in progress
+    /// stops within a solve or a few dozen nodes of a continuity graph, and
+    /// the best path over what was found so far is returned, flagged
+    /// incomplete ([`PathResult::complete`] false); waypoints not solved by
+    /// then hold the last configuration, unreached.
     pub time_budget: f64,
     /// Total candidates over the path (default: no limit); as `time_budget`.
     pub candidate_budget: usize,
@@ -311,25 +319,27 @@ pub fn solve_path_avoiding(
     if let Some(c) = collision {
         c.certifier().checker().collision().check_fits(model)?;
     }
+    let budget = Budget::new(path.time_budget, options.cancel.clone());
+    let options = &budget.options(options);
     let start = q0.map_or_else(|| model.middle(), <[f64]>::to_vec);
-    let greedy = solve_trajectory(model, goals, &start, "auto", options, None)?;
+    let greedy = greedy::greedy_chain(model, goals, &start, options, path, &budget)?;
     let task = goals[0].task();
     let start_goal = q0.map(|q| (q, Goal::of_pose(task, &tool_pose(model, q))));
-    let mut chains = vec![
-        (greedy.q, greedy.converged),
-        seeded_loop(model, goals, &start, options)?,
-    ];
-    if let Some(c) = collision {
-        c.filter_chains(&mut chains);
-    }
+    let mut chains = vec![greedy, seeded_loop(model, goals, &start, options, &budget)?];
     let minimum = match (path.prove_minimum, crate::analytic::closed_form_for(model)) {
-        (true, Some(family)) => minimum::fewest_reconfigurations(
-            family.as_ref(),
-            goals,
-            q0,
-            MINIMUM_SAMPLES,
-            minimum_resolution(family.default_resolution()),
-        )?,
+        (true, Some(family)) if !budget.spent() => {
+            let stop = || options.cancel.requested();
+            let resolution = minimum_resolution(family.default_resolution());
+            let found = minimum::fewest_reconfigurations(
+                family.as_ref(),
+                goals,
+                q0,
+                MINIMUM_SAMPLES,
+                resolution,
+                &stop,
+            );
+            budget.settle(found)?.flatten()
+        }
         _ => None,
     };
     if let Some(m) = &minimum {
@@ -337,10 +347,15 @@ pub fn solve_path_avoiding(
         let qs = m
             .path
             .iter()
-            .zip(&chains[0].0)
+            .zip(&chains[0].q)
             .map(|(q, g)| if q.is_empty() { g.clone() } else { q.clone() })
             .collect();
-        chains.push((qs, reached));
+        chains.push(Chain::new(qs, reached));
+    }
+    if let Some(c) = collision {
+        for chain in &mut chains {
+            c.filter_nodes(&chain.q, &mut chain.reached);
+        }
     }
     let inputs = ladder::Inputs {
         goals,
@@ -351,27 +366,32 @@ pub fn solve_path_avoiding(
     let make_tracker =
         || edges::Tracker::for_path(model, options, path).map(|t| t.with_collision(collision));
     let self_motion = self_motion::applies(model, goals, path);
-    let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool)?;
+    let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool, &budget)?;
     let mut choice = dp::choose(&ladder, q0, path);
     let floor = minimum.as_ref().map_or(0, |m| m.breaks);
-    if self_motion && choice.breaks > floor {
+    if self_motion && choice.breaks > floor && !budget.spent() {
         let mut tracker = make_tracker()?;
-        choice = self_motion::resolve(&mut ladder, choice, &mut tracker, goals, q0, path)?;
+        choice = resolve_within(&budget, &mut ladder, choice, &mut tracker, goals, q0, path)?;
     }
     let mut source: Option<Box<dyn CandidateSource>> = None;
     // In a scene the reference paths may collide where free solutions exist.
     let dropped = collision.is_some() && ladder.layers.iter().any(|l| l.iter().all(|n| !n.reached));
-    if choice.breaks > floor || dropped {
+    if (choice.breaks > floor || dropped) && !budget.spent() {
         let mut tracker = make_tracker()?;
         let mut src = candidate_source(model, options, path)?;
         if let Some(c) = collision {
             src = Box::new(free_source::FreeSource::new(src, c));
         }
         let src = source.insert(src);
-        ladder = ladder::build(&inputs, &mut tracker, src.as_mut(), path)?;
-        choice = dp::choose(&ladder, q0, path);
-        if self_motion && choice.breaks > 0 {
-            choice = self_motion::resolve(&mut ladder, choice, &mut tracker, goals, q0, path)?;
+        let built = ladder::build(&inputs, &mut tracker, src.as_mut(), path);
+        // Cut by the budget: the reference chains' ladder stays.
+        if let Some(full) = budget.settle(built)? {
+            let full_choice = dp::choose(&full, q0, path);
+            (ladder, choice) = (full, full_choice);
+            if self_motion && choice.breaks > 0 && !budget.spent() {
+                choice =
+                    resolve_within(&budget, &mut ladder, choice, &mut tracker, goals, q0, path)?;
+            }
         }
     }
     let assembly = dp::Assembly {
@@ -384,24 +404,53 @@ pub fn solve_path_avoiding(
     let mut out = dp::assemble(&assembly, &ladder, &choice);
     out.minimum_reconfigurations = minimum.as_ref().map(|m| m.breaks);
     let breaks_at: Vec<usize> = out.reconfigurations.iter().map(|r| r.waypoint).collect();
-    for r in &mut out.reconfigurations {
-        let from = if r.row == 0 {
-            q0
-        } else {
-            Some(out.q[r.row - 1].as_slice())
-        };
-        if minimum.as_ref().is_some_and(|m| m.proves(&breaks_at)) {
+    if minimum.as_ref().is_some_and(|m| m.proves(&breaks_at)) {
+        for r in &mut out.reconfigurations {
             r.established = Established::Analytic;
-        } else if let (Some(from), Some(src)) = (from, source.as_mut()) {
-            if src.proves_break(from, &goals[r.waypoint])? == Some(true) {
+        }
+    } else if let Some(src) = source.as_mut() {
+        for r in &mut out.reconfigurations {
+            let from = if r.row == 0 {
+                q0
+            } else {
+                Some(out.q[r.row - 1].as_slice())
+            };
+            let Some(from) = from else {
+                continue;
+            };
+            if budget.spent() {
+                break;
+            }
+            let proof = budget.settle(src.proves_break(from, &goals[r.waypoint]))?;
+            if proof == Some(Some(true)) {
                 r.established = Established::Analytic;
             }
         }
     }
     if let Some(c) = collision {
-        c.annotate(&mut out, q0)?;
+        c.annotate(&mut out, q0, &budget)?;
     }
+    out.complete &= !budget.ran_out();
     Ok(out)
+}
+
+/// [`self_motion::resolve`] within the budget: where it runs out, the
+/// programme's choice over the ladder with the self-motion edges verified
+/// so far.
+fn resolve_within(
+    budget: &Budget,
+    ladder: &mut ladder::Ladder,
+    choice: dp::Choice,
+    tracker: &mut edges::Tracker<'_>,
+    goals: &[Goal],
+    q0: Option<&[f64]>,
+    path: &PathOptions,
+) -> Result<dp::Choice> {
+    let resolved = self_motion::resolve(ladder, choice, tracker, goals, q0, path);
+    Ok(match budget.settle(resolved)? {
+        Some(c) => c,
+        None => dp::choose(ladder, q0, path),
+    })
 }
 
 /// The continuity resolution of [`PathOptions::prove_minimum`]: the
@@ -436,13 +485,14 @@ fn candidate_source<'a>(
 
 /// Each goal solved by `auto` seeded by the previous answer (`start` for
 /// the first): the plain loop a user would write, and whether each answer
-/// is valid.
+/// is valid; padded as [`greedy::greedy_chain`] where the budget runs out.
 fn seeded_loop(
     model: &Model,
     goals: &[Goal],
     start: &[f64],
     options: &Options,
-) -> Result<(Vec<Vec<f64>>, Vec<bool>)> {
+    budget: &Budget,
+) -> Result<Chain> {
     let solver = Solver::with_params("auto", &options.params)?;
     let mut ws = SolverWorkspace::new(model);
     let mut prev = start.to_vec();
@@ -451,12 +501,14 @@ fn seeded_loop(
         Vec::with_capacity(goals.len()),
     );
     for g in goals {
-        let r = solver.solve_with(model, g, &prev, options, &mut ws)?;
+        let Some(r) = budget.settle(solver.solve_with(model, g, &prev, options, &mut ws))? else {
+            break;
+        };
         out.1.push(r.converged && r.within_limits);
         prev.clone_from(&r.q);
         out.0.push(r.q);
     }
-    Ok(out)
+    Ok(Chain::new(out.0, out.1).padded(goals.len(), start))
 }
 
 /// The checks made before any work.

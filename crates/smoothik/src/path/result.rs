@@ -15,7 +15,8 @@ pub enum BreakReason {
     Deviation,
     /// In a scene (`super::collision`): the motion could not be certified
     /// collision-free (a configuration on it collides, or the certificate
-    /// ran out of samples), also with midpoints inserted.
+    /// ran out of samples, or the call's time budget ran out before it was
+    /// certified), also with midpoints inserted.
     Collision,
 }
 

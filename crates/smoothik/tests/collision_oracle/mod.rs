@@ -1,40 +1,41 @@
-//! An exact proxy check independent of `collision::distance`: every pair
-//! the checker checks (its self pairs by name, every link against every
-//! scene object the scene does not allow), each a parry3d-f64 shape, and
-//! parry's GJK distance between them (0 when they touch or overlap).
-//! Scenes of shapes only (no point clouds).
-
+//! The exact proxy oracle shared by the collision tests: parry3d-f64's
+//! exact point projections, minimised densely along a proxy's axis (no
+//! code shared with the closed forms under test); and an exact check of
+//! every pair a checker checks (its self pairs by name, every link against
+//! every scene object the scene does not allow), by parry's GJK distance
+//! between the shapes (0 when they touch or overlap), for scenes of shapes
+//! only (no point clouds); and random scenes.
 #![allow(dead_code)]
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::query;
-use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, HalfSpace, SharedShape};
+use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, HalfSpace, Segment, SharedShape};
 use smoothik::collision::{Checker, Geometry, Proxy, Scene, Shape};
 use smoothik::kinematics::{fk, Workspace};
 use smoothik::solve::auto::seeds::SplitMix64;
 use smoothik::Transform;
 
-fn v(p: &Vector3<f64>) -> Vector {
+pub fn v(p: &Vector3<f64>) -> Vector {
     Vector::new(p.x, p.y, p.z)
 }
 
-fn parry_pose(t: &Transform) -> Pose {
+pub fn parry_pose(t: &Transform) -> Pose {
     let q = UnitQuaternion::from_rotation_matrix(&t.rotation);
     let rot = parry3d_f64::math::Rotation::from_xyzw(q.i, q.j, q.k, q.w);
     Pose::from_parts(v(&t.translation.vector), rot)
 }
 
-/// A world shape as parry's (its cylinder is along y, ours along z).
-fn world_shape(pose: &Transform, shape: &Shape) -> (Pose, SharedShape) {
+/// The parry shape and pose of one of ours (parry's cylinder is along y).
+pub fn parry_shape(pose: &Transform, shape: &Shape) -> (Pose, SharedShape) {
+    let p = parry_pose(pose);
     match *shape {
-        Shape::Sphere { radius } => (parry_pose(pose), SharedShape::new(Ball::new(radius))),
-        Shape::Capsule { radius, length } => (
-            parry_pose(pose),
-            SharedShape::new(Capsule::new_z(0.5 * length, radius)),
-        ),
+        Shape::Sphere { radius } => (p, SharedShape::new(Ball::new(radius))),
+        Shape::Capsule { radius, length } => {
+            (p, SharedShape::new(Capsule::new_z(0.5 * length, radius)))
+        }
         Shape::Box { size } => (
-            parry_pose(pose),
+            p,
             SharedShape::new(Cuboid::new(Vector::new(
                 0.5 * size[0],
                 0.5 * size[1],
@@ -61,12 +62,70 @@ fn world_shape(pose: &Transform, shape: &Shape) -> (Pose, SharedShape) {
     }
 }
 
-fn proxy_shape(p: &Proxy) -> (Pose, SharedShape) {
+pub fn parry_proxy(p: &Proxy) -> (Pose, SharedShape) {
     let (a, b) = p.ends();
     (
         Pose::IDENTITY,
         SharedShape::new(Capsule::new(v(&a.coords), v(&b.coords), p.radius())),
     )
+}
+
+/// parry's signed distance from a world point to a shape: its exact point
+/// projection onto the boundary, negative when the point is inside.
+/// parry 0.31 projects points inside a cylinder wrongly (deeper than the
+/// half-length), so there the depth is the elementary `min(R - rho, H - |z|)`.
+pub fn signed_point(shape: &(Pose, SharedShape), p: &Point3<f64>) -> f64 {
+    let proj = shape.1.project_point(&shape.0, v(&p.coords), false);
+    let gap = (proj.point - v(&p.coords)).length();
+    if !proj.is_inside {
+        return gap;
+    }
+    if let Some(c) = shape.1.as_cylinder() {
+        let local = shape.0.inverse_transform_point(v(&p.coords));
+        let rho = local.x.hypot(local.z);
+        return -(c.radius - rho).min(c.half_height - local.y.abs());
+    }
+    -gap
+}
+
+/// The oracle: the least over the proxy's segment of parry's signed point
+/// distance to the other shape, minus the proxy's radius. The signed
+/// distance to a convex shape is convex along the segment, so a dense scan
+/// (201 points) brackets the minimum and a ternary search finishes it;
+/// neither step shares code with the closed forms under test.
+pub fn oracle(proxy: &Proxy, shape: &(Pose, SharedShape)) -> f64 {
+    let (a, b) = proxy.ends();
+    let f = |t: f64| signed_point(shape, &(a + (b - a) * t));
+    const N: usize = 200;
+    let (mut best, mut k) = (f64::INFINITY, 0);
+    for i in 0..=N {
+        let value = f(i as f64 / N as f64);
+        if value < best {
+            best = value;
+            k = i;
+        }
+    }
+    let (mut lo, mut hi) = (
+        k.saturating_sub(1) as f64 / N as f64,
+        (k + 1).min(N) as f64 / N as f64,
+    );
+    for _ in 0..120 {
+        let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if f(m1) < f(m2) {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    best.min(f(0.5 * (lo + hi))) - proxy.radius()
+}
+
+/// The exact signed distance of two proxies (world frame, m): `a`'s axis
+/// scanned against `b`'s segment, less `b`'s radius.
+pub fn proxy_pair(a: &Proxy, b: &Proxy) -> f64 {
+    let (b0, b1) = b.ends();
+    let segment = SharedShape::new(Segment::new(v(&b0.coords), v(&b1.coords)));
+    oracle(a, &(Pose::IDENTITY, segment)) - b.radius()
 }
 
 fn gap(a: &(Pose, SharedShape), b: &(Pose, SharedShape)) -> f64 {
@@ -110,10 +169,10 @@ impl Oracle {
             .objects()
             .iter()
             .map(|o| match &o.geometry {
-                Geometry::Shape(s) => vec![world_shape(&o.pose, s)],
+                Geometry::Shape(s) => vec![parry_shape(&o.pose, s)],
                 Geometry::Shapes(parts) => parts
                     .iter()
-                    .map(|(p, s)| world_shape(&(o.pose * p), s))
+                    .map(|(p, s)| parry_shape(&(o.pose * p), s))
                     .collect(),
                 Geometry::Spheres { .. } => panic!("the oracle takes no point clouds"),
             })
@@ -137,7 +196,7 @@ impl Oracle {
             .map(|l| {
                 let frame = self.ws.frames[l.frame];
                 l.proxies_in_frame()
-                    .map(|p| proxy_shape(&p.transformed(&frame)))
+                    .map(|p| parry_proxy(&p.transformed(&frame)))
                     .collect()
             })
             .collect();

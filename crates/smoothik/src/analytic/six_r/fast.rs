@@ -20,171 +20,92 @@
 //! answers equal [`solve_raw`](super::solve::solve_raw)'s (the
 //! reference, kept for tests and benchmarks) up to rounding.
 
-use std::f64::consts::PI;
+use nalgebra::Vector3;
 
-use nalgebra::{Matrix3, Vector3};
-
+pub use super::axis::Angle;
+use super::axis::Axis;
+use super::chain::{Chain, Motion};
 use super::family::{Axes, FamilyName};
 use super::solve::{polish_confirm, sp1_terms, Raw, RawSet, UNPOLISHED_TOLERANCE};
 use crate::analytic::paden_kahan::EDGE_SLACK;
 use crate::analytic::solution::Branch;
 use crate::analytic::subproblems::{Few, DOUBLE_ROOT_TOLERANCE};
-use crate::kinematics::task::wrap_angle;
 use crate::model::{Model, Transform};
 
 type V3 = Vector3<f64>;
-type M3 = Matrix3<f64>;
 
 /// FK error below which a solution is accepted without the Newton polish
 /// (m per metre of scale, rad).
 const POLISHED: f64 = UNPOLISHED_TOLERANCE;
 
-/// A rigid motion `x -> r x + t` (world frame, m).
-#[derive(Debug, Clone, Copy)]
-struct Motion {
-    r: M3,
-    t: V3,
-}
-
-impl Motion {
-    const IDENTITY: Motion = Motion {
-        r: M3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
-        t: V3::new(0.0, 0.0, 0.0),
-    };
-
-    fn of(pose: &Transform) -> Motion {
-        Motion {
-            r: *pose.rotation.matrix(),
-            t: pose.translation.vector,
-        }
-    }
-
-    /// `self` followed (on the right) by the rotation by `a` about `axis`.
-    #[inline]
-    fn then(&self, axis: &Axis, a: &Angle) -> Motion {
-        Motion {
-            r: self.r * axis.rot(a),
-            t: self.t + self.r * axis.shift(a),
-        }
-    }
-
-    /// `self * other`.
-    #[inline]
-    fn compose(&self, other: &Motion) -> Motion {
-        Motion {
-            r: self.r * other.r,
-            t: self.t + self.r * other.t,
-        }
-    }
-
-    /// `self * home` as a transform.
-    fn to_tool(self, home: &Transform) -> Transform {
-        let m = self.compose(&Motion::of(home));
-        Transform::from_parts(m.t.into(), nalgebra::Rotation3::from_matrix_unchecked(m.r))
-    }
-}
-
 /// The unconfirmed solutions of one pose: the six angles and the branch.
 pub type Found = Few<([Angle; 6], Branch), 8>;
 
-/// An angle (rad, in `(-pi, pi]`) with its cosine and sine.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct Angle {
-    /// The angle \[rad\].
-    pub q: f64,
-    /// `cos q`.
-    pub c: f64,
-    /// `sin q`.
-    pub s: f64,
-}
-
-impl Angle {
-    /// `q` wrapped into `(-pi, pi]`, with its `sin_cos`.
-    pub(super) fn of(q: f64) -> Angle {
-        let q = wrap_angle(q);
-        let (s, c) = q.sin_cos();
-        Angle { q, c, s }
-    }
-
-    /// The angle of the direction `(c, s)` (any length, not zero).
-    #[inline]
-    pub(super) fn of_cs(c: f64, s: f64) -> Angle {
-        let n = (c * c + s * s).sqrt();
-        let q = s.atan2(c);
-        Angle {
-            q: if q == -PI { PI } else { q },
-            c: c / n,
-            s: s / n,
-        }
-    }
-}
-
-/// One joint axis `h` (unit) through `o` with the terms of Rodrigues'
-/// formula `R = c I + s [h]x + (1 - c) h h^T` and of the motion's
-/// translation `(I - R) o = -s (h x o) - (1 - c) (h (h . o) - o)`.
+/// The fixed part of an equation `a cos x + b sin x = c` whose `a`, `b`
+/// are constants of the arm (the UR family's `q5` and `q3`, the spherical
+/// wrist's `q3` and `q5`): `r = |(a, b)|`, the unit `(a, b) / r` and its
+/// angle `phi`, so that the two roots `phi -+ delta` take one `atan2` (of
+/// `delta`) instead of two.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Axis {
-    /// Unit direction (world, at `q = 0`).
-    pub h: V3,
-    /// A point on the axis (world, m).
-    pub o: V3,
-    /// A unit vector normal to `h`.
-    pub x: V3,
-    cross: M3,
-    outer: M3,
-    h_x_o: V3,
-    k2o: V3,
+pub(super) struct Fixed {
+    a: f64,
+    b: f64,
+    r: f64,
+    cp: f64,
+    sp: f64,
+    phi: f64,
 }
 
-impl Axis {
-    fn new(h: V3, o: V3) -> Axis {
-        let x = h.cross(&V3::x());
-        let x = if x.norm() < 0.5 { h.cross(&V3::y()) } else { x };
-        Axis {
-            h,
-            o,
-            x: x.normalize(),
-            cross: h.cross_matrix(),
-            outer: h * h.transpose(),
-            h_x_o: h.cross(&o),
-            k2o: h * h.dot(&o) - o,
+impl Fixed {
+    fn new((a, b, _): (f64, f64, f64)) -> Fixed {
+        let r = (a * a + b * b).sqrt();
+        Fixed {
+            a,
+            b,
+            r,
+            cp: a / r,
+            sp: b / r,
+            phi: b.atan2(a),
         }
     }
+}
 
-    /// The rotation by `a` about the axis (through the origin).
-    #[inline]
-    fn rot(&self, a: &Angle) -> M3 {
-        let mut r = self.cross * a.s + self.outer * (1.0 - a.c);
-        r[(0, 0)] += a.c;
-        r[(1, 1)] += a.c;
-        r[(2, 2)] += a.c;
-        r
+/// [`roots`] of `a cos x + b sin x = c` for the fixed `(a, b)` of `k`: the
+/// same rules, the same unit pairs `(cos x, sin x)`, and each angle as
+/// `phi -+ delta` (equal to the `atan2` of its pair to rounding).
+#[inline]
+pub(super) fn roots_fixed(k: &Fixed, c: f64) -> Option<Few<Angle, 2>> {
+    let r = k.r;
+    if !(r.is_finite() && r != 0.0) {
+        return roots(k.a, k.b, c);
     }
-
-    /// `R(a) v` without building `R`.
-    #[inline]
-    pub(super) fn apply(&self, a: &Angle, v: &V3) -> V3 {
-        v * a.c + self.h.cross(v) * a.s + self.h * (self.h.dot(v) * (1.0 - a.c))
+    let mut out = Few::default();
+    if !c.is_finite() || c.abs() > r * (1.0 + EDGE_SLACK) {
+        return Some(out);
     }
-
-    /// `R(a)^T v` without building `R`.
-    #[inline]
-    pub(super) fn apply_inv(&self, a: &Angle, v: &V3) -> V3 {
-        v * a.c - self.h.cross(v) * a.s + self.h * (self.h.dot(v) * (1.0 - a.c))
+    let c = if c.abs() >= r * (1.0 - DOUBLE_ROOT_TOLERANCE) {
+        r.copysign(c)
+    } else {
+        c
+    };
+    let (cp, sp) = (k.cp, k.sp);
+    let (ch, sh) = (c / r, ((r - c) * (r + c)).max(0.0).sqrt() / r);
+    if sh == 0.0 {
+        out.push(Angle::of_cs(cp * ch, sp * ch));
+    } else {
+        let delta = sh.atan2(ch);
+        out.push(Angle::of_known(
+            cp * ch + sp * sh,
+            sp * ch - cp * sh,
+            k.phi - delta,
+        ));
+        out.push(Angle::of_known(
+            cp * ch - sp * sh,
+            sp * ch + cp * sh,
+            k.phi + delta,
+        ));
     }
-
-    /// The angle about the axis that turns `self.x` into (the part normal
-    /// to the axis of) `v`.
-    #[inline]
-    pub(super) fn angle_to(&self, v: &V3) -> Angle {
-        Angle::of_cs(self.x.dot(v), self.h.dot(&self.x.cross(v)))
-    }
-
-    /// The translation `(I - R(a)) o` of the motion about the axis through `o`.
-    #[inline]
-    fn shift(&self, a: &Angle) -> V3 {
-        -(self.h_x_o * a.s) - self.k2o * (1.0 - a.c)
-    }
+    Some(out)
 }
 
 /// The roots of `a cos x + b sin x = c` as [`Angle`]s, by the rules of
@@ -275,7 +196,7 @@ fn sp3_terms(k: &V3, p: &V3, q: &V3) -> (f64, f64, f64) {
 pub struct Fast6 {
     family: FamilyName,
     pub(super) axes: [Axis; 6],
-    home: Transform,
+    chain: Chain,
     home_inv: Transform,
     scale: f64,
     pub(super) p_a: V3,
@@ -283,6 +204,8 @@ pub struct Fast6 {
     /// Per family, the constant terms of its one-angle equations
     /// (see [`Fast6::new`]).
     pub(super) t: [(f64, f64, f64); 2],
+    /// The fixed parts of those equations ([`roots_fixed`]).
+    pub(super) fixed: [Fixed; 2],
     /// UR: `h_2 - h_1 (h_1 . h_2)`, `h_1 x h_2`, `h_2 . (P - o_1)`, `h_1 . h_2`.
     pub(super) ur_q1: (V3, V3, f64, f64),
 }
@@ -315,13 +238,14 @@ impl Fast6 {
         );
         Fast6 {
             family: axes.family,
+            chain: Chain::new(&ax, &axes.home),
             axes: ax,
-            home: axes.home,
             home_inv: axes.home.inverse(),
             scale: axes.scale,
             p_a: axes.p_a,
             p_b: axes.p_b,
             t,
+            fixed: t.map(Fixed::new),
             ur_q1,
         }
     }
@@ -341,13 +265,10 @@ impl Fast6 {
         }))
     }
 
-    /// [`Fast6::fk`] of the angles `a` given with their cosines and sines.
+    /// [`Fast6::fk`] of the angles `a` given with their cosines and sines
+    /// (in joint frames: `chain.rs`).
     fn fk_angles(&self, a: &[Angle; 6]) -> Transform {
-        let mut m = Motion::IDENTITY;
-        for (axis, ai) in self.axes.iter().zip(a) {
-            m = m.then(axis, ai);
-        }
-        m.to_tool(&self.home)
+        self.chain.fk(a)
     }
 
     /// Where the FK of a solution is cut: the product of the joints before
@@ -368,8 +289,9 @@ impl Fast6 {
         let mut set = RawSet::<6>::default();
         let found = self.candidates(goal, hint, &mut set.singular);
         let split = self.split();
-        // prefix[k]: the product of joints 1..=k of the last solution.
-        let mut prefix = [Motion::IDENTITY; 7];
+        // prefix[k]: the product up to joint k of the last solution
+        // (`Chain::step`).
+        let mut prefix = [self.chain.first(); 7];
         let mut suffix = Motion::IDENTITY;
         let mut last: Option<[u64; 6]> = None;
         for (angles, branch) in found.as_slice() {
@@ -381,18 +303,17 @@ impl Fast6 {
             let same = |k: usize| last.is_some_and(|l| l[k] == bits[k]);
             let first = (0..split).find(|&k| !same(k)).unwrap_or(split);
             for k in first..split {
-                prefix[k + 1] = prefix[k].then(&self.axes[k], &angles[k]);
+                prefix[k + 1] = self.chain.step(&prefix[k], k, &angles[k]);
             }
             if !(split..6).all(same) {
-                suffix = (self.axes[split..].iter())
-                    .zip(&angles[split..])
-                    .fold(Motion::IDENTITY, |m, (axis, a)| m.then(axis, a))
-                    .compose(&Motion::of(&self.home));
+                suffix =
+                    (split..6).fold(Motion::IDENTITY, |m, k| self.chain.step(&m, k, &angles[k]));
             }
             last = Some(bits);
             let at = prefix[split].compose(&suffix);
-            let dp = (at.t - goal.translation.vector).norm();
-            let dr = (at.r - goal.rotation.matrix()).norm();
+            let (t, r) = at.parts();
+            let dp = (t - goal.translation.vector).norm();
+            let dr = (r - goal.rotation.matrix()).norm();
             let ok = if dp <= POLISHED * self.scale && dr <= POLISHED {
                 true
             } else {

@@ -10,7 +10,7 @@ use super::continuity::{WAM_CONTINUITY_SAMPLES, WAM_CONTINUITY_SUB_POSES};
 use super::fixed::Candidates;
 use super::geometry::FixedJoint;
 use super::solver::{Wam, WamParts};
-use crate::analytic::closed_form::{ClosedForm, Continuity, Resolution, SeedSet};
+use crate::analytic::closed_form::{ClosedForm, Continuity, Resolution, SeedSet, Stop, NEVER};
 use crate::analytic::solution::{Cost, Solution, WAM_WEIGHTS};
 use crate::error::Result;
 use crate::kinematics::Goal;
@@ -85,6 +85,18 @@ impl ClosedForm for WamClosedForm {
             .nearest_over_free(pose, q0, offsets, out)
     }
 
+    fn within_limits_at(
+        &self,
+        pose: &crate::model::Transform,
+        q0: &[f64],
+        offset: f64,
+        out: &mut SeedSet,
+    ) -> Option<bool> {
+        self.over_free
+            .as_ref()?
+            .within_limits_at(pose, q0, offset, out)
+    }
+
     fn solves(&self, goal: &Goal) -> bool {
         matches!(goal, Goal::Pose(_))
     }
@@ -153,6 +165,16 @@ impl ClosedForm for WamClosedForm {
         goal: &Goal,
         resolution: Resolution,
     ) -> Result<Option<Continuity>> {
+        self.continuity_until(start, goal, resolution, NEVER)
+    }
+
+    fn continuity_until(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+        stop: Stop<'_>,
+    ) -> Result<Option<Continuity>> {
         let Goal::Pose(end) = goal else {
             return Ok(None);
         };
@@ -160,8 +182,9 @@ impl ClosedForm for WamClosedForm {
         if !self.model.respects_limits(start) {
             return Ok(None);
         }
+        let (sub, samples) = (resolution.sub_poses, resolution.samples);
         self.wam()
-            .continuity(start, end, resolution.sub_poses, resolution.samples)
+            .continuity_until(start, end, sub, samples, stop)
             .map(Some)
     }
 
@@ -171,8 +194,19 @@ impl ClosedForm for WamClosedForm {
         end: &[f64],
         resolution: Resolution,
     ) -> Result<bool> {
+        self.continuous_between_until(start, end, resolution, NEVER)
+    }
+
+    fn continuous_between_until(
+        &self,
+        start: &[f64],
+        end: &[f64],
+        resolution: Resolution,
+        stop: Stop<'_>,
+    ) -> Result<bool> {
+        let (sub, samples) = (resolution.sub_poses, resolution.samples);
         self.wam()
-            .continuous_between(start, end, resolution.sub_poses, resolution.samples)
+            .continuous_between_until(start, end, sub, samples, stop)
     }
 
     fn reached_pieces(
@@ -181,6 +215,16 @@ impl ClosedForm for WamClosedForm {
         goal: &Goal,
         resolution: Resolution,
     ) -> Result<Option<Vec<Vec<f64>>>> {
+        self.reached_pieces_until(start, goal, resolution, NEVER)
+    }
+
+    fn reached_pieces_until(
+        &self,
+        start: &[f64],
+        goal: &Goal,
+        resolution: Resolution,
+        stop: Stop<'_>,
+    ) -> Result<Option<Vec<Vec<f64>>>> {
         let Goal::Pose(end) = goal else {
             return Ok(None);
         };
@@ -188,9 +232,10 @@ impl ClosedForm for WamClosedForm {
         if !self.model.respects_limits(start) {
             return Ok(None);
         }
-        let pieces =
-            self.wam()
-                .reached_pieces(start, end, resolution.sub_poses, resolution.samples)?;
+        let (sub, samples) = (resolution.sub_poses, resolution.samples);
+        let pieces = self
+            .wam()
+            .reached_pieces_until(start, end, sub, samples, stop)?;
         Ok(Some(pieces.iter().map(|q| q.to_vec()).collect()))
     }
 

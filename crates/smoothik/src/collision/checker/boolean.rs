@@ -1,11 +1,9 @@
 //! The boolean check: is any checked pair closer than a margin? It stops
 //! at the first such pair.
 
-use nalgebra::Vector3;
-
+use super::element::proxy_closer;
 use super::{Checker, CollisionWorkspace};
-use crate::collision::distance::{point, segment, segment_shape_local};
-use crate::collision::shape::{Proxy, Shape};
+use crate::collision::distance::segment;
 use crate::error::Result;
 use crate::model::Transform;
 
@@ -56,22 +54,25 @@ impl Checker {
             if gap >= limit {
                 continue;
             }
-            if self.links_closer(ws, i, j, limit) {
+            if self.pair_closer(ws, i, j, limit) {
                 return true;
             }
         }
         false
     }
 
-    /// Whether some link is closer than its margin to some world element.
+    /// Whether some link is closer than its margin to some world element:
+    /// the elements whose boxes meet the box of the whole robot (every
+    /// link's bounding sphere, grown by its margin) first, then each link's
+    /// bounding sphere against each of them. (For one link at a time the
+    /// scene's hierarchy is the faster filter, as the nearest-pair search
+    /// uses it; for the whole arm in clutter, one pass over the elements'
+    /// boxes costs fewer instructions: measured with `collision_profile`.)
     fn world_closer(&self, ws: &mut CollisionWorkspace, margin: f64) -> bool {
-        let r = &self.robot;
-        let w = &self.world;
+        let (r, w) = (&self.robot, &self.world);
         if w.elements.is_empty() {
             return false;
         }
-        // The elements whose boxes meet the box of the whole robot (every
-        // link's bounding sphere, grown by its margin).
         let (mut lo, mut hi) = (
             nalgebra::Vector3::repeat(f64::INFINITY),
             nalgebra::Vector3::repeat(f64::NEG_INFINITY),
@@ -82,45 +83,58 @@ impl Checker {
             hi = hi.sup(&(ws.centers[l].coords.add_scalar(reach)));
         }
         let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
-        ws.near.clear();
+        let mut near = std::mem::take(&mut ws.near);
+        near.clear();
         for e in 0..w.elements.len() {
             let apart = (c.x - w.cx[e]).abs() > h.x + w.hx[e]
                 || (c.y - w.cy[e]).abs() > h.y + w.hy[e]
                 || (c.z - w.cz[e]).abs() > h.z + w.hz[e];
             if !apart {
-                ws.near.push(e as u32);
+                near.push(e as u32);
             }
         }
-        for l in 0..r.len() {
-            let c = ws.centers[l];
-            let reach = r.radius[l] + margin + ws.inflate[l];
-            let reach2 = reach * reach;
-            for k in 0..ws.near.len() {
-                let e = ws.near[k] as usize;
-                let dx = ((c.x - w.cx[e]).abs() - w.hx[e]).max(0.0);
-                let dy = ((c.y - w.cy[e]).abs() - w.hy[e]).max(0.0);
-                let dz = ((c.z - w.cz[e]).abs() - w.hz[e]).max(0.0);
-                // Outside the element's box, the box distance bounds the
-                // distance from below; inside it, nothing does.
-                let outside = dx * dx + dy * dy + dz * dz;
-                if outside > 0.0 && (reach <= 0.0 || outside >= reach2) {
-                    continue;
-                }
-                let element = &w.elements[e];
-                if w.skipped(l, element.object) {
-                    continue;
-                }
-                let limit = margin + ws.inflate[l];
-                let proxies = self.link_proxies(ws, l);
-                if proxies
-                    .iter()
-                    .any(|p| proxy_closer(p, &element.pose, &element.shape, limit))
-                {
-                    return true;
-                }
-            }
+        let hit = (0..r.len()).any(|l| {
+            let limit = margin + ws.inflate[l];
+            let reach = r.radius[l] + limit;
+            near.iter()
+                .any(|&e| self.link_element_closer(ws, l, e as usize, reach, limit))
+        });
+        ws.near = near;
+        hit
+    }
+
+    /// Whether active link `l` is closer than `limit` to world element `e`
+    /// (`reach`: its bounding sphere's radius plus `limit`).
+    fn link_element_closer(
+        &self,
+        ws: &mut CollisionWorkspace,
+        l: usize,
+        e: usize,
+        reach: f64,
+        limit: f64,
+    ) -> bool {
+        let w = &self.world;
+        let c = ws.centers[l];
+        let dx = ((c.x - w.cx[e]).abs() - w.hx[e]).max(0.0);
+        let dy = ((c.y - w.cy[e]).abs() - w.hy[e]).max(0.0);
+        let dz = ((c.z - w.cz[e]).abs() - w.hz[e]).max(0.0);
+        // Outside the element's box, the box distance bounds the distance
+        // from below; inside it, nothing does.
+        let outside = dx * dx + dy * dy + dz * dz;
+        if outside > 0.0 && (reach <= 0.0 || outside >= reach * reach) {
+            return false;
         }
-        false
+        let element = &w.elements[e];
+        if w.skipped(l, element.object) {
+            return false;
+        }
+        if self.robot.spheres_only[l] {
+            return self.spheres_element_closer(ws, l, e, limit);
+        }
+        let proxies = self.link_proxies(ws, l);
+        proxies
+            .iter()
+            .any(|p| proxy_closer(p, &element.pose, &element.shape, limit))
     }
 
     /// The names of the checked link pairs, in the order of [`Checker::self_pair_hits`].
@@ -155,14 +169,24 @@ impl Checker {
             let gap = (ws.centers[i] - ws.centers[j]).norm()
                 - self.robot.radius[i]
                 - self.robot.radius[j];
-            if gap < margin && self.links_closer(ws, i, j, margin) {
+            if gap < margin && self.pair_closer(ws, i, j, margin) {
                 hits[k] += 1;
             }
         }
     }
 
     /// Whether some proxy of active link `i` is closer than `limit` to
-    /// some proxy of active link `j`.
+    /// some proxy of active link `j`: the sphere fast path when both are
+    /// covered by spheres only.
+    fn pair_closer(&self, ws: &mut CollisionWorkspace, i: usize, j: usize, limit: f64) -> bool {
+        if self.robot.spheres_only[i] && self.robot.spheres_only[j] {
+            self.spheres_closer(ws, i, j, limit)
+        } else {
+            self.links_closer(ws, i, j, limit)
+        }
+    }
+
+    /// [`Checker::pair_closer`] on the general closed forms.
     fn links_closer(&self, ws: &mut CollisionWorkspace, i: usize, j: usize, limit: f64) -> bool {
         self.link_proxies(ws, i);
         self.link_proxies(ws, j);
@@ -186,32 +210,4 @@ impl Checker {
             })
         })
     }
-}
-
-/// Whether proxy `p` (world) is closer than `limit` to `shape` at `pose`:
-/// the cheap tests first (a sphere about the segment, its ends), the
-/// closed form only when they do not decide.
-#[inline]
-fn proxy_closer(p: &Proxy, pose: &Transform, shape: &Shape, limit: f64) -> bool {
-    let (a, b) = p.ends();
-    let p0 = pose.inverse_transform_point(&a);
-    let d = pose.inverse_transform_point(&b) - p0;
-    let reach = limit + p.radius();
-    let near = |q: &nalgebra::Point3<f64>| -> f64 {
-        match *shape {
-            Shape::Box { size } => point::aabb_distance(q, &(Vector3::from(size) * 0.5)),
-            _ => segment_shape_local(q, &Vector3::zeros(), shape).1.distance,
-        }
-    };
-    let half = 0.5 * d.norm();
-    if half == 0.0 {
-        return near(&p0) < reach;
-    }
-    if near(&(p0 + d * 0.5)) - half >= reach {
-        return false;
-    }
-    if near(&p0) < reach || near(&(p0 + d)) < reach {
-        return true;
-    }
-    segment_shape_local(&p0, &d, shape).1.distance < reach
 }
