@@ -277,28 +277,21 @@ impl Robot {
 }
 
 impl Robot {
-    /// The checks of a path: with a scene or self-collision (None: on when
-    /// the robot has a collision model), else none.
+    /// The checks of a path: with a scene or self-collision, else none.
+    /// self_collision=None is on when the robot has a collision model (the
+    /// rule of issue 29), resolved here; the check itself is the solves'
+    /// (`solve_check`: the robot's cached checker, the margin's refusal).
     fn path_collision(
         &self,
         scene: Option<&PyScene>,
         self_collision: Option<bool>,
         margin: f64,
     ) -> PyResult<Option<PathCollision>> {
-        let self_collision = self_collision.unwrap_or(self.collision.is_some());
-        if scene.is_none() && !self_collision {
-            return Ok(None);
+        let self_on = self_collision.unwrap_or(self.collision.is_some());
+        match self.solve_check(scene, Some(self_on), margin)? {
+            Some(check) => PathCollision::from_check(&check).map(Some).py(),
+            None => Ok(None),
         }
-        let collision = self.collision_model()?;
-        PathCollision::new(
-            &self.model,
-            collision,
-            scene.map(|s| &s.scene),
-            self_collision,
-            margin,
-        )
-        .map(Some)
-        .py()
     }
 }
 

@@ -28,11 +28,11 @@
 use super::budget::Budget;
 use super::result::{BreakReason, Clearances, PathResult, Reconfiguration};
 use crate::collision::{
-    Acm, CertificateWorkspace, Certifier, Checker, CollisionModel, DisabledPair, EdgeCertificate,
-    EdgeCheck, Reason, Scene,
+    CertificateWorkspace, Certifier, Checker, CollisionModel, EdgeCertificate, EdgeCheck, Scene,
 };
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::solve::CollisionCheck;
 
 /// A scene and a robot's collision model, compiled for path mode.
 #[derive(Debug, Clone)]
@@ -55,12 +55,24 @@ impl PathCollision {
         self_collision: bool,
         margin: f64,
     ) -> Result<PathCollision> {
-        let checker = if self_collision {
-            Checker::new(model, collision, scene)?
-        } else {
-            Checker::new(model, &world_only(collision)?, scene)?
-        };
-        PathCollision::from_checker(checker, margin)
+        // Without self-collision, an empty scene stands for "no scene": a
+        // check of nothing.
+        let empty = Scene::new();
+        let scene = scene.or((!self_collision).then_some(&empty));
+        match CollisionCheck::build(model, collision, scene, self_collision, margin)? {
+            Some(check) => PathCollision::from_check(&check),
+            // Not reached (a scene is always given without self-collision).
+            None => Err(CollisionCheck::margin_error(margin)),
+        }
+    }
+
+    /// The checks of a solver's [`CollisionCheck`] (its checker, scene,
+    /// allowed pairs and margin), so that path mode and the solves resolve
+    /// `scene`, `self_collision` and `margin` alike.
+    ///
+    /// Errors: a `margin` that is not finite ([`Error::ParameterOutOfRange`]).
+    pub fn from_check(check: &CollisionCheck) -> Result<PathCollision> {
+        PathCollision::from_checker(check.checker().clone(), check.margin())
     }
 
     /// A compiled checker (its scene and allowed pairs), every certificate
@@ -116,8 +128,7 @@ impl PathCollision {
         qb: &[f64],
         stop: &dyn Fn() -> bool,
     ) -> Result<EdgeCertificate> {
-        self.certifier
-            .certify_until(ws, qa, qb, self.margin, stop)
+        self.certifier.certify_until(ws, qa, qb, self.margin, stop)
     }
 
     /// Marks every configuration of a reference path (`qs`, per waypoint)
@@ -143,7 +154,12 @@ impl PathCollision {
     /// (the caller clears [`PathResult::complete`]).
     ///
     /// Errors: the caller's cancellation ([`Error::Cancelled`]).
-    pub fn annotate(&self, out: &mut PathResult, q0: Option<&[f64]>, budget: &Budget) -> Result<()> {
+    pub fn annotate(
+        &self,
+        out: &mut PathResult,
+        q0: Option<&[f64]>,
+        budget: &Budget,
+    ) -> Result<()> {
         let mut ws = self.workspace();
         let checker = self.certifier.checker();
         let mut c = Clearances {
@@ -174,7 +190,7 @@ impl PathCollision {
                 broken.push(row);
             }
         }
-        self.drop_colliding_waypoints(out, &c);
+        self.drop_colliding_waypoints(out, &c, &mut broken);
         self.mark_breaks(out, &broken, q0, &mut ws);
         out.collision = Some(c);
         Ok(())
@@ -202,20 +218,35 @@ impl PathCollision {
         self.chord(ws, q, p, &stop)
     }
 
-    /// Waypoints whose rows collide are not reached.
-    fn drop_colliding_waypoints(&self, out: &mut PathResult, c: &Clearances) {
+    /// Waypoints whose rows collide are not reached, and their rows are
+    /// breaks with reason `collision` (added to `broken`): a waypoint whose
+    /// every solution collides (a pose inside an obstacle) ends as such a
+    /// break, its row holding a colliding solution.
+    fn drop_colliding_waypoints(
+        &self,
+        out: &mut PathResult,
+        c: &Clearances,
+        broken: &mut Vec<usize>,
+    ) {
         for (k, &row) in out.rows.iter().enumerate() {
-            if out.reached[k] && c.distance[row] < self.margin {
-                out.reached[k] = false;
-                out.unreachable.push(k);
+            if c.distance[row] < self.margin {
+                out.steps[row].continuous = false;
+                broken.push(row);
+                if out.reached[k] {
+                    out.reached[k] = false;
+                    out.unreachable.push(k);
+                }
             }
         }
+        broken.sort_unstable();
+        broken.dedup();
         out.unreachable.sort_unstable();
         out.unreachable.dedup();
     }
 
     /// Reason `collision` for a break out of a `q0` in collision, and a
-    /// break for each row in `broken`.
+    /// break with reason `collision` at each row in `broken` (the reason of
+    /// a break already there).
     fn mark_breaks(
         &self,
         out: &mut PathResult,
@@ -231,6 +262,10 @@ impl PathCollision {
         }
         let self_motion = out.reconfigurations.first().is_some_and(|r| r.self_motion);
         for &row in broken {
+            if let Some(r) = out.reconfigurations.iter_mut().find(|r| r.row == row) {
+                r.reason = BreakReason::Collision;
+                continue;
+            }
             let waypoint = out.source[row].ceil().max(0.0) as usize;
             out.reconfigurations.push(Reconfiguration {
                 row,
@@ -251,15 +286,3 @@ const UNCERTIFIED: EdgeCertificate = EdgeCertificate {
     clearance: f64::NEG_INFINITY,
     least: f64::INFINITY,
 };
-
-/// `collision` with every link pair disabled: the world only.
-fn world_only(collision: &CollisionModel) -> Result<CollisionModel> {
-    let names = collision.link_names();
-    let mut acm = Acm::new();
-    for (i, a) in names.iter().enumerate() {
-        for b in &names[i + 1..] {
-            acm.disable(a, b, DisabledPair::because(Reason::User));
-        }
-    }
-    collision.with_acm(&acm)
-}
