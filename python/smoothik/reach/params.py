@@ -12,7 +12,6 @@ Units: metres and radians; ``tol`` [m], ``tol_orientation`` [rad].
 from __future__ import annotations
 
 import dataclasses
-import functools
 import hashlib
 import json
 import os
@@ -183,9 +182,10 @@ class MapParams:
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-@functools.lru_cache(maxsize=4)
 def _read_scene(source: str) -> Scene:
-    """The scene of a file or YAML text, read once per process."""
+    """The scene of a file or YAML text, read again at each call (a shard's
+    parse costs far less than its solves, and an edited file is never taken
+    for the old one)."""
     try:
         return Scene.from_yaml(source)
     except (OSError, ValueError) as err:
