@@ -204,6 +204,9 @@ LONG_CALLS = {
     # 400 poses, 250 times round; with prove_minimum, the continuity graphs).
     "ik_path_long_loop": f"wam.ik_path(np.tile({LOOP}, (250, 1, 1)), threads=2)",
     "ik_path_prove_minimum": f"wam.ik_path(np.tile({LOOP}, (10, 1, 1)), prove_minimum=True)",
+    # Issue 29: the certificates of a path in a scene ask the hook too.
+    "ik_path_in_a_scene": "s = sik.Scene(); s.add('ball', sik.collision.Sphere(0.05), np.eye(4)); "
+    f"wam.ik_path(np.tile({LOOP}, (250, 1, 1)), scene=s, threads=2)",
     # Issue 26, E7: 10**5 rows of three stacked levels (about 1 ms a row).
     "controller_step_batch": "lvl = [sik.control.Frame('tool', far)] + [sik.control.Position("
     "f'j{k}', [0.1 * k, 0.2, 0.3]) for k in range(1, 8)]; c = sik.Controller(wam, [lvl] * 3); "
