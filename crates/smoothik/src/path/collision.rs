@@ -3,7 +3,7 @@
 //! With a [`PathCollision`] ([`super::solve_path_avoiding`]):
 //!
 //! - **Nodes** are collision-free: the reference paths' configurations that
-//!   collide are dropped ([`PathCollision::filter_chains`]), and the
+//!   collide are dropped ([`PathCollision::filter_nodes`]), and the
 //!   candidate sources' answers are filtered (`super::free_source`; an analytic
 //!   family filters every sampled branch before thinning). Every other node
 //!   is the end of a certified edge.
