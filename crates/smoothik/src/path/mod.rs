@@ -27,6 +27,9 @@
 //!    mapped to the input, per waypoint reached by independent FK, per step
 //!    continuity, largest joint step and deviation.
 //!
+//! In a scene ([`solve_path_avoiding`], [`collision`]) every node is
+//! collision-free and every verified sub-step certified collision-free.
+//!
 //! Because the greedy path and a seeded loop of `auto` are in the ladder with
 //! their verified steps, the chosen path never has more breaks than either
 //! has steps the verifier does not confirm.
@@ -54,8 +57,10 @@
 pub mod analytic_source;
 pub mod budget;
 pub mod candidates;
+pub mod collision;
 pub mod dp;
 pub mod edges;
+pub mod free_source;
 pub mod greedy;
 pub mod interpolate;
 pub mod ladder;
@@ -64,7 +69,8 @@ pub mod result;
 pub mod self_motion;
 
 pub use candidates::{CandidateSource, NumericSource};
-pub use result::{BreakReason, Established, PathResult, Reconfiguration, Step};
+pub use collision::PathCollision;
+pub use result::{BreakReason, Clearances, Established, PathResult, Reconfiguration, Step};
 
 use crate::error::{Error, Result};
 use crate::kinematics::fk::tool_pose;
@@ -291,7 +297,28 @@ pub fn solve_path(
     options: &Options,
     path: &PathOptions,
 ) -> Result<PathResult> {
+    solve_path_avoiding(model, goals, q0, options, path, None)
+}
+
+/// [`solve_path`] in a scene: with `collision`, every node is
+/// collision-free and every continuous step certified collision-free
+/// ([`collision`]); the result's [`PathResult::collision`] holds the
+/// certificate of every step. `None`: [`solve_path`].
+///
+/// Errors: those of [`solve_path`]; a `collision` compiled for another model
+/// ([`Error::CollisionModelMismatch`]).
+pub fn solve_path_avoiding(
+    model: &Model,
+    goals: &[Goal],
+    q0: Option<&[f64]>,
+    options: &Options,
+    path: &PathOptions,
+    collision: Option<&PathCollision>,
+) -> Result<PathResult> {
     check_inputs(model, goals, q0, options, path)?;
+    if let Some(c) = collision {
+        c.certifier().checker().collision().check_fits(model)?;
+    }
     let budget = Budget::new(path.time_budget, options.cancel.clone());
     let options = &budget.options(options);
     let start = q0.map_or_else(|| model.middle(), <[f64]>::to_vec);
@@ -325,13 +352,19 @@ pub fn solve_path(
             .collect();
         chains.push(Chain::new(qs, reached));
     }
+    if let Some(c) = collision {
+        for chain in &mut chains {
+            c.filter_nodes(&chain.q, &mut chain.reached);
+        }
+    }
     let inputs = ladder::Inputs {
         goals,
         start: start_goal,
         chains: &chains,
     };
     let pool = crate::solve::batch::pool(path.threads)?;
-    let make_tracker = || edges::Tracker::for_path(model, options, path);
+    let make_tracker =
+        || edges::Tracker::for_path(model, options, path).map(|t| t.with_collision(collision));
     let self_motion = self_motion::applies(model, goals, path);
     let mut ladder = ladder::chains_only(&inputs, make_tracker, path, &pool, &budget)?;
     let mut choice = dp::choose(&ladder, q0, path);
@@ -341,9 +374,15 @@ pub fn solve_path(
         choice = resolve_within(&budget, &mut ladder, choice, &mut tracker, goals, q0, path)?;
     }
     let mut source: Option<Box<dyn CandidateSource>> = None;
-    if choice.breaks > floor && !budget.spent() {
+    // In a scene the reference paths may collide where free solutions exist.
+    let dropped = collision.is_some() && ladder.layers.iter().any(|l| l.iter().all(|n| !n.reached));
+    if (choice.breaks > floor || dropped) && !budget.spent() {
         let mut tracker = make_tracker()?;
-        let src = source.insert(candidate_source(model, options, path)?);
+        let mut src = candidate_source(model, options, path)?;
+        if let Some(c) = collision {
+            src = Box::new(free_source::FreeSource::new(src, c));
+        }
+        let src = source.insert(src);
         let built = ladder::build(&inputs, &mut tracker, src.as_mut(), path);
         // Cut by the budget: the reference chains' ladder stays.
         if let Some(full) = budget.settle(built)? {
@@ -387,6 +426,9 @@ pub fn solve_path(
                 r.established = Established::Analytic;
             }
         }
+    }
+    if let Some(c) = collision {
+        c.annotate(&mut out, q0, &budget)?;
     }
     out.complete &= !budget.ran_out();
     Ok(out)
