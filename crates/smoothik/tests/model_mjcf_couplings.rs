@@ -145,6 +145,16 @@ fn couplings_compose_lock_and_refuse_as_the_issue_asks() {
         r#"<equality><joint joint1="f" joint2="j1" polycoef="0 1 3 0 0"/></equality>"#,
     );
     assert_eq!(import(&elsewhere, None, Some("tip")).model.dof(), 3);
+    // A leader that is no joint of the model: its close names are listed.
+    let unknown = arm(
+        ["", "", ""],
+        r#"<equality><joint joint1="j3" joint2="j_2"/></equality>"#,
+    );
+    let err = message(&unknown, None, Some("tip"));
+    assert!(
+        err.contains("joint2: unknown joint \"j_2\"") && err.contains("\"j2\""),
+        "{err}"
+    );
 }
 
 #[test]

@@ -9,37 +9,11 @@ mod model_mjcf_common;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use model_mjcf_common::message;
+use model_mjcf_common::{message, Folder};
 use smoothik::kinematics::fk;
 use smoothik::model::mjcf::{
     self, MjcfOptions, MAX_DOCUMENT_BYTES, MAX_ELEMENT_DEPTH, MAX_INCLUDE_DEPTH,
 };
-
-/// A fresh folder for one test's files (removed by [`Folder::drop`]).
-struct Folder(PathBuf);
-
-impl Folder {
-    fn new(test: &str) -> Folder {
-        let dir = std::env::temp_dir().join(format!("smoothik-mjcf-{}-{test}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        Folder(dir)
-    }
-
-    /// Writes `text` to `name` (folders created) and returns its path.
-    fn write(&self, name: &str, text: &str) -> PathBuf {
-        let path = self.0.join(name);
-        fs::create_dir_all(path.parent().unwrap()).unwrap();
-        fs::write(&path, text).unwrap();
-        path
-    }
-}
-
-impl Drop for Folder {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.0);
-    }
-}
 
 fn import_file(path: &Path, tip: Option<&str>) -> Result<mjcf::MjcfImport, smoothik::Error> {
     mjcf::import_mjcf_file(path, &MjcfOptions::chain(None, tip))

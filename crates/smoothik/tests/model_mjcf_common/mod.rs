@@ -5,7 +5,10 @@
 
 #![allow(dead_code)]
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use std::fs;
+use std::path::PathBuf;
+
+use nalgebra::{Quaternion, Rotation3, Unit, UnitQuaternion, Vector3};
 use smoothik::model::mjcf::{self, MjcfImport, MjcfOptions};
 use smoothik::{Error, Transform};
 
@@ -37,6 +40,11 @@ pub fn pose_error(a: &Transform, b: &Transform) -> f64 {
 pub fn pose(pos: [f64; 3], quat: [f64; 4]) -> Transform {
     let q = UnitQuaternion::new_normalize(Quaternion::new(quat[0], quat[1], quat[2], quat[3]));
     Transform::from_parts(pos.into(), q.to_rotation_matrix())
+}
+
+/// The rotation by `angle` \[rad\] about `axis` (normalised).
+pub fn axis_angle(axis: Vector3<f64>, angle: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle)
 }
 
 /// A MuJoCo joint of the reference FK.
@@ -101,4 +109,30 @@ pub fn reference_fk(bodies: &[RefBody], q: &[f64]) -> Transform {
         }
     }
     Transform::from_parts(xpos.into(), xquat.to_rotation_matrix())
+}
+
+/// A fresh folder for one test's files (removed by [`Folder::drop`]).
+pub struct Folder(pub PathBuf);
+
+impl Folder {
+    pub fn new(test: &str) -> Folder {
+        let dir = std::env::temp_dir().join(format!("smoothik-mjcf-{}-{test}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        Folder(dir)
+    }
+
+    /// Writes `text` to `name` (folders created) and returns its path.
+    pub fn write(&self, name: &str, text: &str) -> PathBuf {
+        let path = self.0.join(name);
+        fs::create_dir_all(path.parent().unwrap()).unwrap();
+        fs::write(&path, text).unwrap();
+        path
+    }
+}
+
+impl Drop for Folder {
+    fn drop(&mut self) {
+        let _ = fs::remove_dir_all(&self.0);
+    }
 }

@@ -21,7 +21,7 @@
 
 use std::collections::HashMap;
 
-use super::compiler::Compiler;
+use super::compiler::{mesh_name, Compilers};
 use super::defaults::{Defaults, MAIN};
 use super::element::Document;
 use super::geoms::GeomShape;
@@ -102,12 +102,12 @@ pub struct MjcfCollision {
 pub(super) fn read(
     doc: &Document,
     defaults: &Defaults,
-    compiler: &Compiler,
+    compilers: &Compilers,
     tree: &BodyTree<'_>,
     path: &ChainPath<'_, '_>,
     frames: &BodyFrames,
 ) -> Result<MjcfCollision> {
-    let meshes = mesh_assets(doc, defaults, compiler)?;
+    let meshes = mesh_assets(doc, defaults, compilers)?;
     let placed = place_bodies(tree, path, frames);
     let mut out = MjcfCollision::default();
     let mut index_of: HashMap<usize, usize> = HashMap::new();
@@ -205,7 +205,7 @@ type MeshAsset = (Option<std::path::PathBuf>, [f64; 3]);
 fn mesh_assets(
     doc: &Document,
     defaults: &Defaults,
-    compiler: &Compiler,
+    compilers: &Compilers,
 ) -> Result<HashMap<String, MeshAsset>> {
     let mut out = HashMap::new();
     for asset in doc.root.children_named("asset") {
@@ -215,21 +215,15 @@ fn mesh_assets(
             let file = attrs.text("file");
             let name = match (mesh.attr("name"), file) {
                 (Some(n), _) => n.to_string(),
-                (None, Some(f)) => stem(f),
+                (None, Some(f)) => mesh_name(f),
                 (None, None) => continue,
             };
             let scale = attrs.floats::<3>("scale", [1.0; 3], false)?;
-            let path = file.map(|f| compiler.mesh_path(&doc.model_dir, f));
+            let path = file.map(|f| compilers.of(mesh).mesh_path(f));
             out.insert(name, (path, scale));
         }
     }
     Ok(out)
-}
-
-/// A file name without folders and extension (MuJoCo's default mesh name).
-fn stem(file: &str) -> String {
-    let base = file.rsplit(['/', '\\']).next().unwrap_or(file);
-    base.rsplit_once('.').map_or(base, |(s, _)| s).to_string()
 }
 
 /// The body pairs never checked (see the module documentation).

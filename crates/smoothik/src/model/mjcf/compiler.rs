@@ -13,7 +13,7 @@
 use std::path::{Path, PathBuf};
 
 use super::attrs::Attrs;
-use super::element::Document;
+use super::element::{Document, Element};
 use crate::error::Result;
 
 /// The resolved compiler settings.
@@ -29,6 +29,23 @@ pub(super) struct Compiler {
     pub meshdir: Option<String>,
     /// Whether path information is removed from file names.
     pub strippath: bool,
+    /// The folder of the model these settings belong to (relative mesh
+    /// files and `meshdir` start there).
+    pub dir: PathBuf,
+}
+
+/// The compiler settings of the main model (index 0) and of every model
+/// attached into it (`compose.rs`): an element is read with those of the
+/// model it comes from ([`Element::scope`]), as MuJoCo's attached objects
+/// keep their own model's compiler.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Compilers(pub Vec<Compiler>);
+
+impl Compilers {
+    /// The settings `element` is read with.
+    pub fn of(&self, element: &Element) -> &Compiler {
+        self.0.get(element.scope).unwrap_or(&self.0[0])
+    }
 }
 
 impl Default for Compiler {
@@ -39,6 +56,7 @@ impl Default for Compiler {
             autolimits: true,
             meshdir: None,
             strippath: false,
+            dir: PathBuf::new(),
         }
     }
 }
@@ -46,7 +64,10 @@ impl Default for Compiler {
 impl Compiler {
     /// The settings of every `<compiler>` of the document.
     pub fn read(doc: &Document) -> Result<Compiler> {
-        let mut out = Compiler::default();
+        let mut out = Compiler {
+            dir: doc.model_dir.clone(),
+            ..Compiler::default()
+        };
         let mut assetdir = None;
         let mut meshdir = None;
         for element in doc.root.children_named("compiler") {
@@ -87,11 +108,12 @@ impl Compiler {
         }
     }
 
-    /// Where the mesh file `file` of a model in folder `model_dir` lies, as
-    /// MuJoCo finds it: `strippath` removes the folders of `file`; an
-    /// absolute `file` is used as is; otherwise an absolute `meshdir` is
-    /// prefixed, or else the model's folder joined with `meshdir`.
-    pub fn mesh_path(&self, model_dir: &Path, file: &str) -> PathBuf {
+    /// Where the mesh file `file` of the model lies, as MuJoCo finds it:
+    /// `strippath` removes the folders of `file`; an absolute `file` is used
+    /// as is; otherwise an absolute `meshdir` is prefixed, or else the
+    /// model's folder joined with `meshdir`.
+    pub fn mesh_path(&self, file: &str) -> PathBuf {
+        let model_dir = self.dir.as_path();
         let file = if self.strippath {
             file.rsplit(['/', '\\']).next().unwrap_or(file)
         } else {
@@ -107,4 +129,11 @@ impl Compiler {
             None => model_dir.join(file),
         }
     }
+}
+
+/// A file name without folders and extension: MuJoCo's name of a mesh
+/// asset that has none.
+pub(super) fn mesh_name(file: &str) -> String {
+    let base = file.rsplit(['/', '\\']).next().unwrap_or(file);
+    base.rsplit_once('.').map_or(base, |(s, _)| s).to_string()
 }

@@ -166,8 +166,15 @@ fn off_chain(
     warnings: &mut Vec<String>,
 ) -> Result<Option<Relation>> {
     if !cx.tree.all_joints().any(|(_, j)| j.name == leader) {
+        let unknown = super::names::unknown(
+            "joint",
+            leader,
+            cx.tree.all_joints().map(|(_, j)| j.name.as_str()),
+        );
+        let unknown = unknown.to_string();
         return Err(super::element::mjcf_error(format!(
-            "{here}: joint2 {leader:?} is not a joint of the model"
+            "{here}: joint2: {}",
+            unknown.strip_prefix("MJCF: ").unwrap_or(&unknown)
         )));
     }
     let head = format!(

@@ -53,6 +53,16 @@ impl Defaults {
             order: vec![MAIN.to_string()],
         };
         for section in doc.root.children_named("default") {
+            if section.scope != 0 {
+                // The top-level class of an attached model (compose.rs).
+                let name = section.attr("class").unwrap_or(MAIN);
+                if !out.classes.contains_key(name) {
+                    out.classes.insert(name.to_string(), Class::default());
+                    out.order.push(name.to_string());
+                }
+                out.section(doc, section, name)?;
+                continue;
+            }
             if let Some(name) = section.attr("class") {
                 if name != MAIN {
                     return Err(doc.error(

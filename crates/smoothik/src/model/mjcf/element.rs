@@ -20,6 +20,9 @@ pub(super) struct Element {
     pub file: usize,
     /// 1-based line of the start tag in that file.
     pub line: u32,
+    /// The model it comes from: 0 for the main one, `k` for the `k`-th
+    /// model attached into it (`compose.rs`), whose `<compiler>` applies.
+    pub scope: usize,
 }
 
 impl Element {
@@ -37,6 +40,36 @@ impl Element {
             children,
             file,
             line,
+            scope: 0,
+        }
+    }
+
+    /// Sets attribute `name` to `value` (replacing a value written before).
+    pub fn set_attr(&mut self, name: &str, value: String) {
+        match self.attributes.iter_mut().find(|(n, _)| n == name) {
+            Some((_, v)) => *v = value,
+            None => self.attributes.push((name.to_string(), value)),
+        }
+    }
+
+    /// Applies `f` to this element and every element below it.
+    pub fn visit_mut(&mut self, f: &mut impl FnMut(&mut Element)) {
+        f(self);
+        for child in &mut self.children {
+            child.visit_mut(f);
+        }
+    }
+
+    /// The number of elements of this element's subtree (itself included).
+    pub fn size(&self) -> usize {
+        1 + self.children.iter().map(Element::size).sum::<usize>()
+    }
+
+    /// Applies `f` to this element and every element below it.
+    pub fn visit(&self, f: &mut impl FnMut(&Element)) {
+        f(self);
+        for child in &self.children {
+            child.visit(f);
         }
     }
 

@@ -27,7 +27,7 @@
 use std::collections::{HashMap, HashSet};
 
 use super::attrs::Attrs;
-use super::compiler::Compiler;
+use super::compiler::Compilers;
 use super::defaults::{Defaults, MAIN};
 use super::element::{Document, Element};
 use super::path::ChainPath;
@@ -38,7 +38,7 @@ use crate::error::{list_names, Result};
 pub(super) struct Context<'a, 'd> {
     pub doc: &'d Document,
     pub defaults: &'d Defaults,
-    pub compiler: &'a Compiler,
+    pub compilers: &'a Compilers,
     pub tree: &'a BodyTree<'d>,
     pub path: &'a ChainPath<'a, 'd>,
 }
@@ -176,8 +176,8 @@ fn check_tendon(
     let attrs = cx.attrs(element, "tendon")?;
     let limited = attrs.keyword("limited", &["false", "true", "auto"], "auto")?;
     let [lower, upper] = attrs.floats::<2>("range", [0.0, 0.0], false)?;
-    let is_limited =
-        limited == "true" || (limited == "auto" && cx.compiler.autolimits && lower < upper);
+    let is_limited = limited == "true"
+        || (limited == "auto" && cx.compilers.of(element).autolimits && lower < upper);
     let is_held = element.attr("name").is_some_and(|n| held.contains(n));
     let here = cx.doc.describe(element);
     if element.tag == "spatial" {

@@ -8,6 +8,10 @@
 //! with cycle detection, and bounds on size, depth and file count). Then, as
 //! MuJoCo's compiler does:
 //!
+//! - `<replicate>` and `<attach>` (MuJoCo 3's model composition,
+//!   `compose.rs`): expanded into frames with MuJoCo's suffixes and
+//!   prefixes, an attached model's elements read with its own `<compiler>`
+//!   and default classes;
 //! - `<compiler>` (`compiler.rs`): `angle` (**degree** by default),
 //!   `eulerseq`, `autolimits`, `meshdir`/`assetdir`, `strippath`;
 //! - `<default>` classes with `class` and `childclass` (`defaults.rs`), a
@@ -49,8 +53,10 @@
 //! Never panics: malformed XML, a document type definition (no entity is
 //! declared or expanded), a file larger than [`MAX_DOCUMENT_BYTES`] (all
 //! files together too), include cycles (naming the files) and repeated
-//! includes, numbers that do not parse, unknown classes, and what MuJoCo's
-//! compiler refuses of what is read are [`Error::Mjcf`]; an unknown body,
+//! includes, attach cycles, compositions that would hold more than
+//! [`MAX_EXPANDED_ELEMENTS`] elements, numbers that do not parse, unknown
+//! classes, and what MuJoCo's compiler refuses of what is read are
+//! [`Error::Mjcf`]; an unknown body,
 //! site or joint is [`Error::UnknownMjcfName`], which lists at most five
 //! close names. No content of a file that fails to parse reaches a message.
 
@@ -58,6 +64,7 @@ mod attrs;
 mod chain;
 mod collision;
 mod compiler;
+mod compose;
 mod couplings;
 mod defaults;
 mod element;
@@ -75,6 +82,7 @@ use std::path::{Path, PathBuf};
 
 pub use crate::model::urdf::MimicMode;
 pub use collision::{AllowReason, AllowedPair, CollisionBody, CollisionGeom, MjcfCollision};
+pub use compose::MAX_EXPANDED_ELEMENTS;
 pub use files::{MAX_ELEMENT_DEPTH, MAX_FILES, MAX_INCLUDE_DEPTH};
 pub use geoms::GeomShape;
 
@@ -171,9 +179,9 @@ pub fn import_mjcf_str(xml: &str, options: &MjcfOptions) -> Result<MjcfImport> {
 
 fn import(doc: element::Document, options: &MjcfOptions) -> Result<MjcfImport> {
     let mut warnings = Vec::new();
-    let compiler = compiler::Compiler::read(&doc)?;
+    let (doc, compilers) = compose::expand(doc, &mut warnings)?;
     let defaults = defaults::Defaults::read(&doc)?;
-    let tree = tree::BodyTree::read(&doc, &defaults, &compiler)?;
+    let tree = tree::BodyTree::read(&doc, &defaults, &compilers)?;
     let path = path::ChainPath::select(
         &tree,
         options.base.as_deref(),
@@ -183,7 +191,7 @@ fn import(doc: element::Document, options: &MjcfOptions) -> Result<MjcfImport> {
     let cx = loops::Context {
         doc: &doc,
         defaults: &defaults,
-        compiler: &compiler,
+        compilers: &compilers,
         tree: &tree,
         path: &path,
     };
@@ -209,7 +217,7 @@ fn import(doc: element::Document, options: &MjcfOptions) -> Result<MjcfImport> {
         .map(|(((_, j), _), _)| *j)
         .collect();
     let keys = keyframes::read(&doc, &tree, &variable_joints, &mut warnings)?;
-    let collision = collision::read(&doc, &defaults, &compiler, &tree, &path, &built.frames)?;
+    let collision = collision::read(&doc, &defaults, &compilers, &tree, &path, &built.frames)?;
     let model = built.model.with_keyframes(keys)?;
     Ok(MjcfImport {
         model,

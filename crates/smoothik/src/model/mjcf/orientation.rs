@@ -150,7 +150,7 @@ pub(super) fn z_to_quat(z: Vector3<f64>) -> Quaternion<f64> {
 }
 
 /// Euler angles \[rad\] about the axes of `sequence`.
-fn euler(angles: [f64; 3], sequence: [u8; 3]) -> Quaternion<f64> {
+pub(super) fn euler(angles: [f64; 3], sequence: [u8; 3]) -> Quaternion<f64> {
     let mut q = Quaternion::new(1.0, 0.0, 0.0, 0.0);
     for (angle, axis) in angles.iter().zip(sequence) {
         let (s, c) = (angle / 2.0).sin_cos();

@@ -8,12 +8,14 @@
 //! every element they hold (bodies, joints, sites, geoms, nested frames),
 //! and their `childclass` applies as a body's does. A joint's `pos` and
 //! `axis` are in its body's frame (after the frames around the joint). Not
-//! read: inertials, cameras, lights, plugins. `<replicate>`, `<attach>`,
-//! `<composite>` and `<flexcomp>` add bodies and joints by rules not read
-//! here: their content is left out and listed in [`BodyTree::opaque`].
+//! read: inertials, cameras, lights, plugins. `<replicate>` and `<attach>`
+//! are expanded before (`compose.rs`), and an element from an attached model
+//! is read with that model's compiler settings. `<composite>` and
+//! `<flexcomp>` add bodies and joints by rules not read here: their content
+//! is left out and listed in [`BodyTree::opaque`].
 
 use super::attrs::Attrs;
-use super::compiler::Compiler;
+use super::compiler::{Compiler, Compilers};
 use super::defaults::{Defaults, MAIN};
 use super::element::{Document, Element};
 use super::geoms::{self, Geom};
@@ -58,8 +60,8 @@ pub(super) struct Body<'d> {
 pub(super) struct BodyTree<'d> {
     /// Bodies in MuJoCo's order (0 is the world).
     pub bodies: Vec<Body<'d>>,
-    /// Descriptions of the `<replicate>`, `<attach>`, `<composite>` and
-    /// `<flexcomp>` elements whose content was left out.
+    /// Descriptions of the `<composite>` and `<flexcomp>` elements whose
+    /// content was left out.
     pub opaque: Vec<String>,
     /// Number of `qpos` entries of the whole model.
     pub nq: usize,
@@ -69,7 +71,7 @@ pub(super) struct BodyTree<'d> {
 struct Walk<'d, 'c> {
     doc: &'d Document,
     defaults: &'d Defaults,
-    compiler: &'c Compiler,
+    compilers: &'c Compilers,
     tree: BodyTree<'d>,
 }
 
@@ -78,7 +80,7 @@ impl<'d> BodyTree<'d> {
     pub fn read(
         doc: &'d Document,
         defaults: &'d Defaults,
-        compiler: &Compiler,
+        compilers: &Compilers,
     ) -> Result<BodyTree<'d>> {
         let world = Body {
             name: WORLD.to_string(),
@@ -92,7 +94,7 @@ impl<'d> BodyTree<'d> {
         let mut walk = Walk {
             doc,
             defaults,
-            compiler,
+            compilers,
             tree: BodyTree {
                 bodies: vec![world],
                 opaque: Vec::new(),
@@ -173,24 +175,25 @@ impl<'d> Walk<'d, '_> {
     ) -> Result<()> {
         let (doc, defaults) = (self.doc, self.defaults);
         for child in &element.children {
+            let compiler = self.compilers.of(child);
             match child.tag.as_str() {
                 "body" => self.body(child, body, frame, class)?,
                 "frame" => {
                     let inner = defaults.childclass(doc, child, class)?;
-                    let pose = orientation::pose(&Attrs::own(doc, child), self.compiler)?;
+                    let pose = orientation::pose(&Attrs::own(doc, child), compiler)?;
                     self.children(child, body, &(frame * pose), inner)?;
                 }
                 "joint" | "freejoint" => {
                     if body == 0 {
                         return Err(doc.error(child, "the world body cannot have joints"));
                     }
-                    let joint = joints::read(doc, defaults, self.compiler, child, class, frame)?;
+                    let joint = joints::read(doc, defaults, compiler, child, class, frame)?;
                     self.tree.bodies[body].joints.push(joint);
                 }
                 "site" => {
                     let attrs =
                         Attrs::new(doc, child, defaults.class_of(doc, child, class)?.of("site"));
-                    let pose = frame * site_pose(&attrs, self.compiler)?;
+                    let pose = frame * site_pose(&attrs, compiler)?;
                     if let Some(name) = child.attr("name") {
                         let site = Site {
                             name: name.to_string(),
@@ -200,10 +203,10 @@ impl<'d> Walk<'d, '_> {
                     }
                 }
                 "geom" => {
-                    let geom = geoms::read(doc, defaults, self.compiler, child, class, frame)?;
+                    let geom = geoms::read(doc, defaults, compiler, child, class, frame)?;
                     self.tree.bodies[body].geoms.push(geom);
                 }
-                "replicate" | "attach" | "composite" | "flexcomp" => {
+                "composite" | "flexcomp" => {
                     self.tree.opaque.push(doc.describe(child));
                 }
                 _ => {}
@@ -220,7 +223,7 @@ impl<'d> Walk<'d, '_> {
         class: &'d str,
     ) -> Result<()> {
         let inner = self.defaults.childclass(self.doc, element, class)?;
-        let pose = orientation::pose(&Attrs::own(self.doc, element), self.compiler)?;
+        let pose = orientation::pose(&Attrs::own(self.doc, element), self.compilers.of(element))?;
         let index = self.tree.bodies.len();
         self.tree.bodies.push(Body {
             name: element.attr("name").unwrap_or_default().to_string(),

@@ -1,22 +1,21 @@
-//! MJCF import, kinematics: the body tree (pos and every orientation form,
-//! frames, welded bodies), joints (hinge and slide with pos and axis in the
-//! body frame, several per body, range and limited, ref), `<compiler angle
-//! eulerseq autolimits>`, the chain's ends (base body, tip body or site,
-//! tool), and a property test against a reference FK written as MuJoCo's
-//! `mj_kinematics` computes it. (The pytest suite checks the same against
-//! MuJoCo itself on the corpus.)
+//! MJCF import, the body tree (`model/mjcf/tree.rs`, `orientation.rs`,
+//! `joints.rs`, `compiler.rs`): body pos and every orientation form, frames,
+//! welded bodies, joints (hinge and slide with pos and axis in the body
+//! frame, several per body, range and limited, ref, free and ball),
+//! `<compiler angle eulerseq autolimits>`, and a property test against a
+//! reference FK written as MuJoCo's `mj_kinematics` computes it. (The pytest
+//! suite checks the same against MuJoCo itself on the corpus.)
 
 mod model_mjcf_common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use model_mjcf_common::{
-    error, import, message, pose, pose_error, reference_fk, RefBody, RefJoint,
+    axis_angle, import, message, pose, pose_error, reference_fk, RefBody, RefJoint,
 };
 use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use smoothik::kinematics::fk;
-use smoothik::model::urdf;
 use smoothik::model::JointKind;
 use smoothik::{Error, Transform};
 
@@ -107,10 +106,6 @@ fn body_rotation(compiler: &str, attributes: &str) -> Rotation3<f64> {
     let xml = one_hinge(compiler, attributes, "");
     let model = import(&xml, None, Some("b")).model;
     fk(&model, &[0.0]).unwrap().rotation
-}
-
-fn axis_angle(axis: Vector3<f64>, angle: f64) -> Rotation3<f64> {
-    Rotation3::from_axis_angle(&Unit::new_normalize(axis), angle)
 }
 
 #[test]
@@ -390,194 +385,6 @@ fn a_root_free_joint_holds_the_base_and_ball_joints_are_refused() {
         err.contains("ball joint") && err.contains("<joint name=\"j\">"),
         "{err}"
     );
-}
-
-#[test]
-fn the_chain_runs_from_the_base_body_frame_to_a_body_or_a_site_and_the_tool() {
-    let xml = r#"<mujoco><worldbody><body name="base" pos="0 0 1" euler="0 0 90">
-        <body name="link" pos="1 0 0"><joint name="j" axis="0 0 1"/>
-          <site name="tcp" pos="0.5 0 0" euler="0 90 0"/><body name="end" pos="1 0 0"/>
-          <body name="other" pos="0 1 0"/></body></body></worldbody></mujoco>"#;
-    let world = import(xml, None, Some("tcp")).model;
-    let p = fk(&world, &[0.0]).unwrap();
-    assert!((p.translation.vector - Vector3::new(0.0, 1.5, 1.0)).norm() < 1e-14);
-    assert!(
-        (p.rotation * Vector3::z() - Vector3::y()).norm() < 1e-14,
-        "the site's own turn"
-    );
-    let based = import(xml, Some("base"), Some("site:tcp")).model;
-    let p = fk(&based, &[0.0]).unwrap().translation.vector;
-    assert!(
-        (p - Vector3::new(1.5, 0.0, 0.0)).norm() < 1e-14,
-        "in the base body's frame: {p}"
-    );
-    let tool = Transform::from_parts([0.0, 0.0, 0.1].into(), Rotation3::identity());
-    let options = smoothik::model::mjcf::MjcfOptions {
-        tool,
-        ..smoothik::model::mjcf::MjcfOptions::chain(None, Some("end"))
-    };
-    let with_tool = smoothik::model::mjcf::import_mjcf_str(xml, &options)
-        .unwrap()
-        .model;
-    let plain = import(xml, None, Some("end")).model;
-    let (a, b) = (
-        fk(&with_tool, &[0.3]).unwrap(),
-        fk(&plain, &[0.3]).unwrap() * tool,
-    );
-    assert!(pose_error(&a, &b) < 1e-15);
-    // Several leaves: the error lists them; a body below no base is refused.
-    let leaves = message(xml, None, None);
-    assert!(
-        leaves.contains("\"end\"") && leaves.contains("\"other\""),
-        "{leaves}"
-    );
-    let not_above = message(xml, Some("end"), Some("other"));
-    assert!(not_above.contains("not above"), "{not_above}");
-}
-
-#[test]
-fn a_body_and_a_site_of_one_name_pick_the_body_unless_prefixed() {
-    let xml = r#"<mujoco><worldbody><body name="hand"><joint name="j" axis="0 0 1"/>
-        <site name="hand" pos="1 0 0"/></body></worldbody></mujoco>"#;
-    let body = import(xml, None, Some("hand"));
-    assert!(body.warnings.iter().any(|w| w.contains("site:hand")));
-    assert!(fk(&body.model, &[0.0]).unwrap().translation.vector.norm() < 1e-15);
-    let site = import(xml, None, Some("site:hand")).model;
-    assert!((fk(&site, &[0.0]).unwrap().translation.vector - Vector3::x()).norm() < 1e-15);
-}
-
-#[test]
-fn unknown_bodies_and_sites_list_a_few_close_names() {
-    let bodies: String = (0..40)
-        .map(|i| format!(r#"<body name="link{i}"><joint name="j{i}"/>"#))
-        .chain((0..40).map(|_| "</body>".to_string()))
-        .collect();
-    let xml = format!("<mujoco><worldbody>{bodies}</worldbody></mujoco>");
-    match error(&xml, None, Some("link_7")) {
-        Error::UnknownMjcfName {
-            kind,
-            name,
-            closest,
-            count,
-        } => {
-            assert_eq!(
-                (kind.as_str(), name.as_str(), count),
-                ("body or site", "link_7", 41)
-            );
-            assert!(
-                closest.len() <= 5 && closest.contains(&"link7".to_string()),
-                "{closest:?}"
-            );
-        }
-        other => panic!("{other:?}"),
-    }
-    let base = error(&xml, Some("lnk3"), None).to_string();
-    assert!(
-        base.contains("unknown body \"lnk3\"") && base.contains("\"link3\""),
-        "{base}"
-    );
-}
-
-#[test]
-fn defaults_nest_and_childclass_applies_down_the_tree() {
-    let xml = r#"<mujoco><compiler angle="radian"/>
-      <default><joint axis="0 1 0" range="-1 1"/>
-        <default class="arm"><joint range="-2 2"/>
-          <default class="wrist"><joint axis="1 0 0"/></default></default></default>
-      <worldbody><body name="a" childclass="arm"><joint name="j1"/>
-          <body name="b"><joint name="j2" class="wrist"/>
-            <body name="c" childclass="wrist"><joint name="j3" range="-3 3"/>
-              <body name="d"><joint name="j4" class="main"/><body name="tip"/></body>
-          </body></body></body></worldbody></mujoco>"#;
-    let model = import(xml, None, None).model;
-    let axes: Vec<Vector3<f64>> = model.joints().iter().map(|j| j.axis.into_inner()).collect();
-    assert_eq!(
-        axes,
-        [Vector3::y(), Vector3::x(), Vector3::x(), Vector3::y()]
-    );
-    let uppers: Vec<f64> = model.variables().iter().map(|v| v.upper).collect();
-    assert_eq!(
-        uppers,
-        [2.0, 2.0, 3.0, 1.0],
-        "class, inherited, own value, main"
-    );
-    let unknown = message(
-        &xml.replace("class=\"wrist\"/>", "class=\"wirst\"/>"),
-        None,
-        None,
-    );
-    assert!(
-        unknown.contains("unknown default class \"wirst\"") && unknown.contains("\"wrist\""),
-        "{unknown}"
-    );
-}
-
-#[test]
-fn the_orientation_form_written_last_wins_over_the_class_ones() {
-    // As MuJoCo 4.0.0 resolves them (checked against it): the element's own
-    // form, else the nearest class's, whichever form each writes.
-    let xml = |defaults: &str, site: &str| {
-        format!(
-            r#"<mujoco><default>{defaults}</default><worldbody><body name="b"><joint name="j"/>
-            <site name="s" {site}/></body></worldbody></mujoco>"#
-        )
-    };
-    let rotation = |defaults: &str, site: &str| {
-        let model = import(&xml(defaults, site), None, Some("s")).model;
-        fk(&model, &[0.0]).unwrap().rotation
-    };
-    let (rz90, rx180) = (
-        axis_angle(Vector3::z(), FRAC_PI_2),
-        axis_angle(Vector3::x(), PI),
-    );
-    let near = |a: Rotation3<f64>, b: Rotation3<f64>| (a.matrix() - b.matrix()).abs().max() < 1e-15;
-    assert!(near(
-        rotation(r#"<site euler="0 0 90"/>"#, r#"quat="0 1 0 0""#),
-        rx180
-    ));
-    assert!(near(rotation(r#"<site euler="0 0 90"/>"#, ""), rz90));
-    let nested = r#"<site euler="0 0 90"/><default class="c"><site quat="0 1 0 0"/></default>"#;
-    assert!(near(rotation(nested, r#"class="c""#), rx180));
-    let nested = r#"<site quat="0 1 0 0"/><default class="c"><site euler="0 0 90"/></default>"#;
-    assert!(near(rotation(nested, r#"class="c""#), rz90));
-}
-
-#[test]
-fn a_short_number_list_replaces_only_the_first_numbers_of_the_class_value() {
-    let xml = r#"<mujoco><compiler angle="radian"/><default><joint axis="1 1 1" range="-1 1"/></default>
-      <worldbody><body name="b"><joint name="j" axis="0" range="-0.5"/><body name="tip"/></body>
-      </worldbody></mujoco>"#;
-    let model = import(xml, None, None).model;
-    let axis = model.joints()[0].axis.into_inner();
-    assert!(
-        (axis - Vector3::new(0.0, 1.0, 1.0).normalize()).norm() < 1e-15,
-        "{axis}"
-    );
-    assert_eq!(
-        (model.variables()[0].lower, model.variables()[0].upper),
-        (-0.5, 1.0)
-    );
-}
-
-#[test]
-fn to_urdf_exports_an_mjcf_chain_with_the_same_fk_and_limits() {
-    let xml = r#"<mujoco><worldbody><body name="a" pos="0 0 1" euler="10 20 30">
-        <joint name="j1" axis="0 1 0" range="-90 90" ref="10"/><joint name="s" type="slide" range="0 0.2"/>
-        <body name="b" pos="1 0 0"><joint name="j2" pos="0.1 0 0" axis="1 1 0"/><site name="t" pos="0 0 0.2"/>
-        </body></body></worldbody></mujoco>"#;
-    let model = import(xml, None, Some("t")).model;
-    let back = urdf::from_urdf_str(&urdf::to_urdf(&model), None, None).unwrap();
-    assert_eq!(back.dof(), model.dof());
-    for (a, b) in back.variables().iter().zip(model.variables()) {
-        let same = (a.lower - b.lower).abs() < 1e-12 && (a.upper - b.upper).abs() < 1e-12;
-        assert!(
-            same || (a.lower == b.lower && a.upper == b.upper),
-            "{a:?} {b:?}"
-        );
-    }
-    for q in [[0.1745, 0.0, 0.0], [1.0, 0.1, -2.0]] {
-        assert!(pose_error(&fk(&back, &q).unwrap(), &fk(&model, &q).unwrap()) < 1e-12);
-    }
 }
 
 /// One random joint of the property test, written as MJCF and as the reference's.
