@@ -15,6 +15,7 @@ mod control;
 mod control_batch;
 mod control_tasks;
 mod convert;
+mod document;
 mod errors;
 mod interrupt;
 mod linalg;

@@ -1,17 +1,15 @@
 //! `Robot.from_mjcf` and `Robot.keyframes`: MJCF (MuJoCo XML) import.
 
-use std::ffi::CString;
-use std::path::PathBuf;
 use std::sync::Arc;
 
-use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::PyDict;
 use smoothik::collision::CollisionModel;
 use smoothik::model::mjcf::{self, MimicMode, MjcfImport, MjcfOptions};
 use smoothik::Transform;
 
 use crate::convert::{self, ArrayLike};
+use crate::document::{warn_all, Document};
 use crate::errors::IntoPyResult;
 use crate::robot::Robot;
 
@@ -30,7 +28,10 @@ impl Robot {
     /// Read as MuJoCo's compiler reads them: <compiler angle> (degree by
     /// default), eulerseq, autolimits; <default> classes with class and
     /// childclass; body pos and quat/axisangle/euler/xyaxes/zaxis; <frame>s;
-    /// hinge and slide joints with pos, axis, range, limited and ref. Each
+    /// hinge and slide joints with pos, axis, range, limited and ref;
+    /// <replicate> and <attach> (with <asset><model>) expanded with MuJoCo's
+    /// name suffixes and prefixes, an attached model read with its own
+    /// <compiler> and classes (its keyframes are not attached). Each
     /// joint's variable is MuJoCo's qpos (the joint moves by qpos - ref), so
     /// fk(q) equals MuJoCo's pose of the tip for a base at the world. A
     /// root free joint is held at its XML pose (a warning says so); ball
@@ -66,23 +67,9 @@ impl Robot {
             mimic: MimicMode::from_name(mimic).py()?,
             dir: None,
         };
-        let imported: MjcfImport = match path_or_xml.cast::<PyString>() {
-            Ok(text) => {
-                let text: String = text.extract()?;
-                py.detach(|| mjcf::import_mjcf(&text, &options)).py()?
-            }
-            Err(_) => {
-                let path: PathBuf = path_or_xml.extract().map_err(|_| {
-                    pyo3::exceptions::PyTypeError::new_err(format!(
-                        "path_or_xml must be a str or an os.PathLike, got {}",
-                        path_or_xml
-                            .get_type()
-                            .name()
-                            .map_or_else(|_| "?".into(), |n| n.to_string())
-                    ))
-                })?;
-                py.detach(|| mjcf::import_mjcf_file(&path, &options)).py()?
-            }
+        let imported: MjcfImport = match Document::extract(path_or_xml)? {
+            Document::Text(text) => py.detach(|| mjcf::import_mjcf(&text, &options)).py()?,
+            Document::Path(path) => py.detach(|| mjcf::import_mjcf_file(&path, &options)).py()?,
         };
         let (collision, mut warnings) = (None, imported.warnings.clone());
         let collision = match CollisionModel::from_mjcf(&imported.model, &imported.collision) {
@@ -103,12 +90,7 @@ impl Robot {
                 collision
             }
         };
-        let category = py.get_type::<PyUserWarning>();
-        for warning in &warnings {
-            let message =
-                CString::new(format!("MJCF: {warning}").replace('\0', " ")).unwrap_or_default();
-            PyErr::warn(py, category.as_any(), &message, 1)?;
-        }
+        warn_all(py, "MJCF", &warnings)?;
         Ok(Robot::with_parts(imported.model, collision))
     }
 

@@ -1,16 +1,14 @@
 //! `Robot.from_urdf` and `Robot.to_urdf`: URDF import and export.
 
-use std::ffi::CString;
 use std::path::PathBuf;
 
 use numpy::PyArray1;
-use pyo3::exceptions::PyUserWarning;
 use pyo3::prelude::*;
-use pyo3::types::PyString;
 use smoothik::model::urdf::{self, MimicMode, UrdfImport, UrdfOptions};
 use smoothik::Transform;
 
 use crate::convert::{self, ArrayLike};
+use crate::document::{warn_all, Document};
 use crate::errors::IntoPyResult;
 use crate::robot::Robot;
 use crate::robot_collision::urdf_collision;
@@ -84,42 +82,15 @@ impl Robot {
             tool,
             mimic: MimicMode::from_name(mimic).py()?,
         };
-        let (mut imported, source): (UrdfImport, (String, Option<PathBuf>)) =
-            match path_or_xml.cast::<PyString>() {
-                Ok(text) => {
-                    let text: String = text.extract()?;
-                    let imported = py.detach(|| urdf::import_urdf(&text, &options)).py()?;
-                    // A str that is a path: its meshes resolve against its folder.
-                    let dir = if text
-                        .trim_start_matches('\u{feff}')
-                        .trim_start()
-                        .starts_with('<')
-                    {
-                        None
-                    } else {
-                        std::path::Path::new(&text).parent().map(PathBuf::from)
-                    };
-                    (imported, (text, dir))
-                }
-                Err(_) => {
-                    let path: PathBuf = path_or_xml.extract().map_err(|_| {
-                        pyo3::exceptions::PyTypeError::new_err(format!(
-                            "path_or_xml must be a str or an os.PathLike, got {}",
-                            path_or_xml
-                                .get_type()
-                                .name()
-                                .map_or_else(|_| "?".into(), |n| n.to_string())
-                        ))
-                    })?;
-                    let imported = py.detach(|| urdf::import_urdf_file(&path, &options)).py()?;
-                    let dir = path.parent().map(PathBuf::from);
-                    (imported, (path.display().to_string(), dir))
-                }
-            };
+        let document = Document::extract(path_or_xml)?;
+        let mut imported: UrdfImport = match &document {
+            Document::Text(text) => py.detach(|| urdf::import_urdf(text, &options)).py()?,
+            Document::Path(path) => py.detach(|| urdf::import_urdf_file(path, &options)).py()?,
+        };
         check_mesh_options(mesh_spheres, mesh_padding).py()?;
         let mut proxies = None;
         if collision {
-            let (source, base_dir) = source;
+            let (source, base_dir) = (document.source(), document.dir());
             let meshes = smoothik::collision::mesh_hook::MeshOptions {
                 packages: packages.unwrap_or_default(),
                 base_dir,
@@ -134,12 +105,7 @@ impl Robot {
             proxies = found;
             imported.warnings.extend(warnings);
         }
-        let category = py.get_type::<PyUserWarning>();
-        for warning in &imported.warnings {
-            let message =
-                CString::new(format!("URDF: {warning}").replace('\0', " ")).unwrap_or_default();
-            PyErr::warn(py, category.as_any(), &message, 1)?;
-        }
+        warn_all(py, "URDF", &imported.warnings)?;
         Ok(Robot::with_parts(imported.model, proxies))
     }
 
