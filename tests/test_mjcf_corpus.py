@@ -128,29 +128,42 @@ def test_keyframes_are_mujocos_key_qpos(corpus):
     assert checked > 0
 
 
-def test_auto_reaches_reachable_goals_of_the_issues_robots(corpus):
+def assert_auto_reaches(corpus, suffix: str, tip: str, goals: int, rng) -> None:
+    """``auto`` converges on ``goals`` reachable goals of a chain, each answer
+    confirmed by MuJoCo's FK (the pose for 6 or more joints, else the position)."""
     mujoco = oracle.mujoco_module()
+    path = find(corpus, suffix)
+    model = oracle.load(path)
+    chain = oracle.chain_named(model, tip)
+    robot, _ = oracle.import_chain(path, chain)
+    data = mujoco.MjData(model)
+    for _ in range(goals):
+        q = oracle.random_q(robot, rng)
+        goal = oracle.mujoco_pose(
+            model, data, oracle.qpos_of(model, robot, q), chain.body, chain.site
+        )
+        pose_task = robot.dof >= 6
+        result = robot.ik(goal if pose_task else goal[:3, 3], method="auto")
+        assert result.converged, f"{suffix} {tip}: {result.status} at q = {list(q)}"
+        reached = oracle.mujoco_pose(
+            model, data, oracle.qpos_of(model, robot, result.q), chain.body, chain.site
+        )
+        assert np.linalg.norm(reached[:3, 3] - goal[:3, 3]) < 1e-4
+        if pose_task:
+            assert np.abs(reached[:3, :3] - goal[:3, :3]).max() < 1e-3
+
+
+def test_auto_reaches_reachable_goals_of_the_issues_robots(corpus):
     rng = np.random.default_rng(7)
-    solves = 0
     for suffix, tip, _ in ISSUE_CHAINS:
-        path = find(corpus, suffix)
-        model = oracle.load(path)
-        chain = oracle.chain_named(model, tip)
-        robot, _ = oracle.import_chain(path, chain)
-        data = mujoco.MjData(model)
-        for _ in range(5):
-            q = oracle.random_q(robot, rng)
-            goal = oracle.mujoco_pose(
-                model, data, oracle.qpos_of(model, robot, q), chain.body, chain.site
-            )
-            pose_task = robot.dof >= 6
-            result = robot.ik(goal if pose_task else goal[:3, 3], method="auto")
-            solves += 1
-            assert result.converged, f"{suffix} {tip}: {result.status}"
-            reached = oracle.mujoco_pose(
-                model, data, oracle.qpos_of(model, robot, result.q), chain.body, chain.site
-            )
-            assert np.linalg.norm(reached[:3, 3] - goal[:3, 3]) < 1e-4
-            if pose_task:
-                assert np.abs(reached[:3, :3] - goal[:3, :3]).max() < 1e-3
-    assert solves == 5 * len(ISSUE_CHAINS)
+        assert_auto_reaches(corpus, suffix, tip, 5, rng)
+
+
+def test_auto_reaches_the_fruit_flys_antenna(corpus):
+    # A 6R chain with two triples of intersecting axes and millimetre links,
+    # where auto once reported 1 goal in 5 unreachable (the 6R family was
+    # recognised where its closed form did not apply; fixed with issue 25's
+    # family proofs). The sweep's 3 goals per chain caught it 3 times in 2190.
+    rng = np.random.default_rng(25)
+    for tip in ["antenna_left", "antenna_right"]:
+        assert_auto_reaches(corpus, "fruitfly_v2/fruitfly.xml", tip, 20, rng)

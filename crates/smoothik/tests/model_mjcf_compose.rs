@@ -110,7 +110,7 @@ fn replica_frame(i: usize) -> Transform {
     };
     let offset = Vector3::new(0.4, 0.1, 0.05);
     let p: Vector3<f64> = (0..i).map(|k| rotation(k as f64) * offset).sum();
-    Transform::from_parts(Translation3::from(p), rotation(i as f64).into())
+    Transform::from_parts(Translation3::from(p), rotation(i as f64))
 }
 
 proptest! {

@@ -7,7 +7,7 @@
 mod model_mjcf_common;
 
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use model_mjcf_common::{message, Folder};
 use smoothik::kinematics::fk;

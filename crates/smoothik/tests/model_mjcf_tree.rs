@@ -13,11 +13,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use model_mjcf_common::{
     axis_angle, import, message, pose, pose_error, reference_fk, RefBody, RefJoint,
 };
-use nalgebra::{Rotation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use smoothik::kinematics::fk;
 use smoothik::model::JointKind;
-use smoothik::{Error, Transform};
+use smoothik::Transform;
 
 /// A body with one hinge about `axis` and a site `tip` 1 m along x, below
 /// a body at `body`, all in `<compiler angle=...>`.

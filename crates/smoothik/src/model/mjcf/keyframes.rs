@@ -8,8 +8,10 @@
 //! `qpos`, see `chain.rs`). An unnamed key is named `key<i>` (its index
 //! among the keys). A key with more entries than the model's `qpos` is an
 //! error; when the model has elements whose joints are not read
-//! (`<replicate>`, `<attach>`, ...), the `qpos` layout is unknown and the
-//! keys are skipped with a warning.
+//! (`<composite>`, `<flexcomp>`), the `qpos` layout is unknown and the keys
+//! are skipped with a warning. Replicated and attached joints are read
+//! (`compose.rs`), so keys cover them; an attached model's own keys are
+//! not attached.
 
 use super::attrs::{parse_numbers, Attrs};
 use super::element::Document;
