@@ -334,6 +334,42 @@ fn a_replicate_around_an_attach_copies_what_the_attach_brought() {
 }
 
 #[test]
+fn an_attached_models_meshes_are_found_from_its_own_folder_and_meshdir() {
+    let dir = Folder::new("attach-meshes");
+    dir.write(
+        "parts/gripper/gripper.xml",
+        r#"<mujoco><compiler meshdir="assets" angle="radian"/>
+        <asset><mesh file="finger.stl" scale="0.001 0.001 0.001"/></asset>
+        <worldbody><body name="finger"><joint name="f" axis="0 1 0"/>
+          <geom type="mesh" mesh="finger"/></body></worldbody></mujoco>"#,
+    );
+    let scene = dir.write(
+        "scene.xml",
+        r#"<mujoco><compiler meshdir="elsewhere"/>
+        <asset><model name="gripper" file="parts/gripper/gripper.xml"/></asset>
+        <worldbody><body name="arm"><joint name="a"/><geom size="0.1"/>
+          <attach model="gripper" body="finger" prefix="g/"/></body></worldbody></mujoco>"#,
+    );
+    let import = mjcf::import_mjcf_file(&scene, &MjcfOptions::chain(None, Some("g/finger")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let finger = import
+        .collision
+        .bodies
+        .iter()
+        .find(|b| b.name == "g/finger")
+        .unwrap();
+    let expected = dir.0.join("parts/gripper/assets/finger.stl");
+    match &finger.geoms[0].shape {
+        mjcf::GeomShape::Mesh { name, file, scale } => {
+            assert_eq!(name, "g/finger");
+            assert_eq!(file.as_deref(), Some(expected.as_path()));
+            assert_eq!(*scale, [0.001; 3]);
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
 fn attach_errors_name_the_problem() {
     let dir = Folder::new("attach-errors");
     let arm = std::fs::read_to_string(data("attach_arm.xml")).unwrap();
