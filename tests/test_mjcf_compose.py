@@ -4,7 +4,7 @@
 The models are tests/data/mjcf/compose/*.xml: replicates nested with rotations,
 frames and couplings; a scene attaching one arm twice (a body in a frame, the
 whole world body), the arm in radians with its own classes and attaching a hand
-written in degrees; replicas of that attached arm. For every body and every
+written in degrees; replicas of that attached arm; a self-attachment. For every body and every
 site of each model that has a joint above it, the chain from the world imports
 under MuJoCo's name and its FK is MuJoCo's ``mj_kinematics`` to 1e-12 on 100
 random configurations; the composed names are MuJoCo's, and keyframes are
@@ -23,7 +23,7 @@ import mjcf_oracle as oracle
 import smoothik as sik
 
 DATA = Path(__file__).parent / "data" / "mjcf" / "compose"
-MODELS = ["replicate.xml", "attach_scene.xml", "replicate_attach.xml"]
+MODELS = ["replicate.xml", "attach_scene.xml", "replicate_attach.xml", "self_attach.xml"]
 CONFIGS = 100
 FK_TOLERANCE = 1e-12
 

@@ -370,6 +370,28 @@ fn an_attached_models_meshes_are_found_from_its_own_folder_and_meshdir() {
 }
 
 #[test]
+fn a_self_attachment_copies_a_body_with_its_classes_and_couplings() {
+    // The copy keeps the class it inherits where it is written (joint axis
+    // x of class "red" for a2), and <equality> a2 -> a1 is copied for it.
+    let copy = import_file("self_attach.xml", None, "copy_fore").model;
+    assert_eq!(variable_names(&copy), ["p", "copy_a1"]);
+    let original = import_file("self_attach.xml", None, "fore").model;
+    let post = pose(
+        [1.0, 0.0, 0.0],
+        [(PI / 4.0).cos(), 0.0, 0.0, (PI / 4.0).sin()],
+    );
+    for q in [[0.0, 0.3], [0.2, -1.0]] {
+        let lift = Transform::from_parts(Translation3::new(0.0, 0.0, q[0]), Rotation3::identity());
+        let expected = post * lift * fk(&original, &[q[1]]).unwrap();
+        assert!(pose_error(&fk(&copy, &q).unwrap(), &expected) < 1e-12);
+    }
+    let nested = r#"<mujoco><worldbody><body name="a"><joint/>
+      <replicate count="2"><body name="r"><joint/></body></replicate></body>
+      <attach body="a" prefix="b"/></worldbody></mujoco>"#;
+    assert!(message(nested, None, Some("r0")).contains("holds a replicate"));
+}
+
+#[test]
 fn attach_errors_name_the_problem() {
     let dir = Folder::new("attach-errors");
     let arm = std::fs::read_to_string(data("attach_arm.xml")).unwrap();
@@ -404,7 +426,14 @@ fn attach_errors_name_the_problem() {
             r#"<attach model="arm" body="s" frame="f" prefix="a"/>"#,
             "not both",
         ),
-        (r#"<attach body="mount" prefix="a"/>"#, "self-attachment"),
+        (
+            r#"<attach body="mount" prefix="a"/>"#,
+            "no body is named \"mount\" in this model",
+        ),
+        (
+            r#"<attach prefix="a"/>"#,
+            "a self-attachment names a body or a frame",
+        ),
     ];
     for (attach, expected) in cases {
         let err = file_message(&scene(attach), None);

@@ -20,80 +20,44 @@
 //!   which nothing of the attaching model's `main` is inherited, as MuJoCo
 //!   resolves an element's defaults in the model it was written in), and its
 //!   mesh assets.
+//! - **Self-attachment** (`<attach body|frame prefix>` without `model`): a
+//!   copy of a body or frame of the same model, names prefixed, its classes
+//!   and meshes unchanged (they are this model's). The subtree copied is the
+//!   one written (a self-attached subtree that holds a replicate or an
+//!   attach is refused).
 //! - **Referencing elements** (`<equality>`, `<tendon>`, `<contact>`
 //!   entries): as `mjs_attach` copies them, an element all of whose
 //!   references (joints, bodies, sites, geoms, tendons) name elements of a
 //!   replica or an attached subtree is copied with them, renamed the same
 //!   way, and a replicate drops the original; one that names elements both
 //!   inside and outside a replicate is an error (as in MuJoCo, whose copy
-//!   would name a deleted element). Keyframes are neither replicated nor taken
-//!   from an attached model (MuJoCo needs a compilation to re-index them):
-//!   the attaching model's own keys are read over the whole `qpos`.
+//!   would name a deleted element). Keyframes are neither replicated nor
+//!   taken from an attached model (MuJoCo attaches them re-indexed when it
+//!   compiles; a warning says they are left out): the attaching model's own
+//!   keys are read over the whole `qpos`.
 //!
-//! Not read: self-attachment (`<attach>` without `model`), a clear error.
 //! Bounds: attached models nest at most [`MAX_INCLUDE_DEPTH`] deep, a model
 //! may not attach itself through others (the files are named), every file
 //! counts against [`MAX_FILES`], and the expanded document holds at most
 //! [`MAX_EXPANDED_ELEMENTS`] elements.
 
-use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::attrs::Attrs;
-use super::compiler::{mesh_name, Compiler, Compilers};
+use super::compiler::{Compiler, Compilers};
 use super::element::{mjcf_error, Document, Element};
 use super::files::{self, MAX_FILES, MAX_INCLUDE_DEPTH};
+use super::namespace::{
+    brought_along, namespace_reference, namespace_tree, referencing_inside, touching, tree_names,
+    REFERENCING,
+};
 use super::orientation;
 use crate::error::Result;
 
 /// Most elements an expanded document may hold (replicates multiply them).
 pub const MAX_EXPANDED_ELEMENTS: usize = 1 << 20;
-
-/// Body-tree elements whose names references point at, by kind.
-const TREE_KINDS: &[(&str, &str)] = &[
-    ("body", "body"),
-    ("joint", "joint"),
-    ("freejoint", "joint"),
-    ("site", "site"),
-    ("geom", "geom"),
-];
-
-/// Body-tree elements whose `name` gets a prefix or suffix.
-const NAMED_TREE_TAGS: &[&str] = &[
-    "body",
-    "joint",
-    "freejoint",
-    "geom",
-    "site",
-    "camera",
-    "light",
-    "frame",
-];
-
-/// Attributes of referencing elements (and of their children) that name a
-/// tree element or a tendon, with the kind they name.
-const REFERENCES: &[(&str, &str)] = &[
-    ("joint", "joint"),
-    ("joint1", "joint"),
-    ("joint2", "joint"),
-    ("body1", "body"),
-    ("body2", "body"),
-    ("site", "site"),
-    ("site1", "site"),
-    ("site2", "site"),
-    ("sidesite", "site"),
-    ("geom", "geom"),
-    ("geom1", "geom"),
-    ("geom2", "geom"),
-    ("tendon1", "tendon"),
-    ("tendon2", "tendon"),
-];
-
-/// Sections of referencing elements, in the order they are copied (tendons
-/// before the equalities that may hold them).
-const REFERENCING: &[&str] = &["contact", "tendon", "equality"];
 
 /// The document with every replicate and attach expanded, and the compiler
 /// settings of each model it now holds.
@@ -115,9 +79,6 @@ pub(super) fn expand(
     doc.files = composer.files;
     Ok((doc, Compilers(composer.compilers)))
 }
-
-/// Names by kind (`body`, `joint`, `site`, `geom`, `tendon`).
-type Names = HashMap<&'static str, HashSet<String>>;
 
 struct Composer<'w> {
     /// Display names of every file read, main model's first.
@@ -142,6 +103,9 @@ struct ModelCx {
     sections: Vec<Element>,
     /// Elements to add to the root once done (what attached models bring).
     added: Vec<Element>,
+    /// The model's world bodies as written (under a root), where
+    /// self-attachments find what they copy.
+    written: Element,
 }
 
 impl Composer<'_> {
@@ -165,6 +129,13 @@ impl Composer<'_> {
             assets,
             sections,
             added: Vec::new(),
+            written: Element::new(
+                root.tag.clone(),
+                Vec::new(),
+                root.children_named("worldbody").cloned().collect(),
+                root.file,
+                root.line,
+            ),
         };
         for child in &mut root.children {
             if child.tag == "worldbody" {
@@ -293,19 +264,15 @@ impl Composer<'_> {
 
     /// The frame holding what an `<attach>` inserts.
     fn attach(&mut self, element: &Element, cx: &mut ModelCx) -> Result<Element> {
-        let Some(model) = element.attr("model") else {
-            return Err(self.error(
-                element,
-                "self-attachment (an attach without a model) is not read yet; attach a model \
-                 from <asset><model>",
-            ));
-        };
         let Some(prefix) = element.attr("prefix") else {
             return Err(self.error(element, "an attach needs a prefix"));
         };
         if element.attr("body").is_some() && element.attr("frame").is_some() {
             return Err(self.error(element, "an attach names a body or a frame, not both"));
         }
+        let Some(model) = element.attr("model") else {
+            return self.self_attach(element, prefix, cx);
+        };
         let child = self.load_model(element, model, cx)?;
         let (mut subtree, inherited) = select(&child.root, element)
             .map_err(|what| self.error(element, format!("{what} in model {model:?}")))?;
@@ -355,6 +322,59 @@ impl Composer<'_> {
                 self.place(element)
             ));
         }
+        Ok(frame)
+    }
+
+    /// The frame of a self-attachment (an attach without a model): a copy
+    /// of the body or frame it names, written before it in this model, with
+    /// names prefixed (classes and meshes are this model's and stay), and
+    /// copies of what refers to that subtree alone.
+    fn self_attach(
+        &mut self,
+        element: &Element,
+        prefix: &str,
+        cx: &mut ModelCx,
+    ) -> Result<Element> {
+        if element.attr("body").is_none() && element.attr("frame").is_none() {
+            return Err(self.error(element, "a self-attachment names a body or a frame"));
+        }
+        let (mut subtree, inherited) = select(&cx.written, element)
+            .map_err(|what| self.error(element, format!("{what} in this model to self-attach")))?;
+        let mut composed = false;
+        for e in &subtree {
+            e.visit(&mut |d| composed |= matches!(d.tag.as_str(), "replicate" | "attach"));
+        }
+        if composed {
+            return Err(self.error(
+                element,
+                "self-attaching a subtree that holds a replicate or an attach is not read",
+            ));
+        }
+        let mut names = tree_names(&subtree);
+        let inside = referencing_inside(&mut cx.sections, &mut names, Element::clone);
+        let mut copies: Vec<Vec<Element>> = vec![Vec::new(); cx.sections.len()];
+        for (section, list) in inside.iter().enumerate() {
+            for &k in list {
+                let mut copy = cx.sections[section].children[k].clone();
+                namespace_reference(&mut copy, prefix, "", false);
+                copies[section].push(copy);
+            }
+        }
+        for (section, added) in cx.sections.iter_mut().zip(copies) {
+            section.children.extend(added);
+        }
+        for e in &mut subtree {
+            namespace_tree(e, prefix, "", false);
+        }
+        self.count(subtree.iter().map(Element::size).sum(), element)?;
+        let mut frame = Element::new(
+            "frame".into(),
+            vec![("childclass".into(), inherited)],
+            subtree,
+            element.file,
+            element.line,
+        );
+        frame.scope = element.scope;
         Ok(frame)
     }
 
@@ -493,185 +513,6 @@ fn find(element: &Element, tag: &str, name: &str, class: &str) -> Option<(Vec<El
         }
     }
     None
-}
-
-/// The default classes and mesh assets of an attached model, renamed with
-/// `prefix`: its top-level class becomes `prefix` + `main`.
-fn brought_along(child: &Document, prefix: &str) -> Vec<Element> {
-    let mut out = Vec::new();
-    let mut defaults: Vec<Element> = child.root.children_named("default").cloned().collect();
-    if defaults.is_empty() {
-        let mut empty = Element::new("default".into(), Vec::new(), Vec::new(), child.root.file, 0);
-        empty.scope = child.root.scope;
-        defaults.push(empty);
-    }
-    for mut section in defaults {
-        if section.scope == child.root.scope {
-            section.set_attr("class", format!("{prefix}main"));
-        } else {
-            // The top-level class of a model the child attached itself.
-            prefix_attr(&mut section, "class", prefix, "");
-        }
-        for element in &mut section.children {
-            rename_classes(element, prefix);
-        }
-        out.push(section);
-    }
-    for asset in child.root.children_named("asset") {
-        let mut meshes = asset.clone();
-        meshes.children.retain(|m| m.tag == "mesh");
-        for mesh in &mut meshes.children {
-            let name = match (mesh.attr("name"), mesh.attr("file")) {
-                (Some(n), _) => n.to_string(),
-                (None, Some(f)) => mesh_name(f),
-                (None, None) => continue,
-            };
-            mesh.set_attr("name", format!("{prefix}{name}"));
-            class_with_prefix(mesh, prefix);
-        }
-        if !meshes.children.is_empty() {
-            out.push(meshes);
-        }
-    }
-    out
-}
-
-/// Prefixes the class names of a `<default>` tree and the meshes its
-/// geoms name.
-fn rename_classes(element: &mut Element, prefix: &str) {
-    match element.tag.as_str() {
-        "default" => {
-            prefix_attr(element, "class", prefix, "");
-            for child in &mut element.children {
-                rename_classes(child, prefix);
-            }
-        }
-        "geom" => prefix_attr(element, "mesh", prefix, ""),
-        _ => {}
-    }
-}
-
-/// The names of the tree elements in `elements`, by kind.
-fn tree_names(elements: &[Element]) -> Names {
-    let mut out = Names::new();
-    for element in elements {
-        element.visit(&mut |e| {
-            if let (Some((_, kind)), Some(name)) =
-                (TREE_KINDS.iter().find(|(t, _)| *t == e.tag), e.attr("name"))
-            {
-                out.entry(kind).or_default().insert(name.to_string());
-            }
-        });
-    }
-    out
-}
-
-/// The references of a referencing element (and of its children).
-fn references(element: &Element) -> Vec<(&'static str, String)> {
-    let mut out = Vec::new();
-    element.visit(&mut |e| {
-        for (attr, kind) in REFERENCES {
-            if let Some(v) = e.attr(attr) {
-                out.push((*kind, v.to_string()));
-            }
-        }
-    });
-    out
-}
-
-/// Per section, the entries all of whose references (as `rename` gives
-/// them) are among `names`; the tendons among them are added to `names`.
-fn referencing_inside(
-    sections: &mut [Element],
-    names: &mut Names,
-    rename: impl Fn(&Element) -> Element,
-) -> Vec<Vec<usize>> {
-    let mut out = vec![Vec::new(); sections.len()];
-    for tag in REFERENCING {
-        for (s, section) in sections.iter().enumerate().filter(|(_, s)| s.tag == *tag) {
-            for (k, entry) in section.children.iter().enumerate() {
-                let renamed = rename(entry);
-                let refs = references(&renamed);
-                let inside = !refs.is_empty()
-                    && refs
-                        .iter()
-                        .all(|(kind, v)| names.get(kind).is_some_and(|n| n.contains(v)));
-                if inside {
-                    out[s].push(k);
-                    if section.tag == "tendon" {
-                        if let Some(name) = entry.attr("name") {
-                            names.entry("tendon").or_default().insert(name.to_string());
-                        }
-                    }
-                }
-            }
-        }
-    }
-    out
-}
-
-/// The entries of `section` with a reference among `names`.
-fn touching(section: &Element, names: &Names) -> HashSet<usize> {
-    section
-        .children
-        .iter()
-        .enumerate()
-        .filter(|(_, e)| {
-            references(e)
-                .iter()
-                .any(|(kind, v)| names.get(kind).is_some_and(|n| n.contains(v)))
-        })
-        .map(|(k, _)| k)
-        .collect()
-}
-
-/// Renames a tree element and everything below it: names (and, from
-/// another model, classes and mesh references) get `prefix` and `suffix`.
-fn namespace_tree(element: &mut Element, prefix: &str, suffix: &str, other_model: bool) {
-    element.visit_mut(&mut |e| {
-        if NAMED_TREE_TAGS.contains(&e.tag.as_str()) {
-            prefix_attr(e, "name", prefix, suffix);
-        }
-        if e.tag == "camera" || e.tag == "light" {
-            prefix_attr(e, "target", prefix, suffix);
-        }
-        if other_model {
-            prefix_attr(e, "class", prefix, suffix);
-            prefix_attr(e, "childclass", prefix, suffix);
-            if e.tag == "geom" {
-                prefix_attr(e, "mesh", prefix, suffix);
-            }
-        }
-    });
-}
-
-/// Renames a referencing element: its name and references get `prefix`
-/// and `suffix`; from another model, its class is made explicit and
-/// prefixed too.
-fn namespace_reference(element: &mut Element, prefix: &str, suffix: &str, other_model: bool) {
-    prefix_attr(element, "name", prefix, suffix);
-    if other_model {
-        class_with_prefix(element, prefix);
-    }
-    element.visit_mut(&mut |e| {
-        for (attr, _) in REFERENCES {
-            prefix_attr(e, attr, prefix, suffix);
-        }
-    });
-}
-
-/// Gives an element of an attached model its class explicitly, prefixed
-/// (`prefix` + `main` where it wrote none).
-fn class_with_prefix(element: &mut Element, prefix: &str) {
-    let class = element.attr("class").unwrap_or("main").to_string();
-    element.set_attr("class", format!("{prefix}{class}"));
-}
-
-fn prefix_attr(element: &mut Element, attr: &str, prefix: &str, suffix: &str) {
-    if let Some(v) = element.attr(attr).filter(|v| !v.is_empty()) {
-        let renamed = format!("{prefix}{v}{suffix}");
-        element.set_attr(attr, renamed);
-    }
 }
 
 /// Numbers as MJCF writes them, each exactly (shortest round trip).

@@ -74,6 +74,7 @@ mod joints;
 mod keyframes;
 mod loops;
 mod names;
+mod namespace;
 mod orientation;
 mod path;
 mod tree;
