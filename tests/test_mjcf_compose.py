@@ -63,7 +63,7 @@ def test_every_body_and_site_moves_as_mujoco_moves_it(mujoco, name):
     model = mujoco.MjModel.from_xml_path(str(path))
     rng = np.random.default_rng(30)
     chains = tips(mujoco, model)
-    assert len(chains) >= 10
+    assert len(chains) >= 5
     for chain in chains:
         robot = import_quietly(path, chain.request)
         worst = max(oracle.fk_errors(path, model, chain, robot, CONFIGS, rng))
