@@ -128,12 +128,15 @@ fn other_methods_follow_the_same_api() {
         }
     }
     for (&k, reason) in traj.switches.iter().zip(&traj.switch_reasons) {
-        let prev = if k == 0 {
-            Q0.to_vec()
-        } else {
-            traj.q[k - 1].clone()
-        };
-        let checked = model.within_limits(&prev, LIMIT_TOLERANCE);
+        // Solved from the last reached configuration; after a waypoint not
+        // reached, once and unchecked (no segment leads to it).
+        let prev = (0..k)
+            .rev()
+            .find(|&i| traj.converged[i])
+            .map_or(Q0.to_vec(), |i| traj.q[i].clone());
+        assert_eq!(traj.jumps[k], largest_jump(&traj.q[k], &prev));
+        let after_gap = k > 0 && !traj.converged[k - 1];
+        let checked = !after_gap && model.within_limits(&prev, LIMIT_TOLERANCE);
         assert_eq!(
             checked,
             *reason != SwitchReason::Unchecked,
@@ -180,6 +183,46 @@ fn a_jump_that_no_continuous_solution_avoids_is_flagged() {
     assert!(traj.jumps[1] > 0.05);
     // No analytic check for the Panda.
     assert_eq!(traj.switch_reasons, vec![SwitchReason::Unchecked]);
+}
+
+/// Issue 25 item 5: a waypoint out of reach costs its failed solve, and
+/// the waypoint after it is solved from the last reached configuration
+/// (the answer of one `solve` seeded there), not from the failed attempt,
+/// and not tracked along a segment from the attempt's pose.
+#[test]
+fn the_waypoint_after_one_out_of_reach_starts_from_the_last_reached() {
+    let model = robots::wam();
+    let q0 = [0.052, 0.123, 0.05, 0.905, -1.614, 0.067, -0.081];
+    let t0 = tool_pose(&model, &q0);
+    let moved = |x, y, z| Goal::Pose(translation(x, y, z) * t0);
+    let poses = [
+        moved(0.0, 0.0, 0.0),
+        moved(3.0, 0.0, 0.0),
+        moved(3.0, 1.0, 0.0),
+        moved(0.0, 0.0, -0.02),
+    ];
+    let traj = solve_trajectory(&model, &poses, &q0, "auto", &Options::default(), None).unwrap();
+    assert_eq!(traj.converged, vec![true, false, false, true]);
+    assert_eq!(traj.switches[..2], [1, 2]);
+    for k in 1..4 {
+        assert_eq!(traj.jumps[k], largest_jump(&traj.q[k], &traj.q[0]));
+    }
+    // Solved once from the last reached configuration: a seeded `auto` solve.
+    let params = vec![("centring".into(), 0.1.into())];
+    let once = smoothik::solve::solve(
+        &model,
+        &poses[3],
+        "auto",
+        &traj.q[0],
+        &Options {
+            params,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(traj.q[3], once.q);
+    let (dp, dr) = goal_distance(&poses[3], &tool_pose(&model, &traj.q[3]));
+    assert!(dp <= 1e-5 && dr <= 1e-4);
 }
 
 #[test]

@@ -52,8 +52,9 @@ pub struct TrajectoryResult {
     pub position_errors: Vec<f64>,
     /// Per waypoint: orientation error by independent FK \[rad\].
     pub orientation_errors: Vec<f64>,
-    /// Per waypoint: the largest joint change from the previous configuration
-    /// (from `q0` for the first) [rad or m].
+    /// Per waypoint: the largest joint change from the configuration it was
+    /// solved from: the previous waypoint's, or where that one was not
+    /// reached, the last reached one (`q0` before any) [rad or m].
     pub jumps: Vec<f64>,
     /// Per waypoint: iterations taken.
     pub iterations: Vec<usize>,
@@ -99,7 +100,9 @@ pub enum SwitchReason {
     /// this method (not `auto`) does not follow.
     Avoidable,
     /// Not checked: no closed form (not a WAM), a goal it does not solve
-    /// (not a full pose), or the previous configuration outside the limits.
+    /// (not a full pose), the previous configuration outside the limits,
+    /// or the previous waypoint not reached (no segment to follow: the
+    /// waypoint is solved once from the last reached configuration).
     Unchecked,
 }
 
@@ -117,11 +120,16 @@ impl SwitchReason {
 /// Solves `poses` in order with `method` (`"auto"` recommended, as the Python
 /// API's default; parameters from `options.params`; tolerances as in
 /// [`super::solve`]), waypoint `k` seeded by the solution of waypoint `k - 1`
-/// (`q0` for the first), so continuous joints come back nearest to the
+/// (`q0` for the first; after waypoints not reached, by the last reached
+/// one, and such a waypoint is solved only once: no segment leads to it),
+/// so continuous joints come back nearest to the
 /// previous waypoint ([`super::wrap`]). When the answer jumps by more than `max_jump` (default
 /// [`DEFAULT_MAX_JUMP`]) or is not reached and the method is `auto`, the
 /// waypoint is tracked from the previous solution through interpolated
-/// sub-goals ([`SUBSTEPS`]); with a closed form and a goal it solves (the
+/// sub-goals ([`SUBSTEPS`], a sub-step whose joints move by more than
+/// [`CHECKED_FRACTION`] of the bound halved up to [`TRACK_HALVINGS`]
+/// times; a waypoint tracked in steps that small is not examined further,
+/// as a jump that small is not); with a closed form and a goal it solves (the
 /// WAM, a pose goal), then by the analytic continuation
 /// ([`ClosedForm::continuity`]: the end of the continuous path within
 /// limits, exact); when no continuous path is found, it is
@@ -152,10 +160,11 @@ pub struct GreedyRun {
     /// The trajectory, over the waypoints solved before `ended` failed.
     pub result: TrajectoryResult,
     /// Per waypoint of `result`: where it was reached by the family's
-    /// analytic continuation ([`ClosedForm::continuity`]), that path (one
-    /// configuration per sub-pose of the segment from the previous
-    /// configuration's pose to the waypoint, the last the waypoint's
-    /// answer); else empty.
+    /// analytic continuation ([`ClosedForm::continuity`]) or by tracking
+    /// interpolated sub-goals ([`SUBSTEPS`]), that path (one configuration
+    /// per sub-pose at uniform fractions of the segment from the previous
+    /// configuration's pose to the waypoint, the previous configuration
+    /// first, the waypoint's answer last); else empty.
     pub continuations: Vec<Vec<Vec<f64>>>,
     /// How the run ended: the error of the solve that stopped it, if one did.
     pub ended: Result<()>,
@@ -212,9 +221,13 @@ pub fn solve_trajectory_with(
         max_jump: bound,
     };
     let mut continuations = Vec::with_capacity(poses.len());
+    // The last reached configuration (`q0` before any): every waypoint is
+    // solved from it, so that a waypoint after one not reached starts from
+    // where the arm last was, not from a failed attempt.
     let mut prev = q0.to_vec();
+    let mut after_gap = false;
     for (k, goal) in poses.iter().enumerate() {
-        let step = match greedy.waypoint(goal, &prev, &mut ws) {
+        let step = match greedy.waypoint(goal, &prev, after_gap, &mut ws) {
             Ok(step) => step,
             Err(e) => {
                 return Ok(GreedyRun {
@@ -229,7 +242,10 @@ pub fn solve_trajectory_with(
             out.switch_reasons.push(reason);
         }
         push(&mut out, &step.res, step.jump);
-        prev.clone_from(&step.res.q);
+        after_gap = !(step.res.converged && step.res.within_limits);
+        if !after_gap {
+            prev.clone_from(&step.res.q);
+        }
         continuations.push(step.continuation);
     }
     Ok(GreedyRun {
@@ -262,35 +278,57 @@ struct Greedy<'a> {
 }
 
 impl Greedy<'_> {
-    /// Waypoint `goal` from `prev`.
-    fn waypoint(&self, goal: &Goal, prev: &[f64], ws: &mut SolverWorkspace) -> Result<GreedyStep> {
+    /// Waypoint `goal` from `prev`, the last reached configuration;
+    /// `after_gap` when the waypoint before this one was not reached.
+    fn waypoint(
+        &self,
+        goal: &Goal,
+        prev: &[f64],
+        after_gap: bool,
+        ws: &mut SolverWorkspace,
+    ) -> Result<GreedyStep> {
         let (model, options, bound) = (self.model, self.options, self.bound);
         let mut res = self.solver.solve_with(model, goal, prev, options, ws)?;
         let mut jump = largest_jump(&res.q, prev);
         let mut continuous = jump <= bound && res.converged;
-        if !continuous && res.status == Status::Unreachable {
+        let unreachable = res.status == Status::Unreachable;
+        if unreachable || after_gap {
             // Proven to have no within-limits solution: no continuous path
-            // reaches it, and no other solve finds one (the cost of the
-            // failed solve is the whole cost).
+            // reaches it, and no other solve finds one. After a waypoint not
+            // reached there is no segment to follow: the solve from the last
+            // reached configuration is the answer. Either way the cost of
+            // the solve is the whole cost.
+            let switched = unreachable || !continuous && jump > bound;
             return Ok(GreedyStep {
                 res,
                 jump,
-                switch: Some(SwitchReason::NoContinuousPath { fraction: 1.0 }),
+                switch: switched.then_some(if unreachable {
+                    SwitchReason::NoContinuousPath { fraction: 1.0 }
+                } else {
+                    SwitchReason::Unchecked
+                }),
                 continuation: Vec::new(),
             });
         }
+        // Tracked through sub-goals whose every sub-step moves the joints by
+        // at most the checked fraction of the bound: examined no further, as
+        // a waypoint that small is not (its points are the continuation).
+        let mut tracked_small = false;
+        let mut continuation = Vec::new();
         if !continuous {
             if let Some(local) = &self.local {
-                if let Some(tracked) = track(model, goal, prev, local, options, ws, bound)? {
-                    jump = largest_jump(&tracked.q, prev);
-                    (res, continuous) = (tracked, true);
+                let small = CHECKED_FRACTION * bound;
+                if let Some(t) = track(model, goal, prev, local, options, ws, bound, small)? {
+                    jump = largest_jump(&t.result.q, prev);
+                    (res, continuous, tracked_small) = (t.result, true, t.largest <= small);
+                    continuation = t.points;
                 }
             }
         }
         let mut reason = SwitchReason::Unchecked;
         // The analytic continuation `res` is the end of: joined by
         // construction, not checked again.
-        let mut continuation = Vec::new();
+        let mut continued = false;
         if !continuous && (self.local.is_some() || jump > bound) {
             let check = self.continuity(goal, prev)?;
             match check {
@@ -298,7 +336,7 @@ impl Greedy<'_> {
                     let end = path.last().expect("a path ends on the waypoint");
                     res = analytic_checked(model, goal, end, options, prev, res);
                     (jump, continuous) = (largest_jump(&res.q, prev), res.converged);
-                    continuation = path;
+                    (continuation, continued) = (path, true);
                 }
                 Some(Continuity::Path(_)) => reason = SwitchReason::Avoidable,
                 Some(Continuity::Vanishes { fraction, .. }) => {
@@ -320,8 +358,8 @@ impl Greedy<'_> {
         // check proved that no continuous path exists, whatever the jump.
         let proven = matches!(reason, SwitchReason::NoContinuousPath { .. });
         let mut switched = !continuous && (jump > bound || proven);
-        let continued = !continuation.is_empty();
-        if self.check_joined && continuous && !continued && jump > CHECKED_FRACTION * bound {
+        let examined = !continued && !tracked_small;
+        if self.check_joined && continuous && examined && jump > CHECKED_FRACTION * bound {
             if let Some(check) = self.check_joined(goal, prev, &res.q)? {
                 match check {
                     Continuity::Path(path) if self.local.is_some() => {
@@ -458,10 +496,30 @@ fn local_solver(method: &str, params: &[(String, ParamValue)]) -> Result<Option<
     Solver::with_params(method, &params).map(Some)
 }
 
+/// Most halvings of one of the [`SUBSTEPS`] sub-steps while tracking: a
+/// sub-step whose joints move by more than the checked fraction of the
+/// bound (fast motion near a singularity, the WAM's wrist) is halved, so
+/// that its motion is followed in steps that small (issue 25 item 5).
+pub const TRACK_HALVINGS: usize = 3;
+
+/// A waypoint tracked from the previous solution ([`track`]).
+struct Tracked {
+    /// The answer at the waypoint.
+    result: IkResult,
+    /// The configurations tracked, `prev` first and the answer last, at
+    /// uniform fractions of the segment (see [`GreedyRun::continuations`]);
+    /// where a sub-step was halved, only its end is listed.
+    points: Vec<Vec<f64>>,
+    /// The largest joint change of one tracked step [rad or m].
+    largest: f64,
+}
+
 /// Tracks `goal` from `prev` through [`SUBSTEPS`] interpolated sub-goals by
-/// local solves, each seeded by the last; the final result when every
-/// sub-goal is reached with a sub-step jump within `bound` (a continuous
-/// path), else `None`. Full-pose and position goals only.
+/// local solves, each seeded by the last, a sub-step that moves the joints
+/// by more than `small` halved (up to [`TRACK_HALVINGS`] times); the final
+/// result when every sub-goal is reached with a step jump within `bound` (a
+/// continuous path), else `None`. Full-pose and position goals only.
+#[allow(clippy::too_many_arguments)]
 fn track(
     model: &Model,
     goal: &Goal,
@@ -470,30 +528,101 @@ fn track(
     options: &Options,
     ws: &mut SolverWorkspace,
     bound: f64,
-) -> Result<Option<IkResult>> {
+    small: f64,
+) -> Result<Option<Tracked>> {
     let start = tool_pose(model, prev);
-    let mut q = prev.to_vec();
-    let mut last = None;
-    for s in 1..=SUBSTEPS {
-        let t = s as f64 / SUBSTEPS as f64;
-        let sub = match goal {
+    let at = |t: f64| -> Option<Goal> {
+        Some(match goal {
+            _ if t >= 1.0 => *goal,
             Goal::Pose(end) => {
                 let p = start.translation.vector.lerp(&end.translation.vector, t);
                 let r = start.rotation.slerp(&end.rotation, t);
                 Goal::Pose(Transform::from_parts(p.into(), r))
             }
             Goal::Position(end) => Goal::Position(start.translation.vector.lerp(end, t)),
-            _ => return Ok(None),
-        };
-        let sub = if s == SUBSTEPS { *goal } else { sub };
-        let r = local.solve_with(model, &sub, &q, options, ws)?;
-        if !r.converged || largest_jump(&r.q, &q) > bound {
+            _ => return None,
+        })
+    };
+    if at(0.5).is_none() {
+        return Ok(None);
+    }
+    let mut walk = Walk {
+        model,
+        local,
+        options,
+        ws,
+        bound,
+        small,
+        largest: 0.0,
+    };
+    let mut points = vec![prev.to_vec()];
+    let mut last = None;
+    for s in 1..=SUBSTEPS {
+        let (ta, tb) = ((s - 1) as f64 / SUBSTEPS as f64, s as f64 / SUBSTEPS as f64);
+        let from = points.last().expect("prev first");
+        let Some(r) = walk.sub_step(&at, from, ta, tb, 0)? else {
             return Ok(None);
-        }
-        q.clone_from(&r.q);
+        };
+        points.push(r.q.clone());
         last = Some(r);
     }
-    Ok(last)
+    Ok(last.map(|result| Tracked {
+        result,
+        points,
+        largest: walk.largest,
+    }))
+}
+
+/// The local solves of one [`track`].
+struct Walk<'a, 'w> {
+    model: &'a Model,
+    local: &'a Solver,
+    options: &'a Options,
+    ws: &'w mut SolverWorkspace,
+    bound: f64,
+    small: f64,
+    /// The largest joint change of a step taken so far.
+    largest: f64,
+}
+
+impl Walk<'_, '_> {
+    /// From `q` (at fraction `ta`) to the sub-goal at `tb`: one local solve,
+    /// halved while its jump exceeds `small` (at most [`TRACK_HALVINGS`]
+    /// deep; where the halves fail, the whole step within `bound` is
+    /// taken). The result at `tb`, or `None` where tracking fails.
+    fn sub_step(
+        &mut self,
+        at: &dyn Fn(f64) -> Option<Goal>,
+        q: &[f64],
+        ta: f64,
+        tb: f64,
+        depth: usize,
+    ) -> Result<Option<IkResult>> {
+        let goal = at(tb).expect("checked by track");
+        let r = self
+            .local
+            .solve_with(self.model, &goal, q, self.options, self.ws)?;
+        let jump = largest_jump(&r.q, q);
+        let ok = r.converged && jump <= self.bound;
+        if (ok && jump <= self.small) || depth >= TRACK_HALVINGS {
+            if ok {
+                self.largest = self.largest.max(jump);
+            }
+            return Ok(ok.then_some(r));
+        }
+        let tm = 0.5 * (ta + tb);
+        let mark = self.largest;
+        if let Some(m) = self.sub_step(at, q, ta, tm, depth + 1)? {
+            if let Some(end) = self.sub_step(at, &m.q, tm, tb, depth + 1)? {
+                return Ok(Some(end));
+            }
+        }
+        self.largest = mark;
+        if ok {
+            self.largest = self.largest.max(jump);
+        }
+        Ok(ok.then_some(r))
+    }
 }
 
 /// `auto` in mode `distance` with the other parameters; `None` for other methods.
