@@ -6,11 +6,12 @@
 //! narrower than the spacing hide; the issue saw holes up to 0.24 rad):
 //! inside every reported band, free values at a spacing of 2e-3 rad (and
 //! the points 1e-6 rad inside each edge) have a within-limits solution of
-//! the band's branch, except in holes at most [`MAX_HOLE`] wide. Not yet
-//! exact: on the Panda, where two roots touch near a fold of the free
-//! parameter (the case kept in the proptest regressions: a hole of about
-//! 4e-3 rad near `q7 = 2.857`), the spans around it pass the hole test at
-//! their ends, so such a hole can stay inside a band.
+//! the band's branch, except single samples in holes narrower than the
+//! bands' stated resolution, `HOLE_RESOLUTION` = 1e-3 rad: no two
+//! neighbouring samples without one ([`MAX_HOLE`]). The case kept in the
+//! proptest regressions is the Panda's, where two roots touch near a fold
+//! of the free parameter (a hole of about 4e-3 rad near `q7 = 2.857` that
+//! the refinement alone left inside a band).
 
 mod analytic_support;
 
@@ -24,8 +25,9 @@ use smoothik::model::{robots, Model, Transform};
 const DENSE: f64 = 2e-3;
 
 /// The widest run of free values without a solution that a band may hold
-/// \[rad\] (see the module).
-const MAX_HOLE: f64 = 0.01;
+/// \[rad\]: one sample (`widest_run` of one sample is [`DENSE`]); two
+/// neighbouring ones would mean a hole wider than `HOLE_RESOLUTION`.
+const MAX_HOLE: f64 = DENSE;
 
 /// How far inside a band's edges the check starts \[rad\] (the edges are
 /// refined by bisection to well below this).

@@ -11,12 +11,19 @@
 //! nearest limit) falls by at most about the joints' motion over the span,
 //! so a span whose ends' margins add up to more than twice that motion has
 //! no hole (`could_dip`); a midpoint with no solution is a hole, whose
-//! edges are bisected in turn. Resolution, honestly: the margin argument
-//! assumes the motion over a span is about linear in the free value (true
-//! once the spans are short, not near a singularity of the branch), and
-//! halving stops after [`HOLE_DEPTH`] levels, so a hole narrower than
-//! `spacing / 2^HOLE_DEPTH` next to a singularity can still be missed; the
-//! property test samples every band at 2e-3 rad.
+//! edges are bisected in turn. The margin argument assumes the motion over
+//! a span is about linear in the free value, which fails next to a fold
+//! of the free parameter where two roots meet (issue 26 E15's Panda case:
+//! a hole of 4e-3 rad passed it), so every band is then scanned at
+//! [`HOLE_RESOLUTION`] and cut wherever a scanned value has no solution of
+//! its branch (the cut's edges bisected); runs of scanned values with a
+//! solution that no band holds (windows the samples missed) become bands
+//! too. Resolution, honestly: a window
+//! without a solution inside a reported band is narrower than
+//! [`HOLE_RESOLUTION`] (a wider one holds a scanned value), and so is a
+//! window with one outside every band; the property
+//! test samples every band at 2e-3 rad and finds no two neighbouring
+//! samples without one.
 
 use std::f64::consts::PI;
 
@@ -32,6 +39,12 @@ const EDGE_BISECTIONS: usize = 30;
 
 /// Most halvings of a span looking for a hole inside it.
 pub const HOLE_DEPTH: usize = 12;
+
+/// The resolution of the bands \[rad\]: after refinement, every band is
+/// scanned at free values at most this far apart and cut wherever one has
+/// no solution of its branch, so that a window of free values without
+/// one inside a reported band is narrower than this (issue 26 E15).
+pub const HOLE_RESOLUTION: f64 = 1e-3;
 
 /// A branch's within-limits solution at a free value: its limit margin
 /// (the largest among the solutions of that branch) \[rad\], the
@@ -100,6 +113,140 @@ impl Branchwise<'_> {
                 self.span(right, b, depth + 1, out);
             }
         }
+    }
+}
+
+/// The free values of the scan of [`HOLE_RESOLUTION`] over a domain, and
+/// per value, per branch index, its best within-limits solution.
+struct Scan {
+    lo: f64,
+    step: f64,
+    points: Vec<[Option<Feasible>; 8]>,
+}
+
+impl Scan {
+    fn new(solver: &SevenR, goal: &Transform, near: &[f64], (lo, hi): (f64, f64)) -> Scan {
+        let n = ((hi - lo) / HOLE_RESOLUTION).ceil().max(1.0) as usize;
+        let step = (hi - lo) / n as f64;
+        let points = (0..=n)
+            .map(|i| solutions_at(solver, goal, lo + step * i as f64, near))
+            .collect();
+        Scan { lo, step, points }
+    }
+
+    fn x(&self, i: usize) -> f64 {
+        self.lo + self.step * i as f64
+    }
+
+    /// The scanned values strictly inside `(a, b)` and their entries of branch `b`.
+    fn inside(
+        &self,
+        a: f64,
+        b: f64,
+        branch: usize,
+    ) -> impl Iterator<Item = (f64, Option<Feasible>)> + '_ {
+        let first = (((a - self.lo) / self.step).floor().max(0.0) as usize).min(self.points.len());
+        self.points[first..]
+            .iter()
+            .enumerate()
+            .map(move |(i, p)| (self.x(first + i), p[branch]))
+            .skip_while(move |(x, _)| *x <= a)
+            .take_while(move |(x, _)| *x < b)
+    }
+}
+
+impl Branchwise<'_> {
+    /// `intervals` joined by the runs of scanned values with a solution of
+    /// the branch that no interval holds (windows narrower than the
+    /// samples' spacing that the samples missed), each run's edges bisected
+    /// towards the scanned values around it without one (to the domain's
+    /// ends, or to a neighbour that an interval holds): a window with a
+    /// solution wider than the scan's spacing is not missed. Sorted, the
+    /// intervals that meet joined.
+    fn add_missed(&self, scan: &Scan, mut intervals: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+        let held = |v: &[(f64, f64)], x: f64| v.iter().any(|&(a, b)| a <= x && x <= b);
+        let last = scan.points.len() - 1;
+        let free =
+            |i: usize, v: &[(f64, f64)]| scan.points[i][self.b].filter(|_| !held(v, scan.x(i)));
+        let mut found = Vec::new();
+        let mut i = 0;
+        while i <= last {
+            let Some(first) = free(i, &intervals) else {
+                i += 1;
+                continue;
+            };
+            let mut j = i;
+            while j < last && free(j + 1, &intervals).is_some() {
+                j += 1;
+            }
+            let end = scan.points[j][self.b].expect("a run with solutions");
+            let outward = |k: usize, at: (f64, Feasible)| {
+                if scan.points[k][self.b].is_some() {
+                    scan.x(k)
+                } else {
+                    self.edge(at, scan.x(k)).0
+                }
+            };
+            let lo = if i == 0 {
+                scan.x(0)
+            } else {
+                outward(i - 1, (scan.x(i), first))
+            };
+            let hi = if j == last {
+                scan.x(last)
+            } else {
+                outward(j + 1, (scan.x(j), end))
+            };
+            found.push((lo, hi));
+            i = j + 1;
+        }
+        if found.is_empty() {
+            return intervals;
+        }
+        intervals.extend(found);
+        intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut out = Vec::new();
+        for (a, b) in intervals {
+            push_interval(&mut out, a, b);
+        }
+        out
+    }
+
+    /// `intervals` cut at every scanned value without a solution of the
+    /// branch, each cut's edges bisected: what is left holds no window
+    /// without one wider than the scan's spacing (such a window holds a
+    /// scanned value).
+    fn cut_holes(&self, scan: &Scan, intervals: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for (lo, hi) in intervals {
+            let (mut run_lo, mut last, mut hole) = (lo, None, None);
+            for (x, p) in scan.inside(lo, hi, self.b) {
+                match (p, hole) {
+                    (Some(p), None) => last = Some((x, p)),
+                    (Some(p), Some(bad)) => {
+                        run_lo = self.edge((x, p), bad).0;
+                        (last, hole) = (Some((x, p)), None);
+                    }
+                    (None, None) => {
+                        let inside = last.or_else(|| self.at(lo).map(|f| (lo, f)));
+                        if let Some(inside) = inside {
+                            push_interval(&mut out, run_lo, self.edge(inside, x).0);
+                        }
+                        (last, hole) = (None, Some(x));
+                    }
+                    (None, Some(_)) => hole = Some(x),
+                }
+            }
+            match hole {
+                None => push_interval(&mut out, run_lo, hi),
+                Some(bad) => {
+                    if let Some(p) = self.at(hi) {
+                        push_interval(&mut out, self.edge((hi, p), bad).0, hi);
+                    }
+                }
+            }
+        }
+        out
     }
 }
 
@@ -175,11 +322,13 @@ impl SevenR {
     /// intervals of free values with a within-limits solution of that
     /// branch, sorted by branch index then `lo`. `samples` samples over the
     /// domain ([`SevenR::free_domain`]), each band edge refined by 30
-    /// bisection steps, and the spans between samples and edges halved
-    /// where a hole narrower than the spacing could hide (see the module);
-    /// a window narrower than the sample spacing with a solution can be
-    /// missed (a band is never claimed where there is none, to the
-    /// module's resolution). SRS bands that cross `pi` are joined (their
+    /// bisection steps, the spans between samples and edges halved
+    /// where a hole narrower than the spacing could hide, and every band
+    /// cut where a scan at [`HOLE_RESOLUTION`] finds no solution (see the
+    /// module): a window without a solution inside a band is narrower than
+    /// [`HOLE_RESOLUTION`], and a window with one is found where it is wider
+    /// than that (the scan's runs that no band holds become bands). Cost: one solve per [`HOLE_RESOLUTION`] of
+    /// the domain (about 6,300 on `[-pi, pi]`) besides the samples. SRS bands that cross `pi` are joined (their
     /// `hi` is then past `pi`).
     ///
     /// Errors: [`Error::ParameterOutOfRange`](crate::Error::ParameterOutOfRange) for `samples` outside
@@ -196,6 +345,7 @@ impl SevenR {
         let grid: Vec<[Option<Feasible>; 8]> = (0..=n)
             .map(|k| solutions_at(self, goal, at(k), &near))
             .collect();
+        let scan = Scan::new(self, goal, &near, (lo, hi));
         let mut bands = Vec::new();
         // `b` is the branch index, `s` a sample: grid[s][b] the best solution.
         #[allow(clippy::needless_range_loop)]
@@ -234,7 +384,9 @@ impl SevenR {
                 }
                 k += 1;
             }
-            if periodic && intervals.len() > 1 && grid[0][b].is_some() && grid[n][b].is_some() {
+            let mut intervals = walker.add_missed(&scan, walker.cut_holes(&scan, intervals));
+            let ends = |v: &[(f64, f64)]| v[0].0 <= lo && v[v.len() - 1].1 >= hi;
+            if periodic && intervals.len() > 1 && ends(&intervals) {
                 // The first interval starts at `lo` and the last ends at
                 // `hi`, the same free value a turn on: one band across `pi`.
                 let last = intervals.pop().expect("two intervals");
