@@ -214,8 +214,20 @@ LONG_CALLS = {
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 @pytest.mark.parametrize("name", sorted(LONG_CALLS))
 def test_ctrl_c_stops_a_long_rust_call(name):
-    """SIGINT during a long Rust call ends the process with KeyboardInterrupt, promptly."""
-    code = PRELUDE + "print('ready', flush=True)\n" + LONG_CALLS[name] + "\nprint('finished')\n"
+    """SIGINT during a long Rust call ends the process with KeyboardInterrupt, promptly.
+
+    Printed (not asserted: speed is measured, never asserted): how long after
+    the signal the call raised KeyboardInterrupt (the child's own clock,
+    CLOCK_MONOTONIC, shared by the processes), and when the process was gone.
+    """
+    code = (
+        PRELUDE
+        + "import sys, time\nprint('ready', flush=True)\ntry:\n    "
+        + LONG_CALLS[name]
+        + "\nexcept KeyboardInterrupt:\n"
+        + "    print(f'raised at {time.monotonic()!r}', file=sys.stderr, flush=True)\n"
+        + "    raise\nprint('finished')\n"
+    )
     proc = subprocess.Popen(
         [sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
@@ -233,7 +245,12 @@ def test_ctrl_c_stops_a_long_rust_call(name):
     assert "finished" not in out, "the call ended before the signal: make it longer"
     assert "KeyboardInterrupt" in err, err[-2000:]
     assert waited < 20
-    print(f"{name}: stopped {waited:.3f} s after SIGINT (process exit included)")
+    raised = re.search(r"raised at ([0-9.e+-]+)", err)
+    assert raised is not None, err[-2000:]
+    print(
+        f"{name}: KeyboardInterrupt {float(raised.group(1)) - sent:.3f} s after SIGINT, "
+        f"process gone after {waited:.3f} s"
+    )
 
 
 FORK_CHILD = PRELUDE + textwrap.dedent(

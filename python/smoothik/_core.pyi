@@ -126,7 +126,8 @@ class Robot:
         self_collision: bool | None = None,
         margin: float = 0.0,
     ) -> TrajectoryResult:
-        """K waypoints, each seeded by the previous answer; ``method``, ``tol`` [m]
+        """K waypoints, each seeded by the previous answer (after one not reached, by
+        the last reached answer, and solved once); ``method``, ``tol`` [m]
         (default 1e-5) and ``tol_orientation`` [rad] (default 1e-4) as in
         :meth:`ik`. Continuous joints come back nearest to the previous waypoint.
 

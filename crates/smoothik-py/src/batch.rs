@@ -254,7 +254,8 @@ impl Robot {
     }
 
     /// Solves a sequence of poses, each waypoint seeded by the previous
-    /// solution (q0 for the first; default the middle of the ranges). With
+    /// solution (q0 for the first; default the middle of the ranges; after a
+    /// waypoint not reached, by the last reached one, solved once). With
     /// method "auto", a jump above max_jump (rad, default 0.5) is retried by
     /// tracking sub-goals, on the WAM by the analytic continuation, then for
     /// the solution closest to the previous one; jumps that remain are listed
