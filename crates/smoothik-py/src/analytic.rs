@@ -269,7 +269,9 @@ pub fn free_value(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
 /// 4x4 world pose `goal`: a list of (branch, lo, hi), branch the (elbow,
 /// shoulder, wrist) signs, [lo, hi] (rad) the free values with a solution of
 /// that branch within the joint limits; `samples` (4 to 100000) samples over
-/// the free domain, edges refined by bisection.
+/// the free domain, edges refined by bisection, every band scanned at 1e-3
+/// rad and cut where it has no solution: a window without one inside a band,
+/// or with one outside every band, is narrower than 1e-3 rad.
 #[pyfunction(name = "analytic_free_bands")]
 #[pyo3(signature = (robot, goal, samples=360))]
 pub fn free_bands(
