@@ -18,7 +18,8 @@ checked against the floor (they stand on it). A false negative is a configuratio
 proxies and in collision by the meshes; a false positive the reverse.
 
 Run: ``python benchmarks/proxy_quality.py --configs 100000`` (minutes per
-robot on 2 cores); the figures go to docs/collision.md by hand. The fast
+robot on 2 cores; ``--no-floor``: self-collision alone, what a plain
+``robot.ik`` checks by default); the figures go to docs/collision.md by hand. The fast
 guard is tests/test_collision_mesh_quality.py (a few hundred configurations).
 """
 
@@ -220,16 +221,19 @@ class MeshOracle:
         )
 
 
-def checked_pairs(arm: Arm, oracle: MeshOracle, seed: int) -> tuple[list, list, list]:
+def checked_pairs(
+    arm: Arm, oracle: MeshOracle, seed: int, floor_on: bool = True
+) -> tuple[list, list, list]:
     """Pairs checked (not adjacent, not in collision by the proxies in every
     sample, as the built-ins' ACM is sampled), the always-colliding pairs
-    removed (the floor's too), and the links checked against the floor."""
+    removed (the floor's too), and the links checked against the floor (none
+    without ``floor_on``: self-collision alone)."""
     adjacent = {frozenset((n, p)) for n, p in arm.parents.items() if p is not None}
     skip = adjacent | arm.ignored
     candidates = [
         (a, b) for a, b in itertools.combinations(arm.links, 2) if frozenset((a, b)) not in skip
     ]
-    floor = [n for n in arm.links if arm.frames[n] > 0]
+    floor = [n for n in arm.links if arm.frames[n] > 0] if floor_on else []
     rng = np.random.default_rng(seed)
     lo, hi = arm.robot.limits[:, 0], arm.robot.limits[:, 1]
     counts = dict.fromkeys([*candidates, *((n, "floor") for n in floor)], 0)
@@ -242,10 +246,11 @@ def checked_pairs(arm: Arm, oracle: MeshOracle, seed: int) -> tuple[list, list, 
     return pairs, always, [n for n in floor if (n, "floor") not in always]
 
 
-def measure(arm: Arm, configs: int, seed: int = 1) -> dict:
-    """False negatives and positives over ``configs`` random configurations."""
+def measure(arm: Arm, configs: int, seed: int = 1, floor_on: bool = True) -> dict:
+    """False negatives and positives over ``configs`` random configurations
+    (with the floor, or self-collision alone)."""
     oracle = MeshOracle(arm)
-    pairs, always, floor = checked_pairs(arm, oracle, seed + 1000)
+    pairs, always, floor = checked_pairs(arm, oracle, seed + 1000, floor_on)
     rng = np.random.default_rng(seed)
     lo, hi = arm.robot.limits[:, 0], arm.robot.limits[:, 1]
     fn = fp = mesh = proxy = 0
@@ -303,6 +308,9 @@ def main() -> None:
     parser.add_argument("--proxies", type=Path, default=None, help="folder of proxy files")
     parser.add_argument("--k", type=int, default=10, help="spheres per mesh for the URDFs")
     parser.add_argument("--no-urdfs", action="store_true", help="only the built-in robots")
+    parser.add_argument(
+        "--no-floor", action="store_true", help="self-collision alone (no floor at z = 0)"
+    )
     parser.add_argument("robots", nargs="*")
     args = parser.parse_args()
     robots_dir = (
@@ -333,7 +341,7 @@ def main() -> None:
     for name, build in arms:
         if args.robots and not any(r in name for r in args.robots):
             continue
-        r = measure(build(), args.configs, args.seed)
+        r = measure(build(), args.configs, args.seed, floor_on=not args.no_floor)
         print(
             f"| {name} | {r['spheres']} | {r['pairs']} | {r['configs']} | {r['mesh_collisions']} | "
             f"{r['proxy_collisions']} | {r['false_negatives']} | {r['false_positives']} | "

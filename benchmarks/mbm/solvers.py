@@ -151,10 +151,12 @@ class Smoothik:
                 return Answer(None, calls, rejected, "budget")
             seed = _reseed(self.rng, self.limits)
 
-    def rust_ns(self, case: Case, repeats: int = 5) -> float | None:
+    def rust_ns(self, case: Case, repeats: int = 20) -> float | None:
         """Time per solve inside the Rust batch loop (no Python call per solve):
         one ik_batch(scene=) of ``repeats`` copies of the problem, 1 thread,
-        divided by ``repeats``. None on a build without ik_batch(scene=)."""
+        divided by ``repeats`` (enough copies that the hand-over to the batch's
+        worker thread, milliseconds on a loaded machine, is spread thin). None
+        on a build without ik_batch(scene=)."""
         if not self.collision_batch:
             return None
         goals = np.repeat(case.goal[None], repeats, axis=0)
@@ -254,12 +256,17 @@ def run_case(solver, case: Case, data, checker, row) -> None:
     answer (by ``solver.robot``'s proxies and the meshes) and adds both to
     ``row`` (report.Row); smoothik also in Rust."""
     checker.set_scene(case.scene_data)
+    # The Rust column first: a batch hands over to a worker thread, and the
+    # Python solve right after such a hand-over measured several times its
+    # own time on a loaded machine. prepare compiles the scene's checker
+    # (outside both timings) and warms it again for the Python solve.
+    solver.prepare(case)
+    if isinstance(solver, Smoothik):
+        rust = solver.rust_ns(case)
+        if rust is not None:
+            row.rust_ns = (row.rust_ns or []) + [int(rust)]
     solver.prepare(case)
     t0 = time.perf_counter_ns()
     answer = solver.solve(case)
     ns = time.perf_counter_ns() - t0
     row.add(case.problem.name, judge(case, answer.q, data, solver.robot, checker), ns, answer)
-    if isinstance(solver, Smoothik):
-        rust = solver.rust_ns(case)
-        if rust is not None:
-            row.rust_ns = (row.rust_ns or []) + [int(rust)]

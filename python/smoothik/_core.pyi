@@ -169,7 +169,7 @@ class Robot:
         ``self_motion`` (redundant robots), where a break would come the path may
         hold a waypoint's pose while the joints move along its self-motion (rows
         flagged in :attr:`PathResult.self_motion`). With a ``scene`` (and
-        ``self_collision``, None: on when the robot has a collision model) every
+        ``self_collision``, None: as in :meth:`ik`) every
         node is collision-free and every continuous step certified collision-free
         with clearance ``margin`` [m]; an uncertifiable step is a reconfiguration
         with reason ``collision`` (:attr:`PathResult.certified`)."""

@@ -236,12 +236,14 @@ fn closed_forms(
     if options.cancel.requested() {
         return Err(Error::Cancelled);
     }
-    let judge_free = |scratch: &mut CollisionScratch, q: &[f64]| -> Option<IkResult> {
-        let mut full = [0.0; MAX_DOF];
-        full[..q.len()].copy_from_slice(q);
-        let result = exact_result(model, goal, &full, q0, s, params)?;
-        let d = check.distance(scratch.workspace(check), q);
-        (d >= 0.0).then(|| finish(result, d, f64::NAN))
+    // A free solution's result when it meets the tolerances by
+    // independent FK (`d`: its padded distance, already measured).
+    let judge_free = |q: &[f64; MAX_DOF], d: f64| -> Option<IkResult> {
+        if d < 0.0 {
+            return None;
+        }
+        let result = exact_result(model, goal, q, q0, s, params)?;
+        Some(finish(result, d, f64::NAN))
     };
     let n = model.dof();
     let mut set = SeedSet::default();
@@ -249,14 +251,24 @@ fn closed_forms(
         let Some(complete) = family.within_limits_at(pose, q0, 0.0, &mut set) else {
             return Ok(nothing);
         };
+        // One query per solution, nearest q0 first: its distance decides
+        // free or not and is the answer's, and the colliding ones' rank the
+        // least-penetrating candidate (no second pass when all collide).
+        let mut colliding: Option<Best> = None;
         for q in set.as_slice() {
-            if !check.collides(scratch.workspace(check), &q[..n]) {
-                if let Some(result) = judge_free(scratch, &q[..n]) {
-                    return Ok(Closed::Done(result));
-                }
+            let d = check.distance(scratch.workspace(check), &q[..n]);
+            if let Some(result) = judge_free(q, d) {
+                return Ok(Closed::Done(result));
+            }
+            if colliding.map_or(true, |c| -d < c.score) {
+                colliding = Some(Best {
+                    q: *q,
+                    valid: false,
+                    colliding: true,
+                    score: -d,
+                });
             }
         }
-        let colliding = least_penetrating(check, scratch, &set, n);
         if let (true, Some(c)) = (complete, colliding) {
             let result = judge(model, goal, c.q[..n].to_vec(), q0, 0, false, s, params);
             if result.converged {
@@ -284,21 +296,27 @@ fn closed_forms(
         if set.as_slice().is_empty() {
             continue;
         }
-        if left.first.is_none() {
-            // The first free value with solutions within limits: its
-            // nearest is the search's first seed, and its colliding
-            // solutions the colliding candidates.
+        // The first free value with solutions within limits: its nearest is
+        // the search's first seed, and its colliding solutions the colliding
+        // candidates (measured only when no free answer ends the sweep here).
+        let first_value = left.first.is_none();
+        if first_value {
             left.first = Some(set.as_slice()[0]);
-            left.colliding = least_penetrating(check, scratch, &set, n);
         }
+        // The boolean check first (it stops at the first overlap), the
+        // distance only for the free solution.
         let free = set
             .as_slice()
             .iter()
             .find(|q| !check.collides(scratch.workspace(check), &q[..n]));
-        let Some(q) = free else {
-            continue;
-        };
-        let Some(result) = judge_free(scratch, &q[..n]) else {
+        let answer = free.and_then(|q| {
+            let d = check.distance(scratch.workspace(check), &q[..n]);
+            judge_free(q, d).map(|result| (q, result))
+        });
+        if first_value && !(s.mode == Mode::Speed && answer.is_some()) {
+            left.colliding = least_penetrating(check, scratch, &set, n);
+        }
+        let Some((q, result)) = answer else {
             continue;
         };
         match s.mode {
