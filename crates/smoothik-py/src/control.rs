@@ -3,6 +3,7 @@
 
 use std::sync::{Mutex, MutexGuard, TryLockError};
 
+use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -14,8 +15,8 @@ use smoothik::control::collision_limit::{
 };
 use smoothik::control::operator::operator_info;
 use smoothik::control::{
-    velocity_limits_from_urdf, ControlOptions, Controller, InverseOperator, Limit, StepBatch,
-    Target, Task,
+    velocity_limits_from_urdf, ControlOptions, Controller, InverseOperator, Limit, ObjectVelocity,
+    StepBatch, Target, Task,
 };
 use smoothik::kinematics::TaskSpace;
 use smoothik::linalg::MAX_DOF;
@@ -444,6 +445,43 @@ impl PyController {
         // CHECK_PERIOD (interrupt::inline); the pool's threads read the flag.
         interrupt::inline(py, |cancel| ctl.step_batch_with(&batch, &mut out, &cancel))?;
         Ok(convert::array2(py, rows, n, |r, c| out[r * n + c]))
+    }
+
+    /// Replaces the CollisionLimit's scene (copied; every object at rest; None:
+    /// self-collision only) without rebuilding the controller: the robot's
+    /// proxies and the previous command are kept. InvalidLimitError without a
+    /// CollisionLimit.
+    fn set_scene(&self, py: Python<'_>, scene: Option<PyRef<'_, PyScene>>) -> PyResult<()> {
+        let scene = scene.map(|s| s.scene.clone());
+        self.lock(py).ctl.set_scene(scene).py()
+    }
+
+    /// Moves object `name` of the CollisionLimit's scene to `pose` (4, 4),
+    /// moving on at `velocity` (6,): the origin's linear velocity [m/s] and
+    /// the angular velocity [rad/s], world frame (None: at rest). The limit
+    /// predicts the object's pose after each tick from it, so that the arm
+    /// retreats before an approaching obstacle. UnknownObjectError for a name
+    /// not in the scene, NonFiniteError for a NaN velocity, InvalidLimitError
+    /// without a CollisionLimit.
+    #[pyo3(signature = (name, pose, velocity=None))]
+    fn move_object(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        pose: ArrayLike<'_>,
+        velocity: Option<ArrayLike<'_>>,
+    ) -> PyResult<()> {
+        let pose = convert::transform("pose", &pose)?;
+        let velocity = velocity
+            .map(|v| {
+                let v = convert::config("velocity", &v, 6)?;
+                Ok::<_, PyErr>(ObjectVelocity {
+                    linear: Vector3::new(v[0], v[1], v[2]),
+                    angular: Vector3::new(v[3], v[4], v[5]),
+                })
+            })
+            .transpose()?;
+        self.lock(py).ctl.move_object(name, pose, velocity).py()
     }
 
     /// What the last `step` did: velocity_scale (1: not saturated), clamped

@@ -1,13 +1,15 @@
 //! The controller: one joint-velocity command per tick from priority levels
 //! of tasks, with limits that are never crossed.
 
+use crate::collision::Scene;
 use crate::error::{check_finite, check_length, Error, Result};
 use crate::kinematics::{compute_jacobian, update_frames};
 use crate::linalg::MAX_DOF;
 use crate::methods::base::activations;
-use crate::model::Model;
+use crate::model::{Model, Transform};
 
 use super::collision_limit::Damper;
+use super::collision_rows::ObjectVelocity;
 use super::frames;
 use super::limit::{Limit, Limits};
 use super::priority::{apply_level, InverseOperator, Level, Targets, Tick};
@@ -199,6 +201,48 @@ impl Controller {
         task.set_target(target, n, &field)
     }
 
+    /// The collision limit's scene (`None` without a collision limit or scene).
+    pub fn scene(&self) -> Option<&Scene> {
+        self.collision.as_ref().and_then(Damper::scene)
+    }
+
+    /// Replaces the collision limit's scene (new or moved obstacles, in the
+    /// frame of [`Model::base`]; every object at rest) without rebuilding the
+    /// controller: the robot's compiled proxies and the workspaces are kept,
+    /// only the world is compiled again. Errors: [`Error::InvalidLimit`]
+    /// when the controller has no collision limit.
+    pub fn set_scene(&mut self, scene: Option<Scene>) -> Result<()> {
+        self.damper_mut()?.set_scene(scene);
+        Ok(())
+    }
+
+    /// Moves object `name` of the collision limit's scene to `pose` (its
+    /// frame in the world), moving on at `velocity` (world frame; `None`: at
+    /// rest). The velocity is the limit's prediction until the next move: a
+    /// pair that the object closes at `v` is held to the damper's rate with
+    /// `v` included, so the arm retreats before an approaching obstacle
+    /// rather than after it has come inside the margin. Errors:
+    /// [`Error::InvalidLimit`] without a collision limit,
+    /// [`Error::UnknownObject`] for a name not in the scene,
+    /// [`Error::NonFinite`] for a velocity that is not finite, and those of
+    /// [`Scene::move_object`] for the pose.
+    pub fn move_object(
+        &mut self,
+        name: &str,
+        pose: Transform,
+        velocity: Option<ObjectVelocity>,
+    ) -> Result<()> {
+        self.damper_mut()?.move_object(name, pose, velocity)
+    }
+
+    fn damper_mut(&mut self) -> Result<&mut Damper> {
+        self.collision.as_mut().ok_or_else(|| Error::InvalidLimit {
+            field: "limits".into(),
+            value: f64::NAN,
+            reason: "the controller has no collision limit (add a Limit::Collision)".into(),
+        })
+    }
+
     /// One tick: the joint velocity \[rad/s or m/s\] at `q` for a tick of
     /// `dt` \[s\], using the controller's own workspace (which remembers the
     /// command for the acceleration limit). Allocates the result only.
@@ -330,8 +374,15 @@ impl Controller {
         }
         if let (Some(damper), Some(scratch)) = (&self.collision, ws.collision.as_deref_mut()) {
             let accel = self.limits.acceleration.as_ref().map(|a| &a[..n]);
-            let (rows, distance, yielded) =
-                damper.enforce(scratch, q, dt, accel, &ws.v[..n], &ws.bounds[..n], out);
+            let (rows, distance, yielded) = damper.enforce(
+                scratch,
+                q,
+                dt,
+                accel,
+                (&ws.v[..n], &ws.kin.jacobian),
+                &ws.bounds[..n],
+                out,
+            );
             ws.info.collision_rows = rows;
             ws.info.distance = distance;
             ws.info.collision_yielded = yielded;

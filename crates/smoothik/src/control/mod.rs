@@ -33,10 +33,12 @@
 pub mod batch;
 mod cartesian;
 pub mod collision_limit;
+pub mod collision_rows;
 pub mod continuous;
 pub mod controller;
 pub mod frames;
 pub mod limit;
+pub mod metric;
 pub mod nearest_point;
 pub mod operator;
 pub mod priority;
@@ -50,6 +52,7 @@ pub mod workspace;
 
 pub use batch::StepBatch;
 pub use collision_limit::CollisionLimit;
+pub use collision_rows::ObjectVelocity;
 pub use controller::{ControlOptions, Controller};
 pub use limit::{velocity_limits_from_urdf, Limit, Limits};
 pub use priority::InverseOperator;
