@@ -211,3 +211,53 @@ def test_a_robot_without_a_collision_model_is_an_error() -> None:
     robot = sik.robots.panda().with_collision(None)
     with pytest.raises(sik.CollisionModelMismatchError):
         Controller(robot, [], [CollisionLimit()])
+
+
+def test_the_arm_retreats_before_an_approaching_box(panda_meshes) -> None:
+    """A 10 cm box comes at the hand at 5 cm/s for 4 s, moved every tick by
+    ``move_object`` with its velocity: the arm retreats, and neither the
+    proxies nor the exact meshes (coal) ever meet the box where it is."""
+    robot = sik.robots.panda()
+    hold = robot.fk(READY)
+    pose = np.eye(4)
+    pose[:3, 3] = hold[:3, 3] + [0.2, 0.0, 0.0]
+    scene = sik.collision.Scene()
+    scene.add("box", sik.collision.Box([0.1, 0.1, 0.1]), pose)
+    panda_meshes.wall_size = (0.1, 0.1, 0.1)
+    ctl = Controller(
+        robot,
+        [[Frame("tool", hold)], [Posture(READY)]],
+        [PositionLimit(), VelocityLimit(), CollisionLimit(scene)],
+    )
+    velocity = np.array([-0.05, 0.0, 0.0, 0.0, 0.0, 0.0])
+    q = READY.copy()
+    for _ in range(400):
+        ctl.move_object("box", pose, velocity)
+        q = q + ctl.step(q, DT) * DT
+        pose[:3, 3] += velocity[:3] * DT
+        scene.move_object("box", pose)
+        assert robot.distance(q, scene).distance >= -1e-9
+        assert mesh_wall_distance(panda_meshes, pose, q) > 0.0
+    assert robot.fk(q)[0, 3] < hold[0, 3] - 0.05, "the tool did not retreat"
+
+
+def test_set_scene_replaces_the_obstacles() -> None:
+    robot = sik.robots.panda()
+    scene, _ = wall_ahead(robot, 0.12)
+    target = robot.fk(READY)
+    target[0, 3] += 0.25
+    late = controller(robot, None, target)
+    late.set_scene(scene)
+    built = controller(robot, scene, target)
+    q = READY.copy()
+    for _ in range(200):
+        dq = late.step(q, DT)
+        np.testing.assert_array_equal(dq, built.step(q, DT))
+        q = q + dq * DT
+    with pytest.raises(sik.UnknownObjectError):
+        late.move_object("nothing", np.eye(4))
+    with pytest.raises(sik.NonFiniteError):
+        late.move_object("wall", np.eye(4), [np.nan, 0, 0, 0, 0, 0])
+    plain = Controller(robot, [[Posture(READY)]], [PositionLimit()])
+    with pytest.raises(sik.InvalidLimitError):
+        plain.set_scene(scene)

@@ -307,3 +307,45 @@ fn the_projection_is_the_nearest_point() {
         "{solved} solved, {infeasible} infeasible"
     );
 }
+
+/// The metric's factor: `aᵀ W⁻¹ b = (L⁻¹ a) . (L⁻¹ b)` against nalgebra's
+/// inverse of `W = Jᵀ S J + μ I`, and `L⁻ᵀ Lᵀ x = x`.
+#[test]
+fn the_metric_factor_maps_the_metric_to_the_identity() {
+    use nalgebra::{DMatrix, DVector, Matrix6xX};
+    use smoothik::control::metric::{Metric, ANGULAR_LENGTH, JOINT_WEIGHT};
+    let mut rng = SplitMix64::new(3);
+    for n in 1..=7 {
+        let mut j = Matrix6xX::zeros(n);
+        j.iter_mut().for_each(|x| *x = rng.next_f64() - 0.5);
+        let m = Metric::new(&j);
+        let a: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
+        let b: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
+        let (mut la, mut lb) = (vec![0.0; n], vec![0.0; n]);
+        m.normal(&a, &mut la);
+        m.normal(&b, &mut lb);
+        let mut w = DMatrix::<f64>::identity(n, n) * JOINT_WEIGHT;
+        for r in 0..6 {
+            let s = if r < 3 { 1.0 } else { ANGULAR_LENGTH.powi(2) };
+            for c in 0..n {
+                for d in 0..n {
+                    w[(c, d)] += s * j[(r, c)] * j[(r, d)];
+                }
+            }
+        }
+        let winv = w.try_inverse().unwrap();
+        let exact =
+            (DVector::from_column_slice(&a).transpose() * winv * DVector::from_column_slice(&b))[0];
+        let ours: f64 = la.iter().zip(&lb).map(|(x, y)| x * y).sum();
+        assert!(
+            (exact - ours).abs() < 1e-8 * (1.0 + exact.abs()),
+            "{n}: {exact} {ours}"
+        );
+        let mut y = vec![0.0; n];
+        m.forward(&a, &mut y);
+        m.back(&mut y);
+        for (x, y) in a.iter().zip(&y) {
+            assert!((x - y).abs() < 1e-10, "{n}: {x} {y}");
+        }
+    }
+}

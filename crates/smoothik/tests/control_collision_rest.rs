@@ -106,7 +106,7 @@ fn pair_distance(checker: &Checker, q: &[f64], a: &str, b: &str) -> f64 {
 fn a_pair_inside_the_margin_moves_out_to_it_and_stops() {
     let (model, collision) = panda();
     // The arm 1.5 cm from a wall, a 3 cm margin; the tool held where it
-    // is. The self pair link5/link7 (6.4 mm apart, 9.7 mm at most) is
+    // is. The self pair link5/link7 (7.0 mm apart at the ready pose) is
     // allowed here: it is the second case below.
     let mut scene = wall_ahead(&model, &READY, 0.075, 0.04);
     scene.set_allowed("panda_link5", "panda_link7", true);
@@ -146,7 +146,7 @@ fn a_pair_inside_the_margin_moves_out_to_it_and_stops() {
         );
     }
     // A self pair that cannot reach the margin: link5 and link7 of the
-    // ready pose, 6.4 mm apart, under a 1 cm margin: it separates as far as
+    // ready pose, 7.0 mm apart, under a 1 cm margin: it separates as far as
     // it can (a gradient ascent, joint speeds falling with the gradient)
     // and rests there within 25 s (it kept moving at 0.5-3.7 rad/s before).
     let self_only = Checker::new(&model, &collision, None).unwrap();

@@ -1,48 +1,54 @@
-//! The collision limit: a velocity damper per close pair, kept as hard as
-//! the joint limits.
+//! The collision limit: a velocity damper per close pair of proxies, kept
+//! as hard as the joint limits.
 //!
 //! For every checked pair (robot link against robot link, or against a
 //! scene object; the robot's and the scene's allowed pairs are skipped)
-//! whose signed distance `d` is below the influence distance `d_i`, the
-//! command must satisfy the velocity damper of Faverjon and Tournassoud
-//! (ICRA 1987; Kanoun, Lamiraux and Wieber, IEEE T-RO 27(4), 2011):
+//! within the influence distance `d_i`, every pair of its *proxies* (a
+//! link's spheres and capsules, an object's shapes; [`super::collision_rows`])
+//! whose signed distance `d` is below `d_i` gives one row: the velocity
+//! damper of Faverjon and Tournassoud (ICRA 1987; Kanoun, Lamiraux and
+//! Wieber, IEEE T-RO 27(4), 2011)
 //!
-//! `ḋ = ∇d(q) . q̇ >= -ξ (d - d_s) / (d_i - d_s)`,
+//! `ḋ = ∇d(q) . q̇ + ∂d/∂t >= -ξ (d - d_s) / (d_i - d_s)`,
 //!
-//! with `d_s` the margin (the distance to keep) and `ξ` the gain \[m/s\]:
-//! the largest approach speed at the edge of the influence zone, falling
-//! linearly to zero at the margin. `∇d` is the gradient of
+//! with `d_s` the margin (the distance to keep), `ξ` the gain \[m/s\] (the
+//! largest approach speed at the edge of the influence zone, falling
+//! linearly to zero at the margin) and `∂d/∂t` the closing of a moving
+//! object (its velocity at the witness point against the normal,
+//! [`Damper::move_object`]). `∇d` is the gradient of
 //! [`crate::collision::Checker::contact_gradient`]: the normal against the
-//! linear Jacobians of the two witness points (its nearest proxies).
+//! linear Jacobians of the two witness points.
 //!
-//! In discrete time the command is held for the tick, so the approach
-//! speed is also bounded by what reaches the margin in one tick,
-//! `(d - d_s) / dt`, and, under an acceleration limit, by the speed from
-//! which the pair can still stop before the margin,
-//! [`super::viability::braking_speed`]`(d - d_s, dt, Δ)` with
+//! In discrete time the command is held for the tick, and the rule is
+//! applied in its exact discretisation over the tick,
+//! `d' - d_s >= (1 - α)(d - d_s)` with `α = 1 - exp(-ξ dt / (d_i - d_s))`
+//! ([`Damper::least_rate`]): it never reaches the margin within a tick
+//! (whatever `ξ dt`), a pair inside the margin returns to it without
+//! overshooting, and under an acceleration limit the approach is also
+//! bounded by the speed from which the pair can still stop before the
+//! margin, [`super::viability::braking_speed`]`(d - d_s, dt, Δ)` with
 //! `Δ = Σ_i |∇d_i| a_i dt` the largest change of `ḋ` per tick that the
-//! acceleration box allows. A pair already closer than the margin (a start
-//! in collision) must move apart at `min(ξ (d_s - d) / (d_i - d_s), ω |∇d|)`
-//! at least, `ω` = [`ESCAPE_RATE`] (so that a pair at the most it can
-//! separate, where `∇d` vanishes, does not ask for large joint speeds).
+//! acceleration box allows. Inside the margin the separation asked for is
+//! at most [`escape_rate`]: a gradient ascent near the most a pair can
+//! separate, which comes to rest there.
 //!
 //! The distance is linear in `q̇` to first order only: after the
-//! projection, the rows' pairs are checked at `q + q̇ dt`, and a row whose
-//! pair ends short of its target (`d - b dt`, the margin or more; the
-//! second-order term of a motion along a curved path, or another proxy of
-//! the link becoming the nearest) is tightened by the shortfall and the
-//! projection repeated, up to [`CORRECTIONS`] times per tick.
+//! projection, the rows' proxy pairs are evaluated at `q + q̇ dt` (moving
+//! objects advanced by their velocities), and a row whose pair ends short
+//! of its target (`d + r dt`, `r` the least rate) is tightened by the
+//! shortfall and the projection repeated, up to [`CORRECTIONS`] times per
+//! tick.
 //!
-//! The rows `∇d . q̇ >= -b` join the per-joint box of the position,
+//! The rows `∇d . q̇ >= c` join the per-joint box of the position,
 //! velocity and acceleration limits in one projection: the command is the
-//! point of the box and the rows nearest the tasks' command
-//! ([`super::nearest_point`]). Where they do not meet (a start in
-//! collision that the speed or acceleration box cannot leave fast enough,
-//! or pairs pushing against each other), the box wins and the rows yield in
-//! the least-squares sense (their violations weighted `1e8` against the
-//! distance to the tasks' command), as the position limit yields to the
-//! other two. A pair that no joint moves (zero gradient) cannot be
-//! commanded and is left out.
+//! point of the box and the rows nearest the tasks' command in the metric
+//! of the tip's Jacobian ([`super::metric`], [`super::nearest_point`]).
+//! Where they do not meet (a start in collision that the speed or
+//! acceleration box cannot leave fast enough, or pairs pushing against
+//! each other), the box wins and the rows yield in the least-squares sense
+//! (their violations weighted `1e8` against the distance to the tasks'
+//! command), as the position limit yields to the other two. A pair that no
+//! joint moves (zero gradient) cannot be commanded and is left out.
 
 use std::sync::Arc;
 

@@ -57,18 +57,12 @@ impl Metric {
         }
         // In place: W's lower triangle becomes L.
         for j in 0..n {
-            let mut d = w[j][j];
-            for k in 0..j {
-                d -= w[j][k] * w[j][k];
-            }
-            let d = d.max(JOINT_WEIGHT).sqrt();
+            let d = (w[j][j] - dot(&w[j][..j], &w[j][..j]))
+                .max(JOINT_WEIGHT)
+                .sqrt();
             w[j][j] = d;
             for i in j + 1..n {
-                let mut s = w[i][j];
-                for k in 0..j {
-                    s -= w[i][k] * w[j][k];
-                }
-                w[i][j] = s / d;
+                w[i][j] = (w[i][j] - dot(&w[i][..j], &w[j][..j])) / d;
             }
         }
         Metric { l: w, n }
@@ -77,11 +71,7 @@ impl Metric {
     /// `L⁻¹ a` into `out` (a constraint normal in the new variables).
     pub fn normal(&self, a: &[f64], out: &mut [f64]) {
         for i in 0..self.n {
-            let mut s = a[i];
-            for k in 0..i {
-                s -= self.l[i][k] * out[k];
-            }
-            out[i] = s / self.l[i][i];
+            out[i] = (a[i] - dot(&self.l[i][..i], &out[..i])) / self.l[i][i];
         }
     }
 
@@ -95,54 +85,12 @@ impl Metric {
     /// `L⁻ᵀ y` in place (back to a command).
     pub fn back(&self, y: &mut [f64]) {
         for i in (0..self.n).rev() {
-            let mut s = y[i];
-            for k in i + 1..self.n {
-                s -= self.l[k][i] * y[k];
-            }
-            y[i] = s / self.l[i][i];
+            let below: f64 = (i + 1..self.n).map(|k| self.l[k][i] * y[k]).sum();
+            y[i] = (y[i] - below) / self.l[i][i];
         }
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_factor_maps_the_metric_to_the_identity() {
-        let mut j = Matrix6xX::zeros(4);
-        for (k, x) in j.iter_mut().enumerate() {
-            *x = ((k * 37 % 11) as f64 - 5.0) * 0.07;
-        }
-        let m = Metric::new(&j);
-        let (a, b) = ([0.3, -1.0, 0.2, 0.5], [1.1, 0.4, -0.7, 0.05]);
-        // aᵀ W⁻¹ b = (L⁻¹ a) . (L⁻¹ b), and L⁻ᵀ Lᵀ x = x.
-        let (mut la, mut lb) = ([0.0; 4], [0.0; 4]);
-        m.normal(&a, &mut la);
-        m.normal(&b, &mut lb);
-        let mut w = nalgebra::DMatrix::<f64>::identity(4, 4) * JOINT_WEIGHT;
-        for r in 0..6 {
-            let s = if r < 3 { 1.0 } else { ANGULAR_LENGTH.powi(2) };
-            for c in 0..4 {
-                for d in 0..4 {
-                    w[(c, d)] += s * j[(r, c)] * j[(r, d)];
-                }
-            }
-        }
-        let winv = w.try_inverse().unwrap();
-        let exact = (nalgebra::DVector::from_row_slice(&a).transpose()
-            * winv
-            * nalgebra::DVector::from_row_slice(&b))[0];
-        let ours: f64 = la.iter().zip(&lb).map(|(x, y)| x * y).sum();
-        assert!(
-            (exact - ours).abs() < 1e-9 * (1.0 + exact.abs()),
-            "{exact} {ours}"
-        );
-        let mut y = [0.0; 4];
-        m.forward(&a, &mut y);
-        m.back(&mut y);
-        for (x, y) in a.iter().zip(&y) {
-            assert!((x - y).abs() < 1e-12);
-        }
-    }
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
