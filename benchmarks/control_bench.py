@@ -88,10 +88,12 @@ def box_scene(robot, n: int, seed: int = 0) -> sik.collision.Scene:
     while len(scene.names) < n:
         pose = np.eye(4)
         pose[:3, 3] = rng.uniform([-0.9, -0.9, 0.0], [0.9, 0.9, 1.2])
-        name = f"box{len(scene.names)}"
-        scene.add(name, sik.collision.Box(list(rng.uniform(0.05, 0.15, 3))), pose)
-        if robot.distance(READY, scene).distance < 0.1:
-            scene.remove(name)
+        box = sik.collision.Box(list(rng.uniform(0.05, 0.15, 3)))
+        alone = sik.collision.Scene()
+        alone.add("box", box, pose)
+        near = robot.contacts(READY, alone, influence=0.1)
+        if not any(c.pair[1] == "box" for c in near):
+            scene.add(f"box{len(scene.names)}", box, pose)
     return scene
 
 

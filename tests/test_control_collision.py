@@ -235,7 +235,7 @@ def test_the_arm_retreats_before_an_approaching_box(panda_meshes) -> None:
         ctl.move_object("box", pose, velocity)
         q = q + ctl.step(q, DT) * DT
         pose[:3, 3] += velocity[:3] * DT
-        scene.move_object("box", pose)
+        scene.move("box", pose)
         assert robot.distance(q, scene).distance >= -1e-9
         assert mesh_wall_distance(panda_meshes, pose, q) > 0.0
     assert robot.fk(q)[0, 3] < hold[0, 3] - 0.05, "the tool did not retreat"
