@@ -15,14 +15,14 @@
 //! largest approach speed at the edge of the influence zone, falling
 //! linearly to zero at the margin) and `∂d/∂t` the closing of a moving
 //! object (its velocity at the witness point against the normal,
-//! [`Damper::move_object`]). `∇d` is the gradient of
+//! `Controller::move_object`). `∇d` is the gradient of
 //! [`crate::collision::Checker::contact_gradient`]: the normal against the
 //! linear Jacobians of the two witness points.
 //!
 //! In discrete time the command is held for the tick, and the rule is
 //! applied in its exact discretisation over the tick,
 //! `d' - d_s >= (1 - α)(d - d_s)` with `α = 1 - exp(-ξ dt / (d_i - d_s))`
-//! ([`Damper::least_rate`]): it never reaches the margin within a tick
+//! (`Damper::least_rate`): it never reaches the margin within a tick
 //! (whatever `ξ dt`), a pair inside the margin returns to it without
 //! overshooting, and under an acceleration limit the approach is also
 //! bounded by the speed from which the pair can still stop before the

@@ -1,7 +1,8 @@
 //! The collision limit's rows at the proxies' level: one row per pair of
 //! *proxies* (a link's sphere or capsule against a proxy of another link,
 //! or against one part of a scene object) closer than the influence
-//! distance, within the link pairs that the [`Checker`] finds close.
+//! distance, within the link pairs that the [`crate::collision::Checker`]
+//! finds close.
 //!
 //! A link pair's distance is the least over its proxies' pairs, a minimum
 //! of smooth functions: where two proxies of a link are about as near (a
