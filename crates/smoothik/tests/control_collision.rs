@@ -8,126 +8,17 @@
 //! `step`. The projection onto the box and the rows is checked against
 //! Dykstra's alternating projections.
 
-use std::sync::Arc;
+mod control_collision_common;
 
-use nalgebra::{Rotation3, Translation3, Vector3};
-use smoothik::collision::robots::builtin_collision;
-use smoothik::collision::{Checker, CollisionModel, CollisionWorkspace, PairEnd, Scene, Shape};
+use control_collision_common::*;
+use smoothik::collision::Checker;
 use smoothik::control::collision_limit::CollisionLimit;
 use smoothik::control::nearest_point::{NearestPoint, Projection};
-use smoothik::control::{ControlOptions, Controller, Limit, Task};
+use smoothik::control::{ControlOptions, Controller, Limit};
 use smoothik::kinematics;
 use smoothik::model::robots;
 use smoothik::solve::auto::seeds::SplitMix64;
-use smoothik::{Error, Model, Transform};
-
-const DT: f64 = 0.01;
-const TICKS: usize = 1000;
-/// The Panda's "ready" configuration.
-const READY: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
-
-fn at(x: f64, y: f64, z: f64) -> Transform {
-    Transform::from_parts(Translation3::new(x, y, z), Rotation3::identity())
-}
-
-fn panda() -> (Model, Arc<CollisionModel>) {
-    let model = robots::panda();
-    let collision = builtin_collision(&model).unwrap().unwrap();
-    (model, Arc::new(collision))
-}
-
-/// A wall `thick` m thick across the tool's way, its near face `gap` m
-/// ahead of the tool at `q`, and the floor.
-fn wall_ahead(model: &Model, q: &[f64], gap: f64, thick: f64) -> Scene {
-    let tool = kinematics::fk(model, q).unwrap().translation.vector;
-    let mut scene = Scene::new();
-    let wall = Shape::Box {
-        size: [thick, 0.8, 0.8],
-    };
-    let face = tool.x + gap + thick / 2.0;
-    scene.add_shape("wall", wall, at(face, 0.0, 0.4)).unwrap();
-    let floor = Shape::HalfSpace {
-        normal: [0.0, 0.0, 1.0],
-        offset: -0.1,
-    };
-    scene
-        .add_shape("floor", floor, Transform::identity())
-        .unwrap();
-    scene
-}
-
-/// A controller pulling the tool to `target` under the model's speeds,
-/// the ranges, optionally an acceleration limit, and the collision limit.
-fn controller(
-    model: &Model,
-    limit: CollisionLimit,
-    target: Transform,
-    acceleration: Option<f64>,
-) -> Controller {
-    let tasks = vec![
-        vec![Task::frame("tool", target)],
-        vec![Task::posture(READY.to_vec(), 1.0)],
-    ];
-    let mut limits = vec![Limit::position(), Limit::ModelVelocity];
-    if let Some(a) = acceleration {
-        limits.push(Limit::Acceleration(vec![a; model.dof()]));
-    }
-    limits.push(Limit::Collision(limit));
-    Controller::new(model, tasks, &limits, ControlOptions::default()).unwrap()
-}
-
-/// The proxies' least distance at `q` over the whole scene (self and world).
-fn least(checker: &Checker, ws: &mut CollisionWorkspace, q: &[f64]) -> f64 {
-    checker.distance(ws, q).unwrap().unwrap().contact.distance
-}
-
-/// The proxies' least distance at `q` to the scene's first object (the wall).
-fn to_wall(checker: &Checker, ws: &mut CollisionWorkspace, q: &[f64]) -> f64 {
-    let mut pairs = Vec::new();
-    checker.contacts(ws, q, 10.0, &mut pairs).unwrap();
-    pairs
-        .iter()
-        .filter(|p| p.other == PairEnd::Object(0))
-        .map(|p| p.contact.distance)
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// A stream from `q0` of `ticks` ticks, with the distances before each
-/// tick and after the last: (least over every pair, to the wall, commands).
-fn stream(
-    ctl: &mut Controller,
-    checker: &Checker,
-    q0: &[f64],
-    ticks: usize,
-) -> (Vec<f64>, Vec<f64>, Vec<Vec<f64>>) {
-    let mut ws = checker.workspace();
-    let mut q = q0.to_vec();
-    let mut ds = vec![least(checker, &mut ws, &q)];
-    let mut walls = vec![to_wall(checker, &mut ws, &q)];
-    let mut dqs = Vec::new();
-    for _ in 0..ticks {
-        let dq = ctl.step(&q, DT).unwrap();
-        for (qi, v) in q.iter_mut().zip(&dq) {
-            *qi += v * DT;
-        }
-        ds.push(least(checker, &mut ws, &q));
-        walls.push(to_wall(checker, &mut ws, &q));
-        dqs.push(dq);
-    }
-    (ds, walls, dqs)
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// The tool's target 25 cm beyond the wall's near face, which is 12 cm ahead.
-fn behind_wall(model: &Model) -> (Scene, Transform) {
-    let scene = wall_ahead(model, &READY, 0.12, 0.04);
-    let mut target = kinematics::fk(model, &READY).unwrap();
-    target.translation.vector += Vector3::new(0.25, 0.0, 0.0);
-    (scene, target)
-}
+use smoothik::Error;
 
 #[test]
 fn stream_toward_a_target_behind_a_wall_stops_at_it() {
@@ -415,4 +306,46 @@ fn the_projection_is_the_nearest_point() {
         solved > 30 && infeasible > 0,
         "{solved} solved, {infeasible} infeasible"
     );
+}
+
+/// The metric's factor: `aᵀ W⁻¹ b = (L⁻¹ a) . (L⁻¹ b)` against nalgebra's
+/// inverse of `W = Jᵀ S J + μ I`, and `L⁻ᵀ Lᵀ x = x`.
+#[test]
+fn the_metric_factor_maps_the_metric_to_the_identity() {
+    use nalgebra::{DMatrix, DVector, Matrix6xX};
+    use smoothik::control::metric::{Metric, ANGULAR_LENGTH, JOINT_WEIGHT};
+    let mut rng = SplitMix64::new(3);
+    for n in 1..=7 {
+        let mut j = Matrix6xX::zeros(n);
+        j.iter_mut().for_each(|x| *x = rng.next_f64() - 0.5);
+        let m = Metric::new(&j);
+        let a: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
+        let b: Vec<f64> = (0..n).map(|_| rng.next_f64() - 0.5).collect();
+        let (mut la, mut lb) = (vec![0.0; n], vec![0.0; n]);
+        m.normal(&a, &mut la);
+        m.normal(&b, &mut lb);
+        let mut w = DMatrix::<f64>::identity(n, n) * JOINT_WEIGHT;
+        for r in 0..6 {
+            let s = if r < 3 { 1.0 } else { ANGULAR_LENGTH.powi(2) };
+            for c in 0..n {
+                for d in 0..n {
+                    w[(c, d)] += s * j[(r, c)] * j[(r, d)];
+                }
+            }
+        }
+        let winv = w.try_inverse().unwrap();
+        let exact =
+            (DVector::from_column_slice(&a).transpose() * winv * DVector::from_column_slice(&b))[0];
+        let ours: f64 = la.iter().zip(&lb).map(|(x, y)| x * y).sum();
+        assert!(
+            (exact - ours).abs() < 1e-8 * (1.0 + exact.abs()),
+            "{n}: {exact} {ours}"
+        );
+        let mut y = vec![0.0; n];
+        m.forward(&a, &mut y);
+        m.back(&mut y);
+        for (x, y) in a.iter().zip(&y) {
+            assert!((x - y).abs() < 1e-10, "{n}: {x} {y}");
+        }
+    }
 }
