@@ -33,6 +33,7 @@ pub mod result;
 pub mod solver;
 pub mod stop;
 pub mod trace;
+mod track;
 pub mod trajectory;
 pub mod validate;
 pub mod workspace;
