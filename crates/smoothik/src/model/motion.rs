@@ -191,11 +191,10 @@ mod tests {
     /// other rotations are general.
     #[test]
     fn permuted_origins_are_placed_and_equal_the_product() {
-        let parent =
-            Transform::from_parts(translation(0.5, 0.1, -0.3).translation, rpy(0.3, -1.1, 2.0));
+        let parent = parent();
         let quarter = std::f64::consts::FRAC_PI_2;
         let mut placed = 0;
-        for (r, p, y) in itertools_grid([-2.0, -1.0, 0.0, 1.0, 2.0]) {
+        for (r, p, y) in grid3([-2.0, -1.0, 0.0, 1.0, 2.0]) {
             let origin = Transform::from_parts(
                 translation(0.1, -0.2, 0.3).translation,
                 rpy(r * quarter, p * quarter, y * quarter),
@@ -219,7 +218,13 @@ mod tests {
         assert_eq!(OriginKind::of(&tilted), OriginKind::General);
     }
 
-    fn itertools_grid(v: [f64; 5]) -> impl Iterator<Item = (f64, f64, f64)> {
+    /// A parent pose with no special structure.
+    fn parent() -> Transform {
+        Transform::from_parts(translation(0.5, 0.1, -0.3).translation, rpy(0.3, -1.1, 2.0))
+    }
+
+    /// Every triple of values of `v`.
+    fn grid3(v: [f64; 5]) -> impl Iterator<Item = (f64, f64, f64)> {
         v.into_iter().flat_map(move |a| {
             v.into_iter()
                 .flat_map(move |b| v.into_iter().map(move |c| (a, b, c)))
@@ -228,8 +233,7 @@ mod tests {
 
     #[test]
     fn child_pose_equals_the_product_for_every_axis_kind() {
-        let parent =
-            Transform::from_parts(translation(0.5, 0.1, -0.3).translation, rpy(0.3, -1.1, 2.0));
+        let parent = parent();
         let axes = [
             Vector3::x(),
             -Vector3::x(),
