@@ -5,9 +5,9 @@ use std::time::Instant;
 
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
-use smoothik::model::{robots, Transform};
-use smoothik::path::{solve_path, PathOptions};
-use smoothik::solve::trajectory::solve_trajectory;
+use smoothik::model::{robots, Model, Transform};
+use smoothik::path::{solve_path, PathOptions, PathResult};
+use smoothik::solve::trajectory::{solve_trajectory, TrajectoryResult};
 use smoothik::solve::{solve, Options};
 
 fn shifted(p: &Transform, d: [f64; 3]) -> Transform {
@@ -51,11 +51,7 @@ fn main() {
         .and_then(|r| r.parse().ok())
         .unwrap_or(5);
     let mid = wam.middle();
-    let singles = shortest(runs, || {
-        for g in &goals {
-            solve(&wam, g, "auto", &mid, &o).unwrap();
-        }
-    });
+    let singles = shortest(runs, || singles(&wam, &goals, &mid, &o));
     let reached = goals
         .iter()
         .filter(|g| solve(&wam, g, "auto", &mid, &o).unwrap().converged)
@@ -67,9 +63,9 @@ fn main() {
     let what = std::env::args().nth(2).unwrap_or_else(|| "both".into());
     if what != "path" {
         let t = shortest(runs, || {
-            solve_trajectory(&wam, &goals, &q0, "auto", &o, None).unwrap();
+            trajectory(&wam, &goals, &q0, &o);
         });
-        let r = solve_trajectory(&wam, &goals, &q0, "auto", &o, None).unwrap();
+        let r = trajectory(&wam, &goals, &q0, &o);
         eprintln!(
             "  trajectory {t:.3e} s ({:.1}x singles), switches {:?}",
             t / singles,
@@ -82,9 +78,9 @@ fn main() {
             ..PathOptions::default()
         };
         let t = shortest(runs, || {
-            solve_path(&wam, &goals, Some(&q0), &o, &p).unwrap();
+            path(&wam, &goals, &q0, &o, &p);
         });
-        let r = solve_path(&wam, &goals, Some(&q0), &o, &p).unwrap();
+        let r = path(&wam, &goals, &q0, &o, &p);
         eprintln!(
             "  path {t:.3e} s ({:.1}x singles), reconfigurations {}, unreachable {:?}, complete {}",
             t / singles,
@@ -93,6 +89,30 @@ fn main() {
             r.complete
         );
     }
+}
+
+// One function per measured call, never inlined, so that callgrind's
+// inclusive counts of `singles`, `trajectory` and `path` compare the same
+// work in any build (`valgrind --tool=callgrind`, then
+// `callgrind_annotate --inclusive=yes`; RUNS=1 calls each twice, singles
+// once more for the count of reached waypoints).
+
+/// One `auto` solve per waypoint from the middle of the ranges (`wam.ik(T)`).
+#[inline(never)]
+fn singles(wam: &Model, goals: &[Goal], mid: &[f64], o: &Options) {
+    for g in goals {
+        solve(wam, g, "auto", mid, o).unwrap();
+    }
+}
+
+#[inline(never)]
+fn trajectory(wam: &Model, goals: &[Goal], q0: &[f64], o: &Options) -> TrajectoryResult {
+    solve_trajectory(wam, goals, q0, "auto", o, None).unwrap()
+}
+
+#[inline(never)]
+fn path(wam: &Model, goals: &[Goal], q0: &[f64], o: &Options, p: &PathOptions) -> PathResult {
+    solve_path(wam, goals, Some(q0), o, p).unwrap()
 }
 
 /// The shortest wall time of `runs` calls of `f` \[s\]: on a loaded

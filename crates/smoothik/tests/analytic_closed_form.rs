@@ -122,3 +122,52 @@ fn continuity_follows_a_short_segment_and_joins_the_start_to_itself() {
         "a start outside the limits is not checked"
     );
 }
+
+#[test]
+fn the_projection_onto_the_self_motion_is_exact_and_near_the_seed() {
+    let wam = robots::wam();
+    let family = closed_form_for(&wam).unwrap();
+    let mut rng = SplitMix64::new(11);
+    let (mut q, mut out) = (vec![0.0; 7], vec![0.0; 7]);
+    let mut checked = 0;
+    for _ in 0..200 {
+        rng.configuration(&wam, &mut q);
+        let goal = Goal::Pose(tool_pose(&wam, &q));
+        // A solution is its own projection.
+        assert!(family.project_exact(&goal, &q, 0.0, &mut out));
+        let back = q
+            .iter()
+            .zip(&out)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(back < 1e-7, "{q:?} projected to {out:?}");
+        // A seed 0.01 rad off: an exact solution, near it away from the
+        // shoulder and wrist singularities (`q2`, `q6` near 0).
+        let seed: Vec<f64> = q
+            .iter()
+            .map(|x| x + 0.01 * (rng.next_f64() - 0.5))
+            .collect();
+        if !wam.within_limits(&seed, LIMIT_TOLERANCE) {
+            continue;
+        }
+        let within = family.project_exact(&goal, &seed, 0.0, &mut out);
+        let (dp, dr) = goal_distance(&goal, &tool_pose(&wam, &out));
+        assert!(dp < 1e-9 && dr < 1e-9, "off by {dp} m, {dr} rad");
+        assert_eq!(within, wam.within_limits(&out, 0.0));
+        if q[1].sin().abs() > 0.3 && q[5].sin().abs() > 0.3 {
+            let moved = seed
+                .iter()
+                .zip(&out)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(moved < 0.05, "{seed:?} moved by {moved}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 50, "{checked} non-singular seeds");
+    let mut far = tool_pose(&wam, &q);
+    far.translation.vector.x += 5.0;
+    assert!(!family.project_exact(&Goal::Pose(far), &q, 0.0, &mut out));
+    let position = Goal::Position(tool_pose(&wam, &q).translation.vector);
+    assert!(!family.project_exact(&position, &q, 0.0, &mut out));
+}

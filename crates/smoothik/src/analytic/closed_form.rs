@@ -360,6 +360,25 @@ pub trait ClosedForm: Send + Sync + Debug {
         None
     }
 
+    /// For a family with a free parameter solved in closed form at each of
+    /// its values (the WAM: the swivel angle): the analytic projection of
+    /// `seed` (`dof` values, near the self-motion of `goal`) onto that
+    /// self-motion, an exact solution of `goal` near `seed`: from `seed`'s
+    /// own free value and branch, the free value moved a few steps towards
+    /// the least joint distance to `seed` (what a minimal-norm local solve
+    /// from `seed` reaches) until within `enough` (largest joint change
+    /// \[rad or m\]; 0: as near as the steps get), revolute values turned
+    /// into the limits nearest `seed`, into `out` (`dof` values). `true` when it lies within limits;
+    /// `false` (and `out` unspecified) when the family cannot say (the
+    /// default, a goal it does not [`solve`](ClosedForm::solves), no
+    /// solution) or it lies outside. Not confirmed by FK: callers judge it
+    /// as they judge a local solve (path mode's verifier and trajectory
+    /// tracking ask it before a numeric local solve, issue 25 item 5).
+    /// Allocation-free.
+    fn project_exact(&self, _goal: &Goal, _seed: &[f64], _enough: f64, _out: &mut [f64]) -> bool {
+        false
+    }
+
     /// The within-limits solutions of `pose` (world frame) for a caller
     /// that filters them (`auto` with collision checks): each FK-confirmed,
     /// revolute values turned by whole turns into the limits nearest `q0`

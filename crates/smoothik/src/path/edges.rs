@@ -22,7 +22,17 @@
 //!    [`BRANCH_DEVIATION`] (largest joint change) of it, so that a
 //!    solution curve follows the chord in joint space, not only in
 //!    Cartesian space (near a singularity a small Cartesian deviation can
-//!    hide a large joint one).
+//!    hide a large joint one). On a model with a closed form over a free
+//!    parameter (the WAM) the family's analytic projection of the joint
+//!    midpoint onto the self-motion (the exact solution on the midpoint's
+//!    branch nearest it, by a minimisation over the swivel angle,
+//!    [`crate::analytic::ClosedForm::project_exact`]) is asked first and
+//!    stands for the local solve when independent FK confirms it within
+//!    the tolerances and the limits and it lies within [`BRANCH_DEVIATION`]
+//!    of the midpoint: the same statement, a solution within limits that
+//!    close, for a few microseconds instead of a numeric solve (issue 25
+//!    item 5); otherwise the numeric solve decides, as without a closed
+//!    form, so no sub-step fails that the numeric check would pass.
 //!
 //! Otherwise the solved midpoint is inserted (adaptive midpoint insertion,
 //! up to [`super::PathOptions::max_depth`] halvings) and both halves are
@@ -41,10 +51,13 @@
 //! inserted as for a deviation, unless it collides itself (the edge is
 //! refuted: [`BreakReason::Collision`]).
 
+use std::sync::Arc;
+
 use super::collision::PathCollision;
 use super::interpolate::goal_between;
 use super::result::BreakReason;
 use super::PathOptions;
+use crate::analytic::{closed_form_for, ClosedForm};
 use crate::collision::CertificateWorkspace;
 use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
@@ -52,7 +65,7 @@ use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::methods::ParamValue;
 use crate::model::{JointKind, Model};
-use crate::solve::trajectory::TRAJECTORY_CENTRING;
+use crate::solve::trajectory::{exact_projection, TRAJECTORY_CENTRING};
 use crate::solve::{Options, Solver, SolverWorkspace, LIMIT_TOLERANCE};
 
 /// Points inserted along an edge: `(t, q)`, `t` the fraction of the segment.
@@ -136,8 +149,14 @@ pub struct Tracker<'a> {
     lever: Vec<f64>,
     /// Per joint, its motion along the current chord (scratch).
     travel: Vec<f64>,
-    /// Local solves made (for the budgets).
+    /// Local solves made, numeric or analytic.
     pub solves: usize,
+    /// The model's closed form, whose analytic projection
+    /// ([`ClosedForm::project_exact`]) is tried before each local
+    /// solve (`None`: numeric solves only).
+    family: Option<Arc<dyn ClosedForm>>,
+    /// Scratch of the analytic projection.
+    exact: Vec<f64>,
     /// The scene's checks, with their workspace (`None`: no collision checking).
     collision: Option<(&'a PathCollision, CertificateWorkspace)>,
 }
@@ -146,7 +165,9 @@ impl<'a> Tracker<'a> {
     /// The tracker path mode uses: `auto` with the caller's parameters
     /// (`options.params`), one local solve of [`super::TRACK_ITERATIONS`]
     /// iterations, and `centring` [`TRAJECTORY_CENTRING`] unless set; its
-    /// midpoint checks with `centring` 0.
+    /// midpoint checks with `centring` 0; on a model with a closed form over
+    /// a free parameter (the WAM), the analytic projection first
+    /// ([`Self::with_family`]).
     pub fn for_path(model: &'a Model, options: &'a Options, path: &'a PathOptions) -> Result<Self> {
         let local = |centring: Option<f64>| {
             let mut params = options.params.clone();
@@ -165,7 +186,7 @@ impl<'a> Tracker<'a> {
         };
         let mut t = Tracker::new(model, local(None)?, options, path);
         t.project = Some(local(Some(0.0))?);
-        Ok(t)
+        Ok(t.with_family(closed_form_for(model)))
     }
 
     /// A tracker with `local`, a solver that makes one local solve from its seed.
@@ -186,8 +207,27 @@ impl<'a> Tracker<'a> {
             lever: lever_bounds(model),
             travel: vec![0.0; model.joints().len()],
             solves: 0,
+            family: None,
+            exact: vec![0.0; model.dof()],
             collision: None,
         }
+    }
+
+    /// The same tracker, each local solve first tried as `family`'s
+    /// analytic projection of its seed ([`ClosedForm::project_exact`],
+    /// a few microseconds on the WAM where a numeric solve takes tens, issue
+    /// 25 item 5), taken when FK confirms it within the tolerances and the
+    /// limits and it lies near the seed: within [`BRANCH_DEVIATION`] for a
+    /// midpoint check (the check's statement: a solution within limits that
+    /// close to the joint midpoint), within `max_step` for a tracking step
+    /// (verified afterwards as any other); otherwise the numeric solve runs
+    /// and decides, as without a closed form (near the shoulder
+    /// singularity, `q2 = 0`, the swivel angle is degenerate and the
+    /// projection can miss a solution the numeric one finds: the thesis
+    /// trajectory's doubly singular start).
+    pub fn with_family(mut self, family: Option<Arc<dyn ClosedForm>>) -> Self {
+        self.family = family;
+        self
     }
 
     /// The same tracker, every verified sub-step also certified
@@ -542,6 +582,25 @@ impl<'a> Tracker<'a> {
         seed: &[f64],
     ) -> Result<std::result::Result<Vec<f64>, BreakReason>> {
         self.solves += 1;
+        let within = if project {
+            (BRANCH_DEVIATION, BRANCH_DEVIATION)
+        } else {
+            (self.path.max_step, self.path.max_step)
+        };
+        if let Some(f) = &self.family {
+            let (model, options) = (self.model, self.options);
+            if exact_projection(
+                f.as_ref(),
+                model,
+                goal,
+                seed,
+                options,
+                within,
+                &mut self.exact,
+            )? {
+                return Ok(Ok(self.exact.clone()));
+            }
+        }
         let solver = match (&self.project, project) {
             (Some(p), true) => p,
             _ => &self.local,

@@ -37,21 +37,28 @@ pub fn greedy_chain(
     Ok(chain.padded(goals.len(), start))
 }
 
-/// The points of an analytic continuation (one configuration per sub-pose,
-/// the last the waypoint's; empty: none) that a chain's step is verified
-/// through: `(i / sub_poses, q_i)`, each the first at least `max_step / 2`
-/// (largest joint change) from the one kept before it, the ends left out.
-pub fn through_points(continuation: &[Vec<f64>], max_step: f64) -> edges::Inserted {
-    let Some(sub) = continuation.len().checked_sub(1).filter(|&s| s > 0) else {
+/// The points of a continuation (`(t, q)` in order of `t`, `(0, start)`
+/// first and `(1, the waypoint's answer)` last, [`crate::solve::trajectory::GreedyRun::continuations`];
+/// empty: none) that a chain's step is verified through: each the first at
+/// least [`THROUGH_SPACING`] of `max_step` (largest joint change) from the
+/// one kept before it, the ends left out. Dense enough that the verifier's
+/// sub-steps between them mostly hold at once (a sub-step that does not is
+/// halved, one more midpoint check and two more sub-steps each time).
+pub fn through_points(continuation: &[(f64, Vec<f64>)], max_step: f64) -> edges::Inserted {
+    let Some(((_, first), inner)) = continuation.split_first() else {
         return Vec::new();
     };
+    let inner = &inner[..inner.len().saturating_sub(1)];
     let mut out: edges::Inserted = Vec::new();
-    let mut kept = &continuation[0];
-    for (i, q) in continuation.iter().enumerate().take(sub).skip(1) {
-        if edges::largest_change(q, kept) >= 0.5 * max_step {
-            out.push((i as f64 / sub as f64, q.clone()));
+    let mut kept = first;
+    for (t, q) in inner {
+        if edges::largest_change(q, kept) >= THROUGH_SPACING * max_step {
+            out.push((*t, q.clone()));
             kept = q;
         }
     }
     out
 }
+
+/// The least spacing of [`through_points`], as a fraction of `max_step`.
+pub const THROUGH_SPACING: f64 = 0.25;

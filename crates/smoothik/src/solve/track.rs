@@ -1,14 +1,18 @@
 //! Tracking one waypoint of a trajectory from the previous solution: the
 //! pose interpolated in [`SUBSTEPS`] sub-goals, each reached by one local
-//! solve seeded by the last, a sub-step that moves the joints fast halved
-//! (issue 25 item 5). Used by [`super::trajectory`].
+//! solve seeded by the last (on a model with a closed form over a free
+//! parameter, the WAM, its analytic projection first: [`exact_projection`]),
+//! a sub-step that moves the joints fast halved (issue 25 item 5). Used by
+//! [`super::trajectory`] and path mode's verifier.
 
 use super::options::Options;
 use super::result::IkResult;
 use super::solver::Solver;
 use super::workspace::SolverWorkspace;
+use crate::analytic::ClosedForm;
 use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
+use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::methods::ParamValue;
 use crate::model::{Model, Transform};
@@ -38,29 +42,50 @@ pub(super) fn local_solver(
 /// that its motion is followed in steps that small (issue 25 item 5).
 pub const TRACK_HALVINGS: usize = 3;
 
+/// How a tracked step reached its sub-goal.
+pub(super) enum Reached {
+    /// By the local numeric solve.
+    Solved(Box<IkResult>),
+    /// By the family's analytic projection ([`exact_projection`]).
+    Exact(Vec<f64>),
+}
+
+impl Reached {
+    /// The configuration reached.
+    pub(super) fn q(&self) -> &[f64] {
+        match self {
+            Reached::Solved(r) => &r.q,
+            Reached::Exact(q) => q,
+        }
+    }
+}
+
 /// A waypoint tracked from the previous solution ([`track`]).
 pub(super) struct Tracked {
     /// The answer at the waypoint.
-    pub(super) result: IkResult,
-    /// The configurations tracked, `prev` first and the answer last, at
-    /// uniform fractions of the segment (see [`super::trajectory::GreedyRun::continuations`]);
-    /// where a sub-step was halved, only its end is listed.
-    pub(super) points: Vec<Vec<f64>>,
+    pub(super) result: Reached,
+    /// The configurations tracked with their fractions of the segment
+    /// (`(t, q)`, in order: `(0, prev)` first, `(1, answer)` last, the
+    /// halved sub-steps' points included; see
+    /// [`super::trajectory::GreedyRun::continuations`]).
+    pub(super) points: Vec<(f64, Vec<f64>)>,
     /// The largest joint change of one tracked step [rad or m].
     pub(super) largest: f64,
 }
 
 /// Tracks `goal` from `prev` through [`SUBSTEPS`] interpolated sub-goals by
-/// local solves, each seeded by the last, a sub-step that moves the joints
-/// by more than `small` halved (up to [`TRACK_HALVINGS`] times); the final
-/// result when every sub-goal is reached with a step jump within `bound` (a
-/// continuous path), else `None`. Full-pose and position goals only.
+/// local solves, each seeded by the last (`family`'s analytic projection
+/// first, [`exact_projection`], taken when within `bound` of the seed), a
+/// sub-step that moves the joints by more than `small` halved (up to
+/// [`TRACK_HALVINGS`] times); the final result when every sub-goal is
+/// reached with a step jump within `bound` (a continuous path), else
+/// `None`. Full-pose and position goals only.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn track(
     model: &Model,
     goal: &Goal,
     prev: &[f64],
-    local: &Solver,
+    (local, family): (&Solver, Option<&dyn ClosedForm>),
     options: &Options,
     ws: &mut SolverWorkspace,
     bound: f64,
@@ -85,21 +110,25 @@ pub(super) fn track(
     let mut walk = Walk {
         model,
         local,
+        family,
+        exact: vec![0.0; model.dof()],
         options,
         ws,
         bound,
         small,
         largest: 0.0,
+        inner: Vec::new(),
     };
-    let mut points = vec![prev.to_vec()];
+    let mut points = vec![(0.0, prev.to_vec())];
     let mut last = None;
     for s in 1..=SUBSTEPS {
         let (ta, tb) = ((s - 1) as f64 / SUBSTEPS as f64, s as f64 / SUBSTEPS as f64);
-        let from = points.last().expect("prev first");
+        let from = &points.last().expect("prev first").1;
         let Some(r) = walk.sub_step(&at, from, ta, tb, 0)? else {
             return Ok(None);
         };
-        points.push(r.q.clone());
+        points.append(&mut walk.inner);
+        points.push((tb, r.q().to_vec()));
         last = Some(r);
     }
     Ok(last.map(|result| Tracked {
@@ -113,19 +142,25 @@ pub(super) fn track(
 struct Walk<'a, 'w> {
     model: &'a Model,
     local: &'a Solver,
+    family: Option<&'a dyn ClosedForm>,
+    /// Scratch of the analytic projection.
+    exact: Vec<f64>,
     options: &'a Options,
     ws: &'w mut SolverWorkspace,
     bound: f64,
     small: f64,
     /// The largest joint change of a step taken so far.
     largest: f64,
+    /// The points inside the current sub-step where it was halved, `(t, q)` in order.
+    inner: Vec<(f64, Vec<f64>)>,
 }
 
 impl Walk<'_, '_> {
-    /// From `q` (at fraction `ta`) to the sub-goal at `tb`: one local solve,
-    /// halved while its jump exceeds `small` (at most [`TRACK_HALVINGS`]
-    /// deep; where the halves fail, the whole step within `bound` is
-    /// taken). The result at `tb`, or `None` where tracking fails.
+    /// From `q` (at fraction `ta`) to the sub-goal at `tb`: the analytic
+    /// projection of `q` when it moves the joints by at most `bound`, else
+    /// one local solve, halved while its jump exceeds `small` (at most
+    /// [`TRACK_HALVINGS`] deep; where the halves fail, the whole step within
+    /// `bound` is taken). The result at `tb`, or `None` where tracking fails.
     fn sub_step(
         &mut self,
         at: &dyn Fn(f64) -> Option<Goal>,
@@ -133,32 +168,101 @@ impl Walk<'_, '_> {
         ta: f64,
         tb: f64,
         depth: usize,
-    ) -> Result<Option<IkResult>> {
+    ) -> Result<Option<Reached>> {
         let goal = at(tb).expect("checked by track");
-        let r = self
-            .local
-            .solve_with(self.model, &goal, q, self.options, self.ws)?;
-        let jump = largest_jump(&r.q, q);
-        let ok = r.converged && jump <= self.bound;
+        let within = (self.small, self.bound);
+        let exact = match self.family {
+            Some(f) => exact_projection(
+                f,
+                self.model,
+                &goal,
+                q,
+                self.options,
+                within,
+                &mut self.exact,
+            )?,
+            None => false,
+        };
+        let r = if exact {
+            Reached::Exact(self.exact.clone())
+        } else {
+            let r = self
+                .local
+                .solve_with(self.model, &goal, q, self.options, self.ws)?;
+            if !r.converged {
+                return self.halve(at, q, ta, tb, depth, None);
+            }
+            Reached::Solved(Box::new(r))
+        };
+        self.halve(at, q, ta, tb, depth, Some(r))
+    }
+
+    /// The rest of [`Self::sub_step`] for its attempt `r` (`None`: not converged).
+    fn halve(
+        &mut self,
+        at: &dyn Fn(f64) -> Option<Goal>,
+        q: &[f64],
+        ta: f64,
+        tb: f64,
+        depth: usize,
+        r: Option<Reached>,
+    ) -> Result<Option<Reached>> {
+        let jump = r.as_ref().map_or(f64::INFINITY, |r| largest_jump(r.q(), q));
+        let ok = r.is_some() && jump <= self.bound;
         if (ok && jump <= self.small) || depth >= TRACK_HALVINGS {
             if ok {
                 self.largest = self.largest.max(jump);
             }
-            return Ok(ok.then_some(r));
+            return Ok(r.filter(|_| ok));
         }
         let tm = 0.5 * (ta + tb);
-        let mark = self.largest;
+        let mark = (self.largest, self.inner.len());
         if let Some(m) = self.sub_step(at, q, ta, tm, depth + 1)? {
-            if let Some(end) = self.sub_step(at, &m.q, tm, tb, depth + 1)? {
+            self.inner.push((tm, m.q().to_vec()));
+            if let Some(end) = self.sub_step(at, m.q(), tm, tb, depth + 1)? {
                 return Ok(Some(end));
             }
         }
-        self.largest = mark;
+        (self.largest, _) = mark;
+        self.inner.truncate(mark.1);
         if ok {
             self.largest = self.largest.max(jump);
         }
-        Ok(ok.then_some(r))
+        Ok(r.filter(|_| ok))
     }
+}
+
+/// Whether `family`'s analytic projection of `seed` onto `goal`
+/// ([`ClosedForm::project_exact`], refined until within `enough` of
+/// `seed`, into `out`, `dof` values) can stand for a local solve from
+/// `seed`: confirmed by independent FK within the tolerances of `options`,
+/// within the limits, and within `near` (largest joint change) of `seed`.
+/// Not tried with `options`' collision checks (the numeric solve judges
+/// them). Asks `options.cancel` once, as a solve does:
+/// [`crate::Error::Cancelled`] when it says stop. Allocation-free.
+pub fn exact_projection(
+    family: &dyn ClosedForm,
+    model: &Model,
+    goal: &Goal,
+    seed: &[f64],
+    options: &Options,
+    (enough, near): (f64, f64),
+    out: &mut [f64],
+) -> Result<bool> {
+    if options.collision.is_some() {
+        return Ok(false);
+    }
+    if options.cancel.requested() {
+        return Err(crate::Error::Cancelled);
+    }
+    if !family.project_exact(goal, seed, enough, out)
+        || largest_jump(out, seed) > near
+        || !model.respects_limits(out)
+    {
+        return Ok(false);
+    }
+    let (dp, dr) = goal_distance(goal, &tool_pose(model, out));
+    Ok(dp <= options.tol_position && dr <= options.tol_orientation)
 }
 
 /// The largest absolute joint change between two configurations.

@@ -18,8 +18,8 @@ use crate::kinematics::Goal;
 use crate::methods::ParamValue;
 use crate::model::Model;
 
-pub use super::track::{largest_jump, SUBSTEPS, TRACK_HALVINGS};
-use super::track::{local_solver, track};
+pub use super::track::{exact_projection, largest_jump, SUBSTEPS, TRACK_HALVINGS};
+use super::track::{local_solver, track, Reached};
 
 /// The joint-jump bound used when none is given \[rad or m, largest joint change per step\].
 pub const DEFAULT_MAX_JUMP: f64 = 0.5;
@@ -164,11 +164,12 @@ pub struct GreedyRun {
     pub result: TrajectoryResult,
     /// Per waypoint of `result`: where it was reached by the family's
     /// analytic continuation ([`ClosedForm::continuity`]) or by tracking
-    /// interpolated sub-goals ([`SUBSTEPS`]), that path (one configuration
-    /// per sub-pose at uniform fractions of the segment from the previous
-    /// configuration's pose to the waypoint, the previous configuration
-    /// first, the waypoint's answer last); else empty.
-    pub continuations: Vec<Vec<Vec<f64>>>,
+    /// interpolated sub-goals ([`SUBSTEPS`], halved sub-steps included),
+    /// that path: `(t, q)` in order of `t`, `q` a solution of the goal at
+    /// the fraction `t` of the segment from the previous configuration's
+    /// pose to the waypoint, `(0, previous configuration)` first and
+    /// `(1, the waypoint's answer)` last; else empty.
+    pub continuations: Vec<Vec<(f64, Vec<f64>)>>,
     /// How the run ended: the error of the solve that stopped it, if one did.
     pub ended: Result<()>,
 }
@@ -264,8 +265,8 @@ struct GreedyStep {
     jump: f64,
     /// Its reason when it is a switch ([`TrajectoryResult::switches`]).
     switch: Option<SwitchReason>,
-    /// The analytic continuation that reached it, if one did.
-    continuation: Vec<Vec<f64>>,
+    /// The continuation that reached it, if one did ([`GreedyRun::continuations`]).
+    continuation: Vec<(f64, Vec<f64>)>,
 }
 
 /// The solvers of one greedy trajectory.
@@ -319,13 +320,11 @@ impl Greedy<'_> {
         let mut tracked_small = false;
         let mut continuation = Vec::new();
         if !continuous {
-            if let Some(local) = &self.local {
-                let small = CHECKED_FRACTION * bound;
-                if let Some(t) = track(model, goal, prev, local, options, ws, bound, small)? {
-                    jump = largest_jump(&t.result.q, prev);
-                    (res, continuous, tracked_small) = (t.result, true, t.largest <= small);
-                    continuation = t.points;
-                }
+            if let Some((end, points, largest)) = self.track(goal, prev, &res, ws)? {
+                jump = largest_jump(&end.q, prev);
+                (res, continuous) = (end, true);
+                tracked_small = largest <= CHECKED_FRACTION * bound;
+                continuation = points;
             }
         }
         let mut reason = SwitchReason::Unchecked;
@@ -339,7 +338,7 @@ impl Greedy<'_> {
                     let end = path.last().expect("a path ends on the waypoint");
                     res = analytic_checked(model, goal, end, options, prev, res);
                     (jump, continuous) = (largest_jump(&res.q, prev), res.converged);
-                    (continuation, continued) = (path, true);
+                    (continuation, continued) = (uniform(path), true);
                 }
                 Some(Continuity::Path(_)) => reason = SwitchReason::Avoidable,
                 Some(Continuity::Vanishes { fraction, .. }) => {
@@ -361,7 +360,18 @@ impl Greedy<'_> {
         // check proved that no continuous path exists, whatever the jump.
         let proven = matches!(reason, SwitchReason::NoContinuousPath { .. });
         let mut switched = !continuous && (jump > bound || proven);
-        let examined = !continued && !tracked_small;
+        let mut examined = !continued && !tracked_small;
+        if self.check_joined && continuous && examined && jump > CHECKED_FRACTION * bound {
+            // Tracked in steps that small instead (a few analytic
+            // projections on the WAM): not examined further, as a jump that
+            // small is not; the family's check only where that fails.
+            if let Some((end, points, largest)) = self.track(goal, prev, &res, ws)? {
+                if largest <= CHECKED_FRACTION * bound {
+                    (jump, res, examined) = (largest_jump(&end.q, prev), end, false);
+                    continuation = points;
+                }
+            }
+        }
         if self.check_joined && continuous && examined && jump > CHECKED_FRACTION * bound {
             if let Some(check) = self.check_joined(goal, prev, &res.q)? {
                 match check {
@@ -370,7 +380,7 @@ impl Greedy<'_> {
                         res = analytic_checked(model, goal, end, options, prev, res);
                         jump = largest_jump(&res.q, prev);
                         switched = !res.converged;
-                        continuation = path;
+                        continuation = uniform(path);
                     }
                     Continuity::Path(_) => (switched, reason) = (true, SwitchReason::Avoidable),
                     Continuity::Vanishes { fraction, .. } => {
@@ -389,6 +399,36 @@ impl Greedy<'_> {
             switch: switched.then_some(reason),
             continuation,
         })
+    }
+
+    /// `goal` tracked from `prev` (`auto` only: [`track`], the family's
+    /// analytic projections first, a sub-step above [`CHECKED_FRACTION`] of
+    /// the bound halved): the answer (`fallback`'s fields where an analytic
+    /// projection reached it), its points and the largest joint change of
+    /// one tracked step; `None` where tracking fails or the method is not
+    /// `auto`.
+    #[allow(clippy::type_complexity)]
+    fn track(
+        &self,
+        goal: &Goal,
+        prev: &[f64],
+        fallback: &IkResult,
+        ws: &mut SolverWorkspace,
+    ) -> Result<Option<(IkResult, Vec<(f64, Vec<f64>)>, f64)>> {
+        let Some(local) = &self.local else {
+            return Ok(None);
+        };
+        let (model, options, bound) = (self.model, self.options, self.bound);
+        let solvers = (local, self.family.as_deref());
+        let small = CHECKED_FRACTION * bound;
+        let Some(t) = track(model, goal, prev, solvers, options, ws, bound, small)? else {
+            return Ok(None);
+        };
+        let end = match t.result {
+            Reached::Solved(r) => *r,
+            Reached::Exact(q) => analytic_result(model, goal, &q, options, fallback.clone()),
+        };
+        Ok(Some((end, t.points, t.largest)))
     }
 
     /// The family's continuity check from `prev` to `goal` at its default
@@ -491,6 +531,16 @@ fn closest_solver(method: &str, params: &[(String, ParamValue)]) -> Result<Optio
     let mut params = params.to_vec();
     params.push(("mode".into(), ParamValue::from("distance")));
     Solver::with_params(method, &params).map(Some)
+}
+
+/// An analytic continuation (one configuration per sub-pose) with the
+/// sub-poses' fractions of the segment.
+fn uniform(path: Vec<Vec<f64>>) -> Vec<(f64, Vec<f64>)> {
+    let steps = path.len().saturating_sub(1).max(1) as f64;
+    path.into_iter()
+        .enumerate()
+        .map(|(i, q)| (i as f64 / steps, q))
+        .collect()
 }
 
 /// Whether `a` (jump `ja`) is better than `b`: converged first, then the smaller jump.

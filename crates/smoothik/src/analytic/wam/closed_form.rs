@@ -85,6 +85,17 @@ impl ClosedForm for WamClosedForm {
             .nearest_over_free(pose, q0, offsets, out)
     }
 
+    fn project_exact(&self, goal: &Goal, seed: &[f64], enough: f64, out: &mut [f64]) -> bool {
+        let (Goal::Pose(pose), Ok(seed)) = (goal, <&[f64; 7]>::try_from(seed)) else {
+            return false;
+        };
+        let Some(c) = self.wam().nearest_to_seed(pose, seed, enough) else {
+            return false;
+        };
+        out[..7].copy_from_slice(&c.q);
+        c.within
+    }
+
     fn within_limits_at(
         &self,
         pose: &crate::model::Transform,

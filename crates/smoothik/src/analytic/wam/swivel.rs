@@ -26,13 +26,25 @@ use super::solver::Wam;
 /// The samples check shared by every family (re-exported for the WAM's files).
 pub(crate) use crate::analytic::closed_form::check_samples;
 use crate::analytic::optimise::polish;
-use crate::analytic::solution::{rank, Cost, Solution};
+use crate::analytic::solution::{max_change, rank, Cost, Solution};
 use crate::analytic::subproblems::{zyz_angles, Few};
 use crate::error::{check_finite, Result};
+use crate::kinematics::task::wrap_angle;
 use crate::model::Transform;
 
 /// Default number of samples of `phi` over a turn for the optimisation.
 pub const WAM_SWIVEL_SAMPLES: usize = 72;
+
+/// Most Gauss-Newton steps of [`Wam::nearest_to_seed`] over the swivel angle.
+const PROJECTION_STEPS: usize = 2;
+
+/// The forward-difference step of [`Wam::nearest_to_seed`]'s derivative
+/// `dq/dphi` \[rad\].
+const PROJECTION_PROBE: f64 = 1e-5;
+
+/// The distance to the seed (largest joint change \[rad\]), and the joint
+/// motion of a step, below which [`Wam::nearest_to_seed`] stops stepping.
+const NEAR_ENOUGH: f64 = 1e-3;
 
 /// Resolution of the optimal swivel angle \[rad\]. Every solution is exact
 /// whatever its `phi`; only the cost is optimal to within `O(tol²)`.
@@ -94,6 +106,81 @@ impl Wam<'_> {
                 .map(|r| self.to_solution(&self.evaluate(r, &hint, cost)))
                 .collect(),
         ))
+    }
+
+    /// The analytic projection of `seed` (variables, near the self-motion
+    /// of `goal`) onto the self-motion: from `seed`'s own swivel angle (the
+    /// angle of its elbow about the goal's shoulder-wrist axis, the module's
+    /// definition in the goal's frame), on the elbow root nearest `seed`'s
+    /// `theta4` and the branch nearest `seed` there, the swivel angle moved
+    /// by up to [`PROJECTION_STEPS`] Gauss-Newton steps towards the least
+    /// squared joint distance to `seed` (the point a minimal-norm local solve
+    /// reaches, where the swivel-to-joint map is far from an isometry: near
+    /// the shoulder and wrist singularities), stopping once within `enough`
+    /// (largest joint change) of `seed`. The nearest candidate evaluated, revolute values turned into the limits nearest `seed`;
+    /// `None` when the pose is unreachable or its wrist centre is at the
+    /// shoulder. Allocation-free (path mode's verifier, trajectory
+    /// tracking).
+    pub(crate) fn nearest_to_seed(
+        &self,
+        goal: &Transform,
+        seed: &[f64; 7],
+        enough: f64,
+    ) -> Option<Candidate> {
+        let g = self.prepare(goal).ok()?;
+        let frame = g.frame?;
+        let th = self.theta_hint(seed);
+        let elbow = (0..g.elbows.len()).min_by(|&a, &b| {
+            let off = |k: usize| wrap_angle(g.elbows.as_slice()[k].t4 - th[3]).abs();
+            off(a).total_cmp(&off(b))
+        })?;
+        let (vx, vz) = self.dims.v(th[3]);
+        let phi = frame.angle_of(&shoulder_rotation(th[0], th[1], th[2]), vx, vz);
+        let cost = Cost::Weighted {
+            reference: seed,
+            weights: &crate::analytic::solution::WAM_WEIGHTS,
+        };
+        let squared =
+            |c: &Candidate| -> f64 { c.q.iter().zip(seed).map(|(a, b)| (a - b).powi(2)).sum() };
+        let raws = self.raw_at_swivel(&g, &frame, phi, Some(elbow), &th);
+        let (branch, mut best) = raws
+            .as_slice()
+            .iter()
+            .map(|r| self.evaluate(r, seed, &cost))
+            .enumerate()
+            .min_by(|a, b| max_change(&a.1.q, seed).total_cmp(&max_change(&b.1.q, seed)))?;
+        let at = |phi: f64| -> Option<Candidate> {
+            let raws = self.raw_at_swivel(&g, &frame, phi, Some(elbow), &th);
+            Some(self.evaluate(raws.as_slice().get(branch)?, seed, &cost))
+        };
+        // Gauss-Newton on the swivel angle for the least squared distance
+        // `|q(phi) - seed|^2`, `dq/dphi` by a forward difference.
+        for _ in 0..PROJECTION_STEPS {
+            if max_change(&best.q, seed) <= enough.max(NEAR_ENOUGH) {
+                break;
+            }
+            let probe = at(best.swivel + PROJECTION_PROBE)?;
+            let (mut along, mut norm) = (0.0, 0.0);
+            for ((b, p), s) in best.q.iter().zip(&probe.q).zip(seed) {
+                let d = (p - b) / PROJECTION_PROBE;
+                along += (b - s) * d;
+                norm += d * d;
+            }
+            if norm <= 1e-12 {
+                break;
+            }
+            let step = (-along / norm).clamp(-0.5, 0.5);
+            // A step that moves the joints by less than that changes no
+            // caller's verdict.
+            if step.abs() * norm.sqrt() <= NEAR_ENOUGH {
+                break;
+            }
+            match at(best.swivel + step) {
+                Some(c) if squared(&c) < squared(&best) => best = c,
+                _ => break,
+            }
+        }
+        Some(best)
     }
 
     /// The self-motion sampled at `samples` swivel angles `2 pi k / samples`:
