@@ -170,17 +170,9 @@ impl Walk<'_, '_> {
         depth: usize,
     ) -> Result<Option<Reached>> {
         let goal = at(tb).expect("checked by track");
-        let within = (self.small, self.bound);
+        let (model, options, within) = (self.model, self.options, (self.small, self.bound));
         let exact = match self.family {
-            Some(f) => exact_projection(
-                f,
-                self.model,
-                &goal,
-                q,
-                self.options,
-                within,
-                &mut self.exact,
-            )?,
+            Some(f) => exact_projection(f, model, &goal, q, options, within, &mut self.exact)?,
             None => false,
         };
         let r = if exact {
@@ -190,21 +182,20 @@ impl Walk<'_, '_> {
                 .local
                 .solve_with(self.model, &goal, q, self.options, self.ws)?;
             if !r.converged {
-                return self.halve(at, q, ta, tb, depth, None);
+                return self.halve(at, q, (ta, tb, depth), None);
             }
             Reached::Solved(Box::new(r))
         };
-        self.halve(at, q, ta, tb, depth, Some(r))
+        self.halve(at, q, (ta, tb, depth), Some(r))
     }
 
-    /// The rest of [`Self::sub_step`] for its attempt `r` (`None`: not converged).
+    /// The rest of [`Self::sub_step`] (its fractions and depth) for its
+    /// attempt `r` (`None`: not converged).
     fn halve(
         &mut self,
         at: &dyn Fn(f64) -> Option<Goal>,
         q: &[f64],
-        ta: f64,
-        tb: f64,
-        depth: usize,
+        (ta, tb, depth): (f64, f64, usize),
         r: Option<Reached>,
     ) -> Result<Option<Reached>> {
         let jump = r.as_ref().map_or(f64::INFINITY, |r| largest_jump(r.q(), q));
