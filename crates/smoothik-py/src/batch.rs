@@ -7,14 +7,16 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use smoothik::solve::batch::{solve_batch_on, Seeds};
 use smoothik::solve::trajectory::{solve_trajectory, SwitchReason, TrajectoryResult};
-use smoothik::solve::IkResult;
+use smoothik::solve::{CollisionCheck, IkResult};
+use smoothik::Transform;
+use std::sync::OnceLock;
 
 use crate::collision::PyScene;
 use crate::convert::{self, ArrayLike};
 use crate::interrupt;
 use crate::robot::Robot;
 use crate::robot_collision::bases_of;
-use crate::solve::{ik_options, PyIkResult};
+use crate::solve::{ik_options, measure, Deferred, PyIkResult};
 
 /// The answers of a batch, as arrays: q (N, n), converged, within_limits,
 /// position_error (m), orientation_error (rad), iterations, each (N,), and
@@ -23,6 +25,100 @@ use crate::solve::{ik_options, PyIkResult};
 pub struct PyBatchResult {
     pub(crate) results: Vec<IkResult>,
     pub(crate) dof: usize,
+    /// The distances the batch's deferred check left to measure on read.
+    deferred: Option<BatchDeferred>,
+}
+
+/// What measures a batch's distances on first read
+/// ([`CollisionCheck::deferred`]): the check, the per-row bases (empty:
+/// the check's own) and the starts (one, or one per row, flat).
+pub(crate) struct BatchDeferred {
+    check: CollisionCheck,
+    bases: Vec<Transform>,
+    q0s: Vec<f64>,
+    distance: OnceLock<Vec<f64>>,
+}
+
+impl BatchDeferred {
+    /// Row `i`'s check (at its base) and start.
+    fn row(&self, i: usize, dof: usize) -> (CollisionCheck, &[f64]) {
+        let check = match self.bases.get(i) {
+            Some(b) => self.check.with_base(*b),
+            None => self.check.clone(),
+        };
+        let q0 = if self.q0s.len() == dof {
+            &self.q0s[..]
+        } else {
+            &self.q0s[i * dof..(i + 1) * dof]
+        };
+        (check, q0)
+    }
+}
+
+impl PyBatchResult {
+    /// The results of a batch solved with `check` (distances measured on
+    /// read when it deferred them), rows with `bases` and starts `q0s`.
+    pub(crate) fn new(
+        results: Vec<IkResult>,
+        dof: usize,
+        deferred: Option<(CollisionCheck, Vec<Transform>, Vec<f64>)>,
+    ) -> PyBatchResult {
+        let deferred = deferred
+            .filter(|(c, _, _)| c.is_deferred())
+            .map(|(check, bases, q0s)| BatchDeferred {
+                check,
+                bases,
+                q0s,
+                distance: OnceLock::new(),
+            });
+        PyBatchResult {
+            results,
+            dof,
+            deferred,
+        }
+    }
+
+    /// Each row's distance at its answer: the solve's, else measured.
+    fn distances(&self) -> Option<Vec<f64>> {
+        let Some(d) = self.deferred.as_ref() else {
+            return self.results.iter().map(|r| r.distance).collect();
+        };
+        let all = d.distance.get_or_init(|| {
+            let rows = self.results.iter().enumerate();
+            rows.map(|(i, r)| {
+                r.distance
+                    .unwrap_or_else(|| measure(&d.row(i, self.dof).0, &r.q))
+            })
+            .collect()
+        });
+        Some(all.clone())
+    }
+
+    /// The core results with every distance measured (for pickling).
+    pub(crate) fn resolved(&self) -> Vec<IkResult> {
+        let Some(d) = self.deferred.as_ref() else {
+            return self.results.clone();
+        };
+        let distances = self.distances().unwrap_or_default();
+        let rows = self.results.iter().zip(distances).enumerate();
+        rows.map(|(i, (r, distance))| {
+            let (check, q0) = d.row(i, self.dof);
+            let mut r = r.clone();
+            r.distance = Some(distance);
+            r.start_distance = r.start_distance.or_else(|| Some(measure(&check, q0)));
+            r
+        })
+        .collect()
+    }
+
+    /// Row `k` as an `IkResult` object (its distances measured on read).
+    fn row_result(&self, py: Python<'_>, k: usize) -> PyResult<PyIkResult> {
+        let deferred = self.deferred.as_ref().and_then(|d| {
+            let (check, q0) = d.row(k, self.dof);
+            Deferred::of(Some(&check), q0)
+        });
+        PyIkResult::with_deferred(py, self.results[k].clone(), deferred)
+    }
 }
 
 #[pymethods]
@@ -63,8 +159,8 @@ impl PyBatchResult {
     /// margin [m] (>= 0 free), shape (N,); None without checks.
     #[getter]
     fn distance<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        let d: Option<Vec<f64>> = self.results.iter().map(|r| r.distance).collect();
-        d.filter(|_| !self.results.is_empty())
+        self.distances()
+            .filter(|_| !self.results.is_empty())
             .map(|d| PyArray1::from_vec(py, d))
     }
     /// Status name of each solve.
@@ -84,7 +180,7 @@ impl PyBatchResult {
             Some(i)
         };
         match k.and_then(|k| usize::try_from(k).ok()).filter(|&k| k < n) {
-            Some(k) => PyIkResult::new(py, self.results[k].clone()),
+            Some(k) => self.row_result(py, k),
             None => Err(PyIndexError::new_err(format!(
                 "batch index {i} out of range for {n} results"
             ))),
@@ -237,8 +333,14 @@ impl Robot {
             position_weight,
             orientation_weight,
         )?;
-        options.collision = self.solve_check(scene.as_deref(), self_collision, margin)?;
+        // Distances deferred: measured on first read of batch.distance.
+        let check = self.solve_check(scene.as_deref(), self_collision, margin)?;
+        options.collision = check.map(|c| c.deferred());
         let bases = bases_of(bases)?;
+        let deferred = options
+            .collision
+            .clone()
+            .map(|c| (c, bases.clone(), seeds.clone()));
         let model = self.model.clone();
         let method = method.to_string();
         let results = interrupt::watched(py, move |cancel| {
@@ -250,7 +352,7 @@ impl Robot {
             };
             solve_batch_on(&model, &goals, seeds, &bases, &method, &options, threads)
         })?;
-        Ok(PyBatchResult { results, dof: n })
+        Ok(PyBatchResult::new(results, n, deferred))
     }
 
     /// Solves a sequence of poses, each waypoint seeded by the previous

@@ -233,7 +233,7 @@ fn restore(py: Python<'_>, kind: &str, state: Bound<'_, PyAny>) -> PyResult<Py<P
                 .into_iter()
                 .map(result_from)
                 .collect::<PyResult<_>>()?;
-            Bound::new(py, PyBatchResult { results, dof })?.into_any()
+            Bound::new(py, PyBatchResult::new(results, dof, None))?.into_any()
         }
         "TrajectoryResult" => Bound::new(py, trajectory_from(state.extract()?)?)?.into_any(),
         "AnalyticSolution" => {
@@ -279,7 +279,11 @@ pub(crate) fn reduce<'py>(
 #[pymethods]
 impl PyIkResult {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        reduce(py, "IkResult", result_state(&self.inner, self.core_trace()))
+        reduce(
+            py,
+            "IkResult",
+            result_state(&self.resolved(), self.core_trace()),
+        )
     }
 }
 
@@ -293,7 +297,11 @@ impl PyTrace {
 #[pymethods]
 impl PyBatchResult {
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let states: Vec<ResultState> = self.results.iter().map(|r| result_state(r, None)).collect();
+        let states: Vec<ResultState> = self
+            .resolved()
+            .iter()
+            .map(|r| result_state(r, None))
+            .collect();
         reduce(py, "BatchResult", (states, self.dof))
     }
 }

@@ -8,7 +8,9 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyBool, PyComplex, PyDict, PyString};
 use smoothik::kinematics::TaskWeights;
 use smoothik::methods::{MethodInfo, ParamValue};
-use smoothik::solve::{self, registry, IkResult, Options, Trace};
+use smoothik::solve::{self, registry, CollisionCheck, CollisionScratch, IkResult, Options, Trace};
+use std::cell::RefCell;
+use std::sync::OnceLock;
 
 use crate::collision::PyScene;
 use crate::convert::{self, ArrayLike};
@@ -122,6 +124,40 @@ pub struct PyIkResult {
     pub(crate) inner: IkResult,
     /// The trace, one Python object for every access (`r.trace is r.trace`).
     pub(crate) trace: Option<Py<PyTrace>>,
+    /// The distances a deferred check left to measure on first read.
+    pub(crate) deferred: Option<Deferred>,
+}
+
+/// What measures a result's distances on first read, when its solve's
+/// check deferred them ([`CollisionCheck::deferred`]): the check (at the
+/// row's base) and the start.
+pub(crate) struct Deferred {
+    check: CollisionCheck,
+    q0: Vec<f64>,
+    distance: OnceLock<f64>,
+    start: OnceLock<f64>,
+}
+
+impl Deferred {
+    /// For a result solved from `q0` with `check`; `None` unless deferred.
+    pub(crate) fn of(check: Option<&CollisionCheck>, q0: &[f64]) -> Option<Deferred> {
+        check.filter(|c| c.is_deferred()).map(|c| Deferred {
+            check: c.clone(),
+            q0: q0.to_vec(),
+            distance: OnceLock::new(),
+            start: OnceLock::new(),
+        })
+    }
+}
+
+thread_local! {
+    /// The collision scratch of the distances measured on read.
+    static SCRATCH: RefCell<CollisionScratch> = RefCell::new(CollisionScratch::new());
+}
+
+/// `check`'s padded distance at a result's `q` (`-inf` when not finite).
+pub(crate) fn measure(check: &CollisionCheck, q: &[f64]) -> f64 {
+    SCRATCH.with(|s| check.result_distance(s.borrow_mut().workspace(check), q))
 }
 
 impl PyIkResult {
@@ -132,7 +168,46 @@ impl PyIkResult {
             Some(t) => Some(Py::new(py, PyTrace::new(t))?),
             None => None,
         };
-        Ok(PyIkResult { inner, trace })
+        Ok(PyIkResult {
+            inner,
+            trace,
+            deferred: None,
+        })
+    }
+
+    /// [`PyIkResult::new`] with the distances `deferred` left to measure.
+    pub fn with_deferred(
+        py: Python<'_>,
+        inner: IkResult,
+        deferred: Option<Deferred>,
+    ) -> PyResult<PyIkResult> {
+        let mut out = PyIkResult::new(py, inner)?;
+        out.deferred = deferred;
+        Ok(out)
+    }
+
+    /// The distance at `q`: the solve's, else measured once on first read.
+    pub(crate) fn distance_value(&self) -> Option<f64> {
+        let d = self.deferred.as_ref();
+        self.inner
+            .distance
+            .or_else(|| d.map(|d| *d.distance.get_or_init(|| measure(&d.check, &self.inner.q))))
+    }
+
+    /// The distance at `q0`, as [`PyIkResult::distance_value`].
+    pub(crate) fn start_distance_value(&self) -> Option<f64> {
+        let d = self.deferred.as_ref();
+        self.inner
+            .start_distance
+            .or_else(|| d.map(|d| *d.start.get_or_init(|| measure(&d.check, &d.q0))))
+    }
+
+    /// The core result with every distance measured (for pickling).
+    pub(crate) fn resolved(&self) -> IkResult {
+        let mut r = self.inner.clone();
+        r.distance = self.distance_value();
+        r.start_distance = self.start_distance_value();
+        r
     }
 
     /// The recorded trace, if any.
@@ -206,13 +281,13 @@ impl PyIkResult {
     /// collision, inf when no pair is checked); None without checks.
     #[getter]
     fn distance(&self) -> Option<f64> {
-        self.inner.distance
+        self.distance_value()
     }
     /// The same at the start q0 (< 0: the start collides; the solver still
     /// searches); None without checks.
     #[getter]
     fn start_distance(&self) -> Option<f64> {
-        self.inner.start_distance
+        self.start_distance_value()
     }
     /// The per-iteration trace, or None when not requested.
     #[getter]
@@ -418,7 +493,9 @@ impl Robot {
             position_weight,
             orientation_weight,
         )?;
-        options.collision = collision;
+        // Distances deferred: measured on first read of res.distance.
+        options.collision = collision.map(|c| c.deferred());
+        let deferred = Deferred::of(options.collision.as_ref(), &q0);
         // auto's closed-form answer (6R families; 7R families from a far
         // start, whose closed form the full solve reuses when it gives no
         // answer) takes microseconds: given holding the GIL, whose release and retake would cost a good part
@@ -427,7 +504,7 @@ impl Robot {
             if let Some(inner) =
                 solve::auto::closed_form_only(&self.model, &goal, &q0, &options).py()?
             {
-                return PyIkResult::new(py, inner);
+                return PyIkResult::with_deferred(py, inner, deferred);
             }
         }
         let model = self.model.clone();
@@ -436,7 +513,7 @@ impl Robot {
             options.cancel = cancel;
             solve::solve(&model, &goal, &method, &q0, &options)
         })
-        .and_then(|inner| PyIkResult::new(py, inner))
+        .and_then(|inner| PyIkResult::with_deferred(py, inner, deferred))
     }
 }
 

@@ -39,19 +39,31 @@ pub const SAFETY: f64 = 1e-3;
 /// ACM, scene), the clearance `margin` \[m\] and the world pose of the
 /// chain's root used for the checks (the model's base unless a batch row
 /// gives its own).
+///
+/// **Deferred distances** ([`CollisionCheck::deferred`]): a solve with a
+/// deferred check decides free or not by the boolean check alone (it stops
+/// at the first pair closer than the margin: about 22 k instructions on
+/// the UR5's covers against 39 k for the distance query) and leaves
+/// [`IkResult::distance`] and [`IkResult::start_distance`] `None`; the
+/// caller measures them when it needs them ([`CollisionCheck::distance`]
+/// at `q` and `q0`: the Python binding on first read). Distances are still
+/// measured where the search ranks colliding candidates.
 #[derive(Debug, Clone)]
 pub struct CollisionCheck {
     checker: Arc<Checker>,
     margin: f64,
     base: Transform,
+    deferred: bool,
 }
 
-/// Two checks are equal when they share one checker, margin and base.
+/// Two checks are equal when they share one checker, margin, base and
+/// deferral.
 impl PartialEq for CollisionCheck {
     fn eq(&self, other: &CollisionCheck) -> bool {
         Arc::ptr_eq(&self.checker, &other.checker)
             && self.margin == other.margin
             && self.base == other.base
+            && self.deferred == other.deferred
     }
 }
 
@@ -68,6 +80,7 @@ impl CollisionCheck {
             checker,
             margin,
             base,
+            deferred: false,
         })
     }
 
@@ -112,6 +125,49 @@ impl CollisionCheck {
         CollisionCheck {
             base,
             ..self.clone()
+        }
+    }
+
+    /// The same check with its distances deferred (see the type's
+    /// documentation).
+    pub fn deferred(&self) -> CollisionCheck {
+        CollisionCheck {
+            deferred: true,
+            ..self.clone()
+        }
+    }
+
+    /// Whether the distances are deferred ([`CollisionCheck::deferred`]).
+    pub fn is_deferred(&self) -> bool {
+        self.deferred
+    }
+
+    /// Whether `q` (`dof` finite values) is free, with its padded distance
+    /// when the check measures distances (`None` when deferred: then the
+    /// boolean check decides).
+    pub fn assess(&self, ws: &mut CollisionWorkspace, q: &[f64]) -> (bool, Option<f64>) {
+        if self.deferred {
+            (!self.collides(ws, q), None)
+        } else {
+            let d = self.distance(ws, q);
+            (d >= 0.0, Some(d))
+        }
+    }
+
+    /// The padded distance at the start `q0` for a result: `None` when
+    /// deferred.
+    pub fn start_distance(&self, ws: &mut CollisionWorkspace, q0: &[f64]) -> Option<f64> {
+        (!self.deferred).then(|| self.distance(ws, q0))
+    }
+
+    /// The padded distance of a result's `q` (`-inf` when not finite: a
+    /// solve that diverged), whether deferred or not: what
+    /// [`IkResult::distance`] holds when measured.
+    pub fn result_distance(&self, ws: &mut CollisionWorkspace, q: &[f64]) -> f64 {
+        if q.iter().all(|x| x.is_finite()) {
+            self.distance(ws, q)
+        } else {
+            f64::NEG_INFINITY
         }
     }
 
@@ -197,7 +253,7 @@ impl CollisionScratch {
 }
 
 /// Judges a finished solve by the proxies: the distances at `q0` and at
-/// the answer into the result, and a converged answer that collides
+/// the answer into the result (unless deferred), and a converged answer that collides
 /// becomes [`Status::Collision`] (not converged). Used for every method but
 /// `auto`, which avoids collisions while it searches.
 pub fn judge(
@@ -207,14 +263,16 @@ pub fn judge(
     result: &mut IkResult,
 ) {
     let ws = scratch.workspace(check);
-    result.start_distance = Some(check.distance(ws, q0));
-    let distance = if result.q.iter().all(|x| x.is_finite()) {
-        check.distance(ws, &result.q)
+    result.start_distance = check.start_distance(ws, q0);
+    let free = if !result.q.iter().all(|x| x.is_finite()) {
+        result.distance = (!check.deferred).then_some(f64::NEG_INFINITY);
+        false
     } else {
-        f64::NEG_INFINITY
+        let (free, distance) = check.assess(ws, &result.q);
+        result.distance = distance;
+        free
     };
-    result.distance = Some(distance);
-    if result.converged && distance < 0.0 {
+    if result.converged && !free {
         result.status = Status::Collision;
         result.converged = false;
     }

@@ -15,9 +15,11 @@
 //!   value every within-limits solution, nearest `q0` first, and in mode
 //!   `speed` the first collision-free one answers (mode `distance`: the
 //!   nearest found over the whole sweep, a candidate the search may beat).
-//!   When none is free, the numeric search starts from the nearest
-//!   colliding solution, from which the damper slides the arm out along
-//!   its self-motion.
+//!   When none is free, the free parameter is swept densely (78 more
+//!   values, down to 0.056 rad apart: a narrow free band), and when still
+//!   none is free the numeric search starts from the nearest colliding
+//!   solution, from which the damper slides the arm out along its
+//!   self-motion, with at most [`SWEPT_RESTARTS`] seeds.
 //! - **The numeric search**: as without checks, every local solve
 //!   constrained and converged only collision-free; one that meets the
 //!   goal only in collision is a candidate of its own rank. When nothing
@@ -44,6 +46,11 @@ use crate::solve::auto::seeds::Seeds;
 use crate::solve::collision::{CollisionCheck, CollisionScratch};
 use crate::solve::{IkResult, Options, Status};
 
+/// The seeds the numeric search tries (at most `max_restarts`) after the
+/// 7R sweep met the goal within limits at its free values, every solution
+/// in collision (see [`run`]).
+pub const SWEPT_RESTARTS: usize = 20;
+
 /// What the closed forms leave to the search.
 struct Leftover {
     /// The first seed (the nearest colliding 7R solution), if any.
@@ -52,6 +59,9 @@ struct Leftover {
     found: Option<Best>,
     /// The best colliding candidate met.
     colliding: Option<Best>,
+    /// Whether the 7R sweep ran in full and met the goal within limits,
+    /// every solution in collision ([`SWEPT_RESTARTS`]).
+    swept: bool,
 }
 
 /// The closed forms' verdict.
@@ -75,11 +85,11 @@ pub(super) fn run(
     CACHE.with(|cell| {
         let mut slot = cell.borrow_mut();
         let cache = cache_for(&mut slot, model);
-        let start = check.distance(cache.collision.workspace(check), q0);
+        let start = check.start_distance(cache.collision.workspace(check), q0);
         if options.max_iter == 0 {
             let result = judge(model, goal, q0.to_vec(), q0, 0, false, settings, params);
-            let d = start;
-            return Ok(finish(result, d, start));
+            let verdict = check.assess(cache.collision.workspace(check), q0);
+            return Ok(finish(result, verdict, start));
         }
         let family = cache.family.clone();
         let left = match closed_forms(
@@ -94,6 +104,17 @@ pub(super) fn run(
             Closed::Done(result) => return Ok(finish_start(result, start)),
             Closed::Search(left) => left,
         };
+        // A sweep that met the goal within limits at every free value
+        // tried, always in collision, leaves little to the seeds: they
+        // explore the same self-motion, and on the collision test beds of
+        // `examples/collision_ik_profile.rs` restarts past the 20th found
+        // one free answer in 100 goals (Panda; none on the iiwa) for ten
+        // times the time. The cap cuts the tail of goals with no free answer.
+        let mut capped = *settings;
+        if left.swept {
+            capped.max_restarts = settings.max_restarts.min(SWEPT_RESTARTS);
+        }
+        let settings = &capped;
         let mut seeds = Seeds::new(settings.seed, family.clone());
         let mut proves_unreachable = |cheap: bool| {
             family.as_ref().is_some_and(|f| {
@@ -144,7 +165,7 @@ pub(super) fn run(
             }
         }
         let q = best.q[..n].to_vec();
-        let d = check.distance(cache.collision.workspace(check), &q);
+        let verdict = check.assess(cache.collision.workspace(check), &q);
         let result = judge(
             model,
             goal,
@@ -155,7 +176,7 @@ pub(super) fn run(
             settings,
             params,
         );
-        Ok(finish(result, d, start))
+        Ok(finish(result, verdict, start))
     })
 }
 
@@ -185,7 +206,7 @@ pub(super) fn closed_form_only(
         )?;
         Ok(match closed {
             Closed::Done(result) => {
-                let start = check.distance(cache.collision.workspace(check), q0);
+                let start = check.start_distance(cache.collision.workspace(check), q0);
                 Some(finish_start(result, start))
             }
             Closed::Search(_) => None,
@@ -193,12 +214,13 @@ pub(super) fn closed_form_only(
     })
 }
 
-/// `result` with its distance `d` and the start's (padded, m): converged
-/// only when also free (else [`Status::Collision`]).
-fn finish(mut result: IkResult, d: f64, start: f64) -> IkResult {
-    result.distance = Some(d);
-    result.start_distance = Some(start);
-    if result.converged && d < 0.0 {
+/// `result` with its verdict (free, and its padded distance unless
+/// deferred: [`CollisionCheck::assess`]) and the start's distance:
+/// converged only when also free (else [`Status::Collision`]).
+fn finish(mut result: IkResult, (free, d): (bool, Option<f64>), start: Option<f64>) -> IkResult {
+    result.distance = d;
+    result.start_distance = start;
+    if result.converged && !free {
         result.status = Status::Collision;
         result.converged = false;
     }
@@ -206,8 +228,8 @@ fn finish(mut result: IkResult, d: f64, start: f64) -> IkResult {
 }
 
 /// `result` (its distance already set) with the start's distance.
-fn finish_start(mut result: IkResult, start: f64) -> IkResult {
-    result.start_distance = Some(start);
+fn finish_start(mut result: IkResult, start: Option<f64>) -> IkResult {
+    result.start_distance = start;
     result
 }
 
@@ -226,6 +248,7 @@ fn closed_forms(
         first: None,
         found: None,
         colliding: None,
+        swept: false,
     });
     let (Some(family), Goal::Pose(pose)) = (family, goal) else {
         return Ok(nothing);
@@ -237,13 +260,10 @@ fn closed_forms(
         return Err(Error::Cancelled);
     }
     // A free solution's result when it meets the tolerances by
-    // independent FK (`d`: its padded distance, already measured).
-    let judge_free = |q: &[f64; MAX_DOF], d: f64| -> Option<IkResult> {
-        if d < 0.0 {
-            return None;
-        }
+    // independent FK (`d`: its padded distance, unless deferred).
+    let judge_free = |q: &[f64; MAX_DOF], d: Option<f64>| -> Option<IkResult> {
         let result = exact_result(model, goal, q, q0, s, params)?;
-        Some(finish(result, d, f64::NAN))
+        Some(finish(result, (true, d), None))
     };
     let n = model.dof();
     let mut set = SeedSet::default();
@@ -251,15 +271,19 @@ fn closed_forms(
         let Some(complete) = family.within_limits_at(pose, q0, 0.0, &mut set) else {
             return Ok(nothing);
         };
-        // One query per solution, nearest q0 first: its distance decides
-        // free or not and is the answer's, and the colliding ones' rank the
-        // least-penetrating candidate (no second pass when all collide).
+        // One query per solution, nearest q0 first: the boolean check
+        // when deferred (the colliding ones measured after, only when none
+        // is free), else its distance, which decides free or not, is the
+        // answer's and ranks the least-penetrating candidate.
         let mut colliding: Option<Best> = None;
         for q in set.as_slice() {
-            let d = check.distance(scratch.workspace(check), &q[..n]);
-            if let Some(result) = judge_free(q, d) {
+            let (free, d) = check.assess(scratch.workspace(check), &q[..n]);
+            if let Some(result) = free.then(|| judge_free(q, d)).flatten() {
                 return Ok(Closed::Done(result));
             }
+            let Some(d) = d else {
+                continue;
+            };
             if colliding.map_or(true, |c| -d < c.score) {
                 colliding = Some(Best {
                     q: *q,
@@ -269,16 +293,21 @@ fn closed_forms(
                 });
             }
         }
+        if check.is_deferred() {
+            colliding = least_penetrating(check, scratch, &set, n);
+        }
         if let (true, Some(c)) = (complete, colliding) {
             let result = judge(model, goal, c.q[..n].to_vec(), q0, 0, false, s, params);
             if result.converged {
-                return Ok(Closed::Done(finish(result, -c.score, f64::NAN)));
+                let verdict = (false, Some(-c.score));
+                return Ok(Closed::Done(finish(result, verdict, None)));
             }
         }
         return Ok(Closed::Search(Leftover {
             first: None,
             found: None,
             colliding,
+            swept: false,
         }));
     }
     if s.centring != 0.0 || near_goal(model, goal, q0) {
@@ -288,8 +317,17 @@ fn closed_forms(
         first: None,
         found: None,
         colliding: None,
+        swept: false,
     };
-    for off in seven_first::FREE_OFFSETS {
+    // The coarse offsets, then (only while nothing free is found) the
+    // dense ones: a goal whose free values are free only in a narrow band
+    // is found here, for a fraction of the numeric search's cost.
+    let coarse = seven_first::FREE_OFFSETS.len();
+    let offsets = seven_first::FREE_OFFSETS.into_iter().chain(dense_offsets());
+    for (i, off) in offsets.enumerate() {
+        if i >= coarse && left.found.is_some() {
+            break;
+        }
         if family.within_limits_at(pose, q0, off, &mut set).is_none() {
             return Ok(nothing);
         }
@@ -310,7 +348,8 @@ fn closed_forms(
             .iter()
             .find(|q| !check.collides(scratch.workspace(check), &q[..n]));
         let answer = free.and_then(|q| {
-            let d = check.distance(scratch.workspace(check), &q[..n]);
+            let d =
+                (!check.is_deferred()).then(|| check.distance(scratch.workspace(check), &q[..n]));
             judge_free(q, d).map(|result| (q, result))
         });
         if first_value && !(s.mode == Mode::Speed && answer.is_some()) {
@@ -337,7 +376,30 @@ fn closed_forms(
     if left.found.is_some() {
         left.first = None;
     }
+    left.swept = left.found.is_none() && left.first.is_some();
     Ok(Closed::Search(left))
+}
+
+/// The finest step of [`seven_first::FREE_OFFSETS`] \[rad\].
+const COARSE_STEP: f64 = 0.225;
+/// How many times the dense sweep halves [`COARSE_STEP`]: down to 0.056 rad.
+const DENSE_LEVELS: i32 = 2;
+
+/// The offsets of the dense sweep \[rad\], after
+/// [`seven_first::FREE_OFFSETS`] and within their span (±2.925 rad): the
+/// odd multiples of `COARSE_STEP / 2`, then of `COARSE_STEP / 4`, each
+/// level nearest first, both signs (78 values, none already tried).
+fn dense_offsets() -> impl Iterator<Item = f64> {
+    let span = seven_first::FREE_OFFSETS
+        .iter()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    (1..=DENSE_LEVELS).flat_map(move |level| {
+        let step = COARSE_STEP / f64::from(1 << level);
+        (0..)
+            .map(move |k| step * f64::from(2 * k + 1))
+            .take_while(move |off| *off < span)
+            .flat_map(|off| [off, -off])
+    })
 }
 
 /// Whether `q0`'s tool is near the goal (tracking): the 7R sweep is skipped,

@@ -1,0 +1,165 @@
+//! Collision-free IK in a loop and in batch, for instruction counts that do
+//! not depend on the machine's load and for the tail of slow goals:
+//!
+//! ```text
+//! cargo build --release --example collision_ik_profile
+//! valgrind --tool=callgrind --toggle-collect='*collision_ik_profile::run_*' \
+//!     target/release/examples/collision_ik_profile panda floor single 200
+//! ```
+//!
+//! `collision_ik_profile ROBOT BED MODE [GOALS] [THREADS]`: the built-in
+//! `ROBOT` with its built-in collision model (self-collision checked) in
+//! `BED`: `floor` (cuRobo's protocol: a 4 x 4 x 0.2 m box under the base,
+//! the root link and the first moving link allowed to touch it) or `clutter` (the floor and eight
+//! boxes of 8-25 cm within the arm's reach, seeded). Goals: the FK of
+//! uniform configurations within the limits that the proxies find free
+//! (so a free answer exists by the proxies themselves), solved from the
+//! middle of the ranges with `auto`. `single` solves them one at a time
+//! (`run_single`: its instructions / GOALS are the mean per solve) and
+//! prints the status counts and the distribution of wall time per goal;
+//! `batch` runs one `solve_batch` on THREADS threads (default 2) and
+//! prints solves/s. Environment: `GOALS=colliding` takes configurations
+//! the proxies find in collision instead (their poses may or may not have
+//! a free answer: the tail), `MAX_RESTARTS` sets `auto`'s parameter.
+
+use std::time::Instant;
+
+use nalgebra::{Rotation3, Translation3, Vector3};
+use smoothik::collision::robots::builtin_collision;
+use smoothik::collision::{Checker, Scene, Shape};
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::Goal;
+use smoothik::methods::ParamValue;
+use smoothik::model::robots;
+use smoothik::solve::auto::seeds::SplitMix64;
+use smoothik::solve::batch::{solve_batch, Seeds};
+use smoothik::solve::{solve, CollisionCheck, IkResult, Options};
+use smoothik::{Model, Transform};
+
+fn scene_for(model: &Model, links: [&str; 2], bed: &str) -> Scene {
+    let mut scene = Scene::new();
+    let z = model.base().translation.vector.z;
+    let floor = Transform::from_parts(Translation3::new(0.0, 0.0, z - 0.1), Rotation3::identity());
+    let size = [4.0, 4.0, 0.2];
+    scene
+        .add_shape("floor", Shape::Box { size }, floor)
+        .unwrap();
+    // The root and the first moving link (which turns about the base's
+    // axis, at a fixed height over the floor) stand on it.
+    for link in links {
+        scene.set_allowed(link, "floor", true);
+    }
+    if bed == "clutter" {
+        let mut rng = SplitMix64::new(5);
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+        for i in 0..8 {
+            let (a, d, h) = (u(-3.1, 3.1), u(0.35, 0.75), u(0.0, 0.8));
+            let pose = Transform::from_parts(
+                Translation3::new(d * a.cos(), d * a.sin(), z + h),
+                Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)),
+            );
+            let size = [u(0.08, 0.25), u(0.08, 0.25), u(0.08, 0.25)];
+            scene
+                .add_shape(&format!("box{i}"), Shape::Box { size }, pose)
+                .unwrap();
+        }
+    }
+    scene
+}
+
+/// `n` goals whose configurations the proxies find free (`colliding`:
+/// in collision).
+fn free_goals(model: &Model, checker: &Checker, n: usize, colliding: bool) -> Vec<Goal> {
+    let mut rng = SplitMix64::new(3);
+    let mut ws = checker.workspace();
+    let mut q = vec![0.0; model.dof()];
+    let mut goals = Vec::new();
+    while goals.len() < n {
+        rng.configuration(model, &mut q);
+        if checker.in_collision_unchecked(&mut ws, model.base(), &q, 0.0) == colliding {
+            goals.push(Goal::Pose(tool_pose(model, &q)));
+        }
+    }
+    goals
+}
+
+#[inline(never)]
+fn run_single(
+    model: &Model,
+    goals: &[Goal],
+    q0: &[f64],
+    options: &Options,
+) -> Vec<(IkResult, f64)> {
+    goals
+        .iter()
+        .map(|g| {
+            let t = Instant::now();
+            let r = solve(model, g, "auto", q0, options).unwrap();
+            (r, t.elapsed().as_secs_f64() * 1e6)
+        })
+        .collect()
+}
+
+#[inline(never)]
+fn run_batch(
+    model: &Model,
+    goals: &[Goal],
+    q0: &[f64],
+    options: &Options,
+    t: usize,
+) -> Vec<IkResult> {
+    solve_batch(model, goals, Seeds::One(q0), "auto", options, Some(t)).unwrap()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let arg = |i: usize, d: &str| args.get(i).cloned().unwrap_or_else(|| d.to_string());
+    let (name, bed, mode) = (arg(1, "panda"), arg(2, "floor"), arg(3, "single"));
+    let n: usize = arg(4, "200").parse().unwrap();
+    let threads: usize = arg(5, "2").parse().unwrap();
+    let model = robots::load(&name).unwrap();
+    let collision = builtin_collision(&model).unwrap().unwrap();
+    let links = collision.links();
+    let scene = scene_for(&model, [&links[0].name, &links[1].name], &bed);
+    let check = CollisionCheck::build(&model, &collision, Some(&scene), true, 0.0)
+        .unwrap()
+        .unwrap();
+    let colliding = std::env::var("GOALS").is_ok_and(|g| g == "colliding");
+    let goals = free_goals(&model, check.checker(), n, colliding);
+    let restarts = std::env::var("MAX_RESTARTS").map_or(200.0, |r| r.parse().unwrap());
+    let options = Options {
+        collision: Some(check),
+        params: vec![("max_restarts".into(), ParamValue::Number(restarts))],
+        ..Options::default()
+    };
+    let q0 = model.middle();
+    let results: Vec<IkResult> = if mode == "batch" {
+        let t = Instant::now();
+        let out = run_batch(&model, &goals, &q0, &options, threads);
+        let s = t.elapsed().as_secs_f64();
+        println!("batch: {:.0} solves/s on {threads} threads", n as f64 / s);
+        out
+    } else {
+        let timed = run_single(&model, &goals, &q0, &options);
+        let mut us: Vec<f64> = timed.iter().map(|x| x.1).collect();
+        us.sort_by(f64::total_cmp);
+        let q = |p: f64| us[((us.len() - 1) as f64 * p) as usize];
+        let mean = us.iter().sum::<f64>() / us.len() as f64;
+        println!(
+            "single: median {:.1} µs, p90 {:.1}, p99 {:.1}, max {:.1}, mean {:.1}; over 1 ms: {}",
+            q(0.5),
+            q(0.9),
+            q(0.99),
+            q(1.0),
+            mean,
+            us.iter().filter(|&&x| x > 1000.0).count()
+        );
+        timed.into_iter().map(|x| x.0).collect()
+    };
+    let mut counts = std::collections::BTreeMap::new();
+    for r in &results {
+        *counts.entry(r.status.name()).or_insert(0) += 1;
+    }
+    let iters: usize = results.iter().map(|r| r.iterations).sum();
+    println!("{name} {bed}: {counts:?}; iterations {iters}");
+}

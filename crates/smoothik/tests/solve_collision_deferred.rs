@@ -1,0 +1,139 @@
+//! Collision-free IK with deferred distances (`CollisionCheck::deferred`)
+//! and `auto`'s dense sweep of the 7R free parameter: a deferred check
+//! gives the same answers as a measuring one, with the distances left to
+//! the caller (and equal to the measuring check's once measured); every
+//! goal whose own configuration is free by the proxies is solved
+//! collision-free, narrow free bands of the free parameter included;
+//! a batch with a deferred check equals the single solves.
+
+use nalgebra::{Rotation3, Translation3, Vector3};
+use smoothik::collision::robots::builtin_collision;
+use smoothik::collision::{Scene, Shape};
+use smoothik::kinematics::fk::tool_pose;
+use smoothik::kinematics::Goal;
+use smoothik::model::robots;
+use smoothik::solve::auto::seeds::SplitMix64;
+use smoothik::solve::batch::{solve_batch, Seeds};
+use smoothik::solve::{solve, CollisionCheck, Options, Status};
+use smoothik::{Model, Transform};
+
+/// A 4 x 4 x 0.2 m floor box under the base (the root link and the first
+/// moving link allowed to touch it) and eight boxes within reach.
+fn clutter(model: &Model, links: [&str; 2]) -> Scene {
+    let mut scene = Scene::new();
+    let z = model.base().translation.vector.z;
+    let floor = Transform::from_parts(Translation3::new(0.0, 0.0, z - 0.1), Rotation3::identity());
+    let size = [4.0, 4.0, 0.2];
+    scene
+        .add_shape("floor", Shape::Box { size }, floor)
+        .unwrap();
+    for link in links {
+        scene.set_allowed(link, "floor", true);
+    }
+    let mut rng = SplitMix64::new(5);
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+    for i in 0..8 {
+        let (a, d, h) = (u(-3.1, 3.1), u(0.35, 0.75), u(0.0, 0.8));
+        let pose = Transform::from_parts(
+            Translation3::new(d * a.cos(), d * a.sin(), z + h),
+            Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)),
+        );
+        let size = [u(0.08, 0.25), u(0.08, 0.25), u(0.08, 0.25)];
+        scene
+            .add_shape(&format!("box{i}"), Shape::Box { size }, pose)
+            .unwrap();
+    }
+    scene
+}
+
+/// The robot's self-and-scene check in the clutter scene.
+fn check_of(model: &Model) -> CollisionCheck {
+    let collision = builtin_collision(model).unwrap().unwrap();
+    let links = collision.links();
+    let scene = clutter(model, [&links[0].name, &links[1].name]);
+    CollisionCheck::build(model, &collision, Some(&scene), true, 0.0)
+        .unwrap()
+        .unwrap()
+}
+
+/// `n` goals from configurations `check` finds free (`free`) or colliding.
+fn goals(model: &Model, check: &CollisionCheck, n: usize, free: bool, seed: u64) -> Vec<Goal> {
+    let mut rng = SplitMix64::new(seed);
+    let mut ws = check.checker().workspace();
+    let mut q = vec![0.0; model.dof()];
+    let mut out = Vec::new();
+    while out.len() < n {
+        rng.configuration(model, &mut q);
+        if check.collides(&mut ws, &q) != free {
+            out.push(Goal::Pose(tool_pose(model, &q)));
+        }
+    }
+    out
+}
+
+fn with(check: CollisionCheck) -> Options {
+    Options {
+        collision: Some(check),
+        ..Options::default()
+    }
+}
+
+#[test]
+fn a_deferred_check_gives_the_same_answers_and_leaves_the_distances() {
+    for name in ["ur5", "panda", "iiwa14"] {
+        let model = robots::load(name).unwrap();
+        let check = check_of(&model);
+        let mut ws = check.checker().workspace();
+        let q0 = model.middle();
+        // Free goals (answered in closed form) and colliding ones (some
+        // free elsewhere, some met only in collision: the search's paths).
+        let mut all = goals(&model, &check, 24, true, 1);
+        all.extend(goals(&model, &check, 8, false, 2));
+        let (mut statuses, mut collided) = (0, 0);
+        for goal in &all {
+            let measured = solve(&model, goal, "auto", &q0, &with(check.clone())).unwrap();
+            let deferred = solve(&model, goal, "auto", &q0, &with(check.deferred())).unwrap();
+            assert_eq!(measured.q, deferred.q, "{name}");
+            assert_eq!(measured.status, deferred.status, "{name}");
+            assert_eq!(deferred.start_distance, None, "{name}");
+            // Only a colliding answer carries the distance that ranked it.
+            if deferred.status == Status::Converged {
+                assert_eq!(deferred.distance, None, "{name}");
+            }
+            let d = check.result_distance(&mut ws, &deferred.q);
+            assert_eq!(measured.distance, Some(d), "{name}");
+            assert_eq!(measured.start_distance, Some(check.distance(&mut ws, &q0)));
+            assert_eq!(deferred.converged, d >= 0.0 && measured.converged, "{name}");
+            statuses += 1;
+            collided += usize::from(measured.status == Status::Collision);
+        }
+        assert_eq!(statuses, all.len());
+        assert!(collided < all.len(), "{name}: every goal collided");
+    }
+}
+
+#[test]
+fn every_goal_free_by_the_proxies_is_solved_free() {
+    // 400 free goals per 7R arm: the seeded bed of
+    // examples/collision_ik_profile.rs met one Panda goal in 1,000 whose
+    // coarse sweep found every branch colliding (a narrow free band of
+    // `q7`); the dense sweep answers it in closed form.
+    for name in ["panda", "iiwa14"] {
+        let model = robots::load(name).unwrap();
+        let check = check_of(&model);
+        let mut ws = check.checker().workspace();
+        let q0 = model.middle();
+        let all = goals(&model, &check, 400, true, 3);
+        let options = with(check.deferred());
+        let results = solve_batch(&model, &all, Seeds::One(&q0), "auto", &options, Some(2));
+        for (goal, r) in all.iter().zip(results.unwrap()) {
+            assert!(r.converged, "{name}: {:?}", r.status);
+            assert!(!check.collides(&mut ws, &r.q), "{name}");
+            let single = solve(&model, goal, "auto", &q0, &options).unwrap();
+            assert_eq!(
+                single.q, r.q,
+                "{name}: the batch row equals the single solve"
+            );
+        }
+    }
+}
