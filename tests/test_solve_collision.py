@@ -236,3 +236,33 @@ def test_self_collision_is_on_with_a_scene_and_asked_for_without():
     world_only = robot.ik(goal, scene=scene, self_collision=False)
     assert world_only.distance is not None
     assert robot.with_collision(None).ik(goal).distance is None
+
+
+def test_distances_measured_on_read_equal_the_checkers_and_survive_pickling():
+    import pickle
+
+    robot = sik.robots.panda()
+    scene, _ = random_boxes(41)
+    _, goals = goals_of(robot, 42, 6)
+    q0 = robot.middle()
+    shifts = [pose(0.05 * i, 0.02 * i, 0.0) for i in range(len(goals))]
+    world_goals = np.array([s @ g for s, g in zip(shifts, goals)])
+    batch = robot.ik_batch(world_goals, q0=q0, scene=scene, bases=np.array(shifts), margin=0.01)
+    for i, goal in enumerate(goals):
+        res = robot.ik(goal, q0=q0, scene=scene, margin=0.01)
+        want = robot.distance(res.q, scene).distance - 0.01
+        assert res.distance == pytest.approx(want, abs=1e-12)
+        assert res.start_distance == pytest.approx(robot.distance(q0, scene).distance - 0.01)
+        assert res.converged == (res.status == "converged")
+        if res.converged:
+            assert res.distance >= 0.0
+        back = pickle.loads(pickle.dumps(res))
+        assert (back.distance, back.start_distance) == (res.distance, res.start_distance)
+        moved = robot.with_base(shifts[i])
+        row = moved.distance(batch.q[i], scene).distance - 0.01
+        assert batch.distance[i] == pytest.approx(row, abs=1e-12)
+        assert batch[i].distance == batch.distance[i]
+        start = moved.distance(q0, scene).distance - 0.01
+        assert batch[i].start_distance == pytest.approx(start, abs=1e-12)
+    again = pickle.loads(pickle.dumps(batch))
+    np.testing.assert_array_equal(again.distance, batch.distance)
