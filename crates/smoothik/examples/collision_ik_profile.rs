@@ -20,7 +20,9 @@
 //! `batch` runs one `solve_batch` on THREADS threads (default 2) and
 //! prints solves/s. Environment: `GOALS=colliding` takes configurations
 //! the proxies find in collision instead (their poses may or may not have
-//! a free answer: the tail), `MAX_RESTARTS` sets `auto`'s parameter.
+//! a free answer: the tail), `MAX_RESTARTS` sets `auto`'s parameter,
+//! `DEFERRED=0` measures every result's distances (the default defers
+//! them, as the Python binding does: `CollisionCheck::deferred`).
 
 use std::time::Instant;
 
@@ -127,8 +129,9 @@ fn main() {
     let colliding = std::env::var("GOALS").is_ok_and(|g| g == "colliding");
     let goals = free_goals(&model, check.checker(), n, colliding);
     let restarts = std::env::var("MAX_RESTARTS").map_or(200.0, |r| r.parse().unwrap());
+    let measured = std::env::var("DEFERRED").is_ok_and(|d| d == "0");
     let options = Options {
-        collision: Some(check),
+        collision: Some(if measured { check } else { check.deferred() }),
         params: vec![("max_restarts".into(), ParamValue::Number(restarts))],
         ..Options::default()
     };
