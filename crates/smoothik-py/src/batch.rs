@@ -343,7 +343,8 @@ impl Robot {
             .map(|c| (c, bases.clone(), seeds.clone()));
         let model = self.model.clone();
         let method = method.to_string();
-        let results = interrupt::watched(py, move |cancel| {
+        let single = goals.len() == 1;
+        let work = move |cancel| {
             options.cancel = cancel;
             let seeds = if each {
                 Seeds::Each(&seeds)
@@ -351,7 +352,14 @@ impl Robot {
                 Seeds::One(&seeds)
             };
             solve_batch_on(&model, &goals, seeds, &bases, &method, &options, threads)
-        })?;
+        };
+        // One goal runs on the calling thread (the core does not hand it to
+        // a pool): no helper thread to start either.
+        let results = if single {
+            interrupt::inline(py, work)?
+        } else {
+            interrupt::watched(py, work)?
+        };
         Ok(PyBatchResult::new(results, n, deferred))
     }
 

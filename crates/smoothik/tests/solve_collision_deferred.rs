@@ -4,7 +4,8 @@
 //! the caller (and equal to the measuring check's once measured); every
 //! goal whose own configuration is free by the proxies is solved
 //! collision-free, narrow free bands of the free parameter included;
-//! a batch with a deferred check equals the single solves.
+//! a batch with a deferred check equals the single solves, on two threads,
+//! one (the calling thread) and for a batch of one.
 
 use nalgebra::{Rotation3, Translation3, Vector3};
 use smoothik::collision::robots::builtin_collision;
@@ -126,7 +127,13 @@ fn every_goal_free_by_the_proxies_is_solved_free() {
         let all = goals(&model, &check, 400, true, 3);
         let options = with(check.deferred());
         let results = solve_batch(&model, &all, Seeds::One(&q0), "auto", &options, Some(2));
-        for (goal, r) in all.iter().zip(results.unwrap()) {
+        // One thread and batches of one run on the calling thread: the same answers.
+        let one = solve_batch(&model, &all, Seeds::One(&q0), "auto", &options, Some(1));
+        let results = results.unwrap();
+        assert_eq!(results, one.unwrap(), "{name}");
+        let first = solve_batch(&model, &all[..1], Seeds::One(&q0), "auto", &options, None);
+        assert_eq!(first.unwrap()[0], results[0], "{name}");
+        for (goal, r) in all.iter().zip(results) {
             assert!(r.converged, "{name}: {:?}", r.status);
             assert!(!check.collides(&mut ws, &r.q), "{name}");
             let single = solve(&model, goal, "auto", &q0, &options).unwrap();

@@ -101,29 +101,38 @@ pub fn solve_batch_on(
         Seeds::Each(q) => &q[i * n..(i + 1) * n],
     };
     let solver = Solver::with_params(method, &options.params)?;
-    let pool = pool(threads)?;
+    let threads = effective_threads(threads)?;
     if goals.is_empty() {
         return Ok(Vec::new());
+    }
+    let solve_row = |(ws, row): &mut (SolverWorkspace, Options), (i, goal): (usize, &Goal)| {
+        options.cancel.check()?;
+        let Some(base) = bases.get(i) else {
+            return solver.solve_with(model, goal, seed(i), options, ws);
+        };
+        row.collision = options.collision.as_ref().map(|c| c.with_base(*base));
+        let moved = goal_from_base(model, base, goal);
+        solver.solve_with(model, &moved, seed(i), row, ws)
+    };
+    let scratch = || (SolverWorkspace::new(model), options.clone());
+    // One goal, or one thread: on the calling thread (no hand-over to a
+    // pool's worker, which waits for a core on a loaded machine).
+    if goals.len() == 1 || threads == 1 {
+        let mut state = scratch();
+        return goals
+            .iter()
+            .enumerate()
+            .map(|row| solve_row(&mut state, row))
+            .collect();
     }
     let run = || {
         goals
             .par_iter()
             .enumerate()
-            .map_init(
-                || (SolverWorkspace::new(model), options.clone()),
-                |(ws, row), (i, goal)| {
-                    options.cancel.check()?;
-                    let Some(base) = bases.get(i) else {
-                        return solver.solve_with(model, goal, seed(i), options, ws);
-                    };
-                    row.collision = options.collision.as_ref().map(|c| c.with_base(*base));
-                    let moved = goal_from_base(model, base, goal);
-                    solver.solve_with(model, &moved, seed(i), row, ws)
-                },
-            )
+            .map_init(scratch, solve_row)
             .collect::<Result<Vec<IkResult>>>()
     };
-    pool.install(run)
+    pool(Some(threads))?.install(run)
 }
 
 /// Checks the per-goal bases of [`solve_batch_on`].
