@@ -1,14 +1,13 @@
-//! Bindings of the analytic solvers (thesis section 4): `smoothik.analytic`.
+//! Bindings of the analytic solvers (thesis section 4): `smoothik.analytic`,
+//! the solution class and the 6R and 7R families' solve functions; the
+//! WAM's in `analytic_wam.rs`, the planar and laparoscopic arms' in
+//! `analytic_planar.rs`.
 
 use std::cell::RefCell;
 
-use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use smoothik::analytic::{
-    self, Cost, FixedJoint, SevenR, SixR, Solution, WAM_BAND_SAMPLES, WAM_SEARCH_STEP,
-    WAM_SWIVEL_SAMPLES,
-};
+use smoothik::analytic::{self, Cost, SevenR, SixR, Solution};
 use smoothik::{Error, Model};
 
 use smoothik::solve::CollisionScratch;
@@ -17,7 +16,6 @@ use crate::analytic_cache::{cached, SEVEN_R, SIX_R};
 use crate::collision::PyScene;
 use crate::convert::{self, ArrayLike};
 use crate::errors::{self, IntoPyResult};
-use crate::interrupt;
 use crate::robot::Robot;
 
 /// One analytic IK solution: q (rad or m), whether it is within the joint
@@ -210,12 +208,11 @@ pub fn solve_array<'py>(
         let solver = cached(&SIX_R, &robot.model, SixR::new)?;
         let (ranked, _) = solver.solve_ranked(&goal, hint.as_deref()).py()?;
         let ranked = ranked.as_slice();
-        let q = convert::rows_array(
-            py,
-            ranked.len(),
-            n,
-            ranked.iter().flat_map(|s| s.q).collect(),
-        );
+        let mut rows = [0.0; 48];
+        for (row, s) in rows.chunks_exact_mut(6).zip(ranked) {
+            row.copy_from_slice(&s.q);
+        }
+        let q = convert::copied_rows(py, ranked.len(), n, &rows[..6 * ranked.len()]);
         let within = convert::flags(py, ranked.iter().map(|s| s.within_limits));
         return Ok((q, within));
     }
@@ -296,16 +293,10 @@ pub fn free_bands(
 
 // The signatures above spell the defaults as literals (so Python shows them);
 // these checks keep them equal to the core's constants.
-const _: () = assert!(WAM_SWIVEL_SAMPLES == 72);
-const _: () = assert!(WAM_BAND_SAMPLES == 360);
 const _: () = assert!(analytic::SEVEN_R_BAND_SAMPLES == 360);
-const _: () = assert!(analytic::REDUNDANT3R_SAMPLES == 100);
-const _: () = assert!(WAM_SEARCH_STEP == 0.01);
 
-/// The most `sub_poses * samples` of `analytic.wam_continuous`.
-pub const CONTINUITY_WORK: usize = 10_000_000;
-
-fn wrap(solutions: Vec<Solution>) -> Vec<PySolution> {
+/// The core's solutions as Python objects (no collision distance).
+pub(crate) fn wrap(solutions: Vec<Solution>) -> Vec<PySolution> {
     solutions
         .into_iter()
         .map(|inner| PySolution {
@@ -315,19 +306,8 @@ fn wrap(solutions: Vec<Solution>) -> Vec<PySolution> {
         .collect()
 }
 
-fn fixed_joint(name: &str) -> PyResult<FixedJoint> {
-    match name {
-        "theta1" => Ok(FixedJoint::Theta1),
-        "theta3" => Ok(FixedJoint::Theta3),
-        other => Err(errors::unknown_choice(
-            "joint",
-            other,
-            &["theta1", "theta3"],
-        )),
-    }
-}
-
-fn optional_config(
+/// A configuration argument of `model`'s length, or `None`.
+pub(crate) fn optional_config(
     model: &Model,
     what: &str,
     a: Option<ArrayLike<'_>>,
@@ -339,7 +319,7 @@ fn optional_config(
 /// Runs `f` with the caller's cost: None (the solver's default, given by
 /// `default`), "centring", or a Python callable q -> float. An exception
 /// raised by the callable is re-raised after the solve.
-fn with_cost<T>(
+pub(crate) fn with_cost<T>(
     py: Python<'_>,
     cost: Option<&Bound<'_, PyAny>>,
     default: Cost<'_>,
@@ -373,244 +353,6 @@ fn with_cost<T>(
     }
 }
 
-/// WAM (thesis section 4.4.3): the optimum over the swivel angle of every
-/// branch, best first. Default cost: (q - reference)^T diag(weights) (q - reference)
-/// with reference zeros and weights (2.5, 2, 2, 1.5, 1, 1, 1); or pass cost.
-#[pyfunction(name = "analytic_wam")]
-#[pyo3(signature = (robot, goal, reference=None, weights=None, cost=None, samples=72))]
-pub fn wam(
-    py: Python<'_>,
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    reference: Option<ArrayLike<'_>>,
-    weights: Option<ArrayLike<'_>>,
-    cost: Option<Bound<'_, PyAny>>,
-    #[pyo3(from_py_with = convert::samples)] samples: usize,
-) -> PyResult<Vec<PySolution>> {
-    let m = &robot.model;
-    let goal = convert::transform("goal", &goal)?;
-    let reference = optional_config(m, "reference", reference)?;
-    let weights = optional_config(m, "weights", weights)?;
-    let zeros = vec![0.0; m.dof()];
-    let default = Cost::Weighted {
-        reference: reference.as_deref().unwrap_or(&zeros),
-        weights: weights.as_deref().unwrap_or(&analytic::WAM_WEIGHTS),
-    };
-    with_cost(py, cost.as_ref(), default, |c| {
-        analytic::wam_with_cost(m, &goal, c, samples).py()
-    })
-    .map(wrap)
-}
-
-/// WAM with theta1 or theta3 ("theta1"/"theta3") fixed at value [rad]: up to eight solutions.
-#[pyfunction(name = "analytic_wam_fixed")]
-#[pyo3(signature = (robot, goal, value, joint="theta1", reference=None))]
-pub fn wam_fixed(
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    value: f64,
-    joint: &str,
-    reference: Option<ArrayLike<'_>>,
-) -> PyResult<Vec<PySolution>> {
-    let goal = convert::transform("goal", &goal)?;
-    let reference = optional_config(&robot.model, "reference", reference)?;
-    analytic::wam_fixed(
-        &robot.model,
-        &goal,
-        fixed_joint(joint)?,
-        value,
-        reference.as_deref(),
-    )
-    .map(wrap)
-    .py()
-}
-
-/// WAM: search outward from the reference's theta1 (or theta3) in steps of
-/// step [rad] until a solution within limits is found (thesis section 4.4.3).
-#[pyfunction(name = "analytic_wam_search")]
-#[pyo3(signature = (robot, goal, reference=None, joint="theta1", step=0.01))]
-pub fn wam_search(
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    reference: Option<ArrayLike<'_>>,
-    joint: &str,
-    step: f64,
-) -> PyResult<Vec<PySolution>> {
-    let goal = convert::transform("goal", &goal)?;
-    let reference = optional_config(&robot.model, "reference", reference)?
-        .unwrap_or_else(|| vec![0.0; robot.model.dof()]);
-    analytic::wam_search(&robot.model, &goal, fixed_joint(joint)?, &reference, step)
-        .map(wrap)
-        .py()
-}
-
-/// WAM: the (up to) eight solutions at swivel angle phi [rad].
-#[pyfunction(name = "analytic_wam_at_swivel")]
-#[pyo3(signature = (robot, goal, phi, reference=None))]
-pub fn wam_at_swivel(
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    phi: f64,
-    reference: Option<ArrayLike<'_>>,
-) -> PyResult<Vec<PySolution>> {
-    let goal = convert::transform("goal", &goal)?;
-    let reference = optional_config(&robot.model, "reference", reference)?;
-    analytic::wam_at_swivel(&robot.model, &goal, phi, reference.as_deref())
-        .map(wrap)
-        .py()
-}
-
-/// WAM: the swivel angle of configuration q [rad].
-#[pyfunction(name = "analytic_wam_swivel_angle")]
-pub fn wam_swivel_angle(robot: &Robot, q: ArrayLike<'_>) -> PyResult<f64> {
-    let q = convert::config("q", &q, robot.model.dof())?;
-    analytic::wam_swivel_angle(&robot.model, &q).py()
-}
-
-/// WAM: the self-motion of a pose sampled at `samples` swivel angles.
-#[pyfunction(name = "analytic_wam_self_motion")]
-#[pyo3(signature = (robot, goal, samples=72, reference=None))]
-pub fn wam_self_motion(
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    #[pyo3(from_py_with = convert::samples)] samples: usize,
-    reference: Option<ArrayLike<'_>>,
-) -> PyResult<Vec<PySolution>> {
-    let goal = convert::transform("goal", &goal)?;
-    let reference = optional_config(&robot.model, "reference", reference)?;
-    analytic::wam_self_motion(&robot.model, &goal, samples, reference.as_deref())
-        .map(wrap)
-        .py()
-}
-
-/// WAM: per joint, the list of intervals (lo, hi) [rad] the joint takes over
-/// the whole self-motion within limits (the blue stripes of thesis Figures 48-54).
-#[pyfunction(name = "analytic_wam_feasible_bands")]
-#[pyo3(signature = (robot, goal, samples=360))]
-pub fn wam_feasible_bands(
-    robot: &Robot,
-    goal: ArrayLike<'_>,
-    #[pyo3(from_py_with = convert::samples)] samples: usize,
-) -> PyResult<Vec<Vec<(f64, f64)>>> {
-    let goal = convert::transform("goal", &goal)?;
-    let bands = analytic::wam_feasible_bands(&robot.model, &goal, samples).py()?;
-    Ok(bands
-        .into_iter()
-        .map(|joint| joint.into_iter().map(|b| (b.lo, b.hi)).collect())
-        .collect())
-}
-
-/// WAM: whether q_end is joined to q_start (both within limits, rad) by a
-/// continuous path within the joint limits as the pose moves along the
-/// segment from q_start's to q_end's (sampled with sub_poses steps and
-/// samples swivel angles per turn: a proof by sampling, see the Rust
-/// `Wam::continuity`); False when q_end is outside the limits. sub_poses: 1
-/// to 10000, samples: 4 to 100000, sub_poses * samples at most 1e7.
-#[pyfunction(name = "analytic_wam_continuous")]
-#[pyo3(signature = (robot, q_start, q_end, sub_poses=100, samples=1440))]
-pub fn wam_continuous(
-    py: Python<'_>,
-    robot: &Robot,
-    q_start: ArrayLike<'_>,
-    q_end: ArrayLike<'_>,
-    #[pyo3(from_py_with = convert::sub_poses)] sub_poses: usize,
-    #[pyo3(from_py_with = convert::samples)] samples: usize,
-) -> PyResult<bool> {
-    if sub_poses.saturating_mul(samples) > CONTINUITY_WORK {
-        return Err(errors::out_of_range(
-            "sub_poses * samples",
-            sub_poses as u128 * samples as u128,
-            &format!(
-                "must be at most {CONTINUITY_WORK} (about a second of work; the defaults use 144000)"
-            ),
-        ));
-    }
-    let dof = robot.model.dof();
-    let q_start = convert::config("q_start", &q_start, dof)?;
-    let q_end = convert::config("q_end", &q_end, dof)?;
-    let model = robot.model.clone();
-    // Ctrl-C stops the graph's search (it asks the hook every few dozen nodes).
-    interrupt::inline(py, move |cancel| {
-        let stop = || cancel.requested();
-        analytic::Wam::new(&model)?
-            .continuous_between_until(&q_start, &q_end, sub_poses, samples, &stop)
-    })
-}
-
-/// 3R planar arm, planar pose (x, y, phi) [m, rad]: both assembly modes (thesis section 4.1.1).
-#[pyfunction(name = "analytic_planar3r")]
-pub fn planar3r(robot: &Robot, x: f64, y: f64, phi: f64) -> PyResult<Vec<PySolution>> {
-    analytic::planar3r(&robot.model, x, y, phi).map(wrap).py()
-}
-
-/// Redundant 3R, position (x, y) [m]: the feasible intervals of q1 [rad] (thesis section 4.4.1).
-#[pyfunction(name = "analytic_redundant3r_interval")]
-pub fn redundant3r_interval(robot: &Robot, x: f64, y: f64) -> PyResult<Vec<(f64, f64)>> {
-    let iv = analytic::redundant3r_interval(&robot.model, x, y).py()?;
-    Ok(iv.into_iter().map(|i| (i.lo, i.hi)).collect())
-}
-
-/// Redundant 3R, position (x, y): the optimum over q1 of cost (default:
-/// distance to reference, or joint centring when reference is None), or with
-/// family=True the whole sampled family. samples: 1 to 100000.
-#[pyfunction(name = "analytic_redundant3r")]
-#[pyo3(signature = (robot, x, y, reference=None, cost=None, samples=100, family=false))]
-#[allow(clippy::too_many_arguments)]
-pub fn redundant3r(
-    py: Python<'_>,
-    robot: &Robot,
-    x: f64,
-    y: f64,
-    reference: Option<ArrayLike<'_>>,
-    cost: Option<Bound<'_, PyAny>>,
-    #[pyo3(from_py_with = convert::samples)] samples: usize,
-    family: bool,
-) -> PyResult<Vec<PySolution>> {
-    let m = &robot.model;
-    let reference = optional_config(m, "reference", reference)?;
-    let ones = vec![1.0; m.dof()];
-    let default = match &reference {
-        Some(r) => Cost::Weighted {
-            reference: r,
-            weights: &ones,
-        },
-        None => Cost::JointCentring,
-    };
-    with_cost(py, cost.as_ref(), default, |c| {
-        if family {
-            analytic::redundant3r_family(m, x, y, c, samples).py()
-        } else {
-            analytic::redundant3r(m, x, y, c, samples).py()
-        }
-    })
-    .map(wrap)
-}
-
-/// Laparoscopic arm (thesis section 4.4.2): position IK of the tool tip
-/// through the trocar point (both (3,) in the world, m), d1, theta4 and the
-/// wrist taken from reference (default: mid-range).
-#[pyfunction(name = "analytic_laparoscopic")]
-#[pyo3(signature = (robot, trocar, tip, reference=None))]
-pub fn laparoscopic(
-    robot: &Robot,
-    trocar: ArrayLike<'_>,
-    tip: ArrayLike<'_>,
-    reference: Option<ArrayLike<'_>>,
-) -> PyResult<Vec<PySolution>> {
-    let m = &robot.model;
-    let t = convert::config("trocar", &trocar, 3)?;
-    let p = convert::config("tip", &tip, 3)?;
-    let reference = optional_config(m, "reference", reference)?.unwrap_or_else(|| m.middle());
-    analytic::laparoscopic(
-        m,
-        &Vector3::new(t[0], t[1], t[2]),
-        &Vector3::new(p[0], p[1], p[2]),
-        &reference,
-    )
-    .map(wrap)
-    .py()
-}
-
 /// Adds the analytic functions and the solution class to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PySolution>()?;
@@ -621,20 +363,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(solve_all, m)?,
         wrap_pyfunction!(free_value, m)?,
         wrap_pyfunction!(free_bands, m)?,
-        wrap_pyfunction!(wam, m)?,
-        wrap_pyfunction!(wam_fixed, m)?,
-        wrap_pyfunction!(wam_search, m)?,
-        wrap_pyfunction!(wam_at_swivel, m)?,
-        wrap_pyfunction!(wam_swivel_angle, m)?,
-        wrap_pyfunction!(wam_self_motion, m)?,
-        wrap_pyfunction!(wam_feasible_bands, m)?,
-        wrap_pyfunction!(wam_continuous, m)?,
-        wrap_pyfunction!(planar3r, m)?,
-        wrap_pyfunction!(redundant3r_interval, m)?,
-        wrap_pyfunction!(redundant3r, m)?,
-        wrap_pyfunction!(laparoscopic, m)?,
     ] {
         m.add_function(f)?;
     }
-    Ok(())
+    crate::analytic_wam::register(m)?;
+    crate::analytic_planar::register(m)
 }

@@ -9,6 +9,7 @@ use numpy::{
 use pyo3::exceptions::{PyOverflowError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat};
+use smallvec::SmallVec;
 use smoothik::error::compact;
 use smoothik::kinematics::{Goal, TaskSpace};
 use smoothik::model::transform::transform_from_matrix;
@@ -262,13 +263,24 @@ pub fn rows_array<'py>(
     data: Vec<f64>,
 ) -> Bound<'py, PyArray2<f64>> {
     if data.len() <= COPY_ENTRIES {
-        return ArrayView2::from_shape((rows, cols), &data)
-            .expect("rows * cols entries")
-            .to_pyarray(py);
+        return copied_rows(py, rows, cols, &data);
     }
     numpy::ndarray::Array2::from_shape_vec((rows, cols), data)
         .expect("rows * cols entries")
         .into_pyarray(py)
+}
+
+/// `rows * cols` row-major entries copied into a new `(rows, cols)` numpy
+/// array (one allocation, numpy's).
+pub fn copied_rows<'py>(
+    py: Python<'py>,
+    rows: usize,
+    cols: usize,
+    data: &[f64],
+) -> Bound<'py, PyArray2<f64>> {
+    ArrayView2::from_shape((rows, cols), data)
+        .expect("rows * cols entries")
+        .to_pyarray(py)
 }
 
 /// Equal-length rows (`cols` entries each) as a `(rows.len(), cols)` numpy array.
@@ -282,7 +294,7 @@ pub fn nested_rows<'py>(
 
 /// Flags as a 1-D numpy bool array (copied: one allocation).
 pub fn flags<'py>(py: Python<'py>, v: impl Iterator<Item = bool>) -> Bound<'py, PyArray1<bool>> {
-    let v: Vec<bool> = v.collect();
+    let v: SmallVec<[bool; 8]> = v.collect();
     PyArray1::from_slice(py, &v)
 }
 

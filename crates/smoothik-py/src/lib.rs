@@ -6,6 +6,8 @@
 
 mod analytic;
 mod analytic_cache;
+mod analytic_planar;
+mod analytic_wam;
 mod array_like;
 mod batch;
 mod collision;

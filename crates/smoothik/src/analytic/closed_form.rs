@@ -47,6 +47,7 @@
 use std::cmp::Ordering;
 use std::fmt::Debug;
 
+use super::raw::RawSet;
 use super::solution::{check_goal, Solution};
 use super::subproblems::Few;
 use crate::error::{Error, Result};
@@ -145,6 +146,23 @@ pub(crate) fn finite_pose(goal: &Goal) -> Option<&Transform> {
     match goal {
         Goal::Pose(p) if check_goal(p).is_ok() => Some(p),
         _ => None,
+    }
+}
+
+/// Appends to `out` the joint values of the solutions in `raw` that are
+/// within limits (`within[k]` for the `k`-th): the candidates of
+/// [`follow_nearest`] from a family's fitted raw solutions.
+pub(crate) fn push_within<const N: usize, const K: usize>(
+    raw: &RawSet<N>,
+    within: &[bool],
+    out: &mut Few<[f64; N], K>,
+) where
+    [f64; N]: Default,
+{
+    for (r, &w) in raw.items.as_slice().iter().zip(within) {
+        if w {
+            out.push(r.q);
+        }
     }
 }
 

@@ -1,6 +1,7 @@
 //! What the analytic solvers return ([`Solution`], [`Interval`]) and the
 //! costs they rank solutions by ([`Cost`]).
 
+use std::cmp::Ordering;
 use std::f64::consts::PI;
 
 use crate::error::{check_finite, check_length, Result};
@@ -333,24 +334,31 @@ impl Ranked for Solution {
 pub(crate) fn rank_in_place<T: Ranked>(items: &mut [T]) -> usize {
     items.sort_by(|a, b| {
         let (a, b) = (a.rank_key(), b.rank_key());
-        b.0.cmp(&a.0).then(a.1.total_cmp(&b.1))
+        rank_order((a.0, a.1), (b.0, b.1))
     });
     let mut kept = 0;
     for i in 0..items.len() {
         let q = items[i].rank_key().2;
-        let duplicate = items[..kept].iter().any(|o| {
-            o.rank_key()
-                .2
-                .iter()
-                .zip(q)
-                .all(|(a, b)| (a - b).abs() <= 1e-9)
-        });
+        let duplicate = items[..kept]
+            .iter()
+            .any(|o| same_solution(o.rank_key().2, q));
         if !duplicate {
             items.swap(kept, i);
             kept += 1;
         }
     }
     kept
+}
+
+/// The order of [`rank`]: within limits first, then by cost (keys
+/// `(within limits, cost)`).
+pub(crate) fn rank_order(a: (bool, f64), b: (bool, f64)) -> Ordering {
+    b.0.cmp(&a.0).then(a.1.total_cmp(&b.1))
+}
+
+/// Whether two solutions are one for [`rank`]: every joint within `1e-9`.
+pub(crate) fn same_solution(a: &[f64], b: &[f64]) -> bool {
+    a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9)
 }
 
 /// Sorts intervals and merges those that overlap or touch (within `1e-12`).

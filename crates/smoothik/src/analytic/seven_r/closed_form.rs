@@ -17,8 +17,9 @@ use super::family::Family7;
 use super::solve::wrist_out_of_reach;
 use super::solver::SevenR;
 use crate::analytic::closed_form::{
-    check_samples, continuity_end, finite_pose, follow_nearest, follows_to, within_nearest_first,
-    within_then_nearest, ClosedForm, Continuity, Resolution, SeedSet, MAX_SEEDS,
+    check_samples, continuity_end, finite_pose, follow_nearest, follows_to, push_within,
+    within_nearest_first, within_then_nearest, ClosedForm, Continuity, Resolution, SeedSet,
+    MAX_SEEDS,
 };
 use crate::analytic::solution::{check_goal, make_solution, Branch, Cost, Solution};
 use crate::analytic::subproblems::Few;
@@ -406,11 +407,7 @@ impl SevenRClosedForm {
                 let mut out = Few::<[f64; 7], 16>::default();
                 for f in [f0 + t * df, self.0.free_of(prev)] {
                     let (raw, within) = self.0.fitted(pose, f, prev);
-                    for (r, w) in raw.items.as_slice().iter().zip(within) {
-                        if w {
-                            out.push(r.q);
-                        }
-                    }
+                    push_within(&raw, &within, &mut out);
                 }
                 out
             },

@@ -22,7 +22,13 @@ pub struct Angle {
 }
 
 impl Angle {
-    /// `q` wrapped into `(-pi, pi]`, with its `sin_cos`.
+    /// `q` wrapped into `(-pi, pi]`, with its `sin_cos`: a free angle
+    /// taken from the hint. Cold and out of line, so that the compiler does
+    /// not compute it ahead of the branch that needs it (it did, at every
+    /// root and subproblem of the closed forms: 8 `fmod` and `sin_cos` per
+    /// UR5 pose, for the rare singular pose).
+    #[cold]
+    #[inline(never)]
     pub(super) fn of(q: f64) -> Angle {
         let q = wrap_angle(q);
         let (s, c) = q.sin_cos();
@@ -43,6 +49,41 @@ impl Angle {
 }
 
 impl Angle {
+    /// The direction `(c, s)` (any length, not zero) as [`Angle::of_cs`]
+    /// makes its unit pair, its angle not yet taken (`q` NaN until
+    /// [`Angle::resolved`]): the equations use only the pair, and `auto`'s
+    /// nearest solution takes the `atan2` of a candidate's last angles only
+    /// when the candidate can still be the nearest.
+    #[inline]
+    pub(super) fn of_cs_later(c: f64, s: f64) -> Angle {
+        let n = (c * c + s * s).sqrt();
+        Angle {
+            q: f64::NAN,
+            c: c / n,
+            s: s / n,
+        }
+    }
+
+    /// Whether `q` is still to be taken ([`Angle::of_cs_later`]).
+    #[inline]
+    pub(super) fn is_later(&self) -> bool {
+        self.q.is_nan()
+    }
+
+    /// The angle with `q` taken (`atan2` of the unit pair, in `(-pi, pi]`)
+    /// when it was left for later; itself otherwise.
+    #[inline]
+    pub(super) fn resolved(self) -> Angle {
+        if !self.is_later() {
+            return self;
+        }
+        let q = self.s.atan2(self.c);
+        Angle {
+            q: if q == -PI { PI } else { q },
+            ..self
+        }
+    }
+
     /// The angle `q` (any value within a turn of `(-pi, pi]`, wrapped into
     /// it) of the direction `(c, s)` (any length, not zero), known without
     /// `atan2`: the unit pair as [`Angle::of_cs`] makes it.
@@ -99,9 +140,9 @@ impl Axis {
     }
 
     /// The angle about the axis that turns `self.x` into (the part normal
-    /// to the axis of) `v`.
+    /// to the axis of) `v`, its `q` left for later ([`Angle::of_cs_later`]).
     #[inline]
     pub(super) fn angle_to(&self, v: &V3) -> Angle {
-        Angle::of_cs(self.x.dot(v), self.h.dot(&self.x.cross(v)))
+        Angle::of_cs_later(self.x.dot(v), self.h.dot(&self.x.cross(v)))
     }
 }

@@ -9,25 +9,24 @@ use std::sync::Arc;
 
 use super::family::FamilyName;
 use super::family::{recognise, Axes};
-use super::fast::Fast6;
+use super::fast::{Angle, Fast6};
 use super::proof::{check_closed_form, same_configuration, Attempt};
 use super::solve::RawSet;
 use crate::analytic::closed_form::{
-    continuity_end, finite_pose, follow_nearest, follows_to, within_nearest_first,
+    continuity_end, finite_pose, follow_nearest, follows_to, push_within, within_nearest_first,
     within_then_nearest, ClosedForm, Continuity, Resolution, SeedSet,
 };
 use crate::analytic::family::not_applicable;
-use crate::analytic::raw::{ranked, RankedRaw};
-use crate::analytic::solution::{check_goal, fit_angle, max_change, Cost, Solution};
+use crate::analytic::raw::RankedRaw;
+use crate::analytic::solution::{
+    check_goal, fit_angle, max_change, rank_order, same_solution, Solution,
+};
 use crate::analytic::subproblems::Few;
 use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
 use crate::model::{Model, Transform, LIMIT_TOLERANCE};
-
-/// Unit weights: the cost of a solution is its squared distance to the hint.
-const UNIT_WEIGHTS: [f64; 6] = [1.0; 6];
 
 /// Largest joint change between consecutive sub-poses \[rad\] accepted by
 /// [`ClosedForm::continuity`] as the same branch.
@@ -191,11 +190,46 @@ impl SixR {
         let hint = hint.unwrap_or(&middle);
         self.model.check_q(hint)?;
         let raw = self.solve_raw(goal, hint);
-        let cost = Cost::Weighted {
-            reference: hint,
-            weights: &UNIT_WEIGHTS,
-        };
-        Ok((ranked(&self.model, &raw, hint, &cost), raw.singular))
+        Ok((self.rank(&raw, hint), raw.singular))
+    }
+
+    /// `raw.ranked` for this arm: every solution fitted into the limits
+    /// nearest `hint` ([`Limits6::fit`], the same arithmetic), costed by its
+    /// squared distance to `hint` (the unit-weight
+    /// [`Cost::Weighted`](crate::analytic::Cost::Weighted); NaN
+    /// as infinite), ranked and deduplicated as `solution::rank` does
+    /// (within limits first, then by cost, stable; the first of solutions
+    /// within `1e-9` in every joint kept).
+    fn rank(&self, raw: &RawSet<6>, hint: &[f64]) -> Few<RankedRaw<6>, 8> {
+        let mut items = [RankedRaw::<6>::default(); 8];
+        let n = raw.items.len();
+        for (item, r) in items.iter_mut().zip(raw.items.as_slice()) {
+            let mut q = r.q;
+            let within_limits = self.limits.fit(&mut q, hint);
+            let cost = distance2(&q, hint);
+            *item = RankedRaw {
+                q,
+                within_limits,
+                cost: if cost.is_nan() { f64::INFINITY } else { cost },
+                branch: r.branch,
+            };
+        }
+        // `rank_in_place`'s order and deduplication, on indices (the rows
+        // are 72 bytes).
+        let mut order = [0usize, 1, 2, 3, 4, 5, 6, 7];
+        let key = |k: usize| (items[k].within_limits, items[k].cost);
+        order[..n].sort_by(|&a, &b| rank_order(key(a), key(b)));
+        let mut out = Few::<RankedRaw<6>, 8>::default();
+        for &k in &order[..n] {
+            let duplicate = out
+                .as_slice()
+                .iter()
+                .any(|o| same_solution(&o.q, &items[k].q));
+            if !duplicate {
+                out.push(items[k]);
+            }
+        }
+        out
     }
 
     /// The FK-confirmed within-limits solution nearest `q0` (squared joint
@@ -204,38 +238,89 @@ impl SixR {
     /// limits: the nearest of [`SixR::fitted`]'s within-limits solutions,
     /// with only the candidates tried in order of distance FK-confirmed (the
     /// one returned, and any nearer that fail). Allocation-free.
+    ///
+    /// A candidate's last angles (the `atan2` of two of them, the fit into
+    /// the limits) are taken only while it can still be the nearest: by the
+    /// lower bound of its distance from the angles already taken
+    /// ([`lower_bound`]), candidates are taken nearest bound first, and the
+    /// nearest taken one is confirmed once no bound left is below its
+    /// distance. The answer is that of ranking every candidate.
     pub(crate) fn nearest_within(&self, goal: &Transform, q0: &[f64]) -> Option<[f64; 6]> {
         let mut singular = false;
-        let found = self.fast.candidates(goal, q0, &mut singular);
+        let mut found = self.fast.candidates_later(goal, q0, &mut singular);
         if singular {
             return None;
         }
-        let distance2 =
-            |q: &[f64; 6]| -> f64 { q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum() };
-        // (distance, index) of the within-limits candidates, nearest
-        // first, and each candidate's fitted values.
-        let mut order = [(f64::INFINITY, 0usize); 8];
-        let mut fitted = [[0.0; 6]; 8];
-        let mut n = 0;
-        for (i, (angles, _)) in found.as_slice().iter().enumerate() {
-            fitted[i] = angles.map(|a| a.q);
-            if self.limits.fit(&mut fitted[i], q0) {
-                order[n] = (distance2(&fitted[i]), i);
-                n += 1;
+        let found = found.as_mut_slice();
+        let n = found.len();
+        // (cos, sin) of q0 at the angles left for later (the same for
+        // every candidate of a family), for their part of the bounds.
+        let mut unit0 = [(1.0, 0.0); 6];
+        if let Some((first, _)) = found.first() {
+            for ((u, a), &x) in unit0.iter_mut().zip(first).zip(q0) {
+                if a.is_later() {
+                    let (s, c) = x.sin_cos();
+                    *u = (c, s);
+                }
             }
         }
-        order[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
-        order[..n].iter().find_map(|&(_, i)| {
-            let angles = &found.as_slice()[i].0;
-            let mut q = self
-                .fast
-                .confirm_one(&self.model, &self.axes, goal, angles)?;
-            if q == angles.map(|a| a.q) {
-                // Confirmed as computed (not polished): fitted above.
-                return Some(fitted[i]);
+        // (lower bound, index), least first.
+        let mut bounds = [(0.0_f64, 0usize); 8];
+        for (i, (angles, _)) in found.iter().enumerate() {
+            bounds[i] = (lower_bound(angles, q0, &unit0), i);
+        }
+        bounds[..n].sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        // The candidates taken and within limits: (distance, index, fitted).
+        let mut taken = [(0.0_f64, 0usize, [0.0; 6]); 8];
+        let (mut n_taken, mut next) = (0, 0);
+        loop {
+            let nearest = (0..n_taken).min_by(|&a, &b| taken[a].0.total_cmp(&taken[b].0));
+            match nearest {
+                Some(k) if next == n || taken[k].0 <= bounds[next].0 => {
+                    let (_, i, fitted) = taken[k];
+                    n_taken -= 1;
+                    taken[k] = taken[n_taken];
+                    if let Some(q) = self.confirm_fitted(goal, q0, &found[i].0, fitted) {
+                        return Some(q);
+                    }
+                }
+                _ if next == n => return None,
+                _ => {
+                    let i = bounds[next].1;
+                    next += 1;
+                    let mut fitted = [0.0; 6];
+                    for (a, x) in found[i].0.iter_mut().zip(&mut fitted) {
+                        *a = a.resolved();
+                        *x = a.q;
+                    }
+                    if self.limits.fit(&mut fitted, q0) {
+                        taken[n_taken] = (distance2(&fitted, q0), i, fitted);
+                        n_taken += 1;
+                    }
+                }
             }
-            self.limits.fit(&mut q, q0).then_some(q)
-        })
+        }
+    }
+
+    /// The FK confirmation of the candidate `angles` of `goal`, fitted into
+    /// the limits nearest `q0` as `fitted`: `fitted` when it confirms as
+    /// computed, the polished values fitted again when the polish confirms
+    /// them within limits, else `None`.
+    fn confirm_fitted(
+        &self,
+        goal: &Transform,
+        q0: &[f64],
+        angles: &[Angle; 6],
+        fitted: [f64; 6],
+    ) -> Option<[f64; 6]> {
+        let mut q = self
+            .fast
+            .confirm_one(&self.model, &self.axes, goal, angles)?;
+        if q.iter().zip(angles).all(|(x, a)| *x == a.q) {
+            // Confirmed as computed (not polished).
+            return Some(fitted);
+        }
+        self.limits.fit(&mut q, q0).then_some(q)
     }
 
     /// The raw solutions fitted into the limits nearest `near`, without allocating.
@@ -247,6 +332,34 @@ impl SixR {
         }
         (raw, within)
     }
+}
+
+/// The squared joint distance between `q` and `q0`.
+fn distance2(q: &[f64; 6], q0: &[f64]) -> f64 {
+    q.iter().zip(q0).map(|(a, b)| (a - b) * (a - b)).sum()
+}
+
+/// A lower bound of [`distance2`] from `q0` of the candidate `angles`
+/// fitted into the limits, whatever whole turns the fit adds: per angle
+/// already taken, the square of its difference to the nearest whole turn;
+/// per angle left for later, the squared chord `|(cos, sin) - unit0|^2`
+/// (`unit0`: `q0`'s cosine and sine there), no longer than the arc; less a
+/// slack of `1e-12` for their rounding.
+fn lower_bound(angles: &[Angle; 6], q0: &[f64], unit0: &[(f64, f64); 6]) -> f64 {
+    const TURN: f64 = 2.0 * std::f64::consts::PI;
+    let mut sum = 0.0;
+    for ((a, &n), &(c0, s0)) in angles.iter().zip(q0).zip(unit0) {
+        sum += if a.is_later() {
+            (a.c - c0) * (a.c - c0) + (a.s - s0) * (a.s - s0)
+        } else {
+            let d = (a.q - n).abs();
+            // `as` truncates: the nearest whole number of turns, d >= 0.
+            let turns = (d / TURN + 0.5) as i64 as f64;
+            let r = (d - turns * TURN).abs();
+            r * r
+        };
+    }
+    (sum - 1e-12).max(0.0)
 }
 
 /// `SixR` as a [`ClosedForm`] (one per recognised model).
@@ -412,11 +525,7 @@ impl SixRClosedForm {
             |pose, prev, _| {
                 let (raw, within) = self.0.fitted(pose, prev);
                 let mut out = Few::<[f64; 6], 8>::default();
-                for (r, w) in raw.items.as_slice().iter().zip(within) {
-                    if w {
-                        out.push(r.q);
-                    }
-                }
+                push_within(&raw, &within, &mut out);
                 out
             },
         )

@@ -164,13 +164,13 @@ pub(super) fn labelled(
     out
 }
 
-/// Subproblem 1 about `axis`: the angle with `R p` closest to `q`, or the
-/// hint when free; sets `singular` near the free case (as
-/// [`sp1_or`](super::solve::sp1_or)).
+/// Subproblem 1 about `axis`: the angle with `R p` closest to `q` (its `q`
+/// left for later: [`Angle::of_cs_later`]), or the hint when free; sets
+/// `singular` near the free case (as [`sp1_or`](super::solve::sp1_or)).
 #[inline]
 pub(super) fn sp1(axis: &Axis, p: &V3, q: &V3, hint: f64, singular: &mut bool) -> Angle {
     match sp1_terms(&axis.h, p, q, singular) {
-        Some((c, s)) => Angle::of_cs(c, s),
+        Some((c, s)) => Angle::of_cs_later(c, s),
         None => Angle::of(hint),
     }
 }
@@ -331,6 +331,24 @@ impl Fast6 {
     /// free angles from `hint` (6 values, rad); sets `singular` as
     /// [`Fast6::solve`] does.
     pub fn candidates(&self, goal: &Transform, hint: &[f64], singular: &mut bool) -> Found {
+        let mut found = self.candidates_later(goal, hint, singular);
+        for (angles, _) in found.as_mut_slice() {
+            for a in angles.iter_mut() {
+                *a = a.resolved();
+            }
+        }
+        found
+    }
+
+    /// [`Fast6::candidates`] with the angles that only one candidate has
+    /// (UR: `q2`, `q4`; spherical wrist: `q4`, `q6`) left for later
+    /// ([`Angle::of_cs_later`]; the shared ones taken).
+    pub(super) fn candidates_later(
+        &self,
+        goal: &Transform,
+        hint: &[f64],
+        singular: &mut bool,
+    ) -> Found {
         let mut found = Found::default();
         let e = goal * self.home_inv;
         match self.family {

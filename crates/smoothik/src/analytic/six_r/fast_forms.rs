@@ -34,7 +34,7 @@ impl Fast6 {
             let q5s = roots_fixed(k5, r1_hp.dot(&rg_h6) - c5);
             for &(q5, wrist) in labelled(q5s, hint[4], s).as_slice() {
                 let u = a[4].apply_inv(&q5, &hp);
-                let q6 = sp1(&a[5], &v, &u, hint[5], s);
+                let q6 = sp1(&a[5], &v, &u, hint[5], s).resolved();
                 // R_234 y = R_1^T R_g R_6^T R_5^T y.
                 let r234 = |y: &V3| {
                     let y = a[5].apply_inv(&q6, &a[4].apply_inv(&q5, y));
@@ -69,7 +69,7 @@ impl Fast6 {
             let v = (a[2].o - sh) + a[2].apply(&q3, &(wc - a[2].o));
             let (a2, b2, c2) = sp4_terms(&a[0].h, &a[1].h, &v);
             for &(q2, shoulder) in labelled(roots(a2, b2, h0z - c2), hint[1], s).as_slice() {
-                let q1 = sp1(&a[0], &a[1].apply(&q2, &v), &z, hint[0], s);
+                let q1 = sp1(&a[0], &a[1].apply(&q2, &v), &z, hint[0], s).resolved();
                 // R_w y = (R_1 R_2 R_3)^T y.
                 let rw = |y: &V3| {
                     let y = a[1].apply_inv(&q2, &a[0].apply_inv(&q1, y));
