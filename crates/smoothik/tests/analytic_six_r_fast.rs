@@ -5,7 +5,8 @@
 //! the same count next to the wrist singularity),
 //! on every 6R arm of a family (built-ins, the real UR5 URDF, in other
 //! frames), including poses at the wrist singularity and unreachable ones;
-//! `auto`'s closed-form answer is the nearest within-limits solution.
+//! `auto`'s closed-form answer is the nearest within-limits solution, from
+//! starts within the limits and whole turns away.
 
 mod analytic_common;
 
@@ -105,38 +106,70 @@ fn distance2(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
 }
 
+/// `auto`'s closed-form answer (`ClosedForm::nearest_exact`, which takes
+/// only the candidates whose lower bound can still win, and FK-confirms only
+/// those it tries) is the within-limits solution of the full solve nearest
+/// `q0`, and reaches the goal.
+fn check_nearest(m: &Model, q: &[f64], q0: &[f64]) -> Result<(), TestCaseError> {
+    let solver = SixR::new(m).unwrap();
+    let family = closed_form_for(m).unwrap();
+    let goal = tool_pose(m, q);
+    let all = solver.solve(&goal, Some(q0)).unwrap();
+    let best = all
+        .solutions
+        .iter()
+        .filter(|s| s.within_limits)
+        .map(|s| distance2(&s.q, q0))
+        .min_by(f64::total_cmp);
+    let mut out = [0.0; 6];
+    let got = family.nearest_exact(&Goal::Pose(goal), q0, &mut out);
+    if all.singular {
+        prop_assert!(!got, "{}: a singular pose is left to the search", m.name());
+        return Ok(());
+    }
+    prop_assert_eq!(got, best.is_some(), "{}", m.name());
+    if let Some(d) = best {
+        prop_assert!(
+            (distance2(&out, q0) - d).abs() <= 1e-9 * (1.0 + d),
+            "{}",
+            m.name()
+        );
+        prop_assert!(m.within_limits(&out, 0.0), "{}", m.name());
+        let (dp, dr) = error(m, &out, &goal);
+        prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// `auto`'s closed-form answer (`ClosedForm::nearest_exact`, which
-    /// FK-confirms only the candidates it tries) is the within-limits
-    /// solution of the full solve nearest `q0`, and reaches the goal.
+    /// From a start within the limits.
     #[test]
     fn nearest_exact_is_the_nearest_within_limits_solution(
         u in prop::collection::vec(0.0..1.0f64, 6),
         v in prop::collection::vec(0.0..1.0f64, 6),
     ) {
         for m in arms() {
-            let solver = SixR::new(&m).unwrap();
-            let family = closed_form_for(&m).unwrap();
-            let (q, q0) = (config(&m, &u), config(&m, &v));
-            let goal = tool_pose(&m, &q);
-            let all = solver.solve(&goal, Some(&q0)).unwrap();
-            let best = all.solutions.iter().filter(|s| s.within_limits)
-                .map(|s| distance2(&s.q, &q0)).min_by(f64::total_cmp);
-            let mut out = [0.0; 6];
-            let got = family.nearest_exact(&Goal::Pose(goal), &q0, &mut out);
-            if all.singular {
-                prop_assert!(!got, "{}: a singular pose is left to the search", m.name());
-                continue;
+            check_nearest(&m, &config(&m, &u), &config(&m, &v))?;
+        }
+    }
+
+    /// From a start whole turns away (outside the limits too): the lower
+    /// bounds count a difference to the nearest whole turn, the fit moves by
+    /// whole turns into the limits.
+    #[test]
+    fn nearest_exact_from_a_start_turns_away(
+        u in prop::collection::vec(0.0..1.0f64, 6),
+        v in prop::collection::vec(0.0..1.0f64, 6),
+        turns in prop::collection::vec(-2i32..=2, 6),
+    ) {
+        for m in arms() {
+            let mut q0 = config(&m, &v);
+            for (x, k) in q0.iter_mut().zip(&turns) {
+                *x += f64::from(*k) * std::f64::consts::TAU;
             }
-            prop_assert_eq!(got, best.is_some(), "{}", m.name());
-            if let Some(d) = best {
-                prop_assert!((distance2(&out, &q0) - d).abs() <= 1e-9 * (1.0 + d), "{}", m.name());
-                prop_assert!(m.within_limits(&out, 0.0), "{}", m.name());
-                let (dp, dr) = error(&m, &out, &goal);
-                prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
-            }
+            check_nearest(&m, &config(&m, &u), &q0)?;
         }
     }
 }
