@@ -50,6 +50,18 @@ fn same_sets(a: &RawSet<6>, b: &RawSet<6>, tol: f64) -> bool {
         })
 }
 
+/// Whether each solution of `a` has a partner in `b` with angles within
+/// `tol`, whatever its branch label (at the singular wrist the two wrist
+/// labels of one configuration are a matter of rounding).
+fn covered(a: &RawSet<6>, b: &RawSet<6>, tol: f64) -> bool {
+    a.items.as_slice().iter().all(|x| {
+        b.items
+            .as_slice()
+            .iter()
+            .any(|y| same_angles(&x.q, &y.q, tol))
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -72,33 +84,72 @@ proptest! {
         wrist in prop_oneof![Just(None), Just(Some(0.0)), (-1e-6..1e-6f64).prop_map(Some)],
         far in prop::bool::weighted(0.1),
     ) {
-        for m in arms() {
-            let solver = SixR::new(&m).unwrap();
-            let mut q = config(&m, &u);
-            if let Some(w) = wrist {
-                q[4] = w;
-            }
-            let mut goal = tool_pose(&m, &q);
-            if far {
-                goal.translation.vector.x += 5.0;
-            }
-            let fast = solver.solve_raw(&goal, &q);
-            let reference = solve_raw(solver.axes(), &m, &goal, &q);
-            // Near the wrist singularity the solutions are ill-conditioned
-            // (rounding moves them by ~1e-5): the same count there, the
-            // same solutions elsewhere.
-            if wrist.is_none() || wrist == Some(0.0) {
-                prop_assert!(same_sets(&fast, &reference, 1e-9), "{}: {fast:?} vs {reference:?}", m.name());
+        check_fast_against_reference(&u, wrist, far)?;
+    }
+}
+
+/// The fast path's solutions against the reference's for the arm
+/// configuration `u` (fractions of the ranges), the wrist joint set to
+/// `wrist` when given, the goal moved 5 m away when `far`.
+fn check_fast_against_reference(
+    u: &[f64],
+    wrist: Option<f64>,
+    far: bool,
+) -> Result<(), TestCaseError> {
+    for m in arms() {
+        let solver = SixR::new(&m).unwrap();
+        let mut q = config(&m, u);
+        if let Some(w) = wrist {
+            q[4] = w;
+        }
+        let mut goal = tool_pose(&m, &q);
+        if far {
+            goal.translation.vector.x += 5.0;
+        }
+        let fast = solver.solve_raw(&goal, &q);
+        let reference = solve_raw(solver.axes(), &m, &goal, &q);
+        // Near the wrist singularity the solutions are ill-conditioned
+        // (rounding moves them by ~1e-5): the same count there, the
+        // same solutions elsewhere. Within 1e-6 rad of it the two
+        // implementations may round to opposite sides of the singular
+        // test (u = [0.2676, 0.8716, 0, ..], wrist = 1.43e-7: one says
+        // singular and leaves out the branches at the singular wrist);
+        // the set flagged singular is then a subset of the other.
+        if wrist.is_none() || wrist == Some(0.0) {
+            prop_assert!(
+                same_sets(&fast, &reference, 1e-9),
+                "{}: {fast:?} vs {reference:?}",
+                m.name()
+            );
+        } else if fast.singular == reference.singular {
+            prop_assert_eq!(fast.items.len(), reference.items.len(), "{}", m.name());
+        } else {
+            let (sub, sup) = if fast.singular {
+                (&fast, &reference)
             } else {
-                prop_assert_eq!(fast.items.len(), reference.items.len(), "{}", m.name());
-            }
-            prop_assert_eq!(fast.items.is_empty(), far);
-            for s in fast.items.as_slice() {
-                let (dp, dr) = error(&m, &s.q, &goal);
-                prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
-            }
+                (&reference, &fast)
+            };
+            prop_assert!(
+                covered(sub, sup, 1e-5),
+                "{}: {fast:?} vs {reference:?}",
+                m.name()
+            );
+        }
+        prop_assert_eq!(fast.items.is_empty(), far);
+        for s in fast.items.as_slice() {
+            let (dp, dr) = error(&m, &s.q, &goal);
+            prop_assert!(dp <= 1e-10 && dr <= 1e-10, "{}: {dp:e} {dr:e}", m.name());
         }
     }
+    Ok(())
+}
+
+/// The input on which the two implementations round to opposite sides of
+/// the singular-wrist test (found by the property above).
+#[test]
+fn the_sides_of_the_singular_wrist_test_may_differ() {
+    let u = [0.26757877467402574, 0.8715682273592075, 0.0, 0.0, 0.0, 0.0];
+    check_fast_against_reference(&u, Some(1.425789973306196e-7), false).unwrap();
 }
 
 /// Squared joint distance.
