@@ -20,8 +20,9 @@ Sources (test dependencies, scripts/setup-venv.sh):
 
 Run: ``python benchmarks/fit_builtin_proxies.py`` (about a minute); the
 shipped UR5 file is ``--k 24 ur5`` (with k = 10 its base and upper-arm
-covers overlap in nearly every configuration). The files
-say what they were fitted from (package, version, file, k, margin).
+covers overlap in nearly every configuration; its forearm and wrists take
+k = 48, ``Source.link_k``). The files say what they were fitted from
+(package, version, file, k per link, margin).
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from __future__ import annotations
 import argparse
 import importlib.metadata
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -59,6 +60,7 @@ class Source:
     tip: str
     links: list[str]
     title: str
+    link_k: dict[str, int] = field(default_factory=dict)  # spheres per mesh, where not --k
 
 
 def sources() -> list[Source]:
@@ -90,6 +92,10 @@ def sources() -> list[Source]:
                 "wrist_3_link",
             ],
             "Universal Robots UR5 (built-in, standard DH)",
+            # The forearm and wrist pairs decide most false positives; k = 48
+            # halves forearm-wrist_2's (docs/collision.md). The base, shoulder
+            # and upper arm keep k = 24 (--k 24).
+            {link: 48 for link in ("forearm_link", "wrist_1_link", "wrist_2_link", "wrist_3_link")},
         ),
         Source(
             "iiwa14",
@@ -162,9 +168,10 @@ def proxy_yaml(
         f"# {src.title}.",
         "# Spheres fitted by benchmarks/fit_builtin_proxies.py to the collision meshes of",
         f"# {src.package} {version}, {src.urdf.relative_to(src.urdf.parents[2])},",
-        f"# k = {k} spheres per mesh, margin = {MARGIN} m. Every point within the margin of",
-        "# each mesh surface lies in its spheres (proven per triangle); link offsets on",
-        "# the DH frames found by FK comparison with the URDF (docs/collision.md).",
+        f"# k = {k} spheres per mesh (or as noted per link), margin = {MARGIN} m. Every",
+        "# point within the margin of each mesh surface lies in its spheres (proven per",
+        "# triangle); link offsets on the DH frames found by FK comparison with the",
+        "# URDF (docs/collision.md).",
         *[f"#   {n}" for n in notes],
         f"robot: {src.robot}",
         "links:",
@@ -191,15 +198,17 @@ def proxy_yaml(
     return "\n".join(lines) + "\n"
 
 
-def fit_robot(src: Source, k: int = K) -> str:
-    """The proxy file of one robot."""
+def fit_robot(src: Source, k: int = K, link_k: dict[str, int] | None = None) -> str:
+    """The proxy file of one robot: ``k`` spheres per mesh, or ``link_k[link]``
+    for the links named there."""
+    link_k = {**src.link_k, **(link_k or {})}
     doc = read_urdf_collision(src.urdf)
     robot = sik.robots.load(src.robot)
     _, placements = link_offsets(robot, doc, src.tip, src.links)
     spheres, notes = {}, []
     for link in src.links:
-        spheres[link], n = fit_link_spheres(doc.geoms[link], k, MARGIN)
-        notes += [f"{link}: {x}" for x in n]
+        spheres[link], n = fit_link_spheres(doc.geoms[link], link_k.get(link, k), MARGIN)
+        notes += [f"{link}: k = {link_k.get(link, k)}, {x}" for x in n]
     moving = [j for j in chain_joints(doc, src.tip) if j.kind != "fixed"]
     limits = {j.name: tuple(robot.limits[i]) for i, j in enumerate(moving)}
     never = certify_never(doc, src.links, {p.name: p.parent for p in placements}, limits)

@@ -10,6 +10,7 @@ use nalgebra::{Point3, Vector3};
 use super::bvh::Bvh;
 use super::bvh::PASS_MAX;
 use super::element::Local;
+use super::groups::{group_spheres, SphereGroup};
 use crate::collision::acm::pair_key;
 use crate::collision::model::CollisionModel;
 use crate::collision::scene::{Geometry, Scene};
@@ -40,6 +41,11 @@ pub(crate) struct RobotLayout {
     pub sz: Vec<f64>,
     /// Per proxy: its radius (m).
     pub sr: Vec<f64>,
+    /// Per active link: its sphere groups' range in `groups` (`groups.rs`;
+    /// empty for a link of few spheres or with capsules).
+    pub group_range: Vec<(usize, usize)>,
+    /// The sphere groups of every such link, each over consecutive proxies.
+    pub groups: Vec<SphereGroup>,
     /// Per active link and joint `k`: a bound, valid in every
     /// configuration, on the speed of any point of the link's proxies per
     /// unit speed of joint `k`'s value [m/rad or 1] (0 for joints that do
@@ -63,6 +69,8 @@ impl RobotLayout {
             sy: Vec::new(),
             sz: Vec::new(),
             sr: Vec::new(),
+            group_range: Vec::new(),
+            groups: Vec::new(),
             lever: Vec::new(),
             n_joints: model.n_joints(),
         };
@@ -73,6 +81,15 @@ impl RobotLayout {
             }
             let start = out.proxies.len();
             out.proxies.extend(link.proxies_in_frame());
+            let spheres_only = out.proxies[start..]
+                .iter()
+                .all(|p| matches!(p, Proxy::Sphere { .. }));
+            let first_group = out.groups.len();
+            if spheres_only {
+                let groups = group_spheres(&mut out.proxies[start..], start);
+                out.groups.extend(groups);
+            }
+            out.group_range.push((first_group, out.groups.len()));
             let own = &out.proxies[start..];
             let (center, radius) = bounding_sphere(own);
             let far = own
@@ -96,11 +113,7 @@ impl RobotLayout {
             out.center.push(center);
             out.radius.push(radius);
             out.range.push((start, out.proxies.len()));
-            out.spheres_only.push(
-                out.proxies[start..]
-                    .iter()
-                    .all(|p| matches!(p, Proxy::Sphere { .. })),
-            );
+            out.spheres_only.push(spheres_only);
         }
         for p in &out.proxies {
             let (a, b) = p.ends();

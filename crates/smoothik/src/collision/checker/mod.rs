@@ -29,6 +29,7 @@ mod batch;
 mod boolean;
 mod bvh;
 mod element;
+mod groups;
 mod layout;
 mod nearest;
 mod search;

@@ -4,7 +4,9 @@
 //! the other side (its bounding sphere, or the ball about a world
 //! element's centre that holds it), so that only the few spheres that
 //! survive are moved to the world; squared distances where they decide,
-//! and a square root only for a candidate nearest pair.
+//! and a square root only for a candidate nearest pair. A link of many
+//! spheres is tested group by group (`groups.rs`): a group's spheres only
+//! when the ball holding them is near.
 //!
 //! Each answer is the one the general closed forms give on the same
 //! spheres (`tests/collision_checker_plain.rs` compares them on random
@@ -13,7 +15,9 @@
 use nalgebra::{Point3, Vector3};
 
 use super::element::{sphere_shape_closer, sphere_shape_distance};
+use super::layout::RobotLayout;
 use super::{Checker, CollisionWorkspace};
+use crate::model::Transform;
 
 impl Checker {
     /// Into `out`: the spheres of active link `l` that may be closer than
@@ -32,23 +36,24 @@ impl Checker {
     ) {
         let r = &self.robot;
         let f = &ws.kinematics.frames[r.frame[l]];
-        let (m, t) = (f.rotation.matrix(), f.translation.vector);
         let p = f.inverse_transform_point(c);
+        let world = (&mut ws.wx[..], &mut ws.wy[..], &mut ws.wz[..]);
         out.clear();
-        let (start, end) = r.range[l];
-        let local = r.sx[start..end]
-            .iter()
-            .zip(&r.sy[start..end])
-            .zip(&r.sz[start..end])
-            .zip(&r.sr[start..end]);
-        for (k, (((&x, &y), &z), &sr)) in (start..).zip(local) {
-            let reach = sr + radius + cut;
-            let (dx, dy, dz) = (x - p.x, y - p.y, z - p.z);
+        let (g0, g1) = r.group_range[l];
+        if g0 == g1 {
+            // Few spheres: the flat loop.
+            spheres_in_span(r, r.range[l], f, &p, radius + cut, world, out);
+            return;
+        }
+        let (wx, wy, wz) = world;
+        for g in &r.groups[g0..g1] {
+            // A group's ball holds its spheres: apart from the ball, every
+            // one of them is apart too.
+            let reach = g.r + radius + cut;
+            let (dx, dy, dz) = (g.x - p.x, g.y - p.y, g.z - p.z);
             if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
-                ws.wx[k] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
-                ws.wy[k] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
-                ws.wz[k] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
-                out.push(k as u32);
+                let world = (&mut *wx, &mut *wy, &mut *wz);
+                spheres_in_span(r, (g.start, g.end), f, &p, radius + cut, world, out);
             }
         }
     }
@@ -216,5 +221,37 @@ impl Checker {
         }
         ws.near_a = near;
         best
+    }
+}
+
+/// Into `out`: the spheres `start..end` (proxy indices) of one link whose
+/// centre is nearer to `p` (the link's frame) than their radius plus
+/// `reach`; each survivor's world centre (`f`: the link's frame in the
+/// world) is left in `world` (x, y, z arrays over the proxies).
+#[inline(always)]
+fn spheres_in_span(
+    r: &RobotLayout,
+    (start, end): (usize, usize),
+    f: &Transform,
+    p: &Point3<f64>,
+    reach: f64,
+    (wx, wy, wz): (&mut [f64], &mut [f64], &mut [f64]),
+    out: &mut Vec<u32>,
+) {
+    let (m, t) = (f.rotation.matrix(), &f.translation.vector);
+    let local = r.sx[start..end]
+        .iter()
+        .zip(&r.sy[start..end])
+        .zip(&r.sz[start..end])
+        .zip(&r.sr[start..end]);
+    for (k, (((&x, &y), &z), &sr)) in (start..).zip(local) {
+        let reach = sr + reach;
+        let (dx, dy, dz) = (x - p.x, y - p.y, z - p.z);
+        if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
+            wx[k] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
+            wy[k] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
+            wz[k] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
+            out.push(k as u32);
+        }
     }
 }
