@@ -20,7 +20,7 @@ proxies and in collision by the meshes; a false positive the reverse.
 Run: ``python benchmarks/proxy_quality.py --configs 100000`` (minutes per
 robot on 2 cores; ``--no-floor``: self-collision alone, what a plain
 ``robot.ik`` checks by default); the figures go to docs/collision.md by hand. The fast
-guard is tests/test_collision_mesh_quality.py (a few hundred configurations).
+guard is tests/test_collision_mesh_builtin.py (a few hundred configurations).
 """
 
 from __future__ import annotations

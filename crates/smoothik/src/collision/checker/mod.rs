@@ -111,6 +111,8 @@ pub struct CollisionWorkspace {
     /// Sphere indices near the other side of a pair (scratch).
     near_a: Vec<u32>,
     near_b: Vec<u32>,
+    /// The last sphere filter's survivors by group (`spheres.rs`).
+    spans: Vec<spheres::Span>,
 }
 
 impl Checker {
@@ -160,6 +162,7 @@ impl Checker {
             wz: vec![0.0; self.robot.proxies.len()],
             near_a: Vec::with_capacity(self.robot.proxies.len()),
             near_b: Vec::with_capacity(self.robot.proxies.len()),
+            spans: Vec::with_capacity(self.robot.groups.len() + 1),
         }
     }
 

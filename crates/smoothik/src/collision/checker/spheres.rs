@@ -39,9 +39,10 @@ impl Checker {
         let p = f.inverse_transform_point(c);
         let world = (&mut ws.wx[..], &mut ws.wy[..], &mut ws.wz[..]);
         out.clear();
+        ws.spans.clear();
         let (g0, g1) = r.group_range[l];
         if g0 == g1 {
-            // Few spheres: the flat loop.
+            // Few spheres: the flat loop (and no spans).
             spheres_in_span(r, r.range[l], f, &p, radius + cut, world, out);
             return;
         }
@@ -52,8 +53,18 @@ impl Checker {
             let reach = g.r + radius + cut;
             let (dx, dy, dz) = (g.x - p.x, g.y - p.y, g.z - p.z);
             if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
+                let lo = out.len() as u32;
                 let world = (&mut *wx, &mut *wy, &mut *wz);
                 spheres_in_span(r, (g.start, g.end), f, &p, radius + cut, world, out);
+                if out.len() as u32 > lo {
+                    let c = (f * Point3::new(g.x, g.y, g.z)).coords;
+                    ws.spans.push(Span {
+                        c,
+                        r: g.r,
+                        lo,
+                        hi: out.len() as u32,
+                    });
+                }
             }
         }
     }
@@ -115,15 +126,39 @@ impl Checker {
             near_j.clear();
         }
         let sr = &self.robot.sr;
-        let hit = near_i.iter().any(|&a| {
-            let a = a as usize;
-            near_j.iter().any(|&b| {
-                let b = b as usize;
-                let reach = sr[a] + sr[b] + limit;
-                let d = Self::sphere_center(ws, a) - Self::sphere_center(ws, b);
-                reach > 0.0 && d.norm_squared() < reach * reach
+        let flat = self.robot.group_range[j].0 == self.robot.group_range[j].1;
+        let hit = if flat {
+            // Link j's one span is its bounding ball, which every sphere
+            // of near_i already meets.
+            near_i.iter().any(|&a| {
+                let a = a as usize;
+                let ca = Self::sphere_center(ws, a);
+                near_j.iter().any(|&b| {
+                    let b = b as usize;
+                    let reach = sr[a] + sr[b] + limit;
+                    let d = ca - Self::sphere_center(ws, b);
+                    reach > 0.0 && d.norm_squared() < reach * reach
+                })
             })
-        });
+        } else {
+            // `ws.spans`: link j's survivors by group, each with its ball.
+            near_i.iter().any(|&a| {
+                let a = a as usize;
+                let ca = Self::sphere_center(ws, a);
+                ws.spans.iter().any(|g| {
+                    let reach = sr[a] + g.r + limit;
+                    if !(reach > 0.0 && (ca - g.c).norm_squared() < reach * reach) {
+                        return false;
+                    }
+                    near_j[g.lo as usize..g.hi as usize].iter().any(|&b| {
+                        let b = b as usize;
+                        let reach = sr[a] + sr[b] + limit;
+                        let d = ca - Self::sphere_center(ws, b);
+                        reach > 0.0 && d.norm_squared() < reach * reach
+                    })
+                })
+            })
+        };
         (ws.near_a, ws.near_b) = (near_i, near_j);
         hit
     }
@@ -172,19 +207,36 @@ impl Checker {
             near_j.clear();
         }
         let sr = &self.robot.sr;
+        // A link without groups: one span, held by its bounding sphere
+        // (which prunes as `cut` shrinks).
+        let all = [Span {
+            c: ws.centers[j].coords,
+            r: self.robot.radius[j],
+            lo: 0,
+            hi: near_j.len() as u32,
+        }];
+        let flat = self.robot.group_range[j].0 == self.robot.group_range[j].1;
+        let spans: &[Span] = if flat { &all } else { &ws.spans };
         let mut best = None;
         for &a in &near_i {
             let a = a as usize;
             let ca = Self::sphere_center(ws, a);
-            for &b in &near_j {
-                let b = b as usize;
-                let reach = sr[a] + sr[b] + cut;
-                let d2 = (ca - Self::sphere_center(ws, b)).norm_squared();
-                if reach > 0.0 && d2 < reach * reach {
-                    let d = d2.sqrt() - sr[a] - sr[b];
-                    if d < cut {
-                        cut = d;
-                        best = Some((d, a, b));
+            // Link j's survivors by group, each with its ball.
+            for g in spans {
+                let reach = sr[a] + g.r + cut;
+                if !(reach > 0.0 && (ca - g.c).norm_squared() < reach * reach) {
+                    continue;
+                }
+                for &b in &near_j[g.lo as usize..g.hi as usize] {
+                    let b = b as usize;
+                    let reach = sr[a] + sr[b] + cut;
+                    let d2 = (ca - Self::sphere_center(ws, b)).norm_squared();
+                    if reach > 0.0 && d2 < reach * reach {
+                        let d = d2.sqrt() - sr[a] - sr[b];
+                        if d < cut {
+                            cut = d;
+                            best = Some((d, a, b));
+                        }
                     }
                 }
             }
@@ -254,4 +306,14 @@ fn spheres_in_span(
             out.push(k as u32);
         }
     }
+}
+
+/// Some spheres of one link that survived a filter, `lo..hi` in its list of
+/// survivors, and a ball that holds them (world frame, m): their group's.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Span {
+    c: Vector3<f64>,
+    r: f64,
+    lo: u32,
+    hi: u32,
 }
