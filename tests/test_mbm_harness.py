@@ -407,6 +407,8 @@ def test_the_collision_ik_signatures_are_found_by_trying():
     solver.prepare(case)
     answer = solver.solve(case)
     assert scene_robot.calls[-1]["scene"] is case.scene and answer.q is not None
+    assert answer.distance is None  # measured on read, after the timing
+    solver.read_distance(answer)
     assert answer.distance == 0.01 and answer.calls == 1
 
 
