@@ -1,7 +1,8 @@
 """Per-call cost of the Python API: FK and Jacobian of the WAM and the Panda,
 the binding overhead (a property read, a no-op-ish call), the analytic solver
 on the UR5 (``analytic.solve``, with every ``s.q`` read, and
-``analytic.solve_array``) and `auto` on the Panda, iiwa and UR5, and, when
+``analytic.solve_array``) and `auto` on the Panda, iiwa and UR5 (with the
+default self-collision check and with ``self_collision=False``), and, when
 ``eaik`` imports (the temporary venv of benchmarks/peers/, see
 benchmarks/python_calls_results.md), EAIK's ``IK`` on the same UR5 goals from
 the same URDF (tests/data/urdf/ur5, ended at wrist_3_link as EAIK ends it).
@@ -87,9 +88,10 @@ def main() -> None:
             print(f"| {name} | {label} | {per_call_us(fn):.2f} |")
     ur5 = sik.robots.ur5()
     poses = goals(ur5)
-    med, fast, answers = median_us(lambda p: sik.analytic.solve(ur5, p), poses)
-    count = np.mean([len(a) for a in answers])
-    print(f"| ur5 | analytic.solve ({count:.2f} solutions) | {med:.2f}; {fast:.2f} |")
+    for label, kw in [("", {}), (", self_collision=False", {"self_collision": False})]:
+        med, fast, answers = median_us(lambda p, kw=kw: sik.analytic.solve(ur5, p, **kw), poses)
+        count = np.mean([len(a) for a in answers])
+        print(f"| ur5 | analytic.solve{label} ({count:.2f} solutions) | {med:.2f}; {fast:.2f} |")
     med, fast, _ = median_us(lambda p: [s.q for s in sik.analytic.solve(ur5, p)], poses)
     print(f"| ur5 | analytic.solve and every s.q | {med:.2f}; {fast:.2f} |")
     med, fast, _ = median_us(lambda p: sik.analytic.solve_array(ur5, p), poses)
@@ -97,9 +99,12 @@ def main() -> None:
     for name in ["panda", "iiwa14", "ur5"]:
         robot = sik.robots.load(name)
         poses = goals(robot)
-        med, fast, answers = median_us(robot.ik, poses)
-        valid = 100.0 * np.mean([r.converged and r.within_limits for r in answers])
-        print(f"| {name} | ik (auto, {valid:.1f} % valid) | {med:.2f}; {fast:.2f} |")
+        # The default checks self-collision (every built-in has a collision
+        # model); self_collision=False is the kinematic solve alone.
+        for label, kw in [("", {}), (", self_collision=False", {"self_collision": False})]:
+            med, fast, answers = median_us(lambda p, r=robot, kw=kw: r.ik(p, **kw), poses)
+            valid = 100.0 * np.mean([r.converged and r.within_limits for r in answers])
+            print(f"| {name} | ik (auto{label}, {valid:.1f} % valid) | {med:.2f}; {fast:.2f} |")
     eaik_rows()
 
 

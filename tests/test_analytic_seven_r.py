@@ -38,7 +38,8 @@ def test_family_and_every_solution_matches_fk(name):
         q = rng.uniform(lo, hi)
         pose = robot.fk(q)
         free = sik.analytic.free_value(robot, q)
-        solutions = sik.analytic.solve(robot, pose, free=free, hint=q)
+        # Every kinematic solution (the default also filters self-collision).
+        solutions = sik.analytic.solve(robot, pose, free=free, hint=q, self_collision=False)
         assert 1 <= len(solutions) <= 8
         for s in solutions:
             assert np.allclose(robot.fk(s.q), pose, atol=1e-10)
@@ -46,7 +47,7 @@ def test_family_and_every_solution_matches_fk(name):
         wrapped = [np.angle(np.exp(1j * (s.q - q))) for s in solutions]
         assert any(np.abs(w).max() < 1e-6 for w in wrapped)
         # free=None takes the hint's own free value.
-        again = sik.analytic.solve(robot, pose, hint=q)
+        again = sik.analytic.solve(robot, pose, hint=q, self_collision=False)
         assert len(again) == len(solutions)
 
 

@@ -37,7 +37,8 @@ def random_poses(robot, seed, n=20):
 def test_every_solution_matches_fk_and_contains_the_original(name):
     robot = sik.robots.load(name)
     for q, pose in random_poses(robot, seed=3):
-        solutions = sik.analytic.solve(robot, pose, hint=q)
+        # Every kinematic solution (the default also filters self-collision).
+        solutions = sik.analytic.solve(robot, pose, hint=q, self_collision=False)
         assert 1 <= len(solutions) <= 8
         for s in solutions:
             assert np.allclose(robot.fk(s.q), pose, atol=1e-10)
@@ -51,7 +52,9 @@ def test_solve_array_holds_the_solutions_of_solve_in_order(name):
     hints = random_poses(robot, seed=6)
     for (q, pose), (hint, _) in zip(random_poses(robot, seed=5), hints, strict=True):
         free = sik.analytic.free_value(robot, q) if robot.dof == 7 else None
-        solutions = sik.analytic.solve(robot, pose, free=free, hint=hint)
+        # solve_array gives every kinematic solution: solve's without the
+        # default self-collision filter.
+        solutions = sik.analytic.solve(robot, pose, free=free, hint=hint, self_collision=False)
         qs, within = sik.analytic.solve_array(robot, pose, free=free, hint=hint)
         assert qs.shape == (len(solutions), robot.dof) and within.shape == (len(solutions),)
         assert within.dtype == np.bool_ and within.any()
@@ -83,18 +86,26 @@ def test_not_in_a_family_raises_with_the_reason():
 def test_auto_on_the_ur5_answers_with_the_nearest_within_limits_solution():
     """robot.ik (auto) on the UR5 answers in closed form (no iteration), with
     the within-limits solution of analytic.solve nearest the start; with
-    params analytic="seeds" it searches numerically and still converges."""
+    params analytic="seeds" it searches numerically and still converges. Both
+    with the default self-collision check (the nearest free solution, or
+    status "collision" when every one collides) and without it."""
     ur5 = sik.robots.ur5()
     rng = np.random.default_rng(4)
     lo, hi = ur5.limits[:, 0], ur5.limits[:, 1]
     for _ in range(20):
         q, q0 = rng.uniform(lo, hi), rng.uniform(lo, hi)
         pose = ur5.fk(q)
-        res = ur5.ik(pose, q0=q0)
-        assert res.converged and res.within_limits and res.iterations == 0
-        assert np.allclose(ur5.fk(res.q), pose, atol=1e-9)
-        within = [s.q for s in sik.analytic.solve(ur5, pose, hint=q0) if s.within_limits]
-        nearest = min(within, key=lambda s: float(np.sum((s - q0) ** 2)))
-        assert np.allclose(res.q, nearest, atol=1e-12)
-        numeric = ur5.ik(pose, q0=q0, params={"analytic": "seeds"})
+        for check in (False, None):
+            res = ur5.ik(pose, q0=q0, self_collision=check)
+            solutions = sik.analytic.solve(ur5, pose, hint=q0, self_collision=check)
+            within = [s.q for s in solutions if s.within_limits]
+            if not within:  # every within-limits solution self-collides
+                assert check is None and res.status == "collision" and res.distance < 0
+                continue
+            assert res.converged and res.within_limits and res.iterations == 0
+            assert np.allclose(ur5.fk(res.q), pose, atol=1e-9)
+            nearest = min(within, key=lambda s: float(np.sum((s - q0) ** 2)))
+            assert np.allclose(res.q, nearest, atol=1e-12)
+        params = {"analytic": "seeds"}
+        numeric = ur5.ik(pose, q0=q0, params=params, self_collision=False)
         assert numeric.converged and numeric.within_limits and numeric.iterations > 0

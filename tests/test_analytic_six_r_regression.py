@@ -38,6 +38,7 @@ def test_solutions_and_ik_equal_the_recorded_ones(name: str) -> None:
         assert q.shape == want.shape
         np.testing.assert_allclose(q, want, rtol=0, atol=1e-10)
         assert within.tolist() == case["within_hint"]
-        got = r.ik(pose, q0=hint)
+        # Recorded without collision checks (as the cargo side solves).
+        got = r.ik(pose, q0=hint, self_collision=False)
         assert got.status == case["ik_status"]
         np.testing.assert_allclose(got.q, case["ik_q"], rtol=0, atol=1e-10)

@@ -18,10 +18,12 @@ def goals_of(robot, rng, n):
 
 @pytest.mark.parametrize("name", ["panda", "iiwa14", "ur5", "wam"])
 def test_auto_solves_reachable_goals_within_limits(name, rng):
-    """`auto` returns, for every reachable pose, an answer within limits that FK confirms."""
+    """`auto` returns, for every reachable pose, an answer within limits that FK
+    confirms (kinematics alone: a random configuration's pose may have no
+    self-collision-free answer, tests/test_solve_collision.py has those)."""
     robot = sik.robots.load(name)
     goals = goals_of(robot, rng, 40)
-    res = robot.ik_batch(goals, method="auto")
+    res = robot.ik_batch(goals, method="auto", self_collision=False)
     assert len(res) == 40
     for i, T in enumerate(goals):
         pos, rot = robot.goal_distance(T, res.q[i])
@@ -93,13 +95,15 @@ def test_thesis_wam_trajectory_is_followed_smoothly():
 
 
 def test_recorded_hard_goals_are_reached():
-    """tests/data/auto_hard_goals.json (shared with cargo): every goal reached within limits."""
+    """tests/data/auto_hard_goals.json (shared with cargo): every goal reached
+    within limits (kinematics alone, as the cargo side solves)."""
     doc = json.loads((Path(__file__).parent / "data" / "auto_hard_goals.json").read_text())
     assert len(doc["cases"]) >= 32
     for case in doc["cases"]:
         robot = sik.robots.load(case["robot"])
         goal = robot.fk(np.array(case["q_goal"]))
-        res = robot.ik(goal, method="auto", q0=np.array(case["q0"]), params={"time_budget": 60.0})
+        q0, params = np.array(case["q0"]), {"time_budget": 60.0}
+        res = robot.ik(goal, method="auto", q0=q0, params=params, self_collision=False)
         assert res.converged and res.within_limits, (case["robot"], res)
         pos, rot = robot.goal_distance(goal, res.q)
         assert pos <= 1e-5 and rot <= 1e-4

@@ -45,9 +45,11 @@ def test_the_tolerance_passed_is_the_tolerance_used():
     """auto stops at a loose tolerance (earlier, fewer iterations) and honours a
     tight one; before, it could only tighten its built-in 1e-5 m / 1e-4 rad.
     The UR5's closed-form answer is exact whatever the tolerance, so the numeric
-    search is measured with analytic="seeds"."""
+    search is measured with analytic="seeds"; kinematics alone (random goals
+    may have no self-collision-free answer)."""
     ur5 = sik.robots.ur5()
     seeds = {**CAP, "analytic": "seeds"}
+    ur5 = ur5.with_collision(None)
     rng = np.random.default_rng(3)
     lo, hi = ur5.limits[:, 0], ur5.limits[:, 1]
     loose_iter = default_iter = looser = 0

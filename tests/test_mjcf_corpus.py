@@ -143,7 +143,9 @@ def assert_auto_reaches(corpus, suffix: str, tip: str, goals: int, rng) -> None:
             model, data, oracle.qpos_of(model, robot, q), chain.body, chain.site
         )
         pose_task = robot.dof >= 6
-        result = robot.ik(goal if pose_task else goal[:3, 3], method="auto")
+        # Reachability alone: the imported geoms are not what this tests.
+        target = goal if pose_task else goal[:3, 3]
+        result = robot.ik(target, method="auto", self_collision=False)
         assert result.converged, f"{suffix} {tip}: {result.status} at q = {list(q)}"
         reached = oracle.mujoco_pose(
             model, data, oracle.qpos_of(model, robot, result.q), chain.body, chain.site

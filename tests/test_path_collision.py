@@ -75,15 +75,15 @@ def ur5():
     return robot, q0
 
 
-def test_free_space_is_certified_with_self_collision_and_off_by_default(ur5):
+def test_free_space_is_certified_with_self_collision_on_by_default(ur5):
     robot, q0 = ur5
-    res = robot.ik_path(line(robot, q0), q0=q0, self_collision=True, time_budget=60.0)
+    # self_collision=None: on whenever the robot has a collision model, as in ik.
+    res = robot.ik_path(line(robot, q0), q0=q0, time_budget=60.0)
     assert res.certified is not None and res.certified.all()
     assert not res.reconfigurations and res.reached.all()
     assert (res.certificate_samples >= 1).all()
     check_certificates(robot, res, q0, [])
-    # self_collision=None without a scene: no check, as in ik.
-    plain = robot.ik_path(line(robot, q0), q0=q0)
+    plain = robot.ik_path(line(robot, q0), q0=q0, self_collision=False)
     assert plain.certified is None
 
 

@@ -53,13 +53,21 @@ def natural_goal(robot, q):
 @settings(max_examples=120, deadline=None)
 @given(robot_and_q(), robot_and_q())
 def test_auto_answers_are_confirmed_by_fk_within_limits(case, start):
-    """auto reaches FK of any configuration from a random start within limits (1e-5 m, 1e-4 rad)."""
+    """auto reaches FK of any configuration from a random start within limits (1e-5 m,
+    1e-4 rad) without collision checks; with the default self-collision check an
+    answer is free by the proxies, or its status is "collision" or "budget"."""
     robot, q = case
     _, q0 = start
     if len(q0) != robot.dof:
         q0 = robot.middle()
     goal, task = natural_goal(robot, q)
-    res = robot.ik(goal, method="auto", q0=q0, task=task)
+    checked = robot.ik(goal, method="auto", q0=q0, task=task)
+    if checked.converged and robot.collision is not None:
+        assert checked.distance >= 0.0 and not robot.in_collision(checked.q)
+    else:
+        # Met only in collision, or not met within the budget by free states.
+        assert checked.status in ("collision", "budget"), (robot.name, q, q0, checked)
+    res = robot.ik(goal, method="auto", q0=q0, task=task, self_collision=False)
     assert res.converged and res.within_limits, (robot.name, q, q0, res)
     T = robot.fk(res.q)
     assert np.linalg.norm(T[:3, 3] - robot.fk(q)[:3, 3]) <= 1e-5

@@ -27,6 +27,8 @@ def test_thesis_scenario(q0, goal, exp):
     """Each scenario outcome, asserted from the trace and re-checked by independent FK."""
     robot = sik.robots.load(CASES["robot"])
     tol = CASES["tol_position"]
+    # The thesis's scenarios have no obstacles and check no collisions (its
+    # planar arms' capsules overlap when an answer folds the arm).
     res = robot.ik(
         goal,
         method=exp["method"],
@@ -35,6 +37,7 @@ def test_thesis_scenario(q0, goal, exp):
         max_iter=CASES["max_iter"],
         trace=True,
         params=exp.get("params"),
+        self_collision=False,
     )
     trace = res.trace
     fk_error, _ = robot.goal_distance(goal, res.q)

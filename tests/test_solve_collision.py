@@ -160,7 +160,7 @@ def test_analytic_solve_keeps_exactly_the_free_branches():
     _, goals = goals_of(robot, 22, 10)
     dropped = 0
     for goal in goals:
-        every = sik.analytic.solve(robot, goal)
+        every = sik.analytic.solve(robot, goal, self_collision=False)
         free = sik.analytic.solve(robot, goal, scene=scene, self_collision=False)
         assert all(s.distance is None for s in every)
         expected = [s for s in every if world_distance(robot, s.q, boxes) >= 0.0]
@@ -221,16 +221,32 @@ def test_bad_input_is_refused_with_typed_errors():
     assert res.converged and res.distance >= 0.0
 
 
-def test_self_collision_is_on_with_a_scene_and_asked_for_without():
-    """self_collision=None checks the robot itself when a scene is given; without
-    a scene only self_collision=True checks (no distances otherwise)."""
+def test_self_collision_is_on_whenever_the_robot_has_a_collision_model():
+    """self_collision=None checks the robot itself whenever robot.collision is
+    set (issue 29's rule), with or without a scene, in every solver;
+    self_collision=False without a scene checks nothing (no distances), and a
+    robot without a collision model is never checked."""
     robot = sik.robots.panda()
     scene, _ = random_boxes(51, n=3)
     goal = robot.fk(robot.middle() + 0.2)
-    assert robot.ik(goal).distance is None
-    alone = robot.ik(goal, self_collision=True)
-    assert alone.converged and alone.distance >= 0.0
-    assert not robot.in_collision(alone.q)
+    plain = robot.ik(goal)
+    assert plain.converged and plain.distance is not None and plain.distance >= 0.0
+    assert plain.distance == pytest.approx(robot.distance(plain.q).distance)
+    assert not robot.in_collision(plain.q)
+    assert plain.start_distance == pytest.approx(robot.distance(robot.middle()).distance)
+    batch = robot.ik_batch(goal[None])
+    assert batch.converged.all() and np.isfinite(batch.distance).all()
+    traj = robot.ik_trajectory(goal[None])
+    assert traj.converged.all()
+    ur5 = sik.robots.ur5()
+    pose_ur5 = ur5.fk([0.3, -1.1, 1.4, -0.6, 1.2, 0.4])
+    every = sik.analytic.solve(ur5, pose_ur5, self_collision=False)
+    checked = sik.analytic.solve(ur5, pose_ur5)
+    assert all(s.distance is None for s in every)
+    free = [s.q for s in every if not ur5.in_collision(s.q)]
+    assert [s.q.tolist() for s in checked] == [q.tolist() for q in free]
+    assert all(s.distance >= 0.0 for s in checked)
+    assert robot.ik(goal, self_collision=False).distance is None
     with_scene = robot.ik(goal, scene=scene)
     assert with_scene.converged and not robot.in_collision(with_scene.q, scene)
     world_only = robot.ik(goal, scene=scene, self_collision=False)

@@ -80,7 +80,7 @@ class Robot:
         method. A pose on a chain with fewer than 6 joints is solved in the weighted
         least-squares sense (converged False when not met). Continuous joints come
         back in ``(q0 - pi, q0 + pi]``. With ``scene`` or self-collision
-        (``self_collision=None``: on with a scene when ``robot.collision`` is set), converged
+        (``self_collision=None``: on whenever ``robot.collision`` is set), converged
         also means collision-free by the proxies with clearance ``margin`` [m];
         ``res.distance`` / ``res.start_distance`` give the least signed distance
         less the margin, and a goal met only in collision ends as ``"collision"``."""

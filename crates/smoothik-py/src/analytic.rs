@@ -57,8 +57,8 @@ impl PySolution {
         let b = self.inner.branch;
         (b.elbow, b.shoulder, b.wrist)
     }
-    /// With collision checks (analytic.solve with scene= or
-    /// self_collision=True): the least signed distance at q over every
+    /// With collision checks (analytic.solve with a scene or
+    /// self-collision on, the default with a collision model): the least signed distance at q over every
     /// checked pair less the margin [m], >= 0 (only free solutions are
     /// returned); None without checks.
     #[getter]
@@ -146,11 +146,12 @@ fn solve_any(
 /// AnalyticNotApplicableError with the reason for a robot in no family.
 ///
 /// scene (a Scene, world frame), self_collision, margin (clearance [m]):
-/// with a scene or self_collision=True only the collision-free solutions
-/// are returned (by the proxies: every checked pair at least margin
-/// apart), in the same order, each with its distance (the least signed
-/// distance less the margin, >= 0). self_collision None is on when a scene
-/// is given and the robot has a collision model, as in Robot.ik.
+/// with a scene or self-collision checked only the collision-free
+/// solutions are returned (by the proxies: every checked pair at least
+/// margin apart), in the same order, each with its distance (the least
+/// signed distance less the margin, >= 0). self_collision None is on when
+/// the robot has a collision model (every built-in), as in Robot.ik:
+/// self_collision=False without a scene gives every kinematic solution.
 #[pyfunction(name = "analytic_solve")]
 #[pyo3(signature = (robot, goal, free=None, hint=None, scene=None, self_collision=None, margin=0.0))]
 pub fn solve(
@@ -167,18 +168,26 @@ pub fn solve(
     let Some(check) = check else {
         return Ok(wrap(solutions));
     };
-    let mut scratch = CollisionScratch::new();
-    let ws = scratch.workspace(&check);
-    Ok(solutions
-        .into_iter()
-        .filter_map(|inner| {
-            let d = check.distance(ws, &inner.q);
-            (d >= 0.0).then_some(PySolution {
-                inner,
-                distance: Some(d),
+    Ok(SCRATCH.with(|cell| {
+        let mut scratch = cell.borrow_mut();
+        let ws = scratch.workspace(&check);
+        solutions
+            .into_iter()
+            .filter_map(|inner| {
+                let d = check.distance(ws, &inner.q);
+                (d >= 0.0).then_some(PySolution {
+                    inner,
+                    distance: Some(d),
+                })
             })
-        })
-        .collect())
+            .collect()
+    }))
+}
+
+thread_local! {
+    /// analytic_solve's collision scratch: made once per thread and
+    /// robot (the robot's checker is cached), not per call.
+    static SCRATCH: RefCell<CollisionScratch> = RefCell::new(CollisionScratch::new());
 }
 
 /// analytic_solve_array's answer: every solution's q, shape (k, n), and

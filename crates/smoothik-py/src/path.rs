@@ -189,8 +189,8 @@ impl Robot {
     /// scene: every node collision-free and every continuous step certified
     /// collision-free with clearance margin [m] (an uncertifiable step is a
     /// reconfiguration with reason "collision"); self_collision: check the
-    /// robot's own links too (None: with a scene, when the robot has a
-    /// collision model, as `ik` decides).
+    /// robot's own links too (None: whenever the robot has a collision
+    /// model, as `ik` decides).
     #[pyo3(signature = (poses, q0=None, task=None, tol=1e-5, tol_orientation=1e-4, params=None, precision=1e-3, precision_orientation=1e-2, max_step=0.25, cost="path_length", weights=None, max_candidates=6, time_budget=None, candidate_budget=None, memory_limit=None, seed=0, threads=None, prove_minimum=false, self_motion=true, scene=None, self_collision=None, margin=0.0))]
     #[allow(clippy::too_many_arguments)]
     fn ik_path(
@@ -279,8 +279,8 @@ impl Robot {
 
 impl Robot {
     /// The checks of a path: with a scene or self-collision, else none.
-    /// self_collision=None follows `ik` (on with a scene when the robot has
-    /// a collision model; docs/collision.md says why not always); the check
+    /// self_collision=None follows `ik` (on whenever the robot has a
+    /// collision model, issue 29's rule); the check
     /// itself is the solves' (`solve_check`: the robot's cached checker, the
     /// margin's refusal).
     fn path_collision(

@@ -160,15 +160,13 @@ impl Robot {
     }
 
     /// The collision check of a solve (`scene=`, `self_collision=`,
-    /// `margin=` of `ik`, `ik_batch`, `ik_trajectory`, `analytic.solve`):
-    /// `self_collision` None is on when a scene is given and the robot has
-    /// a collision model (without a scene, only `self_collision=True`
-    /// checks: the fitted built-in proxies overlap in many random states
-    /// by pairs their ACMs keep, e.g. the UR5's base_link and
-    /// upper_arm_link in 1,999 of 2,000, so a default self check would
-    /// turn plain IK calls into `collision`); None when nothing is to be
-    /// checked. The robot's cached checker is shared (no copy); only
-    /// self-collision off with a scene compiles a checker of its own.
+    /// `margin=` of `ik`, `ik_batch`, `ik_trajectory`, `analytic.solve`),
+    /// by issue 29's rule: `self_collision` None is on whenever the robot
+    /// has a collision model (scene or not; the built-ins all have one);
+    /// None when nothing is to be checked (no scene and self-collision off
+    /// or no model). The robot's cached checker is shared (no copy, no
+    /// compilation per call); only self-collision off with a scene
+    /// compiles a checker of its own.
     ///
     /// Errors: a margin that is not finite; a scene or self_collision=True
     /// on a robot without a collision model (CollisionModelMismatchError).
@@ -178,7 +176,7 @@ impl Robot {
         self_collision: Option<bool>,
         margin: f64,
     ) -> PyResult<Option<CollisionCheck>> {
-        let self_on = self_collision.unwrap_or(scene.is_some() && self.collision.is_some());
+        let self_on = self_collision.unwrap_or(self.collision.is_some());
         if scene.is_none() && !self_on {
             if !margin.is_finite() {
                 // The same refusal as with checks.

@@ -445,8 +445,8 @@ impl Robot {
     /// {"gamma_max": 0.5}. position_weight / orientation_weight scale the task
     /// rows. Continuous (unbounded revolute) joints come back within half a
     /// turn of q0, in (q0 - pi, q0 + pi]. scene (a Scene, world frame),
-    /// self_collision (None: on when a scene is given and robot.collision
-    /// is set; True checks self-collision without a scene) and margin
+    /// self_collision (None: on whenever robot.collision is set, as on
+    /// every built-in; False checks the scene alone) and margin
     /// (clearance [m]): converged then also means collision-free by the
     /// proxies (every checked pair at least margin apart); res.distance is
     /// the least signed distance less the margin at q, res.start_distance

@@ -38,6 +38,7 @@ def solve_scenario(q0, goal, method: str, trace: bool = False):
     the scenarios (tolerance :data:`SCENARIO_TOL`, 1000 iterations)."""
     return robots.planar4r().ik(
         goal,
+        self_collision=False,
         method=method,
         q0=q0,
         task="planar_position",

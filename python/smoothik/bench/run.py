@@ -82,11 +82,14 @@ def within_turns(robot: Robot, q: np.ndarray) -> bool:
 def solve_one(
     robot: Robot, method: str, problem: Problem, settings: Settings, table: str
 ) -> Record:
-    """Solve ``problem`` with ``method`` (default parameters), timed alone."""
+    """Solve ``problem`` with ``method`` (default parameters), timed alone.
+    Kinematic, as in the thesis: no self-collision check (``self_collision=None``
+    would check it on every robot with a collision model)."""
     task = task_of(robot)
     start = time.perf_counter_ns()
     result = robot.ik(
         problem.goal,
+        self_collision=False,
         method=method,
         q0=problem.q0,
         task=task,

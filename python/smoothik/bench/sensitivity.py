@@ -121,6 +121,7 @@ def solve_cell(
     counts the answers that independent FK confirms (and that are within limits)."""
     result = robot.ik_batch(
         np.array([p.goal for p in problems]),
+        self_collision=False,
         q0=np.array([p.q0 for p in problems]),
         method=method,
         task=task_of(robot),

@@ -147,7 +147,13 @@ def secondary_rows(goals: int, seed: int) -> list[dict]:
             ("smooth + manipulability", {"secondary": "manipulability", "mu": SECONDARY_MU}),
         ):
             r = robot.ik_batch(
-                poses, q0=mid, method="smooth", task=task, params=params, max_iter=3000
+                poses,
+                q0=mid,
+                method="smooth",
+                task=task,
+                params=params,
+                max_iter=3000,
+                self_collision=False,
             )
             ok = np.asarray(r.converged)
             w = [robot.manipulability(x, task) for x in np.asarray(r.q)[ok]]

@@ -104,6 +104,7 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
     if method == "auto":
         path = robot.ik_trajectory(
             np.array(goals),
+            self_collision=False,
             q0=Q_START,
             method="auto",
             tol=settings.tol,
@@ -123,6 +124,7 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
     for T in goals:
         result = robot.ik(
             T,
+            self_collision=False,
             method=method,
             q0=q,
             task="pose",

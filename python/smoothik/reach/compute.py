@@ -184,10 +184,14 @@ def _solve(plan: Plan, goals, q0, robot, shard: int, threads, task=None, restart
     """``auto`` within limits on ``goals`` from ``q0``; returns ``(q (N, dof), solved (N,))``
     with solved = converged, within limits and both independent FK errors within tolerance."""
     p = plan.params
+    # Kinematic reachability, as the maps have always measured: without the
+    # solvers' default self-collision check (issue 29's scene-aware maps
+    # choose their own checks).
     res = robot.ik_batch(
         goals,
         q0=q0,
         method="auto",
+        self_collision=False,
         threads=threads,
         task=task or plan.task,
         tol=p.tol,
