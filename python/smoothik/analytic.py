@@ -16,15 +16,21 @@ True
 
 The 6R families are recognised from the joint axes (``robot.analytic_family``:
 ``"ur"`` for axes 2-4 parallel, ``"spherical_wrist"`` for a spherical wrist with
-intersecting shoulder axes, else None) and :func:`solve` gives every solution:
+intersecting shoulder axes, else None) and :func:`solve` gives every solution
+(``self_collision=False``: every kinematic one; by default a robot with a
+collision model gets only those free of self-collision by its proxies, each
+with its ``distance``):
 
 >>> ur5 = sik.robots.ur5()
 >>> ur5.analytic_family
 'ur'
 >>> pose = ur5.fk([0.3, -1.1, 1.4, -0.6, 1.2, 0.4])
->>> solutions = sik.analytic.solve(ur5, pose)
+>>> solutions = sik.analytic.solve(ur5, pose, self_collision=False)
 >>> len(solutions), all(np.allclose(ur5.fk(s.q), pose, atol=1e-9) for s in solutions)
 (8, True)
+>>> free = sik.analytic.solve(ur5, pose)
+>>> len(free), all(s.distance >= 0 for s in free)
+(7, True)
 
 :func:`solve_array` gives the same solutions as one array, shape (k, n), with
 whether each is within the joint limits (one Python object for the whole set):
