@@ -282,3 +282,25 @@ def test_distances_measured_on_read_equal_the_checkers_and_survive_pickling():
         assert batch[i].start_distance == pytest.approx(start, abs=1e-12)
     again = pickle.loads(pickle.dumps(batch))
     np.testing.assert_array_equal(again.distance, batch.distance)
+
+
+def test_analytic_distances_on_read_equal_the_checkers_and_survive_pickling():
+    """analytic.solve decides each branch by the boolean check and measures
+    its distance on first read: the value equals robot.distance less the
+    margin, is >= 0 on every returned branch, and a pickled solution keeps it."""
+    import pickle
+
+    robot = sik.robots.ur5()
+    scene, _ = random_boxes(61, n=12)
+    _, goals = goals_of(robot, 62, 8)
+    margin = 0.005
+    for goal in goals:
+        every = sik.analytic.solve(robot, goal, self_collision=False)
+        free = sik.analytic.solve(robot, goal, scene=scene, margin=margin)
+        expected = [s.q for s in every if robot.distance(s.q, scene).distance >= margin]
+        assert [s.q.tolist() for s in free] == [q.tolist() for q in expected]
+        for s in free:
+            want = robot.distance(s.q, scene).distance - margin
+            back = pickle.loads(pickle.dumps(s))  # before the first read: measured on pickling
+            assert s.distance == pytest.approx(want, abs=1e-12) and s.distance >= 0.0
+            assert back.distance == s.distance

@@ -4,19 +4,21 @@
 //! `analytic_planar.rs`.
 
 use std::cell::RefCell;
+use std::sync::OnceLock;
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use smoothik::analytic::{self, Cost, SevenR, SixR, Solution};
 use smoothik::{Error, Model};
 
-use smoothik::solve::CollisionScratch;
+use smoothik::solve::{CollisionCheck, CollisionScratch};
 
 use crate::analytic_cache::{cached, SEVEN_R, SIX_R};
 use crate::collision::PyScene;
 use crate::convert::{self, ArrayLike};
 use crate::errors::{self, IntoPyResult};
 use crate::robot::Robot;
+use crate::solve::measure;
 
 /// One analytic IK solution: q (rad or m), whether it is within the joint
 /// limits, its cost (lower is better), the swivel angle phi (rad, WAM only),
@@ -24,9 +26,51 @@ use crate::robot::Robot;
 #[pyclass(frozen, module = "smoothik._core", name = "AnalyticSolution")]
 pub struct PySolution {
     pub(crate) inner: Solution,
-    /// With collision checks (analytic.solve with a scene): the least
-    /// signed distance less the margin [m]; None without.
-    pub(crate) distance: Option<f64>,
+    /// With collision checks (analytic.solve with a scene or the
+    /// self-check): the check that measures the distance on first read;
+    /// None without checks.
+    pub(crate) distance: Option<OnRead>,
+}
+
+/// A solution's distance, measured on first read: solving decides free or
+/// not by the boolean check alone (it stops at the first colliding pair),
+/// so a caller that never reads `distance` does not pay for it.
+pub(crate) struct OnRead {
+    /// The check that measures it; None for a distance already known.
+    check: Option<CollisionCheck>,
+    value: OnceLock<f64>,
+}
+
+impl OnRead {
+    fn new(check: &CollisionCheck) -> OnRead {
+        OnRead {
+            check: Some(check.clone()),
+            value: OnceLock::new(),
+        }
+    }
+
+    /// A distance already measured (an unpickled solution's).
+    pub(crate) fn known(distance: f64) -> OnRead {
+        OnRead {
+            check: None,
+            value: OnceLock::from(distance),
+        }
+    }
+
+    /// The distance at `q`, measured on the first call.
+    fn value(&self, q: &[f64]) -> f64 {
+        *self.value.get_or_init(|| match &self.check {
+            Some(check) => measure(check, q),
+            None => f64::NAN, // unreachable: `known` sets the value
+        })
+    }
+}
+
+impl PySolution {
+    /// The distance ([`OnRead`]), None without collision checks.
+    pub(crate) fn distance_value(&self) -> Option<f64> {
+        self.distance.as_ref().map(|d| d.value(&self.inner.q))
+    }
 }
 
 #[pymethods]
@@ -63,7 +107,7 @@ impl PySolution {
     /// returned); None without checks.
     #[getter]
     fn distance(&self) -> Option<f64> {
-        self.distance
+        self.distance_value()
     }
     /// Whether the solution meets the goal exactly (False: closest in a least-squares sense).
     #[getter]
@@ -148,8 +192,9 @@ fn solve_any(
 /// scene (a Scene, world frame), self_collision, margin (clearance [m]):
 /// with a scene or self-collision checked only the collision-free
 /// solutions are returned (by the proxies: every checked pair at least
-/// margin apart), in the same order, each with its distance (the least
-/// signed distance less the margin, >= 0). self_collision None is on when
+/// margin apart; decided by the boolean check), in the same order, each
+/// with its distance (the least signed distance less the margin, >= 0,
+/// measured on first read of `distance`). self_collision None is on when
 /// the robot has a collision model (every built-in), as in Robot.ik:
 /// self_collision=False without a scene gives every kinematic solution.
 #[pyfunction(name = "analytic_solve")]
@@ -173,12 +218,10 @@ pub fn solve(
         let ws = scratch.workspace(&check);
         solutions
             .into_iter()
-            .filter_map(|inner| {
-                let d = check.distance(ws, &inner.q);
-                (d >= 0.0).then_some(PySolution {
-                    inner,
-                    distance: Some(d),
-                })
+            .filter(|s| !check.collides(ws, &s.q))
+            .map(|inner| PySolution {
+                inner,
+                distance: Some(OnRead::new(&check)),
             })
             .collect()
     }))

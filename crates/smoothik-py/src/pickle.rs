@@ -13,7 +13,7 @@ use smoothik::methods::{ParamValue, Params};
 use smoothik::solve::trajectory::{SwitchReason, TrajectoryResult};
 use smoothik::solve::{registry, IkResult, Status, Trace};
 
-use crate::analytic::PySolution;
+use crate::analytic::{OnRead, PySolution};
 use crate::batch::{PyBatchResult, PyTrajectoryResult};
 use crate::errors::IntoPyResult;
 use crate::robot::Robot;
@@ -251,7 +251,14 @@ fn restore(py: Python<'_>, kind: &str, state: Bound<'_, PyAny>) -> PyResult<Py<P
                 },
                 exact,
             };
-            Bound::new(py, PySolution { inner, distance })?.into_any()
+            Bound::new(
+                py,
+                PySolution {
+                    inner,
+                    distance: distance.map(OnRead::known),
+                },
+            )?
+            .into_any()
         }
         "Robot" => Bound::new(py, Robot::new(model_from(&state.extract()?)?))?.into_any(),
         other => return Err(PyValueError::new_err(format!("cannot restore a {other:?}"))),
@@ -323,7 +330,7 @@ impl PySolution {
         reduce(
             py,
             "AnalyticSolution",
-            solution_state(&self.inner, self.distance),
+            solution_state(&self.inner, self.distance_value()),
         )
     }
 }
