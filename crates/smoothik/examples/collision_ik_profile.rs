@@ -26,9 +26,11 @@
 
 use std::time::Instant;
 
-use nalgebra::{Rotation3, Translation3, Vector3};
+#[path = "../benches/common/ik_scene.rs"]
+mod ik_scene;
+
 use smoothik::collision::robots::builtin_collision;
-use smoothik::collision::{Checker, Scene, Shape};
+use smoothik::collision::{Checker, Scene};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::methods::ParamValue;
@@ -36,37 +38,10 @@ use smoothik::model::robots;
 use smoothik::solve::auto::seeds::SplitMix64;
 use smoothik::solve::batch::{solve_batch, Seeds};
 use smoothik::solve::{solve, CollisionCheck, IkResult, Options};
-use smoothik::{Model, Transform};
+use smoothik::Model;
 
 fn scene_for(model: &Model, links: [&str; 2], bed: &str) -> Scene {
-    let mut scene = Scene::new();
-    let z = model.base().translation.vector.z;
-    let floor = Transform::from_parts(Translation3::new(0.0, 0.0, z - 0.1), Rotation3::identity());
-    let size = [4.0, 4.0, 0.2];
-    scene
-        .add_shape("floor", Shape::Box { size }, floor)
-        .unwrap();
-    // The root and the first moving link (which turns about the base's
-    // axis, at a fixed height over the floor) stand on it.
-    for link in links {
-        scene.set_allowed(link, "floor", true);
-    }
-    if bed == "clutter" {
-        let mut rng = SplitMix64::new(5);
-        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
-        for i in 0..8 {
-            let (a, d, h) = (u(-3.1, 3.1), u(0.35, 0.75), u(0.0, 0.8));
-            let pose = Transform::from_parts(
-                Translation3::new(d * a.cos(), d * a.sin(), z + h),
-                Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)),
-            );
-            let size = [u(0.08, 0.25), u(0.08, 0.25), u(0.08, 0.25)];
-            scene
-                .add_shape(&format!("box{i}"), Shape::Box { size }, pose)
-                .unwrap();
-        }
-    }
-    scene
+    ik_scene::ik_scene(model, links, bed == "clutter")
 }
 
 /// `n` goals whose configurations the proxies find free (`colliding`:

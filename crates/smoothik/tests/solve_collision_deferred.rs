@@ -7,51 +7,23 @@
 //! a batch with a deferred check equals the single solves, on two threads,
 //! one (the calling thread) and for a batch of one.
 
-use nalgebra::{Rotation3, Translation3, Vector3};
+#[path = "../benches/common/ik_scene.rs"]
+mod ik_scene;
+
 use smoothik::collision::robots::builtin_collision;
-use smoothik::collision::{Scene, Shape};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::model::robots;
 use smoothik::solve::auto::seeds::SplitMix64;
 use smoothik::solve::batch::{solve_batch, Seeds};
 use smoothik::solve::{solve, CollisionCheck, Options, Status};
-use smoothik::{Model, Transform};
-
-/// A 4 x 4 x 0.2 m floor box under the base (the root link and the first
-/// moving link allowed to touch it) and eight boxes within reach.
-fn clutter(model: &Model, links: [&str; 2]) -> Scene {
-    let mut scene = Scene::new();
-    let z = model.base().translation.vector.z;
-    let floor = Transform::from_parts(Translation3::new(0.0, 0.0, z - 0.1), Rotation3::identity());
-    let size = [4.0, 4.0, 0.2];
-    scene
-        .add_shape("floor", Shape::Box { size }, floor)
-        .unwrap();
-    for link in links {
-        scene.set_allowed(link, "floor", true);
-    }
-    let mut rng = SplitMix64::new(5);
-    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
-    for i in 0..8 {
-        let (a, d, h) = (u(-3.1, 3.1), u(0.35, 0.75), u(0.0, 0.8));
-        let pose = Transform::from_parts(
-            Translation3::new(d * a.cos(), d * a.sin(), z + h),
-            Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)),
-        );
-        let size = [u(0.08, 0.25), u(0.08, 0.25), u(0.08, 0.25)];
-        scene
-            .add_shape(&format!("box{i}"), Shape::Box { size }, pose)
-            .unwrap();
-    }
-    scene
-}
+use smoothik::Model;
 
 /// The robot's self-and-scene check in the clutter scene.
 fn check_of(model: &Model) -> CollisionCheck {
     let collision = builtin_collision(model).unwrap().unwrap();
     let links = collision.links();
-    let scene = clutter(model, [&links[0].name, &links[1].name]);
+    let scene = ik_scene::ik_scene(model, [&links[0].name, &links[1].name], true);
     CollisionCheck::build(model, &collision, Some(&scene), true, 0.0)
         .unwrap()
         .unwrap()
