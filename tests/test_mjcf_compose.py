@@ -23,7 +23,14 @@ import mjcf_oracle as oracle
 import smoothik as sik
 
 DATA = Path(__file__).parent / "data" / "mjcf" / "compose"
-MODELS = ["replicate.xml", "attach_scene.xml", "replicate_attach.xml", "self_attach.xml"]
+MODELS = [
+    "replicate.xml",
+    "attach_scene.xml",
+    "replicate_attach.xml",
+    "self_attach.xml",
+    "keys_scene.xml",
+    "keys_nested.xml",
+]
 CONFIGS = 100
 FK_TOLERANCE = 1e-12
 
@@ -93,6 +100,55 @@ def test_keyframes_are_mujocos_key_qpos(mujoco):
         np.testing.assert_array_equal(q, model.key_qpos[key][adr])
 
 
+def mujoco_key_name(ours: str, theirs: str, prefixes: list[str]) -> bool:
+    """Whether our key name stands for MuJoCo's: the same, or one of the two
+    documented differences: an unnamed key is ours ``key<i>`` (MuJoCo's
+    "", or the attach's prefix alone), and a key brought by a model attached
+    by an attached model carries both prefixes (MuJoCo's the inner one)."""
+    if ours == theirs:
+        return True
+    tail = ours[len(theirs) :]
+    if (
+        ours.startswith(theirs)
+        and theirs in ["", *prefixes]
+        and tail[:3] == "key"
+        and tail[3:].isdigit()
+    ):
+        return True
+    return any(
+        ours.startswith(p) and mujoco_key_name(ours[len(p) :], theirs, prefixes) for p in prefixes
+    )
+
+
+@pytest.mark.parametrize(
+    "name, tips, prefixes",
+    [
+        (
+            "keys_scene.xml",
+            ["site:x_tcp", "site:y_tcp", "site:z_tcp0", "site:z_tcp1"],
+            ["x_", "y_", "z_"],
+        ),
+        ("keys_nested.xml", ["site:o_a_tcp"], ["o_", "a_"]),
+        ("attach_scene.xml", ["site:left/tcp", "site:right/tcp"], ["left/", "right/"]),
+    ],
+)
+def test_attached_keyframes_are_mujocos(mujoco, name, tips, prefixes):
+    """Every key, the attached models' included, in MuJoCo's order, with
+    MuJoCo's key_qpos on the chain's joints (a ball joint ahead of them, a
+    replicated attach, a model attached by an attached one)."""
+    path = DATA / name
+    model = mujoco.MjModel.from_xml_path(str(path))
+    for tip in tips:
+        robot = import_quietly(path, tip)
+        keys = list(robot.keyframes.items())
+        assert len(keys) == model.nkey
+        adr = [model.jnt_qposadr[oracle.joint_id(model, j)] for j in robot.joint_names]
+        for k, (ours, q) in enumerate(keys):
+            theirs = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_KEY, k) or ""
+            assert mujoco_key_name(ours, theirs, prefixes), (ours, theirs)
+            np.testing.assert_allclose(q, model.key_qpos[k][adr], rtol=0, atol=1e-12)
+
+
 def test_attached_names_limits_and_warnings(mujoco):
     path = DATA / "attach_scene.xml"
     model = mujoco.MjModel.from_xml_path(str(path))
@@ -103,4 +159,4 @@ def test_attached_names_limits_and_warnings(mujoco):
     for k, joint in enumerate(robot.joint_names):
         j = oracle.joint_id(model, joint)
         np.testing.assert_allclose(robot.limits[k], model.jnt_range[j], rtol=0, atol=1e-15)
-    assert any('keyframes of model "arm"' in str(w.message) for w in caught)
+    assert not any("keyframes" in str(w.message) for w in caught)

@@ -288,16 +288,11 @@ fn what_refers_to_an_attached_subtree_comes_along_prefixed() {
         "the arm's <contact><exclude> comes along: {names:?}"
     );
     // The scene's own keyframe reads over the attached joints; the arm's
-    // keys are not attached, which a warning says.
-    assert_eq!(import.model.keyframes()[0].q, [0.1, 0.5, -0.4]);
-    assert!(
-        import
-            .warnings
-            .iter()
-            .any(|w| w.contains("keyframes of model \"arm\"")),
-        "{:?}",
-        import.warnings
-    );
+    // keys follow, prefixed (tests/model_mjcf_keyframes.rs).
+    let keys = import.model.keyframes();
+    let names: Vec<&str> = keys.iter().map(|k| k.name.as_str()).collect();
+    assert_eq!(names, ["home", "left/arm_home", "right/arm_home"]);
+    assert_eq!(keys[0].q, [0.1, 0.5, -0.4]);
 }
 
 #[test]

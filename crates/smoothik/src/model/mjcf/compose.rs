@@ -31,10 +31,11 @@
 //!   replica or an attached subtree is copied with them, renamed the same
 //!   way, and a replicate drops the original; one that names elements both
 //!   inside and outside a replicate is an error (as in MuJoCo, whose copy
-//!   would name a deleted element). Keyframes are neither replicated nor
-//!   taken from an attached model (MuJoCo attaches them re-indexed when it
-//!   compiles; a warning says they are left out): the attaching model's own
-//!   keys are read over the whole `qpos`.
+//!   would name a deleted element).
+//! - **Keyframes** are not replicated (a replica's joints are read by the
+//!   model's own keys over the whole `qpos`). An attached model's keys are
+//!   kept with it ([`Attached`]) and read after the attaching model's own,
+//!   as MuJoCo's `mjs_attach` appends them (`keyframes.rs`).
 //!
 //! Bounds: attached models nest at most [`MAX_INCLUDE_DEPTH`] deep, a model
 //! may not attach itself through others (the files are named), every file
@@ -59,12 +60,35 @@ use crate::error::Result;
 /// Most elements an expanded document may hold (replicates multiply them).
 pub const MAX_EXPANDED_ELEMENTS: usize = 1 << 20;
 
+/// What [`expand`] gives: the document with every replicate and attach
+/// expanded, the compiler settings of each model it now holds, and the
+/// models attached into it (for their keyframes).
+pub(super) type Expanded = (Document, Compilers, Vec<Attached>);
+
+/// A model attached with `<attach model>`, kept for its keyframes
+/// (`keyframes.rs`): the model as expanded, every joint of it stamped with
+/// the attribute [`Attached::stamp`] whose value is the joint's position
+/// in the model's document; the copies it inserts into the attaching
+/// model carry the same stamps.
+#[derive(Debug, Clone)]
+pub(super) struct Attached {
+    /// The stamp's attribute name, one per attach.
+    pub stamp: String,
+    /// The attach's prefix (of the keys' names too).
+    pub prefix: String,
+    /// The attached model, expanded, its files those of the whole document.
+    pub doc: Document,
+    /// The models it attached itself.
+    pub nested: Vec<Attached>,
+}
+
+/// The attribute an attach stamps its joints with (followed by the
+/// attach's number): not an MJCF attribute, so no reader sees it.
+const STAMP: &str = "smoothik-attach-";
+
 /// The document with every replicate and attach expanded, and the compiler
 /// settings of each model it now holds.
-pub(super) fn expand(
-    mut doc: Document,
-    warnings: &mut Vec<String>,
-) -> Result<(Document, Compilers)> {
+pub(super) fn expand(mut doc: Document) -> Result<Expanded> {
     let main = Compiler::read(&doc)?;
     let main_file = std::fs::canonicalize(&doc.files[0]).unwrap_or_default();
     let mut composer = Composer {
@@ -72,15 +96,20 @@ pub(super) fn expand(
         compilers: vec![main],
         stack: vec![main_file],
         elements: 0,
-        warnings,
+        attached: Vec::new(),
+        stamps: 0,
     };
     let dir = doc.model_dir.clone();
     composer.model(&mut doc.root, 0, &dir)?;
+    let mut attached = std::mem::take(&mut composer.attached);
+    for a in &mut attached {
+        a.set_files(&composer.files);
+    }
     doc.files = composer.files;
-    Ok((doc, Compilers(composer.compilers)))
+    Ok((doc, Compilers(composer.compilers), attached))
 }
 
-struct Composer<'w> {
+struct Composer {
     /// Display names of every file read, main model's first.
     files: Vec<String>,
     /// Compiler settings by scope.
@@ -89,7 +118,26 @@ struct Composer<'w> {
     stack: Vec<PathBuf>,
     /// Elements produced so far.
     elements: usize,
-    warnings: &'w mut Vec<String>,
+    /// The models attached into the model being expanded now.
+    attached: Vec<Attached>,
+    /// Attaches stamped so far.
+    stamps: usize,
+}
+
+impl Attached {
+    /// Gives it and its nested models the whole document's `files`.
+    fn set_files(&mut self, files: &[String]) {
+        self.doc.files = files.to_vec();
+        for n in &mut self.nested {
+            n.set_files(files);
+        }
+    }
+
+    /// Whether it or a model it attached has keyframes.
+    fn has_keys(doc: &Document, nested: &[Attached]) -> bool {
+        doc.root.children_named("keyframe").next().is_some()
+            || nested.iter().any(|n| Attached::has_keys(&n.doc, &n.nested))
+    }
 }
 
 /// One model being expanded: its scope, folder and referencing sections.
@@ -108,7 +156,7 @@ struct ModelCx {
     written: Element,
 }
 
-impl Composer<'_> {
+impl Composer {
     /// Expands the world bodies of the model whose root is `root`.
     fn model(&mut self, root: &mut Element, scope: usize, dir: &Path) -> Result<()> {
         let assets = root
@@ -273,7 +321,18 @@ impl Composer<'_> {
         let Some(model) = element.attr("model") else {
             return self.self_attach(element, prefix, cx);
         };
-        let child = self.load_model(element, model, cx)?;
+        let (mut child, nested) = self.load_model(element, model, cx)?;
+        if Attached::has_keys(&child, &nested) {
+            let stamp = format!("{STAMP}{}", self.stamps);
+            self.stamps += 1;
+            stamp_joints(&mut child.root, &stamp);
+            self.attached.push(Attached {
+                stamp,
+                prefix: prefix.to_string(),
+                doc: child.clone(),
+                nested,
+            });
+        }
         let (mut subtree, inherited) = select(&child.root, element)
             .map_err(|what| self.error(element, format!("{what} in model {model:?}")))?;
         for e in &mut subtree {
@@ -315,13 +374,6 @@ impl Composer<'_> {
             cx.sections.push(kept);
         }
         cx.added.extend(brought_along(&child, prefix));
-        if child.root.children_named("keyframe").next().is_some() {
-            self.warnings.push(format!(
-                "{}: the keyframes of model {model:?} are not attached (MuJoCo re-indexes them \
-                 only when compiling); the attaching model's keys are read",
-                self.place(element)
-            ));
-        }
         Ok(frame)
     }
 
@@ -380,7 +432,12 @@ impl Composer<'_> {
 
     /// The model an attach names, read and expanded, its elements in
     /// scope of a new compiler.
-    fn load_model(&mut self, at: &Element, model: &str, cx: &ModelCx) -> Result<Document> {
+    fn load_model(
+        &mut self,
+        at: &Element,
+        model: &str,
+        cx: &ModelCx,
+    ) -> Result<(Document, Vec<Attached>)> {
         let entry = cx
             .assets
             .iter()
@@ -448,9 +505,11 @@ impl Composer<'_> {
         });
         self.stack.push(key);
         let dir = doc.model_dir.clone();
+        let outer = std::mem::take(&mut self.attached);
         self.model(&mut doc.root, scope, &dir)?;
+        let nested = std::mem::replace(&mut self.attached, outer);
         self.stack.pop();
-        Ok(doc)
+        Ok((doc, nested))
     }
 
     /// A document of the files read so far, to describe elements with.
@@ -522,4 +581,19 @@ fn numbers(values: &[f64]) -> String {
         .map(|v| format!("{v:?}"))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// Stamps every joint of `root`'s world bodies with attribute `stamp`,
+/// valued by the joint's position in document order (the `<joint>`s of
+/// defaults, tendons and equalities are not joints of the tree).
+fn stamp_joints(root: &mut Element, stamp: &str) {
+    let mut k = 0usize;
+    for worldbody in root.children.iter_mut().filter(|c| c.tag == "worldbody") {
+        worldbody.visit_mut(&mut |e| {
+            if e.tag == "joint" || e.tag == "freejoint" {
+                e.set_attr(stamp, k.to_string());
+                k += 1;
+            }
+        });
+    }
 }

@@ -180,7 +180,7 @@ pub fn import_mjcf_str(xml: &str, options: &MjcfOptions) -> Result<MjcfImport> {
 
 fn import(doc: element::Document, options: &MjcfOptions) -> Result<MjcfImport> {
     let mut warnings = Vec::new();
-    let (doc, compilers) = compose::expand(doc, &mut warnings)?;
+    let (doc, compilers, attached) = compose::expand(doc)?;
     let defaults = defaults::Defaults::read(&doc)?;
     let tree = tree::BodyTree::read(&doc, &defaults, &compilers)?;
     let path = path::ChainPath::select(
@@ -217,7 +217,14 @@ fn import(doc: element::Document, options: &MjcfOptions) -> Result<MjcfImport> {
         .filter(|((_, m), role)| m.is_some() && matches!(role, couplings::Role::Own))
         .map(|(((_, j), _), _)| *j)
         .collect();
-    let keys = keyframes::read(&doc, &tree, &variable_joints, &mut warnings)?;
+    let keys = keyframes::read(
+        &doc,
+        &tree,
+        &attached,
+        &compilers,
+        &variable_joints,
+        &mut warnings,
+    )?;
     let collision = collision::read(&doc, &defaults, &compilers, &tree, &path, &built.frames)?;
     let model = built.model.with_keyframes(keys)?;
     Ok(MjcfImport {

@@ -66,10 +66,12 @@ pub(super) type Names = HashMap<&'static str, HashSet<String>>;
 pub(super) fn brought_along(child: &Document, prefix: &str) -> Vec<Element> {
     let mut out = Vec::new();
     let mut defaults: Vec<Element> = child.root.children_named("default").cloned().collect();
-    if defaults.is_empty() {
+    // The child's own top-level class, even when only models it attached
+    // brought classes (theirs are not its own).
+    if !defaults.iter().any(|d| d.scope == child.root.scope) {
         let mut empty = Element::new("default".into(), Vec::new(), Vec::new(), child.root.file, 0);
         empty.scope = child.root.scope;
-        defaults.push(empty);
+        defaults.insert(0, empty);
     }
     for mut section in defaults {
         if section.scope == child.root.scope {
