@@ -109,7 +109,7 @@ fn planar_position_and_pose_paths_on_the_planar_arms() {
     }
 }
 
-/// The first goal 3 cm from `q0`'s pose: the first step is continuous from
+/// The first goal 8 cm from `q0`'s pose: the first step is continuous from
 /// `q0` (checked densely), the inserted points before waypoint 0 map to
 /// `t - 1`.
 #[test]
@@ -119,7 +119,7 @@ fn the_first_step_is_continuous_from_q0() {
     let p0 = tool_pose(&arm, &q0);
     let goals: Vec<Goal> = (0..10)
         .map(|i| {
-            let d = Vector3::new(0.03 + 0.005 * i as f64, 0.0, 0.0);
+            let d = Vector3::new(0.08 + 0.005 * i as f64, 0.0, 0.0);
             Goal::Pose(smoothik::model::Transform::from_parts(
                 (p0.translation.vector + d).into(),
                 p0.rotation,
@@ -130,7 +130,8 @@ fn the_first_step_is_continuous_from_q0() {
     let r = solve_path(&arm, &goals, Some(&q0), &o, &PathOptions::default()).unwrap();
     check(&arm, &q0, &goals, &r, &o);
     assert!(r.steps[0].continuous && r.reconfigurations.is_empty());
-    // The 3 cm first step needs inserted points, mapped before waypoint 0.
+    // The 8 cm first step needs inserted points (a 3 cm one no longer
+    // does, its chord sampled at quarters), mapped before waypoint 0.
     assert!(r.rows[0] > 0, "{:?}", r.source);
     assert!(r.source[..r.rows[0]]
         .iter()

@@ -1,6 +1,8 @@
 //! Verified edges: whether a joint motion between two configurations follows
-//! the Cartesian segment between their goals, and tracking a configuration
-//! along a segment.
+//! the Cartesian segment between their goals ([`Tracker`]; tracking a
+//! configuration along a segment is in [`super::tracking`], holding a pose
+//! along its self-motion in [`super::hold`], the chord bound in
+//! [`super::chord`]).
 //!
 //! A sub-step from `qa` (goal at fraction `ta` of the segment) to `qb` (at
 //! `tb`), both solutions within limits, is verified when
@@ -13,10 +15,13 @@
 //!    the samples by the second derivative of the forward kinematics along
 //!    a joint line (`|d^2 p / ds^2| <= sum_ij |dq_i| |dq_j| L_max(i,j)`,
 //!    `L_j` a bound on the distance from axis `j` to the tool point,
-//!    [`lever_bounds`]; see `second_derivative_bounds`); the Cartesian
+//!    [`lever_bounds`]; see [`super::chord`]); the Cartesian
 //!    segment itself has none, so the deviation anywhere is at most the
 //!    largest sampled one plus `M / 32` (linear interpolation of a C^2
-//!    function between samples `1/2` apart);
+//!    function between samples `1/2` apart); where that margin is too
+//!    loose, the deviation is also sampled at the chord's quarters, and the
+//!    margin is `M / 128` ([`super::chord::interpolation_margin`],
+//!    [`super::chord::CHORD_INTERVALS`]);
 //! 3. the same branch: the midpoint goal, solved by a local solve seeded
 //!    at the joint midpoint, converges within limits within
 //!    [`BRANCH_DEVIATION`] (largest joint change) of it, so that a
@@ -53,6 +58,8 @@
 
 use std::sync::Arc;
 
+pub use super::chord::lever_bounds;
+use super::chord::{interpolation_margin, ChordBounds, CHORD_INTERVALS};
 use super::collision::PathCollision;
 use super::interpolate::goal_between;
 use super::result::BreakReason;
@@ -64,19 +71,12 @@ use crate::kinematics::fk::tool_pose;
 use crate::kinematics::task::goal_distance;
 use crate::kinematics::Goal;
 use crate::methods::ParamValue;
-use crate::model::{JointKind, Model};
+use crate::model::Model;
 use crate::solve::trajectory::{exact_projection, TRAJECTORY_CENTRING};
 use crate::solve::{Options, Solver, SolverWorkspace, LIMIT_TOLERANCE};
 
 /// Points inserted along an edge: `(t, q)`, `t` the fraction of the segment.
 pub type Inserted = Vec<(f64, Vec<f64>)>;
-
-/// Most halvings of the segment when tracking (each half then verified
-/// with the remaining depth).
-pub const TRACK_DEPTH: usize = 3;
-
-/// Most projected steps of one self-motion ([`Tracker::hold`]).
-pub const MAX_HOLD_STEPS: usize = 200;
 
 /// Midpoint halvings allowed when verifying a pair of existing candidates.
 pub const PAIR_DEPTH: usize = 3;
@@ -85,28 +85,6 @@ pub const PAIR_DEPTH: usize = 3;
 /// the solution its local solve converges to, for the sub-step to count as
 /// one branch (item 3 of the module).
 pub const BRANCH_DEVIATION: f64 = 0.02;
-
-/// Per joint (in chain order), a bound \[m\] on the distance from its axis
-/// to the tool point over the whole joint box: the sum of the lengths of
-/// every fixed translation after it (origins, flange, tool) and of the
-/// largest travel of every prismatic joint after it.
-pub fn lever_bounds(model: &Model) -> Vec<f64> {
-    let joints = model.joints();
-    let mut out = vec![0.0; joints.len()];
-    let mut after =
-        model.flange().translation.vector.norm() + model.tool().translation.vector.norm();
-    for (i, j) in joints.iter().enumerate().rev() {
-        out[i] = after;
-        after += j.origin.translation.vector.norm();
-        if j.kind == JointKind::Prismatic {
-            let v = &model.variables()[j.variable];
-            let reach = v.lower.abs().max(v.upper.abs());
-            after +=
-                j.offset.abs() + j.multiplier.abs() * if reach.is_finite() { reach } else { 0.0 };
-        }
-    }
-    out
-}
 
 /// A verified edge: its inserted points and its joint cost.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,13 +120,14 @@ pub struct Tracker<'a> {
     /// rather than along the self-motion (`None`: `local`).
     project: Option<Solver>,
     options: &'a Options,
-    path: &'a PathOptions,
-    ws: SolverWorkspace,
+    pub(super) path: &'a PathOptions,
+    /// Boxed: the tracker is moved by value while it is built.
+    ws: Box<SolverWorkspace>,
     mid: Vec<f64>,
-    /// [`lever_bounds`] of the model.
-    lever: Vec<f64>,
-    /// Per joint, its motion along the current chord (scratch).
-    travel: Vec<f64>,
+    /// The chord bound's levers and scratch.
+    chord: ChordBounds,
+    /// A configuration sampled along the current chord (scratch).
+    sample: Vec<f64>,
     /// Local solves made, numeric or analytic.
     pub solves: usize,
     /// The model's closed form, whose analytic projection
@@ -202,10 +181,10 @@ impl<'a> Tracker<'a> {
             project: None,
             options,
             path,
-            ws: SolverWorkspace::new(model),
+            ws: Box::new(SolverWorkspace::new(model)),
             mid: vec![0.0; model.dof()],
-            lever: lever_bounds(model),
-            travel: vec![0.0; model.joints().len()],
+            chord: ChordBounds::new(model),
+            sample: vec![0.0; model.dof()],
             solves: 0,
             family: None,
             exact: vec![0.0; model.dof()],
@@ -317,155 +296,8 @@ impl<'a> Tracker<'a> {
         Ok(Ok(Edge { inserted, cost }))
     }
 
-    /// Verifies a self-motion from `qa` to `qb`, two solutions of `goal`
-    /// within limits, holding `goal` ([`super::self_motion`]): from `qa`,
-    /// repeatedly a joint step of at most `max_step` straight towards `qb`
-    /// projected back onto `goal` by the projecting local solve (the
-    /// shortest way onto the solution set, so that the march follows the
-    /// self-motion where the straight line leaves it), each projected point
-    /// strictly nearer `qb` (else the march is stuck and fails), until `qb`
-    /// is within one step; every sub-step between consecutive points (the
-    /// last one to `qb`) verified as [`Self::verify`] verifies one, its
-    /// segment the held goal. The edge (every projected and inserted point,
-    /// in order, `t` its sub-step's fraction of the march) or why it fails.
-    pub fn hold(
-        &mut self,
-        qa: &[f64],
-        qb: &[f64],
-        goal: &Goal,
-    ) -> Result<std::result::Result<Edge, BreakReason>> {
-        let seg = Segment { ga: goal, gb: goal };
-        let dist = |a: &[f64]| -> f64 {
-            a.iter()
-                .zip(qb)
-                .map(|(x, y)| (x - y).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        };
-        let most = MAX_HOLD_STEPS;
-        let (mut points, mut cost) = (Vec::new(), 0.0);
-        let mut cur = qa.to_vec();
-        let mut sub = Vec::new();
-        for _ in 0..most {
-            let gap = largest_change(&cur, qb);
-            let last = gap <= self.path.max_step;
-            let next = if last {
-                qb.to_vec()
-            } else {
-                let f = self.path.max_step / gap;
-                let seed: Vec<f64> = cur.iter().zip(qb).map(|(c, b)| c + f * (b - c)).collect();
-                match self.solve_projection(goal, &seed)? {
-                    Ok(q) if dist(&q) < dist(&cur) - 1e-9 => q,
-                    Ok(_) => return Ok(Err(BreakReason::Deviation)),
-                    Err(r) => return Ok(Err(r)),
-                }
-            };
-            sub.clear();
-            if let Err(r) = self.verify_span(&seg, &cur, 0.0, &next, 1.0, 0, &mut sub, &mut cost)? {
-                return Ok(Err(r));
-            }
-            points.append(&mut sub);
-            if last {
-                let n = points.len() + 1;
-                let inserted = points
-                    .into_iter()
-                    .enumerate()
-                    .map(|(i, (_, q))| ((i + 1) as f64 / n as f64, q))
-                    .collect();
-                return Ok(Ok(Edge { inserted, cost }));
-            }
-            points.push((0.0, next.clone()));
-            cur = next;
-        }
-        Ok(Err(BreakReason::Deviation))
-    }
-
-    /// One step along the self-motion of `goal` from `cur`: `seed`
-    /// projected onto `goal` by the projecting local solve, and the
-    /// sub-step from `cur` verified holding `goal` (as [`Self::hold`]).
-    pub fn hold_step(
-        &mut self,
-        cur: &[f64],
-        seed: &[f64],
-        goal: &Goal,
-    ) -> Result<std::result::Result<(Vec<f64>, Edge), BreakReason>> {
-        let q = match self.solve_projection(goal, seed)? {
-            Ok(q) => q,
-            Err(r) => return Ok(Err(r)),
-        };
-        let seg = Segment { ga: goal, gb: goal };
-        let (mut inserted, mut cost) = (Vec::new(), 0.0);
-        Ok(
-            match self.verify_span(&seg, cur, 0.0, &q, 1.0, 0, &mut inserted, &mut cost)? {
-                Ok(()) => Ok((q, Edge { inserted, cost })),
-                Err(r) => Err(r),
-            },
-        )
-    }
-
-    /// Tracks `qa` (at goal `ga`) to goal `gb`: a local solve of `gb` from
-    /// `qa`, verified; where that fails, the segment is halved and each half
-    /// tracked in turn (up to `max_depth` halvings). The configuration
-    /// reached and the edge, or why tracking failed.
-    pub fn track(
-        &mut self,
-        qa: &[f64],
-        ga: &Goal,
-        gb: &Goal,
-    ) -> Result<std::result::Result<(Vec<f64>, Edge), BreakReason>> {
-        let seg = Segment { ga, gb };
-        let mut inserted = Vec::new();
-        let mut cost = 0.0;
-        match self.track_span(&seg, qa, 0.0, 1.0, 0, &mut inserted, &mut cost)? {
-            Ok(q) => Ok(Ok((q, Edge { inserted, cost }))),
-            Err(reason) => Ok(Err(reason)),
-        }
-    }
-
     #[allow(clippy::too_many_arguments)]
-    fn track_span(
-        &mut self,
-        seg: &Segment<'_>,
-        qa: &[f64],
-        ta: f64,
-        tb: f64,
-        depth: usize,
-        inserted: &mut Inserted,
-        cost: &mut f64,
-    ) -> Result<std::result::Result<Vec<f64>, BreakReason>> {
-        let goal = seg.at(tb);
-        let attempt = self.solve_local(&goal, qa)?;
-        let mut why = BreakReason::TrackingLost;
-        let near = |qb: &Vec<f64>| largest_change(qa, qb) <= 2.0 * self.path.max_step;
-        if attempt.as_ref().is_ok_and(|qb| !near(qb)) {
-            why = BreakReason::Deviation;
-        } else if let Ok(qb) = &attempt {
-            let mark = (inserted.len(), *cost);
-            match self.verify_span(seg, qa, ta, qb, tb, depth, inserted, cost)? {
-                Ok(()) => return Ok(attempt),
-                Err(reason) => {
-                    inserted.truncate(mark.0);
-                    *cost = mark.1;
-                    why = reason;
-                }
-            }
-        } else if let Err(reason) = attempt {
-            why = reason;
-        }
-        if depth >= self.path.max_depth.min(TRACK_DEPTH) {
-            return Ok(Err(why));
-        }
-        let tm = 0.5 * (ta + tb);
-        let qm = match self.track_span(seg, qa, ta, tm, depth + 1, inserted, cost)? {
-            Ok(q) => q,
-            Err(reason) => return Ok(Err(reason)),
-        };
-        inserted.push((tm, qm.clone()));
-        self.track_span(seg, &qm, tm, tb, depth + 1, inserted, cost)
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn verify_span(
+    pub(super) fn verify_span(
         &mut self,
         seg: &Segment<'_>,
         qa: &[f64],
@@ -482,7 +314,8 @@ impl<'a> Tracker<'a> {
             *m = 0.5 * (a + b);
         }
         let goal = seg.at(tm);
-        let mid_ok = span <= self.path.max_step && self.chord_within_precision(&goal, qa, qb);
+        let mid_ok =
+            span <= self.path.max_step && self.chord_within_precision(seg, (ta, tb), &goal, qa, qb);
         let seed = self.mid.clone();
         let qm = match self.solve_projection(&goal, &seed)? {
             Ok(q) => q,
@@ -513,51 +346,59 @@ impl<'a> Tracker<'a> {
         self.verify_span(seg, &qm, tm, qb, tb, depth + 1, inserted, cost)
     }
 
-    /// Whether the joint interpolation from `qa` to `qb` stays within the
-    /// precision of the Cartesian segment everywhere (item 2 of the
-    /// module): the deviation of the joint midpoint (in `self.mid`) from
-    /// `goal`, plus the ends' tolerances, plus the second-derivative bound.
-    fn chord_within_precision(&mut self, goal: &Goal, qa: &[f64], qb: &[f64]) -> bool {
-        let (dp, dr) = goal_distance(goal, &tool_pose(self.model, &self.mid));
-        let (mp, mr) = self.second_derivative_bounds(qa, qb);
-        dp + mp / 32.0 + self.options.tol_position <= self.path.precision_position
-            && dr + mr / 32.0 + self.options.tol_orientation <= self.path.precision_orientation
-    }
-
-    /// Bounds on the second derivatives of the tool's position \[m\] and
-    /// orientation \[rad\] along the chord `q(s) = qa + s (qb - qa)`,
-    /// `s` in `[0, 1]`. With `a_i` the motion of joint `i` along the chord:
-    /// `d^2 p / ds^2 = sum_ij a_i a_j d^2 p / dq_i dq_j`, where for two
-    /// revolute joints `i <= j` the term `z_i x (z_j x (p - o_j))` is at most
-    /// the lever of joint `j` ([`lever_bounds`]), a term with a prismatic
-    /// joint at most 1 (zero when the prismatic one comes first); the
-    /// angular velocity `sum_i a_i z_i` changes at most by
-    /// `sum_{i<j} a_i a_j`, bounded by `(sum_i a_i)^2` over revolute joints
-    /// (a factor 2 of margin for the curvature of the rotation's log map).
-    fn second_derivative_bounds(&mut self, qa: &[f64], qb: &[f64]) -> (f64, f64) {
-        let joints = self.model.joints();
-        for (t, j) in self.travel.iter_mut().zip(joints) {
-            *t = (j.multiplier * (qb[j.variable] - qa[j.variable])).abs();
-        }
-        let (mut mp, mut rev) = (0.0, 0.0);
-        for (i, ji) in joints.iter().enumerate() {
-            let ai = self.travel[i];
-            if ji.kind == JointKind::Revolute {
-                rev += ai;
+    /// Whether the joint interpolation from `qa` (at fraction `ta` of
+    /// `seg`) to `qb` (at `tb`; `goal` the segment's goal halfway) stays within the precision of the Cartesian
+    /// segment everywhere (item 2 of the module): the largest deviation
+    /// sampled along the chord, plus the ends' tolerances, plus the
+    /// second-derivative bound over the sampling interval
+    /// ([`interpolation_margin`]). Sampled at the joint midpoint (in
+    /// `self.mid`) first; where that bound is too loose, at every
+    /// `1 / n` of the chord too, `n` doubled up to [`CHORD_INTERVALS`] (a
+    /// few forward kinematics, against the two sub-steps and their local
+    /// solves of a halving).
+    fn chord_within_precision(
+        &mut self,
+        seg: &Segment<'_>,
+        (ta, tb): (f64, f64),
+        goal: &Goal,
+        qa: &[f64],
+        qb: &[f64],
+    ) -> bool {
+        let (mut dp, mut dr) = goal_distance(goal, &tool_pose(self.model, &self.mid));
+        let (mp, mr) = self.chord.second_derivatives(self.model, qa, qb);
+        let (tp, tr) = (self.options.tol_position, self.options.tol_orientation);
+        let (pp, pr) = (
+            self.path.precision_position,
+            self.path.precision_orientation,
+        );
+        let fits = |dp: f64, dr: f64, n: usize| {
+            dp + interpolation_margin(mp, n) + tp <= pp
+                && dr + interpolation_margin(mr, n) + tr <= pr
+        };
+        let mut n = 2;
+        while !fits(dp, dr, n) {
+            // Finer samples can only raise the sampled deviation: where the
+            // finest margin fails with the samples so far, the chord fails.
+            if n >= CHORD_INTERVALS || !fits(dp, dr, CHORD_INTERVALS) {
+                return false;
             }
-            for (j, jj) in joints.iter().enumerate().skip(i) {
-                let both = ji.kind == JointKind::Revolute && jj.kind == JointKind::Revolute;
-                let bound = if both { self.lever[j] } else { 1.0 };
-                let pair = if i == j { 1.0 } else { 2.0 };
-                mp += pair * ai * self.travel[j] * bound;
+            n *= 2;
+            for i in (1..n).step_by(2) {
+                let s = i as f64 / n as f64;
+                for ((x, a), b) in self.sample.iter_mut().zip(qa).zip(qb) {
+                    *x = a + s * (b - a);
+                }
+                let g = seg.at(ta + s * (tb - ta));
+                let (p, r) = goal_distance(&g, &tool_pose(self.model, &self.sample));
+                (dp, dr) = (dp.max(p), dr.max(r));
             }
         }
-        (mp, rev * rev)
+        true
     }
 
     /// One solve of `goal` from `seed` by the projecting solver (see
     /// `project`): the configuration when converged within limits.
-    fn solve_projection(
+    pub(super) fn solve_projection(
         &mut self,
         goal: &Goal,
         seed: &[f64],
@@ -567,7 +408,7 @@ impl<'a> Tracker<'a> {
 
     /// One local solve of `goal` from `seed`: the configuration when
     /// converged within limits.
-    fn solve_local(
+    pub(super) fn solve_local(
         &mut self,
         goal: &Goal,
         seed: &[f64],
@@ -617,13 +458,13 @@ impl<'a> Tracker<'a> {
 }
 
 /// The segment between two goals.
-struct Segment<'g> {
-    ga: &'g Goal,
-    gb: &'g Goal,
+pub(super) struct Segment<'g> {
+    pub(super) ga: &'g Goal,
+    pub(super) gb: &'g Goal,
 }
 
 impl Segment<'_> {
-    fn at(&self, t: f64) -> Goal {
+    pub(super) fn at(&self, t: f64) -> Goal {
         if t >= 1.0 {
             *self.gb
         } else if t <= 0.0 {

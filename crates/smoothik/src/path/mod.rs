@@ -57,16 +57,19 @@
 pub mod analytic_source;
 pub mod budget;
 pub mod candidates;
+pub mod chord;
 pub mod collision;
 pub mod dp;
 pub mod edges;
 pub mod free_source;
 pub mod greedy;
+pub mod hold;
 pub mod interpolate;
 pub mod ladder;
 pub mod minimum;
 pub mod result;
 pub mod self_motion;
+pub mod tracking;
 
 pub use candidates::{CandidateSource, NumericSource};
 pub use collision::PathCollision;

@@ -41,7 +41,8 @@ use std::collections::HashSet;
 
 use super::candidates::find_close;
 use super::dp::{self, Choice};
-use super::edges::{largest_change, Edge, Inserted, Tracker, MAX_HOLD_STEPS, PAIR_DEPTH};
+use super::edges::{largest_change, Edge, Inserted, Tracker, PAIR_DEPTH};
+use super::hold::MAX_HOLD_STEPS;
 use super::ladder::Node;
 use super::ladder::{Ladder, Link};
 use super::PathOptions;
