@@ -68,13 +68,26 @@ fn check(model: &Model, goals: &[Goal], q0: &[f64], what: &str) -> PathResult {
         threads: Some(1),
         ..PathOptions::default()
     };
-    let r = solve_path(model, goals, Some(q0), &Options::default(), &p).unwrap();
+    check_with(model, goals, q0, what, &p)
+}
+
+/// [`check`] with path options `p`.
+fn check_with(
+    model: &Model,
+    goals: &[Goal],
+    q0: &[f64],
+    what: &str,
+    p: &PathOptions,
+) -> PathResult {
+    let r = solve_path(model, goals, Some(q0), &Options::default(), p).unwrap();
     let (dp, dr) = dense_deviation(model, goals, q0, &r);
     assert!(
         dp <= p.precision_position + 1e-9 && dr <= p.precision_orientation + 1e-9,
         "{what}: a continuous row leaves its segment by {dp:.3e} m / {dr:.3e} rad"
     );
-    path_common::check_continuous_steps(model, q0, &r, what);
+    if p.max_step == PathOptions::default().max_step {
+        path_common::check_continuous_steps(model, q0, &r, what);
+    }
     r
 }
 
@@ -115,6 +128,31 @@ fn panda_and_iiwa_traces_stay_on_their_segments() {
             let q0 = path_common::mid_range_start(&model, s as u64, 0.3);
             let goals = path_common::trace(&model, &q0, kind, 24);
             check(&model, &goals, &q0, &format!("{name} {kind}"));
+        }
+    }
+}
+
+/// A precision ten times finer and steps twice as long as the defaults:
+/// sub-steps accepted near the bound, where the margin between samples
+/// decides.
+#[test]
+fn tight_precision_paths_stay_on_their_segments() {
+    let p = PathOptions {
+        threads: Some(1),
+        precision_position: 1e-4,
+        precision_orientation: 1e-3,
+        max_step: 0.5,
+        max_depth: 10,
+        ..PathOptions::default()
+    };
+    let (wam, q0, t0) = wam_start();
+    let goals = [Goal::Pose(t0), Goal::Pose(shifted(&t0, [0.0, 0.0, -0.24]))];
+    check_with(&wam, &goals, &q0, "tight wam step", &p);
+    for (name, model) in [("panda", robots::panda()), ("iiwa14", robots::iiwa14())] {
+        for (s, kind) in path_common::TRACES.iter().enumerate() {
+            let q0 = path_common::mid_range_start(&model, 10 + s as u64, 0.3);
+            let goals = path_common::trace(&model, &q0, kind, 6);
+            check_with(&model, &goals, &q0, &format!("tight {name} {kind}"), &p);
         }
     }
 }
