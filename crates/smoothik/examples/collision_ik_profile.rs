@@ -18,12 +18,20 @@
 //! (`run_single`: its instructions / GOALS are the mean per solve) and
 //! prints the status counts and the distribution of wall time per goal;
 //! `batch` runs one `solve_batch` on THREADS threads (default 2) and
-//! prints solves/s. Environment: `GOALS=colliding` takes configurations
+//! prints solves/s. `scenes` is MotionBenchMaker's batch column in Rust:
+//! per goal, a scene of its own, compiled from the robot's bare checker
+//! (`Checker::with_scene`, as the Python binding's checker cache does for
+//! each new scene) and then one solve in it; `run_compile` (the scenes
+//! alone) and `run_scenes` (scene and solve) split the instructions. Bed
+//! `mbm` is a MotionBenchMaker-like scene (a table, a shelf of boards and
+//! posts, cylinders: 16 objects within reach, and the scene's
+//! allowed-collision matrix naming 22 link pairs, as MBM's scenes do). Environment: `GOALS=colliding` takes configurations
 //! the proxies find in collision instead (their poses may or may not have
 //! a free answer: the tail), `MAX_RESTARTS` sets `auto`'s parameter,
 //! `DEFERRED=0` measures every result's distances (the default defers
 //! them, as the Python binding does: `CollisionCheck::deferred`).
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use nalgebra::{Rotation3, Translation3, Vector3};
@@ -51,6 +59,9 @@ fn scene_for(model: &Model, links: [&str; 2], bed: &str) -> Scene {
     for link in links {
         scene.set_allowed(link, "floor", true);
     }
+    if bed == "mbm" {
+        mbm_like(&mut scene, z);
+    }
     if bed == "clutter" {
         let mut rng = SplitMix64::new(5);
         let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
@@ -67,6 +78,123 @@ fn scene_for(model: &Model, links: [&str; 2], bed: &str) -> Scene {
         }
     }
     scene
+}
+
+/// A MotionBenchMaker-like scene: a table top, a shelf of 3 boards and 4
+/// posts, 6 seeded boxes and 2 cylinders on it (16 objects), and the
+/// allowed link pairs of an MBM scene's matrix (every pair of links at
+/// most 2 apart along the chain, as MBM lists its adjacent and
+/// always-touching pairs).
+fn mbm_like(scene: &mut Scene, z: f64) {
+    let at = |x: f64, y: f64, h: f64| {
+        Transform::from_parts(Translation3::new(x, y, z + h), Rotation3::identity())
+    };
+    let mut add = |name: &str, shape: Shape, pose: Transform| {
+        scene.add_shape(name, shape, pose).unwrap();
+    };
+    add(
+        "table",
+        Shape::Box {
+            size: [0.8, 1.2, 0.04],
+        },
+        at(0.7, 0.0, 0.3),
+    );
+    for (k, h) in [0.55, 0.8, 1.05].iter().enumerate() {
+        add(
+            &format!("board{k}"),
+            Shape::Box {
+                size: [0.35, 0.9, 0.02],
+            },
+            at(0.85, 0.0, *h),
+        );
+    }
+    for (k, (x, y)) in [(0.68, -0.45), (0.68, 0.45), (1.02, -0.45), (1.02, 0.45)]
+        .iter()
+        .enumerate()
+    {
+        add(
+            &format!("post{k}"),
+            Shape::Box {
+                size: [0.02, 0.02, 0.8],
+            },
+            at(*x, *y, 0.7),
+        );
+    }
+    let mut rng = SplitMix64::new(9);
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+    for k in 0..6 {
+        let (x, y) = (u(0.5, 0.9), u(-0.5, 0.5));
+        let size = [u(0.04, 0.12), u(0.04, 0.12), u(0.05, 0.2)];
+        add(
+            &format!("item{k}"),
+            Shape::Box { size },
+            at(x, y, 0.32 + 0.5 * size[2]),
+        );
+    }
+    for k in 0..2 {
+        let (x, y) = (u(0.5, 0.9), u(-0.5, 0.5));
+        let shape = Shape::Cylinder {
+            radius: 0.03,
+            length: 0.15,
+        };
+        add(&format!("can{k}"), shape, at(x, y, 0.395));
+    }
+}
+
+/// Allows, in `scene`, every pair of the collision model's links at most
+/// two apart in its list (MBM's matrices list such pairs by name).
+fn allow_near_links(scene: &mut Scene, names: &[String]) {
+    for (i, a) in names.iter().enumerate() {
+        for b in names.iter().skip(i + 1).take(2) {
+            scene.set_allowed(a, b, true);
+        }
+    }
+}
+
+/// The scenes-and-solves loop: per goal, the bare checker compiled for
+/// `scene` (skipped when `solve` is false: the compile alone) and one
+/// solve from `q0` in it.
+fn per_problem(
+    model: &Model,
+    bare: &Checker,
+    scene: &Scene,
+    goals: &[Goal],
+    q0: &[f64],
+    options: &Options,
+    solve_too: bool,
+) -> Vec<IkResult> {
+    let mut out = Vec::new();
+    for g in goals {
+        let checker = Arc::new(bare.with_scene(Some(scene)));
+        if !solve_too {
+            std::hint::black_box(&checker);
+            continue;
+        }
+        let check = CollisionCheck::new(checker, 0.0).unwrap().deferred();
+        let options = Options {
+            collision: Some(check),
+            ..options.clone()
+        };
+        out.push(solve(model, g, "auto", q0, &options).unwrap());
+    }
+    out
+}
+
+#[inline(never)]
+fn run_compile(model: &Model, bare: &Checker, scene: &Scene, goals: &[Goal], q0: &[f64]) {
+    per_problem(model, bare, scene, goals, q0, &Options::default(), false);
+}
+
+#[inline(never)]
+fn run_scenes(
+    model: &Model,
+    bare: &Checker,
+    scene: &Scene,
+    goals: &[Goal],
+    q0: &[f64],
+    options: &Options,
+) -> Vec<IkResult> {
+    per_problem(model, bare, scene, goals, q0, options, true)
 }
 
 /// `n` goals whose configurations the proxies find free (`colliding`:
@@ -122,7 +250,11 @@ fn main() {
     let model = robots::load(&name).unwrap();
     let collision = builtin_collision(&model).unwrap().unwrap();
     let links = collision.links();
-    let scene = scene_for(&model, [&links[0].name, &links[1].name], &bed);
+    let mut scene = scene_for(&model, [&links[0].name, &links[1].name], &bed);
+    if bed == "mbm" {
+        let names: Vec<String> = links.iter().map(|l| l.name.clone()).collect();
+        allow_near_links(&mut scene, &names);
+    }
     let check = CollisionCheck::build(&model, &collision, Some(&scene), true, 0.0)
         .unwrap()
         .unwrap();
@@ -136,7 +268,22 @@ fn main() {
         ..Options::default()
     };
     let q0 = model.middle();
-    let results: Vec<IkResult> = if mode == "batch" {
+    let results: Vec<IkResult> = if mode == "scenes" {
+        let bare = Checker::new(&model, &collision, None).unwrap();
+        run_compile(&model, &bare, &scene, &goals, &q0);
+        let t = Instant::now();
+        run_compile(&model, &bare, &scene, &goals, &q0);
+        let compile = t.elapsed().as_secs_f64() / n as f64;
+        let t = Instant::now();
+        let out = run_scenes(&model, &bare, &scene, &goals, &q0, &options);
+        let s = t.elapsed().as_secs_f64() / n as f64;
+        println!(
+            "scenes: {:.1} µs per problem (scene compiled and one solve), of which the scene {:.1} µs",
+            s * 1e6,
+            compile * 1e6
+        );
+        out
+    } else if mode == "batch" {
         let t = Instant::now();
         let out = run_batch(&model, &goals, &q0, &options, threads);
         let s = t.elapsed().as_secs_f64();

@@ -7,7 +7,10 @@
 //! every built-in robot (spheres: panda, ur5, iiwa14; capsules: the DH
 //! robots) and a Panda with a link of spheres and a capsule mixed: the
 //! same boolean at several margins, the same least distance to 1e-12, the
-//! same pair and the same gradient.
+//! same pair and the same gradient. The batch check (rows in parallel)
+//! gives each row's single check, which gives the plain distance's sign,
+//! for a checker built with the scene and one compiled for it from the
+//! robot's bare checker (`with_scene`, as the Python binding does).
 
 use nalgebra::{Point3, Rotation3, Translation3, Unit, Vector3};
 use proptest::prelude::*;
@@ -292,6 +295,43 @@ proptest! {
                 sample_configuration(&model, seed, i, &mut q);
                 agree(&checker, Some(&scene), &q)?;
                 agree(&bare, None, &q)?;
+            }
+        }
+    }
+
+    #[test]
+    fn the_batch_gives_each_rows_check_and_the_plain_distances_sign(seed in 0u64..1 << 40) {
+        for (model, collision) in robots_under_test() {
+            let names = collision.link_names();
+            let scene = random_scene(seed ^ 0x5eed, &names, 0.8);
+            let checker = Checker::new(&model, &collision, Some(&scene)).unwrap();
+            let compiled = Checker::new(&model, &collision, None)
+                .unwrap()
+                .with_scene(Some(&scene));
+            let (dof, n) = (model.dof(), 12);
+            let mut qs = vec![0.0; n * dof];
+            for (i, q) in qs.chunks_mut(dof).enumerate() {
+                sample_configuration(&model, seed, 100 + i as u64, q);
+            }
+            let plain: Vec<f64> = (qs.chunks(dof))
+                .map(|q| {
+                    (plain_contacts(&model, &collision, Some(&scene), q).iter())
+                        .map(|c| c.2.distance)
+                        .fold(f64::INFINITY, f64::min)
+                })
+                .collect();
+            let mut ws = checker.workspace();
+            for margin in [0.0, 0.03] {
+                let (mut batch, mut via) = (vec![false; n], vec![false; n]);
+                checker.in_collision_batch(&qs, &[], margin, &mut batch).unwrap();
+                compiled.in_collision_batch(&qs, &[], margin, &mut via).unwrap();
+                prop_assert_eq!(&batch, &via, "{}: with_scene differs", model.name());
+                for ((q, &hit), &d) in qs.chunks(dof).zip(&batch).zip(&plain) {
+                    prop_assert_eq!(hit, checker.in_collision(&mut ws, q, margin).unwrap());
+                    if (d - margin).abs() > 1e-9 {
+                        prop_assert_eq!(hit, d < margin, "{} q={:?}: d {}", model.name(), q, d);
+                    }
+                }
             }
         }
     }

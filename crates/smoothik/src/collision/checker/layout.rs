@@ -11,7 +11,7 @@ use super::bvh::Bvh;
 use super::bvh::PASS_MAX;
 use super::element::Local;
 use super::groups::{group_spheres, SphereGroup};
-use crate::collision::acm::pair_key;
+use super::lanes::{push_rows, BoxBlocks, SphereLanes};
 use crate::collision::model::CollisionModel;
 use crate::collision::scene::{Geometry, Scene};
 use crate::collision::shape::{Proxy, Shape};
@@ -46,6 +46,16 @@ pub(crate) struct RobotLayout {
     pub group_range: Vec<(usize, usize)>,
     /// The sphere groups of every such link, each over consecutive proxies.
     pub groups: Vec<SphereGroup>,
+    /// The spheres of links covered by spheres only, 4 per row
+    /// (`spheres.rs` tests a row at a time), each link's (or, for a link
+    /// with groups, each group's) spheres in rows of their own, the last
+    /// one padded with spheres at infinity that meet nothing.
+    pub sphere_rows: Vec<SphereLanes>,
+    /// Per active link: its rows in `sphere_rows` (empty for a link with
+    /// capsules or with groups).
+    pub link_rows: Vec<(usize, usize)>,
+    /// Per group (aligned with `groups`): its rows in `sphere_rows`.
+    pub group_rows: Vec<(usize, usize)>,
     /// Per active link and joint `k`: a bound, valid in every
     /// configuration, on the speed of any point of the link's proxies per
     /// unit speed of joint `k`'s value [m/rad or 1] (0 for joints that do
@@ -53,6 +63,12 @@ pub(crate) struct RobotLayout {
     pub lever: Vec<f64>,
     /// Number of joints of the model.
     pub n_joints: usize,
+    /// Pairs of active links that the robot's ACM leaves checked (`i < j`),
+    /// listed once; each scene drops those it allows.
+    pub acm_pairs: Vec<(u32, u32)>,
+    /// The active links' names and indices, sorted by name (a scene's
+    /// allowed pairs are looked up in it).
+    pub sorted_names: Vec<(String, usize)>,
 }
 
 impl RobotLayout {
@@ -71,8 +87,13 @@ impl RobotLayout {
             sr: Vec::new(),
             group_range: Vec::new(),
             groups: Vec::new(),
+            sphere_rows: Vec::new(),
+            link_rows: Vec::new(),
+            group_rows: Vec::new(),
             lever: Vec::new(),
             n_joints: model.n_joints(),
+            acm_pairs: Vec::new(),
+            sorted_names: Vec::new(),
         };
         let reach = frame_reach(model);
         for (i, link) in collision.links().iter().enumerate() {
@@ -90,6 +111,16 @@ impl RobotLayout {
                 out.groups.extend(groups);
             }
             out.group_range.push((first_group, out.groups.len()));
+            let mut rows = (0, 0);
+            if spheres_only && first_group == out.groups.len() {
+                rows = push_rows(&mut out.sphere_rows, &out.proxies, start);
+            }
+            for g in first_group..out.groups.len() {
+                let (g0, g1) = (out.groups[g].start, out.groups[g].end);
+                let span = push_rows(&mut out.sphere_rows, &out.proxies[..g1], g0);
+                out.group_rows.push(span);
+            }
+            out.link_rows.push(rows);
             let own = &out.proxies[start..];
             let (center, radius) = bounding_sphere(own);
             let far = own
@@ -115,6 +146,20 @@ impl RobotLayout {
             out.range.push((start, out.proxies.len()));
             out.spheres_only.push(spheres_only);
         }
+        let names: Vec<&str> = (out.link.iter())
+            .map(|&i| collision.links()[i].name.as_str())
+            .collect();
+        out.sorted_names = (names.iter().enumerate())
+            .map(|(l, n)| (n.to_string(), l))
+            .collect();
+        out.sorted_names.sort_unstable();
+        for i in 0..out.len() {
+            for j in (i + 1)..out.len() {
+                if !collision.acm().is_disabled(names[i], names[j]) {
+                    out.acm_pairs.push((i as u32, j as u32));
+                }
+            }
+        }
         for p in &out.proxies {
             let (a, b) = p.ends();
             let c = nalgebra::center(&a, &b);
@@ -129,6 +174,13 @@ impl RobotLayout {
     /// Number of links with proxies.
     pub(crate) fn len(&self) -> usize {
         self.link.len()
+    }
+
+    /// Per pair of active links: the sum of their bounding radii (m).
+    fn reach_of(&self, pairs: &[(u32, u32)]) -> Vec<f64> {
+        (pairs.iter())
+            .map(|&(i, j)| self.radius[i as usize] + self.radius[j as usize])
+            .collect()
     }
 }
 
@@ -183,6 +235,15 @@ fn bounding_sphere(proxies: &[Proxy]) -> (Point3<f64>, f64) {
     (center, radius)
 }
 
+/// How many world elements `geometry` gives.
+fn elements_of(geometry: &Geometry) -> usize {
+    match geometry {
+        Geometry::Shape(_) => 1,
+        Geometry::Shapes(parts) => parts.len(),
+        Geometry::Spheres { centers, .. } => centers.len(),
+    }
+}
+
 /// One convex piece of the world: a shape at a pose (a point cloud gives
 /// one sphere element per point).
 #[derive(Debug, Clone, Copy)]
@@ -213,6 +274,11 @@ pub(crate) struct WorldLayout {
     /// The same boxes, one row per element (centre, then half extents):
     /// one bounds check per element in the hot loops.
     pub boxes: Vec<[f64; 6]>,
+    /// The same boxes again in blocks of nearby elements, 4 per
+    /// row, each block with a box that holds its elements' boxes: the
+    /// whole-robot box against the elements is a test per block, then
+    /// 4-wide operations with one branch per row of the blocks it meets.
+    pub blocks: BoxBlocks,
     /// Per element: the radius (m) of a ball about its origin that holds
     /// it (infinite for a half-space).
     pub ball: Vec<f64>,
@@ -230,30 +296,22 @@ pub(crate) struct WorldLayout {
 }
 
 impl WorldLayout {
-    pub(crate) fn new(
-        robot: &RobotLayout,
-        collision: &CollisionModel,
-        scene: Option<&Scene>,
-    ) -> WorldLayout {
+    /// The world of `scene` for `robot` (whose layout carries the pairs
+    /// its ACM leaves checked); `None`: no world, every such pair checked.
+    pub(crate) fn new(robot: &RobotLayout, scene: Option<&Scene>) -> WorldLayout {
         let mut out = WorldLayout::default();
-        let names: Vec<&str> = robot
-            .link
-            .iter()
-            .map(|&i| collision.links()[i].name.as_str())
-            .collect();
-        let allows = |a: &str, b: &str| scene.is_some_and(|s| s.allows(a, b));
-        for i in 0..robot.len() {
-            for j in (i + 1)..robot.len() {
-                let (a, b) = (names[i], names[j]);
-                if !collision.acm().is_disabled(a, b) && !allows(a, b) {
-                    out.self_pairs.push((i as u32, j as u32));
-                    out.self_reach.push(robot.radius[i] + robot.radius[j]);
-                }
-            }
-        }
         let Some(scene) = scene else {
+            out.self_pairs.clone_from(&robot.acm_pairs);
+            out.self_reach = robot.reach_of(&out.self_pairs);
             return out;
         };
+        let n_elements: usize = scene
+            .objects()
+            .iter()
+            .map(|o| elements_of(&o.geometry))
+            .sum();
+        out.reserve(n_elements);
+        out.objects.reserve(scene.len());
         for (index, object) in scene.objects().iter().enumerate() {
             out.objects.push(object.name.clone());
             match &object.geometry {
@@ -271,20 +329,86 @@ impl WorldLayout {
                 }
             }
         }
+        out.blocks = BoxBlocks::new(&out.boxes);
         if out.elements.len() > PASS_MAX {
             out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
         }
         out.words = out.objects.len().div_ceil(64);
         out.skip = vec![0; out.words * robot.len()];
-        let allowed: Vec<&(String, String)> = scene.allowed().iter().collect();
-        for (l, link) in names.iter().enumerate() {
-            for (o, object) in out.objects.iter().enumerate() {
-                if allowed.contains(&&pair_key(link, object)) {
-                    out.skip[l * out.words + o / 64] |= 1 << (o % 64);
+        let allowed_self = out.scene_allowed(robot, scene);
+        let n = robot.len();
+        out.self_pairs = (robot.acm_pairs.iter())
+            .filter(|&&(i, j)| !allowed_self[i as usize * n + j as usize])
+            .copied()
+            .collect();
+        out.self_reach = robot.reach_of(&out.self_pairs);
+        out
+    }
+
+    /// Room for `n` elements in every per-element array.
+    fn reserve(&mut self, n: usize) {
+        self.elements.reserve(n);
+        self.local.reserve(n);
+        for v in [&mut self.cx, &mut self.cy, &mut self.cz] {
+            v.reserve(n);
+        }
+        for v in [&mut self.hx, &mut self.hy, &mut self.hz, &mut self.ball] {
+            v.reserve(n);
+        }
+        self.boxes.reserve(n);
+    }
+
+    /// The scene's allowed pairs, read once by name: link-object pairs
+    /// into `skip` (the objects already listed), and the link pairs it
+    /// allows as the returned `n x n` table over active links (both
+    /// orders set). One pass over the allowed pairs, names looked up in
+    /// maps: no string is built and no pair is searched per link and object.
+    fn scene_allowed(&mut self, robot: &RobotLayout, scene: &Scene) -> Vec<bool> {
+        let n = robot.len();
+        let mut allowed_self = vec![false; n * n];
+        if scene.allowed().is_empty() {
+            return allowed_self;
+        }
+        // Names sorted (the links' once per robot, the objects' only when
+        // a pair names a link and something else), looked up by binary
+        // search: no hashing and no allocation per lookup.
+        let links = &robot.sorted_names;
+        let find = |sorted: &[(&str, usize)], name: &str| -> (usize, usize) {
+            let first = sorted.partition_point(|(n, _)| *n < name);
+            let end = first + sorted[first..].partition_point(|(n, _)| *n == name);
+            (first, end)
+        };
+        let sorted: Vec<(&str, usize)> = links.iter().map(|(n, l)| (n.as_str(), *l)).collect();
+        let mut objects: Option<Vec<(&str, usize)>> = None;
+        for (a, b) in scene.allowed() {
+            for (x, y) in [(a, b), (b, a)] {
+                let (l0, l1) = find(&sorted, x);
+                if l0 == l1 {
+                    continue;
+                }
+                let (m0, m1) = find(&sorted, y);
+                for &(_, l) in &sorted[l0..l1] {
+                    for &(_, m) in &sorted[m0..m1] {
+                        allowed_self[l * n + m] = true;
+                        allowed_self[m * n + l] = true;
+                    }
+                }
+                let objects = objects.get_or_insert_with(|| {
+                    let mut v: Vec<(&str, usize)> = (self.objects.iter().enumerate())
+                        .map(|(o, name)| (name.as_str(), o))
+                        .collect();
+                    v.sort_unstable();
+                    v
+                });
+                let (o0, o1) = find(objects, y);
+                for &(_, l) in &sorted[l0..l1] {
+                    for &(_, o) in &objects[o0..o1] {
+                        self.skip[l * self.words + o / 64] |= 1 << (o % 64);
+                    }
                 }
             }
         }
-        out
+        allowed_self
     }
 
     fn push(&mut self, shape: Shape, pose: Transform, object: usize) {
@@ -318,6 +442,13 @@ impl WorldLayout {
     #[inline(always)]
     pub(crate) fn box_clear(&self, c: &Vector3<f64>, reach: f64, e: usize) -> bool {
         box_clear(&self.boxes[e], c, reach)
+    }
+
+    /// Appends to `near` the elements whose boxes meet the box `c ± h`
+    /// (world, m; finite), in element order ([`BoxBlocks::meeting`]).
+    #[inline]
+    pub(crate) fn boxes_meeting(&self, c: &Vector3<f64>, h: &Vector3<f64>, near: &mut Vec<u32>) {
+        self.blocks.meeting(c, h, near);
     }
 
     /// Whether the scene allows active link `link` and object `object` to touch.

@@ -30,6 +30,7 @@ mod boolean;
 mod bvh;
 mod element;
 mod groups;
+mod lanes;
 mod layout;
 mod nearest;
 mod search;
@@ -127,7 +128,7 @@ impl Checker {
     ) -> Result<Checker> {
         collision.check_fits(model)?;
         let robot = RobotLayout::new(model, collision);
-        let world = WorldLayout::new(&robot, collision, scene);
+        let world = WorldLayout::new(&robot, scene);
         Ok(Checker {
             model: Arc::new(model.clone()),
             collision: Arc::new(collision.clone()),
@@ -139,8 +140,10 @@ impl Checker {
     /// The same robot against another scene (the robot's layout is shared).
     pub fn with_scene(&self, scene: Option<&Scene>) -> Checker {
         Checker {
-            world: WorldLayout::new(&self.robot, &self.collision, scene),
-            ..self.clone()
+            model: Arc::clone(&self.model),
+            collision: Arc::clone(&self.collision),
+            robot: Arc::clone(&self.robot),
+            world: WorldLayout::new(&self.robot, scene),
         }
     }
 
@@ -198,11 +201,22 @@ impl Checker {
     /// chain's root, and places the link bounding spheres.
     fn place(&self, ws: &mut CollisionWorkspace, base: &Transform, q: &[f64]) {
         fk::update_frames_from(&self.model, &mut ws.kinematics, base, q);
-        for l in 0..self.robot.len() {
-            let frame = &ws.kinematics.frames[self.robot.frame[l]];
-            ws.centers[l] = frame * self.robot.center[l];
-            ws.ready[l] = false;
+        let frames = &ws.kinematics.frames;
+        for ((slot, &f), c) in ws
+            .centers
+            .iter_mut()
+            .zip(&self.robot.frame)
+            .zip(&self.robot.center)
+        {
+            // Written out: nalgebra's generic product costs several times the 9 multiply-adds.
+            let (m, t) = (frames[f].rotation.matrix(), &frames[f].translation.vector);
+            *slot = Point3::new(
+                m[(0, 0)] * c.x + m[(0, 1)] * c.y + m[(0, 2)] * c.z + t.x,
+                m[(1, 0)] * c.x + m[(1, 1)] * c.y + m[(1, 2)] * c.z + t.y,
+                m[(2, 0)] * c.x + m[(2, 1)] * c.y + m[(2, 2)] * c.z + t.z,
+            );
         }
+        ws.ready.fill(false);
     }
 
     /// The world positions of link `l`'s proxies, computed once per query.
