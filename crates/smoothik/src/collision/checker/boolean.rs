@@ -2,7 +2,6 @@
 //! at the first such pair.
 
 use super::element::proxy_closer;
-use super::lanes::spheres_box;
 use super::layout::box_clear;
 use super::{Checker, CollisionWorkspace};
 use crate::collision::distance::segment;
@@ -83,17 +82,8 @@ impl Checker {
             let limit = margin + ws.inflate[l];
             let reach = r.radius[l] + limit;
             let c = ws.centers[l].coords;
-            // An axis that separates the box from the sphere's cube is the
-            // cheap reject (three compares, one branch); box_clear decides
-            // the rest.
-            let cube = reach.max(0.0);
             near.iter().zip(&boxes).any(|(&e, b)| {
-                let apart = ((c.x - b[0]).abs() > b[3] + cube)
-                    | ((c.y - b[1]).abs() > b[4] + cube)
-                    | ((c.z - b[2]).abs() > b[5] + cube);
-                !apart
-                    && !box_clear(b, &c, reach)
-                    && self.link_element_closer(ws, l, e as usize, limit)
+                !box_clear(b, &c, reach) && self.link_element_closer(ws, l, e as usize, limit)
             })
         });
         (ws.near, ws.near_boxes) = (near, boxes);
@@ -106,17 +96,29 @@ impl Checker {
     /// is not finite).
     pub(super) fn gather_near(&self, ws: &mut CollisionWorkspace, margin: f64) {
         let (r, w) = (&self.robot, &self.world);
-        let (c, h) = spheres_box(&ws.centers, &r.radius, &ws.inflate, margin);
+        let (mut lo, mut hi) = (
+            nalgebra::Vector3::repeat(f64::INFINITY),
+            nalgebra::Vector3::repeat(f64::NEG_INFINITY),
+        );
+        for l in 0..r.len() {
+            let reach = r.radius[l] + margin + ws.inflate[l];
+            lo = lo.inf(&(ws.centers[l].coords.add_scalar(-reach)));
+            hi = hi.sup(&(ws.centers[l].coords.add_scalar(reach)));
+        }
+        let (c, h) = ((lo + hi) * 0.5, (hi - lo) * 0.5);
         let every = !(c.iter().chain(&h).all(|x| x.is_finite()));
         ws.near.clear();
-        if every {
-            ws.near.extend(0..w.boxes.len() as u32);
-        } else {
-            w.boxes_meeting(&c, &h, &mut ws.near);
-        }
         ws.near_boxes.clear();
-        ws.near_boxes
-            .extend(ws.near.iter().map(|&e| w.boxes[e as usize]));
+        for (e, b) in w.boxes.iter().enumerate() {
+            // `|`, not `||`: three compares and no branch between them.
+            let apart = ((c.x - b[0]).abs() > h.x + b[3])
+                | ((c.y - b[1]).abs() > h.y + b[4])
+                | ((c.z - b[2]).abs() > h.z + b[5]);
+            if every || !apart {
+                ws.near.push(e as u32);
+                ws.near_boxes.push(*b);
+            }
+        }
     }
 
     /// Whether active link `l` is closer than `limit` to world element `e`

@@ -11,7 +11,6 @@ use super::bvh::Bvh;
 use super::bvh::PASS_MAX;
 use super::element::Local;
 use super::groups::{group_spheres, SphereGroup};
-use super::lanes::{push_rows, BoxBlocks, SphereLanes};
 use crate::collision::model::CollisionModel;
 use crate::collision::scene::{Geometry, Scene};
 use crate::collision::shape::{Proxy, Shape};
@@ -46,16 +45,6 @@ pub(crate) struct RobotLayout {
     pub group_range: Vec<(usize, usize)>,
     /// The sphere groups of every such link, each over consecutive proxies.
     pub groups: Vec<SphereGroup>,
-    /// The spheres of links covered by spheres only, 4 per row
-    /// (`spheres.rs` tests a row at a time), each link's (or, for a link
-    /// with groups, each group's) spheres in rows of their own, the last
-    /// one padded with spheres at infinity that meet nothing.
-    pub sphere_rows: Vec<SphereLanes>,
-    /// Per active link: its rows in `sphere_rows` (empty for a link with
-    /// capsules or with groups).
-    pub link_rows: Vec<(usize, usize)>,
-    /// Per group (aligned with `groups`): its rows in `sphere_rows`.
-    pub group_rows: Vec<(usize, usize)>,
     /// Per active link and joint `k`: a bound, valid in every
     /// configuration, on the speed of any point of the link's proxies per
     /// unit speed of joint `k`'s value [m/rad or 1] (0 for joints that do
@@ -87,9 +76,6 @@ impl RobotLayout {
             sr: Vec::new(),
             group_range: Vec::new(),
             groups: Vec::new(),
-            sphere_rows: Vec::new(),
-            link_rows: Vec::new(),
-            group_rows: Vec::new(),
             lever: Vec::new(),
             n_joints: model.n_joints(),
             acm_pairs: Vec::new(),
@@ -111,16 +97,6 @@ impl RobotLayout {
                 out.groups.extend(groups);
             }
             out.group_range.push((first_group, out.groups.len()));
-            let mut rows = (0, 0);
-            if spheres_only && first_group == out.groups.len() {
-                rows = push_rows(&mut out.sphere_rows, &out.proxies, start);
-            }
-            for g in first_group..out.groups.len() {
-                let (g0, g1) = (out.groups[g].start, out.groups[g].end);
-                let span = push_rows(&mut out.sphere_rows, &out.proxies[..g1], g0);
-                out.group_rows.push(span);
-            }
-            out.link_rows.push(rows);
             let own = &out.proxies[start..];
             let (center, radius) = bounding_sphere(own);
             let far = own
@@ -274,11 +250,6 @@ pub(crate) struct WorldLayout {
     /// The same boxes, one row per element (centre, then half extents):
     /// one bounds check per element in the hot loops.
     pub boxes: Vec<[f64; 6]>,
-    /// The same boxes again in blocks of nearby elements, 4 per
-    /// row, each block with a box that holds its elements' boxes: the
-    /// whole-robot box against the elements is a test per block, then
-    /// 4-wide operations with one branch per row of the blocks it meets.
-    pub blocks: BoxBlocks,
     /// Per element: the radius (m) of a ball about its origin that holds
     /// it (infinite for a half-space).
     pub ball: Vec<f64>,
@@ -329,7 +300,6 @@ impl WorldLayout {
                 }
             }
         }
-        out.blocks = BoxBlocks::new(&out.boxes);
         if out.elements.len() > PASS_MAX {
             out.bvh = Bvh::new([&out.cx, &out.cy, &out.cz], [&out.hx, &out.hy, &out.hz]);
         }
@@ -442,13 +412,6 @@ impl WorldLayout {
     #[inline(always)]
     pub(crate) fn box_clear(&self, c: &Vector3<f64>, reach: f64, e: usize) -> bool {
         box_clear(&self.boxes[e], c, reach)
-    }
-
-    /// Appends to `near` the elements whose boxes meet the box `c ± h`
-    /// (world, m; finite), in element order ([`BoxBlocks::meeting`]).
-    #[inline]
-    pub(crate) fn boxes_meeting(&self, c: &Vector3<f64>, h: &Vector3<f64>, near: &mut Vec<u32>) {
-        self.blocks.meeting(c, h, near);
     }
 
     /// Whether the scene allows active link `link` and object `object` to touch.

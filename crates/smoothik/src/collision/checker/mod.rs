@@ -30,7 +30,6 @@ mod boolean;
 mod bvh;
 mod element;
 mod groups;
-mod lanes;
 mod layout;
 mod nearest;
 mod search;

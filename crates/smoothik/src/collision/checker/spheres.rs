@@ -15,7 +15,7 @@
 use nalgebra::{Point3, Vector3};
 
 use super::element::{sphere_shape_closer, sphere_shape_distance};
-use super::lanes::{SphereLanes, LANES};
+use super::layout::RobotLayout;
 use super::{Checker, CollisionWorkspace};
 use crate::model::Transform;
 
@@ -43,12 +43,11 @@ impl Checker {
         let (g0, g1) = r.group_range[l];
         if g0 == g1 {
             // Few spheres: the flat loop (and no spans).
-            let rows = &r.sphere_rows[r.link_rows[l].0..r.link_rows[l].1];
-            spheres_in_rows(rows, f, &p, radius + cut, world, out);
+            spheres_in_span(r, r.range[l], f, &p, radius + cut, world, out);
             return;
         }
         let (wx, wy, wz) = world;
-        for (g, &(s0, s1)) in r.groups[g0..g1].iter().zip(&r.group_rows[g0..g1]) {
+        for g in &r.groups[g0..g1] {
             // A group's ball holds its spheres: apart from the ball, every
             // one of them is apart too.
             let reach = g.r + radius + cut;
@@ -56,7 +55,7 @@ impl Checker {
             if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
                 let lo = out.len() as u32;
                 let world = (&mut *wx, &mut *wy, &mut *wz);
-                spheres_in_rows(&r.sphere_rows[s0..s1], f, &p, radius + cut, world, out);
+                spheres_in_span(r, (g.start, g.end), f, &p, radius + cut, world, out);
                 if out.len() as u32 > lo {
                     let c = (f * Point3::new(g.x, g.y, g.z)).coords;
                     ws.spans.push(Span {
@@ -277,14 +276,14 @@ impl Checker {
     }
 }
 
-/// Into `out`: the spheres in `rows` (one link's, [`LANES`] per row) whose
+/// Into `out`: the spheres `start..end` (proxy indices) of one link whose
 /// centre is nearer to `p` (the link's frame) than their radius plus
 /// `reach`; each survivor's world centre (`f`: the link's frame in the
-/// world) is left in `world` (x, y, z arrays over the proxies). A row is
-/// tested in 4-wide operations and skipped when no sphere of it survives.
+/// world) is left in `world` (x, y, z arrays over the proxies).
 #[inline(always)]
-fn spheres_in_rows(
-    rows: &[SphereLanes],
+fn spheres_in_span(
+    r: &RobotLayout,
+    (start, end): (usize, usize),
     f: &Transform,
     p: &Point3<f64>,
     reach: f64,
@@ -292,19 +291,15 @@ fn spheres_in_rows(
     out: &mut Vec<u32>,
 ) {
     let (m, t) = (f.rotation.matrix(), &f.translation.vector);
-    for row in rows {
-        let mut hit = [false; LANES];
-        for (i, slot) in hit.iter_mut().enumerate() {
-            let reach = row.r[i] + reach;
-            let (dx, dy, dz) = (row.x[i] - p.x, row.y[i] - p.y, row.z[i] - p.z);
-            // `&`, not `&&`: no branch inside the row.
-            *slot = (reach > 0.0) & (dx * dx + dy * dy + dz * dz < reach * reach);
-        }
-        if hit == [false; LANES] {
-            continue;
-        }
-        for (i, _) in hit.iter().enumerate().filter(|(_, &h)| h) {
-            let (x, y, z, k) = (row.x[i], row.y[i], row.z[i], row.k[i] as usize);
+    let local = r.sx[start..end]
+        .iter()
+        .zip(&r.sy[start..end])
+        .zip(&r.sz[start..end])
+        .zip(&r.sr[start..end]);
+    for (k, (((&x, &y), &z), &sr)) in (start..).zip(local) {
+        let reach = sr + reach;
+        let (dx, dy, dz) = (x - p.x, y - p.y, z - p.z);
+        if reach > 0.0 && dx * dx + dy * dy + dz * dz < reach * reach {
             wx[k] = m[(0, 0)] * x + m[(0, 1)] * y + m[(0, 2)] * z + t.x;
             wy[k] = m[(1, 0)] * x + m[(1, 1)] * y + m[(1, 2)] * z + t.y;
             wz[k] = m[(2, 0)] * x + m[(2, 1)] * y + m[(2, 2)] * z + t.z;
