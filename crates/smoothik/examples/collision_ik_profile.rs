@@ -24,8 +24,9 @@
 //! each new scene) and then one solve in it; `run_compile` (the scenes
 //! alone) and `run_scenes` (scene and solve) split the instructions. Bed
 //! `mbm` is a MotionBenchMaker-like scene (a table, a shelf of boards and
-//! posts, cylinders: 16 objects within reach, and the scene's
-//! allowed-collision matrix naming 22 link pairs, as MBM's scenes do). Environment: `GOALS=colliding` takes configurations
+//! posts, cylinders: 16 objects within reach besides the floor, and the
+//! scene's allowed pairs naming the links at most two apart, as MBM's
+//! matrices do). Environment: `GOALS=colliding` takes configurations
 //! the proxies find in collision instead (their poses may or may not have
 //! a free answer: the tail), `MAX_RESTARTS` sets `auto`'s parameter,
 //! `DEFERRED=0` measures every result's distances (the default defers
