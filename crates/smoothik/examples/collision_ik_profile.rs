@@ -22,7 +22,9 @@
 //! per goal, a scene of its own, compiled from the robot's bare checker
 //! (`Checker::with_scene`, as the Python binding's checker cache does for
 //! each new scene) and then one solve in it; `run_compile` (the scenes
-//! alone) and `run_scenes` (scene and solve) split the instructions. Bed
+//! alone, run twice: a warm-up and the timed pass, so its instructions /
+//! (2 x GOALS) are one compilation) and `run_scenes` (scene and solve,
+//! once: / GOALS) split the instructions. Bed
 //! `mbm` is a MotionBenchMaker-like scene (a table, a shelf of boards and
 //! posts, cylinders: 16 objects within reach besides the floor, and the
 //! scene's allowed pairs naming the links at most two apart, as MBM's
