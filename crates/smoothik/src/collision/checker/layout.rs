@@ -11,7 +11,6 @@ use super::bvh::Bvh;
 use super::bvh::PASS_MAX;
 use super::element::Local;
 use super::groups::{group_spheres, SphereGroup};
-use crate::collision::acm::pair_key;
 use crate::collision::model::CollisionModel;
 use crate::collision::scene::{Geometry, Scene};
 use crate::collision::shape::{Proxy, Shape};
@@ -53,6 +52,12 @@ pub(crate) struct RobotLayout {
     pub lever: Vec<f64>,
     /// Number of joints of the model.
     pub n_joints: usize,
+    /// Pairs of active links that the robot's ACM leaves checked (`i < j`),
+    /// listed once; each scene drops those it allows.
+    pub acm_pairs: Vec<(u32, u32)>,
+    /// The active links' names and indices, sorted by name (a scene's
+    /// allowed pairs are looked up in it).
+    pub sorted_names: Vec<(String, usize)>,
 }
 
 impl RobotLayout {
@@ -73,6 +78,8 @@ impl RobotLayout {
             groups: Vec::new(),
             lever: Vec::new(),
             n_joints: model.n_joints(),
+            acm_pairs: Vec::new(),
+            sorted_names: Vec::new(),
         };
         let reach = frame_reach(model);
         for (i, link) in collision.links().iter().enumerate() {
@@ -115,6 +122,20 @@ impl RobotLayout {
             out.range.push((start, out.proxies.len()));
             out.spheres_only.push(spheres_only);
         }
+        let names: Vec<&str> = (out.link.iter())
+            .map(|&i| collision.links()[i].name.as_str())
+            .collect();
+        out.sorted_names = (names.iter().enumerate())
+            .map(|(l, n)| (n.to_string(), l))
+            .collect();
+        out.sorted_names.sort_unstable();
+        for i in 0..out.len() {
+            for j in (i + 1)..out.len() {
+                if !collision.acm().is_disabled(names[i], names[j]) {
+                    out.acm_pairs.push((i as u32, j as u32));
+                }
+            }
+        }
         for p in &out.proxies {
             let (a, b) = p.ends();
             let c = nalgebra::center(&a, &b);
@@ -129,6 +150,13 @@ impl RobotLayout {
     /// Number of links with proxies.
     pub(crate) fn len(&self) -> usize {
         self.link.len()
+    }
+
+    /// Per pair of active links: the sum of their bounding radii (m).
+    fn reach_of(&self, pairs: &[(u32, u32)]) -> Vec<f64> {
+        (pairs.iter())
+            .map(|&(i, j)| self.radius[i as usize] + self.radius[j as usize])
+            .collect()
     }
 }
 
@@ -183,6 +211,15 @@ fn bounding_sphere(proxies: &[Proxy]) -> (Point3<f64>, f64) {
     (center, radius)
 }
 
+/// How many world elements `geometry` gives.
+fn elements_of(geometry: &Geometry) -> usize {
+    match geometry {
+        Geometry::Shape(_) => 1,
+        Geometry::Shapes(parts) => parts.len(),
+        Geometry::Spheres { centers, .. } => centers.len(),
+    }
+}
+
 /// One convex piece of the world: a shape at a pose (a point cloud gives
 /// one sphere element per point).
 #[derive(Debug, Clone, Copy)]
@@ -230,30 +267,22 @@ pub(crate) struct WorldLayout {
 }
 
 impl WorldLayout {
-    pub(crate) fn new(
-        robot: &RobotLayout,
-        collision: &CollisionModel,
-        scene: Option<&Scene>,
-    ) -> WorldLayout {
+    /// The world of `scene` for `robot` (whose layout carries the pairs
+    /// its ACM leaves checked); `None`: no world, every such pair checked.
+    pub(crate) fn new(robot: &RobotLayout, scene: Option<&Scene>) -> WorldLayout {
         let mut out = WorldLayout::default();
-        let names: Vec<&str> = robot
-            .link
-            .iter()
-            .map(|&i| collision.links()[i].name.as_str())
-            .collect();
-        let allows = |a: &str, b: &str| scene.is_some_and(|s| s.allows(a, b));
-        for i in 0..robot.len() {
-            for j in (i + 1)..robot.len() {
-                let (a, b) = (names[i], names[j]);
-                if !collision.acm().is_disabled(a, b) && !allows(a, b) {
-                    out.self_pairs.push((i as u32, j as u32));
-                    out.self_reach.push(robot.radius[i] + robot.radius[j]);
-                }
-            }
-        }
         let Some(scene) = scene else {
+            out.self_pairs.clone_from(&robot.acm_pairs);
+            out.self_reach = robot.reach_of(&out.self_pairs);
             return out;
         };
+        let n_elements: usize = scene
+            .objects()
+            .iter()
+            .map(|o| elements_of(&o.geometry))
+            .sum();
+        out.reserve(n_elements);
+        out.objects.reserve(scene.len());
         for (index, object) in scene.objects().iter().enumerate() {
             out.objects.push(object.name.clone());
             match &object.geometry {
@@ -276,15 +305,80 @@ impl WorldLayout {
         }
         out.words = out.objects.len().div_ceil(64);
         out.skip = vec![0; out.words * robot.len()];
-        let allowed: Vec<&(String, String)> = scene.allowed().iter().collect();
-        for (l, link) in names.iter().enumerate() {
-            for (o, object) in out.objects.iter().enumerate() {
-                if allowed.contains(&&pair_key(link, object)) {
-                    out.skip[l * out.words + o / 64] |= 1 << (o % 64);
+        let allowed_self = out.scene_allowed(robot, scene);
+        let n = robot.len();
+        out.self_pairs = (robot.acm_pairs.iter())
+            .filter(|&&(i, j)| !allowed_self[i as usize * n + j as usize])
+            .copied()
+            .collect();
+        out.self_reach = robot.reach_of(&out.self_pairs);
+        out
+    }
+
+    /// Room for `n` elements in every per-element array.
+    fn reserve(&mut self, n: usize) {
+        self.elements.reserve(n);
+        self.local.reserve(n);
+        for v in [&mut self.cx, &mut self.cy, &mut self.cz] {
+            v.reserve(n);
+        }
+        for v in [&mut self.hx, &mut self.hy, &mut self.hz, &mut self.ball] {
+            v.reserve(n);
+        }
+        self.boxes.reserve(n);
+    }
+
+    /// The scene's allowed pairs, read once by name: link-object pairs
+    /// into `skip` (the objects already listed), and the link pairs it
+    /// allows as the returned `n x n` table over active links (both
+    /// orders set). One pass over the allowed pairs, names looked up in
+    /// maps: no string is built and no pair is searched per link and object.
+    fn scene_allowed(&mut self, robot: &RobotLayout, scene: &Scene) -> Vec<bool> {
+        let n = robot.len();
+        let mut allowed_self = vec![false; n * n];
+        if scene.allowed().is_empty() {
+            return allowed_self;
+        }
+        // Names sorted (the links' once per robot, the objects' only when
+        // a pair names a link and something else), looked up by binary
+        // search: no hashing and no allocation per lookup.
+        let links = &robot.sorted_names;
+        let find = |sorted: &[(&str, usize)], name: &str| -> (usize, usize) {
+            let first = sorted.partition_point(|(n, _)| *n < name);
+            let end = first + sorted[first..].partition_point(|(n, _)| *n == name);
+            (first, end)
+        };
+        let sorted: Vec<(&str, usize)> = links.iter().map(|(n, l)| (n.as_str(), *l)).collect();
+        let mut objects: Option<Vec<(&str, usize)>> = None;
+        for (a, b) in scene.allowed() {
+            for (x, y) in [(a, b), (b, a)] {
+                let (l0, l1) = find(&sorted, x);
+                if l0 == l1 {
+                    continue;
+                }
+                let (m0, m1) = find(&sorted, y);
+                for &(_, l) in &sorted[l0..l1] {
+                    for &(_, m) in &sorted[m0..m1] {
+                        allowed_self[l * n + m] = true;
+                        allowed_self[m * n + l] = true;
+                    }
+                }
+                let objects = objects.get_or_insert_with(|| {
+                    let mut v: Vec<(&str, usize)> = (self.objects.iter().enumerate())
+                        .map(|(o, name)| (name.as_str(), o))
+                        .collect();
+                    v.sort_unstable();
+                    v
+                });
+                let (o0, o1) = find(objects, y);
+                for &(_, l) in &sorted[l0..l1] {
+                    for &(_, o) in &objects[o0..o1] {
+                        self.skip[l * self.words + o / 64] |= 1 << (o % 64);
+                    }
                 }
             }
         }
-        out
+        allowed_self
     }
 
     fn push(&mut self, shape: Shape, pose: Transform, object: usize) {
