@@ -242,6 +242,35 @@ impl PyCollisionModel {
         self.model.n_proxies()
     }
 
+    /// Whether some link keeps its exact collision geometry (its meshes as
+    /// triangle meshes, its primitives): then a pair the proxies call
+    /// colliding is decided on it (the proxies stay the broad phase). True
+    /// by default for models imported with meshes.
+    #[getter]
+    fn has_exact(&self) -> bool {
+        self.model.has_exact()
+    }
+
+    /// The links with exact geometry and their triangle counts (0 for a
+    /// link of primitives only), in link order.
+    #[getter]
+    fn exact_links(&self) -> Vec<(String, usize)> {
+        self.model
+            .links()
+            .iter()
+            .enumerate()
+            .filter_map(|(i, l)| Some((l.name.clone(), self.model.exact(i)?.n_triangles())))
+            .collect()
+    }
+
+    /// A copy without exact geometry: every verdict is the proxies' alone
+    /// (conservative: no false negatives of a cover, but its false positives).
+    fn without_exact(&self) -> Self {
+        PyCollisionModel {
+            model: Arc::new(self.model.without_exact()),
+        }
+    }
+
     /// The proxies of link `name`, in its frame: ("sphere", center, center,
     /// radius) or ("capsule", a, b, radius) tuples, points (3,) [m].
     fn proxies(&self, name: &str) -> PyResult<Vec<ProxyTuple>> {
@@ -386,11 +415,16 @@ impl PyCollisionModel {
 
     fn __repr__(&self) -> String {
         format!(
-            "CollisionModel({:?}: {} links, {} proxies, {} disabled pairs)",
+            "CollisionModel({:?}: {} links, {} proxies, {} disabled pairs{})",
             self.model.robot(),
             self.model.links().len(),
             self.model.n_proxies(),
-            self.model.acm().len()
+            self.model.acm().len(),
+            if self.model.has_exact() {
+                ", exact meshes"
+            } else {
+                ""
+            }
         )
     }
 }

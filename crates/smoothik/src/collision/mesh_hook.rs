@@ -11,7 +11,10 @@
 
 use std::path::{Path, PathBuf};
 
-use super::mesh::{fit_mesh_file, resolve, FitOptions};
+use parry3d_f64::shape::SharedShape;
+
+use super::exact::shared_mesh;
+use super::mesh::{fit_mesh_file, read_mesh, resolve, FitOptions};
 use super::shape::Proxy;
 use crate::error::{Error, Result};
 
@@ -92,6 +95,56 @@ pub fn mesh_proxies(
         c.insert(k, proxies.clone());
     }
     Ok(Some(proxies))
+}
+
+/// The triangle mesh at `path` (scaled by `scale` per axis) as exact
+/// geometry of link `link`, in the mesh's frame, with its number of
+/// triangles: what the checker's narrow phase tests when the mesh's cover
+/// ([`mesh_proxies`]) calls a pair colliding. Kept per process like the
+/// covers (keyed by the file's path, length, modification time and the
+/// scale), so every model imported from the file shares one mesh.
+///
+/// Errors: [`Error::Mesh`] naming the file and the link for a mesh that
+/// cannot be read.
+pub fn mesh_geometry(
+    path: &Path,
+    scale: [f64; 3],
+    link: &str,
+    warnings: &mut Vec<String>,
+) -> Result<(SharedShape, usize)> {
+    let key = cache_key(path, scale, &MeshOptions::default()).map(|k| (k.0, k.1, k.2, k.3));
+    if let Some(found) = key
+        .as_ref()
+        .and_then(|k| mesh_cache().lock().ok()?.get(k).cloned())
+    {
+        return Ok(found);
+    }
+    let mesh = read_mesh(path, scale, warnings).map_err(|e| match e {
+        Error::Mesh { path, reason } => Error::Mesh {
+            path,
+            reason: format!("{reason} (collision mesh of link {link:?})"),
+        },
+        other => other,
+    })?;
+    let found = (shared_mesh(&mesh), mesh.triangles().len());
+    if let (Some(k), Ok(mut c)) = (key, mesh_cache().lock()) {
+        if c.len() >= CACHE_ENTRIES {
+            c.clear();
+        }
+        c.insert(k, found.clone());
+    }
+    Ok(found)
+}
+
+/// A read mesh: the canonical path, the file's length and modification
+/// time, the scale's bits.
+type MeshKey = (PathBuf, u64, Option<std::time::SystemTime>, [u64; 3]);
+
+type MeshCache = std::sync::Mutex<std::collections::HashMap<MeshKey, (SharedShape, usize)>>;
+
+fn mesh_cache() -> &'static MeshCache {
+    static CACHE: std::sync::OnceLock<MeshCache> = std::sync::OnceLock::new();
+    CACHE.get_or_init(Default::default)
 }
 
 /// Covers kept per process, so that importing a URDF again (or another

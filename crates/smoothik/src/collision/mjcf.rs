@@ -25,10 +25,11 @@
 use nalgebra::{Point3, Vector3};
 
 use super::acm::{Acm, DisabledPair, Reason};
+use super::exact_import::ExactParts;
 use super::link::CollisionLink;
 use super::mesh_hook::{mesh_proxies, MeshOptions};
 use super::model::CollisionModel;
-use super::shape::Proxy;
+use super::shape::{Proxy, Shape};
 use crate::error::Result;
 use crate::model::mjcf::{AllowReason, GeomShape, MjcfCollision};
 use crate::model::{Model, Transform};
@@ -53,20 +54,35 @@ impl CollisionModel {
     pub fn from_mjcf(model: &Model, collision: &MjcfCollision) -> Result<MjcfProxies> {
         let mut skipped = Vec::new();
         let mut warnings = Vec::new();
+        let mut exact = ExactParts::new(collision.bodies.len());
         let links: Vec<CollisionLink> = collision
             .bodies
             .iter()
-            .map(|body| {
+            .enumerate()
+            .map(|(b, body)| {
                 let mut link = CollisionLink::new(body.name.clone(), body.frame, body.offset);
                 for geom in &body.geoms {
                     if let Some(proxy) = cover(&geom.shape, &geom.pose) {
                         link.proxies.push(proxy);
+                        match exact_shape(&geom.shape) {
+                            Some(shape) => exact.shape(b, &geom.pose, &shape),
+                            None => exact.inexact(b),
+                        }
                         continue;
                     }
                     match mesh(&geom.shape, &body.name, &mut warnings) {
-                        Some(proxies) => link
-                            .proxies
-                            .extend(proxies.iter().map(|p| p.transformed(&geom.pose))),
+                        Some(proxies) => {
+                            link.proxies
+                                .extend(proxies.iter().map(|p| p.transformed(&geom.pose)));
+                            if let GeomShape::Mesh {
+                                file: Some(file),
+                                scale,
+                                ..
+                            } = &geom.shape
+                            {
+                                exact.mesh(b, &geom.pose, file, *scale, &body.name)?;
+                            }
+                        }
                         None => skipped.push(format!("{} ({})", geom.name, type_name(&geom.shape))),
                     }
                 }
@@ -86,7 +102,11 @@ impl CollisionModel {
             );
             acm.disable(a, b, DisabledPair::because(reason));
         }
-        let built = CollisionModel::new(model.name(), model.n_joints() + 1, links)?;
+        let built = exact.apply(CollisionModel::new(
+            model.name(),
+            model.n_joints() + 1,
+            links,
+        )?)?;
         Ok(MjcfProxies {
             model: built.with_acm(&acm)?,
             skipped,
@@ -115,6 +135,33 @@ fn mesh(shape: &GeomShape, body: &str, warnings: &mut Vec<String>) -> Option<Vec
             None
         }
     }
+}
+
+/// A primitive geom as it is (its own frame: centred, axis `z`), for the
+/// exact narrow phase; `None` for an ellipsoid (no exact form here) and
+/// for meshes and the rest (not primitives).
+fn exact_shape(shape: &GeomShape) -> Option<Shape> {
+    Some(match *shape {
+        GeomShape::Sphere { radius } => Shape::Sphere { radius },
+        GeomShape::Capsule {
+            radius,
+            half_length,
+        } => Shape::Capsule {
+            radius,
+            length: 2.0 * half_length,
+        },
+        GeomShape::Cylinder {
+            radius,
+            half_length,
+        } => Shape::Cylinder {
+            radius,
+            length: 2.0 * half_length,
+        },
+        GeomShape::Box { half_extents: h } => Shape::Box {
+            size: [2.0 * h[0], 2.0 * h[1], 2.0 * h[2]],
+        },
+        _ => None?,
+    })
 }
 
 /// The proxy that covers a geom at `pose` (in its link's frame), if any.

@@ -3,7 +3,10 @@
 
 use nalgebra::Point3;
 
+use std::sync::Arc;
+
 use super::acm::{unknown_link, Acm, DisabledPair, Reason};
+use super::exact::ExactGeometry;
 use super::link::CollisionLink;
 use super::shape::Proxy;
 use crate::error::{Error, Result};
@@ -17,12 +20,21 @@ use crate::model::{Model, Transform};
 /// [`super::Checker`]. Built from a URDF (`urdf.rs`), a sphere file
 /// (`io/spheres.rs`), a built-in robot's data (`robots/`), or the segments
 /// of any model ([`CollisionModel::from_segments`]).
+///
+/// **Exact geometry.** A link may also carry its collision geometry as it
+/// is ([`ExactGeometry`]: its meshes as triangle meshes, its primitives),
+/// which the URDF and MJCF importers keep whenever they cover a mesh. Its
+/// proxies then cover it (conservatively), and the checker decides every
+/// pair the proxies call colliding on the exact geometry when both ends
+/// have it (`checker/exact.rs`). [`CollisionModel::without_exact`] drops it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CollisionModel {
     robot: String,
     n_frames: usize,
     links: Vec<CollisionLink>,
     acm: Acm,
+    /// Per link: its exact geometry, if any.
+    exact: Vec<Option<Arc<ExactGeometry>>>,
 }
 
 impl CollisionModel {
@@ -65,6 +77,7 @@ impl CollisionModel {
         let mut model = CollisionModel {
             robot,
             n_frames,
+            exact: vec![None; links.len()],
             links,
             acm: Acm::new(),
         };
@@ -147,6 +160,46 @@ impl CollisionModel {
         links[i].proxies = proxies;
         let mut out = CollisionModel::new(self.robot.clone(), self.n_frames, links)?;
         out.acm.merge(&self.acm);
+        // The new proxies need not cover the link's exact geometry, so it
+        // is dropped for that link: its pairs keep the proxies' verdict.
+        out.exact.clone_from(&self.exact);
+        out.exact[i] = None;
+        Ok(out)
+    }
+
+    /// Link `link`'s exact geometry (index among [`CollisionModel::links`]),
+    /// if it has one.
+    pub fn exact(&self, link: usize) -> Option<&ExactGeometry> {
+        self.exact.get(link)?.as_deref()
+    }
+
+    /// Whether some link has exact geometry (the checker then refines the
+    /// proxies' collisions on it).
+    pub fn has_exact(&self) -> bool {
+        self.exact.iter().any(Option::is_some)
+    }
+
+    /// A copy without exact geometry: every verdict is the proxies' (the
+    /// covers alone, conservative).
+    pub fn without_exact(&self) -> CollisionModel {
+        let mut out = self.clone();
+        out.exact.fill(None);
+        out
+    }
+
+    /// A copy where link `name` has the exact geometry `geometry` (`None`
+    /// drops it). The link's proxies must hold every point of it (as the
+    /// fitted covers of its meshes do): a pair the proxies call apart is
+    /// never looked at again. [`Error::UnknownLink`] for a name not in the
+    /// model.
+    pub fn with_exact(
+        &self,
+        name: &str,
+        geometry: Option<Arc<ExactGeometry>>,
+    ) -> Result<CollisionModel> {
+        let i = self.link_index(name)?;
+        let mut out = self.clone();
+        out.exact[i] = geometry.filter(|g| !g.is_empty());
         Ok(out)
     }
 

@@ -18,10 +18,11 @@ use std::collections::BTreeSet;
 
 use nalgebra::{Point3, Vector3};
 
+use super::exact_import::ExactParts;
 use super::link::CollisionLink;
 use super::mesh_hook::{self, MeshOptions};
 use super::model::CollisionModel;
-use super::shape::Proxy;
+use super::shape::{Proxy, Shape};
 use crate::error::{list_names, Result};
 use crate::model::urdf::{CollisionDecl, GeometryDecl, LinkPlacement, UrdfLinks};
 use crate::model::Transform;
@@ -56,6 +57,7 @@ pub fn collision_from_urdf(
         .collect();
     let mut noted = BTreeSet::new();
     let mut fallbacks = Vec::new();
+    let mut exact = ExactParts::new(links.len());
     for decl in &urdf.collisions {
         let Some(i) = names.iter().position(|n| *n == decl.link) else {
             continue;
@@ -66,6 +68,7 @@ pub fn collision_from_urdf(
             warnings,
         };
         let proxies = proxies_of(decl, urdf, i, meshes, &mut out)?;
+        exact_of(decl, meshes, i, &mut exact)?;
         links[i].proxies.extend(proxies);
     }
     if !fallbacks.is_empty() {
@@ -79,7 +82,41 @@ pub fn collision_from_urdf(
         ));
     }
     let model = &urdf.import.model;
-    CollisionModel::new(model.name(), model.n_joints() + 1, links).map(Some)
+    let built = CollisionModel::new(model.name(), model.n_joints() + 1, links)?;
+    exact.apply(built).map(Some)
+}
+
+/// One `<collision>` as exact geometry of its link (`crate::collision::exact`):
+/// a mesh that was read as its triangles, primitives as they are; a mesh
+/// left to the fallback makes the link inexact.
+fn exact_of(
+    decl: &CollisionDecl,
+    meshes: &MeshOptions,
+    link: usize,
+    exact: &mut ExactParts,
+) -> Result<()> {
+    let at = &decl.origin;
+    let shape = match decl.geometry {
+        GeometryDecl::Sphere { radius } => Shape::Sphere { radius },
+        GeometryDecl::Capsule { radius, length } => Shape::Capsule { radius, length },
+        GeometryDecl::Cylinder { radius, length } => Shape::Cylinder { radius, length },
+        GeometryDecl::Box { size } => Shape::Box { size },
+        GeometryDecl::Mesh {
+            ref filename,
+            scale,
+        } => {
+            return match mesh_hook::resolve_mesh_path(filename, meshes) {
+                Ok(path) if path.is_file() => exact.mesh(link, at, &path, scale, &decl.link),
+                _ => {
+                    exact.inexact(link);
+                    Ok(())
+                }
+            }
+        }
+        GeometryDecl::Other(_) => return Ok(()),
+    };
+    exact.shape(link, at, &shape);
+    Ok(())
 }
 
 /// Where the conversions report: kinds already noted, mesh fallbacks, warnings.

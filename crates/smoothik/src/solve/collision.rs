@@ -3,7 +3,9 @@
 //!
 //! A solve with [`Options::collision`](super::Options::collision) set calls
 //! an answer *converged* only when it also is collision-free by the
-//! proxies: every checked pair (not disabled by the robot's ACM, not
+//! proxies, refined on the links' exact geometry where the collision model
+//! has it (a pair the proxies call closer than the margin is decided on the
+//! meshes: `collision/checker/exact.rs`): every checked pair (not disabled by the robot's ACM, not
 //! allowed by the scene) has a signed distance of at least `margin` m. The
 //! result carries the least signed distance less the margin
 //! ([`IkResult::distance`](super::IkResult::distance): `>= 0` free, `< 0`
@@ -193,10 +195,12 @@ impl CollisionCheck {
 
     /// The least signed distance at `q` (`dof` finite values) over every
     /// checked pair less the margin \[m\]: `>= 0` collision-free, `< 0` in
-    /// collision; `inf` when no pair is checked.
+    /// collision; `inf` when no pair is checked. Pairs the proxies call
+    /// closer than the margin are measured on the links' exact geometry
+    /// when both ends have it ([`Checker::distance_within`]).
     pub fn distance(&self, ws: &mut CollisionWorkspace, q: &[f64]) -> f64 {
         self.checker
-            .distance_unchecked(ws, &self.base, q)
+            .distance_within(ws, &self.base, q, self.margin)
             .map_or(f64::INFINITY, |p| p.contact.distance - self.margin)
     }
 

@@ -1,5 +1,5 @@
 //! The boolean check: is any checked pair closer than a margin? It stops
-//! at the first such pair.
+//! at the first such pair that the exact narrow phase confirms (`exact.rs`).
 
 use super::element::proxy_closer;
 use super::layout::box_clear;
@@ -57,7 +57,7 @@ impl Checker {
             if reach <= 0.0 || d2 >= reach * reach {
                 continue;
             }
-            if self.pair_closer(ws, i, j, limit) {
+            if self.pair_closer(ws, i, j, limit) && self.exact_pair_closer(ws, i, j, limit) {
                 return true;
             }
         }
@@ -83,7 +83,9 @@ impl Checker {
             let reach = r.radius[l] + limit;
             let c = ws.centers[l].coords;
             near.iter().zip(&boxes).any(|(&e, b)| {
-                !box_clear(b, &c, reach) && self.link_element_closer(ws, l, e as usize, limit)
+                !box_clear(b, &c, reach)
+                    && self.link_element_closer(ws, l, e as usize, limit)
+                    && self.exact_element_closer(ws, l, e as usize, limit)
             })
         });
         (ws.near, ws.near_boxes) = (near, boxes);
@@ -176,7 +178,10 @@ impl Checker {
             let gap = (ws.centers[i] - ws.centers[j]).norm()
                 - self.robot.radius[i]
                 - self.robot.radius[j];
-            if gap < margin && self.pair_closer(ws, i, j, margin) {
+            if gap < margin
+                && self.pair_closer(ws, i, j, margin)
+                && self.exact_pair_closer(ws, i, j, margin)
+            {
                 hits[k] += 1;
             }
         }

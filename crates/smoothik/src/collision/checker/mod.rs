@@ -16,7 +16,9 @@
 //! built). No query allocates.
 //!
 //! - [`Checker::in_collision`]: whether any pair is closer than a margin
-//!   (stops at the first);
+//!   (stops at the first confirmed: a pair the proxies call closer is
+//!   tested again on the links' exact geometry when both ends have it,
+//!   `exact.rs`);
 //! - [`Checker::distance`]: the least signed distance, its pair, and its
 //!   gradient with respect to `q`;
 //! - [`Checker::contacts`]: every pair closer than an influence distance,
@@ -29,6 +31,7 @@ mod batch;
 mod boolean;
 mod bvh;
 mod element;
+mod exact;
 mod groups;
 mod layout;
 mod nearest;
@@ -113,6 +116,8 @@ pub struct CollisionWorkspace {
     near_b: Vec<u32>,
     /// The last sphere filter's survivors by group (`spheres.rs`).
     spans: Vec<spheres::Span>,
+    /// Pairs the exact narrow phase measures (`exact.rs`).
+    exact_pairs: Vec<PairContact>,
 }
 
 impl Checker {
@@ -163,6 +168,7 @@ impl Checker {
             near_a: Vec::with_capacity(self.robot.proxies.len()),
             near_b: Vec::with_capacity(self.robot.proxies.len()),
             spans: Vec::with_capacity(self.robot.groups.len() + 1),
+            exact_pairs: Vec::new(),
         }
     }
 

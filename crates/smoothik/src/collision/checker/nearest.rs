@@ -27,8 +27,22 @@ impl Checker {
         Ok(self.distance_unchecked(ws, self.model.base(), q))
     }
 
-    /// [`Checker::distance`] with the chain's root at `base`, without checks.
+    /// [`Checker::distance`] with the chain's root at `base`, without
+    /// checks: pairs whose proxies overlap are measured on the exact
+    /// geometry when both ends have it ([`Checker::distance_within`] with a
+    /// margin of 0).
     pub fn distance_unchecked(
+        &self,
+        ws: &mut CollisionWorkspace,
+        base: &Transform,
+        q: &[f64],
+    ) -> Option<PairContact> {
+        self.distance_within(ws, base, q, 0.0)
+    }
+
+    /// The least signed distance by the proxies alone (no exact narrow
+    /// phase), as [`Checker::distance_unchecked`] otherwise.
+    pub fn proxy_distance_unchecked(
         &self,
         ws: &mut CollisionWorkspace,
         base: &Transform,
@@ -98,7 +112,12 @@ impl Checker {
     }
 
     /// [`Checker::contact_gradient`] without the length check.
-    fn fill_gradient(&self, ws: &CollisionWorkspace, pair: &PairContact, out: &mut [f64]) {
+    pub(super) fn fill_gradient(
+        &self,
+        ws: &CollisionWorkspace,
+        pair: &PairContact,
+        out: &mut [f64],
+    ) {
         out.fill(0.0);
         let c = &pair.contact;
         let frame_of = |link: usize| self.collision.links()[link].frame;
@@ -133,7 +152,7 @@ impl Checker {
     /// Calls `visit` with the nearest contact of every checked pair of
     /// links and of link and object whose bounding-volume lower bound is
     /// below `cut`.
-    fn visit_pairs(
+    pub(super) fn visit_pairs(
         &self,
         ws: &mut CollisionWorkspace,
         cut: f64,

@@ -1,0 +1,316 @@
+//! Exact geometry of a link ([`ExactGeometry`]): its collision meshes as
+//! triangle meshes and its collision primitives as they are, in the
+//! link's frame, for the checker's narrow phase (`checker/exact.rs`).
+//!
+//! The proxies (spheres and capsules) that cover a link are the broad
+//! phase: they hold every point of the link's geometry, so a pair they call
+//! apart is apart. A pair they call closer than the margin is decided here,
+//! on the geometry the proxies were made from (what MoveIt's and
+//! MotionBenchMaker's judges check: a triangle mesh against a triangle mesh
+//! or a primitive). A triangle mesh has no closed form, so the queries go
+//! through parry3d-f64 (BVH over the triangles, GJK per triangle pair).
+//!
+//! As for triangle-based checkers (coal, FCL), a mesh is its surface: an
+//! object wholly inside a closed mesh, touching no triangle, is not seen.
+//!
+//! Units: metres; poses are rigid [`Transform`]s.
+
+use std::sync::Arc;
+
+use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
+use parry3d_f64::math::{Pose, Rotation, Vector};
+use parry3d_f64::query::{self, ClosestPoints};
+use parry3d_f64::shape::SharedShape;
+
+use super::mesh::TriMesh;
+use super::shape::{Proxy, Shape};
+use crate::model::Transform;
+
+/// The collision geometry of one link, exact: triangle meshes and
+/// primitives (spheres, capsules, boxes, cylinders), each at a pose in the
+/// link's frame. Immutable and shared ([`Arc`] parts), `Send + Sync`.
+///
+/// Two values are equal when they share their parts (the same meshes read
+/// once), not when their triangles happen to agree.
+#[derive(Clone, Default)]
+pub struct ExactGeometry {
+    parts: Vec<(Transform, SharedShape)>,
+    triangles: usize,
+}
+
+impl std::fmt::Debug for ExactGeometry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExactGeometry")
+            .field("parts", &self.parts.len())
+            .field("triangles", &self.triangles)
+            .finish()
+    }
+}
+
+impl PartialEq for ExactGeometry {
+    fn eq(&self, other: &ExactGeometry) -> bool {
+        self.parts.len() == other.parts.len()
+            && self
+                .parts
+                .iter()
+                .zip(&other.parts)
+                .all(|((pa, a), (pb, b))| pa == pb && Arc::ptr_eq(&a.0, &b.0))
+    }
+}
+
+/// The least distance (m) of two exact geometries, with witness points in
+/// the world frame: `None` when they touch or overlap (no penetration depth
+/// is computed for meshes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactGap {
+    /// Distance (m), > 0.
+    pub distance: f64,
+    /// Witness point on the first geometry (world, m).
+    pub point_a: Point3<f64>,
+    /// Witness point on the second geometry (world, m).
+    pub point_b: Point3<f64>,
+}
+
+/// Farthest a distance query looks (m): beyond it, pairs are reported at
+/// this distance (no robot pair the proxies call close is that far apart).
+const FAR: f64 = 1e3;
+
+impl ExactGeometry {
+    /// An empty geometry (add parts with [`ExactGeometry::push_mesh`] and
+    /// [`ExactGeometry::push_shape`]).
+    pub fn new() -> ExactGeometry {
+        ExactGeometry::default()
+    }
+
+    /// Adds `mesh` (vertices in its own frame, m) at `pose` in the link's
+    /// frame. The triangle mesh is built once and shared by every clone.
+    pub fn push_mesh(&mut self, pose: Transform, mesh: &TriMesh) {
+        self.push_shared(pose, shared_mesh(mesh), mesh.triangles().len());
+    }
+
+    /// Adds an already built triangle mesh ([`shared_mesh`]) of `triangles`
+    /// triangles at `pose` in the link's frame.
+    pub fn push_shared(&mut self, pose: Transform, shape: SharedShape, triangles: usize) {
+        self.parts.push((pose, shape));
+        self.triangles += triangles;
+    }
+
+    /// Adds the primitive `shape` (its own frame: centred, axis `z`) at
+    /// `pose` in the link's frame.
+    pub fn push_shape(&mut self, pose: Transform, shape: &Shape) {
+        let (local, part) = parry_shape(shape);
+        self.parts.push((pose * local, part));
+    }
+
+    /// Adds a proxy (a sphere or capsule in the link's frame) as exact
+    /// geometry: for links whose collision elements are spheres and
+    /// capsules, which their proxies are exactly.
+    pub fn push_proxy(&mut self, proxy: &Proxy) {
+        let shape = match *proxy {
+            Proxy::Sphere { radius, .. } => SharedShape::ball(radius),
+            Proxy::Capsule { a, b, radius } => SharedShape::capsule(vec(&a), vec(&b), radius),
+        };
+        let at = match *proxy {
+            Proxy::Sphere { center, .. } => Transform::translation(center.x, center.y, center.z),
+            Proxy::Capsule { .. } => Transform::identity(),
+        };
+        self.parts.push((at, shape));
+    }
+
+    /// Number of parts (meshes and primitives).
+    pub fn n_parts(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// Number of triangles over its meshes.
+    pub fn n_triangles(&self) -> usize {
+        self.triangles
+    }
+
+    /// Whether it has no parts.
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    /// Whether this geometry at `at` (its link's world pose) and `other` at
+    /// `other_at` are closer than `limit` (m): they overlap or touch, or
+    /// (for `limit > 0`) some points are less than `limit` apart. For
+    /// `limit < 0` (an allowed overlap) the depth of overlapping meshes is
+    /// not known, so any contact counts (conservative).
+    pub fn closer_than(
+        &self,
+        at: &Transform,
+        other: &ExactGeometry,
+        other_at: &Transform,
+        limit: f64,
+    ) -> bool {
+        self.parts.iter().any(|(pa, a)| {
+            let pose_a = pose(&(at * pa));
+            other
+                .parts
+                .iter()
+                .any(|(pb, b)| shapes_closer(&pose_a, a, &pose(&(other_at * pb)), b, limit))
+        })
+    }
+
+    /// Whether this geometry at `at` and the world `shape` at `shape_at`
+    /// are closer than `limit` (m), as [`ExactGeometry::closer_than`].
+    pub fn closer_than_shape(
+        &self,
+        at: &Transform,
+        shape: &Shape,
+        shape_at: &Transform,
+        limit: f64,
+    ) -> bool {
+        let (local, b) = parry_shape(shape);
+        let pose_b = pose(&(shape_at * local));
+        self.parts
+            .iter()
+            .any(|(pa, a)| shapes_closer(&pose(&(at * pa)), a, &pose_b, &b, limit))
+    }
+
+    /// The least distance between this geometry at `at` and `other` at
+    /// `other_at`, with its witness points; `None` when they touch or
+    /// overlap.
+    pub fn gap(
+        &self,
+        at: &Transform,
+        other: &ExactGeometry,
+        other_at: &Transform,
+    ) -> Option<ExactGap> {
+        let others: Vec<(Pose, &SharedShape)> = other
+            .parts
+            .iter()
+            .map(|(p, s)| (pose(&(other_at * p)), s))
+            .collect();
+        let mut best: Option<ExactGap> = None;
+        for (pa, a) in &self.parts {
+            let pose_a = pose(&(at * pa));
+            for (pose_b, b) in &others {
+                let cap = best.map_or(FAR, |g| g.distance);
+                match shapes_gap(&pose_a, a, pose_b, b, cap) {
+                    Gap::Touching => return None,
+                    Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => {
+                        best = Some(g)
+                    }
+                    _ => {}
+                }
+            }
+        }
+        best
+    }
+
+    /// [`ExactGeometry::gap`] against the world `shape` at `shape_at`.
+    pub fn gap_to_shape(
+        &self,
+        at: &Transform,
+        shape: &Shape,
+        shape_at: &Transform,
+    ) -> Option<ExactGap> {
+        let (local, b) = parry_shape(shape);
+        let pose_b = pose(&(shape_at * local));
+        let mut best: Option<ExactGap> = None;
+        for (pa, a) in &self.parts {
+            let cap = best.map_or(FAR, |g| g.distance);
+            match shapes_gap(&pose(&(at * pa)), a, &pose_b, &b, cap) {
+                Gap::Touching => return None,
+                Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => best = Some(g),
+                _ => {}
+            }
+        }
+        best
+    }
+}
+
+/// The triangle mesh of `mesh` for parry (built once; share the result).
+pub fn shared_mesh(mesh: &TriMesh) -> SharedShape {
+    let vertices = mesh.vertices().iter().map(vec).collect();
+    // `TriMesh::new` refuses only an empty index list, which a `TriMesh` of
+    // ours never has; a refusal leaves a mesh of no triangles out.
+    SharedShape::trimesh(vertices, mesh.triangles().to_vec())
+        .unwrap_or_else(|_| SharedShape::ball(0.0))
+}
+
+/// How two parts relate within a distance cap.
+enum Gap {
+    Touching,
+    Apart(ExactGap),
+    Beyond,
+}
+
+fn shapes_closer(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, limit: f64) -> bool {
+    if limit > 0.0 {
+        match query::closest_points(pa, a.as_ref(), pb, b.as_ref(), limit) {
+            Ok(ClosestPoints::Intersecting) => true,
+            Ok(ClosestPoints::WithinMargin(p, q)) => (p - q).length() < limit,
+            Ok(ClosestPoints::Disjoint) => false,
+            // Every pair of parry shapes used here is supported; were one
+            // not, the pair keeps the proxies' verdict (colliding).
+            Err(_) => true,
+        }
+    } else {
+        query::intersection_test(pa, a.as_ref(), pb, b.as_ref()).map_or(true, |i| i.intersecting)
+    }
+}
+
+fn shapes_gap(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, cap: f64) -> Gap {
+    match query::closest_points(pa, a.as_ref(), pb, b.as_ref(), cap) {
+        Ok(ClosestPoints::WithinMargin(p, q)) => {
+            let distance = (p - q).length();
+            if distance > 0.0 {
+                Gap::Apart(ExactGap {
+                    distance,
+                    point_a: Point3::new(p.x, p.y, p.z),
+                    point_b: Point3::new(q.x, q.y, q.z),
+                })
+            } else {
+                Gap::Touching
+            }
+        }
+        Ok(ClosestPoints::Disjoint) => Gap::Beyond,
+        Ok(ClosestPoints::Intersecting) | Err(_) => Gap::Touching,
+    }
+}
+
+/// A smoothik shape as parry's, with the pose of parry's frame in the
+/// shape's (parry's cylinders stand along `y`, ours along `z`).
+fn parry_shape(shape: &Shape) -> (Transform, SharedShape) {
+    let id = Transform::identity();
+    match *shape {
+        Shape::Sphere { radius } => (id, SharedShape::ball(radius)),
+        Shape::Capsule { radius, length } => (id, SharedShape::capsule_z(0.5 * length, radius)),
+        Shape::Box { size } => (
+            id,
+            SharedShape::cuboid(0.5 * size[0], 0.5 * size[1], 0.5 * size[2]),
+        ),
+        Shape::Cylinder { radius, length } => (
+            Transform::from_parts(
+                Default::default(),
+                Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+            ),
+            SharedShape::cylinder(0.5 * length, radius),
+        ),
+        Shape::HalfSpace { normal, offset } => {
+            let n = Vector3::from(normal);
+            let t = n * offset;
+            (
+                Transform::translation(t.x, t.y, t.z),
+                SharedShape::halfspace(Vector::new(n.x, n.y, n.z)),
+            )
+        }
+    }
+}
+
+fn vec(p: &Point3<f64>) -> Vector {
+    Vector::new(p.x, p.y, p.z)
+}
+
+/// A rigid transform as parry's pose.
+fn pose(t: &Transform) -> Pose {
+    let q = UnitQuaternion::from_rotation_matrix(&t.rotation);
+    let v = t.translation.vector;
+    Pose::from_parts(
+        Vector::new(v.x, v.y, v.z),
+        Rotation::from_xyzw(q.i, q.j, q.k, q.w),
+    )
+}

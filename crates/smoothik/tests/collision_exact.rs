@@ -1,0 +1,424 @@
+//! The exact narrow phase (`collision/checker/exact.rs`): a planar arm of
+//! three links and a base whose collision meshes (random star-shaped blobs,
+//! a box, or fine icospheres) are written as STL files next to a URDF that
+//! names them, imported as smoothik imports any URDF (fitted covers plus
+//! the meshes kept as exact geometry), and checked against independent
+//! oracles on random configurations and random scenes of boxes:
+//!
+//! - brute force over every triangle pair (`exact_oracle`): the checker's
+//!   verdict is the meshes' at margins 0 and 1 cm, the covers alone call
+//!   colliding everything the meshes do (they stay the broad phase), and
+//!   their false positives are gone;
+//! - icospheres against the closed-form distances of the spheres they
+//!   tessellate (outside the tessellation's tolerance);
+//! - IK answers goals the covers alone refuse, free by the brute force;
+//! - the sampled ACM does not disable a pair whose covers always overlap
+//!   but whose meshes are apart.
+
+mod collision_mesh_common;
+mod exact_oracle;
+
+use std::path::Path;
+
+use collision_mesh_common::{blob_mesh, scratch_dir, write_binary_stl};
+use exact_oracle::{placed, soup_box_distance, soup_distance, Soup};
+use nalgebra::{Point3, Rotation3, Translation3, Vector3};
+use smoothik::collision::acm_sample::{sample_acm, SampleOptions};
+use smoothik::collision::mesh::TriMesh;
+use smoothik::collision::mesh_hook::MeshOptions;
+use smoothik::collision::urdf::collision_from_urdf;
+use smoothik::collision::{Checker, CollisionModel, Reason, Scene, Shape};
+use smoothik::kinematics::fk::{fk_frames, tool_pose};
+use smoothik::kinematics::Goal;
+use smoothik::model::urdf::{import_urdf_links, LinkOptions, UrdfOptions};
+use smoothik::solve::auto::seeds::SplitMix64;
+use smoothik::solve::{solve, CollisionCheck, Options, Status};
+use smoothik::{Model, Transform};
+
+/// The links: name, parent joint origin along x in the parent (m), mesh
+/// origin along x in the link (m).
+const LINKS: [(&str, f64, f64); 4] = [
+    ("base", 0.0, -0.1),
+    ("l1", 0.0, 0.15),
+    ("l2", 0.3, 0.06),
+    ("l3", 0.12, 0.15),
+];
+
+/// An arm in the plane z = 0: revolute joints about z, the meshes
+/// `meshes[k]` of link `k` (files `DIR/k.stl`) at their origins.
+struct Arm {
+    model: Model,
+    collision: CollisionModel,
+    meshes: Vec<TriMesh>,
+    /// Per link: the mesh's pose in the link frame.
+    origins: Vec<Transform>,
+}
+
+fn urdf(dir: &Path, origins: &[(f64, f64, f64)], joints: &[f64]) -> String {
+    let mut xml = String::from("<robot name=\"exact3r\">\n");
+    for (k, (name, _, _)) in LINKS.iter().enumerate() {
+        let (x, y, z) = origins[k];
+        xml += &format!(
+            "<link name=\"{name}\"><collision><origin xyz=\"{x} {y} {z}\"/><geometry>\
+             <mesh filename=\"{}\"/></geometry></collision></link>\n",
+            dir.join(format!("{k}.stl")).display()
+        );
+    }
+    xml += "<link name=\"tool\"/>\n";
+    for k in 1..LINKS.len() {
+        let (parent, child, at) = (LINKS[k - 1].0, LINKS[k].0, joints[k]);
+        xml += &format!(
+            "<joint name=\"j{k}\" type=\"revolute\"><parent link=\"{parent}\"/>\
+             <child link=\"{child}\"/><origin xyz=\"{at} 0 0\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"-3\" upper=\"3\"/></joint>\n"
+        );
+    }
+    xml += "<joint name=\"jt\" type=\"fixed\"><parent link=\"l3\"/><child link=\"tool\"/>\
+            <origin xyz=\"0.3 0 0\"/></joint>\n</robot>";
+    xml
+}
+
+fn arm(
+    tag: &str,
+    meshes: Vec<TriMesh>,
+    origins: &[(f64, f64, f64)],
+    joints: &[f64],
+    count: usize,
+) -> Arm {
+    let dir = scratch_dir(&format!("exact-{tag}"));
+    for (k, m) in meshes.iter().enumerate() {
+        write_binary_stl(m, &dir.join(format!("{k}.stl")));
+    }
+    let xml = urdf(&dir, origins, joints);
+    let options = UrdfOptions::links(Some("base"), Some("tool"));
+    let links = import_urdf_links(&xml, &options, &LinkOptions::default()).unwrap();
+    let meshes_opt = MeshOptions {
+        count,
+        ..MeshOptions::default()
+    };
+    let collision = collision_from_urdf(&links, &meshes_opt, &mut Vec::new())
+        .unwrap()
+        .unwrap();
+    assert!(
+        collision.has_exact(),
+        "meshes were read: exact geometry kept"
+    );
+    let origins = origins
+        .iter()
+        .map(|&(x, y, z)| Transform::translation(x, y, z))
+        .collect();
+    Arm {
+        model: links.import.model.clone(),
+        collision,
+        meshes,
+        origins,
+    }
+}
+
+/// A star-shaped blob stretched along x (half-lengths `a`, `b`, `c`), wobbled.
+fn blob(a: f64, b: f64, c: f64, phase: f64) -> TriMesh {
+    blob_mesh(1, move |d: &Vector3<f64>| {
+        let e = 1.0 / ((d.x / a).powi(2) + (d.y / b).powi(2) + (d.z / c).powi(2)).sqrt();
+        e * (1.0 + 0.15 * (5.0 * d.x + 3.0 * d.y + phase).sin())
+    })
+}
+
+fn blob_arm() -> Arm {
+    let meshes = vec![
+        exact_oracle::box_mesh([0.08, 0.08, 0.08]),
+        blob(0.13, 0.03, 0.03, 0.0),
+        blob(0.06, 0.03, 0.04, 1.0),
+        blob(0.14, 0.035, 0.03, 2.0),
+    ];
+    let origins: Vec<_> = LINKS.iter().map(|l| (l.2, 0.0, 0.0)).collect();
+    let joints: Vec<f64> = LINKS.iter().map(|l| l.1).collect();
+    arm("blobs", meshes, &origins, &joints, 8)
+}
+
+/// Random boxes around the arm, in its plane.
+fn random_scene(seed: u64, n: usize) -> (Scene, Vec<([f64; 3], Transform)>) {
+    let mut rng = SplitMix64::new(seed);
+    let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
+    let mut scene = Scene::new();
+    let mut boxes = Vec::new();
+    for i in 0..n {
+        let size = [u(0.03, 0.12), u(0.03, 0.12), u(0.03, 0.1)];
+        let (a, r) = (u(-3.1, 3.1), u(0.2, 0.6));
+        let pose = Transform::from_parts(
+            Translation3::new(r * a.cos(), r * a.sin(), u(-0.04, 0.04)),
+            Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)).into(),
+        );
+        scene
+            .add_shape(&format!("box{i}"), Shape::Box { size }, pose)
+            .unwrap();
+        boxes.push((size, pose));
+    }
+    (scene, boxes)
+}
+
+/// The meshes in the world at `q`, one soup per link.
+fn soups(arm: &Arm, q: &[f64]) -> Vec<Soup> {
+    let frames = fk_frames(&arm.model, q).unwrap();
+    arm.collision
+        .links()
+        .iter()
+        .enumerate()
+        .map(|(_, l)| match LINKS.iter().position(|m| m.0 == l.name) {
+            Some(k) => placed(
+                &arm.meshes[k],
+                &(frames[l.frame] * l.offset * arm.origins[k]),
+            ),
+            None => Soup::new(),
+        })
+        .collect()
+}
+
+/// The oracle's least distance over every checked pair at `q` (m).
+fn oracle_distance(
+    arm: &Arm,
+    checker: &Checker,
+    boxes: &[([f64; 3], Transform)],
+    q: &[f64],
+) -> f64 {
+    let s = soups(arm, q);
+    let c = &arm.collision;
+    let mut best = f64::INFINITY;
+    for (a, b) in checker.self_pair_names() {
+        let (i, j) = (c.link_index(&a).unwrap(), c.link_index(&b).unwrap());
+        best = best.min(soup_distance(&s[i], &s[j]));
+    }
+    for soup in &s {
+        for (size, pose) in boxes {
+            best = best.min(soup_box_distance(soup, *size, pose));
+        }
+    }
+    best
+}
+
+#[test]
+fn verdicts_are_the_meshes_and_the_covers_stay_the_broad_phase() {
+    let arm = blob_arm();
+    let covers = arm.collision.without_exact();
+    assert!(!covers.has_exact());
+    let (mut collisions, mut removed, mut checked) = (0, 0, 0);
+    for seed in 0..3 {
+        let (scene, boxes) = random_scene(seed, 3);
+        let exact = Checker::new(&arm.model, &arm.collision, Some(&scene)).unwrap();
+        let loose = Checker::new(&arm.model, &covers, Some(&scene)).unwrap();
+        assert_eq!(exact.n_self_pairs(), 3, "base-l2, base-l3, l1-l3");
+        let (mut we, mut wl) = (exact.workspace(), loose.workspace());
+        let mut rng = SplitMix64::new(100 + seed);
+        let mut q = vec![0.0; arm.model.dof()];
+        for _ in 0..120 {
+            rng.configuration(&arm.model, &mut q);
+            let truth = oracle_distance(&arm, &exact, &boxes, &q);
+            for margin in [0.0, 0.01] {
+                if (truth - margin).abs() < 1e-6 {
+                    continue; // within parry's GJK tolerance of the boundary
+                }
+                let hit = exact.in_collision(&mut we, &q, margin).unwrap();
+                let proxies = loose.in_collision(&mut wl, &q, margin).unwrap();
+                assert_eq!(
+                    hit,
+                    truth < margin,
+                    "q {q:?} margin {margin}: oracle {truth}"
+                );
+                assert!(!hit || proxies, "exact hit the covers miss at {q:?}");
+                checked += 1;
+                collisions += usize::from(hit);
+                removed += usize::from(proxies && !hit);
+            }
+            let d = exact
+                .distance(&mut we, &q)
+                .unwrap()
+                .unwrap()
+                .contact
+                .distance;
+            assert!(d <= truth + 1e-6, "reported {d} above the meshes' {truth}");
+            assert_eq!(d >= 0.0, truth > 0.0 || d == 0.0, "{d} against {truth}");
+        }
+    }
+    eprintln!("{collisions} hits, {removed} false positives removed, of {checked}");
+    assert!(
+        collisions >= 20 && removed >= 20,
+        "{collisions} hits, {removed} false positives removed of {checked}"
+    );
+}
+
+#[test]
+fn icospheres_agree_with_the_spheres_they_tessellate() {
+    const R: f64 = 0.05;
+    let sphere = blob_mesh(3, |_| R);
+    // The tessellation lies inside the sphere, at most `eps` below it.
+    let eps = sphere
+        .corners()
+        .map(|t| {
+            let n = (t[1] - t[0]).cross(&(t[2] - t[0])).normalize();
+            R - n.dot(&t[0].coords).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(eps > 0.0 && eps < 1e-3, "tolerance {eps}");
+    let origins = [
+        (0.05, 0.0, 0.0),
+        (0.2, 0.0, 0.0),
+        (0.06, 0.0, 0.0),
+        (0.2, 0.0, 0.0),
+    ];
+    let joints: Vec<f64> = LINKS.iter().map(|l| l.1).collect();
+    let arm = arm("spheres", vec![sphere.clone(); 4], &origins, &joints, 4);
+    let (scene, boxes) = random_scene(7, 4);
+    let checker = Checker::new(&arm.model, &arm.collision, Some(&scene)).unwrap();
+    let mut ws = checker.workspace();
+    let mut rng = SplitMix64::new(11);
+    let mut q = vec![0.0; arm.model.dof()];
+    let (mut decided, mut hits) = (0, 0);
+    for _ in 0..300 {
+        rng.configuration(&arm.model, &mut q);
+        let frames = fk_frames(&arm.model, &q).unwrap();
+        let c = &arm.collision;
+        let centre = |k: usize| {
+            let l = &c.links()[k];
+            frames[l.frame] * l.offset * arm.origins[k] * Point3::origin()
+        };
+        let mut truth = f64::INFINITY;
+        for (a, b) in checker.self_pair_names() {
+            let (i, j) = (c.link_index(&a).unwrap(), c.link_index(&b).unwrap());
+            truth = truth.min((centre(i) - centre(j)).norm() - 2.0 * R);
+        }
+        for k in 0..4 {
+            for (size, pose) in &boxes {
+                let p = pose.inverse_transform_point(&centre(k));
+                let h = Vector3::from(*size) * 0.5;
+                let out = Vector3::new(
+                    (p.x.abs() - h.x).max(0.0),
+                    (p.y.abs() - h.y).max(0.0),
+                    (p.z.abs() - h.z).max(0.0),
+                );
+                let inside = (p.x.abs() - h.x)
+                    .max(p.y.abs() - h.y)
+                    .max(p.z.abs() - h.z)
+                    .min(0.0);
+                truth = truth.min(out.norm() + inside - R);
+            }
+        }
+        for margin in [0.0, 0.01] {
+            let hit = checker.in_collision(&mut ws, &q, margin).unwrap();
+            if truth > margin + 1e-9 {
+                assert!(
+                    !hit,
+                    "spheres {truth} apart, margin {margin}: called colliding"
+                );
+                decided += 1;
+            } else if truth + 2.0 * eps < margin - 1e-9 {
+                assert!(hit, "spheres {truth} apart, margin {margin}: called free");
+                decided += 1;
+                hits += 1;
+            }
+        }
+    }
+    eprintln!("{decided} decided, {hits} hits");
+    assert!(decided > 500 && hits > 30, "{decided} decided, {hits} hits");
+}
+
+#[test]
+fn ik_answers_goals_the_covers_refuse() {
+    let arm = blob_arm();
+    let (scene, boxes) = random_scene(3, 3);
+    let covers = arm.collision.without_exact();
+    let exact_check = CollisionCheck::build(&arm.model, &arm.collision, Some(&scene), true, 0.0)
+        .unwrap()
+        .unwrap();
+    let cover_check = CollisionCheck::build(&arm.model, &covers, Some(&scene), true, 0.0)
+        .unwrap()
+        .unwrap();
+    let exact = Checker::new(&arm.model, &arm.collision, Some(&scene)).unwrap();
+    let (mut we, mut wc) = (exact.workspace(), cover_check.checker().workspace());
+    let mut rng = SplitMix64::new(5);
+    let mut q = vec![0.0; arm.model.dof()];
+    let (mut goals, mut answered, mut refused_by_covers) = (0, 0, 0);
+    let mid = arm.model.middle();
+    while goals < 12 {
+        rng.configuration(&arm.model, &mut q);
+        // Goals whose own configuration is free by the meshes and
+        // colliding by the covers.
+        if !exact_check
+            .checker()
+            .in_collision(&mut we, &q, 0.0)
+            .unwrap()
+            && cover_check
+                .checker()
+                .in_collision(&mut wc, &q, 0.0)
+                .unwrap()
+        {
+            goals += 1;
+            let goal = Goal::Pose(tool_pose(&arm.model, &q));
+            for (check, exact_on) in [(&exact_check, true), (&cover_check, false)] {
+                let options = Options {
+                    collision: Some(check.clone()),
+                    ..Options::default()
+                };
+                let res = solve(&arm.model, &goal, "auto", &mid, &options).unwrap();
+                if exact_on && res.converged {
+                    answered += 1;
+                    let truth = oracle_distance(&arm, &exact, &boxes, &res.q);
+                    assert!(truth > 0.0, "answer at mesh distance {truth}");
+                    assert!(res.distance.is_some_and(|d| d >= 0.0 && d <= truth + 1e-6));
+                }
+                if !exact_on && res.status == Status::Collision {
+                    refused_by_covers += 1;
+                }
+            }
+        }
+    }
+    eprintln!("{answered} of {goals} answered, {refused_by_covers} refused by the covers");
+    assert!(
+        answered >= 10,
+        "{answered} of {goals} answered with the meshes"
+    );
+    assert!(
+        refused_by_covers >= 1,
+        "the covers refused {refused_by_covers} of {goals}"
+    );
+}
+
+#[test]
+fn the_sampled_acm_keeps_a_pair_whose_meshes_are_apart() {
+    // l2 (a 10 cm cube about joint 2's axis, which here is joint 1's) turns
+    // in place beside the base's 4 cm cube 8 cm away: the meshes stay at
+    // least 9 mm apart, the one-sphere covers always overlap.
+    let meshes = vec![
+        exact_oracle::box_mesh([0.04, 0.04, 0.04]),
+        exact_oracle::box_mesh([0.02, 0.02, 0.02]),
+        exact_oracle::box_mesh([0.1, 0.1, 0.1]),
+        exact_oracle::box_mesh([0.02, 0.02, 0.02]),
+    ];
+    let origins = [
+        (0.1, 0.0, 0.0),
+        (0.0, 0.0, 0.4),
+        (0.0, 0.0, 0.0),
+        (0.0, 0.0, 0.6),
+    ];
+    let arm = arm("acm", meshes, &origins, &[0.0, 0.0, 0.0, 0.12], 1);
+    let options = SampleOptions {
+        samples: 400,
+        ..SampleOptions::default()
+    };
+    let pair = |acm: &smoothik::collision::Acm| acm.get("base", "l2").map(|p| p.reason);
+    let covers = sample_acm(&arm.model, &arm.collision.without_exact(), &options).unwrap();
+    assert_eq!(
+        pair(&covers),
+        Some(Reason::Always),
+        "the covers always overlap"
+    );
+    let exact = sample_acm(&arm.model, &arm.collision, &options).unwrap();
+    assert_eq!(pair(&exact), None, "the meshes are apart: {exact:?}");
+    let checker = Checker::new(&arm.model, &arm.collision, None).unwrap();
+    let mut rng = SplitMix64::new(1);
+    let mut q = vec![0.0; arm.model.dof()];
+    for _ in 0..20 {
+        rng.configuration(&arm.model, &mut q);
+        let s = soups(&arm, &q);
+        assert!(soup_distance(&s[0], &s[2]) > 0.009, "{q:?}");
+    }
+    assert!(checker.n_self_pairs() >= 1);
+}
