@@ -18,9 +18,10 @@
 use std::sync::Arc;
 
 use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{self, ClosestPoints};
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::shape::{Shape as ParryShape, SharedShape, TriMesh as ParryMesh};
 
 use super::mesh::TriMesh;
 use super::shape::{Proxy, Shape};
@@ -239,8 +240,15 @@ enum Gap {
 }
 
 fn shapes_closer(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, limit: f64) -> bool {
+    if let (Some(ma), Some(mb)) = (a.as_trimesh(), b.as_trimesh()) {
+        return meshes_closer(pa, ma, pb, mb, limit);
+    }
+    parts_closer(pa, a.as_ref(), pb, b.as_ref(), limit)
+}
+
+fn parts_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, limit: f64) -> bool {
     if limit > 0.0 {
-        match query::closest_points(pa, a.as_ref(), pb, b.as_ref(), limit) {
+        match query::closest_points(pa, a, pb, b, limit) {
             Ok(ClosestPoints::Intersecting) => true,
             Ok(ClosestPoints::WithinMargin(p, q)) => (p - q).length() < limit,
             Ok(ClosestPoints::Disjoint) => false,
@@ -249,11 +257,78 @@ fn shapes_closer(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, limit: 
             Err(_) => true,
         }
     } else {
-        query::intersection_test(pa, a.as_ref(), pb, b.as_ref()).map_or(true, |i| i.intersecting)
+        query::intersection_test(pa, a, pb, b).map_or(true, |i| i.intersecting)
+    }
+}
+
+/// Two triangle meshes by a simultaneous traversal of their hierarchies
+/// (node boxes of `b` carried into `a`'s frame, grown by the limit), then
+/// triangle against triangle. parry's composite-against-composite query
+/// would test every triangle of `a` inside `b`'s whole box against `b`.
+fn meshes_closer(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, limit: f64) -> bool {
+    let pos12 = pa.inv_mul(pb);
+    let grow = limit.max(0.0);
+    let id = Pose::IDENTITY;
+    a.bvh()
+        .leaf_pairs(b.bvh(), |n1, n2| {
+            n1.aabb()
+                .loosened(grow)
+                .intersects(&n2.aabb().transform_by(&pos12))
+        })
+        .any(|(i, j)| parts_closer(&id, &a.triangle(i), &pos12, &b.triangle(j), limit))
+}
+
+/// The least distance between two boxes (0 when they meet).
+fn aabb_gap(a: &Aabb, b: &Aabb) -> f64 {
+    (a.mins - b.maxs)
+        .max(b.mins - a.maxs)
+        .max(Vector::ZERO)
+        .length()
+}
+
+/// [`meshes_closer`]'s traversal for the least distance below `cap`,
+/// pruned by the best found so far.
+fn meshes_gap(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, cap: f64) -> Gap {
+    let pos12 = pa.inv_mul(pb);
+    let id = Pose::IDENTITY;
+    let best = std::cell::Cell::new(cap);
+    let mut found = None;
+    let pairs = a.bvh().leaf_pairs(b.bvh(), |n1, n2| {
+        aabb_gap(&n1.aabb(), &n2.aabb().transform_by(&pos12)) < best.get()
+    });
+    for (i, j) in pairs {
+        match query::closest_points(&id, &a.triangle(i), &pos12, &b.triangle(j), best.get()) {
+            Ok(ClosestPoints::WithinMargin(p, q)) => {
+                let d = (p - q).length();
+                if d <= 0.0 {
+                    return Gap::Touching;
+                }
+                if d < best.get() {
+                    best.set(d);
+                    found = Some((p, q));
+                }
+            }
+            Ok(ClosestPoints::Disjoint) => {}
+            Ok(ClosestPoints::Intersecting) | Err(_) => return Gap::Touching,
+        }
+    }
+    match found {
+        Some((p, q)) => {
+            let (p, q) = (*pa * p, *pa * q);
+            Gap::Apart(ExactGap {
+                distance: best.get(),
+                point_a: Point3::new(p.x, p.y, p.z),
+                point_b: Point3::new(q.x, q.y, q.z),
+            })
+        }
+        None => Gap::Beyond,
     }
 }
 
 fn shapes_gap(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, cap: f64) -> Gap {
+    if let (Some(ma), Some(mb)) = (a.as_trimesh(), b.as_trimesh()) {
+        return meshes_gap(pa, ma, pb, mb, cap);
+    }
     match query::closest_points(pa, a.as_ref(), pb, b.as_ref(), cap) {
         Ok(ClosestPoints::WithinMargin(p, q)) => {
             let distance = (p - q).length();
