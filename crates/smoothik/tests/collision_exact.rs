@@ -146,7 +146,7 @@ fn random_scene(seed: u64, n: usize) -> (Scene, Vec<([f64; 3], Transform)>) {
         let (a, r) = (u(-3.1, 3.1), u(0.2, 0.6));
         let pose = Transform::from_parts(
             Translation3::new(r * a.cos(), r * a.sin(), u(-0.04, 0.04)),
-            Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)).into(),
+            Rotation3::from_axis_angle(&Vector3::z_axis(), u(-3.0, 3.0)),
         );
         scene
             .add_shape(&format!("box{i}"), Shape::Box { size }, pose)
@@ -162,8 +162,7 @@ fn soups(arm: &Arm, q: &[f64]) -> Vec<Soup> {
     arm.collision
         .links()
         .iter()
-        .enumerate()
-        .map(|(_, l)| match LINKS.iter().position(|m| m.0 == l.name) {
+        .map(|l| match LINKS.iter().position(|m| m.0 == l.name) {
             Some(k) => placed(
                 &arm.meshes[k],
                 &(frames[l.frame] * l.offset * arm.origins[k]),
