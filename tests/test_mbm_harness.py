@@ -417,7 +417,7 @@ def test_rejection_reseeds_until_the_budget_when_every_answer_collides():
 
     robot = _PlainRobot()
     solver = Smoothik(robot, data=None, budget_s=0.005, proxies="meshes")
-    assert solver.name == "smoothik (rejection), fitted covers" and not solver.collision_ik
+    assert solver.name == "smoothik (rejection), covers + exact meshes" and not solver.collision_ik
     case = _fake_case()
     solver.prepare(case)
     answer = solver.solve(case)

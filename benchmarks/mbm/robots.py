@@ -178,7 +178,10 @@ def kinematics_agree(data: RobotData, samples: int = 20, seed: int = 0) -> float
 
 PROXIES = {
     "spheres": "VAMP spheres",  # the spherized URDF's spheres, read as they are
-    "meshes": "fitted covers",  # smoothik's sphere covers fitted to the mesh URDF's meshes
+    # smoothik's sphere covers fitted to the mesh URDF's meshes, with the meshes
+    # kept as the exact narrow phase (the covers' hits decided on the meshes)
+    "meshes": "covers + exact meshes",
+    "covers": "fitted covers alone",  # the same covers, without the exact meshes
 }
 
 
@@ -186,7 +189,9 @@ def smoothik_robot(data: RobotData, proxies: str = "spheres", samples: int = 10_
     """smoothik's robot, the chain base -> tip, with ``proxies`` (a key of
     :data:`PROXIES`): ``spheres``, the spherized URDF's spheres; ``meshes``,
     the covers smoothik's mesh fitter builds from the mesh URDF's collision
-    meshes (conservative by construction, docs/collision.md). Either with the
+    meshes (conservative by construction, docs/collision.md), with the meshes
+    themselves as the exact narrow phase; ``covers``, the covers alone
+    (``CollisionModel.without_exact``). Either with the
     SRDF's disabled pairs and, where the spec says so (the UR5), the pairs a
     sampled ACM finds in collision in every one of ``samples`` configurations
     (its "always" rule only: no "default", no "never"). Returns (robot, the
@@ -200,6 +205,8 @@ def smoothik_robot(data: RobotData, proxies: str = "spheres", samples: int = 10_
         str(path), base_link=data.spec.base, tip_link=data.spec.tip, collision=True
     )
     model = robot.collision.with_acm(str(data.srdf_path))
+    if proxies == "covers":
+        model = model.without_exact()
     robot = robot.with_collision(model)
     added: list[tuple[str, str]] = []
     if data.spec.sampled_always:

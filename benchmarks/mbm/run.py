@@ -191,7 +191,8 @@ def parse_args(argv: list[str] | None):
         nargs="+",
         default=["spheres", "meshes"],
         help="smoothik's proxy variants: spheres (the spherized URDF's), meshes (covers "
-        "fitted to the mesh URDF)",
+        "fitted to the mesh URDF, with the meshes as the exact narrow phase), covers (the "
+        "covers alone)",
     )
     p.add_argument("--pink-budget-ms", type=float, default=1000.0)
     p.add_argument("--pink-problems", type=int, default=10, help="per scenario, for pink")

@@ -55,7 +55,9 @@ pub struct Options {
     /// Ctrl-C.
     pub cancel: Cancel,
     /// Collision checks (default `None`: none): with a check, converged also
-    /// means collision-free by the proxies with its margin, and the result
+    /// means collision-free by the proxies with its margin (a pair they call
+    /// colliding decided on the exact meshes where the collision model keeps
+    /// them, `collision/checker/exact.rs`), and the result
     /// carries the distances ([`super::collision`]). `auto` avoids
     /// collisions while it searches; the other methods are judged when
     /// they stop.

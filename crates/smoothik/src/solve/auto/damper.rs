@@ -17,6 +17,13 @@
 //! SAFETY`, and from inside it (`d_k < d_s`) must open it. Pairs farther
 //! than `d_i` are not constrained (the damper is active only near contact).
 //!
+//! The distances and gradients are the proxies' (the closed forms), not the
+//! exact meshes' where the collision model keeps them: the damper is the
+//! search's heuristic, conservative (a proxy distance is at most the mesh
+//! distance), and acceptance is decided by the check with its exact narrow
+//! phase (`solve/collision.rs`). A pair whose covers overlap while its
+//! meshes are apart is pushed apart by the damper all the same.
+//!
 //! The step is the damped least-squares problem with these rows,
 //!
 //! ```text
