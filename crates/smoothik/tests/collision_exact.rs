@@ -421,3 +421,54 @@ fn the_sampled_acm_keeps_a_pair_whose_meshes_are_apart() {
     }
     assert!(checker.n_self_pairs() >= 1);
 }
+
+/// An MJCF arm whose hand is a mesh and a box (both exact) and whose
+/// forearm holds an ellipsoid (no exact form): the hand keeps exact
+/// geometry, the forearm its covers only.
+#[test]
+fn mjcf_meshes_and_boxes_are_exact_and_an_ellipsoid_is_not() {
+    let dir = scratch_dir("exact-mjcf");
+    write_binary_stl(
+        &exact_oracle::box_mesh([0.1, 0.1, 0.1]),
+        &dir.join("hand.stl"),
+    );
+    let xml = format!(
+        r#"<mujoco><compiler meshdir="{}"/><asset><mesh name="hand" file="hand.stl"/></asset>
+  <worldbody><body name="fore"><joint name="j1" axis="0 0 1"/>
+    <geom type="ellipsoid" size="0.1 0.05 0.04" pos="0.2 0 0"/>
+    <body name="hand" pos="0.5 0 0"><joint name="j2" axis="0 0 1"/>
+      <geom type="mesh" mesh="hand"/><geom type="box" size="0.3 0.01 0.01" pos="0.3 0 0"/>
+      <site name="tcp" pos="0.6 0 0"/></body></body></worldbody></mujoco>"#,
+        dir.display()
+    );
+    let imported = smoothik::model::mjcf::import_mjcf_str(
+        &xml,
+        &smoothik::model::mjcf::MjcfOptions::chain(None, Some("tcp")),
+    )
+    .unwrap();
+    let built = CollisionModel::from_mjcf(&imported.model, &imported.collision).unwrap();
+    let c = built.model;
+    assert!(built.skipped.is_empty(), "{:?}", built.skipped);
+    let hand = c.exact(c.link_index("hand").unwrap()).expect("hand exact");
+    assert_eq!((hand.n_parts(), hand.n_triangles()), (2, 12));
+    assert!(c.exact(c.link_index("fore").unwrap()).is_none());
+    // A world box 3 mm beside the thin box geom: within its covering
+    // capsule (radius 14.1 mm, 4.1 mm beyond the faces), apart from the box.
+    let mut scene = Scene::new();
+    let at = Transform::translation(0.5 + 0.3, 0.01 + 0.003 + 0.01, 0.0);
+    scene
+        .add_shape("near", Shape::Box { size: [0.02; 3] }, at)
+        .unwrap();
+    let q = [0.0, 0.0];
+    let exact = Checker::new(&imported.model, &c, Some(&scene)).unwrap();
+    let covers = Checker::new(&imported.model, &c.without_exact(), Some(&scene)).unwrap();
+    assert!(covers
+        .in_collision(&mut covers.workspace(), &q, 0.0)
+        .unwrap());
+    assert!(!exact.in_collision(&mut exact.workspace(), &q, 0.0).unwrap());
+    assert!(exact
+        .in_collision(&mut exact.workspace(), &q, 0.006)
+        .unwrap());
+    let d = exact.distance(&mut exact.workspace(), &q).unwrap().unwrap();
+    assert!((d.contact.distance - 0.003).abs() < 1e-6, "{d:?}");
+}
