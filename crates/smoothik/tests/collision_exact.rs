@@ -472,3 +472,54 @@ fn mjcf_meshes_and_boxes_are_exact_and_an_ellipsoid_is_not() {
     let d = exact.distance(&mut exact.workspace(), &q).unwrap().unwrap();
     assert!((d.contact.distance - 0.003).abs() < 1e-6, "{d:?}");
 }
+
+/// Segments through configurations the covers call colliding and the
+/// meshes free: both certificates prove them on the meshes (the covers
+/// alone call them colliding), and no sample of a certified segment
+/// collides by the brute force.
+#[test]
+fn certificates_prove_segments_the_covers_call_colliding() {
+    use smoothik::collision::{Certifier, EdgeCheck};
+    let arm = blob_arm();
+    let (scene, boxes) = random_scene(1, 3);
+    let exact = Checker::new(&arm.model, &arm.collision, Some(&scene)).unwrap();
+    let covers = Checker::new(&arm.model, &arm.collision.without_exact(), Some(&scene)).unwrap();
+    let (certifier, loose) = (
+        Certifier::new(exact.clone()),
+        Certifier::new(covers.clone()),
+    );
+    let (mut we, mut wc) = (certifier.workspace(), loose.workspace());
+    let (mut cw, mut ce) = (covers.workspace(), exact.workspace());
+    let mut rng = SplitMix64::new(9);
+    let (mut q0, mut q1) = (vec![0.0; 3], vec![0.0; 3]);
+    let mut proved = 0;
+    for _ in 0..400 {
+        rng.configuration(&arm.model, &mut q0);
+        let truth = oracle_distance(&arm, &exact, &boxes, &q0);
+        if truth < 0.004 || !covers.in_collision(&mut cw, &q0, 0.0).unwrap() {
+            continue;
+        }
+        for (x, a) in q1.iter_mut().zip(&q0) {
+            *x = a + 0.002;
+        }
+        let cert = certifier.certify(&mut we, &q0, &q1, 0.0).unwrap();
+        assert!(matches!(
+            loose.certify(&mut wc, &q0, &q1, 0.0).unwrap().verdict,
+            EdgeCheck::Colliding { .. }
+        ));
+        let halving = exact.certify_edge(&mut ce, &q0, &q1, 0.0, 12).unwrap();
+        if let EdgeCheck::Certified { .. } = cert.verdict {
+            proved += 1;
+            assert!(
+                matches!(halving, EdgeCheck::Certified { .. }),
+                "{halving:?}"
+            );
+            for k in 0..=4 {
+                let s = f64::from(k) / 4.0;
+                let q: Vec<f64> = q0.iter().zip(&q1).map(|(a, b)| a + s * (b - a)).collect();
+                assert!(oracle_distance(&arm, &exact, &boxes, &q) > 0.0);
+            }
+        }
+    }
+    assert!(proved >= 5, "{proved} segments proved");
+}

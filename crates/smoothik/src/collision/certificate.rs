@@ -37,6 +37,12 @@
 //! sample closer than the margin, and [`EdgeCheck::Uncertified`] when the
 //! sample budget runs out first, or a ball's radius falls below `1e-9`.
 //!
+//! **Exact meshes.** A pair the proxies call closer than the margin is
+//! measured on the links' exact geometry where the collision model keeps
+//! it ([`Checker::refine_contacts`]): the measured axis distances bound
+//! every point of the proxies, so they bound the meshes inside them, and
+//! the ball is proved on the meshes' distance.
+//!
 //! Against [`Checker::certify_edge`] (configuration-independent levers,
 //! one global test per halving): the measured distances to the axes are
 //! often several times below the lever bounds (an arm folded towards its
@@ -366,6 +372,10 @@ impl Certifier {
                 influence,
                 &mut contacts,
             );
+            // Pairs the proxies call closer than the margin, measured on the
+            // exact meshes (sound: the bounds hold for every proxy point).
+            self.checker
+                .refine_contacts(&ws.collision, &mut contacts, margin);
             let ball = self.ball(ws, &contacts, margin, need, influence);
             ws.contacts = contacts;
             let (radius, clearance, least) = match ball {

@@ -130,6 +130,29 @@ impl Checker {
         Some(found)
     }
 
+    /// Replaces every contact of `contacts` (of the last query on `ws`)
+    /// whose distance is below `below` by its exact one where both ends
+    /// have exact geometry and it is apart there (the distance only grows:
+    /// the proxies' is a lower bound). For bounds that hold for every point
+    /// of the proxies, such as the certificates' motion bounds, which then
+    /// hold for the exact geometry inside them.
+    pub fn refine_contacts(
+        &self,
+        ws: &CollisionWorkspace,
+        contacts: &mut [PairContact],
+        below: f64,
+    ) {
+        if !self.has_exact() {
+            return;
+        }
+        for c in contacts.iter_mut().filter(|c| c.contact.distance < below) {
+            let refined = self.refined(ws, c);
+            if refined.contact.distance > c.contact.distance {
+                *c = refined;
+            }
+        }
+    }
+
     /// `pair` (its proxies' nearest contact) measured on the exact geometry
     /// when both ends have it and it is apart there; as it is otherwise
     /// (its distance at most 0 when the exact geometry touches).
