@@ -12,6 +12,8 @@ use nalgebra::{Point3, Rotation3, Translation3, Vector3};
 use smoothik::collision::distance::segment::segment_segment;
 use smoothik::collision::mesh::geometry::closest_on_triangle;
 use smoothik::collision::mesh::TriMesh;
+
+pub use crate::collision_mesh_common::box_mesh;
 use smoothik::collision::mesh_hook::MeshOptions;
 use smoothik::collision::urdf::collision_from_urdf;
 use smoothik::collision::{Checker, CollisionModel, Scene, Shape};
@@ -121,33 +123,6 @@ pub fn soup_box_distance(a: &Soup, size: [f64; 3], pose: &Transform) -> f64 {
         return 0.0;
     }
     soup_distance(a, &placed(&box_mesh(size), pose))
-}
-
-/// The box `[-s/2, s/2]^3` (sides `size`) as 12 outward triangles.
-pub fn box_mesh(size: [f64; 3]) -> TriMesh {
-    let h = Vector3::from(size) * 0.5;
-    let v: Vec<Point3<f64>> = (0..8)
-        .map(|i| {
-            Point3::new(
-                if i & 1 == 0 { -h.x } else { h.x },
-                if i & 2 == 0 { -h.y } else { h.y },
-                if i & 4 == 0 { -h.z } else { h.z },
-            )
-        })
-        .collect();
-    let quads = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    let t = quads
-        .iter()
-        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
-        .collect();
-    TriMesh::new("box", v, t).unwrap()
 }
 
 /// The links: name, parent joint origin along x in the parent (m), mesh
