@@ -397,6 +397,18 @@ pub trait ClosedForm: Send + Sync + Debug {
         false
     }
 
+    /// For a family with one free parameter: the span `(below, above)`
+    /// \[rad\] of the offsets from `q0`'s own free value (`dof` values)
+    /// that reach every distinct free value (as
+    /// [`within_limits_at`](ClosedForm::within_limits_at) applies them):
+    /// the domain's ends less `q0`'s value for a bounded parameter (the
+    /// Panda's `q7`), `(-pi, pi)` for a periodic one (the swivel). `None`
+    /// for a family without one (the default). `auto`'s collision sweep
+    /// covers it.
+    fn free_offset_span(&self, _q0: &[f64]) -> Option<(f64, f64)> {
+        None
+    }
+
     /// The within-limits solutions of `pose` (world frame) for a caller
     /// that filters them (`auto` with collision checks): each FK-confirmed,
     /// revolute values turned by whole turns into the limits nearest `q0`

@@ -160,6 +160,18 @@ impl ClosedForm for SevenRClosedForm {
         Some(false)
     }
 
+    fn free_offset_span(&self, q0: &[f64]) -> Option<(f64, f64)> {
+        if q0.len() != 7 || q0.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        if self.0.family() == Family7::Srs {
+            return Some((-std::f64::consts::PI, std::f64::consts::PI));
+        }
+        let (lo, hi) = self.0.free_domain();
+        let f = self.0.free_of(q0);
+        Some((lo - f, hi - f))
+    }
+
     fn within_limits_at(
         &self,
         pose: &Transform,

@@ -96,6 +96,10 @@ impl ClosedForm for WamClosedForm {
         c.within
     }
 
+    fn free_offset_span(&self, q0: &[f64]) -> Option<(f64, f64)> {
+        self.over_free.as_ref()?.free_offset_span(q0)
+    }
+
     fn within_limits_at(
         &self,
         pose: &crate::model::Transform,

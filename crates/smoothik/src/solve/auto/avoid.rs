@@ -15,8 +15,10 @@
 //!   value every within-limits solution, nearest `q0` first, and in mode
 //!   `speed` the first collision-free one answers (mode `distance`: the
 //!   nearest found over the whole sweep, a candidate the search may beat).
-//!   When none is free, the free parameter is swept densely (78 more
-//!   values, down to 0.056 rad apart: a narrow free band), and when still
+//!   When none is free, the free parameter is swept densely over its whole
+//!   domain (its limits, or a whole turn of the swivel), down to 0.014 rad
+//!   apart: a narrow free band, or one beyond ±3 rad of `q0`'s own value
+//!   near a limit), and when still
 //!   none is free the numeric search starts from the nearest colliding
 //!   solution, from which the damper slides the arm out along its
 //!   self-motion, with at most [`SWEPT_RESTARTS`] seeds.
@@ -323,7 +325,10 @@ fn closed_forms(
     // dense ones: a goal whose free values are free only in a narrow band
     // is found here, for a fraction of the numeric search's cost.
     let coarse = seven_first::FREE_OFFSETS.len();
-    let offsets = seven_first::FREE_OFFSETS.into_iter().chain(dense_offsets());
+    let span = family.free_offset_span(q0);
+    let offsets = seven_first::FREE_OFFSETS
+        .into_iter()
+        .chain(dense_offsets(span));
     for (i, off) in offsets.enumerate() {
         if i >= coarse && left.found.is_some() {
             break;
@@ -382,24 +387,42 @@ fn closed_forms(
 
 /// The finest step of [`seven_first::FREE_OFFSETS`] \[rad\].
 const COARSE_STEP: f64 = 0.225;
-/// How many times the dense sweep halves [`COARSE_STEP`]: down to 0.056 rad.
-const DENSE_LEVELS: i32 = 2;
+/// How many times the dense sweep halves [`COARSE_STEP`]: down to 0.014
+/// rad, so that a free band of the free parameter that wide is met.
+const DENSE_LEVELS: i32 = 4;
 
 /// The offsets of the dense sweep \[rad\], after
-/// [`seven_first::FREE_OFFSETS`] and within their span (±2.925 rad): the
-/// odd multiples of `COARSE_STEP / 2`, then of `COARSE_STEP / 4`, each
-/// level nearest first, both signs (78 values, none already tried).
-fn dense_offsets() -> impl Iterator<Item = f64> {
-    let span = seven_first::FREE_OFFSETS
+/// [`seven_first::FREE_OFFSETS`] (the multiples of `COARSE_STEP` within
+/// ±2.925 rad), over the whole `span` of offsets that reach distinct free
+/// values ([`ClosedForm::free_offset_span`]; the coarse span without one):
+/// level by level (`COARSE_STEP / 2`, then `/ 4`, ...) the grid's values
+/// not tried before, each level nearest first, both signs; the span's two
+/// ends (a joint limit, where a free band may start) with the first level.
+fn dense_offsets(span: Option<(f64, f64)>) -> impl Iterator<Item = f64> {
+    let coarse = seven_first::FREE_OFFSETS
         .iter()
         .fold(0.0f64, |m, x| m.max(x.abs()));
-    (1..=DENSE_LEVELS).flat_map(move |level| {
-        let step = COARSE_STEP / f64::from(1 << level);
-        (0..)
-            .map(move |k| step * f64::from(2 * k + 1))
-            .take_while(move |off| *off < span)
-            .flat_map(|off| [off, -off])
-    })
+    let (below, above) = span.unwrap_or((-coarse, coarse));
+    let reach = below.abs().max(above.abs());
+    let inside = move |off: &f64| *off >= below && *off <= above;
+    let finest = COARSE_STEP / f64::from(1 << DENSE_LEVELS);
+    let on_grid = move |e: &f64| ((e / finest).round() * finest - e).abs() < 1e-9;
+    let ends = [below, above]
+        .into_iter()
+        .filter(move |e| span.is_some() && !on_grid(e));
+    (1..=DENSE_LEVELS)
+        .flat_map(move |level| {
+            let step = COARSE_STEP / f64::from(1 << level);
+            (1..)
+                .map(move |m: i32| (m, step * f64::from(m)))
+                .take_while(move |(_, off)| *off <= reach)
+                // Odd multiples are new at this level; even ones are the
+                // coarser grid's, new only beyond the coarse span at level 1.
+                .filter(move |(m, off)| m % 2 == 1 || (level == 1 && *off > coarse + 1e-9))
+                .flat_map(|(_, off)| [off, -off])
+        })
+        .filter(inside)
+        .chain(ends)
 }
 
 /// Whether `q0`'s tool is near the goal (tracking): the 7R sweep is skipped,
@@ -428,4 +451,47 @@ fn least_penetrating(
             colliding: true,
             score: -d,
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{dense_offsets, seven_first, COARSE_STEP, DENSE_LEVELS};
+
+    /// Every offset of the sweep, the coarse ones first.
+    fn sweep(span: Option<(f64, f64)>) -> Vec<f64> {
+        seven_first::FREE_OFFSETS
+            .into_iter()
+            .chain(dense_offsets(span))
+            .collect()
+    }
+
+    #[test]
+    fn the_dense_sweep_covers_the_whole_span_at_its_finest_step_once() {
+        let finest = COARSE_STEP / f64::from(1 << DENSE_LEVELS);
+        // The Panda's q7 from a start near one limit, a swivel, none.
+        for span in [
+            Some((-2.8973 - 2.5, 2.8973 - 2.5)),
+            Some((-2.8973 + 0.3, 2.8973 + 0.3)),
+            Some((-std::f64::consts::PI, std::f64::consts::PI)),
+            None,
+        ] {
+            let all = sweep(span);
+            let (lo, hi) = span.unwrap_or((-2.925, 2.925));
+            let dense = &all[seven_first::FREE_OFFSETS.len()..];
+            assert!(dense.iter().all(|o| *o >= lo - 1e-12 && *o <= hi + 1e-12));
+            let mut sorted: Vec<f64> = all
+                .iter()
+                .copied()
+                .filter(|o| *o >= lo && *o <= hi)
+                .collect();
+            sorted.sort_by(f64::total_cmp);
+            for w in sorted.windows(2) {
+                assert!(w[1] - w[0] > 1e-9, "{span:?}: {} twice", w[0]);
+                assert!(w[1] - w[0] <= finest + 1e-9, "{span:?}: a gap at {}", w[0]);
+            }
+            assert!(
+                sorted[0] - lo <= 1e-12 && hi - sorted[sorted.len() - 1] <= 1e-12 || span.is_none()
+            );
+        }
+    }
 }
