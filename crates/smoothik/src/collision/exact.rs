@@ -21,7 +21,10 @@ use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{self, ClosestPoints};
-use parry3d_f64::shape::{Shape as ParryShape, SharedShape, TriMesh as ParryMesh};
+use parry3d_f64::shape::{
+    Ball, Capsule, Cuboid, Cylinder, HalfSpace, Shape as ParryShape, SharedShape,
+    TriMesh as ParryMesh,
+};
 
 use super::mesh::TriMesh;
 use super::shape::{Proxy, Shape};
@@ -150,7 +153,7 @@ impl ExactGeometry {
             other
                 .parts
                 .iter()
-                .any(|(pb, b)| shapes_closer(&pose_a, a, &pose(&(other_at * pb)), b, limit))
+                .any(|(pb, b)| shapes_closer(&pose_a, &**a, &pose(&(other_at * pb)), &**b, limit))
         })
     }
 
@@ -163,11 +166,11 @@ impl ExactGeometry {
         shape_at: &Transform,
         limit: f64,
     ) -> bool {
-        let (local, b) = parry_shape(shape);
+        let (local, b) = WorldPart::of(shape);
         let pose_b = pose(&(shape_at * local));
         self.parts
             .iter()
-            .any(|(pa, a)| shapes_closer(&pose(&(at * pa)), a, &pose_b, &b, limit))
+            .any(|(pa, a)| shapes_closer(&pose(&(at * pa)), &**a, &pose_b, b.shape(), limit))
     }
 
     /// The least distance between this geometry at `at` and `other` at
@@ -179,17 +182,12 @@ impl ExactGeometry {
         other: &ExactGeometry,
         other_at: &Transform,
     ) -> Option<ExactGap> {
-        let others: Vec<(Pose, &SharedShape)> = other
-            .parts
-            .iter()
-            .map(|(p, s)| (pose(&(other_at * p)), s))
-            .collect();
         let mut best: Option<ExactGap> = None;
         for (pa, a) in &self.parts {
             let pose_a = pose(&(at * pa));
-            for (pose_b, b) in &others {
+            for (pb, b) in &other.parts {
                 let cap = best.map_or(FAR, |g| g.distance);
-                match shapes_gap(&pose_a, a, pose_b, b, cap) {
+                match shapes_gap(&pose_a, &**a, &pose(&(other_at * pb)), &**b, cap) {
                     Gap::Touching => return None,
                     Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => {
                         best = Some(g)
@@ -208,12 +206,12 @@ impl ExactGeometry {
         shape: &Shape,
         shape_at: &Transform,
     ) -> Option<ExactGap> {
-        let (local, b) = parry_shape(shape);
+        let (local, b) = WorldPart::of(shape);
         let pose_b = pose(&(shape_at * local));
         let mut best: Option<ExactGap> = None;
         for (pa, a) in &self.parts {
             let cap = best.map_or(FAR, |g| g.distance);
-            match shapes_gap(&pose(&(at * pa)), a, &pose_b, &b, cap) {
+            match shapes_gap(&pose(&(at * pa)), &**a, &pose_b, b.shape(), cap) {
                 Gap::Touching => return None,
                 Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => best = Some(g),
                 _ => {}
@@ -239,11 +237,11 @@ enum Gap {
     Beyond,
 }
 
-fn shapes_closer(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, limit: f64) -> bool {
+fn shapes_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, limit: f64) -> bool {
     if let (Some(ma), Some(mb)) = (a.as_trimesh(), b.as_trimesh()) {
         return meshes_closer(pa, ma, pb, mb, limit);
     }
-    parts_closer(pa, a.as_ref(), pb, b.as_ref(), limit)
+    parts_closer(pa, a, pb, b, limit)
 }
 
 fn parts_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, limit: f64) -> bool {
@@ -325,11 +323,11 @@ fn meshes_gap(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, cap: f64) -> G
     }
 }
 
-fn shapes_gap(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, cap: f64) -> Gap {
+fn shapes_gap(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, cap: f64) -> Gap {
     if let (Some(ma), Some(mb)) = (a.as_trimesh(), b.as_trimesh()) {
         return meshes_gap(pa, ma, pb, mb, cap);
     }
-    match query::closest_points(pa, a.as_ref(), pb, b.as_ref(), cap) {
+    match query::closest_points(pa, a, pb, b, cap) {
         Ok(ClosestPoints::WithinMargin(p, q)) => {
             let distance = (p - q).length();
             if distance > 0.0 {
@@ -350,28 +348,70 @@ fn shapes_gap(pa: &Pose, a: &SharedShape, pb: &Pose, b: &SharedShape, cap: f64) 
 /// A smoothik shape as parry's, with the pose of parry's frame in the
 /// shape's (parry's cylinders stand along `y`, ours along `z`).
 fn parry_shape(shape: &Shape) -> (Transform, SharedShape) {
-    let id = Transform::identity();
-    match *shape {
-        Shape::Sphere { radius } => (id, SharedShape::ball(radius)),
-        Shape::Capsule { radius, length } => (id, SharedShape::capsule_z(0.5 * length, radius)),
-        Shape::Box { size } => (
-            id,
-            SharedShape::cuboid(0.5 * size[0], 0.5 * size[1], 0.5 * size[2]),
-        ),
-        Shape::Cylinder { radius, length } => (
-            Transform::from_parts(
-                Default::default(),
-                Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+    let (local, part) = WorldPart::of(shape);
+    let shared = match part {
+        WorldPart::Ball(b) => SharedShape::new(b),
+        WorldPart::Capsule(c) => SharedShape::new(c),
+        WorldPart::Cuboid(c) => SharedShape::new(c),
+        WorldPart::Cylinder(c) => SharedShape::new(c),
+        WorldPart::HalfSpace(h) => SharedShape::new(h),
+    };
+    (local, shared)
+}
+
+/// A primitive as a parry shape by value (no allocation: the world
+/// objects' queries build it per call), with its pose in the primitive's
+/// frame (parry's cylinder axis is `y`, ours `z`; a half-space sits at
+/// its offset).
+enum WorldPart {
+    Ball(Ball),
+    Capsule(Capsule),
+    Cuboid(Cuboid),
+    Cylinder(Cylinder),
+    HalfSpace(HalfSpace),
+}
+
+impl WorldPart {
+    fn of(shape: &Shape) -> (Transform, WorldPart) {
+        let id = Transform::identity();
+        match *shape {
+            Shape::Sphere { radius } => (id, WorldPart::Ball(Ball::new(radius))),
+            Shape::Capsule { radius, length } => {
+                (id, WorldPart::Capsule(Capsule::new_z(0.5 * length, radius)))
+            }
+            Shape::Box { size } => (
+                id,
+                WorldPart::Cuboid(Cuboid::new(Vector::new(
+                    0.5 * size[0],
+                    0.5 * size[1],
+                    0.5 * size[2],
+                ))),
             ),
-            SharedShape::cylinder(0.5 * length, radius),
-        ),
-        Shape::HalfSpace { normal, offset } => {
-            let n = Vector3::from(normal);
-            let t = n * offset;
-            (
-                Transform::translation(t.x, t.y, t.z),
-                SharedShape::halfspace(Vector::new(n.x, n.y, n.z)),
-            )
+            Shape::Cylinder { radius, length } => (
+                Transform::from_parts(
+                    Default::default(),
+                    Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+                ),
+                WorldPart::Cylinder(Cylinder::new(0.5 * length, radius)),
+            ),
+            Shape::HalfSpace { normal, offset } => {
+                let n = Vector3::from(normal);
+                let t = n * offset;
+                (
+                    Transform::translation(t.x, t.y, t.z),
+                    WorldPart::HalfSpace(HalfSpace::new(Vector::new(n.x, n.y, n.z))),
+                )
+            }
+        }
+    }
+
+    fn shape(&self) -> &dyn ParryShape {
+        match self {
+            WorldPart::Ball(b) => b,
+            WorldPart::Capsule(c) => c,
+            WorldPart::Cuboid(c) => c,
+            WorldPart::Cylinder(c) => c,
+            WorldPart::HalfSpace(h) => h,
         }
     }
 }
