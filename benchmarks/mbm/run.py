@@ -50,7 +50,10 @@ from solvers import BUDGET_S, Smoothik, case_rng, make_solvers, run_case  # noqa
 def smoothik_batch(solver: Smoothik, cases: list[Case], threads: int) -> tuple[float, list]:
     """Solves/s of ``threads`` Python threads, each with its own robot copy (its
     own checker cache), over ``cases`` (ik releases the GIL; each problem's
-    scene is compiled inside the timing, as a new scene must be)."""
+    scene is compiled inside the timing, as a new scene must be). The reseed
+    generator is built per problem only for the rejection loop, the one
+    solver that draws from it (building it took about 75 µs under the GIL,
+    more than the collision-aware solve it would have been timed with)."""
     copies = [
         Smoothik(
             solver.robot.with_collision(solver.robot.collision),
@@ -65,7 +68,8 @@ def smoothik_batch(solver: Smoothik, cases: list[Case], threads: int) -> tuple[f
     def work(k: int):
         s, out = copies[k], []
         for case in cases[k::threads]:
-            s.rng = case_rng(case, s.seed)
+            if not s.collision_ik:  # only the rejection loop draws reseeds
+                s.rng = case_rng(case, s.seed)
             out.append((case, s.solve(case)))
         return out
 
