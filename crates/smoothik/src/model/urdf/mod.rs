@@ -92,6 +92,7 @@
 //! default base and tip) has the same forward kinematics, Jacobian and limits.
 
 mod depth;
+mod document;
 mod export;
 mod geometry;
 mod import;
