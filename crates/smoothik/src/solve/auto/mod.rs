@@ -37,9 +37,11 @@
 //! [`Status::Collision`] when nothing better is found.
 
 mod avoid;
+mod best;
 pub mod cholesky;
 pub mod damper;
 pub mod entry;
+mod far_start;
 pub mod local;
 pub mod seeds;
 mod seven_first;
@@ -49,6 +51,9 @@ use std::cell::RefCell;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use best::Best;
+use far_start::pull_far_start;
+pub use far_start::{FAR_ORIENTATION, FAR_POSITION, PULL};
 use local::{Local, Tolerance};
 use seeds::Seeds;
 
@@ -140,49 +145,6 @@ struct Cache {
 
 thread_local! {
     static CACHE: RefCell<Option<Cache>> = const { RefCell::new(None) };
-}
-
-/// The best state seen: a valid one (with its distance to `q0`) beats any
-/// invalid one; with collision checks, one that meets the goal within
-/// limits but collides (`colliding`, ranked by its distance: the largest
-/// first) beats one that does not meet it; those are ranked by squared
-/// weighted error.
-#[derive(Clone, Copy)]
-struct Best {
-    q: [f64; MAX_DOF],
-    valid: bool,
-    colliding: bool,
-    score: f64,
-}
-
-impl Best {
-    fn offer(&mut self, q: &[f64], valid: bool, score: f64) {
-        self.offer_ranked(q, if valid { 2 } else { 0 }, score);
-    }
-
-    /// Offers `q`, which meets the goal within limits at signed distance
-    /// `distance` (padded, < 0: in collision).
-    fn offer_colliding(&mut self, q: &[f64], distance: f64) {
-        self.offer_ranked(q, 1, -distance);
-    }
-
-    fn rank(&self) -> u8 {
-        match (self.valid, self.colliding) {
-            (true, _) => 2,
-            (false, true) => 1,
-            (false, false) => 0,
-        }
-    }
-
-    fn offer_ranked(&mut self, q: &[f64], rank: u8, score: f64) {
-        let mine = self.rank();
-        if rank > mine || (rank == mine && score < self.score) {
-            self.q[..q.len()].copy_from_slice(q);
-            self.valid = rank == 2;
-            self.colliding = rank == 1;
-            self.score = score;
-        }
-    }
 }
 
 /// Runs the search (inputs already checked) and wraps the best state in an
@@ -515,67 +477,6 @@ fn search(
     Ok((best, iterations, unreachable))
 }
 
-/// A start whose tool is farther than this from the goal (m) is pulled
-/// halfway toward the middle of the ranges before the first local solve
-/// (see the module documentation).
-pub const FAR_POSITION: f64 = 0.1;
-/// See [`FAR_POSITION`] (rad).
-pub const FAR_ORIENTATION: f64 = 0.5;
-/// The fraction of its offset from the middle of the ranges that a far start keeps.
-pub const PULL: f64 = 0.5;
-
-/// Moves `q` (the start) to `middle + PULL (q - middle)` on every variable
-/// with a working range ([`Variable::has_working_range`](crate::model::Variable::has_working_range):
-/// not a placeholder range such as ±999999, whose middle says nothing)
-/// when its tool is far from the goal ([`FAR_POSITION`],
-/// [`FAR_ORIENTATION`]); true when it did.
-///
-/// A far start says little about the solution but may lie next to the joint
-/// limits, where a damped least-squares step with clamping stalls: from
-/// uniform random starts about half of the first local solves fail on the
-/// Panda, and pulling the start halfway to the middle cuts the median
-/// solve time there by about a third (`examples/auto_benchmark.rs`). A near start
-/// (tracking, a previous solution) is used as given. In mode `distance` the
-/// unmodified start is the next seed.
-fn pull_far_start(model: &Model, goal: &Goal, q: &mut [f64]) -> bool {
-    let (dp, dr) = goal_distance(goal, &tool_pose(model, q));
-    if dp <= FAR_POSITION && dr <= FAR_ORIENTATION {
-        return false;
-    }
-    for (x, v) in q.iter_mut().zip(model.variables()) {
-        if v.has_working_range() {
-            *x = v.middle() + PULL * (*x - v.middle());
-        }
-    }
-    true
-}
-
 fn distance2(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{pull_far_start, PULL};
-    use crate::kinematics::fk::tool_pose;
-    use crate::kinematics::Goal;
-    use crate::model::robots;
-
-    #[test]
-    fn only_a_far_start_is_pulled_toward_the_middle() {
-        let panda = robots::load("panda").expect("built-in");
-        let middle = panda.middle();
-        let target: Vec<f64> = middle.iter().map(|m| m + 0.4).collect();
-        let goal = Goal::Pose(tool_pose(&panda, &target));
-        let mut near: Vec<f64> = target.iter().map(|x| x + 1e-3).collect();
-        let before = near.clone();
-        assert!(!pull_far_start(&panda, &goal, &mut near));
-        assert_eq!(near, before);
-        let mut far: Vec<f64> = panda.variables().iter().map(|v| v.lower + 0.01).collect();
-        let start = far.clone();
-        assert!(pull_far_start(&panda, &goal, &mut far));
-        for ((x, s), m) in far.iter().zip(&start).zip(&middle) {
-            assert!((x - (m + PULL * (s - m))).abs() < 1e-12);
-        }
-    }
 }
