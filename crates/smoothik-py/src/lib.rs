@@ -15,6 +15,7 @@ mod collision_mesh;
 mod collision_shapes;
 mod control;
 mod control_batch;
+mod control_limits;
 mod control_tasks;
 mod convert;
 mod document;
