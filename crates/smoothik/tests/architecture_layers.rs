@@ -56,8 +56,9 @@ fn allowed(top: &str) -> Option<&'static [&'static str]> {
 }
 
 /// Files of `analytic/` that are generic, the shared pieces at the top
-/// (every folder there is a family); `families` (the recognisers), `entry`
-/// (the public entry points) and `mod` name the families by design.
+/// (every folder there but `closed_form/` is a family); `families` (the
+/// recognisers), `entry` (the public entry points) and `mod` name the
+/// families by design.
 const ANALYTIC_GENERIC: &[&str] = &[
     "closed_form",
     "family",
