@@ -209,6 +209,11 @@ impl<'a> Tracker<'a> {
         self
     }
 
+    /// Its solver workspace, which path mode's reference chains solve in too.
+    pub fn workspace(&mut self) -> &mut crate::solve::SolverWorkspace {
+        &mut self.ws
+    }
+
     /// The same tracker, every verified sub-step also certified
     /// collision-free by `collision` (`None`: no collision checking).
     pub fn with_collision(mut self, collision: Option<&'a PathCollision>) -> Self {

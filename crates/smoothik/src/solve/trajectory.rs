@@ -170,6 +170,10 @@ pub struct GreedyRun {
     /// pose to the waypoint, `(0, previous configuration)` first and
     /// `(1, the waypoint's answer)` last; else empty.
     pub continuations: Vec<Vec<(f64, Vec<f64>)>>,
+    /// Per waypoint of `result`: whether its solve proved it to have no
+    /// within-limits solution at all ([`Status::Unreachable`], the family's
+    /// proof: a property of the goal, whatever the seed).
+    pub unreachable: Vec<bool>,
     /// How the run ended: the error of the solve that stopped it, if one did.
     pub ended: Result<()>,
 }
@@ -191,6 +195,23 @@ pub fn solve_trajectory_with(
     max_jump: Option<f64>,
     check_joined: bool,
 ) -> Result<GreedyRun> {
+    let ws = &mut SolverWorkspace::new(model);
+    let check = (max_jump, check_joined);
+    solve_trajectory_in(model, poses, q0, method, options, check, ws)
+}
+
+/// [`solve_trajectory_with`] (its `max_jump` and `check_joined` in
+/// `check`) in the caller's workspace `ws` (path mode shares one between
+/// its stages: building one costs about half an analytic solve).
+pub fn solve_trajectory_in(
+    model: &Model,
+    poses: &[Goal],
+    q0: &[f64],
+    method: &str,
+    options: &Options,
+    (max_jump, check_joined): (Option<f64>, bool),
+    ws: &mut SolverWorkspace,
+) -> Result<GreedyRun> {
     let bound = max_jump.unwrap_or(DEFAULT_MAX_JUMP);
     if !(bound.is_finite() && bound > 0.0) {
         return Err(Error::ParameterOutOfRange {
@@ -211,7 +232,7 @@ pub fn solve_trajectory_with(
         family: closed_form_for(model),
         check_joined,
     };
-    let mut ws = SolverWorkspace::new(model);
+    ws.fit(model);
     let mut out = TrajectoryResult {
         q: Vec::with_capacity(poses.len()),
         converged: Vec::with_capacity(poses.len()),
@@ -225,22 +246,25 @@ pub fn solve_trajectory_with(
         max_jump: bound,
     };
     let mut continuations = Vec::with_capacity(poses.len());
+    let mut unreachable = Vec::with_capacity(poses.len());
     // The last reached configuration (`q0` before any): every waypoint is
     // solved from it, so that a waypoint after one not reached starts from
     // where the arm last was, not from a failed attempt.
     let mut prev = q0.to_vec();
     let mut after_gap = false;
     for (k, goal) in poses.iter().enumerate() {
-        let step = match greedy.waypoint(goal, &prev, after_gap, &mut ws) {
+        let step = match greedy.waypoint(goal, &prev, after_gap, ws) {
             Ok(step) => step,
             Err(e) => {
                 return Ok(GreedyRun {
                     result: out,
                     continuations,
+                    unreachable,
                     ended: Err(e),
                 })
             }
         };
+        unreachable.push(step.res.status == Status::Unreachable);
         if let Some(reason) = step.switch {
             out.switches.push(k);
             out.switch_reasons.push(reason);
@@ -255,6 +279,7 @@ pub fn solve_trajectory_with(
     Ok(GreedyRun {
         result: out,
         continuations,
+        unreachable,
         ended: Ok(()),
     })
 }
