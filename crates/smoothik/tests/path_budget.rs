@@ -195,9 +195,10 @@ fn an_unreachable_waypoint_costs_about_a_failing_solve() {
     let (options, reachable) = counting(usize::MAX);
     run(&[Goal::Pose(t0), Goal::Pose(t0)], &options, f64::INFINITY).unwrap();
     let extra = asked.load(Ordering::Relaxed) as f64 - reachable.load(Ordering::Relaxed) as f64;
-    // The greedy and the seeded loop each solve it once.
+    // The greedy solves it once; the seeded loop does not solve again a
+    // waypoint the greedy's solve proved unreachable.
     assert!(
-        extra <= 2.0 * failing as f64,
+        extra <= failing as f64,
         "{extra} questions for the unreachable waypoint, {failing} for a failing ik"
     );
 }
