@@ -38,7 +38,7 @@
 //! [`greedy::seeded_loop`]. The reference chains' steps other than the
 //! greedy's are verified only where the programme's best path would take
 //! them, which gives the same reconfigurations and joint cost as verifying
-//! all: [`reference`].)
+//! all: [`mod@reference`].)
 //!
 //! ```
 //! use smoothik::kinematics::{fk::tool_pose, Goal};
@@ -108,10 +108,10 @@ pub const TRACK_ITERATIONS: f64 = 12.0;
 /// waypoint is free). `options` are those of every solve (tolerances;
 /// `params` are `auto`'s).
 ///
-/// Errors: [`Error::InvalidPath`] for fewer than two goals or goals of
-/// different tasks; [`Error::NonFinite`] naming the waypoint
-/// (`goals[k]...`); [`Error::TaskMismatch`] for a goal the robot cannot
-/// take; [`Error::PathTooLarge`] when the ladder would need more than
+/// Errors: [`crate::error::Error::InvalidPath`] for fewer than two goals or goals of
+/// different tasks; [`crate::error::Error::NonFinite`] naming the waypoint
+/// (`goals[k]...`); [`crate::error::Error::TaskMismatch`] for a goal the robot cannot
+/// take; [`crate::error::Error::PathTooLarge`] when the ladder would need more than
 /// [`PathOptions::memory_limit`]; those of the options and of `q0`.
 pub fn solve_path(
     model: &Model,
@@ -129,7 +129,7 @@ pub fn solve_path(
 /// certificate of every step. `None`: [`solve_path`].
 ///
 /// Errors: those of [`solve_path`]; a `collision` compiled for another model
-/// ([`Error::CollisionModelMismatch`]).
+/// ([`crate::error::Error::CollisionModelMismatch`]).
 pub fn solve_path_avoiding(
     model: &Model,
     goals: &[Goal],

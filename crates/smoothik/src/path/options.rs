@@ -49,12 +49,12 @@ pub struct PathOptions {
     /// Pairs of consecutive candidates closer than this are verified [rad or m] (default 0.25).
     pub pair_radius: f64,
     /// Wall-clock budget of the whole call \[s\] (default: none), honoured
-    /// in every stage ([`budget`]: the greedy trajectory, the seeded loop,
+    /// in every stage ([`super::budget`]: the greedy trajectory, the seeded loop,
     /// the minimum, the verification, the self-motion search, the full
     /// ladder, the break proofs). When it runs out, the work in progress
     /// stops within a solve or a few dozen nodes of a continuity graph, and
     /// the best path over what was found so far is returned, flagged
-    /// incomplete ([`PathResult::complete`] false); waypoints not solved by
+    /// incomplete ([`super::PathResult::complete`] false); waypoints not solved by
     /// then hold the last configuration, unreached.
     pub time_budget: f64,
     /// Total candidates over the path (default: no limit); as `time_budget`.
@@ -65,15 +65,15 @@ pub struct PathOptions {
     pub seed: u64,
     /// Also establish the fewest reconfigurations any within-limits path
     /// needs from the model's analytic family, when it has one
-    /// ([`minimum`]; seconds on the WAM; a path counted there may hold a
+    /// ([`super::minimum`]; seconds on the WAM; a path counted there may hold a
     /// pose while moving along the self-motion): its pieces join the
     /// reference paths, and reconfigurations no more than that minimum are
-    /// [`Established::Analytic`] (default false).
+    /// [`super::Established::Analytic`] (default false).
     pub prove_minimum: bool,
     /// Let the path hold a waypoint's pose while the joints move along its
-    /// self-motion, where that removes a reconfiguration ([`self_motion`]:
+    /// self-motion, where that removes a reconfiguration ([`super::self_motion`]:
     /// verified self-motion edges searched only at the breaks of the chosen
-    /// path; such rows are flagged [`Step::self_motion`]). Default true;
+    /// path; such rows are flagged [`super::Step::self_motion`]). Default true;
     /// ignored unless the robot has more joints than the task's dimension.
     pub self_motion: bool,
     /// Threads of the parallel stages (`None`: one per core; `Some(t)`, `t`
