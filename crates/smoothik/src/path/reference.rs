@@ -325,3 +325,133 @@ impl Checker<'_, '_> {
         self.budget.settle(verified)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::fk::tool_pose;
+    use crate::kinematics::Goal;
+    use crate::model::{robots, Model, Transform};
+    use crate::path::greedy;
+    use crate::solve::Options;
+
+    /// The reconfigurations and joint cost of the programme's choice.
+    fn score(ladder: &Ladder, q0: &[f64], opts: &PathOptions) -> (usize, f64) {
+        let c = dp::choose(ladder, Some(q0), opts);
+        let mut cost = 0.0;
+        for k in 0..ladder.layers.len() {
+            let from = if k == 0 {
+                q0
+            } else {
+                &ladder.layers[k - 1][c.nodes[k - 1]].q
+            };
+            cost += match c.links[k] {
+                Some(li) => ladder.links[k][li].edge.cost,
+                None => opts.step_cost(from, &ladder.layers[k][c.nodes[k]].q),
+            };
+        }
+        (c.breaks, cost)
+    }
+
+    /// The lazy ladder's choice scores as the eagerly verified ladder's,
+    /// and every link it holds is one of the eager ladder's; the links of
+    /// both.
+    fn lazy_matches_eager(model: &Model, q0: &[f64], goals: &[Goal]) -> (usize, usize) {
+        let options = Options::default();
+        let opts = PathOptions {
+            threads: Some(1),
+            ..PathOptions::default()
+        };
+        let budget = Budget::new(f64::INFINITY, options.cancel.clone());
+        let make = || Tracker::for_path(model, &options, &opts);
+        let mut tracker = make().unwrap();
+        let ws = tracker.workspace();
+        let (g, unreachable) =
+            greedy::greedy_chain(model, goals, q0, &options, &opts, &budget, ws).unwrap();
+        let s = greedy::seeded_loop(model, goals, q0, &options, (&budget, &unreachable), ws);
+        let chains = [g, s.unwrap()];
+        let task = goals[0].task();
+        let inputs = Inputs {
+            goals,
+            start: Some((q0, Goal::of_pose(task, &tool_pose(model, q0)))),
+            chains: &chains,
+        };
+        let pool = crate::solve::batch::pool(Some(1)).unwrap();
+        let lazy = chains_only(&inputs, &mut tracker, make, &opts, &pool, &budget).unwrap();
+        let (layers, chain_nodes) = chain_layers(&inputs);
+        let jobs = candidate_edges(&inputs, &layers, &chain_nodes, &opts);
+        let check = Checker {
+            inputs: &inputs,
+            layers: &layers,
+            opts: &opts,
+            budget: &budget,
+        };
+        let verdicts = check.all(&jobs, &mut tracker, &make, &pool).unwrap();
+        let mut links = vec![Vec::new(); goals.len()];
+        assert!(!add_verified(&mut links, &jobs, verdicts));
+        let n = goals.len();
+        let eager = Ladder {
+            layers,
+            links,
+            selfs: vec![Vec::new(); n],
+            incomplete: false,
+        };
+        let (lb, lc) = score(&lazy, q0, &opts);
+        let (eb, ec) = score(&eager, q0, &opts);
+        assert_eq!(lb, eb);
+        assert!((lc - ec).abs() <= 1e-9 * ec.max(1.0), "{lc} against {ec}");
+        for (l, e) in lazy.links.iter().zip(&eager.links) {
+            for x in l {
+                assert!(e
+                    .iter()
+                    .any(|y| (y.from, y.to) == (x.from, x.to) && y.edge == x.edge));
+            }
+        }
+        let verified = |x: &Ladder| x.links.iter().map(Vec::len).sum::<usize>();
+        (verified(&lazy), verified(&eager))
+    }
+
+    fn shifted(p: &Transform, d: [f64; 3]) -> Goal {
+        let v = p.translation.vector + nalgebra::Vector3::new(d[0], d[1], d[2]);
+        Goal::Pose(Transform::from_parts(v.into(), p.rotation))
+    }
+
+    /// Issue 25 item 5's WAM cases: the -0.24 m step (the seeded loop's
+    /// 2.1 rad step is verified there, as its bound is below the greedy's
+    /// cost, and refuted) and a circle partly out of reach (fewer links
+    /// verified).
+    #[test]
+    fn lazy_verification_chooses_as_eager_on_the_wam() {
+        let wam = robots::wam();
+        let q0 = [0.052, 0.123, 0.05, 0.905, -1.614, 0.067, -0.081];
+        let t0 = tool_pose(&wam, &q0);
+        let step = [shifted(&t0, [0.0; 3]), shifted(&t0, [0.0, 0.0, -0.24])];
+        let (lazy, eager) = lazy_matches_eager(&wam, &q0, &step);
+        assert_eq!(
+            lazy, eager,
+            "the refuted seeded step is not linked either way"
+        );
+        let circle: Vec<Goal> = (0..12)
+            .map(|i| {
+                let a = 2.0 * std::f64::consts::PI * i as f64 / 12.0;
+                shifted(&t0, [0.0, 0.12 * a.cos() - 0.12, 0.12 * a.sin()])
+            })
+            .collect();
+        let (lazy, eager) = lazy_matches_eager(&wam, &q0, &circle);
+        assert!(lazy < eager, "{lazy} links verified of {eager}");
+    }
+
+    /// A Panda line from the middle of its ranges, where the two chains
+    /// differ.
+    #[test]
+    fn lazy_verification_chooses_as_eager_on_the_panda() {
+        let panda = robots::panda();
+        let q0 = panda.middle();
+        let t0 = tool_pose(&panda, &q0);
+        let line: Vec<Goal> = (0..8)
+            .map(|k| shifted(&t0, [0.03 * k as f64, -0.02 * k as f64, 0.01 * k as f64]))
+            .collect();
+        let (lazy, eager) = lazy_matches_eager(&panda, &q0, &line);
+        assert!(lazy < eager, "{lazy} links verified of {eager}");
+    }
+}
