@@ -82,3 +82,18 @@ fn the_iiwa_from_its_stretched_configuration() {
     let phase = [0.0, 0.0, 0.0, 0.0, 0.0, -1.6575639328336689, 0.0];
     no_reconfiguration(&robots::iiwa14(), &phase, 0.45070219591173666).unwrap();
 }
+
+/// A case a random seed found (2026-12-25): the iiwa, row 1.
+#[test]
+fn the_iiwa_near_its_shoulder_limit() {
+    let phase = [
+        0.0,
+        -1.5523449523504997,
+        2.1782224071005936,
+        0.0,
+        0.0,
+        -0.5034864498818553,
+        -2.1839654431730704,
+    ];
+    no_reconfiguration(&robots::iiwa14(), &phase, 0.4092887811361177).unwrap();
+}

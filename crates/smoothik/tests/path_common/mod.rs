@@ -99,7 +99,13 @@ fn shifted(p0: &Transform, d: Vector3<f64>) -> Transform {
 /// `close` (largest joint change) of that point, and consecutive solutions
 /// must differ by at most twice the interpolation's own change per
 /// sub-step plus `close / sub`: a continuous curve of solutions that
-/// follows the step.
+/// follows the step. The first solution, compared with `qa` itself, may
+/// differ by the interpolation's change plus `close`: seeded off the
+/// self-motion, a redundant arm's local solve lands anywhere within
+/// `close` along it (the iiwa near its shoulder limit, `path_properties`,
+/// whose first solve lands 0.010 rad from its seed, and whose later
+/// solves' offsets from their seeds change by at most 0.003 rad per
+/// sub-step).
 ///
 /// "Converge" is to 1e-6 m and 1e-5 rad, or to the default solve
 /// tolerances (1e-5 m, 1e-4 rad) where no solution is closer: the
@@ -151,11 +157,14 @@ pub fn dense_continuous(
         let reached = r.converged
             || (r.position_error <= DEFAULT_TOL_POSITION
                 && r.orientation_error <= DEFAULT_TOL_ORIENTATION);
-        if !reached
-            || !model.within_limits(&r.q, LIMIT_TOLERANCE)
-            || off > close
-            || step > 2.0 * span / sub as f64 + close / sub as f64
-        {
+        // The first solve may land anywhere within `close` of its seed (a
+        // redundant arm's local solve projects along its self-motion), as
+        // every later one may: its step from `qa` is bounded by that.
+        let most = match s {
+            1 => span / sub as f64 + close,
+            _ => 2.0 * span / sub as f64 + close / sub as f64,
+        };
+        if !reached || !model.within_limits(&r.q, LIMIT_TOLERANCE) || off > close || step > most {
             return false;
         }
         prev = r.q;
