@@ -33,7 +33,7 @@ URDF = Path(__file__).resolve().parents[1] / "tests" / "data" / "urdf" / "ur5" /
 
 SETUP = textwrap.dedent(
     """
-    import collections, itertools, sys
+    import collections, functools, itertools, sys
     import numpy as np
     import smoothik as sik
 
@@ -82,7 +82,16 @@ ROWS: dict[str, tuple[str, str, str]] = {
         "rep(ur5), cycled(P)",
         "sik.analytic.solve",
     ),
-    "ur5.ik(pose) (auto, closed form)": ("P = poses(ur5)", "cycled(P)", "ur5.ik"),
+    "ur5.ik(pose) (auto, closed form, self-checked default)": (
+        "P = poses(ur5)",
+        "cycled(P)",
+        "ur5.ik",
+    ),
+    "ur5.ik(pose, self_collision=False) (the kinematic closed form)": (
+        "P = poses(ur5); ik = functools.partial(ur5.ik, self_collision=False)",
+        "cycled(P)",
+        "ik",
+    ),
     "panda.ik(pose) (auto)": ("P = poses(panda)", "cycled(P)", "panda.ik"),
     "iiwa14.ik(pose) (auto)": ("P = poses(iiwa)", "cycled(P)", "iiwa.ik"),
     "EAIK: UR5 URDF bot.IK(pose)": (

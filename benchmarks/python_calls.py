@@ -11,7 +11,8 @@ Run: ``.venv/bin/python benchmarks/python_calls.py``. Prints microseconds per
 call with the machine, versions and load average, so the binding overhead can
 be compared with the criterion numbers of ``cargo bench -p smoothik --bench
 kinematics`` (and ``analytic``, ``auto``) in the same run. FK and friends:
-the fastest of 1,000 timeit blocks of 200 calls (one thread). Analytic and auto: the
+the fastest of 3 x 400 timeit blocks of 200 calls (one thread; three rounds
+over the rows in alternating order). Analytic and auto: the
 median over 256 goals (FK of seeded uniform random configurations within the
 limits, from the middle of the ranges), one call per goal, every answer checked
 (``auto``: the percentage valid, converged within limits by FK).
@@ -76,16 +77,27 @@ def main() -> None:
     print(f"load average at the start: {os.getloadavg()}\n")
     print("| robot | call | µs per call (median of all calls; of each goal's fastest pass) |")
     print("|---|---|---|")
+    rows = []
     for name in ["wam", "panda"]:
         robot = sik.robots.load(name)
         q = robot.middle() + 0.1
-        for label, fn in [
-            ("dof (property read)", lambda r=robot: r.dof),
-            ("fk", lambda r=robot, q=q: r.fk(q)),
-            ("jacobian", lambda r=robot, q=q: r.jacobian(q)),
-            ("fk_frames", lambda r=robot, q=q: r.fk_frames(q)),
-        ]:
-            print(f"| {name} | {label} | {per_call_us(fn):.2f} |")
+        rows += [
+            (name, "dof (property read)", lambda r=robot: r.dof),
+            (name, "fk", lambda r=robot, q=q: r.fk(q)),
+            (name, "jacobian", lambda r=robot, q=q: r.jacobian(q)),
+            (name, "fk_frames", lambda r=robot, q=q: r.fk_frames(q)),
+        ]
+    # Rounds in alternating order, the fastest of each row kept: the first
+    # rows of a process ran slower than the same calls later (the WAM's fk,
+    # measured first, read 0.56 us against the Panda's 0.45 for the same
+    # instruction count, and the same time when the two alternate).
+    best = [float("inf")] * len(rows)
+    for round_ in range(3):
+        order = range(len(rows)) if round_ % 2 == 0 else reversed(range(len(rows)))
+        for i in order:
+            best[i] = min(best[i], per_call_us(rows[i][2], repeat=400))
+    for (name, label, _), t in zip(rows, best):
+        print(f"| {name} | {label} | {t:.2f} |")
     ur5 = sik.robots.ur5()
     poses = goals(ur5)
     for label, kw in [("", {}), (", self_collision=False", {"self_collision": False})]:

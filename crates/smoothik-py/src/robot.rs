@@ -298,7 +298,8 @@ impl Robot {
 
     /// (4, 4) world pose of the tool frame at q.
     fn fk<'py>(&self, py: Python<'py>, q: ArrayLike<'_>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let t = kinematics::fk(&self.model, self.q(&q)?).py()?;
+        // `q` checks the length and finiteness that `kinematics::fk` would check again.
+        let t = kinematics::fk::tool_pose(&self.model, self.q(&q)?);
         Ok(convert::matrix(py, &t))
     }
 

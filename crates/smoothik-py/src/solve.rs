@@ -124,8 +124,10 @@ pub struct PyIkResult {
     pub(crate) inner: IkResult,
     /// The trace, one Python object for every access (`r.trace is r.trace`).
     pub(crate) trace: Option<Py<PyTrace>>,
-    /// The distances a deferred check left to measure on first read.
-    pub(crate) deferred: Option<Deferred>,
+    /// The distances a deferred check left to measure on first read (boxed:
+    /// the result is moved a few times on its way into its Python object,
+    /// and most results have none).
+    pub(crate) deferred: Option<Box<Deferred>>,
 }
 
 /// What measures a result's distances on first read, when its solve's
@@ -140,12 +142,14 @@ pub(crate) struct Deferred {
 
 impl Deferred {
     /// For a result solved from `q0` with `check`; `None` unless deferred.
-    pub(crate) fn of(check: Option<&CollisionCheck>, q0: &[f64]) -> Option<Deferred> {
-        check.filter(|c| c.is_deferred()).map(|c| Deferred {
-            check: c.clone(),
-            q0: q0.to_vec(),
-            distance: OnceLock::new(),
-            start: OnceLock::new(),
+    pub(crate) fn of(check: Option<&CollisionCheck>, q0: &[f64]) -> Option<Box<Deferred>> {
+        check.filter(|c| c.is_deferred()).map(|c| {
+            Box::new(Deferred {
+                check: c.clone(),
+                q0: q0.to_vec(),
+                distance: OnceLock::new(),
+                start: OnceLock::new(),
+            })
         })
     }
 }
@@ -179,7 +183,7 @@ impl PyIkResult {
     pub fn with_deferred(
         py: Python<'_>,
         inner: IkResult,
-        deferred: Option<Deferred>,
+        deferred: Option<Box<Deferred>>,
     ) -> PyResult<PyIkResult> {
         let mut out = PyIkResult::new(py, inner)?;
         out.deferred = deferred;

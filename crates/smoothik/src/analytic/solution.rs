@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use crate::error::{check_finite, check_length, Result};
 use crate::kinematics::criteria::joint_centring;
-use crate::model::{JointKind, Model, Transform};
+use crate::model::{JointKind, Model, Transform, LIMIT_TOLERANCE};
 
 /// Which assembly mode a solution belongs to. Each field is `+1` or `-1`,
 /// or `0` where the solver has no such choice.
@@ -186,19 +186,64 @@ impl<'a> Cost<'a> {
 /// nearest the interval. Unbounded joints take the copy nearest `near`.
 #[inline]
 pub fn fit_angle(theta: f64, lo: f64, hi: f64, near: f64) -> f64 {
-    let two_pi = 2.0 * PI;
-    // Fast path: a range narrower than a turn holds at most one copy.
-    if hi - lo < two_pi {
-        for t in [theta, theta - two_pi, theta + two_pi] {
-            if t >= lo && t <= hi {
+    AngleRange::new(lo, hi).fit(theta, near)
+}
+
+/// A joint range `[lo, hi]` with what [`fit_angle`] asks of it precomputed
+/// (whether it is narrower than a turn, whether both ends are finite) and
+/// its ends with the slack [`LIMIT_TOLERANCE`] of
+/// [`Model::respects_limits`], for code that fits many solutions into the
+/// same limits.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AngleRange {
+    lo: f64,
+    hi: f64,
+    narrow: bool,
+    finite: bool,
+    lo_slack: f64,
+    hi_slack: f64,
+}
+
+impl AngleRange {
+    /// The range `[lo, hi]` (rad).
+    pub(crate) fn new(lo: f64, hi: f64) -> AngleRange {
+        AngleRange {
+            lo,
+            hi,
+            narrow: hi - lo < 2.0 * PI,
+            finite: lo.is_finite() && hi.is_finite(),
+            lo_slack: lo - LIMIT_TOLERANCE,
+            hi_slack: hi + LIMIT_TOLERANCE,
+        }
+    }
+
+    /// [`fit_angle`] of `theta` nearest `near` into this range.
+    #[inline]
+    pub(crate) fn fit(&self, theta: f64, near: f64) -> f64 {
+        let (lo, hi) = (self.lo, self.hi);
+        // Fast path: a range narrower than a turn holds at most one copy.
+        if self.narrow {
+            let two_pi = 2.0 * PI;
+            for t in [theta, theta - two_pi, theta + two_pi] {
+                if t >= lo && t <= hi {
+                    return t;
+                }
+            }
+        }
+        if self.finite {
+            if let Some(t) = fit_wide(theta, lo, hi, near) {
                 return t;
             }
         }
+        fit_general(theta, lo, hi, near)
     }
-    if let Some(t) = fit_wide(theta, lo, hi, near) {
-        return t;
+
+    /// Whether `x` lies within the range with the slack of
+    /// [`Model::respects_limits`] (the same comparisons).
+    #[inline]
+    pub(crate) fn holds(&self, x: f64) -> bool {
+        x >= self.lo_slack && x <= self.hi_slack
     }
-    fit_general(theta, lo, hi, near)
 }
 
 /// [`fit_angle`] past its fast paths (a copy farther out than one turn, an
@@ -244,13 +289,13 @@ pub(crate) fn fit_into_limits(model: &Model, q: &mut [f64], near: &[f64]) -> boo
 /// `[lo, hi]` when it lies just outside (then the copy nearest `near`
 /// among those inside, the range holding at least one of every angle);
 /// `None` for the general path (a copy farther out, or `near - theta`
-/// beyond `2^20` turns).
+/// beyond `2^20` turns). The caller checks that `lo` and `hi` are finite.
 #[inline]
 fn fit_wide(theta: f64, lo: f64, hi: f64, near: f64) -> Option<f64> {
     const TURNS: f64 = (1u64 << 20) as f64;
     let two_pi = 2.0 * PI;
     let x = (near - theta) * (0.5 * std::f64::consts::FRAC_1_PI);
-    if !(lo.is_finite() && hi.is_finite() && x.abs() < TURNS) {
+    if !(x.abs() < TURNS) {
         return None;
     }
     // round(x), half away from zero, by truncation of |x| + 1/2.

@@ -22,7 +22,7 @@ pub fn update_frames_from(model: &Model, ws: &mut Workspace, base: &Transform, q
         pose = joint.child_pose(&pose, joint.value(q));
         ws.frames[i + 1] = pose;
     }
-    ws.tool = pose * model.flange() * model.tool();
+    ws.tool = model.tool_pose_from(&pose);
 }
 
 /// World pose of the tool frame at `q` [m, rad].
@@ -39,7 +39,7 @@ pub fn tool_pose(model: &Model, q: &[f64]) -> Transform {
     for joint in model.joints() {
         pose = joint.child_pose(&pose, joint.value(q));
     }
-    pose * model.flange() * model.tool()
+    model.tool_pose_from(&pose)
 }
 
 /// World poses of the base and of every joint frame after its motion:

@@ -19,6 +19,7 @@ pub mod transform;
 pub mod urdf;
 mod velocity;
 
+use motion::End;
 use nalgebra::{Unit, Vector3};
 
 use crate::error::{check_finite, check_length, Error, Result};
@@ -190,6 +191,9 @@ pub struct Model {
     variables: Vec<Variable>,
     flange: Transform,
     tool: Transform,
+    /// How the tool pose follows the last joint frame's ([`End`]),
+    /// precomputed from `flange` and `tool` for [`Model::tool_pose_from`].
+    end: End,
     planar: bool,
     identity: Identity,
     keyframes: Vec<Keyframe>,
@@ -250,6 +254,7 @@ impl Model {
             variables,
             flange,
             tool,
+            end: End::of(&flange, &tool),
             planar: false,
             identity: Identity::fresh(),
             keyframes: Vec::new(),
@@ -298,6 +303,16 @@ impl Model {
         &self.tool
     }
 
+    /// World pose of the tool given `last`, the world pose of the last
+    /// joint frame after its motion: `last * flange * tool`, with the
+    /// flange placed as a joint origin is ([`Joint::child_pose`]: a signed
+    /// permutation's columns placed, not multiplied) and an identity tool
+    /// skipped. Equal to the product to rounding.
+    #[inline]
+    pub fn tool_pose_from(&self, last: &Transform) -> Transform {
+        self.end.after(last, &self.flange, &self.tool)
+    }
+
     /// Whether every motion keeps the tool in the world xy plane (all revolute
     /// axes along world z, all prismatic axes in the xy plane): such robots
     /// accept planar task spaces by default.
@@ -319,6 +334,7 @@ impl Model {
     pub fn with_flange(&self, flange: Transform) -> Model {
         Model {
             flange,
+            end: End::of(&flange, &self.tool),
             ..self.clone()
         }
         .renewed()
@@ -337,6 +353,7 @@ impl Model {
     pub fn with_tool(&self, tool: Transform) -> Model {
         Model {
             tool,
+            end: End::of(&self.flange, &tool),
             ..self.clone()
         }
         .renewed()

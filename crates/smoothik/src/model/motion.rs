@@ -80,6 +80,21 @@ impl Joint {
     /// `parent * origin * motion(value)`, in the frame `parent` is given in.
     #[inline(always)]
     pub fn child_pose(&self, parent: &Transform, value: f64) -> Transform {
+        if let (
+            JointKind::Revolute,
+            OriginKind::Permutation(columns),
+            AxisKind::Coordinate(i, _, sign),
+        ) = (self.kind, self.origin_kind, self.axis_kind)
+        {
+            // Every DH joint, and most URDF joints: the columns placed and
+            // turned with indices known to the compiler.
+            let turn = (sign * value).sin_cos();
+            return match i {
+                1 => turn_placed::<1, 2, 0>(parent, &self.origin, &columns, turn),
+                2 => turn_placed::<2, 0, 1>(parent, &self.origin, &columns, turn),
+                _ => turn_placed::<0, 1, 2>(parent, &self.origin, &columns, turn),
+            };
+        }
         let m = match self.origin_kind {
             OriginKind::Permutation(columns) => place_columns(parent, &self.origin, &columns),
             OriginKind::General => compose(parent, &self.origin),
@@ -92,7 +107,7 @@ impl Joint {
             JointKind::Revolute => {
                 let r = match self.axis_kind {
                     AxisKind::Coordinate(i, j, sign) => {
-                        rotate_columns(m.rotation.matrix(), i, j, sign * value)
+                        rotate_columns(m.rotation.matrix(), i, j, (sign * value).sin_cos())
                     }
                     AxisKind::General => m.rotation * Rotation3::from_axis_angle(&self.axis, value),
                 };
@@ -100,6 +115,77 @@ impl Joint {
             }
         }
     }
+}
+
+/// How the tool pose follows the last joint frame's: the flange placed
+/// (a signed permutation, [`OriginKind`]) or multiplied, then the tool
+/// multiplied unless it is the identity.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct End {
+    flange: OriginKind,
+    tool_is_identity: bool,
+}
+
+impl End {
+    /// The end of a chain with `flange` and `tool`.
+    pub(crate) fn of(flange: &Transform, tool: &Transform) -> End {
+        End {
+            flange: OriginKind::of(flange),
+            tool_is_identity: *tool == Transform::identity(),
+        }
+    }
+
+    /// `last * flange * tool`.
+    #[inline]
+    pub(crate) fn after(
+        &self,
+        last: &Transform,
+        flange: &Transform,
+        tool: &Transform,
+    ) -> Transform {
+        let at_flange = match self.flange {
+            OriginKind::Permutation(columns) => place_columns(last, flange, &columns),
+            OriginKind::General => compose(last, flange),
+        };
+        if self.tool_is_identity {
+            at_flange
+        } else {
+            compose(&at_flange, tool)
+        }
+    }
+}
+
+/// `a * b * R_k(angle)` for `b` whose rotation is the signed permutation
+/// `columns` and the coordinate axis `K` with the others `(I, J)` in cyclic
+/// order, given `(sin, cos)` of the angle: [`place_columns`] then
+/// [`rotate_columns`], the same arithmetic, with the turned columns'
+/// indices constant.
+#[inline(always)]
+fn turn_placed<const I: usize, const J: usize, const K: usize>(
+    a: &Transform,
+    b: &Transform,
+    columns: &[(usize, f64); 3],
+    (s, c): (f64, f64),
+) -> Transform {
+    let ra = &a.rotation.matrix().data.0;
+    let tb = &b.translation.vector.data.0[0];
+    let mut t = a.translation.vector.data.0[0];
+    for (i, ti) in t.iter_mut().enumerate() {
+        *ti += ra[0][i] * tb[0] + ra[1][i] * tb[1] + ra[2][i] * tb[2];
+    }
+    let placed = |k: usize| {
+        let (row, sign) = columns[k];
+        ra[row].map(|x| sign * x)
+    };
+    let (ci, cj) = (placed(I), placed(J));
+    let mut r = [[0.0; 3]; 3];
+    r[K] = placed(K);
+    r[I] = std::array::from_fn(|row| ci[row] * c + cj[row] * s);
+    r[J] = std::array::from_fn(|row| cj[row] * c - ci[row] * s);
+    Transform::from_parts(
+        Translation3::new(t[0], t[1], t[2]),
+        Rotation3::from_matrix_unchecked(Matrix3::from_data(nalgebra::ArrayStorage(r))),
+    )
 }
 
 /// `a * b`, written out: nalgebra's generic small-matrix product costs
@@ -144,11 +230,11 @@ fn place_columns(a: &Transform, b: &Transform, columns: &[(usize, f64); 3]) -> T
 }
 
 /// `r * R_k(angle)` for a rotation about coordinate axis `k` (0 = x, 1 = y,
-/// 2 = z) whose other axes are `(i, j)` in cyclic order: column `k` is
-/// kept, columns `i` and `j` are rotated into each other.
+/// 2 = z) whose other axes are `(i, j)` in cyclic order, given `(sin, cos)`
+/// of the angle: column `k` is kept, columns `i` and `j` are rotated into
+/// each other.
 #[inline]
-fn rotate_columns(r: &Matrix3<f64>, i: usize, j: usize, angle: f64) -> Rotation3<f64> {
-    let (s, c) = angle.sin_cos();
+fn rotate_columns(r: &Matrix3<f64>, i: usize, j: usize, (s, c): (f64, f64)) -> Rotation3<f64> {
     let mut out = r.data.0;
     let (ci, cj) = (out[i], out[j]);
     for row in 0..3 {
@@ -162,7 +248,7 @@ fn rotate_columns(r: &Matrix3<f64>, i: usize, j: usize, angle: f64) -> Rotation3
 mod tests {
     use nalgebra::{Unit, Vector3};
 
-    use super::{AxisKind, OriginKind};
+    use super::{AxisKind, End, OriginKind};
     use crate::model::transform::{rot_x, rpy, translation};
     use crate::model::{Joint, JointKind, Transform};
 
@@ -199,7 +285,12 @@ mod tests {
                 translation(0.1, -0.2, 0.3).translation,
                 rpy(r * quarter, p * quarter, y * quarter),
             );
-            for axis in [Vector3::z(), Vector3::new(0.3, -0.4, 0.5)] {
+            for axis in [
+                Vector3::z(),
+                -Vector3::x(),
+                Vector3::y(),
+                Vector3::new(0.3, -0.4, 0.5),
+            ] {
                 let j = joint_at(JointKind::Revolute, axis, origin);
                 placed += usize::from(matches!(j.origin_kind, OriginKind::Permutation(_)));
                 for value in [-2.5, 0.0, 0.7] {
@@ -212,10 +303,41 @@ mod tests {
                 }
             }
         }
-        assert_eq!(placed, 2 * 125, "every quarter-turn rpy is a permutation");
+        assert_eq!(placed, 4 * 125, "every quarter-turn rpy is a permutation");
         let tilted =
             Transform::from_parts(translation(0.0, 0.0, 0.0).translation, rpy(1e-9, 0.0, 0.0));
         assert_eq!(OriginKind::of(&tilted), OriginKind::General);
+    }
+
+    /// The tool pose after the last joint frame equals `last * flange *
+    /// tool` for placed and general flanges, with and without a tool.
+    #[test]
+    fn end_equals_the_product() {
+        let last = parent();
+        let quarter = std::f64::consts::FRAC_PI_2;
+        let flanges = [
+            translation(0.0, 0.0, 0.107),
+            Transform::from_parts(
+                translation(0.1, 0.0, -0.2).translation,
+                rpy(quarter, 0.0, -quarter),
+            ),
+            Transform::from_parts(translation(0.1, 0.3, 0.2).translation, rpy(0.2, -0.7, 1.1)),
+        ];
+        let tools = [
+            Transform::identity(),
+            Transform::from_parts(translation(0.0, 0.05, 0.1).translation, rpy(0.0, 0.4, 0.0)),
+        ];
+        for flange in flanges {
+            for tool in tools {
+                let end = End::of(&flange, &tool);
+                let diff = ((last * flange * tool).to_homogeneous()
+                    - end.after(&last, &flange, &tool).to_homogeneous())
+                .abs()
+                .max();
+                assert!(diff < 1e-15, "{flange:?} {tool:?}: {diff}");
+            }
+        }
+        assert_eq!(End::of(&flanges[2], &tools[0]).flange, OriginKind::General);
     }
 
     /// A parent pose with no special structure.

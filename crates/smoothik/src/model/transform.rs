@@ -69,7 +69,8 @@ pub fn transform_from_matrix(what: &str, m: &Matrix4<f64>) -> Result<Transform> 
         });
     }
     let r: Matrix3<f64> = m.fixed_view::<3, 3>(0, 0).into_owned();
-    let ortho = (r.transpose() * r - Matrix3::identity()).abs().max();
+    let gram = column_products(&r);
+    let ortho = off_identity(&gram);
     let det = r.determinant();
     if ortho > RIGID_TOLERANCE || (det - 1.0).abs() > RIGID_TOLERANCE {
         return Err(Error::NotRigidTransform {
@@ -79,22 +80,48 @@ pub fn transform_from_matrix(what: &str, m: &Matrix4<f64>) -> Result<Transform> 
             ),
         });
     }
-    let rotation = Rotation3::from_matrix_unchecked(orthonormalise(r));
+    let rotation = Rotation3::from_matrix_unchecked(orthonormalise(r, gram));
     let t = Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]);
     Ok(Transform::from_parts(t, rotation))
 }
 
+/// `R^T R`: the dot products of the columns of `r` (symmetric: six
+/// products, each summed in row order).
+fn column_products(r: &Matrix3<f64>) -> Matrix3<f64> {
+    let c = &r.data.0;
+    let dot = |i: usize, j: usize| c[i][0] * c[j][0] + c[i][1] * c[j][1] + c[i][2] * c[j][2];
+    let (d01, d02, d12) = (dot(0, 1), dot(0, 2), dot(1, 2));
+    Matrix3::new(
+        dot(0, 0),
+        d01,
+        d02,
+        d01,
+        dot(1, 1),
+        d12,
+        d02,
+        d12,
+        dot(2, 2),
+    )
+}
+
+/// The largest entry of `|e - I|`.
+fn off_identity(e: &Matrix3<f64>) -> f64 {
+    (e - Matrix3::identity()).abs().max()
+}
+
 /// The rotation closest to `r` (its polar factor) for a matrix already
-/// within [`RIGID_TOLERANCE`] of one, by Newton-Schulz steps
-/// `R <- R (3 I - R^T R) / 2`: each squares the distance from
+/// within [`RIGID_TOLERANCE`] of one, given `gram = R^T R`, by Newton-Schulz
+/// steps `R <- R (3 I - R^T R) / 2`: each squares the distance from
 /// orthonormality, so three steps take `1e-6` to rounding.
-fn orthonormalise(mut r: Matrix3<f64>) -> Matrix3<f64> {
-    for _ in 0..3 {
-        let e = r.transpose() * r;
-        if (e - Matrix3::identity()).abs().max() < 1e-15 {
+fn orthonormalise(mut r: Matrix3<f64>, mut gram: Matrix3<f64>) -> Matrix3<f64> {
+    for step in 0..3 {
+        if off_identity(&gram) < 1e-15 {
             break;
         }
-        r = r * (Matrix3::identity() * 3.0 - e) * 0.5;
+        r = r * (Matrix3::identity() * 3.0 - gram) * 0.5;
+        if step < 2 {
+            gram = column_products(&r);
+        }
     }
     r
 }

@@ -5,11 +5,12 @@
 //! and a continuity check that follows the nearest solution along a
 //! segment.
 
+use std::cmp::Ordering;
 use std::sync::Arc;
 
 use super::family::FamilyName;
 use super::family::{recognise, Axes};
-use super::fast::{Angle, Fast6};
+use super::fast::{Angle, Fast6, Found};
 use super::proof::{check_closed_form, same_configuration, Attempt};
 use super::solve::RawSet;
 use crate::analytic::closed_form::{
@@ -19,14 +20,14 @@ use crate::analytic::closed_form::{
 use crate::analytic::family::not_applicable;
 use crate::analytic::raw::RankedRaw;
 use crate::analytic::solution::{
-    check_goal, fit_angle, max_change, rank_order, same_solution, Solution,
+    check_goal, max_change, rank_order, same_solution, AngleRange, Solution,
 };
 use crate::analytic::subproblems::Few;
 use crate::error::Result;
 use crate::kinematics::fk::tool_pose;
 use crate::kinematics::Goal;
 use crate::linalg::MAX_DOF;
-use crate::model::{Model, Transform, LIMIT_TOLERANCE};
+use crate::model::{Model, Transform};
 
 /// Largest joint change between consecutive sub-poses \[rad\] accepted by
 /// [`ClosedForm::continuity`] as the same branch.
@@ -62,30 +63,34 @@ pub struct SixR {
     limits: Limits6,
 }
 
-/// The six joints' limits `(lower, upper)` (rad), read once from the model
-/// so that fitting a solution into them does not walk the model's
-/// variables (names and all) on every call.
+/// The six joints' limits (rad), read once from the model so that
+/// fitting a solution into them does not walk the model's variables
+/// (names and all) on every call, with the questions of
+/// [`fit_angle`](crate::analytic::solution::fit_angle) about each range
+/// answered once ([`AngleRange`]).
 #[derive(Debug, Clone, Copy)]
-struct Limits6([(f64, f64); 6]);
+struct Limits6([AngleRange; 6]);
 
 impl Limits6 {
     fn of(model: &Model) -> Limits6 {
         let v = model.variables();
-        Limits6(std::array::from_fn(|i| (v[i].lower, v[i].upper)))
+        Limits6(std::array::from_fn(|i| {
+            AngleRange::new(v[i].lower, v[i].upper)
+        }))
     }
 
     /// `solution::fit_into_limits` on
     /// these limits, the same arithmetic: every value moved by whole turns
-    /// into its range nearest `near` ([`fit_angle`]), then whether all are
-    /// within it ([`Model::respects_limits`]: slack [`LIMIT_TOLERANCE`]).
+    /// into its range nearest `near`
+    /// ([`fit_angle`](crate::analytic::solution::fit_angle)), then whether
+    /// all are within it ([`Model::respects_limits`]: slack
+    /// [`LIMIT_TOLERANCE`](crate::model::LIMIT_TOLERANCE)).
     #[inline]
     fn fit(&self, q: &mut [f64; 6], near: &[f64]) -> bool {
-        for ((x, &(lo, hi)), &n) in q.iter_mut().zip(&self.0).zip(near) {
-            *x = fit_angle(*x, lo, hi, n);
+        for ((x, range), &n) in q.iter_mut().zip(&self.0).zip(near) {
+            *x = range.fit(*x, n);
         }
-        q.iter()
-            .zip(&self.0)
-            .all(|(&x, &(lo, hi))| x >= lo - LIMIT_TOLERANCE && x <= hi + LIMIT_TOLERANCE)
+        q.iter().zip(&self.0).all(|(&x, range)| range.holds(x))
     }
 }
 
@@ -216,9 +221,18 @@ impl SixR {
         }
         // `rank_in_place`'s order and deduplication, on indices (the rows
         // are 72 bytes).
-        let mut order = [0usize, 1, 2, 3, 4, 5, 6, 7];
-        let key = |k: usize| (items[k].within_limits, items[k].cost);
-        order[..n].sort_by(|&a, &b| rank_order(key(a), key(b)));
+        // A stable insertion sort on the keys (at most 8).
+        let keys: [(bool, f64); 8] =
+            std::array::from_fn(|k| (items[k].within_limits, items[k].cost));
+        let mut order = [0usize; 8];
+        for k in 0..n {
+            let mut at = k;
+            while at > 0 && rank_order(keys[order[at - 1]], keys[k]) == Ordering::Greater {
+                order[at] = order[at - 1];
+                at -= 1;
+            }
+            order[at] = k;
+        }
         let mut out = Few::<RankedRaw<6>, 8>::default();
         for &k in &order[..n] {
             let duplicate = out
@@ -247,7 +261,9 @@ impl SixR {
     /// distance. The answer is that of ranking every candidate.
     pub(crate) fn nearest_within(&self, goal: &Transform, q0: &[f64]) -> Option<[f64; 6]> {
         let mut singular = false;
-        let mut found = self.fast.candidates_later(goal, q0, &mut singular);
+        let mut found = Found::default();
+        self.fast
+            .candidates_later_into(goal, q0, &mut singular, &mut found);
         if singular {
             return None;
         }

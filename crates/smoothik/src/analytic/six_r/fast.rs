@@ -287,7 +287,10 @@ impl Fast6 {
     /// the general path's polish and check on `model` (the arm's model).
     pub fn solve(&self, model: &Model, axes: &Axes, goal: &Transform, hint: &[f64]) -> RawSet<6> {
         let mut set = RawSet::<6>::default();
-        let found = self.candidates(goal, hint, &mut set.singular);
+        // Filled in place (a `Found` is over a kilobyte: returned, it is copied).
+        let mut found = Found::default();
+        self.candidates_later_into(goal, hint, &mut set.singular, &mut found);
+        resolve_all(&mut found);
         let split = self.split();
         // prefix[k]: the product up to joint k of the last solution
         // (`Chain::step`).
@@ -332,11 +335,7 @@ impl Fast6 {
     /// [`Fast6::solve`] does.
     pub fn candidates(&self, goal: &Transform, hint: &[f64], singular: &mut bool) -> Found {
         let mut found = self.candidates_later(goal, hint, singular);
-        for (angles, _) in found.as_mut_slice() {
-            for a in angles.iter_mut() {
-                *a = a.resolved();
-            }
-        }
+        resolve_all(&mut found);
         found
     }
 
@@ -350,12 +349,23 @@ impl Fast6 {
         singular: &mut bool,
     ) -> Found {
         let mut found = Found::default();
+        self.candidates_later_into(goal, hint, singular, &mut found);
+        found
+    }
+
+    /// [`Fast6::candidates_later`] pushed onto `found` (empty on entry).
+    pub(super) fn candidates_later_into(
+        &self,
+        goal: &Transform,
+        hint: &[f64],
+        singular: &mut bool,
+        found: &mut Found,
+    ) {
         let e = goal * self.home_inv;
         match self.family {
-            FamilyName::ThreeParallel => self.ur(&e, hint, &mut found, singular),
-            FamilyName::SphericalWrist => self.spherical(&e, hint, &mut found, singular),
+            FamilyName::ThreeParallel => self.ur(&e, hint, found, singular),
+            FamilyName::SphericalWrist => self.spherical(&e, hint, found, singular),
         }
-        found
     }
 
     /// The FK confirmation of [`Fast6::solve`] for one candidate: `q` (the
@@ -376,5 +386,14 @@ impl Fast6 {
         let ok = dp <= POLISHED * self.scale && dr <= POLISHED
             || polish_confirm(axes, model, goal, &mut q);
         ok.then_some(q)
+    }
+}
+
+/// Every angle of `found` taken ([`Angle::resolved`]).
+fn resolve_all(found: &mut Found) {
+    for (angles, _) in found.as_mut_slice() {
+        for a in angles.iter_mut() {
+            *a = a.resolved();
+        }
     }
 }
