@@ -43,7 +43,7 @@ pub struct Solution {
     /// moved by a multiple of `2 pi` into its limits where possible.
     pub q: Vec<f64>,
     /// Whether every entry of `q` lies within the model's limits
-    /// ([`Model::respects_limits`]: slack [`LIMIT_TOLERANCE`](crate::model::LIMIT_TOLERANCE),
+    /// ([`Model::respects_limits`]: slack [`LIMIT_TOLERANCE`],
     /// the rule of every result's flag).
     pub within_limits: bool,
     /// The cost the solver ranked by (lower is better; `+inf` when the
@@ -295,7 +295,8 @@ fn fit_wide(theta: f64, lo: f64, hi: f64, near: f64) -> Option<f64> {
     const TURNS: f64 = (1u64 << 20) as f64;
     let two_pi = 2.0 * PI;
     let x = (near - theta) * (0.5 * std::f64::consts::FRAC_1_PI);
-    if !(x.abs() < TURNS) {
+    // NaN too (from a non-finite theta or near).
+    if x.is_nan() || x.abs() >= TURNS {
         return None;
     }
     // round(x), half away from zero, by truncation of |x| + 1/2.
