@@ -32,13 +32,19 @@
 //! the proxies find in collision instead (their poses may or may not have
 //! a free answer: the tail), `MAX_RESTARTS` sets `auto`'s parameter,
 //! `DEFERRED=0` measures every result's distances (the default defers
-//! them, as the Python binding does: `CollisionCheck::deferred`).
+//! them, as the Python binding does: `CollisionCheck::deferred`), and
+//! `MBM=DIR` takes MotionBenchMaker's `ROBOT` (`panda` or `ur5`) from its
+//! data folder `DIR` (`benchmarks/mbm/setup.sh`) in place of the built-in:
+//! the mesh URDF's fitted covers with the meshes as the exact narrow phase
+//! (`benches/common/mbm_robot.rs`).
 
 use std::sync::Arc;
 use std::time::Instant;
 
 #[path = "../benches/common/ik_scene.rs"]
 mod ik_scene;
+#[path = "../benches/common/mbm_robot.rs"]
+mod mbm_robot;
 
 use nalgebra::{Rotation3, Translation3};
 use smoothik::collision::robots::builtin_collision;
@@ -131,50 +137,46 @@ fn allow_near_links(scene: &mut Scene, names: &[String]) {
     }
 }
 
-/// The scenes-and-solves loop: per goal, the bare checker compiled for
-/// `scene` (skipped when `solve` is false: the compile alone) and one
-/// solve from `q0` in it.
-fn per_problem(
-    model: &Model,
-    bare: &Checker,
-    scene: &Scene,
-    goals: &[Goal],
-    q0: &[f64],
-    options: &Options,
-    solve_too: bool,
-) -> Vec<IkResult> {
-    let mut out = Vec::new();
-    for g in goals {
-        let checker = Arc::new(bare.with_scene(Some(scene)));
-        if !solve_too {
-            std::hint::black_box(&checker);
-            continue;
+/// The scenes column's inputs: the robot, its bare checker, the scene,
+/// the goals and the start.
+struct PerProblem<'a> {
+    model: &'a Model,
+    bare: &'a Checker,
+    scene: &'a Scene,
+    goals: &'a [Goal],
+    q0: &'a [f64],
+}
+
+impl PerProblem<'_> {
+    /// Per goal, the bare checker compiled for the scene and, with
+    /// `options`, one solve from `q0` in it (the compile alone without).
+    fn run(&self, options: Option<&Options>) -> Vec<IkResult> {
+        let mut out = Vec::new();
+        for g in self.goals {
+            let checker = Arc::new(self.bare.with_scene(Some(self.scene)));
+            let Some(options) = options else {
+                std::hint::black_box(&checker);
+                continue;
+            };
+            let check = CollisionCheck::new(checker, 0.0).unwrap().deferred();
+            let options = Options {
+                collision: Some(check),
+                ..options.clone()
+            };
+            out.push(solve(self.model, g, "auto", self.q0, &options).unwrap());
         }
-        let check = CollisionCheck::new(checker, 0.0).unwrap().deferred();
-        let options = Options {
-            collision: Some(check),
-            ..options.clone()
-        };
-        out.push(solve(model, g, "auto", q0, &options).unwrap());
+        out
     }
-    out
 }
 
 #[inline(never)]
-fn run_compile(model: &Model, bare: &Checker, scene: &Scene, goals: &[Goal], q0: &[f64]) {
-    per_problem(model, bare, scene, goals, q0, &Options::default(), false);
+fn run_compile(problems: &PerProblem) {
+    problems.run(None);
 }
 
 #[inline(never)]
-fn run_scenes(
-    model: &Model,
-    bare: &Checker,
-    scene: &Scene,
-    goals: &[Goal],
-    q0: &[f64],
-    options: &Options,
-) -> Vec<IkResult> {
-    per_problem(model, bare, scene, goals, q0, options, true)
+fn run_scenes(problems: &PerProblem, options: &Options) -> Vec<IkResult> {
+    problems.run(Some(options))
 }
 
 /// `n` goals whose configurations the proxies find free (`colliding`:
@@ -227,8 +229,14 @@ fn main() {
     let (name, bed, mode) = (arg(1, "panda"), arg(2, "floor"), arg(3, "single"));
     let n: usize = arg(4, "200").parse().unwrap();
     let threads: usize = arg(5, "2").parse().unwrap();
-    let model = robots::load(&name).unwrap();
-    let collision = builtin_collision(&model).unwrap().unwrap();
+    let (model, collision) = match std::env::var("MBM") {
+        Ok(dir) => mbm_robot::mbm_robot(std::path::Path::new(&dir), &name),
+        Err(_) => {
+            let model = robots::load(&name).unwrap();
+            let collision = builtin_collision(&model).unwrap().unwrap();
+            (model, collision)
+        }
+    };
     let links = collision.links();
     let mut scene = scene_for(&model, [&links[0].name, &links[1].name], &bed);
     if bed == "mbm" {
@@ -250,12 +258,19 @@ fn main() {
     let q0 = model.middle();
     let results: Vec<IkResult> = if mode == "scenes" {
         let bare = Checker::new(&model, &collision, None).unwrap();
-        run_compile(&model, &bare, &scene, &goals, &q0);
+        let problems = PerProblem {
+            model: &model,
+            bare: &bare,
+            scene: &scene,
+            goals: &goals,
+            q0: &q0,
+        };
+        run_compile(&problems);
         let t = Instant::now();
-        run_compile(&model, &bare, &scene, &goals, &q0);
+        run_compile(&problems);
         let compile = t.elapsed().as_secs_f64() / n as f64;
         let t = Instant::now();
-        let out = run_scenes(&model, &bare, &scene, &goals, &q0, &options);
+        let out = run_scenes(&problems, &options);
         let s = t.elapsed().as_secs_f64() / n as f64;
         println!(
             "scenes: {:.1} µs per problem (scene compiled and one solve), of which the scene {:.1} µs",

@@ -39,7 +39,20 @@ use crate::model::Transform;
 #[derive(Clone, Default)]
 pub struct ExactGeometry {
     parts: Vec<(Transform, SharedShape)>,
+    /// Per part: for a triangle mesh, its convex hull and the most any
+    /// vertex lies outside it (m, the hull's numerical slack); `None` for
+    /// a primitive (convex already) or a mesh without a hull.
+    hulls: Vec<Option<Hull>>,
     triangles: usize,
+}
+
+/// A mesh's convex hull, which holds the mesh up to `slack` (m): meshes
+/// whose hulls are apart by more than the limit plus both slacks are apart
+/// by more than the limit (the cheap middle layer of the narrow phase).
+#[derive(Clone)]
+struct Hull {
+    shape: SharedShape,
+    slack: f64,
 }
 
 impl std::fmt::Debug for ExactGeometry {
@@ -94,7 +107,9 @@ impl ExactGeometry {
 
     /// Adds an already built triangle mesh ([`shared_mesh`]) of `triangles`
     /// triangles at `pose` in the link's frame.
+    /// Its convex hull is built here, once per part.
     pub fn push_shared(&mut self, pose: Transform, shape: SharedShape, triangles: usize) {
+        self.hulls.push(shape.as_trimesh().and_then(hull_of));
         self.parts.push((pose, shape));
         self.triangles += triangles;
     }
@@ -104,6 +119,7 @@ impl ExactGeometry {
     pub fn push_shape(&mut self, pose: Transform, shape: &Shape) {
         let (local, part) = parry_shape(shape);
         self.parts.push((pose * local, part));
+        self.hulls.push(None);
     }
 
     /// Adds a proxy (a sphere or capsule in the link's frame) as exact
@@ -119,11 +135,18 @@ impl ExactGeometry {
             Proxy::Capsule { .. } => Transform::identity(),
         };
         self.parts.push((at, shape));
+        self.hulls.push(None);
     }
 
     /// Number of parts (meshes and primitives).
     pub fn n_parts(&self) -> usize {
         self.parts.len()
+    }
+
+    /// Number of its meshes that keep a convex hull (the narrow phase's
+    /// middle layer: meshes whose hulls are apart are apart).
+    pub fn n_hulls(&self) -> usize {
+        self.hulls.iter().flatten().count()
     }
 
     /// Number of triangles over its meshes.
@@ -148,12 +171,13 @@ impl ExactGeometry {
         other_at: &Transform,
         limit: f64,
     ) -> bool {
-        self.parts.iter().any(|(pa, a)| {
+        self.parts.iter().zip(&self.hulls).any(|((pa, a), ha)| {
             let pose_a = pose(&(at * pa));
-            other
-                .parts
-                .iter()
-                .any(|(pb, b)| shapes_closer(&pose_a, &**a, &pose(&(other_at * pb)), &**b, limit))
+            other.parts.iter().zip(&other.hulls).any(|((pb, b), hb)| {
+                let pose_b = pose(&(other_at * pb));
+                hulls_closer(&pose_a, ha, a, &pose_b, hb, b, limit)
+                    && shapes_closer(&pose_a, &**a, &pose_b, &**b, limit)
+            })
         })
     }
 
@@ -168,9 +192,11 @@ impl ExactGeometry {
     ) -> bool {
         let (local, b) = WorldPart::of(shape);
         let pose_b = pose(&(shape_at * local));
-        self.parts
-            .iter()
-            .any(|(pa, a)| shapes_closer(&pose(&(at * pa)), &**a, &pose_b, b.shape(), limit))
+        self.parts.iter().zip(&self.hulls).any(|((pa, a), ha)| {
+            let pose_a = pose(&(at * pa));
+            hull_closer_than_shape(&pose_a, ha, &pose_b, b.shape(), limit)
+                && shapes_closer(&pose_a, &**a, &pose_b, b.shape(), limit)
+        })
     }
 
     /// The least distance between this geometry at `at` and `other` at
@@ -183,11 +209,15 @@ impl ExactGeometry {
         other_at: &Transform,
     ) -> Option<ExactGap> {
         let mut best: Option<ExactGap> = None;
-        for (pa, a) in &self.parts {
+        for ((pa, a), ha) in self.parts.iter().zip(&self.hulls) {
             let pose_a = pose(&(at * pa));
-            for (pb, b) in &other.parts {
+            for ((pb, b), hb) in other.parts.iter().zip(&other.hulls) {
                 let cap = best.map_or(FAR, |g| g.distance);
-                match shapes_gap(&pose_a, &**a, &pose(&(other_at * pb)), &**b, cap) {
+                let pose_b = pose(&(other_at * pb));
+                if !hulls_closer(&pose_a, ha, a, &pose_b, hb, b, cap) {
+                    continue; // apart by the cap or more: nothing nearer here
+                }
+                match shapes_gap(&pose_a, &**a, &pose_b, &**b, cap) {
                     Gap::Touching => return None,
                     Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => {
                         best = Some(g)
@@ -209,9 +239,13 @@ impl ExactGeometry {
         let (local, b) = WorldPart::of(shape);
         let pose_b = pose(&(shape_at * local));
         let mut best: Option<ExactGap> = None;
-        for (pa, a) in &self.parts {
+        for ((pa, a), ha) in self.parts.iter().zip(&self.hulls) {
             let cap = best.map_or(FAR, |g| g.distance);
-            match shapes_gap(&pose(&(at * pa)), &**a, &pose_b, b.shape(), cap) {
+            let pose_a = pose(&(at * pa));
+            if !hull_closer_than_shape(&pose_a, ha, &pose_b, b.shape(), cap) {
+                continue;
+            }
+            match shapes_gap(&pose_a, &**a, &pose_b, b.shape(), cap) {
                 Gap::Touching => return None,
                 Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => best = Some(g),
                 _ => {}
@@ -228,6 +262,76 @@ pub fn shared_mesh(mesh: &TriMesh) -> SharedShape {
     // ours never has; a refusal leaves a mesh of no triangles out.
     SharedShape::trimesh(vertices, mesh.triangles().to_vec())
         .unwrap_or_else(|_| SharedShape::ball(0.0))
+}
+
+/// Hulls of more corners are not kept: GJK's support mapping scans every
+/// corner, and on a fine mesh (the UR5's 43,000-triangle force sensor,
+/// whose hull has thousands) the hull test costs more than the
+/// hierarchy's traversal it would save.
+const HULL_MAX_CORNERS: usize = 256;
+
+/// The convex hull of `mesh` and its slack (the most a vertex lies
+/// outside it, by a point query on every vertex): `None` when parry builds
+/// none (a flat or degenerate mesh), which leaves the part to its mesh.
+fn hull_of(mesh: &ParryMesh) -> Option<Hull> {
+    let shape = SharedShape::convex_hull(mesh.vertices())?;
+    let corners = shape.as_convex_polyhedron()?.points().len();
+    if corners > HULL_MAX_CORNERS {
+        return None;
+    }
+    let slack = mesh
+        .vertices()
+        .iter()
+        .map(|v| shape.distance_to_local_point(*v, true))
+        .fold(0.0, f64::max);
+    Some(Hull { shape, slack })
+}
+
+/// Whether parts `a` at `pa` and `b` at `pb` may be closer than `limit`
+/// by their hulls (a part without one stands for itself): `false` only
+/// when the hulls, grown by their slacks, are apart by `limit` or more,
+/// and so the parts inside them.
+fn hulls_closer(
+    pa: &Pose,
+    ha: &Option<Hull>,
+    a: &SharedShape,
+    pb: &Pose,
+    hb: &Option<Hull>,
+    b: &SharedShape,
+    limit: f64,
+) -> bool {
+    // A primitive is convex and stands for itself; a mesh without a hull
+    // leaves the pair to the meshes' traversal (parry's mesh-against-shape
+    // query would test every triangle inside the other's box).
+    if ha.is_none() && hb.is_none() {
+        return true;
+    }
+    let (Some((sa, slack_a)), Some((sb, slack_b))) = (convex(ha, a), convex(hb, b)) else {
+        return true;
+    };
+    parts_closer(pa, sa, pb, sb, limit.max(0.0) + slack_a + slack_b)
+}
+
+/// A part as a convex shape with its slack: its hull, or itself when it
+/// is a primitive; `None` for a mesh without a hull.
+fn convex<'s>(h: &'s Option<Hull>, s: &'s SharedShape) -> Option<(&'s dyn ParryShape, f64)> {
+    match h {
+        Some(h) => Some((&*h.shape, h.slack)),
+        None => s.as_trimesh().is_none().then_some((&**s, 0.0)),
+    }
+}
+
+/// [`hulls_closer`] for a part's hull against a world primitive.
+fn hull_closer_than_shape(
+    pa: &Pose,
+    ha: &Option<Hull>,
+    pb: &Pose,
+    b: &dyn ParryShape,
+    limit: f64,
+) -> bool {
+    ha.as_ref().map_or(true, |h| {
+        parts_closer(pa, &*h.shape, pb, b, limit.max(0.0) + h.slack)
+    })
 }
 
 /// How two parts relate within a distance cap.

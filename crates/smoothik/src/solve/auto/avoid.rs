@@ -324,6 +324,7 @@ fn closed_forms(
     // The coarse offsets, then (only while nothing free is found) the
     // dense ones: a goal whose free values are free only in a narrow band
     // is found here, for a fraction of the numeric search's cost.
+    let mut first_set: Option<SeedSet> = None;
     let coarse = seven_first::FREE_OFFSETS.len();
     let span = family.free_offset_span(q0);
     let offsets = seven_first::FREE_OFFSETS
@@ -358,7 +359,10 @@ fn closed_forms(
             judge_free(q, d).map(|result| (q, result))
         });
         if first_value && !(s.mode == Mode::Speed && answer.is_some()) {
-            left.colliding = least_penetrating(check, scratch, &set, n);
+            // Measured after the sweep, and only when it finds nothing
+            // free: a free answer outranks every colliding candidate, and
+            // each measure may refine pairs on the meshes.
+            first_set = Some(set);
         }
         let Some((q, result)) = answer else {
             continue;
@@ -380,6 +384,8 @@ fn closed_forms(
     }
     if left.found.is_some() {
         left.first = None;
+    } else if let Some(first) = &first_set {
+        left.colliding = least_penetrating(check, scratch, first, n);
     }
     left.swept = left.found.is_none() && left.first.is_some();
     Ok(Closed::Search(left))
