@@ -8,7 +8,9 @@
 //! on the geometry the proxies were made from (what MoveIt's and
 //! MotionBenchMaker's judges check: a triangle mesh against a triangle mesh
 //! or a primitive). A triangle mesh has no closed form, so the queries go
-//! through parry3d-f64 (BVH over the triangles, GJK per triangle pair).
+//! through parry3d-f64 (BVH over the triangles, GJK per triangle pair),
+//! each pair of meshes first by their convex hulls (`exact_hull.rs`): hulls
+//! apart by the limit mean meshes apart by it.
 //!
 //! As for triangle-based checkers (coal, FCL), a mesh is its surface: an
 //! object wholly inside a closed mesh, touching no triangle, is not seen.
@@ -26,6 +28,7 @@ use parry3d_f64::shape::{
     TriMesh as ParryMesh,
 };
 
+use super::exact_hull::{hull_closer_than_shape, hull_of, hulls_closer, parts_closer, Hull};
 use super::mesh::TriMesh;
 use super::shape::{Proxy, Shape};
 use crate::model::Transform;
@@ -44,15 +47,6 @@ pub struct ExactGeometry {
     /// a primitive (convex already) or a mesh without a hull.
     hulls: Vec<Option<Hull>>,
     triangles: usize,
-}
-
-/// A mesh's convex hull, which holds the mesh up to `slack` (m): meshes
-/// whose hulls are apart by more than the limit plus both slacks are apart
-/// by more than the limit (the cheap middle layer of the narrow phase).
-#[derive(Clone)]
-struct Hull {
-    shape: SharedShape,
-    slack: f64,
 }
 
 impl std::fmt::Debug for ExactGeometry {
@@ -264,76 +258,6 @@ pub fn shared_mesh(mesh: &TriMesh) -> SharedShape {
         .unwrap_or_else(|_| SharedShape::ball(0.0))
 }
 
-/// Hulls of more corners are not kept: GJK's support mapping scans every
-/// corner, and on a fine mesh (the UR5's 43,000-triangle force sensor,
-/// whose hull has thousands) the hull test costs more than the
-/// hierarchy's traversal it would save.
-const HULL_MAX_CORNERS: usize = 256;
-
-/// The convex hull of `mesh` and its slack (the most a vertex lies
-/// outside it, by a point query on every vertex): `None` when parry builds
-/// none (a flat or degenerate mesh), which leaves the part to its mesh.
-fn hull_of(mesh: &ParryMesh) -> Option<Hull> {
-    let shape = SharedShape::convex_hull(mesh.vertices())?;
-    let corners = shape.as_convex_polyhedron()?.points().len();
-    if corners > HULL_MAX_CORNERS {
-        return None;
-    }
-    let slack = mesh
-        .vertices()
-        .iter()
-        .map(|v| shape.distance_to_local_point(*v, true))
-        .fold(0.0, f64::max);
-    Some(Hull { shape, slack })
-}
-
-/// Whether parts `a` at `pa` and `b` at `pb` may be closer than `limit`
-/// by their hulls (a part without one stands for itself): `false` only
-/// when the hulls, grown by their slacks, are apart by `limit` or more,
-/// and so the parts inside them.
-fn hulls_closer(
-    pa: &Pose,
-    ha: &Option<Hull>,
-    a: &SharedShape,
-    pb: &Pose,
-    hb: &Option<Hull>,
-    b: &SharedShape,
-    limit: f64,
-) -> bool {
-    // A primitive is convex and stands for itself; a mesh without a hull
-    // leaves the pair to the meshes' traversal (parry's mesh-against-shape
-    // query would test every triangle inside the other's box).
-    if ha.is_none() && hb.is_none() {
-        return true;
-    }
-    let (Some((sa, slack_a)), Some((sb, slack_b))) = (convex(ha, a), convex(hb, b)) else {
-        return true;
-    };
-    parts_closer(pa, sa, pb, sb, limit.max(0.0) + slack_a + slack_b)
-}
-
-/// A part as a convex shape with its slack: its hull, or itself when it
-/// is a primitive; `None` for a mesh without a hull.
-fn convex<'s>(h: &'s Option<Hull>, s: &'s SharedShape) -> Option<(&'s dyn ParryShape, f64)> {
-    match h {
-        Some(h) => Some((&*h.shape, h.slack)),
-        None => s.as_trimesh().is_none().then_some((&**s, 0.0)),
-    }
-}
-
-/// [`hulls_closer`] for a part's hull against a world primitive.
-fn hull_closer_than_shape(
-    pa: &Pose,
-    ha: &Option<Hull>,
-    pb: &Pose,
-    b: &dyn ParryShape,
-    limit: f64,
-) -> bool {
-    ha.as_ref().map_or(true, |h| {
-        parts_closer(pa, &*h.shape, pb, b, limit.max(0.0) + h.slack)
-    })
-}
-
 /// How two parts relate within a distance cap.
 enum Gap {
     Touching,
@@ -346,21 +270,6 @@ fn shapes_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, l
         return meshes_closer(pa, ma, pb, mb, limit);
     }
     parts_closer(pa, a, pb, b, limit)
-}
-
-fn parts_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, limit: f64) -> bool {
-    if limit > 0.0 {
-        match query::closest_points(pa, a, pb, b, limit) {
-            Ok(ClosestPoints::Intersecting) => true,
-            Ok(ClosestPoints::WithinMargin(p, q)) => (p - q).length() < limit,
-            Ok(ClosestPoints::Disjoint) => false,
-            // Every pair of parry shapes used here is supported; were one
-            // not, the pair keeps the proxies' verdict (colliding).
-            Err(_) => true,
-        }
-    } else {
-        query::intersection_test(pa, a, pb, b).map_or(true, |i| i.intersecting)
-    }
 }
 
 /// Two triangle meshes by a simultaneous traversal of their hierarchies

@@ -32,6 +32,7 @@ pub mod certificate;
 pub mod checker;
 pub mod distance;
 pub mod exact;
+mod exact_hull;
 pub mod exact_import;
 pub mod io;
 pub mod link;
