@@ -19,11 +19,12 @@ pub(super) struct Hull {
     slack: f64,
 }
 
-/// Hulls of more corners are not kept: GJK's support mapping scans every
+/// Hulls of more corners are not kept (the cap chosen by callgrind counts on
+/// the MBM meshes, docs/collision.md): GJK's support mapping scans every
 /// corner, and on a fine mesh (the UR5's 43,000-triangle force sensor,
-/// whose hull has thousands) the hull test costs more than the
+/// whose hull is over the cap) the hull test costs more than the
 /// hierarchy's traversal it would save.
-const HULL_MAX_CORNERS: usize = 256;
+const HULL_MAX_CORNERS: usize = 1024;
 
 /// The convex hull of `mesh` and its slack (the most a vertex lies
 /// outside it, by a point query on every vertex): `None` when parry builds
