@@ -8,7 +8,9 @@
 //! on the geometry the proxies were made from (what MoveIt's and
 //! MotionBenchMaker's judges check: a triangle mesh against a triangle mesh
 //! or a primitive). A triangle mesh has no closed form, so the queries go
-//! through parry3d-f64 (BVH over the triangles, GJK per triangle pair).
+//! through parry3d-f64 (BVH over the triangles, GJK per triangle pair),
+//! each pair of meshes first by their convex hulls (`exact_hull.rs`): hulls
+//! apart by the limit mean meshes apart by it.
 //!
 //! As for triangle-based checkers (coal, FCL), a mesh is its surface: an
 //! object wholly inside a closed mesh, touching no triangle, is not seen.
@@ -26,6 +28,7 @@ use parry3d_f64::shape::{
     TriMesh as ParryMesh,
 };
 
+use super::exact_hull::{hull_closer_than_shape, hull_of, hulls_closer, parts_closer, Hull};
 use super::mesh::TriMesh;
 use super::shape::{Proxy, Shape};
 use crate::model::Transform;
@@ -39,6 +42,10 @@ use crate::model::Transform;
 #[derive(Clone, Default)]
 pub struct ExactGeometry {
     parts: Vec<(Transform, SharedShape)>,
+    /// Per part: for a triangle mesh, its convex hull and the most any
+    /// vertex lies outside it (m, the hull's numerical slack); `None` for
+    /// a primitive (convex already) or a mesh without a hull.
+    hulls: Vec<Option<Hull>>,
     triangles: usize,
 }
 
@@ -94,7 +101,9 @@ impl ExactGeometry {
 
     /// Adds an already built triangle mesh ([`shared_mesh`]) of `triangles`
     /// triangles at `pose` in the link's frame.
+    /// Its convex hull is built here, once per part.
     pub fn push_shared(&mut self, pose: Transform, shape: SharedShape, triangles: usize) {
+        self.hulls.push(shape.as_trimesh().and_then(hull_of));
         self.parts.push((pose, shape));
         self.triangles += triangles;
     }
@@ -104,6 +113,7 @@ impl ExactGeometry {
     pub fn push_shape(&mut self, pose: Transform, shape: &Shape) {
         let (local, part) = parry_shape(shape);
         self.parts.push((pose * local, part));
+        self.hulls.push(None);
     }
 
     /// Adds a proxy (a sphere or capsule in the link's frame) as exact
@@ -119,11 +129,18 @@ impl ExactGeometry {
             Proxy::Capsule { .. } => Transform::identity(),
         };
         self.parts.push((at, shape));
+        self.hulls.push(None);
     }
 
     /// Number of parts (meshes and primitives).
     pub fn n_parts(&self) -> usize {
         self.parts.len()
+    }
+
+    /// Number of its meshes that keep a convex hull (the narrow phase's
+    /// middle layer: meshes whose hulls are apart are apart).
+    pub fn n_hulls(&self) -> usize {
+        self.hulls.iter().flatten().count()
     }
 
     /// Number of triangles over its meshes.
@@ -148,12 +165,13 @@ impl ExactGeometry {
         other_at: &Transform,
         limit: f64,
     ) -> bool {
-        self.parts.iter().any(|(pa, a)| {
+        self.parts.iter().zip(&self.hulls).any(|((pa, a), ha)| {
             let pose_a = pose(&(at * pa));
-            other
-                .parts
-                .iter()
-                .any(|(pb, b)| shapes_closer(&pose_a, &**a, &pose(&(other_at * pb)), &**b, limit))
+            other.parts.iter().zip(&other.hulls).any(|((pb, b), hb)| {
+                let pose_b = pose(&(other_at * pb));
+                hulls_closer(&pose_a, ha, a, &pose_b, hb, b, limit)
+                    && shapes_closer(&pose_a, &**a, &pose_b, &**b, limit)
+            })
         })
     }
 
@@ -168,9 +186,11 @@ impl ExactGeometry {
     ) -> bool {
         let (local, b) = WorldPart::of(shape);
         let pose_b = pose(&(shape_at * local));
-        self.parts
-            .iter()
-            .any(|(pa, a)| shapes_closer(&pose(&(at * pa)), &**a, &pose_b, b.shape(), limit))
+        self.parts.iter().zip(&self.hulls).any(|((pa, a), ha)| {
+            let pose_a = pose(&(at * pa));
+            hull_closer_than_shape(&pose_a, ha, &pose_b, b.shape(), limit)
+                && shapes_closer(&pose_a, &**a, &pose_b, b.shape(), limit)
+        })
     }
 
     /// The least distance between this geometry at `at` and `other` at
@@ -183,11 +203,15 @@ impl ExactGeometry {
         other_at: &Transform,
     ) -> Option<ExactGap> {
         let mut best: Option<ExactGap> = None;
-        for (pa, a) in &self.parts {
+        for ((pa, a), ha) in self.parts.iter().zip(&self.hulls) {
             let pose_a = pose(&(at * pa));
-            for (pb, b) in &other.parts {
+            for ((pb, b), hb) in other.parts.iter().zip(&other.hulls) {
                 let cap = best.map_or(FAR, |g| g.distance);
-                match shapes_gap(&pose_a, &**a, &pose(&(other_at * pb)), &**b, cap) {
+                let pose_b = pose(&(other_at * pb));
+                if !hulls_closer(&pose_a, ha, a, &pose_b, hb, b, cap) {
+                    continue; // apart by the cap or more: nothing nearer here
+                }
+                match shapes_gap(&pose_a, &**a, &pose_b, &**b, cap) {
                     Gap::Touching => return None,
                     Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => {
                         best = Some(g)
@@ -209,9 +233,13 @@ impl ExactGeometry {
         let (local, b) = WorldPart::of(shape);
         let pose_b = pose(&(shape_at * local));
         let mut best: Option<ExactGap> = None;
-        for (pa, a) in &self.parts {
+        for ((pa, a), ha) in self.parts.iter().zip(&self.hulls) {
             let cap = best.map_or(FAR, |g| g.distance);
-            match shapes_gap(&pose(&(at * pa)), &**a, &pose_b, b.shape(), cap) {
+            let pose_a = pose(&(at * pa));
+            if !hull_closer_than_shape(&pose_a, ha, &pose_b, b.shape(), cap) {
+                continue;
+            }
+            match shapes_gap(&pose_a, &**a, &pose_b, b.shape(), cap) {
                 Gap::Touching => return None,
                 Gap::Apart(g) if best.map_or(true, |b| g.distance < b.distance) => best = Some(g),
                 _ => {}
@@ -242,21 +270,6 @@ fn shapes_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, l
         return meshes_closer(pa, ma, pb, mb, limit);
     }
     parts_closer(pa, a, pb, b, limit)
-}
-
-fn parts_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, limit: f64) -> bool {
-    if limit > 0.0 {
-        match query::closest_points(pa, a, pb, b, limit) {
-            Ok(ClosestPoints::Intersecting) => true,
-            Ok(ClosestPoints::WithinMargin(p, q)) => (p - q).length() < limit,
-            Ok(ClosestPoints::Disjoint) => false,
-            // Every pair of parry shapes used here is supported; were one
-            // not, the pair keeps the proxies' verdict (colliding).
-            Err(_) => true,
-        }
-    } else {
-        query::intersection_test(pa, a, pb, b).map_or(true, |i| i.intersecting)
-    }
 }
 
 /// Two triangle meshes by a simultaneous traversal of their hierarchies
