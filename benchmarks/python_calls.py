@@ -96,7 +96,7 @@ def main() -> None:
         order = range(len(rows)) if round_ % 2 == 0 else reversed(range(len(rows)))
         for i in order:
             best[i] = min(best[i], per_call_us(rows[i][2], repeat=400))
-    for (name, label, _), t in zip(rows, best):
+    for (name, label, _), t in zip(rows, best, strict=False):
         print(f"| {name} | {label} | {t:.2f} |")
     ur5 = sik.robots.ur5()
     poses = goals(ur5)

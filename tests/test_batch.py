@@ -42,7 +42,10 @@ def test_batch_equals_one_at_a_time(rng):
     goals = goals_of(robot, rng, 12)
     seeds = np.array([random_config(robot, rng) for _ in range(12)])
     params = {"time_budget": 1.0, "max_restarts": 50}
-    one = [robot.ik(T, method="auto", q0=s, params=params).q for T, s in zip(goals, seeds)]
+    one = [
+        robot.ik(T, method="auto", q0=s, params=params).q
+        for T, s in zip(goals, seeds, strict=False)
+    ]
     for threads in [1, 2]:
         res = robot.ik_batch(goals, q0=seeds, method="auto", threads=threads, params=params)
         np.testing.assert_array_equal(res.q, np.array(one))
@@ -73,7 +76,7 @@ def test_thesis_wam_trajectory_is_followed_smoothly():
     res = robot.ik_trajectory(np.array(poses), q0=q0, method="auto")
     assert res.q.shape == (50, 7)
     assert res.converged.all()
-    for T, q in zip(poses, res.q):
+    for T, q in zip(poses, res.q, strict=False):
         pos, rot = robot.goal_distance(T, q)
         assert pos <= 1e-5 and rot <= 1e-4
         assert robot.within_limits(q, 1e-9)

@@ -148,7 +148,7 @@ def test_goals_are_deterministic_and_reachable(name):
     b = make_problems(robot, 20, 7, "random")
     c = make_problems(robot, 20, 8, "random")
     z = make_problems(robot, 20, 7, "zero")
-    for p, q, r in zip(a, b, z):
+    for p, q, r in zip(a, b, z, strict=False):
         assert np.array_equal(p.goal, q.goal) and np.array_equal(p.q0, q.q0)
         assert np.array_equal(p.goal, r.goal) and not np.any(r.q0)
         assert robot.within_limits(p.q0) and robot.within_limits(p.q_goal)

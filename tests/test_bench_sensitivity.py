@@ -118,7 +118,7 @@ def test_report_shows_every_cell_beside_the_thesis(wam_report):
     n_ctpc = len(sensitivity.settings_of("cont_tp_clamping", grid))
     assert len(rows) == len(data["cells"]) == n_smooth + n_ctpc
     thesis = {"smooth": "62.1 / 62.0", "cont_tp_clamping": "29.5 / 29.4"}
-    for row, cell in zip(rows, data["cells"]):
+    for row, cell in zip(rows, data["cells"], strict=False):
         cols = [c.strip() for c in row.strip("|").split("|")]
         method = cell["method"]
         assert method in cols[0] and cols[7] == thesis[method]

@@ -182,7 +182,7 @@ def test_step_batch_equals_step() -> None:
     Q = READY + 0.3 * (rng.random((40, 7)) - 0.5)
     batch = ctl.step_batch(Q, DT)
     rows = 0
-    for q, row in zip(Q, batch):
+    for q, row in zip(Q, batch, strict=False):
         one = controller(robot, scene, target)
         np.testing.assert_array_equal(one.step(q, DT), row)
         rows += one.info["collision_rows"] > 0

@@ -111,7 +111,7 @@ def test_pose_goals_on_a_5_dof_arm():
     assert res.converged
     c, s = np.cos(0.3), np.sin(0.3)
     turn = np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
-    for T, q_true in zip(goals[:10], qs[:10]):
+    for T, q_true in zip(goals[:10], qs[:10], strict=False):
         goal = T @ turn  # about the tool's x axis
         res = arm.ik(goal, params=CAP)
         if res.converged:  # only if the turned pose is reachable after all

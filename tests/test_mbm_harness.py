@@ -94,7 +94,12 @@ def yaw(angle: float) -> np.ndarray:
 
 def test_poses_in_lists_and_maps_agree():
     a = pose_matrix({"position": [1, 2, 3], "orientation": [0, 0, 2 * Q_YAW[2], 2 * Q_YAW[3]]})
-    b = pose_matrix({"position": {"x": 1, "y": 2, "z": 3}, "orientation": dict(zip("xyzw", Q_YAW))})
+    b = pose_matrix(
+        {
+            "position": {"x": 1, "y": 2, "z": 3},
+            "orientation": dict(zip("xyzw", Q_YAW, strict=False)),
+        }
+    )
     want = yaw(np.pi / 4)
     want[:3, 3] = [1, 2, 3]
     assert np.allclose(a, want) and np.allclose(b, want)  # the quaternion is normalised

@@ -1,5 +1,7 @@
 """Path mode from Python: Robot.ik_path, PathResult and smoothik.path."""
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -136,7 +138,7 @@ def test_interpolate_rotation_steps_are_bounded(axis_angle, angle, max_angle):
     b = np.eye(4)
     b[:3, :3] = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
     w = interpolate([np.eye(4), b], max_step=1.0, max_angle=max_angle)
-    for p, q in zip(w[:-1], w[1:]):
+    for p, q in itertools.pairwise(w):
         c = (np.trace(p[:3, :3].T @ q[:3, :3]) - 1) / 2
         assert np.arccos(np.clip(c, -1, 1)) <= max_angle + 1e-6  # arccos near 1: ~1e-7
     assert np.allclose(w[-1], b, atol=1e-9)

@@ -165,7 +165,7 @@ def test_analytic_solve_keeps_exactly_the_free_branches():
         assert all(s.distance is None for s in every)
         expected = [s for s in every if world_distance(robot, s.q, boxes) >= 0.0]
         assert len(free) == len(expected)
-        for s, e in zip(free, expected):
+        for s, e in zip(free, expected, strict=False):
             np.testing.assert_allclose(s.q, e.q)
             assert s.distance >= 0.0
         dropped += len(every) - len(free)
@@ -177,7 +177,7 @@ def test_batch_with_a_scene_and_bases_matches_single_solves_at_any_thread_count(
     scene, _ = random_boxes(31)
     _, goals = goals_of(robot, 32, 8)
     shifts = [pose(0.1 * i, -0.05 * i, 0.0) for i in range(len(goals))]
-    world_goals = np.array([s @ g for s, g in zip(shifts, goals)])
+    world_goals = np.array([s @ g for s, g in zip(shifts, goals, strict=False)])
     one = robot.ik_batch(world_goals, scene=scene, bases=np.array(shifts), threads=1)
     two = robot.ik_batch(world_goals, scene=scene, bases=np.array(shifts), threads=2)
     np.testing.assert_array_equal(one.q, two.q)
@@ -262,7 +262,7 @@ def test_distances_measured_on_read_equal_the_checkers_and_survive_pickling():
     _, goals = goals_of(robot, 42, 6)
     q0 = robot.middle()
     shifts = [pose(0.05 * i, 0.02 * i, 0.0) for i in range(len(goals))]
-    world_goals = np.array([s @ g for s, g in zip(shifts, goals)])
+    world_goals = np.array([s @ g for s, g in zip(shifts, goals, strict=False)])
     batch = robot.ik_batch(world_goals, q0=q0, scene=scene, bases=np.array(shifts), margin=0.01)
     for i, goal in enumerate(goals):
         res = robot.ik(goal, q0=q0, scene=scene, margin=0.01)

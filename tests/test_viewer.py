@@ -65,7 +65,7 @@ def test_kinematic_geometry_moves_rigidly_with_fk(robot, rng):
         np.testing.assert_allclose(
             _apply(frames[-1], geometry.tool_local), robot.fk(q)[:3, 3], atol=1e-9
         )
-        for cylinder, joint in zip(geometry.cylinders, joint_axes(robot, q)):
+        for cylinder, joint in zip(geometry.cylinders, joint_axes(robot, q), strict=False):
             centre = _apply(frames[cylinder.body], cylinder.centre)
             axis = frames[cylinder.body][:3, :3] @ cylinder.axis
             if joint.kind == "R":

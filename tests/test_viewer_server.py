@@ -201,7 +201,7 @@ def test_every_builtin_robot_is_drawn_and_follows_the_gizmo(name):
         status = viewer.set_target(robot.fk(q))
         assert status.accepted, status
         frames = robot.fk_frames(viewer.q)
-        for frame, T in zip(viewer.drawing.frames, frames):
+        for frame, T in zip(viewer.drawing.frames, frames, strict=False):
             np.testing.assert_allclose(frame.position, T[:3, 3], atol=1e-9)
 
 
@@ -228,7 +228,7 @@ def test_ghosts_are_moved_not_rebuilt_while_their_colours_stay(wam_viewer):
     ]:
         assert wam_viewer.ghosts == first
     family = sik.viewer.swivel_family(wam_viewer.robot, wam_viewer.q, 6)
-    for drawing, ghost in zip(wam_viewer.ghosts, family):
+    for drawing, ghost in zip(wam_viewer.ghosts, family, strict=False):
         T = wam_viewer.robot.fk_frames(ghost.q)[-1]
         np.testing.assert_allclose(drawing.frames[-1].position, T[:3, 3], atol=1e-9)
 

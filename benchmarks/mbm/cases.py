@@ -37,7 +37,7 @@ def smoothik_scene(scene: SceneData):
     names: dict[str, list[str]] = {}
     for name, prims in scene.objects.items():
         names[name] = [name] if len(prims) == 1 else [f"{name}#{k}" for k in range(len(prims))]
-        for part, p in zip(names[name], prims):
+        for part, p in zip(names[name], prims, strict=False):
             if p.kind == "box":
                 shape = Box(list(p.size))
             elif p.kind == "cylinder":

@@ -112,7 +112,7 @@ def run(args, skipped: list[str]) -> tuple[list[str], list[Row], dict]:
         "",
     ]
     summary: dict = {}
-    for smoothik, row in zip(solvers, rows):
+    for smoothik, row in zip(solvers, rows, strict=False):
         if not isinstance(smoothik, Smoothik):
             continue
         batch_lines, summary[smoothik.proxies] = _batch_lines(
@@ -148,7 +148,7 @@ def _timed_batches(robot, cases, n, batches, threads, collision, data, checker, 
         res = _batch(robot, goals[sl], starts[sl], scene, threads, collision, rows_bases)
         per_solve.append((time.perf_counter_ns() - t0) / n)
         # judged in the robot's own frame: base and scene moved together leave it unchanged
-        for case, q in zip(cases[sl], _batch_answers(robot, res, scene, collision)):
+        for case, q in zip(cases[sl], _batch_answers(robot, res, scene, collision), strict=False):
             ok += judge(case, q, data, robot, checker).success
     return per_solve, ok
 

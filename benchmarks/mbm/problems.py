@@ -67,7 +67,7 @@ def _vector(node, keys: str, default: list[float]) -> list[float]:
     if node is None:
         return list(default)
     if isinstance(node, dict):
-        return [float(node.get(k, d)) for k, d in zip(keys, default)]
+        return [float(node.get(k, d)) for k, d in zip(keys, default, strict=False)]
     values = [float(v) for v in node]
     if len(values) != len(keys):
         raise ValueError(f"expected {len(keys)} numbers ({keys}), got {values}")
@@ -140,7 +140,7 @@ def parse_scene(path: str | Path) -> SceneData:
         if len(prims) != len(poses):
             raise ValueError(f"{path}: {obj['id']}: {len(prims)} primitives, {len(poses)} poses")
         objects[str(obj["id"])] = [
-            _primitive(p, base @ pose_matrix(q)) for p, q in zip(prims, poses)
+            _primitive(p, base @ pose_matrix(q)) for p, q in zip(prims, poses, strict=False)
         ]
     allowed: set[frozenset[str]] = set()
     acm = doc.get("allowed_collision_matrix") or {}
@@ -176,7 +176,7 @@ def parse_request(path: str | Path) -> Request:
     names, positions = state["name"], state["position"]
     if len(names) != len(positions):
         raise ValueError(f"{path}: {len(names)} joint names, {len(positions)} positions")
-    start = {str(n): float(p) for n, p in zip(names, positions)}
+    start = {str(n): float(p) for n, p in zip(names, positions, strict=False)}
     constraints = doc["goal_constraints"][0]["joint_constraints"]
     goal = {str(c["joint_name"]): float(c["position"]) for c in constraints}
     return Request(Path(path), start, goal)

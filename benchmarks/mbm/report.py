@@ -102,6 +102,7 @@ class Row:
                     self.calls,
                     self.rejected,
                     self.reasons,
+                    strict=False,
                 )
             ]
         return out

@@ -149,7 +149,7 @@ class RobotData:
         return np.array([values[j] for j in self.spec.arm])
 
     def arm_values(self, q: np.ndarray) -> dict[str, float]:
-        return dict(zip(self.spec.arm, map(float, q)))
+        return dict(zip(self.spec.arm, map(float, q), strict=False))
 
     def goal_pose(self, q: np.ndarray) -> np.ndarray:
         return self.chain.fk(np.asarray(q, dtype=float))

@@ -77,7 +77,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 def fk_agreement(chain: Chain, configs: np.ndarray, peer_fk: np.ndarray) -> float:
     """Largest entry-wise difference between the harness's FK and a solver's own FK."""
-    return float(max(np.abs(chain.fk(q) - T).max() for q, T in zip(configs, peer_fk)))
+    return float(max(np.abs(chain.fk(q) - T).max() for q, T in zip(configs, peer_fk, strict=False)))
 
 
 def crash_reason(code: int, log: Path) -> str:

@@ -23,6 +23,7 @@ of more than :data:`MAX_POSES` poses :class:`~smoothik.ParameterOutOfRangeError`
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 
 import numpy as np
@@ -185,12 +186,12 @@ def interpolate(
         _pose(f"waypoints[{k}]", m)
     max_step, max_angle = _positive("max_step", max_step), _positive("max_angle", max_angle)
     counts = []
-    for a, b in zip(w[:-1], w[1:]):
+    for a, b in itertools.pairwise(w):
         dp = float(np.linalg.norm(b[:3, 3] - a[:3, 3]))
         counts.append(max(1.0, np.ceil(max(dp / max_step, _angle(a, b) / max_angle) - 1e-9)))
     _check_count("interpolate", 1 + float(np.sum(counts)))
     out = [w[:1]]
-    for (a, b), steps in zip(zip(w[:-1], w[1:]), counts):
+    for (a, b), steps in zip(itertools.pairwise(w), counts, strict=False):
         n = int(steps)
         out.append(_segment(a, b, np.arange(1, n + 1) / n))
     return np.concatenate(out)

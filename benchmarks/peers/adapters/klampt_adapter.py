@@ -41,7 +41,7 @@ class Solver:
 
     def _set(self, q: np.ndarray) -> None:
         config = list(self._config)
-        for i, v in zip(self._active, q):
+        for i, v in zip(self._active, q, strict=False):
             config[i] = float(v)
         self._robot.setConfig(config)
 

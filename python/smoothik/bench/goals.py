@@ -62,4 +62,7 @@ def make_problems(robot: Robot, count: int, seed: int, start: str) -> list[Probl
         q0s = np.zeros((count, robot.dof))
     else:
         q0s = random_configs(robot, count, _stream(seed, robot, 1))
-    return [Problem(i, goal_of(robot, qg), q0, qg) for i, (qg, q0) in enumerate(zip(q_goals, q0s))]
+    return [
+        Problem(i, goal_of(robot, qg), q0, qg)
+        for i, (qg, q0) in enumerate(zip(q_goals, q0s, strict=False))
+    ]

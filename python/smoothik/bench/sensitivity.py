@@ -105,7 +105,7 @@ def matches(cell: Cell) -> tuple[bool, bool]:
 def settings_of(method: str, grid: dict) -> list[dict]:
     """Every setting of ``grid`` that ``method`` takes (gamma_max: smooth only)."""
     names = [k for k in grid if k != "gamma_max" or method == "smooth"]
-    return [dict(zip(names, values)) for values in product(*(grid[k] for k in names))]
+    return [dict(zip(names, values, strict=False)) for values in product(*(grid[k] for k in names))]
 
 
 def accepted(method: str, params: dict) -> dict:
@@ -132,7 +132,7 @@ def solve_cell(
         params=params,
     )
     solved = within = 0
-    for problem, q in zip(problems, result.q):
+    for problem, q in zip(problems, result.q, strict=False):
         ok = fk_check(robot, problem.goal, q, settings)[0]
         solved += ok
         within += ok and bool(robot.within_limits(q))

@@ -108,6 +108,6 @@ def as_json(table_id: str, rows: list[Row]) -> list[dict]:
         }
         t = thesis.get(r.method)
         keys = ("solved", "within", "mean_all_ms", "mean_solved_ms", "mean_within_ms")
-        d["thesis"] = dict(zip(keys, t)) if t else None
+        d["thesis"] = dict(zip(keys, t, strict=False)) if t else None
         out.append(d)
     return out

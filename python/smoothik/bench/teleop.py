@@ -175,7 +175,7 @@ def run(out: Path, quick: bool, seed: int = 2024) -> dict:
     runs = [run_one(n, targets) for n in ("pinv", "dls", "controller")]
     t = np.arange(len(targets)) * DT
     fig, axes = plt.subplots(len(runs), 1, figsize=(8, 7), sharex=True)
-    for ax, r in zip(axes, runs):
+    for ax, r in zip(axes, runs, strict=False):
         ax.plot(t, r["dq"])
         ax.axhline(SPEED, color="k", lw=0.5, ls="--")
         ax.axhline(-SPEED, color="k", lw=0.5, ls="--")

@@ -19,6 +19,8 @@ ms). Our random-start numbers agree with the shifted reading
 
 from __future__ import annotations
 
+import itertools
+
 Row = tuple  # (solved %, within %, t all ms, t solved ms, t within ms), entries float | None
 
 #: Thesis names of our method ids (the tables' first column).
@@ -78,7 +80,7 @@ _TABLE2_ORDER = list(TABLE1)
 
 #: Table 2 with each printed row given to the method one row above it.
 TABLE2: dict[str, Row] = {
-    method: TABLE2_AS_PRINTED[below] for method, below in zip(_TABLE2_ORDER, _TABLE2_ORDER[1:])
+    method: TABLE2_AS_PRINTED[below] for method, below in itertools.pairwise(_TABLE2_ORDER)
 }
 
 TABLE3: dict[str, Row] = {

@@ -111,7 +111,7 @@ def follow(robot: Robot, method: str, goals: list[np.ndarray], settings: Setting
             tol_orientation=settings.tol_orientation,
         )
         qs = np.asarray(path.q, float)
-        dist = [robot.goal_distance(T, q, "pose") for T, q in zip(goals, qs)]
+        dist = [robot.goal_distance(T, q, "pose") for T, q in zip(goals, qs, strict=False)]
         return {
             "q": qs,
             "position_error": np.array([d[0] for d in dist]),

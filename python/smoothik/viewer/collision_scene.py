@@ -82,7 +82,7 @@ def distance_colour(distance: float, influence: float = 0.1) -> tuple[int, int, 
     if not np.isfinite(distance) or distance >= influence:
         return IDLE
     t = distance / influence
-    return tuple(round((1 - t) * c + t * f) for c, f in zip(CLOSE, FAR))
+    return tuple(round((1 - t) * c + t * f) for c, f in zip(CLOSE, FAR, strict=False))
 
 
 def shape_mesh(shape) -> tuple[np.ndarray, np.ndarray] | None:

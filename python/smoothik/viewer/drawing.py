@@ -69,7 +69,9 @@ class KinematicDrawing:
 
     def update(self, q) -> None:
         """Move every body to its pose at ``q`` (dof,)."""
-        for frame, T in zip(self.frames, self.robot.fk_frames(np.asarray(q, dtype=float))):
+        for frame, T in zip(
+            self.frames, self.robot.fk_frames(np.asarray(q, dtype=float)), strict=False
+        ):
             set_pose(frame, T)
 
     def set_visible(self, visible: bool) -> None:

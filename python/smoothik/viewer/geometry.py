@@ -23,6 +23,7 @@ says ``local`` (then in the frame of the body that owns the shape).
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -118,7 +119,7 @@ def joint_axes(robot, q) -> list[JointAxis]:
         axis = w / max(np.linalg.norm(w), 1e-12)
         on_axis = tool + np.cross(axis, v)
         candidates = [_nearest_on_line(p, on_axis, axis) for p in (before, after)]
-        dists = [np.linalg.norm(c - p) for c, p in zip(candidates, (before, after))]
+        dists = [np.linalg.norm(c - p) for c, p in zip(candidates, (before, after), strict=False)]
         out.append(JointAxis(candidates[int(np.argmin(dists))], axis, "R"))
     return out
 
@@ -128,7 +129,7 @@ def _link_pieces(start: np.ndarray, axis: np.ndarray, end: np.ndarray) -> list[t
     axis first, then straight to ``end`` (the DH offset d, then the length a)."""
     corner = _nearest_on_line(end, start, axis)
     points = [start, corner, end]
-    return [(a, b) for a, b in zip(points[:-1], points[1:]) if np.linalg.norm(b - a) > MIN_SEGMENT]
+    return [(a, b) for a, b in itertools.pairwise(points) if np.linalg.norm(b - a) > MIN_SEGMENT]
 
 
 def kinematic_geometry(robot, q=None, radius: float | None = None) -> KinematicGeometry:

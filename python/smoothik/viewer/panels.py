@@ -48,7 +48,9 @@ class Panels:
         self.meters = []
         q = viewer.session.q
         with gui.add_folder("Joints"):
-            for i, (name, (lo, hi)) in enumerate(zip(robot.joint_names, robot.limits)):
+            for i, (name, (lo, hi)) in enumerate(
+                zip(robot.joint_names, robot.limits, strict=False)
+            ):
                 a, b = slider_range(lo, hi)
                 slider = gui.add_slider(name, a, b, (b - a) / 1000.0, float(np.clip(q[i], a, b)))
                 slider.on_update(lambda _, i=i: viewer._on_slider(i))
@@ -109,7 +111,7 @@ class Panels:
         """Sliders and limit meters to ``q`` (dof,): meter = position in the
         range (percent), coloured by :func:`limit_colour`."""
         for slider, meter, value, (lo, hi) in zip(
-            self.sliders, self.meters, q, self.viewer.robot.limits
+            self.sliders, self.meters, q, self.viewer.robot.limits, strict=False
         ):
             a, b = slider_range(lo, hi)
             slider.value = float(np.clip(value, a, b))

@@ -95,7 +95,7 @@ class Playback:
         reasons = list(result.switch_reasons) + [""] * len(result.switches)
         markers = {
             int(k): f"switch ({reason or 'branch change'})"
-            for k, reason in zip(result.switches, reasons)
+            for k, reason in zip(result.switches, reasons, strict=False)
         }
         return cls(np.asarray(result.q), label, markers)
 

@@ -438,7 +438,7 @@ class Viewer:
                     self.panels.swivel_note.content = f"{type(err).__name__}: {err}"
             feasible = [g.feasible for g in family]
             if feasible == self._ghost_feasible:
-                for drawing, ghost in zip(self.ghosts, family):
+                for drawing, ghost in zip(self.ghosts, family, strict=False):
                     drawing.update(ghost.q)
             else:
                 self._rebuild_ghosts(family)
