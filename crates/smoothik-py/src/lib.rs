@@ -30,6 +30,7 @@ mod robot_mjcf;
 mod robot_pickle;
 mod robot_urdf;
 mod solve;
+mod trace;
 
 use pyo3::prelude::*;
 
