@@ -18,15 +18,19 @@ use smoothik::analytic::{closed_form_for, SixR};
 use smoothik::kinematics::fk::tool_pose;
 use smoothik::kinematics::Goal;
 use smoothik::model::transform::{rot_x, rot_z, translation};
-use smoothik::model::{robots, Model};
+use smoothik::model::{robots, JointSpec, Model};
 
-/// Every 6R arm of a family, in its own frame and with a moved base and tool.
+/// Every 6R arm of a family, in its own frame and with a moved base and
+/// tool; the UR5 also with the axes of joints 3 and 4 reversed (so that
+/// the three parallel axes do not all point one way: the sum `q2 + q3 + q4`
+/// of the fast form then has signs).
 fn arms() -> Vec<Model> {
     let frame = translation(0.3, -0.2, 0.5) * rot_x(0.7) * rot_z(-1.2);
     let tool = translation(0.01, 0.02, 0.15) * rot_x(0.3);
     let mut out = Vec::new();
     for m in [
         robots::ur5(),
+        flipped_axes(&robots::ur5(), &[2, 3]),
         robots::puma560(),
         import("ur5/ur5_robot.urdf", Some("base_link"), Some("tool0")),
     ] {
@@ -34,6 +38,33 @@ fn arms() -> Vec<Model> {
         out.push(m);
     }
     out
+}
+
+/// `model` with the axes of `joints` reversed (the same arm, those joints
+/// counted the other way).
+fn flipped_axes(model: &Model, joints: &[usize]) -> Model {
+    let specs: Vec<JointSpec> = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(i, j)| JointSpec {
+            name: j.name.clone(),
+            kind: j.kind,
+            origin: j.origin,
+            axis: j.axis.into_inner() * if joints.contains(&i) { -1.0 } else { 1.0 },
+            offset: j.offset,
+            limits: Some((model.variables()[i].lower, model.variables()[i].upper)),
+            mimic: None,
+        })
+        .collect();
+    Model::new(
+        "ur5_flipped",
+        *model.base(),
+        specs,
+        *model.flange(),
+        *model.tool(),
+    )
+    .unwrap()
 }
 
 /// Whether the two sets hold the same solutions (as sets: each of `a` has
@@ -85,6 +116,40 @@ proptest! {
         far in prop::bool::weighted(0.1),
     ) {
         check_fast_against_reference(&u, wrist, far)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Every candidate's unit pairs are the cosine and sine of its angles
+    /// (the FK confirmation uses the pairs, the answer the angles: a pair
+    /// that disagreed would only be caught there, and polished away), and
+    /// a candidate reproduces the configuration the goal came from.
+    #[test]
+    fn candidate_pairs_match_their_angles(u in prop::collection::vec(0.0..1.0f64, 6)) {
+        for m in arms() {
+            let solver = SixR::new(&m).unwrap();
+            let fast = Fast6::new(solver.axes());
+            let q = config(&m, &u);
+            let mut singular = false;
+            let found = fast.candidates(&tool_pose(&m, &q), &q, &mut singular);
+            for (angles, _) in found.as_slice() {
+                for a in angles {
+                    let (s, c) = a.q.sin_cos();
+                    prop_assert!(
+                        (a.c - c).abs() <= 1e-12 && (a.s - s).abs() <= 1e-12,
+                        "{}: {a:?}",
+                        m.name()
+                    );
+                }
+            }
+            let reproduced = found
+                .as_slice()
+                .iter()
+                .any(|(angles, _)| same_angles(&angles.map(|a| a.q), &q, 1e-9));
+            prop_assert!(singular || reproduced, "{}: {q:?}", m.name());
+        }
     }
 }
 

@@ -208,6 +208,24 @@ pub struct Fast6 {
     pub(super) fixed: [Fixed; 2],
     /// UR: `h_2 - h_1 (h_1 . h_2)`, `h_1 x h_2`, `h_2 . (P - o_1)`, `h_1 . h_2`.
     pub(super) ur_q1: (V3, V3, f64, f64),
+    /// UR: `(h_2 . h_4, h_3 . h_4)` (each `+-1`) when axes 2 and 3 are
+    /// parallel to axis 4 within [`PARALLEL_TO_ROUNDING`], so that `q4`
+    /// follows from `q2 + q3 + q4` ([`Fast6::ur`]); `None` otherwise.
+    pub(super) ur_q4: Option<(f64, f64)>,
+}
+
+/// Largest `|h_i x h_4|` for which [`Fast6::ur`] takes `q4` from the sum
+/// of the three parallel angles: an error of this size in the axes moves
+/// the tool by about as much (per metre), far below the FK confirmation's
+/// tolerance [`UNPOLISHED_TOLERANCE`].
+const PARALLEL_TO_ROUNDING: f64 = 1e-14;
+
+/// [`Fast6::ur_q4`] of the arm of axes `h`.
+fn parallel_signs(h: &[V3; 6]) -> Option<(f64, f64)> {
+    let sign = |k: usize| {
+        (h[k].cross(&h[3]).norm() <= PARALLEL_TO_ROUNDING).then(|| h[k].dot(&h[3]).signum())
+    };
+    Some((sign(1)?, sign(2)?))
 }
 
 impl Fast6 {
@@ -247,6 +265,10 @@ impl Fast6 {
             t,
             fixed: t.map(Fixed::new),
             ur_q1,
+            ur_q4: match axes.family {
+                FamilyName::ThreeParallel => parallel_signs(h),
+                FamilyName::SphericalWrist => None,
+            },
         }
     }
 
@@ -289,7 +311,7 @@ impl Fast6 {
         let mut set = RawSet::<6>::default();
         // Filled in place (a `Found` is over a kilobyte: returned, it is copied).
         let mut found = Found::default();
-        self.candidates_later_into(goal, hint, &mut set.singular, &mut found);
+        self.candidates_into(goal, hint, &mut set.singular, &mut found);
         resolve_all(&mut found);
         let split = self.split();
         // prefix[k]: the product up to joint k of the last solution
@@ -334,26 +356,16 @@ impl Fast6 {
     /// free angles from `hint` (6 values, rad); sets `singular` as
     /// [`Fast6::solve`] does.
     pub fn candidates(&self, goal: &Transform, hint: &[f64], singular: &mut bool) -> Found {
-        let mut found = self.candidates_later(goal, hint, singular);
+        let mut found = Found::default();
+        self.candidates_into(goal, hint, singular, &mut found);
         resolve_all(&mut found);
         found
     }
 
-    /// [`Fast6::candidates`] with the angles that only one candidate has
-    /// (UR: `q2`, `q4`; spherical wrist: `q4`, `q6`) left for later
-    /// ([`Angle::of_cs_later`]; the shared ones taken).
-    pub(super) fn candidates_later(
-        &self,
-        goal: &Transform,
-        hint: &[f64],
-        singular: &mut bool,
-    ) -> Found {
-        let mut found = Found::default();
-        self.candidates_later_into(goal, hint, singular, &mut found);
-        found
-    }
-
-    /// [`Fast6::candidates_later`] pushed onto `found` (empty on entry).
+    /// [`Fast6::candidates`] pushed onto `found` (empty on entry), with
+    /// the angles that only one candidate has (UR: `q2`, `q4`; spherical
+    /// wrist: `q4`, `q6`) left for later ([`Angle::of_cs_later`]; the
+    /// shared ones taken).
     pub(super) fn candidates_later_into(
         &self,
         goal: &Transform,
@@ -363,7 +375,24 @@ impl Fast6 {
     ) {
         let e = goal * self.home_inv;
         match self.family {
-            FamilyName::ThreeParallel => self.ur(&e, hint, found, singular),
+            FamilyName::ThreeParallel => self.ur::<false>(&e, hint, found, singular),
+            FamilyName::SphericalWrist => self.spherical(&e, hint, found, singular),
+        }
+    }
+
+    /// The candidates pushed onto `found` (empty on entry), the UR
+    /// family's angles all taken ([`Fast6::ur`]; the spherical wrist's as
+    /// [`Fast6::candidates_later_into`] leaves them).
+    fn candidates_into(
+        &self,
+        goal: &Transform,
+        hint: &[f64],
+        singular: &mut bool,
+        found: &mut Found,
+    ) {
+        let e = goal * self.home_inv;
+        match self.family {
+            FamilyName::ThreeParallel => self.ur::<true>(&e, hint, found, singular),
             FamilyName::SphericalWrist => self.spherical(&e, hint, found, singular),
         }
     }

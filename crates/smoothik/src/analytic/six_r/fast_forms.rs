@@ -8,6 +8,9 @@
 
 use nalgebra::Vector3;
 
+use std::f64::consts::{PI, TAU};
+
+use super::axis::Angle;
 use super::fast::{labelled, roots, roots_fixed, sp1, sp4_terms, Fast6, Found};
 use crate::analytic::solution::Branch;
 use crate::model::Transform;
@@ -15,8 +18,24 @@ use crate::model::Transform;
 type V3 = Vector3<f64>;
 
 impl Fast6 {
-    /// The UR family's closed form; `e = goal T(0)^-1`.
-    pub(super) fn ur(&self, e: &Transform, hint: &[f64], out: &mut Found, s: &mut bool) {
+    /// The UR family's closed form; `e = goal T(0)^-1`. With `EAGER`,
+    /// `q2` and `q4` are taken at once ([`Angle::resolved`]); otherwise
+    /// they are left for later ([`Angle::of_cs_later`]).
+    ///
+    /// With `EAGER`, where axes 2, 3 and 4 are parallel to rounding
+    /// ([`Fast6::ur_q4`]), `q4` is the angle `phi` of `R_234 x_4` about
+    /// axis 4 less `s2 q2 + s3 q3` (`s_i = h_i . h_4 = +-1`: the three
+    /// rotations are about one direction), its pair by the angle-difference
+    /// formulas: one `atan2` (of `phi`) for both elbow solutions instead of
+    /// one each.
+    pub(super) fn ur<const EAGER: bool>(
+        &self,
+        e: &Transform,
+        hint: &[f64],
+        out: &mut Found,
+        s: &mut bool,
+    ) {
+        let eager = EAGER;
         let a = &self.axes;
         let (rg, p) = (e.rotation.matrix(), &self.p_a);
         let hp = a[1].h;
@@ -42,11 +61,23 @@ impl Fast6 {
                 };
                 let w = w0 - r234(&p_o4);
                 let y4 = r234(&x4);
+                // phi: taken once for both elbow solutions (eager only: left
+                // for later, q4 costs less as the angle of its own vector).
+                let phi = self
+                    .ur_q4
+                    .filter(|_| eager)
+                    .map(|_| a[3].angle_to(&y4).resolved());
                 let q3s = roots_fixed(k3, c3 - 0.5 * w.norm_squared());
                 for &(q3, elbow) in labelled(q3s, hint[2], s).as_slice() {
                     let v2 = (a[2].o - a[1].o) + a[2].apply(&q3, &(a[3].o - a[2].o));
-                    let q2 = sp1(&a[1], &v2, &w, hint[1], s);
-                    let q4 = a[3].angle_to(&a[2].apply_inv(&q3, &a[1].apply_inv(&q2, &y4)));
+                    let mut q2 = sp1(&a[1], &v2, &w, hint[1], s);
+                    if eager {
+                        q2 = q2.resolved();
+                    }
+                    let q4 = match (phi, self.ur_q4) {
+                        (Some(phi), Some(signs)) => q4_by_difference(&phi, &q2, &q3, signs),
+                        _ => a[3].angle_to(&a[2].apply_inv(&q3, &a[1].apply_inv(&q2, &y4))),
+                    };
                     let branch = Branch::new(elbow, shoulder, wrist);
                     out.push(([q1, q2, q3, q4, q5, q6], branch));
                 }
@@ -87,4 +118,28 @@ impl Fast6 {
             }
         }
     }
+}
+
+/// `q4 = phi - (s2 q2 + s3 q3)` of [`Fast6::ur`] (`signs = (s2, s3)`):
+/// the pair by the angle-sum and angle-difference formulas; the angle by
+/// the same difference, wrapped into `(-pi, pi]`, when `phi` and `q2` are
+/// taken (else left for later, as they are).
+#[inline]
+fn q4_by_difference(phi: &Angle, q2: &Angle, q3: &Angle, (s2, s3): (f64, f64)) -> Angle {
+    let (c2, sn2, c3, sn3) = (q2.c, s2 * q2.s, q3.c, s3 * q3.s);
+    let (ca, sa) = (c2 * c3 - sn2 * sn3, sn2 * c3 + c2 * sn3);
+    let (c, s) = (phi.c * ca + phi.s * sa, phi.s * ca - phi.c * sa);
+    if phi.is_later() || q2.is_later() {
+        return Angle::of_cs_later(c, s);
+    }
+    let mut q = phi.q - (s2 * q2.q + s3 * q3.q);
+    // |q| < 3 pi + rounding: at most two turns off.
+    for _ in 0..2 {
+        if q > PI {
+            q -= TAU;
+        } else if q <= -PI {
+            q += TAU;
+        }
+    }
+    Angle::of_known(c, s, q)
 }
