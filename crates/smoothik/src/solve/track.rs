@@ -171,12 +171,18 @@ impl Walk<'_, '_> {
     ) -> Result<Option<Reached>> {
         let goal = at(tb).expect("checked by track");
         let (model, options, within) = (self.model, self.options, (self.small, self.bound));
-        let exact = match self.family {
-            Some(f) => exact_projection(f, model, &goal, q, options, within, &mut self.exact)?,
-            None => false,
+        let found = match self.family {
+            Some(f) => projection(f, model, &goal, q, options, within, &mut self.exact)?,
+            None => Projection::Failed,
         };
-        let r = if exact {
+        let r = if found == Projection::Taken {
             Reached::Exact(self.exact.clone())
+        } else if found == Projection::Far && depth < TRACK_HALVINGS {
+            // The nearest solution of the sub-goal lies beyond the bound:
+            // the joints move fast here (a singularity), and a numeric
+            // solve would land on the same self-motion farther still or on
+            // another piece of it; the halves are tracked instead.
+            return self.halve(at, q, (ta, tb, depth), None);
         } else {
             let r = self
                 .local
@@ -237,23 +243,56 @@ pub fn exact_projection(
     goal: &Goal,
     seed: &[f64],
     options: &Options,
-    (enough, near): (f64, f64),
+    within: (f64, f64),
     out: &mut [f64],
 ) -> Result<bool> {
+    let p = projection(family, model, goal, seed, options, within, out)?;
+    Ok(p == Projection::Taken)
+}
+
+/// What [`projection`] found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Projection {
+    /// A solution that can stand for a local solve ([`exact_projection`]).
+    Taken,
+    /// A solution confirmed by independent FK within the tolerances and the
+    /// limits, but farther than `near` from the seed.
+    Far,
+    /// None (no projection, outside the limits, FK not confirming it,
+    /// collision checks on).
+    Failed,
+}
+
+/// [`exact_projection`], telling a confirmed solution beyond `near` of the
+/// seed ([`Projection::Far`]) from no solution.
+pub(super) fn projection(
+    family: &dyn ClosedForm,
+    model: &Model,
+    goal: &Goal,
+    seed: &[f64],
+    options: &Options,
+    (enough, near): (f64, f64),
+    out: &mut [f64],
+) -> Result<Projection> {
     if options.collision.is_some() {
-        return Ok(false);
+        return Ok(Projection::Failed);
     }
     if options.cancel.requested() {
         return Err(crate::Error::Cancelled);
     }
-    if !family.project_exact(goal, seed, enough, out)
-        || largest_jump(out, seed) > near
-        || !model.respects_limits(out)
-    {
-        return Ok(false);
+    if !family.project_exact(goal, seed, enough, out) || !model.respects_limits(out) {
+        return Ok(Projection::Failed);
     }
     let (dp, dr) = goal_distance(goal, &tool_pose(model, out));
-    Ok(dp <= options.tol_position && dr <= options.tol_orientation)
+    Ok(
+        if !(dp <= options.tol_position && dr <= options.tol_orientation) {
+            Projection::Failed
+        } else if largest_jump(out, seed) > near {
+            Projection::Far
+        } else {
+            Projection::Taken
+        },
+    )
 }
 
 /// The largest absolute joint change between two configurations.

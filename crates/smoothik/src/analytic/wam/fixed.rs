@@ -44,23 +44,69 @@ impl Wam<'_> {
         let (s1, c1) = t1.sin_cos();
         let p = g.pw;
         let u = c1 * p.x + s1 * p.y;
-        let w = -s1 * p.x + c1 * p.y;
         for e in g.elbows.as_slice() {
-            let (vx, vz) = (e.vx, e.vz);
-            for &t2 in roots_or_hint(trig_equation(p.z, u, vz), hint[1]).as_slice() {
-                let (s2, c2) = t2.sin_cos();
-                let x = c2 * u - s2 * p.z;
-                let t3 = if vx.abs() > 1e-12 {
-                    (w * vx.signum()).atan2(x * vx.signum())
-                } else {
-                    hint[2]
-                };
-                let rs = shoulder_rotation(t1, t2, t3);
-                let phi = self.swivel_of(g, &rs, e);
-                self.finish(g, &rs, &[[t1, t2, t3]], e, hint[4], phi, &mut out);
+            for &t2 in roots_or_hint(trig_equation(p.z, u, e.vz), hint[1]).as_slice() {
+                self.theta1_root(g, e, t1, t2, hint, &mut out);
             }
         }
         out
+    }
+
+    /// [`Self::solve_theta1`] for the first elbow of `g` and, of the two
+    /// roots `theta2` of eq. (13), only the one nearest `near_t2` \[rad,
+    /// DH\]: up to 2 solutions (both wrists), half the work (the analytic
+    /// projection near the shoulder singularity, [`Wam::nearest_to_seed`]).
+    pub(crate) fn solve_theta1_near(
+        &self,
+        g: &WamGoal,
+        t1: f64,
+        hint: &[f64; 7],
+        near_t2: f64,
+    ) -> Few<WamRaw, MAX_FIXED_SOLUTIONS> {
+        let mut out = Few::default();
+        let Some(e) = g.elbows.as_slice().first() else {
+            return out;
+        };
+        let (s1, c1) = t1.sin_cos();
+        let u = c1 * g.pw.x + s1 * g.pw.y;
+        let roots = roots_or_hint(trig_equation(g.pw.z, u, e.vz), hint[1]);
+        let off = |t: f64| wrap_angle(t - near_t2).abs();
+        if let Some(&t2) = roots
+            .as_slice()
+            .iter()
+            .min_by(|a, b| off(**a).total_cmp(&off(**b)))
+        {
+            self.theta1_root(g, e, t1, t2, hint, &mut out);
+        }
+        out
+    }
+
+    /// The solutions of eqs. (14), (15) for `t1`, the root `t2` of eq. (13)
+    /// and elbow `e` (both wrists), into `out`.
+    fn theta1_root(
+        &self,
+        g: &WamGoal,
+        e: &Elbow,
+        t1: f64,
+        t2: f64,
+        hint: &[f64; 7],
+        out: &mut Few<WamRaw, MAX_FIXED_SOLUTIONS>,
+    ) {
+        let (s1, c1) = t1.sin_cos();
+        let p = g.pw;
+        let u = c1 * p.x + s1 * p.y;
+        let w = -s1 * p.x + c1 * p.y;
+        let vx = e.vx;
+        let (s2, c2) = t2.sin_cos();
+        let x = c2 * u - s2 * p.z;
+        let t3 = if vx.abs() > 1e-12 {
+            (w * vx.signum()).atan2(x * vx.signum())
+        } else {
+            hint[2]
+        };
+        let rs = shoulder_rotation(t1, t2, t3);
+        let phi = self.swivel_of(g, &rs, e);
+        self.finish(g, &rs, &[[t1, t2, t3]], e, hint[4], phi, out);
     }
 
     /// DH angles with `t3` fixed: `v' = Rz(t3) v` and `Rz(t1) Ry(t2) v' = P_w`;

@@ -46,6 +46,60 @@ const PROJECTION_PROBE: f64 = 1e-5;
 /// motion of a step, below which [`Wam::nearest_to_seed`] stops stepping.
 const NEAR_ENOUGH: f64 = 1e-3;
 
+/// Gauss-Newton over the parameter `x` of a one-dimensional solution set
+/// (`at(x, near)`: its solution at `x`, on the piece through `near`), from
+/// `best` at `x0`, for the least squared distance `|q(x) - seed|^2`
+/// (`dq/dx` by a forward difference): at most [`PROJECTION_STEPS`] steps
+/// of at most 0.5 rad, each kept only where it brings `q` nearer `seed`,
+/// stopping once within `enough` (largest joint change) of `seed` or once
+/// a step moves the joints by less than [`NEAR_ENOUGH`].
+fn descend(
+    mut best: Candidate,
+    x0: f64,
+    seed: &[f64; 7],
+    enough: f64,
+    at: impl Fn(f64, &[f64; 7]) -> Option<Candidate>,
+) -> Candidate {
+    let mut x = x0;
+    for _ in 0..PROJECTION_STEPS {
+        if max_change(&best.q, seed) <= enough {
+            break;
+        }
+        let Some(probe) = at(x + PROJECTION_PROBE, &best.q) else {
+            break;
+        };
+        let (mut along, mut norm) = (0.0, 0.0);
+        for ((b, p), s) in best.q.iter().zip(&probe.q).zip(seed) {
+            let d = (p - b) / PROJECTION_PROBE;
+            along += (b - s) * d;
+            norm += d * d;
+        }
+        if norm <= 1e-12 {
+            break;
+        }
+        let step = (-along / norm).clamp(-0.5, 0.5);
+        // A step that moves the joints by less than that changes no
+        // caller's verdict.
+        if step.abs() * norm.sqrt() <= NEAR_ENOUGH {
+            break;
+        }
+        match at(x + step, &best.q) {
+            Some(c) if squared(&c, seed) < squared(&best, seed) => (best, x) = (c, x + step),
+            _ => break,
+        }
+    }
+    best
+}
+
+/// The squared joint distance of `c` from `seed`.
+fn squared(c: &Candidate, seed: &[f64; 7]) -> f64 {
+    c.q.iter().zip(seed).map(|(a, b)| (a - b).powi(2)).sum()
+}
+
+/// `|sin theta2|` of a seed below which [`Wam::nearest_to_seed`] also
+/// descends over `theta1` (near the shoulder singularity, about 0.15 rad).
+const SHOULDER_NEAR: f64 = 0.15;
+
 /// Resolution of the optimal swivel angle \[rad\]. Every solution is exact
 /// whatever its `phi`; only the cost is optimal to within `O(tol²)`.
 const SWIVEL_TOLERANCE: f64 = 1e-4;
@@ -134,14 +188,34 @@ impl Wam<'_> {
             let off = |k: usize| wrap_angle(g.elbows.as_slice()[k].t4 - th[3]).abs();
             off(a).total_cmp(&off(b))
         })?;
-        let (vx, vz) = self.dims.v(th[3]);
-        let phi = frame.angle_of(&shoulder_rotation(th[0], th[1], th[2]), vx, vz);
         let cost = Cost::Weighted {
             reference: seed,
             weights: &crate::analytic::solution::WAM_WEIGHTS,
         };
-        let squared =
-            |c: &Candidate| -> f64 { c.q.iter().zip(seed).map(|(a, b)| (a - b).powi(2)).sum() };
+        let enough = enough.max(NEAR_ENOUGH);
+        // Near the shoulder singularity (`theta2 = 0`, joints 1 and 3
+        // aligned) the swivel angle moves `theta1` and `theta3` fast and in
+        // opposite senses: its steps overshoot, and a solution within
+        // `enough` there can lie far from the nearest (the tracked path
+        // zigzags along the self-motion). The self-motion parametrised by
+        // `theta1` (eqs. (13)-(15), the thesis's choice) is not degenerate
+        // there: from `seed`'s own `theta1`, descended over it.
+        let mut over_theta1 = None;
+        if th[1].sin().abs() < SHOULDER_NEAR {
+            let mut one = g;
+            one.elbows = Few::default();
+            one.elbows.push(g.elbows.as_slice()[elbow]);
+            let at = |v: f64, near: &[f64; 7]| self.theta1_nearest(&one, v, &th, seed, &cost, near);
+            if let Some(start) = at(th[0], seed) {
+                let c = descend(start, th[0], seed, enough, at);
+                if max_change(&c.q, seed) <= enough {
+                    return Some(c);
+                }
+                over_theta1 = Some(c);
+            }
+        }
+        let (vx, vz) = self.dims.v(th[3]);
+        let phi = frame.angle_of(&shoulder_rotation(th[0], th[1], th[2]), vx, vz);
         let raws = self.raw_at_swivel(&g, &frame, phi, Some(elbow), &th);
         let (branch, mut best) = raws
             .as_slice()
@@ -149,38 +223,37 @@ impl Wam<'_> {
             .map(|r| self.evaluate(r, seed, &cost))
             .enumerate()
             .min_by(|a, b| max_change(&a.1.q, seed).total_cmp(&max_change(&b.1.q, seed)))?;
-        let at = |phi: f64| -> Option<Candidate> {
+        let at = |phi: f64, _: &[f64; 7]| -> Option<Candidate> {
             let raws = self.raw_at_swivel(&g, &frame, phi, Some(elbow), &th);
             Some(self.evaluate(raws.as_slice().get(branch)?, seed, &cost))
         };
-        // Gauss-Newton on the swivel angle for the least squared distance
-        // `|q(phi) - seed|^2`, `dq/dphi` by a forward difference.
-        for _ in 0..PROJECTION_STEPS {
-            if max_change(&best.q, seed) <= enough.max(NEAR_ENOUGH) {
-                break;
-            }
-            let probe = at(best.swivel + PROJECTION_PROBE)?;
-            let (mut along, mut norm) = (0.0, 0.0);
-            for ((b, p), s) in best.q.iter().zip(&probe.q).zip(seed) {
-                let d = (p - b) / PROJECTION_PROBE;
-                along += (b - s) * d;
-                norm += d * d;
-            }
-            if norm <= 1e-12 {
-                break;
-            }
-            let step = (-along / norm).clamp(-0.5, 0.5);
-            // A step that moves the joints by less than that changes no
-            // caller's verdict.
-            if step.abs() * norm.sqrt() <= NEAR_ENOUGH {
-                break;
-            }
-            match at(best.swivel + step) {
-                Some(c) if squared(&c) < squared(&best) => best = c,
-                _ => break,
-            }
+        best = descend(best, best.swivel, seed, enough, at);
+        if let Some(c) = over_theta1.filter(|c| squared(c, seed) < squared(&best, seed)) {
+            best = c;
         }
         Some(best)
+    }
+
+    /// The solution of the prepared goal `g` (its first elbow) with the DH
+    /// angle `theta1` at `value` \[rad\] nearest `near` (variables: its
+    /// root `theta2` nearest, then the wrist nearest by largest joint
+    /// change), evaluated around `seed` (variables; `th` the same in DH
+    /// angles).
+    fn theta1_nearest(
+        &self,
+        g: &WamGoal,
+        value: f64,
+        th: &[f64; 7],
+        seed: &[f64; 7],
+        cost: &Cost,
+        near: &[f64; 7],
+    ) -> Option<Candidate> {
+        let near_t2 = near[1] + self.chain.offsets[1];
+        self.solve_theta1_near(g, value, th, near_t2)
+            .as_slice()
+            .iter()
+            .map(|r| self.evaluate(r, seed, cost))
+            .min_by(|a, b| max_change(&a.q, near).total_cmp(&max_change(&b.q, near)))
     }
 
     /// The self-motion sampled at `samples` swivel angles `2 pi k / samples`:
