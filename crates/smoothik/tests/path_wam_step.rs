@@ -41,7 +41,11 @@ fn step_goals() -> Vec<Goal> {
 }
 
 fn l2(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[test]
@@ -54,7 +58,11 @@ fn the_step_is_tracked_without_zigzag_along_the_self_motion() {
     assert!(run.result.switches.is_empty(), "{:?}", run.result.switches);
     assert!(run.result.converged.iter().all(|&c| c));
     let points = &run.continuations[1];
-    assert!(points.len() > 2, "the step is tracked: {} points", points.len());
+    assert!(
+        points.len() > 2,
+        "the step is tracked: {} points",
+        points.len()
+    );
     assert_eq!(points[0].1, ISSUE_Q0.to_vec());
     assert_eq!(points.last().unwrap().1, run.result.q[1]);
     for w in points.windows(2) {
@@ -69,7 +77,10 @@ fn the_step_is_tracked_without_zigzag_along_the_self_motion() {
         assert!(wam.within_limits(q, LIMIT_TOLERANCE));
     }
     for j in [0, 2] {
-        let travel: f64 = points.windows(2).map(|w| (w[1].1[j] - w[0].1[j]).abs()).sum();
+        let travel: f64 = points
+            .windows(2)
+            .map(|w| (w[1].1[j] - w[0].1[j]).abs())
+            .sum();
         let net = (points.last().unwrap().1[j] - ISSUE_Q0[j]).abs();
         assert!(
             travel <= 1.5 * net + 0.05,
@@ -126,10 +137,16 @@ fn the_projection_near_the_shoulder_singularity_is_near_the_seed() {
         // `q` solves the pose: the nearest solution is at most that far (a
         // local descent of two steps: nearly always about that near).
         let (known, got) = (l2(&seed, &q), l2(&seed, &out));
-        assert!(got <= 2.0 * known + 0.01, "{seed:?}: {got} away, a solution {known}");
+        assert!(
+            got <= 2.0 * known + 0.01,
+            "{seed:?}: {got} away, a solution {known}"
+        );
         near += usize::from(got <= known + 0.01);
         checked += 1;
     }
     eprintln!("{near} of {checked} as near as the known solution");
-    assert!(near >= 190, "{near} of {checked} as near as the known solution");
+    assert!(
+        near >= 190,
+        "{near} of {checked} as near as the known solution"
+    );
 }

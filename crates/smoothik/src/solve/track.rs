@@ -75,7 +75,9 @@ pub(super) struct Tracked {
 
 /// Tracks `goal` from `prev` through [`SUBSTEPS`] interpolated sub-goals by
 /// local solves, each seeded by the last (`family`'s analytic projection
-/// first, [`exact_projection`], taken when within `bound` of the seed), a
+/// first, [`exact_projection`], taken when within `bound` of the seed;
+/// where it is confirmed but farther, the sub-step is halved without a
+/// numeric solve, which runs only at the deepest halving), a
 /// sub-step that moves the joints by more than `small` halved (up to
 /// [`TRACK_HALVINGS`] times); the final result when every sub-goal is
 /// reached with a step jump within `bound` (a continuous path), else
@@ -157,8 +159,9 @@ struct Walk<'a, 'w> {
 
 impl Walk<'_, '_> {
     /// From `q` (at fraction `ta`) to the sub-goal at `tb`: the analytic
-    /// projection of `q` when it moves the joints by at most `bound`, else
-    /// one local solve, halved while its jump exceeds `small` (at most
+    /// projection of `q` when it moves the joints by at most `bound`; when
+    /// it is confirmed but farther, the halves (above the deepest halving);
+    /// else one local solve, halved while its jump exceeds `small` (at most
     /// [`TRACK_HALVINGS`] deep; where the halves fail, the whole step within
     /// `bound` is taken). The result at `tb`, or `None` where tracking fails.
     fn sub_step(

@@ -171,10 +171,15 @@ impl Wam<'_> {
     /// squared joint distance to `seed` (the point a minimal-norm local solve
     /// reaches, where the swivel-to-joint map is far from an isometry: near
     /// the shoulder and wrist singularities), stopping once within `enough`
-    /// (largest joint change) of `seed`. The nearest candidate evaluated, revolute values turned into the limits nearest `seed`;
-    /// `None` when the pose is unreachable or its wrist centre is at the
-    /// shoulder. Allocation-free (path mode's verifier, trajectory
-    /// tracking).
+    /// (largest joint change) of `seed`. Near the shoulder singularity
+    /// (`|sin theta2|` of `seed` below 0.15), where the swivel angle is
+    /// degenerate, first the solution at `seed`'s own `theta1` (eqs.
+    /// (13)-(15), the same elbow, the `theta2` root nearest `seed`'s),
+    /// moved the same way over `theta1`: taken when within `enough`, else
+    /// the nearer of the two descents. The nearest candidate evaluated,
+    /// revolute values turned into the limits nearest `seed`; `None` when
+    /// the pose is unreachable or its wrist centre is at the shoulder.
+    /// Allocation-free (path mode's verifier, trajectory tracking).
     pub(crate) fn nearest_to_seed(
         &self,
         goal: &Transform,
