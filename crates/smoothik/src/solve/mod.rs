@@ -35,6 +35,7 @@ pub mod stop;
 pub mod trace;
 mod track;
 pub mod trajectory;
+mod trajectory_result;
 pub mod validate;
 pub mod workspace;
 pub mod wrap;
