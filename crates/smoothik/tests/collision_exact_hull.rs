@@ -20,7 +20,7 @@ mod mbm_robot;
 
 use std::path::PathBuf;
 
-use exact_oracle::{blob_arm, oracle_distance};
+use exact_oracle::{blob_arm, oracle_distance, soup_distance, soups};
 use smoothik::collision::{Checker, CollisionModel};
 use smoothik::kinematics::fk::fk_frames;
 use smoothik::solve::auto::seeds::SplitMix64;
@@ -91,6 +91,43 @@ fn blob_arm_verdicts_along_walks_are_the_meshes() {
     assert!(
         near >= 30 && hits >= 30,
         "{near} near, {hits} colliding of {checked}"
+    );
+}
+
+/// The distance query (`ExactGeometry::gap`: the meshes' traversal pruned
+/// by the oriented-box test against the least distance so far) equals
+/// brute force on every checked pair of the blob arm along walks.
+#[test]
+fn blob_arm_pair_gaps_are_brute_force() {
+    let arm = blob_arm();
+    let checker = Checker::new(&arm.model, &arm.collision, None).unwrap();
+    let (c, links) = (&arm.collision, arm.collision.links());
+    let (mut pairs, mut near, mut touching) = (0, 0, 0);
+    let walks = (0..3).flat_map(|s| walk(&arm.model, 40 + s, 160, [0.01, 0.03, 0.1][s as usize]));
+    for q in walks {
+        let (s, frames) = (soups(&arm, &q), fk_frames(&arm.model, &q).unwrap());
+        for (a, b) in checker.self_pair_names() {
+            let (i, j) = (c.link_index(&a).unwrap(), c.link_index(&b).unwrap());
+            let (Some(ga), Some(gb)) = (c.exact(i), c.exact(j)) else {
+                continue;
+            };
+            let pa = frames[links[i].frame] * links[i].offset;
+            let pb = frames[links[j].frame] * links[j].offset;
+            let got = ga.gap(&pa, gb, &pb).map_or(0.0, |g| g.distance);
+            let truth = soup_distance(&s[i], &s[j]);
+            assert!(
+                (got - truth).abs() < 1e-6,
+                "{a} / {b} at {q:?}: {got} vs {truth}"
+            );
+            pairs += 1;
+            near += usize::from(truth > 0.0 && truth < 0.01);
+            touching += usize::from(truth == 0.0);
+        }
+    }
+    eprintln!("{pairs} pair distances, {near} within 1 cm, {touching} touching");
+    assert!(
+        near >= 10 && touching >= 10,
+        "{near} near, {touching} touching"
     );
 }
 

@@ -20,15 +20,15 @@
 use std::sync::Arc;
 
 use nalgebra::{Point3, Rotation3, UnitQuaternion, Vector3};
-use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query::{self, ClosestPoints};
 use parry3d_f64::shape::{
     Ball, Capsule, Cuboid, Cylinder, HalfSpace, Shape as ParryShape, SharedShape,
-    TriMesh as ParryMesh,
 };
 
 use super::exact_hull::{hull_closer_than_shape, hull_of, hulls_closer, parts_closer, Hull};
+pub use super::exact_tree::ExactGap;
+use super::exact_tree::{meshes_closer, meshes_gap, Gap};
 use super::mesh::TriMesh;
 use super::shape::{Proxy, Shape};
 use crate::model::Transform;
@@ -67,19 +67,6 @@ impl PartialEq for ExactGeometry {
                 .zip(&other.parts)
                 .all(|((pa, a), (pb, b))| pa == pb && Arc::ptr_eq(&a.0, &b.0))
     }
-}
-
-/// The least distance (m) of two exact geometries, with witness points in
-/// the world frame: `None` when they touch or overlap (no penetration depth
-/// is computed for meshes).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ExactGap {
-    /// Distance (m), > 0.
-    pub distance: f64,
-    /// Witness point on the first geometry (world, m).
-    pub point_a: Point3<f64>,
-    /// Witness point on the second geometry (world, m).
-    pub point_b: Point3<f64>,
 }
 
 /// Farthest a distance query looks (m): beyond it, pairs are reported at
@@ -258,82 +245,11 @@ pub fn shared_mesh(mesh: &TriMesh) -> SharedShape {
         .unwrap_or_else(|_| SharedShape::ball(0.0))
 }
 
-/// How two parts relate within a distance cap.
-enum Gap {
-    Touching,
-    Apart(ExactGap),
-    Beyond,
-}
-
 fn shapes_closer(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, limit: f64) -> bool {
     if let (Some(ma), Some(mb)) = (a.as_trimesh(), b.as_trimesh()) {
         return meshes_closer(pa, ma, pb, mb, limit);
     }
     parts_closer(pa, a, pb, b, limit)
-}
-
-/// Two triangle meshes by a simultaneous traversal of their hierarchies
-/// (node boxes of `b` carried into `a`'s frame, grown by the limit), then
-/// triangle against triangle. parry's composite-against-composite query
-/// would test every triangle of `a` inside `b`'s whole box against `b`.
-fn meshes_closer(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, limit: f64) -> bool {
-    let pos12 = pa.inv_mul(pb);
-    let grow = limit.max(0.0);
-    let id = Pose::IDENTITY;
-    a.bvh()
-        .leaf_pairs(b.bvh(), |n1, n2| {
-            n1.aabb()
-                .loosened(grow)
-                .intersects(&n2.aabb().transform_by(&pos12))
-        })
-        .any(|(i, j)| parts_closer(&id, &a.triangle(i), &pos12, &b.triangle(j), limit))
-}
-
-/// The least distance between two boxes (0 when they meet).
-fn aabb_gap(a: &Aabb, b: &Aabb) -> f64 {
-    (a.mins - b.maxs)
-        .max(b.mins - a.maxs)
-        .max(Vector::ZERO)
-        .length()
-}
-
-/// [`meshes_closer`]'s traversal for the least distance below `cap`,
-/// pruned by the best found so far.
-fn meshes_gap(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, cap: f64) -> Gap {
-    let pos12 = pa.inv_mul(pb);
-    let id = Pose::IDENTITY;
-    let best = std::cell::Cell::new(cap);
-    let mut found = None;
-    let pairs = a.bvh().leaf_pairs(b.bvh(), |n1, n2| {
-        aabb_gap(&n1.aabb(), &n2.aabb().transform_by(&pos12)) < best.get()
-    });
-    for (i, j) in pairs {
-        match query::closest_points(&id, &a.triangle(i), &pos12, &b.triangle(j), best.get()) {
-            Ok(ClosestPoints::WithinMargin(p, q)) => {
-                let d = (p - q).length();
-                if d <= 0.0 {
-                    return Gap::Touching;
-                }
-                if d < best.get() {
-                    best.set(d);
-                    found = Some((p, q));
-                }
-            }
-            Ok(ClosestPoints::Disjoint) => {}
-            Ok(ClosestPoints::Intersecting) | Err(_) => return Gap::Touching,
-        }
-    }
-    match found {
-        Some((p, q)) => {
-            let (p, q) = (*pa * p, *pa * q);
-            Gap::Apart(ExactGap {
-                distance: best.get(),
-                point_a: Point3::new(p.x, p.y, p.z),
-                point_b: Point3::new(q.x, q.y, q.z),
-            })
-        }
-        None => Gap::Beyond,
-    }
 }
 
 fn shapes_gap(pa: &Pose, a: &dyn ParryShape, pb: &Pose, b: &dyn ParryShape, cap: f64) -> Gap {

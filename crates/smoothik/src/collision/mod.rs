@@ -34,6 +34,7 @@ pub mod distance;
 pub mod exact;
 mod exact_hull;
 pub mod exact_import;
+mod exact_tree;
 pub mod io;
 pub mod link;
 pub mod mesh;
