@@ -150,7 +150,7 @@ fn triangles_apart(a: &Triangle, pos12: &Pose, b: &Triangle, limit: f64) -> bool
     // a zero one (parallel edges, a degenerate triangle) separates nothing.
     let apart_along = |axis: Vector| {
         let len = axis.length();
-        if !(len > 1e-150) {
+        if len.is_nan() || len <= 1e-150 {
             return false;
         }
         let n = axis / len;
