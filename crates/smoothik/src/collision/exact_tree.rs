@@ -10,7 +10,9 @@
 //! axis separates the boxes by more than the limit (the boolean query) or
 //! than the least distance found so far (the distance query): an exact
 //! prune, far tighter than the box of a rotated box (`Aabb::transform_by`,
-//! loose by up to sqrt(3) at coarse levels).
+//! loose by up to sqrt(3) at coarse levels). A surviving triangle pair is
+//! tested the same way on its 11 axes ([`triangles_apart`]) before parry's
+//! GJK, which decides the rest.
 //!
 //! Units: metres; poses are parry's (`Pose`), `a`'s frame the reference.
 
@@ -178,7 +180,7 @@ fn triangles_apart(a: &Triangle, pos12: &Pose, b: &Triangle, limit: f64) -> bool
 /// Whether meshes `a` at `pa` and `b` at `pb` are closer than `limit`
 /// (m; touching or overlapping for `limit <= 0`): node pairs apart by more
 /// than the limit by [`BoxPair::apart`] are pruned, surviving triangle
-/// pairs tested by parry. parry's composite-against-composite query would
+/// pairs tested by [`triangles_apart`], then by parry. parry's composite-against-composite query would
 /// test every triangle of `a` inside `b`'s whole box against `b`.
 pub(super) fn meshes_closer(
     pa: &Pose,
