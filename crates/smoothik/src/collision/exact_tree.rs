@@ -17,6 +17,7 @@
 //! Units: metres; poses are parry's (`Pose`), `a`'s frame the reference.
 
 use nalgebra::Point3;
+use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Matrix, Pose, Vector};
 use parry3d_f64::partitioning::BvhNode;
 use parry3d_f64::query::{self, ClosestPoints};
@@ -209,9 +210,18 @@ pub(super) fn meshes_gap(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, cap
     let id = Pose::IDENTITY;
     let best = std::cell::Cell::new(cap);
     let mut found = None;
-    let pairs = a
-        .bvh()
-        .leaf_pairs(b.bvh(), |n1, n2| !boxes.nodes_apart(n1, n2, best.get()));
+    // Two lower bounds of a node pair's distance, each pruning what the
+    // other misses: the separating axes' largest separation (tight for
+    // boxes face to face, under the distance for boxes corner to corner),
+    // and the Euclidean gap of `a`'s box to the box of `b`'s rotated box
+    // (loose by the rotation, but Euclidean: it prunes the diagonal pairs
+    // that an uncapped or large-cap query meets; without it the distance
+    // queries of a whole arm ran 5-10 times slower).
+    let pairs = a.bvh().leaf_pairs(b.bvh(), |n1, n2| {
+        let limit = best.get();
+        aabb_gap(&n1.aabb(), &n2.aabb().transform_by(&pos12)) < limit
+            && !boxes.nodes_apart(n1, n2, limit)
+    });
     for (i, j) in pairs {
         let (ta, tb) = (a.triangle(i), b.triangle(j));
         if triangles_apart(&ta, &pos12, &tb, best.get()) {
@@ -243,6 +253,14 @@ pub(super) fn meshes_gap(pa: &Pose, a: &ParryMesh, pb: &Pose, b: &ParryMesh, cap
         }
         None => Gap::Beyond,
     }
+}
+
+/// The least distance between two boxes (0 when they meet).
+fn aabb_gap(a: &Aabb, b: &Aabb) -> f64 {
+    (a.mins - b.maxs)
+        .max(b.mins - a.maxs)
+        .max(Vector::ZERO)
+        .length()
 }
 
 #[cfg(test)]
