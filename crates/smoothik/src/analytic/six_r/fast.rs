@@ -373,11 +373,7 @@ impl Fast6 {
         singular: &mut bool,
         found: &mut Found,
     ) {
-        let e = goal * self.home_inv;
-        match self.family {
-            FamilyName::ThreeParallel => self.ur::<false>(&e, hint, found, singular),
-            FamilyName::SphericalWrist => self.spherical(&e, hint, found, singular),
-        }
+        self.candidates_with::<false>(goal, hint, singular, found);
     }
 
     /// The candidates pushed onto `found` (empty on entry), the UR
@@ -390,9 +386,22 @@ impl Fast6 {
         singular: &mut bool,
         found: &mut Found,
     ) {
+        self.candidates_with::<true>(goal, hint, singular, found);
+    }
+
+    /// The family's closed form on `found`, the UR family's angles taken
+    /// at once with `EAGER` ([`Fast6::ur`]).
+    #[inline]
+    fn candidates_with<const EAGER: bool>(
+        &self,
+        goal: &Transform,
+        hint: &[f64],
+        singular: &mut bool,
+        found: &mut Found,
+    ) {
         let e = goal * self.home_inv;
         match self.family {
-            FamilyName::ThreeParallel => self.ur::<true>(&e, hint, found, singular),
+            FamilyName::ThreeParallel => self.ur::<EAGER>(&e, hint, found, singular),
             FamilyName::SphericalWrist => self.spherical(&e, hint, found, singular),
         }
     }
