@@ -35,7 +35,6 @@ impl Fast6 {
         out: &mut Found,
         s: &mut bool,
     ) {
-        let eager = EAGER;
         let a = &self.axes;
         let (rg, p) = (e.rotation.matrix(), &self.p_a);
         let hp = a[1].h;
@@ -65,13 +64,13 @@ impl Fast6 {
                 // for later, q4 costs less as the angle of its own vector).
                 let phi = self
                     .ur_q4
-                    .filter(|_| eager)
+                    .filter(|_| EAGER)
                     .map(|_| a[3].angle_to(&y4).resolved());
                 let q3s = roots_fixed(k3, c3 - 0.5 * w.norm_squared());
                 for &(q3, elbow) in labelled(q3s, hint[2], s).as_slice() {
                     let v2 = (a[2].o - a[1].o) + a[2].apply(&q3, &(a[3].o - a[2].o));
                     let mut q2 = sp1(&a[1], &v2, &w, hint[1], s);
-                    if eager {
+                    if EAGER {
                         q2 = q2.resolved();
                     }
                     let q4 = match (phi, self.ur_q4) {
@@ -121,17 +120,14 @@ impl Fast6 {
 }
 
 /// `q4 = phi - (s2 q2 + s3 q3)` of [`Fast6::ur`] (`signs = (s2, s3)`):
-/// the pair by the angle-sum and angle-difference formulas; the angle by
-/// the same difference, wrapped into `(-pi, pi]`, when `phi` and `q2` are
-/// taken (else left for later, as they are).
+/// the pair by the angle-sum and angle-difference formulas, the angle by
+/// the same difference wrapped into `(-pi, pi]` (every angle given taken:
+/// the eager form only).
 #[inline]
 fn q4_by_difference(phi: &Angle, q2: &Angle, q3: &Angle, (s2, s3): (f64, f64)) -> Angle {
     let (c2, sn2, c3, sn3) = (q2.c, s2 * q2.s, q3.c, s3 * q3.s);
     let (ca, sa) = (c2 * c3 - sn2 * sn3, sn2 * c3 + c2 * sn3);
     let (c, s) = (phi.c * ca + phi.s * sa, phi.s * ca - phi.c * sa);
-    if phi.is_later() || q2.is_later() {
-        return Angle::of_cs_later(c, s);
-    }
     let mut q = phi.q - (s2 * q2.q + s3 * q3.q);
     // |q| < 3 pi + rounding: at most two turns off.
     for _ in 0..2 {
